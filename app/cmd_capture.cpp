@@ -1,0 +1,70 @@
+// `beamgrasp capture --sim`: render a complete capture with the simulated rig.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "engine/errors.hpp"
+#include "io/mesh_io.hpp"
+#include "robot/sim/objects.hpp"
+#include "robot/sim/rig.hpp"
+
+namespace beamgrasp::app {
+
+namespace {
+struct CaptureOptions {
+  bool sim = false;
+  std::string object = "hexnut";
+  std::string pose = "flat";
+  unsigned seed = 1;
+  std::string out;
+  double elevation = 45.0;
+  double laser_spacing = 1.0;
+  double noise = 2.0;
+  bool no_distortion = false;
+};
+}  // namespace
+
+std::function<int()> add_capture_command(CLI::App& app) {
+  auto opt = std::make_shared<CaptureOptions>();
+  CLI::App* sub = app.add_subcommand("capture", "Acquire a capture folder (capture-format.md)");
+  sub->add_flag("--sim", opt->sim, "Use the simulated rig (the only rig so far)")->required();
+  sub->add_option("--object", opt->object, "hexnut, bracket, or a mesh file (PLY, STL, OBJ; mm)");
+  sub->add_option("--pose", opt->pose, "flat, tilted or random")->check(CLI::IsMember({"flat", "tilted", "random"}));
+  sub->add_option("--seed", opt->seed, "Seed of the random pose and the sensor noise");
+  sub->add_option("--out", opt->out, "Capture folder to write (replaced atomically)")->required();
+  sub->add_option("--elevation", opt->elevation, "Elevation of the 8 circle views, degrees")->check(CLI::Range(5.0, 85.0));
+  sub->add_option("--laser-spacing", opt->laser_spacing, "Laser sweep step along X, mm")->check(CLI::Range(0.05, 20.0));
+  sub->add_option("--noise", opt->noise, "Sensor noise in the silhouette views, grey levels")->check(CLI::Range(0.0, 50.0));
+  sub->add_flag("--no-distortion", opt->no_distortion, "Render without lens distortion");
+  return [opt]() {
+    TriangleMesh mesh;
+    if (opt->object == "hexnut") mesh = sim::make_hex_nut();
+    else if (opt->object == "bracket") mesh = sim::make_bracket();
+    else mesh = io::read_mesh(opt->object);
+    const sim::PoseKind kind = opt->pose == "flat"     ? sim::PoseKind::Flat
+                               : opt->pose == "tilted" ? sim::PoseKind::Tilted
+                                                       : sim::PoseKind::Random;
+    const Pose world_from_object = sim::object_pose(mesh, kind, opt->seed);
+    sim::SimRigSettings s;
+    s.plan.elevation_deg = opt->elevation;
+    s.plan.laser_spacing = opt->laser_spacing;
+    s.render.noise_sigma = opt->noise;
+    s.render.seed = opt->seed;
+    s.lens_distortion = !opt->no_distortion;
+    s.robot_from_world = sim::default_robot_from_world();
+    s.progress = [](const std::string& stage, int done, int total) {
+      std::fprintf(stderr, "\rrendering %-8s %3d/%-3d", stage.c_str(), done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+    const auto t0 = std::chrono::steady_clock::now();
+    const sim::SimCapture capture = sim::simulate_capture(mesh, world_from_object, s);
+    sim::write_sim_capture(capture, opt->out);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("wrote %s: %zu views, %zu laser frames (%.1f s)\n", opt->out.c_str(), capture.capture.views.size(),
+                capture.capture.laser ? capture.capture.laser->frames.size() : size_t(0), secs);
+    return int(kOk);
+  };
+}
+
+}  // namespace beamgrasp::app

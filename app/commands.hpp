@@ -1,0 +1,17 @@
+// The beamgrasp program's subcommands. Each registers its options on the CLI11 app and runs when
+// chosen. Exit statuses (documented in --help): 0 success, 1 bad input (a file, key or value),
+// 2 bad usage, 3 the pipeline could not go on (nothing to grasp, model carved away), 4 internal.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace beamgrasp::app {
+
+enum ExitStatus { kOk = 0, kBadInput = 1, kUsage = 2, kPipeline = 3, kInternal = 4 };
+
+// Registers `capture`; the returned function runs it.
+std::function<int()> add_capture_command(CLI::App& app);
+
+}  // namespace beamgrasp::app

@@ -1,0 +1,43 @@
+// beamgrasp: model and grasp an unknown object from a wrist camera and a wrist line laser.
+#include <iostream>
+#include <map>
+
+#include <spdlog/spdlog.h>
+
+#include "app/commands.hpp"
+#include "engine/errors.hpp"
+
+int main(int argc, char** argv) {
+  using namespace beamgrasp::app;
+  CLI::App app{"beamgrasp: model and grasp an unknown object (Bone, Lambert and Edwards)"};
+  app.footer(
+      "Exit status: 0 success, 1 bad input (the message names the file, key or value), 2 bad usage,\n"
+      "3 the pipeline could not go on (e.g. no grasp found), 4 internal error.");
+  app.require_subcommand(1);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "Log debug messages");
+  std::map<CLI::App*, std::function<int()>> runners;
+  auto reg = [&](std::function<int()> run) { runners[app.get_subcommands({}).back()] = std::move(run); };
+  reg(add_capture_command(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kUsage;
+  }
+  spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+  try {
+    for (auto& [sub, run] : runners)
+      if (sub->parsed()) return run();
+  } catch (const beamgrasp::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const beamgrasp::PipelineError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kPipeline;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return kInternal;
+  }
+  return kUsage;
+}

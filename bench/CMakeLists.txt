@@ -1,0 +1,1 @@
+# benchmarks come with the kernels issue

@@ -1,0 +1,12 @@
+# The pipeline stages over plain data. Depends on kernels.
+add_library(beamgrasp_engine
+  pose.cpp
+  camera.cpp
+  mesh.cpp
+  raycast.cpp
+  centering.cpp
+)
+target_include_directories(beamgrasp_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb
+                      spdlog::spdlog PRIVATE embree)
+target_include_directories(beamgrasp_engine SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

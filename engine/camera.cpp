@@ -1,0 +1,63 @@
+#include "engine/camera.hpp"
+
+#include <vector>
+
+#include <opencv2/calib3d.hpp>
+
+namespace beamgrasp {
+
+CameraModel default_camera(bool with_distortion) {
+  CameraModel cam;
+  cam.width = 640;
+  cam.height = 480;
+  cam.K << 1150.0, 0.0, 319.5, 0.0, 1150.0, 239.5, 0.0, 0.0, 1.0;
+  if (with_distortion) cam.dist = {-0.12, 0.18, 0.0004, -0.0003, 0.0};
+  return cam;
+}
+
+kernels::ProjectionCamera projection_camera(const CameraModel& cam, const Pose& camera_from_world) {
+  kernels::ProjectionCamera pc{};
+  pc.fx = cam.fx();
+  pc.fy = cam.fy();
+  pc.cx = cam.cx();
+  pc.cy = cam.cy();
+  pc.k1 = cam.dist[0];
+  pc.k2 = cam.dist[1];
+  pc.p1 = cam.dist[2];
+  pc.p2 = cam.dist[3];
+  pc.k3 = cam.dist[4];
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) pc.R[3 * r + c] = camera_from_world(r, c);
+    pc.t[r] = camera_from_world(r, 3);
+  }
+  pc.width = cam.width;
+  pc.height = cam.height;
+  return pc;
+}
+
+std::optional<Eigen::Vector2d> project(const CameraModel& cam, const Pose& camera_from_world,
+                                       const Eigen::Vector3d& p_world, double min_depth) {
+  const auto pc = projection_camera(cam, camera_from_world);
+  double c[3];
+  kernels::world_to_camera(pc, p_world.x(), p_world.y(), p_world.z(), c);
+  if (!(c[2] > min_depth)) return std::nullopt;
+  Eigen::Vector2d uv;
+  kernels::camera_to_pixel(pc, c, uv.x(), uv.y());
+  return uv;
+}
+
+Eigen::Vector3d pixel_ray(const CameraModel& cam, double u, double v) {
+  if (!cam.has_distortion()) {
+    return Eigen::Vector3d((u - cam.cx()) / cam.fx(), (v - cam.cy()) / cam.fy(), 1.0).normalized();
+  }
+  std::vector<cv::Point2d> in{{u, v}}, out;
+  cv::Mat k(3, 3, CV_64F), d(1, 5, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) k.at<double>(r, c) = cam.K(r, c);
+  for (int i = 0; i < 5; ++i) d.at<double>(0, i) = cam.dist[i];
+  cv::undistortPoints(in, out, k, d, cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
+  return Eigen::Vector3d(out[0].x, out[0].y, 1.0).normalized();
+}
+
+}  // namespace beamgrasp

@@ -1,0 +1,42 @@
+// The camera model of a capture: OpenCV pinhole with five distortion coefficients.
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "engine/pose.hpp"
+#include "kernels/camera_project.hpp"
+
+namespace beamgrasp {
+
+struct CameraModel {
+  int width = 0, height = 0;          // px
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  // row-major in files
+  std::array<double, 5> dist{};       // k1, k2, p1, p2, k3 (OpenCV order); zeros = none
+
+  double fx() const { return K(0, 0); }
+  double fy() const { return K(1, 1); }
+  double cx() const { return K(0, 2); }
+  double cy() const { return K(1, 2); }
+  bool has_distortion() const {
+    for (double d : dist) if (d != 0.0) return true;
+    return false;
+  }
+};
+
+// The paper's camera: a Dragonfly2 (640 x 480) with an 8.5 mm lens, fx = fy ~ 1150 px.
+CameraModel default_camera(bool with_distortion);
+
+// The kernel's flat view of a camera at a pose.
+kernels::ProjectionCamera projection_camera(const CameraModel& cam, const Pose& camera_from_world);
+
+// Projects a world point; nullopt when it is not more than min_depth in front of the camera.
+std::optional<Eigen::Vector2d> project(const CameraModel& cam, const Pose& camera_from_world,
+                                       const Eigen::Vector3d& p_world, double min_depth = 1.0);
+
+// The unit ray direction (camera frame) through pixel (u, v), undoing the lens distortion.
+Eigen::Vector3d pixel_ray(const CameraModel& cam, double u, double v);
+
+}  // namespace beamgrasp

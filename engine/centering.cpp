@@ -1,0 +1,59 @@
+#include "engine/centering.hpp"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace beamgrasp {
+
+cv::Mat detect_edges(const cv::Mat& image, const EdgeSettings& s) {
+  cv::Mat grey;
+  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  else grey = image;
+  cv::Mat smooth, gx, gy, mag, edges;
+  cv::blur(grey, smooth, cv::Size(s.mean_kernel, s.mean_kernel));
+  cv::Sobel(smooth, gx, CV_32F, 1, 0, 3);
+  cv::Sobel(smooth, gy, CV_32F, 0, 1, 3);
+  cv::magnitude(gx, gy, mag);
+  // The 3x3 Sobel weighs a unit step by 4: scale back to grey levels per pixel.
+  cv::threshold(mag, edges, 4.0 * s.threshold, 255, cv::THRESH_BINARY);
+  edges.convertTo(edges, CV_8U);
+  return edges;
+}
+
+std::optional<CentreEstimate> find_object_centre(const cv::Mat& overview, const CameraModel& cam,
+                                                 const Pose& camera_from_world, const EdgeSettings& s) {
+  const cv::Mat edges = detect_edges(overview, s);
+  std::vector<cv::Point> pts;
+  cv::findNonZero(edges, pts);
+  if (pts.empty()) return std::nullopt;
+  std::vector<cv::Point2d> px(pts.begin(), pts.end()), norm;
+  cv::Mat k(3, 3, CV_64F), d(1, 5, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) k.at<double>(r, c) = cam.K(r, c);
+  for (int i = 0; i < 5; ++i) d.at<double>(0, i) = cam.dist[i];
+  cv::undistortPoints(px, norm, k, d);
+  const Pose world_from_camera = rigid_inverse(camera_from_world);
+  const Eigen::Matrix3d rot = world_from_camera.topLeftCorner<3, 3>();
+  const Eigen::Vector3d eye = world_from_camera.topRightCorner<3, 1>();
+  CentreEstimate est;
+  est.min_xy = Eigen::Vector2d::Constant(1e30);
+  est.max_xy = Eigen::Vector2d::Constant(-1e30);
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (const auto& q : norm) {
+    const Eigen::Vector3d dir = rot * Eigen::Vector3d(q.x, q.y, 1.0);
+    if (dir.z() >= -1e-9) continue;  // a ray that never meets the table
+    const double t = -eye.z() / dir.z();
+    const Eigen::Vector2d p = (eye + t * dir).head<2>();
+    sum += p;
+    est.min_xy = est.min_xy.cwiseMin(p);
+    est.max_xy = est.max_xy.cwiseMax(p);
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  est.edge_pixels = n;
+  est.centre = Eigen::Vector3d(sum.x() / n, sum.y() / n, 0.0);
+  return est;
+}
+
+}  // namespace beamgrasp

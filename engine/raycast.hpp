@@ -1,0 +1,56 @@
+// Ray casting against triangle meshes with Embree 3.
+//
+// Debian's Embree is built with ray masks: every ray here sets mask = 0xFFFFFFFF, or it would hit
+// nothing, silently. One Embree geometry per closed component, so that `inside` can count
+// crossings per component (a union of touching solids, like the bracket's two plates, stays right).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/mesh.hpp"
+
+namespace beamgrasp {
+
+struct RayHit {
+  bool hit = false;
+  double t = 0.0;                     // distance along the unit direction, mm
+  Eigen::Vector3d normal{0, 0, 0};    // unit geometric normal, outward for outward-oriented meshes
+  unsigned geometry = 0;              // which added component
+  int tag = 0;                        // the tag given to add_mesh (a material, say)
+};
+
+class RayScene {
+ public:
+  RayScene();
+  ~RayScene();
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+  RayScene(RayScene&&) noexcept;
+  RayScene& operator=(RayScene&&) noexcept;
+
+  // Adds each connected component of `mesh` as its own geometry; returns how many.
+  int add_mesh(const TriangleMesh& mesh, int tag);
+  // Must be called after the last add_mesh and before any query.
+  void commit();
+
+  // Closest hit along origin + t * dir (dir unit), t in (tnear, tfar). Thread-safe after commit.
+  RayHit intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double tnear = 0.0,
+                   double tfar = 1e30) const;
+  bool occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double tnear,
+                double tfar) const;
+  // True when p lies inside any added closed component (crossing parity along a fixed ray),
+  // counting only geometries whose tag equals `tag`, or all when tag < 0.
+  bool inside(const Eigen::Vector3d& p, int tag = -1) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Splits a mesh into its vertex-connected components.
+std::vector<TriangleMesh> connected_components(const TriangleMesh& mesh);
+
+}  // namespace beamgrasp

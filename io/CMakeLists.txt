@@ -1,0 +1,8 @@
+# Captures, meshes, grasp files, images. Depends on engine.
+add_library(beamgrasp_io
+  json_fields.cpp
+  capture_io.cpp
+  mesh_io.cpp
+)
+target_include_directories(beamgrasp_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(beamgrasp_io PUBLIC beamgrasp_engine nlohmann_json::nlohmann_json PRIVATE assimp::assimp)

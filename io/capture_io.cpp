@@ -1,0 +1,279 @@
+#include "io/capture_io.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/errors.hpp"
+#include "io/json_fields.hpp"
+
+namespace beamgrasp::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Resolves a relative path inside the capture folder; rejects absolute paths and '..' escapes.
+fs::path resolve_inside(const fs::path& folder, const std::string& rel, const std::string& key) {
+  if (rel.empty()) throw InputError(key, "empty path");
+  const fs::path p(rel);
+  if (p.is_absolute()) throw InputError(key, "absolute path '" + rel + "' is not allowed");
+  const fs::path norm = p.lexically_normal();
+  if (norm.empty() || *norm.begin() == "..")
+    throw InputError(key, "path '" + rel + "' leaves the capture folder");
+  return folder / norm;
+}
+
+CameraModel read_camera(const json& j, const std::string& path) {
+  CameraModel cam;
+  cam.width = integer(require(j, "width", path), path + ".width");
+  cam.height = integer(require(j, "height", path), path + ".height");
+  if (cam.width <= 0 || cam.height <= 0) throw InputError(path, "width and height must be positive");
+  const auto k = numbers(require(j, "K", path), path + ".K", 9);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) cam.K(r, c) = k[3 * r + c];
+  if (!(cam.K(0, 0) > 0) || !(cam.K(1, 1) > 0))
+    throw InputError(path + ".K", "focal lengths must be positive");
+  if (j.contains("dist")) {
+    const auto d = numbers(j["dist"], path + ".dist", 5);
+    for (int i = 0; i < 5; ++i) cam.dist[i] = d[i];
+  }
+  return cam;
+}
+
+cv::Mat read_image(const fs::path& folder, const std::string& rel, const std::string& key,
+                   const CameraModel& cam, int flags, bool decode) {
+  const fs::path file = resolve_inside(folder, rel, key);
+  if (!fs::is_regular_file(file)) throw InputError(file.string(), "file does not exist (" + key + ")");
+  if (!decode) return {};
+  cv::Mat img = cv::imread(file.string(), flags);
+  if (img.empty()) throw InputError(file.string(), "cannot decode image (" + key + ")");
+  if (img.depth() != CV_8U) throw InputError(file.string(), "image must be 8-bit (" + key + ")");
+  if (img.cols != cam.width || img.rows != cam.height)
+    throw InputError(file.string(), "image is " + std::to_string(img.cols) + "x" +
+                                        std::to_string(img.rows) + " but the camera is " +
+                                        std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+                                        " (" + key + ")");
+  return img;
+}
+
+View read_view(const json& j, const std::string& path, const fs::path& folder,
+               const CameraModel& capture_camera, bool allow_mask, bool decode) {
+  View v;
+  v.image_file = text(require(j, "image", path), path + ".image");
+  v.camera_from_world = rigid_pose(require(j, "camera_from_world", path), path + ".camera_from_world");
+  if (j.contains("camera")) v.camera = read_camera(j["camera"], path + ".camera");
+  const CameraModel& cam = v.camera ? *v.camera : capture_camera;
+  v.image = read_image(folder, v.image_file, path + ".image", cam, cv::IMREAD_UNCHANGED, decode);
+  if (decode && v.image.channels() != 1 && v.image.channels() != 3) {
+    if (v.image.channels() == 4) {
+      cv::Mat bgr;
+      cv::cvtColor(v.image, bgr, cv::COLOR_BGRA2BGR);
+      v.image = bgr;
+    } else {
+      throw InputError((folder / v.image_file).string(), "image must be gray or BGR (" + path + ".image)");
+    }
+  }
+  if (allow_mask && j.contains("mask")) {
+    v.mask_file = text(j["mask"], path + ".mask");
+    v.mask = read_image(folder, v.mask_file, path + ".mask", cam, cv::IMREAD_GRAYSCALE, decode);
+    if (decode) cv::threshold(v.mask, v.mask, 127, 255, cv::THRESH_BINARY);
+  }
+  return v;
+}
+
+}  // namespace
+
+Capture read_capture(const fs::path& folder, const ReadOptions& options) {
+  const fs::path file = folder / "capture.json";
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "cannot open (is this a capture folder?)");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(file.string(), std::string("not valid JSON: ") + e.what());
+  }
+  try {
+    Capture c;
+    const std::string format = text(require(j, "format", ""), "format");
+    if (format != "capture/1") throw InputError("format", "unsupported format '" + format + "' (expected capture/1)");
+    c.camera = read_camera(require(j, "camera", ""), "camera");
+
+    const json& ws = require(j, "workspace", "");
+    const auto lo = numbers(require(ws, "min", "workspace"), "workspace.min", 3);
+    const auto hi = numbers(require(ws, "max", "workspace"), "workspace.max", 3);
+    c.workspace.min = Eigen::Vector3d(lo[0], lo[1], lo[2]);
+    c.workspace.max = Eigen::Vector3d(hi[0], hi[1], hi[2]);
+    if ((c.workspace.max - c.workspace.min).minCoeff() <= 0)
+      throw InputError("workspace", "max must exceed min on every axis");
+
+    if (j.contains("outside_image")) {
+      const std::string o = text(j["outside_image"], "outside_image");
+      if (o == "carve") c.outside_image = OutsideImage::Carve;
+      else if (o == "keep") c.outside_image = OutsideImage::Keep;
+      else throw InputError("outside_image", "must be \"carve\" or \"keep\", got '" + o + "'");
+    }
+    if (j.contains("robot_from_world")) c.robot_from_world = rigid_pose(j["robot_from_world"], "robot_from_world");
+    if (j.contains("overview"))
+      c.overview = read_view(j["overview"], "overview", folder, c.camera, false, options.decode_images);
+
+    const json& views = require(j, "views", "");
+    if (!views.is_array() || views.empty()) throw InputError("views", "need at least one view");
+    for (size_t i = 0; i < views.size(); ++i)
+      c.views.push_back(read_view(views[i], "views[" + std::to_string(i) + "]", folder, c.camera, true,
+                                  options.decode_images));
+
+    if (j.contains("laser")) {
+      const json& l = j["laser"];
+      Laser laser;
+      const auto pl = numbers(require(l, "plane_in_camera", "laser"), "laser.plane_in_camera", 4);
+      const Eigen::Vector3d n(pl[0], pl[1], pl[2]);
+      if (std::abs(n.norm() - 1.0) > 1e-6)
+        throw InputError("laser.plane_in_camera", "normal (nx, ny, nz) must be a unit vector");
+      laser.plane_in_camera = Eigen::Vector4d(pl[0], pl[1], pl[2], pl[3]);
+      if (l.contains("origin_in_camera")) {
+        const auto o = numbers(l["origin_in_camera"], "laser.origin_in_camera", 3);
+        laser.origin_in_camera = Eigen::Vector3d(o[0], o[1], o[2]);
+      }
+      if (l.contains("frames")) {
+        const json& frames = l["frames"];
+        if (!frames.is_array()) throw InputError("laser.frames", "expected an array");
+        for (size_t i = 0; i < frames.size(); ++i) {
+          View f = read_view(frames[i], "laser.frames[" + std::to_string(i) + "]", folder, c.camera,
+                             false, options.decode_images);
+          if (options.decode_images && f.image.channels() != 3)
+            throw InputError((folder / f.image_file).string(), "laser frame must be 8-bit BGR");
+          laser.frames.push_back(std::move(f));
+        }
+      }
+      c.laser = std::move(laser);
+    }
+    if (j.contains("truth")) {
+      const json& t = j["truth"];
+      Truth truth;
+      truth.mesh_file = text(require(t, "mesh", "truth"), "truth.mesh");
+      const fs::path mesh = resolve_inside(folder, truth.mesh_file, "truth.mesh");
+      if (!fs::is_regular_file(mesh)) throw InputError(mesh.string(), "file does not exist (truth.mesh)");
+      if (t.contains("world_from_object"))
+        truth.world_from_object = rigid_pose(t["world_from_object"], "truth.world_from_object");
+      c.truth = truth;
+    }
+    return c;
+  } catch (const InputError& e) {
+    // Keys are named relative to capture.json: say which capture.json.
+    if (e.where().find(folder.string()) == 0) throw;
+    throw InputError(file.string() + ": " + e.where(), std::string(e.what()).substr(e.where().size() + 2));
+  }
+}
+
+namespace {
+
+json camera_json(const CameraModel& cam) {
+  json j;
+  j["width"] = cam.width;
+  j["height"] = cam.height;
+  json k = json::array();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) k.push_back(cam.K(r, c));
+  j["K"] = k;
+  if (cam.has_distortion()) j["dist"] = std::vector<double>(cam.dist.begin(), cam.dist.end());
+  return j;
+}
+
+void write_png(const fs::path& file, const cv::Mat& img) {
+  fs::create_directories(file.parent_path());
+  if (img.empty()) throw InputError(file.string(), "no image data to write");
+  if (!cv::imwrite(file.string(), img, {cv::IMWRITE_PNG_COMPRESSION, 9}))
+    throw InputError(file.string(), "cannot write image");
+}
+
+std::string numbered(const char* dir, int i, int digits, const char* ext = ".png") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s/%0*d%s", dir, digits, i, ext);
+  return buf;
+}
+
+}  // namespace
+
+void write_capture(const Capture& c, const fs::path& folder,
+                   const std::function<void(const fs::path&)>& extra_files) {
+  const fs::path target = fs::absolute(folder).lexically_normal();
+  const fs::path parent = target.parent_path();
+  fs::create_directories(parent);
+  const fs::path tmp = parent / (target.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp);
+  try {
+    json j;
+    j["format"] = "capture/1";
+    j["camera"] = camera_json(c.camera);
+    j["workspace"] = {{"min", vector_json(c.workspace.min)}, {"max", vector_json(c.workspace.max)}};
+    j["outside_image"] = c.outside_image == OutsideImage::Carve ? "carve" : "keep";
+    if (c.robot_from_world) j["robot_from_world"] = pose_json(*c.robot_from_world);
+    auto view_json = [&](const View& v, const std::string& image, const std::string& mask) {
+      json vj;
+      vj["image"] = image;
+      vj["camera_from_world"] = pose_json(v.camera_from_world);
+      if (v.camera) vj["camera"] = camera_json(*v.camera);
+      write_png(tmp / image, v.image);
+      if (!v.mask.empty()) {
+        vj["mask"] = mask;
+        write_png(tmp / mask, v.mask);
+      }
+      return vj;
+    };
+    if (c.overview) {
+      const std::string name = c.overview->image_file.empty() ? "overview.png" : c.overview->image_file;
+      j["overview"] = view_json(*c.overview, name, "");
+    }
+    j["views"] = json::array();
+    for (size_t i = 0; i < c.views.size(); ++i) {
+      const View& v = c.views[i];
+      const std::string image = v.image_file.empty() ? numbered("views", int(i), 2) : v.image_file;
+      const std::string mask = v.mask_file.empty() ? numbered("masks", int(i), 2) : v.mask_file;
+      j["views"].push_back(view_json(v, image, mask));
+    }
+    if (c.laser) {
+      json lj;
+      lj["plane_in_camera"] = vector_json(c.laser->plane_in_camera);
+      if (c.laser->origin_in_camera) lj["origin_in_camera"] = vector_json(*c.laser->origin_in_camera);
+      lj["frames"] = json::array();
+      for (size_t i = 0; i < c.laser->frames.size(); ++i) {
+        const View& f = c.laser->frames[i];
+        const std::string image = f.image_file.empty() ? numbered("laser", int(i), 3) : f.image_file;
+        lj["frames"].push_back(view_json(f, image, ""));
+      }
+      j["laser"] = lj;
+    }
+    if (c.truth) {
+      j["truth"] = {{"mesh", c.truth->mesh_file}, {"world_from_object", pose_json(c.truth->world_from_object)}};
+    }
+    if (extra_files) extra_files(tmp);
+    {
+      std::ofstream out(tmp / "capture.json");
+      out << j.dump(2) << "\n";
+      if (!out) throw InputError((tmp / "capture.json").string(), "write failed");
+    }
+    // Swap in the complete folder: an existing capture is replaced only now.
+    if (fs::exists(target)) {
+      const fs::path old = parent / (target.filename().string() + ".old-" + std::to_string(::getpid()));
+      fs::remove_all(old, ec);
+      fs::rename(target, old);
+      fs::rename(tmp, target);
+      fs::remove_all(old, ec);
+    } else {
+      fs::rename(tmp, target);
+    }
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace beamgrasp::io
