@@ -5,6 +5,7 @@ add_library(beamgrasp_engine
   mesh.cpp
   raycast.cpp
   centering.cpp
+  laser.cpp
 )
 target_include_directories(beamgrasp_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb

@@ -134,9 +134,9 @@ RayHit RayScene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d&
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return out;
   out.hit = true;
   out.t = rh.ray.tfar;
-  // Embree's Ng = (v2 - v0) x (v1 - v0) for triangle (v0, v1, v2): the reverse of the
-  // right-hand-rule normal, so negate it to get the outward normal of a CCW mesh.
-  out.normal = -Eigen::Vector3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
+  // Embree's Ng is the right-hand-rule normal (v1 - v0) x (v2 - v0), unnormalised: outward for
+  // a counter-clockwise mesh.
+  out.normal = Eigen::Vector3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
   out.geometry = rh.hit.geomID;
   out.tag = impl_->tags[rh.hit.geomID];
   return out;

@@ -95,7 +95,7 @@ Capture read_capture(const fs::path& folder, const ReadOptions& options) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw InputError(file.string(), std::string("not valid JSON: ") + e.what());
   }
   try {

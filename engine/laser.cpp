@@ -1,0 +1,102 @@
+#include "engine/laser.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <opencv2/calib3d.hpp>
+
+#include "engine/errors.hpp"
+
+namespace beamgrasp {
+
+std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtractSettings& s) {
+  std::vector<StripePeak> peaks;
+  if (bgr.empty() || bgr.channels() != 3) return peaks;
+  // 1. Red dominance per pixel.
+  cv::Mat dom(bgr.rows, bgr.cols, CV_16S);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const auto* in = bgr.ptr<cv::Vec3b>(y);
+    auto* out = dom.ptr<int16_t>(y);
+    for (int x = 0; x < bgr.cols; ++x)
+      out[x] = int16_t(int(in[x][2]) - std::max(int(in[x][0]), int(in[x][1])));
+  }
+  // 2. Per column, each run above threshold gives one peak: its dominance-weighted centroid.
+  for (int x = 0; x < bgr.cols; ++x) {
+    int y = 0;
+    while (y < bgr.rows) {
+      if (dom.at<int16_t>(y, x) < s.red_threshold) {
+        ++y;
+        continue;
+      }
+      // Widen the run to where the profile falls to a quarter of the threshold, so that the
+      // centroid sees the profile's tails symmetrically.
+      int y0 = y;
+      while (y0 > 0 && dom.at<int16_t>(y0 - 1, x) >= s.red_threshold / 4) --y0;
+      int y1 = y;
+      while (y1 + 1 < bgr.rows && dom.at<int16_t>(y1 + 1, x) >= s.red_threshold / 4) ++y1;
+      double sw = 0, swy = 0, peak = 0;
+      for (int k = y0; k <= y1; ++k) {
+        const double w = std::max<int>(0, dom.at<int16_t>(k, x));
+        sw += w;
+        swy += w * k;
+        peak = std::max(peak, w);
+      }
+      if (y1 - y0 + 1 <= s.max_run && sw > 0) peaks.push_back({double(x), swy / sw, peak});
+      y = y1 + 1;
+    }
+  }
+  return peaks;
+}
+
+void triangulate_frame(const std::vector<StripePeak>& peaks, const CameraModel& cam,
+                       const Eigen::Vector4d& plane, const Pose& camera_from_world, int frame,
+                       double table_tolerance, LaserSurface& out) {
+  if (peaks.empty()) return;
+  std::vector<cv::Point2d> px, norm;
+  px.reserve(peaks.size());
+  for (const auto& p : peaks) px.emplace_back(p.u, p.v);
+  if (cam.has_distortion()) {
+    cv::Mat k(3, 3, CV_64F), d(1, 5, CV_64F);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) k.at<double>(r, c) = cam.K(r, c);
+    for (int i = 0; i < 5; ++i) d.at<double>(0, i) = cam.dist[i];
+    cv::undistortPoints(px, norm, k, d, cv::noArray(), cv::noArray(),
+                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
+  } else {
+    for (const auto& p : px) norm.emplace_back((p.x - cam.cx()) / cam.fx(), (p.y - cam.cy()) / cam.fy());
+  }
+  const Pose world_from_camera = rigid_inverse(camera_from_world);
+  const Eigen::Vector3d eye = world_from_camera.topRightCorner<3, 1>();
+  const Eigen::Vector3d n = plane.head<3>();
+  for (const auto& q : norm) {
+    const Eigen::Vector3d ray(q.x, q.y, 1.0);
+    const double denom = n.dot(ray);
+    // A ray nearly in the light plane gives no depth; skip it (grazing angle under ~1 degree).
+    if (std::abs(denom) < 1e-2 * ray.norm()) continue;
+    const double t = -plane[3] / denom;
+    if (t <= 0) continue;  // behind the camera
+    const Eigen::Vector3d world = transform_point(world_from_camera, t * ray);
+    LaserPoint lp{world, eye, frame};
+    (world.z() < table_tolerance ? out.table : out.surface).push_back(lp);
+  }
+}
+
+LaserSurface extract_laser_surface(const Capture& capture, const LaserExtractSettings& s) {
+  LaserSurface out;
+  if (!capture.laser) return out;
+  const Laser& laser = *capture.laser;
+  if (std::abs(laser.plane_in_camera[3]) < 1e-6)
+    throw PipelineError("laser.plane_in_camera: the light plane passes through the camera centre, so every "
+                        "camera ray is parallel to it; check the laser calibration");
+  for (size_t i = 0; i < laser.frames.size(); ++i) {
+    const View& f = laser.frames[i];
+    if (f.image.empty())
+      throw PipelineError("laser.frames[" + std::to_string(i) + "] (" + f.image_file + "): image not decoded");
+    triangulate_frame(find_stripe_peaks(f.image, s), capture.camera_of(f), laser.plane_in_camera,
+                      f.camera_from_world, int(i), s.table_tolerance, out);
+  }
+  return out;
+}
+
+}  // namespace beamgrasp

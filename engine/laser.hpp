@@ -1,0 +1,52 @@
+// II.F Structured light: the red line in each laser frame, triangulated through the light plane.
+//
+// Departures from the paper: a sub-pixel peak per image column (weighted centre of mass of the red
+// dominance R - max(G, B) over each run above threshold) instead of a thresholded line; several
+// runs per column are kept (a hole or a step shows the stripe twice); table points are kept apart
+// as evidence of free space instead of being thrown away.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "engine/capture.hpp"
+
+namespace beamgrasp {
+
+struct LaserExtractSettings {
+  int red_threshold = 20;          // grey levels of R - max(G, B) for a pixel to be lit
+  double table_tolerance = 1.0;    // mm: points with z below this are on the table
+  int max_run = 12;                // px: longer runs (a flare, a reflection) are rejected
+};
+
+struct StripePeak {
+  double u, v;                     // px, distorted image coordinates
+  double strength;                 // peak red dominance, grey levels
+};
+
+// The stripe's sub-pixel peaks, column by column (several per column possible).
+std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtractSettings& s = {});
+
+struct LaserPoint {
+  Eigen::Vector3d world;           // mm
+  Eigen::Vector3d camera_centre;   // mm, world: the line of sight's start
+  int frame;                       // index into capture.laser.frames
+};
+
+struct LaserSurface {
+  std::vector<LaserPoint> surface;  // on the object
+  std::vector<LaserPoint> table;    // on the table (z < table_tolerance): free space above them
+};
+
+// Triangulates every frame of the capture's laser sweep. Throws PipelineError when the light plane
+// passes through the camera centre (every ray parallel to it: the calibration is wrong).
+LaserSurface extract_laser_surface(const Capture& capture, const LaserExtractSettings& s = {});
+
+// Triangulates the peaks of one frame; appends to `out`.
+void triangulate_frame(const std::vector<StripePeak>& peaks, const CameraModel& cam,
+                       const Eigen::Vector4d& plane_in_camera, const Pose& camera_from_world, int frame,
+                       double table_tolerance, LaserSurface& out);
+
+}  // namespace beamgrasp
