@@ -8,3 +8,15 @@ add_executable(beamgrasp_tests
 target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_robot beamgrasp_io beamgrasp_engine GTest::gtest_main)
 target_compile_definitions(beamgrasp_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(beamgrasp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The bundled captures pass an independent reader of the spec.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME bundled_captures_follow_the_spec
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_capture.py
+                 ${PROJECT_SOURCE_DIR}/datasets/hexnut-flat ${PROJECT_SOURCE_DIR}/datasets/hexnut-tilted
+                 ${PROJECT_SOURCE_DIR}/datasets/bracket-flat ${PROJECT_SOURCE_DIR}/datasets/bracket-tilted)
+# A capture rendered from a mesh file by the program itself passes it too, and bad usage exits 2.
+add_test(NAME capture_cli_from_mesh_file
+         COMMAND ${CMAKE_COMMAND} -DBEAMGRASP=$<TARGET_FILE:beamgrasp> -DPYTHON=${Python3_EXECUTABLE}
+                 -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli-capture
+                 -P ${PROJECT_SOURCE_DIR}/tests/app/capture_cli_test.cmake)
