@@ -13,5 +13,7 @@ enum ExitStatus { kOk = 0, kBadInput = 1, kUsage = 2, kPipeline = 3, kInternal =
 
 // Registers `capture`; the returned function runs it.
 std::function<int()> add_capture_command(CLI::App& app);
+// Registers `model`.
+std::function<int()> add_model_command(CLI::App& app);
 
 }  // namespace beamgrasp::app

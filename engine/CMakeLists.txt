@@ -6,6 +6,12 @@ add_library(beamgrasp_engine
   raycast.cpp
   centering.cpp
   laser.cpp
+  silhouette.cpp
+  beam_volume.cpp
+  combine.cpp
+  model_mesh.cpp
+  model_pipeline.cpp
+  evaluate.cpp
 )
 target_include_directories(beamgrasp_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb

@@ -12,7 +12,7 @@ namespace beamgrasp {
 
 struct EdgeSettings {
   int mean_kernel = 5;         // px, mean (box) filter size before Sobel
-  double threshold = 8.0;      // grey levels per px (after the mean filter): an edge above this
+  double threshold = 5.0;      // grey levels per px (after the mean filter): an edge above this
 };
 
 // 8-bit edge map (255 edge): mean filter, Sobel gradient magnitude, threshold (the paper's II.C/D

@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <unordered_map>
@@ -90,8 +91,10 @@ int RayScene::add_mesh(const TriangleMesh& mesh, int tag) {
         g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), part.triangles.size()));
     for (size_t i = 0; i < part.triangles.size(); ++i)
       for (int k = 0; k < 3; ++k) ib[3 * i + k] = static_cast<unsigned>(part.triangles[i][k]);
-    rtcCommitGeometry(g);
     const unsigned id = rtcAttachGeometry(impl_->scene, g);
+    // One mask bit per component (modulo 32) lets `inside` count each component's crossings alone.
+    rtcSetGeometryMask(g, 1u << (id % 32));
+    rtcCommitGeometry(g);
     rtcReleaseGeometry(g);
     if (impl_->tags.size() <= id) impl_->tags.resize(id + 1, 0);
     impl_->tags[id] = tag;
@@ -106,7 +109,8 @@ void RayScene::commit() {
 }
 
 namespace {
-RTCRayHit make_ray(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tnear, double tfar) {
+RTCRayHit make_ray(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tnear, double tfar,
+                   unsigned mask = 0xFFFFFFFFu) {
   RTCRayHit rh{};
   rh.ray.org_x = static_cast<float>(o.x());
   rh.ray.org_y = static_cast<float>(o.y());
@@ -116,7 +120,7 @@ RTCRayHit make_ray(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tn
   rh.ray.dir_z = static_cast<float>(d.z());
   rh.ray.tnear = static_cast<float>(tnear);
   rh.ray.tfar = static_cast<float>(tfar);
-  rh.ray.mask = 0xFFFFFFFFu;  // Debian's Embree has ray masks enabled
+  rh.ray.mask = mask;  // Debian's Embree has ray masks enabled: all bits unless told
   rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -152,18 +156,25 @@ bool RayScene::occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& di
 }
 
 bool RayScene::inside(const Eigen::Vector3d& p, int tag) const {
-  // A direction unlikely to graze edges or lie in any axis-aligned face.
+  // A direction unlikely to graze edges or lie in any axis-aligned face. Each component is counted
+  // alone (through its mask bit), so coincident faces of two touching components cannot hide one
+  // another's crossing.
   const Eigen::Vector3d dir = Eigen::Vector3d(0.3129, 0.2417, 0.9185).normalized();
-  std::vector<int> crossings(impl_->tags.size(), 0);
-  double t = 0.0;
-  for (int guard = 0; guard < 10000; ++guard) {
-    const RayHit h = intersect(p, dir, t, 1e30);
-    if (!h.hit) break;
-    if (tag < 0 || h.tag == tag) crossings[h.geometry] ^= 1;
-    t = h.t + 1e-4;
+  RTCIntersectContext ctx;
+  for (unsigned g = 0; g < impl_->tags.size(); ++g) {
+    if (tag >= 0 && impl_->tags[g] != tag) continue;
+    int crossings = 0;
+    float t = 0.0f;
+    for (int guard = 0; guard < 100000; ++guard) {
+      rtcInitIntersectContext(&ctx);
+      RTCRayHit rh = make_ray(p, dir, t, 1e30, 1u << (g % 32));
+      rtcIntersect1(impl_->scene, &ctx, &rh);
+      if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
+      if (rh.hit.geomID == g) ++crossings;
+      t = std::nextafter(rh.ray.tfar, 1e30f) + 1e-5f;
+    }
+    if (crossings % 2) return true;
   }
-  for (int c : crossings)
-    if (c) return true;
   return false;
 }
 

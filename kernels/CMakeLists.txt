@@ -2,6 +2,7 @@
 # Depends on nothing of ours.
 add_library(beamgrasp_kernels
   camera_project_ref.cpp
+  carve_ref.cpp
 )
 target_include_directories(beamgrasp_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(beamgrasp_kernels PRIVATE -ffp-contract=off)

@@ -137,12 +137,14 @@ TriangleMesh make_bracket() {
   const double w = 40, d = 30, t = 3, hole_r = 4;
   // Horizontal plate: x in [-20, 20], y in [-15, 15], z in [0, 3].
   TriangleMesh bracket = plate_with_hole(w / 2, d / 2, t, hole_r);
-  // Vertical plate: x in [-20, 20], y in [-15, -12], z in [3, 33]. Built flat, then stood up by a
-  // rotation about x that keeps outward normals outward.
+  // Vertical plate: x in [-20, 20], y in [-15, -12], z in [2.9, 32.9]: it sinks 0.1 mm into the
+  // horizontal plate so that no two faces of the components coincide (coincident faces would make
+  // crossing counts ambiguous, and a mesh reader would weld the shared corners). Built flat, then
+  // stood up by a rotation about x that keeps outward normals outward.
   TriangleMesh vertical = plate_with_hole(w / 2, d / 2, t, hole_r);
   Eigen::Matrix3d r;
   r = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX());  // (x, y, z) -> (x, -z, y)
-  append_mesh(bracket, transformed(vertical, make_pose(r, Eigen::Vector3d(0, -d / 2 + t, t + d / 2))));
+  append_mesh(bracket, transformed(vertical, make_pose(r, Eigen::Vector3d(0, -d / 2 + t, t - 0.1 + d / 2))));
   return bracket;
 }
 

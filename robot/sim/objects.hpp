@@ -14,7 +14,7 @@ namespace beamgrasp::sim {
 TriangleMesh make_hex_nut(double across_flats = 30.0, double thickness = 16.0, double hole_diameter = 20.0);
 
 // L-bracket: two 40 x 30 x 3 mm plates at 90 degrees, an 8 mm hole through each. Two closed
-// components that touch along one face (the vertical plate stands on the horizontal one).
+// components; the vertical plate stands on the horizontal one, sunk 0.1 mm into it.
 TriangleMesh make_bracket();
 
 // Axis-aligned box centred on x = y = 0, base at z = 0.

@@ -20,7 +20,7 @@ TriangleMesh square(double half, double z) {
 
 // Scene lighting constants: the LED's falloff is normalised at this range.
 constexpr double kReferenceRange = 300.0;
-constexpr double kAmbient = 0.10;
+constexpr double kAmbient = 0.25;  // room light: no face the camera sees is black
 
 }  // namespace
 

@@ -1,0 +1,70 @@
+// II.E The beam volume: two stacks of square beams, one along world X, one along world Y, filling
+// the capture's workspace. What is fixed for a scene (BeamModel: the beams' geometry and lattice)
+// lives apart from what a run writes (BeamData: each beam's occupied intervals), as MuJoCo keeps
+// mjModel apart from mjData.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/capture.hpp"
+#include "kernels/carve.hpp"
+
+namespace beamgrasp {
+
+struct BeamModel {
+  Eigen::Vector3d lo, hi;        // mm, the workspace box
+  double beam_size = 2.0;        // mm, square cross-section side
+  int nx = 0, ny = 0, nz = 0;    // beams across x, y, z
+  double lattice_step = 0.2;     // mm, along every beam
+  // Beam b < nx_beams() runs along x at (y_j, z_k), b = k * ny + j; the rest run along y at
+  // (x_i, z_k), b = nx_beams() + k * nx + i.
+  int nx_beams() const { return ny * nz; }
+  int ny_beams() const { return nx * nz; }
+  int beam_count() const { return nx_beams() + ny_beams(); }
+  double x_centre(int i) const { return lo.x() + (i + 0.5) * beam_size; }
+  double y_centre(int j) const { return lo.y() + (j + 0.5) * beam_size; }
+  double z_centre(int k) const { return lo.z() + (k + 0.5) * beam_size; }
+  kernels::BeamLine line(int b) const;
+  // Axis range of beam b: (lo, hi) of its axis.
+  double axis_lo(int b) const { return b < nx_beams() ? lo.x() : lo.y(); }
+  double axis_hi(int b) const { return b < nx_beams() ? hi.x() : hi.y(); }
+};
+
+// The beams filling `ws` at `beam_size` (the workspace is divided into whole beams; a remainder
+// smaller than a beam is left out evenly on both sides). lattice_step: no coarser than the pixel
+// footprint of the nearest view (0.2 mm for the rig's 300 mm range and 1150 px focal length).
+BeamModel make_beam_model(const Workspace& ws, double beam_size, double lattice_step = 0.2);
+
+struct BeamData {
+  static constexpr int kMaxIntervals = 16;
+  std::vector<double> intervals;  // (nbeam x kMaxIntervals x 2), mm along the beam's axis
+  std::vector<int> count;         // (nbeam), intervals in use
+  int overflowed = 0;             // beams that would have needed more than kMaxIntervals
+
+  explicit BeamData(const BeamModel& m);
+  const double* of(int b) const { return &intervals[size_t(b) * kMaxIntervals * 2]; }
+  double* of(int b) { return &intervals[size_t(b) * kMaxIntervals * 2]; }
+  bool contains(int b, double s) const;
+  int non_empty() const;
+  double occupied_length(int b) const;
+};
+
+struct CarveSettings {
+  double refine_tol = 0.02;     // mm, bisection bracket
+  bool single_interval = false; // paper mode
+  double min_depth = 1.0;       // mm in front of the camera
+};
+
+kernels::SilhouetteView silhouette_view(const CameraModel& cam, const Pose& camera_from_world,
+                                        const cv::Mat& mask, OutsideImage outside);
+
+// Carves every beam against one view (threads over beams; the result does not depend on them).
+void carve_view(const BeamModel& m, const kernels::SilhouetteView& view, const CarveSettings& s, BeamData& d);
+
+// Whether a world point lies in the model: inside an interval of both the X beam and the Y beam
+// whose cross-sections contain it.
+bool model_contains(const BeamModel& m, const BeamData& d, const Eigen::Vector3d& p);
+
+}  // namespace beamgrasp

@@ -1,0 +1,122 @@
+#include "engine/model_mesh.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+namespace beamgrasp {
+
+namespace {
+
+// Signed distance along a beam from s to the boundary of its intervals, clamped to [-cap, cap].
+double signed_distance(const double* iv, int n, double s, double cap) {
+  double best = -cap;
+  for (int i = 0; i < n; ++i) {
+    const double a = iv[2 * i], b = iv[2 * i + 1];
+    if (s >= a && s <= b) return std::min(cap, std::min(s - a, b - s));
+    best = std::max(best, -std::min(std::abs(s - a), std::abs(s - b)));
+  }
+  return std::max(best, -cap);
+}
+
+}  // namespace
+
+TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d) {
+  // 1. Node values on the padded grid (nx + 2) x (ny + 2) x (nz + 2).
+  const int gx = m.nx + 2, gy = m.ny + 2, gz = m.nz + 2;
+  const double cap = m.beam_size;
+  std::vector<float> f(size_t(gx) * gy * gz, float(-cap));
+  auto idx = [&](int i, int j, int k) { return (size_t(k) * gy + j) * gx + i; };
+  for (int k = 0; k < m.nz; ++k)
+    for (int j = 0; j < m.ny; ++j) {
+      const int bx = k * m.ny + j;
+      for (int i = 0; i < m.nx; ++i) {
+        const int by = m.nx_beams() + k * m.nx + i;
+        double v = std::min(signed_distance(d.of(bx), d.count[bx], m.x_centre(i), cap),
+                            signed_distance(d.of(by), d.count[by], m.y_centre(j), cap));
+        if (v == 0.0) v = -1e-6;  // no value exactly on the surface
+        f[idx(i + 1, j + 1, k + 1)] = float(v);
+      }
+    }
+  auto node_pos = [&](int i, int j, int k) {
+    return Eigen::Vector3d(m.x_centre(i - 1), m.y_centre(j - 1), m.z_centre(k - 1));
+  };
+  // 2. Marching tetrahedra, vertices shared through their grid edge.
+  TriangleMesh mesh;
+  std::unordered_map<std::uint64_t, int> edge_vertex;
+  auto vertex_on = [&](size_t a, const Eigen::Vector3d& pa, size_t b, const Eigen::Vector3d& pb) {
+    if (a > b) return -1;  // callers pass ordered pairs
+    const std::uint64_t key = (std::uint64_t(a) << 32) | std::uint64_t(b);
+    auto it = edge_vertex.find(key);
+    if (it != edge_vertex.end()) return it->second;
+    const double fa = f[a], fb = f[b];
+    const double t = fa / (fa - fb);
+    mesh.vertices.push_back(pa + t * (pb - pa));
+    const int id = int(mesh.vertices.size()) - 1;
+    edge_vertex.emplace(key, id);
+    return id;
+  };
+  static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+  static const int tets[6][4] = {{0, 5, 1, 6}, {0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}};
+  for (int k = 0; k + 1 < gz; ++k)
+    for (int j = 0; j + 1 < gy; ++j)
+      for (int i = 0; i + 1 < gx; ++i) {
+        size_t id[8];
+        int inside = 0;
+        for (int c = 0; c < 8; ++c) {
+          id[c] = idx(i + corner[c][0], j + corner[c][1], k + corner[c][2]);
+          inside += f[id[c]] > 0;
+        }
+        if (inside == 0 || inside == 8) continue;
+        Eigen::Vector3d pos[8];
+        for (int c = 0; c < 8; ++c) pos[c] = node_pos(i + corner[c][0], j + corner[c][1], k + corner[c][2]);
+        for (const auto& t : tets) {
+          std::vector<int> in, out;
+          for (int q = 0; q < 4; ++q) (f[id[t[q]]] > 0 ? in : out).push_back(t[q]);
+          if (in.empty() || out.empty()) continue;
+          auto v = [&](int a, int b) {
+            return id[a] < id[b] ? vertex_on(id[a], pos[a], id[b], pos[b]) : vertex_on(id[b], pos[b], id[a], pos[a]);
+          };
+          Eigen::Vector3d cin = Eigen::Vector3d::Zero(), cout = Eigen::Vector3d::Zero();
+          for (int q : in) cin += pos[q];
+          for (int q : out) cout += pos[q];
+          const Eigen::Vector3d outward = cout / double(out.size()) - cin / double(in.size());
+          auto emit = [&](int a, int b, int c) {
+            const Eigen::Vector3d n = (mesh.vertices[b] - mesh.vertices[a]).cross(mesh.vertices[c] - mesh.vertices[a]);
+            if (n.dot(outward) < 0) std::swap(b, c);
+            mesh.triangles.emplace_back(a, b, c);
+          };
+          if (in.size() == 1 || out.size() == 1) {
+            const int lone = in.size() == 1 ? in[0] : out[0];
+            const auto& others = in.size() == 1 ? out : in;
+            emit(v(lone, others[0]), v(lone, others[1]), v(lone, others[2]));
+          } else {
+            // Quad between edges in0-out0, in0-out1, in1-out1, in1-out0.
+            const int a = v(in[0], out[0]), b = v(in[0], out[1]), c = v(in[1], out[1]), e = v(in[1], out[0]);
+            emit(a, b, c);
+            emit(a, c, e);
+          }
+        }
+      }
+  return mesh;
+}
+
+std::vector<Eigen::Vector3d> beam_surface_points(const BeamModel& m, const BeamData& d) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int b = 0; b < m.beam_count(); ++b) {
+    const kernels::BeamLine l = m.line(b);
+    for (int i = 0; i < d.count[b]; ++i)
+      for (int e = 0; e < 2; ++e) {
+        Eigen::Vector3d p(l.origin[0], l.origin[1], l.origin[2]);
+        p[l.axis] = d.of(b)[2 * i + e];
+        // Nudge inwards by a hair so the point tests inside its own beam's interval.
+        const Eigen::Vector3d q = p;
+        Eigen::Vector3d probe = q;
+        probe[l.axis] += e == 0 ? 1e-6 : -1e-6;
+        if (model_contains(m, d, probe)) pts.push_back(q);
+      }
+  }
+  return pts;
+}
+
+}  // namespace beamgrasp

@@ -1,0 +1,43 @@
+// Sections II.D-II.G as one list of stage calls: silhouettes, carve, laser, combine, mesh.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/beam_volume.hpp"
+#include "engine/combine.hpp"
+#include "engine/laser.hpp"
+#include "engine/mesh.hpp"
+#include "engine/silhouette.hpp"
+
+namespace beamgrasp {
+
+struct ModelSettings {
+  double beam_size = 2.0;       // mm
+  bool paper = false;           // the paper's single-interval beams and outer-contour fill
+  SilhouetteSettings silhouettes;
+  CarveSettings carve;
+  LaserExtractSettings laser;
+  CombineSettings combine;
+};
+
+struct ModelTimings {
+  double silhouettes = 0, carve = 0, laser = 0, combine = 0, mesh = 0;  // ms
+};
+
+struct ModelResult {
+  BeamModel beams;
+  BeamData silhouette_only;     // after carving, before the laser
+  BeamData combined;
+  LaserSurface laser;
+  std::vector<Silhouette> silhouettes;
+  TriangleMesh mesh;            // closed, world coordinates, mm
+  std::vector<Eigen::Vector3d> surface_points;  // beam endpoints on the surface, then laser points
+  ModelTimings ms;
+  std::vector<std::string> warnings;
+};
+
+// Throws PipelineError for an empty silhouette (naming the view) or a model carved to nothing.
+ModelResult build_model(const Capture& capture, const ModelSettings& settings);
+
+}  // namespace beamgrasp

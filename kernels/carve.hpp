@@ -1,0 +1,63 @@
+// Beam carving against one silhouette: the scalar reference (II.E), the specification the SIMD
+// variants must match.
+//
+// Method. A beam is a line segment (its centre line) along one world axis, holding its occupied
+// part as sorted, disjoint intervals [a, b] of the axis coordinate (mm). Carving it against a view:
+//  1. The beam carries a lattice fixed by the beam alone: s_i = lattice_origin + i * lattice_step.
+//     Only lattice points in or bracketing the current intervals are tested, so the view order,
+//     streaming and threads cannot change which points are tested.
+//  2. A point is inside the view when it lies more than min_depth (1 mm) in front of the camera
+//     and the mask is set at its nearest pixel (u, v rounded half away from zero), projected with
+//     the view's distortion as cv::projectPoints does it. A point whose nearest pixel is off the
+//     image is outside (outside_keep = 0: "carve") or inside (outside_keep = 1: "keep").
+//  3. Each run of inside lattice points becomes an interval. Each end that has an outside lattice
+//     neighbour is refined by bisection between the two until the bracket is at most refine_tol;
+//     the end is put on the bracket's outside bound, so that the interval errs towards keeping
+//     material (a hull must contain the object).
+//  4. The view's intervals are intersected with the beam's current intervals (exact min / max),
+//     which makes the result independent of view order. Intervals split where the view has gaps:
+//     holes and concavities along a beam survive (full mode).
+// Paper mode (single_interval = 1): the beam keeps one interval, shortened from both ends: from
+// the first inside lattice point to the last one (refined as above), ignoring gaps between.
+// Departure from the paper: the paper steps the endpoints inwards by a fixed increment; here the
+// lattice plus bisection gives the endpoint to refine_tol at a cost of log2(step / tol) tests.
+#pragma once
+
+#include <cstdint>
+
+#include "kernels/camera_project.hpp"
+
+namespace beamgrasp::kernels {
+
+struct SilhouetteView {
+  ProjectionCamera camera;
+  const std::uint8_t* mask;  // (height x stride) bytes, nonzero = object
+  int stride;                // bytes per mask row
+  int outside_keep;          // 1: a point off the image is not carved by this view
+  double min_depth;          // mm, 1.0 in the spec
+};
+
+struct BeamLine {
+  double origin[3];          // mm: the world point at axis coordinate 0... see axis
+  int axis;                  // 0 = x, 1 = y, 2 = z: the beam runs along this world axis
+  double lattice_origin;     // mm, axis coordinate of lattice point 0
+  double lattice_step;       // mm, no coarser than the pixel footprint
+};
+
+// Status codes: kernels return them, never throw.
+enum CarveStatus : int { kCarveOk = 0, kCarveTooManyIntervals = 1 };
+
+// True when the point at axis coordinate s on the beam is inside the view.
+bool point_inside_view_ref(const SilhouetteView& view, const BeamLine& beam, double s);
+
+// Carves one beam against one view. in: n_in intervals (a0, b0, a1, b1, ...), sorted and disjoint.
+// out: up to max_out intervals; *n_out receives the count. Returns kCarveOk or
+// kCarveTooManyIntervals (then out holds the first max_out intervals).
+int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in,
+                   double refine_tol, int single_interval, double* out, int max_out, int* n_out);
+
+// Intersects two sorted disjoint interval lists; returns the count written to out (at most max_out)
+// or -1 when out would overflow.
+int intersect_intervals(const double* a, int na, const double* b, int nb, double* out, int max_out);
+
+}  // namespace beamgrasp::kernels

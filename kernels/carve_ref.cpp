@@ -1,0 +1,115 @@
+#include "kernels/carve.hpp"
+
+#include <cmath>
+
+namespace beamgrasp::kernels {
+
+namespace {
+
+inline void beam_point(const BeamLine& beam, double s, double p[3]) {
+  p[0] = beam.origin[0];
+  p[1] = beam.origin[1];
+  p[2] = beam.origin[2];
+  p[beam.axis] = s;
+}
+
+// Bisection between an inside coordinate and an outside one; returns the final outside bound.
+double refine(const SilhouetteView& view, const BeamLine& beam, double inside_s, double outside_s, double tol) {
+  while (std::fabs(outside_s - inside_s) > tol) {
+    const double mid = 0.5 * (inside_s + outside_s);
+    if (point_inside_view_ref(view, beam, mid)) inside_s = mid;
+    else outside_s = mid;
+  }
+  return outside_s;
+}
+
+}  // namespace
+
+bool point_inside_view_ref(const SilhouetteView& view, const BeamLine& beam, double s) {
+  double p[3], c[3];
+  beam_point(beam, s, p);
+  world_to_camera(view.camera, p[0], p[1], p[2], c);
+  if (!(c[2] > view.min_depth)) return false;
+  double u, v;
+  camera_to_pixel(view.camera, c, u, v);
+  // Nearest pixel; a projection far off the image (or NaN) must not overflow the integer cast.
+  if (!(u > -1e6 && u < 1e6 && v > -1e6 && v < 1e6)) return view.outside_keep != 0;
+  const long iu = std::lround(u), iv = std::lround(v);
+  if (iu < 0 || iv < 0 || iu >= view.camera.width || iv >= view.camera.height) return view.outside_keep != 0;
+  return view.mask[iv * static_cast<long>(view.stride) + iu] != 0;
+}
+
+int intersect_intervals(const double* a, int na, const double* b, int nb, double* out, int max_out) {
+  int i = 0, j = 0, n = 0;
+  while (i < na && j < nb) {
+    const double lo = a[2 * i] > b[2 * j] ? a[2 * i] : b[2 * j];
+    const double hi = a[2 * i + 1] < b[2 * j + 1] ? a[2 * i + 1] : b[2 * j + 1];
+    if (lo < hi) {
+      if (n == max_out) return -1;
+      out[2 * n] = lo;
+      out[2 * n + 1] = hi;
+      ++n;
+    }
+    if (a[2 * i + 1] < b[2 * j + 1]) ++i;
+    else ++j;
+  }
+  return n;
+}
+
+int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in,
+                   double tol, int single_interval, double* out, int max_out, int* n_out) {
+  *n_out = 0;
+  if (n_in == 0) return kCarveOk;
+  // The view's own intervals over the span of the current ones, on the beam's lattice.
+  constexpr int kMaxView = 64;
+  double view_iv[2 * kMaxView];
+  int nv = 0;
+  int status = kCarveOk;
+  const double step = beam.lattice_step;
+  // 1. The lattice indices bracketing the current span.
+  const long i_lo = static_cast<long>(std::floor((in[0] - beam.lattice_origin) / step));
+  const long i_hi = static_cast<long>(std::ceil((in[2 * n_in - 1] - beam.lattice_origin) / step));
+  bool prev_in = false;
+  double run_start = 0.0;
+  double first_in = 0.0, last_in = 0.0;
+  bool any_in = false;
+  for (long i = i_lo; i <= i_hi + 1; ++i) {
+    const double s = beam.lattice_origin + static_cast<double>(i) * step;
+    // 2. The point test; one lattice point beyond the span closes the last run.
+    const bool inside = i <= i_hi && point_inside_view_ref(view, beam, s);
+    if (inside && !prev_in) {
+      // 3. A run opens: refine against the outside neighbour.
+      run_start = refine(view, beam, s, s - step, tol);
+      if (!any_in) first_in = run_start;
+      any_in = true;
+    } else if (!inside && prev_in) {
+      const double s_prev = beam.lattice_origin + static_cast<double>(i - 1) * step;
+      const double run_end = refine(view, beam, s_prev, s, tol);
+      last_in = run_end;
+      if (!single_interval) {
+        if (nv == kMaxView) status = kCarveTooManyIntervals;
+        else {
+          view_iv[2 * nv] = run_start;
+          view_iv[2 * nv + 1] = run_end;
+          ++nv;
+        }
+      }
+    }
+    prev_in = inside;
+  }
+  if (single_interval && any_in) {
+    view_iv[0] = first_in;
+    view_iv[1] = last_in;
+    nv = 1;
+  }
+  // 4. Intersect with the current intervals.
+  const int n = intersect_intervals(in, n_in, view_iv, nv, out, max_out);
+  if (n < 0) {
+    *n_out = max_out;
+    return kCarveTooManyIntervals;
+  }
+  *n_out = n;
+  return status;
+}
+
+}  // namespace beamgrasp::kernels

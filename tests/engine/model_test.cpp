@@ -1,0 +1,114 @@
+// Modelling on the bundled captures: the model contains the truth, views and the laser only ever
+// remove material, the nut's hole is carved.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "engine/errors.hpp"
+#include "engine/evaluate.hpp"
+#include "engine/model_pipeline.hpp"
+#include "engine/raycast.hpp"
+#include "io/capture_io.hpp"
+#include "io/mesh_io.hpp"
+
+using namespace beamgrasp;
+
+namespace {
+
+std::filesystem::path dataset(const std::string& name) {
+  return std::filesystem::path(BEAMGRASP_SOURCE_DIR) / "datasets" / name;
+}
+
+TriangleMesh truth_of(const std::filesystem::path& dir, const Capture& c) {
+  return transformed(io::read_mesh(dir / c.truth->mesh_file), c.truth->world_from_object);
+}
+
+// Every point of b's beams is in a's (per beam, interval containment).
+bool beams_within(const BeamModel& m, const BeamData& inner, const BeamData& outer) {
+  for (int b = 0; b < m.beam_count(); ++b)
+    for (int i = 0; i < inner.count[b]; ++i) {
+      const double lo = inner.of(b)[2 * i], hi = inner.of(b)[2 * i + 1];
+      bool found = false;
+      for (int j = 0; j < outer.count[b] && !found; ++j)
+        found = lo >= outer.of(b)[2 * j] - 1e-12 && hi <= outer.of(b)[2 * j + 1] + 1e-12;
+      if (!found) return false;
+    }
+  return true;
+}
+
+class BundledCapture : public ::testing::TestWithParam<std::string> {};
+
+}  // namespace
+
+TEST_P(BundledCapture, ModelContainsTheTruthAndTheLaserOnlyRemoves) {
+  const auto dir = dataset(GetParam());
+  const Capture c = io::read_capture(dir);
+  const ModelResult r = build_model(c, {});
+  const TriangleMesh truth = truth_of(dir, c);
+  const ModelAccuracy sil = evaluate_model(r.beams, r.silhouette_only, r.mesh, truth);
+  const ModelAccuracy comb = evaluate_model(r.beams, r.combined, r.mesh, truth);
+  EXPECT_GT(sil.true_nodes, 50);
+  EXPECT_EQ(sil.missed_fraction, 0.0) << "silhouette model carved a true point";
+  EXPECT_EQ(comb.missed_fraction, 0.0) << "combined model carved a true point";
+  EXPECT_TRUE(beams_within(r.beams, r.combined, r.silhouette_only));
+  EXPECT_GE(comb.iou, sil.iou);
+  EXPECT_TRUE(is_closed_manifold(r.mesh));
+  EXPECT_GT(r.laser.surface.size(), 500u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Datasets, BundledCapture,
+                         ::testing::Values("hexnut-flat", "hexnut-tilted", "bracket-flat", "bracket-tilted"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (auto& ch : n) if (ch == '-') ch = '_';
+                           return n;
+                         });
+
+TEST(Model, AddingViewsNeverGrowsTheModel) {
+  Capture c = io::read_capture(dataset("bracket-tilted"));
+  const ModelResult all = build_model(c, {});
+  c.views.resize(5);
+  c.laser.reset();
+  const ModelResult fewer = build_model(c, {});
+  EXPECT_TRUE(beams_within(all.beams, all.silhouette_only, fewer.silhouette_only));
+  EXPECT_FALSE(beams_within(all.beams, fewer.silhouette_only, all.silhouette_only));
+}
+
+TEST(Model, FlatNutHoleIsCarved) {
+  const auto dir = dataset("hexnut-flat");
+  const Capture c = io::read_capture(dir);
+  const ModelResult r = build_model(c, {});
+  const Eigen::Vector3d axis = transform_point(c.truth->world_from_object, Eigen::Vector3d::Zero());
+  int hole = 0, carved = 0;
+  for (double z = 0.5; z < 16; z += 0.5)
+    for (double x = -10; x <= 10; x += 0.5)
+      for (double y = -10; y <= 10; y += 0.5) {
+        if (x * x + y * y >= 100) continue;
+        ++hole;
+        carved += !model_contains(r.beams, r.combined, axis + Eigen::Vector3d(x, y, z));
+      }
+  EXPECT_GE(double(carved) / hole, 0.8) << carved << " of " << hole << " hole samples carved";
+}
+
+TEST(Model, EmptySilhouetteNamesTheView) {
+  Capture c = io::read_capture(dataset("hexnut-flat"));
+  c.views[3].image = cv::Mat(480, 640, CV_8U, cv::Scalar(8));
+  try {
+    build_model(c, {});
+    FAIL() << "expected a PipelineError";
+  } catch (const PipelineError& e) {
+    EXPECT_NE(std::string(e.what()).find("views[3]"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Model, ModelCarvedToNothingSaysCheckTheCalibration) {
+  Capture c = io::read_capture(dataset("hexnut-flat"));
+  c.views[2].camera_from_world = c.views[2].camera_from_world * make_pose(
+      Eigen::Matrix3d(Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(200, 0, 0));
+  try {
+    build_model(c, {});
+    FAIL() << "expected a PipelineError";
+  } catch (const PipelineError& e) {
+    EXPECT_NE(std::string(e.what()).find("calibration"), std::string::npos) << e.what();
+  }
+}
