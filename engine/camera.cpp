@@ -46,18 +46,29 @@ std::optional<Eigen::Vector2d> project(const CameraModel& cam, const Pose& camer
   return uv;
 }
 
-Eigen::Vector3d pixel_ray(const CameraModel& cam, double u, double v) {
+std::vector<Eigen::Vector2d> undistort_pixels(const CameraModel& cam, const std::vector<Eigen::Vector2d>& pixels) {
+  std::vector<Eigen::Vector2d> out(pixels.size());
   if (!cam.has_distortion()) {
-    return Eigen::Vector3d((u - cam.cx()) / cam.fx(), (v - cam.cy()) / cam.fy(), 1.0).normalized();
+    for (size_t i = 0; i < pixels.size(); ++i)
+      out[i] = Eigen::Vector2d((pixels[i].x() - cam.cx()) / cam.fx(), (pixels[i].y() - cam.cy()) / cam.fy());
+    return out;
   }
-  std::vector<cv::Point2d> in{{u, v}}, out;
+  if (pixels.empty()) return out;
+  std::vector<cv::Point2d> in(pixels.size()), norm;
+  for (size_t i = 0; i < pixels.size(); ++i) in[i] = {pixels[i].x(), pixels[i].y()};
   cv::Mat k(3, 3, CV_64F), d(1, 5, CV_64F);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) k.at<double>(r, c) = cam.K(r, c);
   for (int i = 0; i < 5; ++i) d.at<double>(0, i) = cam.dist[i];
-  cv::undistortPoints(in, out, k, d, cv::noArray(), cv::noArray(),
-                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
-  return Eigen::Vector3d(out[0].x, out[0].y, 1.0).normalized();
+  cv::undistortPoints(in, norm, k, d, cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+  for (size_t i = 0; i < norm.size(); ++i) out[i] = Eigen::Vector2d(norm[i].x, norm[i].y);
+  return out;
+}
+
+Eigen::Vector3d pixel_ray(const CameraModel& cam, double u, double v) {
+  const Eigen::Vector2d n = undistort_pixels(cam, {Eigen::Vector2d(u, v)})[0];
+  return Eigen::Vector3d(n.x(), n.y(), 1.0).normalized();
 }
 
 }  // namespace beamgrasp

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -35,6 +36,10 @@ kernels::ProjectionCamera projection_camera(const CameraModel& cam, const Pose& 
 // Projects a world point; nullopt when it is not more than min_depth in front of the camera.
 std::optional<Eigen::Vector2d> project(const CameraModel& cam, const Pose& camera_from_world,
                                        const Eigen::Vector3d& p_world, double min_depth = 1.0);
+
+// Normalised image coordinates (x/z, y/z) of distorted pixels: cv::undistortPoints iterated to
+// 1e-12, or the plain pinhole inverse when there is no distortion.
+std::vector<Eigen::Vector2d> undistort_pixels(const CameraModel& cam, const std::vector<Eigen::Vector2d>& pixels);
 
 // The unit ray direction (camera frame) through pixel (u, v), undoing the lens distortion.
 Eigen::Vector3d pixel_ray(const CameraModel& cam, double u, double v);

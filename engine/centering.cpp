@@ -26,12 +26,10 @@ std::optional<CentreEstimate> find_object_centre(const cv::Mat& overview, const 
   std::vector<cv::Point> pts;
   cv::findNonZero(edges, pts);
   if (pts.empty()) return std::nullopt;
-  std::vector<cv::Point2d> px(pts.begin(), pts.end()), norm;
-  cv::Mat k(3, 3, CV_64F), d(1, 5, CV_64F);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) k.at<double>(r, c) = cam.K(r, c);
-  for (int i = 0; i < 5; ++i) d.at<double>(0, i) = cam.dist[i];
-  cv::undistortPoints(px, norm, k, d);
+  std::vector<Eigen::Vector2d> px;
+  px.reserve(pts.size());
+  for (const auto& p : pts) px.emplace_back(p.x, p.y);
+  const std::vector<Eigen::Vector2d> norm = undistort_pixels(cam, px);
   const Pose world_from_camera = rigid_inverse(camera_from_world);
   const Eigen::Matrix3d rot = world_from_camera.topLeftCorner<3, 3>();
   const Eigen::Vector3d eye = world_from_camera.topRightCorner<3, 1>();
@@ -41,7 +39,7 @@ std::optional<CentreEstimate> find_object_centre(const cv::Mat& overview, const 
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   int n = 0;
   for (const auto& q : norm) {
-    const Eigen::Vector3d dir = rot * Eigen::Vector3d(q.x, q.y, 1.0);
+    const Eigen::Vector3d dir = rot * Eigen::Vector3d(q.x(), q.y(), 1.0);
     if (dir.z() >= -1e-9) continue;  // a ray that never meets the table
     const double t = -eye.z() / dir.z();
     const Eigen::Vector2d p = (eye + t * dir).head<2>();

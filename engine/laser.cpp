@@ -53,24 +53,15 @@ void triangulate_frame(const std::vector<StripePeak>& peaks, const CameraModel& 
                        const Eigen::Vector4d& plane, const Pose& camera_from_world, int frame,
                        double table_tolerance, LaserSurface& out) {
   if (peaks.empty()) return;
-  std::vector<cv::Point2d> px, norm;
+  std::vector<Eigen::Vector2d> px;
   px.reserve(peaks.size());
   for (const auto& p : peaks) px.emplace_back(p.u, p.v);
-  if (cam.has_distortion()) {
-    cv::Mat k(3, 3, CV_64F), d(1, 5, CV_64F);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) k.at<double>(r, c) = cam.K(r, c);
-    for (int i = 0; i < 5; ++i) d.at<double>(0, i) = cam.dist[i];
-    cv::undistortPoints(px, norm, k, d, cv::noArray(), cv::noArray(),
-                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-12));
-  } else {
-    for (const auto& p : px) norm.emplace_back((p.x - cam.cx()) / cam.fx(), (p.y - cam.cy()) / cam.fy());
-  }
+  const std::vector<Eigen::Vector2d> norm = undistort_pixels(cam, px);
   const Pose world_from_camera = rigid_inverse(camera_from_world);
   const Eigen::Vector3d eye = world_from_camera.topRightCorner<3, 1>();
   const Eigen::Vector3d n = plane.head<3>();
   for (const auto& q : norm) {
-    const Eigen::Vector3d ray(q.x, q.y, 1.0);
+    const Eigen::Vector3d ray(q.x(), q.y(), 1.0);
     const double denom = n.dot(ray);
     // A ray nearly in the light plane gives no depth; skip it (grazing angle under ~1 degree).
     if (std::abs(denom) < 1e-2 * ray.norm()) continue;

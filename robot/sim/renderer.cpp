@@ -44,26 +44,14 @@ const std::vector<Eigen::Vector3f>& SimScene::ray_grid(const CameraModel& cam, i
   grid.camera = cam;
   grid.supersample = ss;
   grid.rays.assign(size_t(w) * h, Eigen::Vector3f::Zero());
-  std::vector<cv::Point2d> px(size_t(w) * h);
+  std::vector<Eigen::Vector2d> px(size_t(w) * h);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       // Sub-pixel sample centres; pixel centres are at integer coordinates.
-      px[size_t(y) * w + x] = {(x + 0.5) / ss - 0.5, (y + 0.5) / ss - 0.5};
-  std::vector<cv::Point2d> norm;
-  if (cam.has_distortion()) {
-    cv::Mat k(3, 3, CV_64F), d(1, 5, CV_64F);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) k.at<double>(r, c) = cam.K(r, c);
-    for (int i = 0; i < 5; ++i) d.at<double>(0, i) = cam.dist[i];
-    cv::undistortPoints(px, norm, k, d, cv::noArray(), cv::noArray(),
-                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 60, 1e-12));
-  } else {
-    norm.resize(px.size());
-    for (size_t i = 0; i < px.size(); ++i)
-      norm[i] = {(px[i].x - cam.cx()) / cam.fx(), (px[i].y - cam.cy()) / cam.fy()};
-  }
+      px[size_t(y) * w + x] = Eigen::Vector2d((x + 0.5) / ss - 0.5, (y + 0.5) / ss - 0.5);
+  const std::vector<Eigen::Vector2d> norm = undistort_pixels(cam, px);
   for (size_t i = 0; i < px.size(); ++i)
-    grid.rays[i] = Eigen::Vector3f(float(norm[i].x), float(norm[i].y), 1.0f).normalized();
+    grid.rays[i] = Eigen::Vector3f(float(norm[i].x()), float(norm[i].y()), 1.0f).normalized();
   return grid.rays;
 }
 
