@@ -9,6 +9,7 @@ add_library(beamgrasp_engine
   silhouette.cpp
   beam_volume.cpp
   combine.cpp
+  laser_carve.cpp
   model_mesh.cpp
   model_pipeline.cpp
   evaluate.cpp

@@ -96,7 +96,10 @@ void carve_view(const BeamModel& m, const kernels::SilhouetteView& view_in, cons
       const kernels::BeamLine line = m.line(b);
       const int st = kernels::carve_beam_ref(view, line, d.of(b), d.count[b], s.refine_tol, s.single_interval ? 1 : 0,
                                              out, BeamData::kMaxIntervals, &n);
-      overflow += st != kernels::kCarveOk;
+      if (st != kernels::kCarveOk) {
+        ++overflow;  // too many pieces to hold: leave this beam uncarved by this view (keep material)
+        continue;
+      }
       std::copy(out, out + 2 * n, d.of(b));
       d.count[b] = n;
     }

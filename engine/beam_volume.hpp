@@ -41,7 +41,7 @@ struct BeamData {
   static constexpr int kMaxIntervals = 16;
   std::vector<double> intervals;  // (nbeam x kMaxIntervals x 2), mm along the beam's axis
   std::vector<int> count;         // (nbeam), intervals in use
-  int overflowed = 0;             // beams that would have needed more than kMaxIntervals
+  int overflowed = 0;             // beam carvings skipped: they needed more than kMaxIntervals
 
   explicit BeamData(const BeamModel& m);
   const double* of(int b) const { return &intervals[size_t(b) * kMaxIntervals * 2]; }

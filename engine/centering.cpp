@@ -3,6 +3,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/errors.hpp"
+#include "engine/silhouette.hpp"
+
 namespace beamgrasp {
 
 cv::Mat detect_edges(const cv::Mat& image, const EdgeSettings& s) {
@@ -22,9 +25,22 @@ cv::Mat detect_edges(const cv::Mat& image, const EdgeSettings& s) {
 
 std::optional<CentreEstimate> find_object_centre(const cv::Mat& overview, const CameraModel& cam,
                                                  const Pose& camera_from_world, const EdgeSettings& s) {
-  const cv::Mat edges = detect_edges(overview, s);
+  // The edges' outer boundary: edges, boundary following and fill (the silhouette step), then the
+  // points of the outer contours. Inner edges (a hole, a plate's rim seen from above) would pull
+  // the mean of all edge pixels towards wherever an object has more detail.
+  SilhouetteSettings ss;
+  ss.edges = s;
+  ss.paper_fill = true;
+  cv::Mat filled;
+  try {
+    filled = extract_silhouette(overview, ss, "overview").mask;
+  } catch (const PipelineError&) {
+    return std::nullopt;
+  }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(filled, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   std::vector<cv::Point> pts;
-  cv::findNonZero(edges, pts);
+  for (const auto& c : contours) pts.insert(pts.end(), c.begin(), c.end());
   if (pts.empty()) return std::nullopt;
   std::vector<Eigen::Vector2d> px;
   px.reserve(pts.size());

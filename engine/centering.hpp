@@ -26,7 +26,8 @@ struct CentreEstimate {
   int edge_pixels = 0;
 };
 
-// The mean of the edge points back-projected onto the table (z = 0): where to aim the views.
+// The mean of the object's outline points (the outer contour of the filled edge map, II.C's edge
+// points without the inner edges) back-projected onto the table (z = 0): where to aim the views.
 // nullopt when the image has no edge pixels.
 std::optional<CentreEstimate> find_object_centre(const cv::Mat& overview, const CameraModel& cam,
                                                  const Pose& camera_from_world,

@@ -42,7 +42,7 @@ std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtract
         swy += w * k;
         peak = std::max(peak, w);
       }
-      if (y1 - y0 + 1 <= s.max_run && sw > 0) peaks.push_back({double(x), swy / sw, peak});
+      if (y1 - y0 + 1 <= s.max_run && sw > 0) peaks.push_back({double(x), swy / sw, peak, y0, y1});
       y = y1 + 1;
     }
   }
@@ -60,7 +60,8 @@ void triangulate_frame(const std::vector<StripePeak>& peaks, const CameraModel& 
   const Pose world_from_camera = rigid_inverse(camera_from_world);
   const Eigen::Vector3d eye = world_from_camera.topRightCorner<3, 1>();
   const Eigen::Vector3d n = plane.head<3>();
-  for (const auto& q : norm) {
+  for (size_t i = 0; i < norm.size(); ++i) {
+    const Eigen::Vector2d& q = norm[i];
     const Eigen::Vector3d ray(q.x(), q.y(), 1.0);
     const double denom = n.dot(ray);
     // A ray nearly in the light plane gives no depth; skip it (grazing angle under ~1 degree).
@@ -68,7 +69,7 @@ void triangulate_frame(const std::vector<StripePeak>& peaks, const CameraModel& 
     const double t = -plane[3] / denom;
     if (t <= 0) continue;  // behind the camera
     const Eigen::Vector3d world = transform_point(world_from_camera, t * ray);
-    LaserPoint lp{world, eye, frame};
+    LaserPoint lp{world, eye, frame, float(peaks[i].u), float(peaks[i].v), peaks[i].v_first, peaks[i].v_last};
     (world.z() < table_tolerance ? out.table : out.surface).push_back(lp);
   }
 }

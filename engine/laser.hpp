@@ -24,6 +24,7 @@ struct LaserExtractSettings {
 struct StripePeak {
   double u, v;                     // px, distorted image coordinates
   double strength;                 // peak red dominance, grey levels
+  int v_first, v_last;             // the lit run's rows in this column (dominance >= threshold / 4)
 };
 
 // The stripe's sub-pixel peaks, column by column (several per column possible).
@@ -33,6 +34,8 @@ struct LaserPoint {
   Eigen::Vector3d world;           // mm
   Eigen::Vector3d camera_centre;   // mm, world: the line of sight's start
   int frame;                       // index into capture.laser.frames
+  float u, v;                      // px: the stripe peak it came from
+  int v_first, v_last;             // px: its lit run's rows
 };
 
 struct LaserSurface {

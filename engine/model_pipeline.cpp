@@ -60,8 +60,10 @@ ModelResult build_model(const Capture& capture, const ModelSettings& settings) {
 
   // II.G Combination.
   t0 = std::chrono::steady_clock::now();
-  if (!r.laser.surface.empty() || !r.laser.table.empty())
-    cookie_cut(beams, laser_height_map(beams, r.laser, s.combine.dilate), s.combine, data);
+  if (!r.laser.surface.empty() || !r.laser.table.empty()) {
+    if (s.paper) cookie_cut(beams, laser_height_map(beams, r.laser, s.combine.dilate), s.combine, data);
+    else laser_carve(beams, gather_laser_evidence(capture, r.laser), s.laser_carve, false, data);
+  }
   if (data.non_empty() == 0)
     throw PipelineError("the laser surface cut the model to nothing: check the laser plane calibration");
   r.combined = std::move(data);

@@ -7,6 +7,7 @@
 #include "engine/beam_volume.hpp"
 #include "engine/combine.hpp"
 #include "engine/laser.hpp"
+#include "engine/laser_carve.hpp"
 #include "engine/mesh.hpp"
 #include "engine/silhouette.hpp"
 
@@ -18,7 +19,8 @@ struct ModelSettings {
   SilhouetteSettings silhouettes;
   CarveSettings carve;
   LaserExtractSettings laser;
-  CombineSettings combine;
+  CombineSettings combine;        // paper mode: the cookie cutter
+  LaserCarveSettings laser_carve; // full mode: what the laser proves empty
 };
 
 struct ModelTimings {

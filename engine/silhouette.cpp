@@ -78,9 +78,12 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
         continue;
       }
       if (std::abs(cv::contourArea(contours[i])) < s.min_region_area) continue;
-      cv::Mat region = cv::Mat::zeros(grey.size(), CV_8U);
-      cv::drawContours(region, contours, int(i), cv::Scalar(255), cv::FILLED);
-      const double m = median_of(grey, region);
+      // The region's median grey, over its bounding box only.
+      const cv::Rect box = cv::boundingRect(contours[i]);
+      cv::Mat region = cv::Mat::zeros(box.size(), CV_8U);
+      cv::drawContours(region, contours, int(i), cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0,
+                       -box.tl());
+      const double m = median_of(grey(box), region);
       if (bg >= 0 && m >= 0 && std::abs(m - bg) <= s.background_tolerance) {
         cv::drawContours(out.mask, contours, int(i), cv::Scalar(0), cv::FILLED);
         ++out.holes_kept;

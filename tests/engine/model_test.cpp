@@ -2,14 +2,20 @@
 // remove material, the nut's hole is carved.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include "engine/centering.hpp"
 #include "engine/errors.hpp"
 #include "engine/evaluate.hpp"
 #include "engine/model_pipeline.hpp"
 #include "engine/raycast.hpp"
 #include "io/capture_io.hpp"
 #include "io/mesh_io.hpp"
+#include "robot/sim/objects.hpp"
+#include "robot/sim/rig.hpp"
 
 using namespace beamgrasp;
 
@@ -70,6 +76,11 @@ TEST(Model, AddingViewsNeverGrowsTheModel) {
   c.views.resize(5);
   c.laser.reset();
   const ModelResult fewer = build_model(c, {});
+  // Without laser frames the model is the silhouette model, with a warning.
+  EXPECT_TRUE(beams_within(fewer.beams, fewer.combined, fewer.silhouette_only) &&
+              beams_within(fewer.beams, fewer.silhouette_only, fewer.combined));
+  ASSERT_FALSE(fewer.warnings.empty());
+  EXPECT_NE(fewer.warnings.back().find("no laser frames"), std::string::npos);
   EXPECT_TRUE(beams_within(all.beams, all.silhouette_only, fewer.silhouette_only));
   EXPECT_FALSE(beams_within(all.beams, fewer.silhouette_only, all.silhouette_only));
 }
@@ -111,4 +122,63 @@ TEST(Model, ModelCarvedToNothingSaysCheckTheCalibration) {
   } catch (const PipelineError& e) {
     EXPECT_NE(std::string(e.what()).find("calibration"), std::string::npos) << e.what();
   }
+}
+
+TEST(Model, PaperAndFullModeAgreeWithoutHolesOrConcavities) {
+  // A box (convex: no hole or concavity along any beam), rendered by the rig; the modes may only
+  // differ where a beam grazes a silhouette's pixel staircase, which no beam-centre node sees.
+  sim::SimRigSettings rig;
+  rig.plan.laser_spacing = 1.0;
+  const TriangleMesh box = sim::make_box(30, 20, 15);
+  const sim::SimCapture cap = sim::simulate_capture(box, sim::object_pose(box, sim::PoseKind::Random, 2), rig);
+  ModelSettings paper;
+  paper.paper = true;
+  const ModelResult a = build_model(cap.capture, {}), b = build_model(cap.capture, paper);
+  const BeamModel& m = a.beams;
+  int differ = 0, nodes = 0;
+  for (int k = 0; k < m.nz; ++k)
+    for (int j = 0; j < m.ny; ++j)
+      for (int i = 0; i < m.nx; ++i) {
+        const Eigen::Vector3d p(m.x_centre(i), m.y_centre(j), m.z_centre(k));
+        const bool in_a = model_contains(m, a.silhouette_only, p), in_b = model_contains(m, b.silhouette_only, p);
+        nodes += in_a || in_b;
+        differ += in_a != in_b;
+      }
+  EXPECT_GT(nodes, 500);
+  EXPECT_EQ(differ, 0) << "of " << nodes << " nodes";
+}
+
+TEST(Centering, LandsWithin2mmOfTheTrueCentreOnEveryBundledCapture) {
+  for (const char* name : {"hexnut-flat", "hexnut-tilted", "bracket-flat", "bracket-tilted"}) {
+    const auto dir = dataset(name);
+    const Capture c = io::read_capture(dir);
+    ASSERT_TRUE(c.overview);
+    const auto est = find_object_centre(c.overview->image, c.camera, c.overview->camera_from_world);
+    ASSERT_TRUE(est) << name;
+    // The true centre: the middle of the object's footprint on the table.
+    Eigen::Vector3d lo, hi;
+    mesh_bounds(truth_of(dir, c), lo, hi);
+    const Eigen::Vector2d truth = 0.5 * (lo + hi).head<2>();
+    EXPECT_LT((est->centre.head<2>() - truth).norm(), 2.0) << name;
+  }
+}
+
+TEST(Model, ReadyMadeMasksInTheCaptureAreUsed) {
+  const auto dir = dataset("hexnut-flat");
+  Capture c = io::read_capture(dir);
+  for (size_t i = 0; i < c.views.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "truth/masks/%02zu.png", i);
+    c.views[i].mask = cv::imread((dir / name).string(), cv::IMREAD_GRAYSCALE);
+  }
+  const ModelResult r = build_model(c, {});
+  for (const auto& s : r.silhouettes) EXPECT_TRUE(s.from_capture);
+  // Exact masks make a tighter hull than segmentation's (which errs a pixel or two outwards); only
+  // points within half a pixel of a silhouette's rim may fall outside it (nearest-pixel rule).
+  const TriangleMesh truth = truth_of(dir, c);
+  const ModelAccuracy exact = evaluate_model(r.beams, r.silhouette_only, r.mesh, truth);
+  const ModelResult seg = build_model(io::read_capture(dir), {});
+  const ModelAccuracy segmented = evaluate_model(seg.beams, seg.silhouette_only, seg.mesh, truth);
+  EXPECT_GT(exact.iou, segmented.iou);
+  EXPECT_LT(exact.missed_fraction, 0.005);
 }

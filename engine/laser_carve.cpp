@@ -1,0 +1,172 @@
+#include "engine/laser_carve.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace beamgrasp {
+
+LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& lit) {
+  LaserEvidence ev;
+  if (!capture.laser) return ev;
+  const Laser& laser = *capture.laser;
+  for (const View& f : laser.frames) {
+    const CameraModel& cam = capture.camera_of(f);
+    LaserEvidence::Frame fr;
+    fr.camera = projection_camera(cam, f.camera_from_world);
+    const Pose world_from_camera = rigid_inverse(f.camera_from_world);
+    fr.centre = world_from_camera.topRightCorner<3, 1>();
+    fr.columns.resize(cam.width);
+    fr.has_light = laser.origin_in_camera.has_value();
+    if (fr.has_light) {
+      fr.light_origin = transform_point(world_from_camera, *laser.origin_in_camera);
+      fr.plane_normal = rotate_vector(world_from_camera, laser.plane_in_camera.head<3>());
+      fr.plane_d = -fr.plane_normal.dot(fr.light_origin);
+      // In-plane axes: e2 along the plane's steepest descent (down from the origin), e1 across.
+      Eigen::Vector3d down = -Eigen::Vector3d::UnitZ();
+      down -= down.dot(fr.plane_normal) * fr.plane_normal;
+      fr.e2 = down.norm() > 1e-6 ? down.normalized() : fr.plane_normal.unitOrthogonal();
+      fr.e1 = fr.e2.cross(fr.plane_normal);
+    }
+    ev.frames.push_back(std::move(fr));
+  }
+  for (const auto* points : {&lit.surface, &lit.table})
+    for (const LaserPoint& p : *points) {
+      LaserEvidence::Frame& fr = ev.frames[size_t(p.frame)];
+      const int col = int(std::lround(p.u));
+      if (col < 0 || col >= int(fr.columns.size())) continue;
+      fr.columns[size_t(col)].push_back({p.v, float((p.world - p.camera_centre).norm()), p.v_first, p.v_last});
+      if (fr.has_light) {
+        const Eigen::Vector3d q = p.world - fr.light_origin;
+        fr.profile.emplace_back(std::atan2(q.dot(fr.e1), q.dot(fr.e2)), q.norm());
+      }
+    }
+  for (auto& fr : ev.frames)
+    std::sort(fr.profile.begin(), fr.profile.end(), [](const auto& a, const auto& b) { return a.x() < b.x(); });
+  return ev;
+}
+
+namespace {
+
+bool frame_proves_empty(const LaserEvidence::Frame& f, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
+  // 1. Line of sight.
+  double c[3];
+  kernels::world_to_camera(f.camera, p.x(), p.y(), p.z(), c);
+  if (c[2] > 1.0) {
+    double u, v;
+    kernels::camera_to_pixel(f.camera, c, u, v);
+    if (u > -0.5 && u < f.camera.width - 0.5) {
+      const auto& col = f.columns[size_t(std::lround(u))];
+      if (!col.empty()) {
+        const double dist = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+        const long row = std::lround(v);
+        for (const auto& pk : col)
+          if (row >= pk.v_first && row <= pk.v_last && std::abs(v - pk.v) <= s.band_px &&
+              dist < pk.depth - s.margin - s.depth_per_px * std::abs(v - pk.v))
+            return true;
+      }
+    }
+  }
+  // 2. Light path.
+  if (!f.has_light || f.profile.size() < 2) return false;
+  if (std::abs(f.plane_normal.dot(p) + f.plane_d) > s.sheet_half_width) return false;
+  const Eigen::Vector3d q = p - f.light_origin;
+  const double angle = std::atan2(q.dot(f.e1), q.dot(f.e2));
+  const auto it = std::lower_bound(f.profile.begin(), f.profile.end(), angle,
+                                   [](const Eigen::Vector2d& a, double x) { return a.x() < x; });
+  if (it == f.profile.begin() || it == f.profile.end()) return false;
+  const Eigen::Vector2d& b = *it;
+  const Eigen::Vector2d& a = *(it - 1);
+  if (b.x() - a.x() > s.max_angle_gap || std::abs(b.y() - a.y()) > s.max_range_jump) return false;
+  const double w = b.x() > a.x() ? (angle - a.x()) / (b.x() - a.x()) : 0.0;
+  const double range = a.y() + w * (b.y() - a.y());
+  return q.norm() < range - s.margin;
+}
+
+// Refines a boundary between a kept coordinate and an empty one; returns the kept side's bound.
+double refine(const LaserEvidence& e, const LaserCarveSettings& s, const kernels::BeamLine& l, double kept,
+              double empty) {
+  while (std::abs(empty - kept) > s.refine_tol) {
+    const double mid = 0.5 * (kept + empty);
+    Eigen::Vector3d p(l.origin[0], l.origin[1], l.origin[2]);
+    p[l.axis] = mid;
+    if (laser_proves_empty(e, s, p)) empty = mid;
+    else kept = mid;
+  }
+  return kept;
+}
+
+}  // namespace
+
+bool laser_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
+  for (const auto& f : e.frames)
+    if (frame_proves_empty(f, s, p)) return true;
+  return false;
+}
+
+int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSettings& s, bool single_interval,
+                BeamData& d) {
+  if (e.frames.empty()) return 0;
+  std::vector<int> changed(m.beam_count(), 0);
+  tbb::parallel_for(tbb::blocked_range<int>(0, m.beam_count(), 64), [&](const tbb::blocked_range<int>& r) {
+    double kept[2 * 64], out[2 * BeamData::kMaxIntervals];
+    for (int b = r.begin(); b < r.end(); ++b) {
+      if (d.count[b] == 0) continue;
+      const kernels::BeamLine l = m.line(b);
+      const double* in = d.of(b);
+      const long i_lo = long(std::floor((in[0] - l.lattice_origin) / l.lattice_step));
+      const long i_hi = long(std::ceil((in[2 * d.count[b] - 1] - l.lattice_origin) / l.lattice_step));
+      int n = 0;
+      bool prev_kept = false, overflow = false;
+      double start = 0, first = 0, last = 0;
+      bool any = false;
+      for (long i = i_lo; i <= i_hi + 1; ++i) {
+        const double sc = l.lattice_origin + double(i) * l.lattice_step;
+        Eigen::Vector3d p(l.origin[0], l.origin[1], l.origin[2]);
+        p[l.axis] = sc;
+        // Only points inside the current intervals need the test; the rest are carved already.
+        const bool is_kept = i <= i_hi && (!d.contains(b, sc) || !laser_proves_empty(e, s, p));
+        if (is_kept && !prev_kept) {
+          start = i == i_lo ? sc : refine(e, s, l, sc, sc - l.lattice_step);
+          if (!any) first = start;
+          any = true;
+        } else if (!is_kept && prev_kept) {
+          const double prev = sc - l.lattice_step;
+          const double end = i > i_hi ? prev : refine(e, s, l, prev, sc);
+          last = end;
+          if (n < 64) {
+            kept[2 * n] = start;
+            kept[2 * n + 1] = end;
+            ++n;
+          } else {
+            overflow = true;
+          }
+        }
+        prev_kept = is_kept;
+      }
+      if (overflow) {
+        // Too fragmented to keep every piece: keep the whole span rather than lose material.
+        n = 1;
+        kept[0] = first;
+        kept[1] = last;
+      }
+      if (single_interval && n > 1) {
+        kept[1] = kept[2 * n - 1];
+        n = 1;
+      }
+      const int nr = kernels::intersect_intervals(in, d.count[b], kept, n, out, BeamData::kMaxIntervals);
+      if (nr < 0) continue;  // too many pieces to hold: keep the beam as it was (never lose material)
+      const int count = nr;
+      if (count != d.count[b] || !std::equal(out, out + 2 * count, in)) changed[b] = 1;
+      std::copy(out, out + 2 * count, d.of(b));
+      d.count[b] = count;
+    }
+  });
+  int total = 0;
+  for (int c : changed) total += c;
+  return total;
+}
+
+}  // namespace beamgrasp
