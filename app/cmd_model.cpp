@@ -5,13 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
-#include "engine/errors.hpp"
-#include "engine/evaluate.hpp"
-#include "engine/model_mesh.hpp"
+#include "app/model_outputs.hpp"
 #include "engine/model_pipeline.hpp"
 #include "io/capture_io.hpp"
-#include "io/json_fields.hpp"
-#include "io/mesh_io.hpp"
 
 namespace beamgrasp::app {
 
@@ -39,33 +35,7 @@ std::function<int()> add_model_command(CLI::App& app) {
     s.beam_size = opt->beam_size;
     s.paper = opt->paper;
     const ModelResult r = build_model(capture, s);
-    const std::filesystem::path out(opt->out);
-    std::filesystem::create_directories(out);
-    io::write_ply(out / "model.ply", r.mesh);
-    io::write_point_ply(out / "surface_points.ply", r.surface_points);
-    nlohmann::json j;
-    j["capture"] = opt->capture;
-    j["mode"] = opt->paper ? "paper" : "full";
-    j["beam_size"] = opt->beam_size;
-    j["beams"] = r.beams.beam_count();
-    j["non_empty_beams"] = r.combined.non_empty();
-    j["surface_points"] = r.surface_points.size();
-    j["laser_points"] = r.laser.surface.size();
-    j["volume_mm3"] = mesh_volume(r.mesh);
-    j["timings_ms"] = {{"silhouettes", r.ms.silhouettes}, {"carve", r.ms.carve}, {"laser", r.ms.laser},
-                       {"combine", r.ms.combine}, {"mesh", r.ms.mesh}};
-    j["warnings"] = r.warnings;
-    if (opt->eval) {
-      if (!capture.truth) throw InputError(opt->capture + "/capture.json: truth", "--eval needs a capture with truth");
-      const TriangleMesh truth = transformed(io::read_mesh(std::filesystem::path(opt->capture) / capture.truth->mesh_file),
-                                             capture.truth->world_from_object);
-      const ModelAccuracy sil = evaluate_model(r.beams, r.silhouette_only, extract_model_mesh(r.beams, r.silhouette_only), truth);
-      const ModelAccuracy comb = evaluate_model(r.beams, r.combined, r.mesh, truth);
-      j["eval"] = {{"silhouette_iou", sil.iou},      {"combined_iou", comb.iou},
-                   {"missed_fraction", comb.missed_fraction}, {"silhouette_missed_fraction", sil.missed_fraction},
-                   {"top_rms_mm", comb.top_rms}};
-    }
-    io::write_text_atomically((out / "model.json").string(), j.dump(2) + "\n");
+    const nlohmann::json j = write_model_outputs(opt->out, opt->capture, capture, r, opt->paper, opt->eval);
     std::printf("model: %d of %d beams, %zu surface points, volume %.0f mm^3, carve %.1f ms, combine %.1f ms",
                 r.combined.non_empty(), r.beams.beam_count(), r.surface_points.size(), mesh_volume(r.mesh), r.ms.carve,
                 r.ms.combine);

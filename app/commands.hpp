@@ -15,5 +15,7 @@ enum ExitStatus { kOk = 0, kBadInput = 1, kUsage = 2, kPipeline = 3, kInternal =
 std::function<int()> add_capture_command(CLI::App& app);
 // Registers `model`.
 std::function<int()> add_model_command(CLI::App& app);
+// Registers `plan`.
+std::function<int()> add_plan_command(CLI::App& app);
 
 }  // namespace beamgrasp::app

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   auto reg = [&](std::function<int()> run) { runners[app.get_subcommands({}).back()] = std::move(run); };
   reg(add_capture_command(app));
   reg(add_model_command(app));
+  reg(add_plan_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -13,6 +13,9 @@ add_library(beamgrasp_engine
   model_mesh.cpp
   model_pipeline.cpp
   evaluate.cpp
+  patches.cpp
+  grasp.cpp
+  grasp_eval.cpp
 )
 target_include_directories(beamgrasp_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb

@@ -24,7 +24,9 @@ double signed_distance(const double* iv, int n, double s, double cap) {
 TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d) {
   // 1. Node values on the padded grid (nx + 2) x (ny + 2) x (nz + 2).
   const int gx = m.nx + 2, gy = m.ny + 2, gz = m.nz + 2;
-  const double cap = m.beam_size;
+  // A generous clamp keeps the field linear across a nearly horizontal face (its distance along x
+  // or y to the interval end is long), so crossings on the z edges are interpolated, not stepped.
+  const double cap = 8.0 * m.beam_size;
   std::vector<float> f(size_t(gx) * gy * gz, float(-cap));
   auto idx = [&](int i, int j, int k) { return (size_t(k) * gy + j) * gx + i; };
   for (int k = 0; k < m.nz; ++k)
@@ -81,20 +83,24 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d) {
           for (int q : in) cin += pos[q];
           for (int q : out) cout += pos[q];
           const Eigen::Vector3d outward = cout / double(out.size()) - cin / double(in.size());
-          auto emit = [&](int a, int b, int c) {
-            const Eigen::Vector3d n = (mesh.vertices[b] - mesh.vertices[a]).cross(mesh.vertices[c] - mesh.vertices[a]);
-            if (n.dot(outward) < 0) std::swap(b, c);
+          // Orientation is decided on the edges' midpoints: the same triangle topologically, never
+          // degenerate, so a sliver near a node cannot flip it.
+          auto emit = [&](std::pair<int, int> ea, std::pair<int, int> eb, std::pair<int, int> ec) {
+            const Eigen::Vector3d ma = 0.5 * (pos[ea.first] + pos[ea.second]);
+            const Eigen::Vector3d mb = 0.5 * (pos[eb.first] + pos[eb.second]);
+            const Eigen::Vector3d mc = 0.5 * (pos[ec.first] + pos[ec.second]);
+            int a = v(ea.first, ea.second), b = v(eb.first, eb.second), c = v(ec.first, ec.second);
+            if ((mb - ma).cross(mc - ma).dot(outward) < 0) std::swap(b, c);
             mesh.triangles.emplace_back(a, b, c);
           };
           if (in.size() == 1 || out.size() == 1) {
             const int lone = in.size() == 1 ? in[0] : out[0];
             const auto& others = in.size() == 1 ? out : in;
-            emit(v(lone, others[0]), v(lone, others[1]), v(lone, others[2]));
+            emit({lone, others[0]}, {lone, others[1]}, {lone, others[2]});
           } else {
             // Quad between edges in0-out0, in0-out1, in1-out1, in1-out0.
-            const int a = v(in[0], out[0]), b = v(in[0], out[1]), c = v(in[1], out[1]), e = v(in[1], out[0]);
-            emit(a, b, c);
-            emit(a, c, e);
+            emit({in[0], out[0]}, {in[0], out[1]}, {in[1], out[1]});
+            emit({in[0], out[0]}, {in[1], out[1]}, {in[1], out[0]});
           }
         }
       }

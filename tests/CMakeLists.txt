@@ -3,6 +3,7 @@ add_executable(beamgrasp_tests
   engine/pose_test.cpp
   engine/laser_test.cpp
   engine/model_test.cpp
+  engine/grasp_test.cpp
   kernels/carve_test.cpp
   io/capture_io_test.cpp
   robot/sim_rig_test.cpp

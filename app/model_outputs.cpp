@@ -1,0 +1,48 @@
+#include "app/model_outputs.hpp"
+
+#include "engine/errors.hpp"
+#include "engine/evaluate.hpp"
+#include "engine/model_mesh.hpp"
+#include "io/json_fields.hpp"
+#include "io/mesh_io.hpp"
+
+namespace beamgrasp::app {
+
+TriangleMesh load_truth(const std::string& capture_dir, const Capture& capture) {
+  if (!capture.truth) throw InputError(capture_dir + "/capture.json: truth", "--eval needs a capture with truth");
+  return transformed(io::read_mesh(std::filesystem::path(capture_dir) / capture.truth->mesh_file),
+                     capture.truth->world_from_object);
+}
+
+nlohmann::json write_model_outputs(const std::filesystem::path& out, const std::string& capture_dir,
+                                   const Capture& capture, const ModelResult& r, bool paper, bool eval) {
+  nlohmann::json j;
+  j["capture"] = capture_dir;
+  j["mode"] = paper ? "paper" : "full";
+  j["beam_size"] = r.beams.beam_size;
+  j["beams"] = r.beams.beam_count();
+  j["non_empty_beams"] = r.combined.non_empty();
+  j["surface_points"] = r.surface_points.size();
+  j["laser_points"] = r.laser.surface.size();
+  j["volume_mm3"] = mesh_volume(r.mesh);
+  j["timings_ms"] = {{"silhouettes", r.ms.silhouettes}, {"carve", r.ms.carve}, {"laser", r.ms.laser},
+                     {"combine", r.ms.combine}, {"mesh", r.ms.mesh}};
+  j["warnings"] = r.warnings;
+  if (eval) {
+    const TriangleMesh truth = load_truth(capture_dir, capture);
+    const ModelAccuracy sil = evaluate_model(r.beams, r.silhouette_only, extract_model_mesh(r.beams, r.silhouette_only), truth);
+    const ModelAccuracy comb = evaluate_model(r.beams, r.combined, r.mesh, truth);
+    j["eval"] = {{"silhouette_iou", sil.iou},
+                 {"combined_iou", comb.iou},
+                 {"missed_fraction", comb.missed_fraction},
+                 {"silhouette_missed_fraction", sil.missed_fraction},
+                 {"top_rms_mm", comb.top_rms}};
+  }
+  std::filesystem::create_directories(out);
+  io::write_ply(out / "model.ply", r.mesh);
+  io::write_point_ply(out / "surface_points.ply", r.surface_points);
+  io::write_text_atomically((out / "model.json").string(), j.dump(2) + "\n");
+  return j;
+}
+
+}  // namespace beamgrasp::app

@@ -1,0 +1,324 @@
+#include "engine/grasp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <random>
+
+#include <boost/geometry.hpp>
+#include <spdlog/spdlog.h>
+#include <boost/geometry/geometries/point_xy.hpp>
+#include <boost/geometry/geometries/polygon.hpp>
+
+namespace beamgrasp {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+namespace bg = boost::geometry;
+using Point2 = bg::model::d2::point_xy<double>;
+using Polygon2 = bg::model::polygon<Point2>;
+
+struct Hit {
+  double t;
+  int facet;
+};
+
+// Moller-Trumbore against the facets of one patch; the nearest hit with t > 0.
+std::optional<Hit> cast_on_patch(const TriangleMesh& mesh, const Patch& patch, const Eigen::Vector3d& o,
+                                 const Eigen::Vector3d& d) {
+  std::optional<Hit> best;
+  for (int f : patch.facets) {
+    const auto& t = mesh.triangles[f];
+    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    const Eigen::Vector3d e1 = b - a, e2 = c - a, pv = d.cross(e2);
+    const double det = e1.dot(pv);
+    if (std::abs(det) < 1e-12) continue;
+    const Eigen::Vector3d tv = o - a;
+    const double u = tv.dot(pv) / det;
+    if (u < 0 || u > 1) continue;
+    const Eigen::Vector3d qv = tv.cross(e1);
+    const double v = d.dot(qv) / det;
+    if (v < 0 || u + v > 1) continue;
+    const double dist = e2.dot(qv) / det;
+    if (dist > 0 && (!best || dist < best->t)) best = Hit{dist, f};
+  }
+  return best;
+}
+
+// The triangles of a patch projected onto the plane spanned by (u, w).
+std::vector<Polygon2> project_patch(const TriangleMesh& mesh, const Patch& patch, const Eigen::Vector3d& u,
+                                    const Eigen::Vector3d& w) {
+  std::vector<Polygon2> out;
+  for (int f : patch.facets) {
+    const auto& t = mesh.triangles[f];
+    Polygon2 poly;
+    for (int k : {0, 1, 2, 0}) {
+      const Eigen::Vector3d& p = mesh.vertices[t[k]];
+      bg::append(poly.outer(), Point2(p.dot(u), p.dot(w)));
+    }
+    bg::correct(poly);
+    if (bg::area(poly) > 1e-9) out.push_back(std::move(poly));
+  }
+  return out;
+}
+
+// Common projected area: the facets of a nearly flat patch do not overlap in projection, so the
+// overlap of the two patches is the sum of their facets' pairwise overlaps (exact polygons).
+double common_projected_area(const TriangleMesh& mesh, const Patch& a, const Patch& b, const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d u = axis.unitOrthogonal(), w = axis.cross(u);
+  const auto pa = project_patch(mesh, a, u, w), pb = project_patch(mesh, b, u, w);
+  std::vector<bg::model::box<Point2>> boxes_b;
+  for (const auto& p : pb) boxes_b.push_back(bg::return_envelope<bg::model::box<Point2>>(p));
+  double area = 0;
+  for (const auto& p : pa) {
+    const auto box_a = bg::return_envelope<bg::model::box<Point2>>(p);
+    for (size_t j = 0; j < pb.size(); ++j) {
+      if (bg::disjoint(box_a, boxes_b[j])) continue;
+      std::vector<Polygon2> inter;
+      bg::intersection(p, pb[j], inter);
+      for (const auto& q : inter) area += bg::area(q);
+    }
+  }
+  return area;
+}
+
+bool box_contains(const Box& b, const Eigen::Vector3d& p) {
+  return ((p - b.centre).cwiseAbs() - b.half).maxCoeff() <= 0;
+}
+
+// The fingers, open, along the approach from the approach waypoint to the grasp: clear of the
+// table and of the model. Returns an empty string or the reason.
+std::string check_approach(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& g, const PlanSettings& s) {
+  const auto boxes = finger_boxes(g, g.max_opening);
+  const int steps = 12;
+  for (int i = 0; i <= steps; ++i) {
+    const double back = s.approach_offset * double(steps - i) / steps;
+    const Pose pose = grasp_pose * make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -back));
+    const Pose tool_from_world = rigid_inverse(pose);
+    for (const Box& b : boxes) {
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner =
+            b.centre + Eigen::Vector3d(c & 1 ? b.half.x() : -b.half.x(), c & 2 ? b.half.y() : -b.half.y(),
+                                       c & 4 ? b.half.z() : -b.half.z());
+        if (transform_point(pose, corner).z() < s.table_clearance) return "fingers hit the table";
+      }
+      for (const auto& v : model.vertices)
+        if (box_contains(b, transform_point(tool_from_world, v))) return "fingers hit the object";
+    }
+  }
+  return "";
+}
+
+// The closing line through `origin` along `y` meets patch a going -y and patch b going +y.
+bool closing_contacts(const TriangleMesh& mesh, const Facets& f, const Patch& a, const Patch& b,
+                      const Eigen::Vector3d& origin, const Eigen::Vector3d& y, Contact& ca, Contact& cb) {
+  const auto ha = cast_on_patch(mesh, a, origin, -y), hb = cast_on_patch(mesh, b, origin, y);
+  if (!ha || !hb) return false;
+  ca.point = origin - ha->t * y;
+  ca.normal = f.normal[ha->facet];
+  cb.point = origin + hb->t * y;
+  cb.normal = f.normal[hb->facet];
+  return true;
+}
+
+}  // namespace
+
+bool two_contact_force_closure(const Eigen::Vector3d& p0, const Eigen::Vector3d& n0, const Eigen::Vector3d& p1,
+                               const Eigen::Vector3d& n1, double mu) {
+  const Eigen::Vector3d line = p1 - p0;
+  if (line.norm() < 1e-9) return false;
+  const Eigen::Vector3d l = line.normalized();
+  const double cos_cone = std::cos(std::atan(mu));
+  // The inward normal at p0 is -n0; the line from p0 to p1 must lie in its cone, and vice versa.
+  return (-n0).dot(l) >= cos_cone && (-n1).dot(-l) >= cos_cone;
+}
+
+std::vector<Box> finger_boxes(const Gripper& g, double opening) {
+  std::vector<Box> boxes;
+  for (int side : {-1, 1}) {
+    Box b;
+    b.centre = Eigen::Vector3d(0, side * (opening / 2 + g.finger_thickness / 2), -g.finger_length / 2);
+    b.half = Eigen::Vector3d(g.jaw_width / 2, g.finger_thickness / 2, g.finger_length / 2);
+    boxes.push_back(b);
+  }
+  return boxes;
+}
+
+std::vector<Waypoint> grasp_waypoints(const Grasp& g, const Gripper& gripper, const PlanSettings& s) {
+  const Pose approach = g.world_from_tool * make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -s.approach_offset));
+  Pose lift = g.world_from_tool;
+  lift(2, 3) += s.lift_height;
+  return {{"approach", approach, gripper.max_opening}, {"grasp", g.world_from_tool, gripper.max_opening},
+          {"lift", lift, g.width}};
+}
+
+PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& s) {
+  PlanResult r;
+  // III.A: facets, flat patches.
+  r.surface = smooth_surface(model, s.patches.smoothing_iterations);
+  const Facets facets = facet_geometry(r.surface);
+  const int count = group_facets(r.surface, facets, s.patches, r.labels);
+  r.patches = make_patches(facets, r.labels, count);
+
+  // III.B steps 1-7: big enough patches, anti-parallel pairs.
+  std::vector<int> big;
+  for (int i = 0; i < count; ++i)
+    if (r.patches[i].area >= s.min_patch_area) big.push_back(i);
+  const double cos_par = std::cos(s.parallel_deg * kPi / 180.0);
+  struct Pair {
+    int a, b;
+    double area;
+    Eigen::Vector3d y;
+  };
+  std::vector<Pair> pairs;
+  for (size_t i = 0; i < big.size(); ++i)
+    for (size_t j = i + 1; j < big.size(); ++j) {
+      const Patch &a = r.patches[big[i]], &b = r.patches[big[j]];
+      if (a.normal.dot(b.normal) > -cos_par) continue;
+      // Step 8: the common projected area along the mean closing axis (from a towards b).
+      const Eigen::Vector3d y = (b.normal - a.normal).normalized();
+      pairs.push_back({big[i], big[j], common_projected_area(r.surface, a, b, y), y});
+    }
+  r.pairs = int(pairs.size());
+  if (pairs.empty()) {
+    r.reason = big.size() < 2 ? "fewer than two flat patches above the area threshold" : "no anti-parallel patch pair";
+    return r;
+  }
+  // Step 9: largest common projected area first.
+  std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& p, const Pair& q) { return p.area > q.area; });
+
+  std::mt19937 rng(s.seed);
+  const double steep = std::sin(s.steepest_closing_deg * kPi / 180.0);
+  for (const Pair& pr : pairs) {
+    if (int(r.grasps.size()) >= s.top_k) break;
+    auto reject = [&](const std::string& why) {
+      ++r.rejected[why];
+      spdlog::debug("pair {}-{} (areas {:.0f}, {:.0f} mm^2, normals ({:.2f} {:.2f} {:.2f}) ({:.2f} {:.2f} {:.2f}), "
+                    "common {:.1f} mm^2): {}",
+                    pr.a, pr.b, r.patches[pr.a].area, r.patches[pr.b].area, r.patches[pr.a].normal.x(),
+                    r.patches[pr.a].normal.y(), r.patches[pr.a].normal.z(), r.patches[pr.b].normal.x(),
+                    r.patches[pr.b].normal.y(), r.patches[pr.b].normal.z(), pr.area, why);
+    };
+    if (pr.area < s.min_common_area) {
+      reject("common projected area too small");
+      continue;
+    }
+    const Patch &a = r.patches[pr.a], &b = r.patches[pr.b];
+    // Steps 10-11: jaw tip centre at the centroids' midpoint, jaws parallel to the patches.
+    const Eigen::Vector3d mid = 0.5 * (a.centroid + b.centroid);
+    const Eigen::Vector3d y = pr.y;
+    if (std::abs(y.z()) > steep) {
+      reject("closing axis too steep to approach from above");
+      continue;
+    }
+    const Eigen::Vector3d z = (-Eigen::Vector3d::UnitZ() - (-Eigen::Vector3d::UnitZ()).dot(y) * y).normalized();
+    const Eigen::Vector3d x = y.cross(z);
+    Grasp g;
+    Eigen::Matrix3d rot;
+    rot.col(0) = x;
+    rot.col(1) = y;
+    rot.col(2) = z;
+    g.world_from_tool = make_pose(rot, mid);
+    g.common_area = pr.area;
+    Contact& c0 = g.contacts[0];
+    Contact& c1 = g.contacts[1];
+    // The closing line through the midpoint must meet both patches. Departure from the paper: when
+    // it does not (the centroid of a face with a hole lies in the hole), the tip moves to the
+    // nearest point, within a pad's half width, whose closing line meets both.
+    Eigen::Vector3d tip = mid;
+    bool met = closing_contacts(r.surface, facets, a, b, mid, y, c0, c1);
+    const double reach = 0.5 * gripper.jaw_width;
+    for (double rad = 1.0; !met && rad <= reach + 1e-9; rad += 1.0)
+      for (int k = 0; k < 16 && !met; ++k) {
+        const double phi = 2 * kPi * k / 16;
+        const Eigen::Vector3d cand = mid + rad * (std::cos(phi) * x + std::sin(phi) * z);
+        if (closing_contacts(r.surface, facets, a, b, cand, y, c0, c1)) {
+          met = true;
+          tip = cand;
+        }
+      }
+    if (!met) {
+      reject("closing line misses a patch");
+      continue;
+    }
+    g.world_from_tool = make_pose(rot, tip);
+    c0.centroid = a.centroid;
+    c0.patch_normal = a.normal;
+    c0.area = a.area;
+    c0.patch = pr.a;
+    c1.centroid = b.centroid;
+    c1.patch_normal = b.normal;
+    c1.area = b.area;
+    c1.patch = pr.b;
+    g.width = (c1.point - c0.point).dot(y);
+    // The pads reach back from the tips along -z: enough of each patch must lie under them.
+    bool overlap = true;
+    for (const Patch* pt : {&a, &b}) {
+      double zmin = 1e30, zmax = -1e30;
+      for (int f : pt->facets)
+        for (int k = 0; k < 3; ++k) {
+          const double zt = (r.surface.vertices[r.surface.triangles[f][k]] - tip).dot(z);
+          zmin = std::min(zmin, zt);
+          zmax = std::max(zmax, zt);
+        }
+      overlap = overlap && std::min(0.0, zmax) - std::max(-gripper.jaw_length, zmin) >= s.min_pad_overlap;
+    }
+    if (!overlap) {
+      reject("too little of a patch under the pads");
+      continue;
+    }
+    if (g.width > gripper.max_opening) {
+      reject("wider than the gripper opening");
+      continue;
+    }
+    if (g.width <= 0) {
+      reject("contacts out of order along the closing axis");
+      continue;
+    }
+    // Step 4 of our checks: force closure on the actual contacts.
+    g.force_closure = two_contact_force_closure(c0.point, c0.normal, c1.point, c1.normal, s.friction);
+    if (!g.force_closure) {
+      reject("no force closure");
+      continue;
+    }
+    const std::string blocked = check_approach(model, g.world_from_tool, gripper, s);
+    if (!blocked.empty()) {
+      reject(blocked);
+      continue;
+    }
+    // Robustness: the object moved by a random rigid error; the jaws close along the same line.
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int held = 0;
+    for (int t = 0; t < s.robustness_trials; ++t) {
+      Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+      if (axis.norm() < 1e-9) axis = Eigen::Vector3d::UnitZ();
+      const double angle = u(rng) * s.perturb_deg * kPi / 180.0;
+      Eigen::Vector3d shift(u(rng), u(rng), u(rng));
+      if (shift.norm() > 1) shift.normalize();
+      // The closing line in the perturbed object's frame: object_from_world of the perturbation.
+      const Eigen::Matrix3d rp = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+      const Pose perturbed = make_pose(rp, s.perturb_mm * shift);
+      const Pose inv = rigid_inverse(perturbed);
+      Contact p0, p1;
+      if (!closing_contacts(r.surface, facets, a, b, transform_point(inv, tip), rotate_vector(inv, y), p0, p1)) continue;
+      held += two_contact_force_closure(p0.point, p0.normal, p1.point, p1.normal, s.friction);
+    }
+    g.robustness = s.robustness_trials > 0 ? double(held) / s.robustness_trials : 0.0;
+    r.grasps.push_back(g);
+  }
+  if (r.grasps.empty()) {
+    // The most common rejection says why.
+    std::string why = "no candidate passed";
+    int most = 0;
+    for (const auto& [k, n] : r.rejected)
+      if (n > most) {
+        most = n;
+        why = k;
+      }
+    r.reason = "no grasp: every anti-parallel pair was rejected (most often: " + why + ")";
+  }
+  return r;
+}
+
+}  // namespace beamgrasp

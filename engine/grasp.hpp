@@ -1,0 +1,93 @@
+// III.B Planning a force-closure grasp for a parallel-jaw gripper: pairs of anti-parallel patches,
+// their common projected area (the paper's DGSP), the jaw pose, and the checks a robotics engineer
+// wants before closing on an object (opening, approach from above, collisions, force closure,
+// robustness to pose error).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/mesh.hpp"
+#include "engine/patches.hpp"
+#include "engine/pose.hpp"
+
+namespace beamgrasp {
+
+// The gripper, defaults like the paper's Robohand RPL-4 with its fingers (mm).
+struct Gripper {
+  double max_opening = 60.0;      // jaw gap fully open
+  double jaw_width = 20.0;        // pad extent along tool x
+  double jaw_length = 20.0;       // pad extent back from the tip, along -z
+  double finger_length = 45.0;    // finger extent back from the tip
+  double finger_thickness = 5.0;  // along the closing axis
+};
+
+struct PlanSettings {
+  PatchSettings patches;
+  double min_patch_area = 25.0;   // mm^2: smaller patches are dropped (III.B step 2)
+  double parallel_deg = 15.0;     // anti-parallel within this (step 6)
+  double min_common_area = 10.0;  // mm^2: a pair with less has no grip
+  double steepest_closing_deg = 75.0;  // closing axis at most this far from horizontal (approach from above)
+  double table_clearance = 1.0;   // mm the open fingers keep above the table
+  double min_pad_overlap = 3.0;   // mm of each patch under the pads along the approach
+  double approach_offset = 60.0;  // mm back along the approach for the approach waypoint
+  double lift_height = 50.0;      // mm up for the lift waypoint
+  double friction = 0.5;          // Coulomb coefficient for force closure
+  int robustness_trials = 200;    // seeded random pose perturbations
+  double perturb_mm = 2.0, perturb_deg = 2.0;
+  unsigned seed = 1;
+  int top_k = 1;                  // accepted grasps to return, best first
+};
+
+struct Contact {
+  Eigen::Vector3d point;          // where the closing line meets the patch, world mm
+  Eigen::Vector3d normal;         // outward surface normal there (the facet's)
+  Eigen::Vector3d centroid;       // the patch's centroid
+  Eigen::Vector3d patch_normal;   // the patch's area-weighted normal
+  double area = 0;                // the patch's area, mm^2
+  int patch = -1;
+};
+
+struct Grasp {
+  Pose world_from_tool = Pose::Identity();  // origin at the jaw tip centre, z approach, y closing
+  double width = 0;               // between the two contacts along y, mm
+  Contact contacts[2];
+  double common_area = 0;         // mm^2
+  bool force_closure = false;
+  double robustness = 0;          // fraction of perturbed poses still in force closure
+};
+
+struct PlanResult {
+  TriangleMesh surface;           // the smoothed model surface the patches live on
+  std::vector<int> labels;        // (nt) patch of each facet
+  std::vector<Patch> patches;
+  std::vector<Grasp> grasps;      // accepted, best first (at most top_k)
+  int pairs = 0;                  // anti-parallel candidate pairs examined
+  std::map<std::string, int> rejected;  // count by reason
+  std::string reason;             // why nothing was found (empty when found)
+};
+
+// Plans on the model's closed surface mesh (world mm). Never throws for "no grasp": see reason.
+PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& settings);
+
+// Force closure of two soft-finger contacts (Nguyen): the line between the contacts lies inside
+// both friction cones (half-angle atan(mu)) about the inward normals.
+bool two_contact_force_closure(const Eigen::Vector3d& p0, const Eigen::Vector3d& n0, const Eigen::Vector3d& p1,
+                               const Eigen::Vector3d& n1, double mu);
+
+// The approach, grasp and lift poses and their jaw openings (grasp-format.md).
+struct Waypoint {
+  std::string name;
+  Pose world_from_tool;
+  double opening;
+};
+std::vector<Waypoint> grasp_waypoints(const Grasp& g, const Gripper& gripper, const PlanSettings& s);
+
+// The two open fingers as boxes in the tool frame: centre and half extents.
+struct Box {
+  Eigen::Vector3d centre, half;
+};
+std::vector<Box> finger_boxes(const Gripper& gripper, double opening);
+
+}  // namespace beamgrasp

@@ -1,0 +1,62 @@
+#include "engine/grasp_eval.hpp"
+
+#include <algorithm>
+
+#include "engine/raycast.hpp"
+
+namespace beamgrasp {
+
+GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, const TriangleMesh& truth,
+                                     double friction) {
+  RayScene scene;
+  scene.add_mesh(truth, 1);
+  scene.commit();
+  GraspTruthCheck c;
+  const Pose& T = g.world_from_tool;
+  const Eigen::Vector3d y = rotate_vector(T, Eigen::Vector3d::UnitY());
+  const double half = gripper.max_opening / 2;
+  // Each jaw closes from fully open until its pad first meets the object: rays from a grid on the
+  // pad's face, the nearest hit wins.
+  // Each jaw closes from fully open until some point of its pad first meets the object.
+  double travel[2];
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? -1.0 : 1.0;  // jaw 0 sits at -y and closes along +y
+    const Eigen::Vector3d dir = -sign * y;
+    travel[side] = 1e30;
+    for (int i = 0; i <= 6; ++i)
+      for (int k = 0; k <= 6; ++k) {
+        const Eigen::Vector3d pad(-gripper.jaw_width / 2 + gripper.jaw_width * i / 6.0, sign * half,
+                                  -gripper.jaw_length * k / 6.0);
+        const RayHit h = scene.intersect(transform_point(T, pad), dir, 0.0, gripper.max_opening);
+        if (h.hit) travel[side] = std::min(travel[side], h.t);
+      }
+  }
+  c.both_touch = travel[0] < 1e29 && travel[1] < 1e29;
+  if (c.both_touch) {
+    // The jaws stop where they first touch: the true width is what is left of the opening.
+    c.true_width = gripper.max_opening - travel[0] - travel[1];
+    c.within_opening = c.true_width > 0 && c.true_width <= gripper.max_opening;
+    // Force closure on the closing line through the pads' middle column: the first height, from
+    // the tip back, where both jaws' rays meet the object (the pads squeeze there).
+    for (int k = 0; k <= 8 && !c.force_closure; ++k) {
+      const Eigen::Vector3d mid = transform_point(T, Eigen::Vector3d(0, 0, -gripper.jaw_length * k / 8.0));
+      const RayHit h0 = scene.intersect(mid - half * y, y, 0.0, gripper.max_opening);
+      const RayHit h1 = scene.intersect(mid + half * y, -y, 0.0, gripper.max_opening);
+      if (!h0.hit || !h1.hit) continue;
+      c.force_closure = two_contact_force_closure(mid - half * y + h0.t * y, h0.normal, mid + half * y - h1.t * y,
+                                                  h1.normal, friction);
+      break;
+    }
+  }
+  c.clears_table = true;
+  for (const Box& b : finger_boxes(gripper, gripper.max_opening))
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d corner = b.centre + Eigen::Vector3d(k & 1 ? b.half.x() : -b.half.x(),
+                                                                k & 2 ? b.half.y() : -b.half.y(),
+                                                                k & 4 ? b.half.z() : -b.half.z());
+      if (transform_point(T, corner).z() < 0) c.clears_table = false;
+    }
+  return c;
+}
+
+}  // namespace beamgrasp

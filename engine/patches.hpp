@@ -1,0 +1,43 @@
+// III.A Potential grasping surfaces: facets of the model's surface grouped into nearly flat patches.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/mesh.hpp"
+
+namespace beamgrasp {
+
+struct PatchSettings {
+  double flatness_deg = 12.0;   // a facet joins when its normal is within this of the seed's
+  double distance_tol = 2.0;    // mm: and its plane within this of the seed's plane
+  bool connected = true;        // grow across neighbouring facets only (false: the paper's grouping)
+  int smoothing_iterations = 10; // Taubin smoothing of the beam-grid surface before grouping
+};
+
+struct Facets {
+  std::vector<Eigen::Vector3d> normal;    // (nt), unit, outward
+  std::vector<double> offset;             // (nt), mm: n . p of the facet's plane
+  std::vector<double> area;               // (nt), mm^2
+  std::vector<Eigen::Vector3d> centroid;  // (nt), mm
+};
+
+struct Patch {
+  std::vector<int> facets;      // triangle indices into the surface mesh
+  double area = 0;              // mm^2
+  Eigen::Vector3d normal{0, 0, 0};    // area-weighted mean of the facets' normals, unit
+  Eigen::Vector3d centroid{0, 0, 0};  // area-weighted, mm
+};
+
+// Taubin (lambda | mu) smoothing: removes the beam grid's staircase without shrinking the surface.
+TriangleMesh smooth_surface(const TriangleMesh& mesh, int iterations);
+
+Facets facet_geometry(const TriangleMesh& mesh);
+
+// Labels (nt) of the patches; returns the number of patches.
+int group_facets(const TriangleMesh& mesh, const Facets& facets, const PatchSettings& s, std::vector<int>& labels);
+
+std::vector<Patch> make_patches(const Facets& facets, const std::vector<int>& labels, int count);
+
+}  // namespace beamgrasp

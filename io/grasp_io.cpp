@@ -1,0 +1,87 @@
+#include "io/grasp_io.hpp"
+
+#include <fstream>
+
+#include "engine/errors.hpp"
+#include "io/json_fields.hpp"
+
+namespace beamgrasp::io {
+
+namespace {
+
+json contact_json(const Contact& c) {
+  return {{"centroid", vector_json(c.centroid)}, {"normal", vector_json(c.patch_normal)}, {"area", c.area},
+          {"point", vector_json(c.point)},      {"point_normal", vector_json(c.normal)}};
+}
+
+json grasp_json(const Grasp& g) {
+  return {{"world_from_tool", pose_json(g.world_from_tool)},
+          {"width", g.width},
+          {"contacts", {contact_json(g.contacts[0]), contact_json(g.contacts[1])}},
+          {"common_projected_area", g.common_area},
+          // force_closure: two soft-finger contacts (Nguyen) at `point` with `point_normal`, engine/grasp.cpp;
+          // robustness: fraction of seeded pose perturbations still in force closure.
+          {"quality", {{"force_closure", g.force_closure}, {"robustness", g.robustness}}}};
+}
+
+}  // namespace
+
+void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& in) {
+  const PlanResult& p = *in.plan;
+  const Gripper& gr = in.gripper;
+  json j;
+  j["format"] = "grasp/1";
+  j["found"] = !p.grasps.empty();
+  if (p.grasps.empty()) j["reason"] = p.reason;
+  j["gripper"] = {{"max_opening", gr.max_opening}, {"jaw_width", gr.jaw_width}, {"jaw_length", gr.jaw_length},
+                  {"finger_length", gr.finger_length}, {"finger_thickness", gr.finger_thickness}};
+  if (!p.grasps.empty()) {
+    j["grasp"] = grasp_json(p.grasps.front());
+    json wps = json::array();
+    for (const Waypoint& w : grasp_waypoints(p.grasps.front(), gr, in.settings)) {
+      json wj = {{"name", w.name}, {"world_from_tool", pose_json(w.world_from_tool)}, {"opening", w.opening}};
+      if (in.robot_from_world) wj["robot_from_tool"] = pose_json(*in.robot_from_world * w.world_from_tool);
+      wps.push_back(wj);
+    }
+    j["waypoints"] = wps;
+    json ranked = json::array();
+    for (const Grasp& g : p.grasps) ranked.push_back(grasp_json(g));
+    j["ranked"] = ranked;
+  }
+  json rejected = json::object();
+  for (const auto& [reason, n] : p.rejected) rejected[reason] = n;
+  j["candidates"] = {{"pairs", p.pairs}, {"accepted", p.grasps.size()}, {"rejected", rejected},
+                     {"patches", p.patches.size()}};
+  if (in.robot_from_world) j["robot_from_world"] = pose_json(*in.robot_from_world);
+  json t = json::object();
+  for (const auto& [k, v] : in.timings_ms) t[k] = v;
+  j["timings_ms"] = t;
+  write_text_atomically(file.string(), j.dump(2) + "\n");
+}
+
+Gripper read_gripper(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "cannot open gripper file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw InputError(file.string(), "expected a JSON object");
+  Gripper g;
+  auto field = [&](const char* key, double& value) {
+    if (!j.contains(key)) return;
+    value = number(j[key], file.string() + ": " + key);
+    if (!(value > 0)) throw InputError(file.string() + ": " + key, "must be positive");
+  };
+  field("max_opening", g.max_opening);
+  field("jaw_width", g.jaw_width);
+  field("jaw_length", g.jaw_length);
+  field("finger_length", g.finger_length);
+  field("finger_thickness", g.finger_thickness);
+  if (g.jaw_length > g.finger_length) throw InputError(file.string() + ": jaw_length", "longer than the finger");
+  return g;
+}
+
+}  // namespace beamgrasp::io

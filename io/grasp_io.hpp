@@ -1,0 +1,29 @@
+// grasp.json exactly as shared/spec/grasp-format.md says, and the gripper file.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "engine/grasp.hpp"
+
+namespace beamgrasp::io {
+
+struct GraspFileInputs {
+  const PlanResult* plan = nullptr;
+  Gripper gripper;
+  PlanSettings settings;
+  std::optional<Pose> robot_from_world;
+  std::map<std::string, double> timings_ms;  // silhouettes, carve, laser, combine, plan
+};
+
+// Writes atomically. found is plan->grasps non-empty; the best grasp is `grasp`, all of them
+// (best first) are under `ranked`, rejections by reason under `candidates`.
+void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& in);
+
+// A gripper file: JSON with any of max_opening, jaw_width, jaw_length, finger_length,
+// finger_thickness (mm); the rest keep their defaults. Throws InputError naming the file and key.
+Gripper read_gripper(const std::filesystem::path& file);
+
+}  // namespace beamgrasp::io

@@ -1,0 +1,200 @@
+// Grasp planning (III): known solids give the expected pairs; the checks can fail; the bundled
+// captures' grasps hold on the true objects; grasp.json follows the spec.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/grasp.hpp"
+#include "engine/grasp_eval.hpp"
+#include "engine/model_pipeline.hpp"
+#include "engine/raycast.hpp"
+#include "io/capture_io.hpp"
+#include "io/grasp_io.hpp"
+#include "io/mesh_io.hpp"
+#include "kernels/facet_group.hpp"
+#include "robot/sim/objects.hpp"
+
+using namespace beamgrasp;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Exact meshes need no smoothing (it is for the beam grid's staircase).
+PlanSettings exact_mesh_settings() {
+  PlanSettings s;
+  s.patches.smoothing_iterations = 0;
+  return s;
+}
+
+TriangleMesh rotated(const TriangleMesh& m, double deg, const Eigen::Vector3d& axis) {
+  const Eigen::Matrix3d r(Eigen::AngleAxisd(deg * kPi / 180, axis.normalized()));
+  TriangleMesh out = transformed(m, make_pose(r, Eigen::Vector3d::Zero()));
+  Eigen::Vector3d lo, hi;
+  mesh_bounds(out, lo, hi);
+  return transformed(out, make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -lo.z())));
+}
+
+}  // namespace
+
+TEST(Grasp, BoxGivesItsLargestOppositeFacesCentred) {
+  const PlanResult r = plan_grasp(sim::make_box(50, 30, 20), Gripper{}, exact_mesh_settings());
+  ASSERT_FALSE(r.grasps.empty()) << r.reason;
+  const Grasp& g = r.grasps.front();
+  EXPECT_NEAR(g.width, 30.0, 1e-6);  // the 50 x 20 faces, 30 apart
+  EXPECT_NEAR(g.common_area, 1000.0, 1e-6);
+  EXPECT_LT((g.world_from_tool.topRightCorner<3, 1>() - Eigen::Vector3d(0, 0, 10)).norm(), 1e-6);
+  EXPECT_NEAR(std::abs(g.world_from_tool(1, 1)), 1.0, 1e-9);  // closing along world y
+  EXPECT_NEAR(g.world_from_tool(2, 2), -1.0, 1e-9);          // approach straight down
+  EXPECT_TRUE(g.force_closure);
+  EXPECT_DOUBLE_EQ(g.robustness, 1.0);
+}
+
+TEST(Grasp, HexagonalPrismGivesTwoOppositeFlats) {
+  const PlanResult r = plan_grasp(sim::make_hex_prism(30, 16), Gripper{}, exact_mesh_settings());
+  ASSERT_FALSE(r.grasps.empty()) << r.reason;
+  const Grasp& g = r.grasps.front();
+  EXPECT_NEAR(g.width, 30.0, 1e-6);
+  EXPECT_NEAR(g.contacts[0].patch_normal.dot(g.contacts[1].patch_normal), -1.0, 1e-9);
+  EXPECT_NEAR(g.contacts[0].patch_normal.z(), 0.0, 1e-9);
+}
+
+TEST(Grasp, TiltedBoxGivesJawsParallelToItsTiltedFaces) {
+  const TriangleMesh box = rotated(sim::make_box(50, 30, 20), 20.0, Eigen::Vector3d::UnitX());
+  const PlanResult r = plan_grasp(box, Gripper{}, exact_mesh_settings());
+  ASSERT_FALSE(r.grasps.empty()) << r.reason;
+  const Grasp& g = r.grasps.front();
+  const Eigen::Vector3d y = g.world_from_tool.block<3, 1>(0, 1);
+  const Eigen::Vector3d face = Eigen::AngleAxisd(20 * kPi / 180, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitY();
+  EXPECT_GT(std::abs(y.dot(face)), std::cos(0.5 * kPi / 180));
+  EXPECT_NEAR(g.width, 30.0, 1e-6);
+}
+
+TEST(Grasp, WiderThanTheOpeningEverywhereIsNotFound) {
+  const PlanResult r = plan_grasp(sim::make_box(80, 70, 20), Gripper{}, exact_mesh_settings());
+  EXPECT_TRUE(r.grasps.empty());
+  EXPECT_NE(r.reason.find("wider than the gripper opening"), std::string::npos) << r.reason;
+  EXPECT_GT(r.rejected.at("wider than the gripper opening"), 0);
+}
+
+TEST(Grasp, ThinPlateLyingFlatIsNotGraspedThroughTheTable) {
+  const PlanResult r = plan_grasp(sim::make_box(40, 30, 3), Gripper{}, exact_mesh_settings());
+  for (const Grasp& g : r.grasps)
+    for (const Box& b : finger_boxes(Gripper{}, Gripper{}.max_opening))
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::Vector3d c = b.centre + Eigen::Vector3d(k & 1 ? b.half.x() : -b.half.x(),
+                                                             k & 2 ? b.half.y() : -b.half.y(),
+                                                             k & 4 ? b.half.z() : -b.half.z());
+        EXPECT_GE(transform_point(g.world_from_tool, c).z(), 0.0);
+      }
+  EXPECT_TRUE(r.grasps.empty()) << "a 3 mm plate leaves too little under the pads";
+}
+
+TEST(Grasp, ConnectivityNeverJoinsSeparateCoplanarFaces) {
+  // Two boxes side by side with a gap: their tops are coplanar but separate.
+  TriangleMesh two = sim::make_box(20, 20, 10);
+  append_mesh(two, transformed(sim::make_box(20, 20, 10), make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(35, 0, 0))));
+  const Facets f = facet_geometry(two);
+  PatchSettings connected, paper;
+  paper.connected = false;
+  std::vector<int> lc, lp;
+  const int nc = group_facets(two, f, connected, lc), np = group_facets(two, f, paper, lp);
+  EXPECT_EQ(nc, 12);  // six faces per box
+  EXPECT_EQ(np, 8);   // the paper's grouping joins the coplanar tops, bottoms and +-y faces
+  // Every connected-mode patch lies within one box.
+  for (int p = 0; p < nc; ++p) {
+    int left = 0, right = 0;
+    for (size_t t = 0; t < lc.size(); ++t)
+      if (lc[t] == p) (f.centroid[t].x() < 17.5 ? left : right)++;
+    EXPECT_TRUE(left == 0 || right == 0) << "patch " << p;
+  }
+}
+
+TEST(Grasp, ForceClosureCanFail) {
+  const Eigen::Vector3d p0(0, -10, 0), p1(0, 10, 0);
+  EXPECT_TRUE(two_contact_force_closure(p0, {0, -1, 0}, p1, {0, 1, 0}, 0.5));
+  // Normals 40 degrees off the contact line: outside a mu = 0.5 cone (26.6 degrees).
+  const Eigen::Vector3d n0 = Eigen::AngleAxisd(40 * kPi / 180, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, -1, 0);
+  EXPECT_FALSE(two_contact_force_closure(p0, n0, p1, {0, 1, 0}, 0.5));
+  EXPECT_TRUE(two_contact_force_closure(p0, n0, p1, {0, 1, 0}, 1.0));
+}
+
+TEST(FacetGroupRef, PaperGroupingOfABox) {
+  const TriangleMesh box = sim::make_box(10, 20, 30);
+  const Facets f = facet_geometry(box);
+  std::vector<double> normals;
+  for (const auto& n : f.normal) normals.insert(normals.end(), {n.x(), n.y(), n.z()});
+  std::vector<int> labels(f.normal.size());
+  EXPECT_EQ(kernels::group_facets_ref(normals.data(), f.offset.data(), int(labels.size()), std::cos(0.1), 1.0,
+                                      labels.data()),
+            6);
+  for (size_t i = 0; i < labels.size(); i += 2) EXPECT_EQ(labels[i], labels[i + 1]);
+}
+
+class BundledGrasp : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BundledGrasp, PlannedGraspHoldsTheTrueObject) {
+  const auto dir = std::filesystem::path(BEAMGRASP_SOURCE_DIR) / "datasets" / GetParam();
+  const Capture c = io::read_capture(dir);
+  const ModelResult m = build_model(c, {});
+  const PlanSettings s;
+  const PlanResult r = plan_grasp(m.mesh, Gripper{}, s);
+  ASSERT_FALSE(r.grasps.empty()) << r.reason;
+  const TriangleMesh truth = transformed(io::read_mesh(dir / c.truth->mesh_file), c.truth->world_from_object);
+  const GraspTruthCheck t = check_grasp_on_truth(r.grasps.front(), Gripper{}, truth, s.friction);
+  EXPECT_TRUE(t.both_touch);
+  EXPECT_TRUE(t.force_closure);
+  EXPECT_TRUE(t.within_opening) << t.true_width;
+  EXPECT_TRUE(t.clears_table);
+  // The chosen pair's patches are each one connected piece of the surface (connectivity mode).
+  EXPECT_TRUE(s.patches.connected);
+}
+
+INSTANTIATE_TEST_SUITE_P(Datasets, BundledGrasp,
+                         ::testing::Values("hexnut-flat", "hexnut-tilted", "bracket-flat", "bracket-tilted"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (auto& ch : n) if (ch == '-') ch = '_';
+                           return n;
+                         });
+
+TEST(GraspFile, FollowsTheSpecFoundAndNotFound) {
+  const auto dir = std::filesystem::temp_directory_path() / ("beamgrasp-grasp-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  io::GraspFileInputs in;
+  const PlanResult found = plan_grasp(sim::make_box(50, 30, 20), Gripper{}, exact_mesh_settings());
+  in.plan = &found;
+  in.settings = exact_mesh_settings();
+  in.robot_from_world = make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(400, 0, 0));
+  in.timings_ms = {{"silhouettes", 1}, {"carve", 2}, {"laser", 3}, {"combine", 4}, {"plan", 5}};
+  io::write_grasp_file(dir / "grasp.json", in);
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(dir / "grasp.json"));
+  EXPECT_EQ(j["format"], "grasp/1");
+  EXPECT_EQ(j["found"], true);
+  EXPECT_EQ(j["gripper"]["max_opening"], 60.0);
+  EXPECT_EQ(j["grasp"]["world_from_tool"].size(), 16u);
+  EXPECT_EQ(j["grasp"]["contacts"].size(), 2u);
+  EXPECT_TRUE(j["grasp"]["quality"]["force_closure"].get<bool>());
+  ASSERT_EQ(j["waypoints"].size(), 3u);
+  EXPECT_EQ(j["waypoints"][0]["name"], "approach");
+  EXPECT_EQ(j["waypoints"][2]["name"], "lift");
+  EXPECT_NEAR(j["waypoints"][2]["opening"].get<double>(), 30.0, 1e-6);
+  EXPECT_NEAR(j["waypoints"][2]["world_from_tool"][11].get<double>(), 10.0 + 50.0, 1e-6);
+  EXPECT_NEAR(j["waypoints"][0]["world_from_tool"][11].get<double>(), 10.0 + 60.0, 1e-6);  // backed off up
+  EXPECT_EQ(j["robot_from_world"].size(), 16u);
+  for (const char* k : {"silhouettes", "carve", "laser", "combine", "plan"}) EXPECT_TRUE(j["timings_ms"].contains(k));
+
+  const PlanResult none = plan_grasp(sim::make_box(80, 70, 20), Gripper{}, exact_mesh_settings());
+  in.plan = &none;
+  io::write_grasp_file(dir / "grasp.json", in);
+  j = nlohmann::json::parse(std::ifstream(dir / "grasp.json"));
+  EXPECT_EQ(j["found"], false);
+  EXPECT_FALSE(j["reason"].get<std::string>().empty());
+  EXPECT_FALSE(j.contains("grasp"));
+  EXPECT_FALSE(j.contains("waypoints"));
+  std::filesystem::remove_all(dir);
+}
