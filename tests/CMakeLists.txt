@@ -26,3 +26,6 @@ add_test(NAME capture_cli_from_mesh_file
 add_test(NAME model_cli_on_a_bundled_capture
          COMMAND ${CMAKE_COMMAND} -DBEAMGRASP=$<TARGET_FILE:beamgrasp> -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli-model -P ${PROJECT_SOURCE_DIR}/tests/app/model_cli_test.cmake)
+add_test(NAME plan_cli_on_a_bundled_capture
+         COMMAND ${CMAKE_COMMAND} -DBEAMGRASP=$<TARGET_FILE:beamgrasp> -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli-plan -P ${PROJECT_SOURCE_DIR}/tests/app/plan_cli_test.cmake)

@@ -1,0 +1,38 @@
+# beamgrasp plan: a grasp on a bundled capture that passes the truth check, grasp.json and grasp.png
+# written; a gripper too small for the nut gives found: false and exit 3; a bad gripper file exits 1.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+execute_process(COMMAND ${BEAMGRASP} plan ${SOURCE}/datasets/hexnut-flat --out ${WORK}/ok --eval --render --top 3
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "on truth: PASS")
+  message(FATAL_ERROR "plan failed: ${rc} ${out}")
+endif()
+foreach(f model.ply surface_points.ply model.json grasp.json grasp.png)
+  if(NOT EXISTS ${WORK}/ok/${f})
+    message(FATAL_ERROR "missing ${f}")
+  endif()
+endforeach()
+file(READ ${WORK}/ok/grasp.json j)
+string(JSON found GET "${j}" found)
+string(JSON n LENGTH "${j}" waypoints)
+if(NOT found OR NOT n EQUAL 3)
+  message(FATAL_ERROR "grasp.json: found ${found}, ${n} waypoints")
+endif()
+
+file(WRITE ${WORK}/small.json "{\"max_opening\": 20}")
+execute_process(COMMAND ${BEAMGRASP} plan ${SOURCE}/datasets/hexnut-flat --out ${WORK}/small --gripper ${WORK}/small.json
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+file(READ ${WORK}/small/grasp.json j)
+string(JSON found GET "${j}" found)
+string(JSON reason GET "${j}" reason)
+string(JSON wide GET "${j}" candidates rejected "wider than the gripper opening")
+if(NOT rc EQUAL 3 OR found OR reason STREQUAL "" OR wide LESS 1)
+  message(FATAL_ERROR "a 20 mm gripper on the 30 mm nut: rc ${rc}, found ${found}, reason ${reason}, wide ${wide}")
+endif()
+
+file(WRITE ${WORK}/bad.json "{\"jaw_width\": -3}")
+execute_process(COMMAND ${BEAMGRASP} plan ${SOURCE}/datasets/hexnut-flat --out ${WORK}/bad --gripper ${WORK}/bad.json
+                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "jaw_width")
+  message(FATAL_ERROR "a bad gripper file should exit 1 naming the key: ${rc} ${err}")
+endif()
