@@ -6,6 +6,7 @@
 
 #include "app/commands.hpp"
 #include "engine/errors.hpp"
+#include "kernels/dispatch.hpp"
 
 int main(int argc, char** argv) {
   using namespace beamgrasp::app;
@@ -15,7 +16,16 @@ int main(int argc, char** argv) {
       "3 the pipeline could not go on (e.g. no grasp found), 4 internal error.");
   app.require_subcommand(1);
   bool verbose = false;
-  app.add_flag("-v,--verbose", verbose, "Log debug messages");
+  app.add_flag("-v,--verbose", verbose, "Log debug messages (the active kernel variant among them)");
+  app.add_flag_callback("--kernels", [] {
+    const beamgrasp::kernels::KernelSet* sets;
+    const int n = beamgrasp::kernels::supported_kernel_sets(&sets);
+    std::cout << "active: " << beamgrasp::kernels::active_kernels().name << " " << beamgrasp::kernels::active_kernels_note()
+              << "\nsupported:";
+    for (int i = 0; i < n; ++i) std::cout << " " << sets[i].name;
+    std::cout << "\n";
+    throw CLI::Success();
+  }, "Print the active and supported kernel variants (BEAMGRASP_KERNELS forces one) and exit");
   std::map<CLI::App*, std::function<int()>> runners;
   auto reg = [&](std::function<int()> run) { runners[app.get_subcommands({}).back()] = std::move(run); };
   reg(add_capture_command(app));
@@ -28,6 +38,7 @@ int main(int argc, char** argv) {
     return code == 0 ? kOk : kUsage;
   }
   spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+  spdlog::debug("kernels: {} {}", beamgrasp::kernels::active_kernels().name, beamgrasp::kernels::active_kernels_note());
   try {
     for (auto& [sub, run] : runners)
       if (sub->parsed()) return run();

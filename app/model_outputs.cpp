@@ -5,6 +5,7 @@
 #include "engine/model_mesh.hpp"
 #include "io/json_fields.hpp"
 #include "io/mesh_io.hpp"
+#include "kernels/dispatch.hpp"
 
 namespace beamgrasp::app {
 
@@ -28,6 +29,7 @@ nlohmann::json write_model_outputs(const std::filesystem::path& out, const std::
   j["timings_ms"] = {{"silhouettes", r.ms.silhouettes}, {"carve", r.ms.carve}, {"laser", r.ms.laser},
                      {"combine", r.ms.combine}, {"mesh", r.ms.mesh}};
   j["warnings"] = r.warnings;
+  j["kernels"] = kernels::active_kernels().name;
   if (eval) {
     const TriangleMesh truth = load_truth(capture_dir, capture);
     const ModelAccuracy sil = evaluate_model(r.beams, r.silhouette_only, extract_model_mesh(r.beams, r.silhouette_only), truth);

@@ -94,8 +94,8 @@ void carve_view(const BeamModel& m, const kernels::SilhouetteView& view_in, cons
       if (d.count[b] == 0) continue;
       int n = 0;
       const kernels::BeamLine line = m.line(b);
-      const int st = kernels::carve_beam_ref(view, line, d.of(b), d.count[b], s.refine_tol, s.single_interval ? 1 : 0,
-                                             out, BeamData::kMaxIntervals, &n);
+      const int st = kernels::carve_beam_with(s.kernels->lattice_test, view, line, d.of(b), d.count[b], s.refine_tol,
+                                              s.single_interval ? 1 : 0, out, BeamData::kMaxIntervals, &n);
       if (st != kernels::kCarveOk) {
         ++overflow;  // too many pieces to hold: leave this beam uncarved by this view (keep material)
         continue;

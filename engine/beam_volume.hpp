@@ -10,6 +10,7 @@
 
 #include "engine/capture.hpp"
 #include "kernels/carve.hpp"
+#include "kernels/dispatch.hpp"
 
 namespace beamgrasp {
 
@@ -55,6 +56,8 @@ struct CarveSettings {
   double refine_tol = 0.02;     // mm, bisection bracket
   bool single_interval = false; // paper mode
   double min_depth = 1.0;       // mm in front of the camera
+  // The kernel variant: the run-time choice (BEAMGRASP_KERNELS forces one); all give identical beams.
+  const kernels::KernelSet* kernels = &kernels::active_kernels();
 };
 
 kernels::SilhouetteView silhouette_view(const CameraModel& cam, const Pose& camera_from_world,

@@ -1,9 +1,18 @@
-# Hot kernels: scalar references (the specification) and, later, xsimd variants.
-# Depends on nothing of ours.
+# Hot kernels: scalar references (the specification) and xsimd variants chosen at run time.
+# Depends on nothing of ours. The library builds for baseline x86-64; only the variant files get
+# ISA flags, and every kernel file keeps the reference's rounding (-ffp-contract=off).
 add_library(beamgrasp_kernels
   camera_project_ref.cpp
   carve_ref.cpp
   facet_group_ref.cpp
+  dispatch.cpp
+  carve_sse42.cpp
+  carve_avx2.cpp
+  carve_avx512.cpp
 )
 target_include_directories(beamgrasp_kernels PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(beamgrasp_kernels PRIVATE xsimd)
 target_compile_options(beamgrasp_kernels PRIVATE -ffp-contract=off)
+set_source_files_properties(carve_sse42.cpp PROPERTIES COMPILE_OPTIONS "-msse4.2")
+set_source_files_properties(carve_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(carve_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw")

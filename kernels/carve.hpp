@@ -56,6 +56,17 @@ bool point_inside_view_ref(const SilhouetteView& view, const BeamLine& beam, dou
 int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in,
                    double refine_tol, int single_interval, double* out, int max_out, int* n_out);
 
+// Evaluates the point test of step 2 at lattice points first .. first + count - 1 of the beam:
+// inside[k] = point_inside_view_ref(view, beam, lattice_origin + (first + k) * lattice_step).
+// SIMD variants must give exactly these flags (same arithmetic, same order, no contraction).
+using LatticeTest = void (*)(const SilhouetteView& view, const BeamLine& beam, long first, int count,
+                             unsigned char* inside);
+void lattice_test_ref(const SilhouetteView& view, const BeamLine& beam, long first, int count, unsigned char* inside);
+
+// carve_beam_ref with the lattice evaluated by `test` (a SIMD variant); identical results.
+int carve_beam_with(LatticeTest test, const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in,
+                    double refine_tol, int single_interval, double* out, int max_out, int* n_out);
+
 // Intersects two sorted disjoint interval lists; returns the count written to out (at most max_out)
 // or -1 when out would overflow.
 int intersect_intervals(const double* a, int na, const double* b, int nb, double* out, int max_out);

@@ -56,8 +56,18 @@ int intersect_intervals(const double* a, int na, const double* b, int nb, double
   return n;
 }
 
-int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in,
-                   double tol, int single_interval, double* out, int max_out, int* n_out) {
+void lattice_test_ref(const SilhouetteView& view, const BeamLine& beam, long first, int count, unsigned char* inside) {
+  for (int k = 0; k < count; ++k)
+    inside[k] = point_inside_view_ref(view, beam, beam.lattice_origin + static_cast<double>(first + k) * beam.lattice_step);
+}
+
+int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in, double tol,
+                   int single_interval, double* out, int max_out, int* n_out) {
+  return carve_beam_with(lattice_test_ref, view, beam, in, n_in, tol, single_interval, out, max_out, n_out);
+}
+
+int carve_beam_with(LatticeTest test, const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in,
+                    double tol, int single_interval, double* out, int max_out, int* n_out) {
   *n_out = 0;
   if (n_in == 0) return kCarveOk;
   // The view's own intervals over the span of the current ones, on the beam's lattice.
@@ -73,10 +83,20 @@ int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, const doubl
   double run_start = 0.0;
   double first_in = 0.0, last_in = 0.0;
   bool any_in = false;
+  // 2. The point tests, a chunk of lattice points at a time.
+  constexpr int kChunk = 256;
+  unsigned char flags[kChunk];
+  long chunk_first = i_lo;
+  int chunk_count = 0;
   for (long i = i_lo; i <= i_hi + 1; ++i) {
+    if (i <= i_hi && i >= chunk_first + chunk_count) {
+      chunk_first = i;
+      chunk_count = static_cast<int>(i_hi - i + 1 < kChunk ? i_hi - i + 1 : kChunk);
+      test(view, beam, chunk_first, chunk_count, flags);
+    }
     const double s = beam.lattice_origin + static_cast<double>(i) * step;
-    // 2. The point test; one lattice point beyond the span closes the last run.
-    const bool inside = i <= i_hi && point_inside_view_ref(view, beam, s);
+    // One lattice point beyond the span closes the last run.
+    const bool inside = i <= i_hi && flags[i - chunk_first] != 0;
     if (inside && !prev_in) {
       // 3. A run opens: refine against the outside neighbour.
       run_start = refine(view, beam, s, s - step, tol);

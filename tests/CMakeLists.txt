@@ -5,6 +5,7 @@ add_executable(beamgrasp_tests
   engine/model_test.cpp
   engine/grasp_test.cpp
   kernels/carve_test.cpp
+  kernels/carve_variants_test.cpp
   io/capture_io_test.cpp
   robot/sim_rig_test.cpp
 )

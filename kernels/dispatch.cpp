@@ -1,0 +1,68 @@
+#include "kernels/dispatch.hpp"
+
+#include <cstdlib>
+#include <cstring>
+
+#include <xsimd/config/xsimd_cpuid.hpp>
+
+namespace beamgrasp::kernels {
+
+void lattice_test_sse42(const SilhouetteView&, const BeamLine&, long, int, unsigned char*);
+void lattice_test_avx2(const SilhouetteView&, const BeamLine&, long, int, unsigned char*);
+void lattice_test_avx512(const SilhouetteView&, const BeamLine&, long, int, unsigned char*);
+
+namespace {
+
+struct Table {
+  KernelSet sets[4];
+  int count = 0;
+  Table() {
+    const auto cpu = xsimd::available_architectures();
+    if (cpu.avx512f && cpu.avx512cd && cpu.avx512dq && cpu.avx512bw) sets[count++] = {"avx512", lattice_test_avx512};
+    if (cpu.fma3_avx2) sets[count++] = {"avx2", lattice_test_avx2};
+    if (cpu.sse4_2) sets[count++] = {"sse4.2", lattice_test_sse42};
+    sets[count++] = {"reference", lattice_test_ref};
+  }
+};
+
+const Table& table() {
+  static const Table t;
+  return t;
+}
+
+const char* g_note = "";
+
+}  // namespace
+
+int supported_kernel_sets(const KernelSet** out) {
+  *out = table().sets;
+  return table().count;
+}
+
+const KernelSet* find_kernel_set(const char* name) {
+  for (int i = 0; i < table().count; ++i)
+    if (std::strcmp(table().sets[i].name, name) == 0) return &table().sets[i];
+  return nullptr;
+}
+
+const KernelSet& active_kernels() {
+  static const KernelSet* active = [] {
+    const char* forced = std::getenv("BEAMGRASP_KERNELS");
+    if (forced && *forced) {
+      if (const KernelSet* k = find_kernel_set(forced)) {
+        g_note = "forced by BEAMGRASP_KERNELS";
+        return k;
+      }
+      g_note = "BEAMGRASP_KERNELS names no variant this CPU supports; using the best";
+    }
+    return &table().sets[0];
+  }();
+  return *active;
+}
+
+const char* active_kernels_note() {
+  active_kernels();
+  return g_note;
+}
+
+}  // namespace beamgrasp::kernels
