@@ -194,6 +194,7 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
     if (int(r.grasps.size()) >= s.top_k) break;
     auto reject = [&](const std::string& why) {
       ++r.rejected[why];
+      r.rejections.push_back({pr.a, pr.b, pr.area, why});
       spdlog::debug("pair {}-{} (areas {:.0f}, {:.0f} mm^2, normals ({:.2f} {:.2f} {:.2f}) ({:.2f} {:.2f} {:.2f}), "
                     "common {:.1f} mm^2): {}",
                     pr.a, pr.b, r.patches[pr.a].area, r.patches[pr.b].area, r.patches[pr.a].normal.x(),

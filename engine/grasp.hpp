@@ -65,6 +65,12 @@ struct PlanResult {
   std::vector<Grasp> grasps;      // accepted, best first (at most top_k)
   int pairs = 0;                  // anti-parallel candidate pairs examined
   std::map<std::string, int> rejected;  // count by reason
+  struct Rejection {
+    int patch_a, patch_b;
+    double common_area;           // mm^2
+    std::string reason;
+  };
+  std::vector<Rejection> rejections;    // every rejected candidate, in the order examined
   std::string reason;             // why nothing was found (empty when found)
 };
 

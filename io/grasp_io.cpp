@@ -50,8 +50,11 @@ void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& 
   }
   json rejected = json::object();
   for (const auto& [reason, n] : p.rejected) rejected[reason] = n;
+  json each = json::array();
+  for (const auto& x : p.rejections)
+    each.push_back({{"patches", {x.patch_a, x.patch_b}}, {"common_projected_area", x.common_area}, {"reason", x.reason}});
   j["candidates"] = {{"pairs", p.pairs}, {"accepted", p.grasps.size()}, {"rejected", rejected},
-                     {"patches", p.patches.size()}};
+                     {"rejections", each}, {"patches", p.patches.size()}};
   if (in.robot_from_world) j["robot_from_world"] = pose_json(*in.robot_from_world);
   json t = json::object();
   for (const auto& [k, v] : in.timings_ms) t[k] = v;

@@ -79,6 +79,9 @@ TEST(Grasp, WiderThanTheOpeningEverywhereIsNotFound) {
   EXPECT_TRUE(r.grasps.empty());
   EXPECT_NE(r.reason.find("wider than the gripper opening"), std::string::npos) << r.reason;
   EXPECT_GT(r.rejected.at("wider than the gripper opening"), 0);
+  int listed = 0;
+  for (const auto& x : r.rejections) listed += x.reason == "wider than the gripper opening";
+  EXPECT_EQ(listed, r.rejected.at("wider than the gripper opening"));
 }
 
 TEST(Grasp, ThinPlateLyingFlatIsNotGraspedThroughTheTable) {

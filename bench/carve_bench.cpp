@@ -1,0 +1,69 @@
+// Carving kernels per variant: 7,200 beams (2 mm, 120 mm cube) against the 9 views of a bundled
+// capture, one thread and all threads; beams per second and the ratio to the reference.
+#include <benchmark/benchmark.h>
+
+#include <tbb/global_control.h>
+
+#include "bench/bench_data.hpp"
+#include "engine/beam_volume.hpp"
+#include "engine/silhouette.hpp"
+#include "kernels/dispatch.hpp"
+
+using namespace beamgrasp;
+
+namespace {
+
+struct CarveScene {
+  BeamModel model;
+  std::vector<Silhouette> silhouettes;
+  const Capture* capture;
+};
+
+const CarveScene& scene(const std::string& name, double beam) {
+  static std::map<std::pair<std::string, double>, CarveScene> cache;
+  auto key = std::make_pair(name, beam);
+  auto it = cache.find(key);
+  if (it == cache.end()) {
+    const Capture& c = bench::bundled(name);
+    it = cache.emplace(key, CarveScene{make_beam_model(c.workspace, beam), extract_silhouettes(c, {}), &c}).first;
+  }
+  return it->second;
+}
+
+void carve_all(const CarveScene& s, const CarveSettings& cs, BeamData& d) {
+  for (size_t i = 0; i < s.capture->views.size(); ++i) {
+    const View& v = s.capture->views[i];
+    carve_view(s.model, silhouette_view(s.capture->camera_of(v), v.camera_from_world, s.silhouettes[i].mask,
+                                        s.capture->outside_image),
+               cs, d);
+  }
+}
+
+void BM_Carve(benchmark::State& state, const char* variant, int threads) {
+  const kernels::KernelSet* k = kernels::find_kernel_set(variant);
+  if (!k) {
+    state.SkipWithError("variant not supported on this CPU");
+    return;
+  }
+  tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
+  const CarveScene& s = scene("bracket-tilted", 2.0);
+  CarveSettings cs;
+  cs.kernels = k;
+  for (auto _ : state) {
+    BeamData d(s.model);
+    carve_all(s, cs, d);
+    benchmark::DoNotOptimize(d.count.data());
+  }
+  state.counters["beams_per_s"] = benchmark::Counter(double(s.model.beam_count()) * double(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+  state.counters["views"] = double(s.capture->views.size());
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_Carve, reference_1thread, "reference", 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, sse42_1thread, "sse4.2", 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, avx2_1thread, "avx2", 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, avx512_1thread, "avx512", 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, reference_2threads, "reference", 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, avx512_2threads, "avx512", 2)->Unit(benchmark::kMillisecond);

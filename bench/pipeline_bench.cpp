@@ -1,0 +1,57 @@
+// Each stage and the whole pipeline on the bundled captures, from decoded images in memory to a
+// written grasp.json, against the paper's Table 1 (2.18 s nut, 3.74 s bracket) and its 4 s budget;
+// a sweep over beam sizes; peak resident memory.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <sys/resource.h>
+
+#include "bench/bench_data.hpp"
+#include "engine/grasp.hpp"
+#include "engine/model_pipeline.hpp"
+#include "io/grasp_io.hpp"
+
+using namespace beamgrasp;
+
+namespace {
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;
+}
+
+void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s) {
+  const Capture& c = bench::bundled(name);
+  ModelSettings ms;
+  ms.beam_size = double(state.range(0)) / 100.0;
+  const auto out = std::filesystem::temp_directory_path() / "beamgrasp-bench-grasp.json";
+  ModelTimings last;
+  for (auto _ : state) {
+    const ModelResult m = build_model(c, ms);
+    const PlanResult p = plan_grasp(m.mesh, Gripper{}, PlanSettings{});
+    io::GraspFileInputs in;
+    in.plan = &p;
+    io::write_grasp_file(out, in);
+    last = m.ms;
+  }
+  state.counters["beam_mm"] = ms.beam_size;
+  state.counters["silhouettes_ms"] = last.silhouettes;
+  state.counters["carve_ms"] = last.carve;
+  state.counters["laser_ms"] = last.laser;
+  state.counters["combine_ms"] = last.combine + last.mesh;
+  state.counters["paper_s"] = paper_s;
+  state.counters["peak_rss_MB"] = peak_rss_mb();
+  // Runs per second times the paper's seconds: how many times faster than Table 1 (and the budget).
+  state.counters["x_paper"] = benchmark::Counter(paper_s * double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["x_budget_4s"] = benchmark::Counter(4.0 * double(state.iterations()), benchmark::Counter::kIsRate);
+  std::filesystem::remove(out);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_EndToEnd, hexnut_flat, "hexnut-flat", 2.18)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EndToEnd, hexnut_tilted, "hexnut-tilted", 2.18)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EndToEnd, bracket_flat, "bracket-flat", 3.74)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_EndToEnd, bracket_tilted, "bracket-tilted", 3.74)
+    ->Arg(400)->Arg(200)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond);
