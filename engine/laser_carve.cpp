@@ -45,6 +45,62 @@ LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& 
     }
   for (auto& fr : ev.frames)
     std::sort(fr.profile.begin(), fr.profile.end(), [](const auto& a, const auto& b) { return a.x() < b.x(); });
+  // Culling grid over x and z: every segment from a camera centre (or the light's origin) to a lit
+  // point marks the cells it passes through.
+  double xmin = 1e30, xmax = -1e30, zmax = -1e30;
+  for (const auto* points : {&lit.surface, &lit.table})
+    for (const LaserPoint& p : *points) {
+      const LaserEvidence::Frame& fr = ev.frames[size_t(p.frame)];
+      for (const Eigen::Vector3d& q : {p.world, fr.centre, fr.has_light ? fr.light_origin : p.world}) {
+        xmin = std::min(xmin, q.x());
+        xmax = std::max(xmax, q.x());
+        zmax = std::max(zmax, q.z());
+      }
+    }
+  if (xmin > xmax) return ev;
+  ev.x0 = xmin - 2.0;
+  ev.nx = int(std::ceil((xmax + 2.0 - ev.x0) / ev.cell_mm)) + 1;
+  // Points above the workspace are never tested: the grid stops at its top.
+  zmax = std::min(zmax, capture.workspace.max.z());
+  ev.nz = int(std::ceil((zmax + 2.0 - ev.z0) / ev.cell_mm)) + 1;
+  ev.cell_frames.assign(size_t(ev.nx) * ev.nz, {});
+  // Per frame and band, the x range its segments span (min / max only: cheap, and a superset).
+  std::vector<Eigen::Vector2d> range(ev.frames.size() * size_t(ev.nz), Eigen::Vector2d(1e30, -1e30));
+  auto span = [&](int f, const Eigen::Vector3d& a, const Eigen::Vector3d& c) {
+    const double zlo = std::max(std::min(a.z(), c.z()), ev.z0);
+    const double zhi = std::min(std::max(a.z(), c.z()), ev.z0 + ev.nz * ev.cell_mm);
+    if (zlo > zhi) return;
+    const double dz = c.z() - a.z();
+    auto x_at = [&](double z) { return std::abs(dz) < 1e-9 ? a.x() : a.x() + std::clamp((z - a.z()) / dz, 0.0, 1.0) * (c.x() - a.x()); };
+    for (int iz = int(std::floor((zlo - ev.z0) / ev.cell_mm)); iz < ev.nz; ++iz) {
+      const double blo = ev.z0 + iz * ev.cell_mm, bhi = blo + ev.cell_mm;
+      if (blo > zhi) break;
+      double x0 = x_at(std::max(blo, zlo)), x1 = x_at(std::min(bhi, zhi));
+      if (std::abs(dz) < 1e-9) {
+        x0 = std::min(a.x(), c.x());
+        x1 = std::max(a.x(), c.x());
+      }
+      Eigen::Vector2d& r = range[size_t(f) * ev.nz + iz];
+      r[0] = std::min({r[0], x0, x1});
+      r[1] = std::max({r[1], x0, x1});
+    }
+  };
+  for (const auto* points : {&lit.surface, &lit.table})
+    for (const LaserPoint& p : *points) {
+      const LaserEvidence::Frame& fr = ev.frames[size_t(p.frame)];
+      span(p.frame, p.world, fr.centre);
+      if (fr.has_light) span(p.frame, p.world, fr.light_origin);
+    }
+  // Each cell lists the frames whose range (plus 1 mm for the pixels around each ray) covers it.
+  for (size_t f = 0; f < ev.frames.size(); ++f)
+    for (int iz = 0; iz < ev.nz; ++iz) {
+      const Eigen::Vector2d& r = range[f * ev.nz + iz];
+      if (r[0] > r[1]) continue;
+      const int i0 = std::max(0, int(std::floor((r[0] - 1.0 - ev.x0) / ev.cell_mm)));
+      const int i1 = std::min(ev.nx - 1, int(std::floor((r[1] + 1.0 - ev.x0) / ev.cell_mm)));
+      for (int ix = i0; ix <= i1; ++ix) ev.cell_frames[size_t(iz) * ev.nx + ix].push_back(int(f));
+    }
+  for (auto& c : ev.cell_frames) std::sort(c.begin(), c.end());
   return ev;
 }
 
@@ -101,8 +157,10 @@ double refine(const LaserEvidence& e, const LaserCarveSettings& s, const kernels
 }  // namespace
 
 bool laser_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
-  for (const auto& f : e.frames)
-    if (frame_proves_empty(f, s, p)) return true;
+  const int ix = int(std::floor((p.x() - e.x0) / e.cell_mm)), iz = int(std::floor((p.z() - e.z0) / e.cell_mm));
+  if (ix < 0 || iz < 0 || ix >= e.nx || iz >= e.nz) return false;  // no segment passes here
+  for (int f : e.cell_frames[size_t(iz) * e.nx + ix])
+    if (frame_proves_empty(e.frames[size_t(f)], s, p)) return true;
   return false;
 }
 

@@ -55,6 +55,12 @@ struct LaserEvidence {
     std::vector<Eigen::Vector2d> profile;         // (angle rad, range mm) from the origin, sorted
   };
   std::vector<Frame> frames;
+  // Culling: a grid over world x (cells of `cell_mm`) and z (bands of `cell_mm`) listing the frames
+  // whose lines of sight or light paths pass through each cell (with a 1 mm margin). A point is
+  // tested against its cell's frames only; the result is the same as testing every frame.
+  double cell_mm = 2.0, x0 = 0.0, z0 = -5.0;
+  int nx = 0, nz = 0;
+  std::vector<std::vector<int>> cell_frames;     // (nz x nx)
 };
 
 // From the triangulated laser points (surface and table) and the capture's frames and light plane.
