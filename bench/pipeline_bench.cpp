@@ -55,3 +55,28 @@ BENCHMARK_CAPTURE(BM_EndToEnd, hexnut_tilted, "hexnut-tilted", 2.18)->Arg(200)->
 BENCHMARK_CAPTURE(BM_EndToEnd, bracket_flat, "bracket-flat", 3.74)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EndToEnd, bracket_tilted, "bracket-tilted", 3.74)
     ->Arg(400)->Arg(200)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond);
+
+namespace {
+
+// Streaming: every view and all but the last laser frame have arrived; the time from the last
+// frame's arrival to the finished model (and the planned grasp) is the latency the arm waits.
+void BM_LatencyAfterLastFrame(benchmark::State& state, const char* name) {
+  const Capture& c = bench::bundled(name);
+  const size_t nf = c.laser->frames.size();
+  for (auto _ : state) {
+    state.PauseTiming();
+    ModelStream stream(c, {});
+    for (size_t i = 0; i < c.views.size(); ++i) stream.add_view(i, c.views[i]);
+    for (size_t i = 0; i + 1 < nf; ++i) stream.add_laser_frame(i, c.laser->frames[i]);
+    state.ResumeTiming();
+    stream.add_laser_frame(nf - 1, c.laser->frames[nf - 1]);
+    const ModelResult m = stream.finish();
+    const PlanResult p = plan_grasp(m.mesh, Gripper{}, PlanSettings{});
+    benchmark::DoNotOptimize(p.grasps.data());
+  }
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_LatencyAfterLastFrame, hexnut_tilted, "hexnut-tilted")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LatencyAfterLastFrame, bracket_tilted, "bracket-tilted")->Unit(benchmark::kMillisecond);

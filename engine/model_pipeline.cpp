@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include <opencv2/core.hpp>
 #include <spdlog/spdlog.h>
 
 #include "engine/errors.hpp"
@@ -15,54 +16,91 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-ModelResult build_model(const Capture& capture, const ModelSettings& settings) {
+namespace {
+ModelSettings effective(const ModelSettings& settings) {
   ModelSettings s = settings;
   if (s.paper) {
     s.silhouettes.paper_fill = true;
     s.carve.single_interval = true;
     s.combine.single_interval = true;
   }
-  const BeamModel beams = make_beam_model(capture.workspace, s.beam_size);
-  ModelResult r{beams, BeamData(beams), BeamData(beams), {}, {}, {}, {}, {}, {}};
+  return s;
+}
+}  // namespace
 
-  // II.D Silhouettes.
+ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
+    : capture_(capture),
+      s_(effective(settings)),
+      beams_(make_beam_model(capture.workspace, s_.beam_size)),
+      data_(beams_),
+      silhouettes_(capture.views.size()),
+      have_view_(capture.views.size(), 0),
+      frame_points_(capture.laser ? capture.laser->frames.size() : 0) {}
+
+void ModelStream::add_view(size_t i, const View& v) {
+  // II.D the silhouette, then II.E carving by it.
   auto t0 = std::chrono::steady_clock::now();
-  r.silhouettes = extract_silhouettes(capture, s.silhouettes);
+  const std::string name = "views[" + std::to_string(i) + "] (" + v.image_file + ")";
+  Silhouette sil;
+  if (!v.mask.empty()) {
+    sil.mask = v.mask;
+    sil.from_capture = true;
+    if (cv::countNonZero(sil.mask) == 0) throw PipelineError(name + ": empty mask");
+  } else {
+    if (v.image.empty()) throw PipelineError(name + ": image not decoded");
+    sil = extract_silhouette(v.image, s_.silhouettes, name);
+  }
+  silhouettes_[i] = std::move(sil);
+  have_view_[i] = 1;
+  ms_.silhouettes += ms_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  carve_view(beams_, silhouette_view(capture_.camera_of(v), v.camera_from_world, silhouettes_[i].mask,
+                                     capture_.outside_image),
+             s_.carve, data_);
+  ms_.carve += ms_since(t0);
+}
+
+void ModelStream::add_laser_frame(size_t i, const View& f) {
+  // II.F the stripe of this frame, triangulated.
+  const auto t0 = std::chrono::steady_clock::now();
+  const Laser& laser = *capture_.laser;
+  if (std::abs(laser.plane_in_camera[3]) < 1e-6)
+    throw PipelineError("laser.plane_in_camera: the light plane passes through the camera centre, so every "
+                        "camera ray is parallel to it; check the laser calibration");
+  if (f.image.empty())
+    throw PipelineError("laser.frames[" + std::to_string(i) + "] (" + f.image_file + "): image not decoded");
+  frame_points_[i] = {};
+  triangulate_frame(find_stripe_peaks(f.image, s_.laser), capture_.camera_of(f), laser.plane_in_camera,
+                    f.camera_from_world, int(i), s_.laser.table_tolerance, frame_points_[i]);
+  ms_.laser += ms_since(t0);
+}
+
+ModelResult ModelStream::finish() {
+  ModelResult r{beams_, BeamData(beams_), BeamData(beams_), {}, {}, {}, {}, ms_, {}};
+  for (size_t i = 0; i < have_view_.size(); ++i)
+    if (!have_view_[i]) throw PipelineError("views[" + std::to_string(i) + "] never arrived");
+  r.silhouettes = silhouettes_;
   for (size_t i = 0; i < r.silhouettes.size(); ++i)
     if (r.silhouettes[i].touches_border)
       r.warnings.push_back("views[" + std::to_string(i) + "]: silhouette touches the image border");
-  r.ms.silhouettes = ms_since(t0);
-
-  // II.E Carving, view by view.
-  t0 = std::chrono::steady_clock::now();
-  BeamData data(beams);
-  for (size_t i = 0; i < capture.views.size(); ++i) {
-    const View& v = capture.views[i];
-    carve_view(beams, silhouette_view(capture.camera_of(v), v.camera_from_world, r.silhouettes[i].mask,
-                                      capture.outside_image),
-               s.carve, data);
-  }
-  if (data.overflowed) r.warnings.push_back(std::to_string(data.overflowed) + " beams needed more intervals than kept");
+  BeamData data = data_;
+  if (data.overflowed) r.warnings.push_back(std::to_string(data.overflowed) + " beam carvings skipped (too many intervals)");
   if (data.non_empty() == 0)
     throw PipelineError("the silhouettes carved the model to nothing: check the calibration (camera poses, "
                         "intrinsics) and the workspace");
   r.silhouette_only = data;
-  r.ms.carve = ms_since(t0);
-
-  // II.F Laser surface.
-  t0 = std::chrono::steady_clock::now();
-  if (capture.laser && !capture.laser->frames.empty()) {
-    r.laser = extract_laser_surface(capture, s.laser);
-  } else {
-    r.warnings.push_back("no laser frames: the model is the silhouette model alone");
+  // The laser points in frame order, whatever order the frames came in.
+  for (const LaserSurface& f : frame_points_) {
+    r.laser.surface.insert(r.laser.surface.end(), f.surface.begin(), f.surface.end());
+    r.laser.table.insert(r.laser.table.end(), f.table.begin(), f.table.end());
   }
-  r.ms.laser = ms_since(t0);
+  if (frame_points_.empty()) r.warnings.push_back("no laser frames: the model is the silhouette model alone");
 
   // II.G Combination.
-  t0 = std::chrono::steady_clock::now();
+  auto t0 = std::chrono::steady_clock::now();
   if (!r.laser.surface.empty() || !r.laser.table.empty()) {
-    if (s.paper) cookie_cut(beams, laser_height_map(beams, r.laser, s.combine.dilate), s.combine, data);
-    else laser_carve(beams, gather_laser_evidence(capture, r.laser), s.laser_carve, false, data);
+    if (s_.paper) cookie_cut(beams_, laser_height_map(beams_, r.laser, s_.combine.dilate), s_.combine, data);
+    else laser_carve(beams_, gather_laser_evidence(capture_, r.laser), s_.laser_carve, false, data);
   }
   if (data.non_empty() == 0)
     throw PipelineError("the laser surface cut the model to nothing: check the laser plane calibration");
@@ -71,12 +109,21 @@ ModelResult build_model(const Capture& capture, const ModelSettings& settings) {
 
   // The surface.
   t0 = std::chrono::steady_clock::now();
-  r.mesh = extract_model_mesh(beams, r.combined);
-  r.surface_points = beam_surface_points(beams, r.combined);
+  r.mesh = extract_model_mesh(beams_, r.combined);
+  r.surface_points = beam_surface_points(beams_, r.combined);
   for (const auto& p : r.laser.surface) r.surface_points.push_back(p.world);
   r.ms.mesh = ms_since(t0);
   for (const auto& w : r.warnings) spdlog::warn("{}", w);
   return r;
+}
+
+ModelResult build_model(const Capture& capture, const ModelSettings& settings) {
+  // The paper's sections in order: II.D-II.E per view, II.F per frame, then II.G and the surface.
+  ModelStream stream(capture, settings);
+  for (size_t i = 0; i < capture.views.size(); ++i) stream.add_view(i, capture.views[i]);
+  if (capture.laser)
+    for (size_t i = 0; i < capture.laser->frames.size(); ++i) stream.add_laser_frame(i, capture.laser->frames[i]);
+  return stream.finish();
 }
 
 }  // namespace beamgrasp

@@ -42,4 +42,28 @@ struct ModelResult {
 // Throws PipelineError for an empty silhouette (naming the view) or a model carved to nothing.
 ModelResult build_model(const Capture& capture, const ModelSettings& settings);
 
+// The same pipeline fed as the rig produces its images: each view is segmented and carved when it
+// arrives, each laser frame's stripe triangulated when it arrives; finish() combines and meshes.
+// Any arrival order gives exactly build_model's result (carving is order independent; the laser
+// points are kept per frame and joined in frame order).
+class ModelStream {
+ public:
+  // `capture` supplies the camera, workspace, outside_image and laser plane; its images are not
+  // read here (they arrive through add_view and add_laser_frame). It must outlive the stream.
+  ModelStream(const Capture& capture, const ModelSettings& settings);
+  void add_view(size_t index, const View& view);
+  void add_laser_frame(size_t index, const View& frame);
+  ModelResult finish();
+
+ private:
+  const Capture& capture_;
+  ModelSettings s_;
+  BeamModel beams_;
+  BeamData data_;
+  std::vector<Silhouette> silhouettes_;
+  std::vector<char> have_view_;
+  std::vector<LaserSurface> frame_points_;
+  ModelTimings ms_;
+};
+
 }  // namespace beamgrasp

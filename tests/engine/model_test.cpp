@@ -182,3 +182,39 @@ TEST(Model, ReadyMadeMasksInTheCaptureAreUsed) {
   EXPECT_GT(exact.iou, segmented.iou);
   EXPECT_LT(exact.missed_fraction, 0.005);
 }
+
+TEST(ModelStream, AnyArrivalOrderEqualsTheBatchResult) {
+  const Capture c = io::read_capture(dataset("hexnut-tilted"));
+  const ModelResult batch = build_model(c, {});
+  ModelStream stream(c, {});
+  // Frames and views interleaved, views backwards, frames odd ones first.
+  const size_t nf = c.laser->frames.size();
+  for (size_t i = 1; i < nf; i += 2) stream.add_laser_frame(i, c.laser->frames[i]);
+  for (size_t i = c.views.size(); i-- > 0;) stream.add_view(i, c.views[i]);
+  for (size_t i = 0; i < nf; i += 2) stream.add_laser_frame(i, c.laser->frames[i]);
+  const ModelResult streamed = stream.finish();
+  // Slots beyond a beam's count are scratch: compare the intervals in use, bit for bit.
+  auto same = [&](const BeamData& a, const BeamData& b) {
+    if (a.count != b.count) return false;
+    for (int beam = 0; beam < batch.beams.beam_count(); ++beam)
+      if (!std::equal(a.of(beam), a.of(beam) + 2 * a.count[beam], b.of(beam))) return false;
+    return true;
+  };
+  EXPECT_TRUE(same(streamed.silhouette_only, batch.silhouette_only));
+  EXPECT_TRUE(same(streamed.combined, batch.combined));
+  ASSERT_EQ(streamed.surface_points.size(), batch.surface_points.size());
+  for (size_t i = 0; i < batch.surface_points.size(); ++i) ASSERT_EQ(streamed.surface_points[i], batch.surface_points[i]);
+  EXPECT_EQ(streamed.mesh.triangles, batch.mesh.triangles);
+}
+
+TEST(ModelStream, AMissingViewIsNamed) {
+  const Capture c = io::read_capture(dataset("hexnut-flat"));
+  ModelStream stream(c, {});
+  for (size_t i = 0; i + 1 < c.views.size(); ++i) stream.add_view(i, c.views[i]);
+  try {
+    stream.finish();
+    FAIL() << "expected a PipelineError";
+  } catch (const PipelineError& e) {
+    EXPECT_NE(std::string(e.what()).find("views[8]"), std::string::npos) << e.what();
+  }
+}

@@ -2,6 +2,7 @@
 // seeded random scenes and hand-made cases; and carving does not depend on the thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 #include <vector>
@@ -124,6 +125,7 @@ TEST(CarveThreads, ResultDoesNotDependOnTheThreadCount) {
     carve_view(m, scene.view, {}, two);
   }
   EXPECT_EQ(one.count, two.count);
-  EXPECT_EQ(one.intervals, two.intervals);
+  for (int b = 0; b < m.beam_count(); ++b)
+    ASSERT_TRUE(std::equal(one.of(b), one.of(b) + 2 * one.count[b], two.of(b))) << "beam " << b;
   EXPECT_GT(one.non_empty(), 0);
 }
