@@ -2,10 +2,14 @@
 // capture, one thread and all threads; beams per second and the ratio to the reference.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include <tbb/global_control.h>
 
 #include "bench/bench_data.hpp"
 #include "engine/beam_volume.hpp"
+#include "engine/model_pipeline.hpp"
+#include "engine/patches.hpp"
 #include "engine/silhouette.hpp"
 #include "kernels/dispatch.hpp"
 
@@ -67,3 +71,43 @@ BENCHMARK_CAPTURE(BM_Carve, avx2_1thread, "avx2", 1)->Unit(benchmark::kMilliseco
 BENCHMARK_CAPTURE(BM_Carve, avx512_1thread, "avx512", 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Carve, reference_2threads, "reference", 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Carve, avx512_2threads, "avx512", 2)->Unit(benchmark::kMillisecond);
+
+namespace {
+
+// The paper's facet grouping (III.A) per variant, on the smoothed model surface of the tilted
+// bracket; facets per second.
+void BM_FacetGroup(benchmark::State& state, const char* variant) {
+  const kernels::KernelSet* k = kernels::find_kernel_set(variant);
+  if (!k) {
+    state.SkipWithError("variant not supported on this CPU");
+    return;
+  }
+  static const std::vector<double>* soa = [] {
+    const ModelResult m = build_model(bench::bundled("bracket-tilted"), {});
+    const Facets f = facet_geometry(smooth_surface(m.mesh, 10));
+    auto* v = new std::vector<double>[4];
+    for (size_t i = 0; i < f.normal.size(); ++i) {
+      v[0].push_back(f.normal[i].x());
+      v[1].push_back(f.normal[i].y());
+      v[2].push_back(f.normal[i].z());
+      v[3].push_back(f.offset[i]);
+    }
+    return v;
+  }();
+  const int n = int(soa[0].size());
+  std::vector<int> labels(n);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(kernels::group_facets_with(k->facet_join, soa[0].data(), soa[1].data(), soa[2].data(),
+                                                        soa[3].data(), n, std::cos(12 * 3.14159265358979 / 180), 2.0,
+                                                        labels.data()));
+  }
+  state.counters["facets"] = n;
+  state.counters["facets_per_s"] = benchmark::Counter(double(n) * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_FacetGroup, reference, "reference")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FacetGroup, sse42, "sse4.2")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FacetGroup, avx2, "avx2")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FacetGroup, avx512, "avx512")->Unit(benchmark::kMillisecond);

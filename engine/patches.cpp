@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <unordered_map>
 
+#include "kernels/dispatch.hpp"
 #include "kernels/facet_group.hpp"
 
 namespace beamgrasp {
@@ -73,10 +74,14 @@ int group_facets(const TriangleMesh& mesh, const Facets& f, const PatchSettings&
   labels.assign(n, -1);
   const double cos_tol = std::cos(s.flatness_deg * kPi / 180.0);
   if (!s.connected) {
-    std::vector<double> normals(3 * size_t(n));
-    for (int i = 0; i < n; ++i)
-      for (int k = 0; k < 3; ++k) normals[3 * size_t(i) + k] = f.normal[i][k];
-    return kernels::group_facets_ref(normals.data(), f.offset.data(), n, cos_tol, s.distance_tol, labels.data());
+    std::vector<double> nx(n), ny(n), nz(n);
+    for (int i = 0; i < n; ++i) {
+      nx[i] = f.normal[i].x();
+      ny[i] = f.normal[i].y();
+      nz[i] = f.normal[i].z();
+    }
+    return kernels::group_facets_with(kernels::active_kernels().facet_join, nx.data(), ny.data(), nz.data(),
+                                      f.offset.data(), n, cos_tol, s.distance_tol, labels.data());
   }
   // Facets sharing an edge are neighbours.
   std::unordered_map<std::uint64_t, std::vector<int>> by_edge;

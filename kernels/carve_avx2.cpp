@@ -9,4 +9,8 @@ template void LatticeTestSimd::operator()<Avx2Fma>(Avx2Fma, const SilhouetteView
 void lattice_test_avx2(const SilhouetteView& v, const BeamLine& b, long first, int count, unsigned char* inside) {
   LatticeTestSimd{}(Avx2Fma{}, v, b, first, count, inside);
 }
+void facet_join_avx2(const double* nx, const double* ny, const double* nz, const double* d, int seed, int first,
+                      int count, double cos_tol, double dist_tol, unsigned char* join) {
+  FacetJoinSimd{}(Avx2Fma{}, nx, ny, nz, d, seed, first, count, cos_tol, dist_tol, join);
+}
 }  // namespace beamgrasp::kernels

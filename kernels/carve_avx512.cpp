@@ -7,4 +7,8 @@ template void LatticeTestSimd::operator()<xsimd::avx512bw>(xsimd::avx512bw, cons
 void lattice_test_avx512(const SilhouetteView& v, const BeamLine& b, long first, int count, unsigned char* inside) {
   LatticeTestSimd{}(xsimd::avx512bw{}, v, b, first, count, inside);
 }
+void facet_join_avx512(const double* nx, const double* ny, const double* nz, const double* d, int seed, int first,
+                      int count, double cos_tol, double dist_tol, unsigned char* join) {
+  FacetJoinSimd{}(xsimd::avx512bw{}, nx, ny, nz, d, seed, first, count, cos_tol, dist_tol, join);
+}
 }  // namespace beamgrasp::kernels

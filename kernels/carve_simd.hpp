@@ -1,4 +1,5 @@
-// The lattice point test of kernels/carve.hpp, W points at a time with xsimd.
+// The lattice point test of kernels/carve.hpp, W points at a time with xsimd (and, below, the
+// facet join test of kernels/facet_group.hpp).
 //
 // Same arithmetic as the reference, operation for operation (the kernel files are built with
 // -ffp-contract=off and no FMA is used), so every flag equals lattice_test_ref's. The projection is
@@ -11,6 +12,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include "kernels/carve.hpp"
+#include "kernels/facet_group.hpp"
 
 namespace beamgrasp::kernels {
 
@@ -76,5 +78,26 @@ void LatticeTestSimd::operator()(Arch, const SilhouetteView& view, const BeamLin
   // The tail: the reference.
   if (k < count) lattice_test_ref(view, beam, first + k, count - k, inside + k);
 }
+
+
+struct FacetJoinSimd {
+  template <class Arch>
+  void operator()(Arch, const double* nx, const double* ny, const double* nz, const double* offsets, int seed,
+                  int first, int count, double cos_tol, double dist_tol, unsigned char* join) const {
+    using B = xsimd::batch<double, Arch>;
+    constexpr int W = static_cast<int>(B::size);
+    const B sx(nx[seed]), sy(ny[seed]), sz(nz[seed]), sd(offsets[seed]), ct(cos_tol), dt(dist_tol);
+    alignas(64) double flag[W];
+    int k = 0;
+    for (; k + W <= count; k += W) {
+      const int f = first + k;
+      const B c = sx * B::load_unaligned(nx + f) + sy * B::load_unaligned(ny + f) + sz * B::load_unaligned(nz + f);
+      const auto ok = (c >= ct) && (xsimd::abs(sd - B::load_unaligned(offsets + f)) < dt);
+      xsimd::select(ok, B(1.0), B(0.0)).store_aligned(flag);
+      for (int j = 0; j < W; ++j) join[k + j] = flag[j] != 0.0;
+    }
+    if (k < count) facet_join_ref(nx, ny, nz, offsets, seed, first + k, count - k, cos_tol, dist_tol, join + k);
+  }
+};
 
 }  // namespace beamgrasp::kernels

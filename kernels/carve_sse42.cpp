@@ -7,4 +7,8 @@ template void LatticeTestSimd::operator()<xsimd::sse4_2>(xsimd::sse4_2, const Si
 void lattice_test_sse42(const SilhouetteView& v, const BeamLine& b, long first, int count, unsigned char* inside) {
   LatticeTestSimd{}(xsimd::sse4_2{}, v, b, first, count, inside);
 }
+void facet_join_sse42(const double* nx, const double* ny, const double* nz, const double* d, int seed, int first,
+                      int count, double cos_tol, double dist_tol, unsigned char* join) {
+  FacetJoinSimd{}(xsimd::sse4_2{}, nx, ny, nz, d, seed, first, count, cos_tol, dist_tol, join);
+}
 }  // namespace beamgrasp::kernels

@@ -10,6 +10,13 @@ namespace beamgrasp::kernels {
 void lattice_test_sse42(const SilhouetteView&, const BeamLine&, long, int, unsigned char*);
 void lattice_test_avx2(const SilhouetteView&, const BeamLine&, long, int, unsigned char*);
 void lattice_test_avx512(const SilhouetteView&, const BeamLine&, long, int, unsigned char*);
+#define BEAMGRASP_FACET_JOIN(name)                                                                         \
+  void name(const double*, const double*, const double*, const double*, int, int, int, double, double, \
+            unsigned char*)
+BEAMGRASP_FACET_JOIN(facet_join_sse42);
+BEAMGRASP_FACET_JOIN(facet_join_avx2);
+BEAMGRASP_FACET_JOIN(facet_join_avx512);
+#undef BEAMGRASP_FACET_JOIN
 
 namespace {
 
@@ -18,10 +25,10 @@ struct Table {
   int count = 0;
   Table() {
     const auto cpu = xsimd::available_architectures();
-    if (cpu.avx512f && cpu.avx512cd && cpu.avx512dq && cpu.avx512bw) sets[count++] = {"avx512", lattice_test_avx512};
-    if (cpu.fma3_avx2) sets[count++] = {"avx2", lattice_test_avx2};
-    if (cpu.sse4_2) sets[count++] = {"sse4.2", lattice_test_sse42};
-    sets[count++] = {"reference", lattice_test_ref};
+    if (cpu.avx512f && cpu.avx512cd && cpu.avx512dq && cpu.avx512bw) sets[count++] = {"avx512", lattice_test_avx512, facet_join_avx512};
+    if (cpu.fma3_avx2) sets[count++] = {"avx2", lattice_test_avx2, facet_join_avx2};
+    if (cpu.sse4_2) sets[count++] = {"sse4.2", lattice_test_sse42, facet_join_sse42};
+    sets[count++] = {"reference", lattice_test_ref, facet_join_ref};
   }
 };
 

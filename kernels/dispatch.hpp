@@ -4,12 +4,14 @@
 #pragma once
 
 #include "kernels/carve.hpp"
+#include "kernels/facet_group.hpp"
 
 namespace beamgrasp::kernels {
 
 struct KernelSet {
   const char* name;
   LatticeTest lattice_test;
+  FacetJoinTest facet_join;
 };
 
 // Every variant this CPU can run, best first, the reference last.

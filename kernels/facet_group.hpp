@@ -14,8 +14,21 @@
 
 namespace beamgrasp::kernels {
 
-// normals: (n x 3) unit; offsets: (n) mm; labels: (n) out. Returns the number of patches.
-int group_facets_ref(const double* normals, const double* offsets, int n, double cos_tol, double dist_tol,
-                     int* labels);
+// nx, ny, nz: (n) the unit normals' components; offsets: (n) mm; labels: (n) out. Returns the number
+// of patches.
+int group_facets_ref(const double* nx, const double* ny, const double* nz, const double* offsets, int n,
+                     double cos_tol, double dist_tol, int* labels);
+
+// The join test of one seed against facets first .. first + count - 1:
+// join[k] = (ns . n_f >= cos_tol && |d_seed - d_f| < dist_tol), the dot product formed as
+// ((nsx * nx + nsy * ny) + nsz * nz). SIMD variants must give exactly these flags.
+using FacetJoinTest = void (*)(const double* nx, const double* ny, const double* nz, const double* offsets,
+                               int seed, int first, int count, double cos_tol, double dist_tol, unsigned char* join);
+void facet_join_ref(const double* nx, const double* ny, const double* nz, const double* offsets, int seed, int first,
+                    int count, double cos_tol, double dist_tol, unsigned char* join);
+
+// group_facets_ref with the join test evaluated by `test` (a SIMD variant); identical labels.
+int group_facets_with(FacetJoinTest test, const double* nx, const double* ny, const double* nz, const double* offsets,
+                      int n, double cos_tol, double dist_tol, int* labels);
 
 }  // namespace beamgrasp::kernels

@@ -129,11 +129,15 @@ TEST(Grasp, ForceClosureCanFail) {
 TEST(FacetGroupRef, PaperGroupingOfABox) {
   const TriangleMesh box = sim::make_box(10, 20, 30);
   const Facets f = facet_geometry(box);
-  std::vector<double> normals;
-  for (const auto& n : f.normal) normals.insert(normals.end(), {n.x(), n.y(), n.z()});
+  std::vector<double> nx, ny, nz;
+  for (const auto& n : f.normal) {
+    nx.push_back(n.x());
+    ny.push_back(n.y());
+    nz.push_back(n.z());
+  }
   std::vector<int> labels(f.normal.size());
-  EXPECT_EQ(kernels::group_facets_ref(normals.data(), f.offset.data(), int(labels.size()), std::cos(0.1), 1.0,
-                                      labels.data()),
+  EXPECT_EQ(kernels::group_facets_ref(nx.data(), ny.data(), nz.data(), f.offset.data(), int(labels.size()),
+                                      std::cos(0.1), 1.0, labels.data()),
             6);
   for (size_t i = 0; i < labels.size(); i += 2) EXPECT_EQ(labels[i], labels[i + 1]);
 }

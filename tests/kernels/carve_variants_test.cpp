@@ -12,6 +12,7 @@
 #include "engine/beam_volume.hpp"
 #include "kernels/carve.hpp"
 #include "kernels/dispatch.hpp"
+#include "kernels/facet_group.hpp"
 
 using namespace beamgrasp;
 using namespace beamgrasp::kernels;
@@ -128,4 +129,30 @@ TEST(CarveThreads, ResultDoesNotDependOnTheThreadCount) {
   for (int b = 0; b < m.beam_count(); ++b)
     ASSERT_TRUE(std::equal(one.of(b), one.of(b) + 2 * one.count[b], two.of(b))) << "beam " << b;
   EXPECT_GT(one.non_empty(), 0);
+}
+
+TEST_P(CarveVariant, FacetGroupingEqualsTheReference) {
+  const KernelSet& k = *GetParam();
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> g(0.0, 1.0);
+    for (int n : {0, 1, 2, 3, 7, 8, 9, 16, 17, 500}) {
+      std::vector<double> nx(n), ny(n), nz(n), d(n);
+      for (int i = 0; i < n; ++i) {
+        // Clustered normals so that many facets join.
+        Eigen::Vector3d v(g(rng) * 0.1 + (i % 3 == 0), g(rng) * 0.1 + (i % 3 == 1), g(rng) * 0.1 + (i % 3 == 2));
+        v.normalize();
+        nx[i] = v.x();
+        ny[i] = v.y();
+        nz[i] = v.z();
+        d[i] = g(rng) * 2.0;
+      }
+      std::vector<int> a(n), b(n);
+      const int pa = group_facets_ref(nx.data(), ny.data(), nz.data(), d.data(), n, std::cos(0.2), 1.5, a.data());
+      const int pb = group_facets_with(k.facet_join, nx.data(), ny.data(), nz.data(), d.data(), n, std::cos(0.2), 1.5,
+                                       b.data());
+      ASSERT_EQ(pa, pb) << k.name;
+      ASSERT_EQ(a, b) << k.name << " n " << n;
+    }
+  }
 }
