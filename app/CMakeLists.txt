@@ -1,2 +1,2 @@
-add_executable(beamgrasp main.cpp cmd_capture.cpp cmd_model.cpp cmd_plan.cpp model_outputs.cpp)
+add_executable(beamgrasp main.cpp cmd_capture.cpp cmd_model.cpp cmd_plan.cpp cmd_bench.cpp model_outputs.cpp)
 target_link_libraries(beamgrasp PRIVATE beamgrasp_robot beamgrasp_io beamgrasp_engine CLI11::CLI11 spdlog::spdlog)

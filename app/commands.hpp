@@ -17,5 +17,7 @@ std::function<int()> add_capture_command(CLI::App& app);
 std::function<int()> add_model_command(CLI::App& app);
 // Registers `plan`.
 std::function<int()> add_plan_command(CLI::App& app);
+// Registers `bench`.
+std::function<int()> add_bench_command(CLI::App& app);
 
 }  // namespace beamgrasp::app

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   reg(add_capture_command(app));
   reg(add_model_command(app));
   reg(add_plan_command(app));
+  reg(add_bench_command(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

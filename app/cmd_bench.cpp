@@ -1,0 +1,66 @@
+// `beamgrasp bench CAPTURE`: the pipeline timed from decoded images in memory to a planned grasp,
+// run several times; the median of each stage, and the ratio to the paper's Table 1 and 4 s budget.
+// (The full suite, per kernel variant and with JSON output, is build/bench/beamgrasp_bench.)
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "engine/grasp.hpp"
+#include "engine/model_pipeline.hpp"
+#include "io/capture_io.hpp"
+#include "kernels/dispatch.hpp"
+
+namespace beamgrasp::app {
+
+namespace {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+}  // namespace
+
+std::function<int()> add_bench_command(CLI::App& app) {
+  struct Options {
+    std::string capture;
+    int runs = 10;
+    double beam_size = 2.0;
+    double paper_seconds = 3.74;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand("bench", "Time modelling and planning on a capture (images decoded first)");
+  sub->add_option("capture", opt->capture, "Capture folder")->required();
+  sub->add_option("--runs", opt->runs, "Repetitions (the median is reported)")->check(CLI::Range(1, 1000));
+  sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
+  sub->add_option("--paper-seconds", opt->paper_seconds,
+                  "The paper's time for this object (Table 1: 2.18 hex nut, 3.74 bracket)");
+  return [opt]() {
+    const Capture capture = io::read_capture(opt->capture);
+    ModelSettings ms;
+    ms.beam_size = opt->beam_size;
+    std::vector<double> sil, carve, laser, combine, plan, total;
+    for (int i = 0; i < opt->runs; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const ModelResult m = build_model(capture, ms);
+      const auto t1 = std::chrono::steady_clock::now();
+      const PlanResult p = plan_grasp(m.mesh, Gripper{}, PlanSettings{});
+      const auto t2 = std::chrono::steady_clock::now();
+      sil.push_back(m.ms.silhouettes);
+      carve.push_back(m.ms.carve);
+      laser.push_back(m.ms.laser);
+      combine.push_back(m.ms.combine + m.ms.mesh);
+      plan.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+      total.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
+      (void)p;
+    }
+    const double t = median(total);
+    std::printf("kernels %s; median of %d runs, ms: silhouettes %.1f, carve %.1f, laser %.1f, combine %.1f, plan %.1f, "
+                "total %.1f; %.1fx faster than the paper's %.2f s, %.1fx inside the 4 s budget\n",
+                kernels::active_kernels().name, opt->runs, median(sil), median(carve), median(laser), median(combine),
+                median(plan), t, 1000.0 * opt->paper_seconds / t, opt->paper_seconds, 4000.0 / t);
+    return int(kOk);
+  };
+}
+
+}  // namespace beamgrasp::app
