@@ -40,16 +40,7 @@ ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
 void ModelStream::add_view(size_t i, const View& v) {
   // II.D the silhouette, then II.E carving by it.
   auto t0 = std::chrono::steady_clock::now();
-  const std::string name = "views[" + std::to_string(i) + "] (" + v.image_file + ")";
-  Silhouette sil;
-  if (!v.mask.empty()) {
-    sil.mask = v.mask;
-    sil.from_capture = true;
-    if (cv::countNonZero(sil.mask) == 0) throw PipelineError(name + ": empty mask");
-  } else {
-    if (v.image.empty()) throw PipelineError(name + ": image not decoded");
-    sil = extract_silhouette(v.image, s_.silhouettes, name);
-  }
+  Silhouette sil = view_silhouette(v, i, s_.silhouettes);
   silhouettes_[i] = std::move(sil);
   have_view_[i] = 1;
   ms_.silhouettes += ms_since(t0);

@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include <opencv2/imgproc.hpp>
-#include <spdlog/spdlog.h>
 
 #include "engine/errors.hpp"
 
@@ -94,25 +93,24 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
   return out;
 }
 
+Silhouette view_silhouette(const View& v, size_t index, const SilhouetteSettings& s) {
+  const std::string name = "views[" + std::to_string(index) + "] (" + v.image_file + ")";
+  Silhouette sil;
+  if (!v.mask.empty()) {
+    sil.mask = v.mask;
+    sil.from_capture = true;
+    if (cv::countNonZero(sil.mask) == 0) throw PipelineError(name + ": empty mask");
+    sil.touches_border = touches_border(sil.mask);
+  } else {
+    if (v.image.empty()) throw PipelineError(name + ": image not decoded");
+    sil = extract_silhouette(v.image, s, name);
+  }
+  return sil;
+}
+
 std::vector<Silhouette> extract_silhouettes(const Capture& capture, const SilhouetteSettings& s) {
   std::vector<Silhouette> out;
-  for (size_t i = 0; i < capture.views.size(); ++i) {
-    const View& v = capture.views[i];
-    const std::string name = "views[" + std::to_string(i) + "] (" + v.image_file + ")";
-    Silhouette sil;
-    if (!v.mask.empty()) {
-      sil.mask = v.mask;
-      sil.from_capture = true;
-      if (cv::countNonZero(sil.mask) == 0) throw PipelineError(name + ": empty mask");
-      sil.touches_border = touches_border(sil.mask);
-    } else {
-      if (v.image.empty()) throw PipelineError(name + ": image not decoded");
-      sil = extract_silhouette(v.image, s, name);
-    }
-    if (sil.touches_border)
-      spdlog::warn("{}: the silhouette touches the image border; the object may be cut off", name);
-    out.push_back(std::move(sil));
-  }
+  for (size_t i = 0; i < capture.views.size(); ++i) out.push_back(view_silhouette(capture.views[i], i, s));
   return out;
 }
 

@@ -34,8 +34,11 @@ struct Silhouette {
 // Segments one view image. Throws PipelineError naming `view_name` when no object is found.
 Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s, const std::string& view_name);
 
-// Every view of the capture: its mask when present, else segmented. Logs a warning for a
-// silhouette touching the image border.
+// One view's silhouette: its ready-made mask when the capture has one, else segmented from its
+// image. Throws PipelineError naming views[index] when it is empty or the image is missing.
+Silhouette view_silhouette(const View& view, size_t index, const SilhouetteSettings& s);
+
+// Every view of the capture (view_silhouette of each).
 std::vector<Silhouette> extract_silhouettes(const Capture& capture, const SilhouetteSettings& s);
 
 }  // namespace beamgrasp
