@@ -30,11 +30,11 @@ std::function<int()> add_model_command(CLI::App& app) {
   sub->add_flag("--paper", opt->paper, "The paper's method: one interval per beam, outer-contour fill");
   sub->add_flag("--eval", opt->eval, "Compare with the capture's truth/ (synthetic captures)");
   return [opt]() {
-    const Capture capture = io::read_capture(opt->capture);
+    Capture capture;
     ModelSettings s;
     s.beam_size = opt->beam_size;
     s.paper = opt->paper;
-    const ModelResult r = build_model(capture, s);
+    const ModelResult r = stream_model_from_folder(opt->capture, capture, s);
     const nlohmann::json j = write_model_outputs(opt->out, opt->capture, capture, r, opt->paper, opt->eval);
     std::printf("model: %d of %d beams, %zu surface points, volume %.0f mm^3, carve %.1f ms, combine %.1f ms",
                 r.combined.non_empty(), r.beams.beam_count(), r.surface_points.size(), mesh_volume(r.mesh), r.ms.carve,

@@ -100,12 +100,12 @@ std::function<int()> add_plan_command(CLI::App& app) {
   sub->add_flag("--render", opt->render, "Write grasp.png: patches and the open jaws over the first view");
   sub->add_flag("--eval", opt->eval, "Check the model and the grasp against the capture's truth/");
   return [opt]() {
-    const Capture capture = io::read_capture(opt->capture);
+    Capture capture;
     const Gripper gripper = opt->gripper.empty() ? Gripper{} : io::read_gripper(opt->gripper);
     ModelSettings ms;
     ms.beam_size = opt->beam_size;
     ms.paper = opt->paper;
-    const ModelResult model = build_model(capture, ms);
+    const ModelResult model = stream_model_from_folder(opt->capture, capture, ms);
     PlanSettings ps;
     ps.top_k = opt->top;
     ps.seed = opt->seed;

@@ -3,11 +3,27 @@
 #include "engine/errors.hpp"
 #include "engine/evaluate.hpp"
 #include "engine/model_mesh.hpp"
+#include "io/capture_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/mesh_io.hpp"
 #include "kernels/dispatch.hpp"
 
 namespace beamgrasp::app {
+
+ModelResult stream_model_from_folder(const std::string& capture_dir, Capture& capture, const ModelSettings& s) {
+  io::ReadOptions options;
+  options.decode_laser_frames = false;
+  capture = io::read_capture(capture_dir, options);
+  ModelStream stream(capture, s);
+  for (size_t i = 0; i < capture.views.size(); ++i) stream.add_view(i, capture.views[i]);
+  if (capture.laser)
+    for (size_t i = 0; i < capture.laser->frames.size(); ++i) {
+      View frame = capture.laser->frames[i];
+      frame.image = io::load_laser_frame(capture_dir, capture, i);
+      stream.add_laser_frame(i, frame);
+    }
+  return stream.finish();
+}
 
 TriangleMesh load_truth(const std::string& capture_dir, const Capture& capture) {
   if (!capture.truth) throw InputError(capture_dir + "/capture.json: truth", "--eval needs a capture with truth");

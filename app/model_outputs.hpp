@@ -12,6 +12,10 @@
 
 namespace beamgrasp::app {
 
+// Reads the capture and builds its model as a rig would feed it: views first, then the laser
+// frames decoded one at a time and released (so they are never all held at once).
+ModelResult stream_model_from_folder(const std::string& capture_dir, Capture& capture, const ModelSettings& s);
+
 // The capture's true mesh placed in the world; throws InputError when the capture has no truth.
 TriangleMesh load_truth(const std::string& capture_dir, const Capture& capture);
 

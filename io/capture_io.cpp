@@ -144,9 +144,9 @@ Capture read_capture(const fs::path& folder, const ReadOptions& options) {
         const json& frames = l["frames"];
         if (!frames.is_array()) throw InputError("laser.frames", "expected an array");
         for (size_t i = 0; i < frames.size(); ++i) {
-          View f = read_view(frames[i], "laser.frames[" + std::to_string(i) + "]", folder, c.camera,
-                             false, options.decode_images);
-          if (options.decode_images && f.image.channels() != 3)
+          const bool decode = options.decode_images && options.decode_laser_frames;
+          View f = read_view(frames[i], "laser.frames[" + std::to_string(i) + "]", folder, c.camera, false, decode);
+          if (decode && f.image.channels() != 3)
             throw InputError((folder / f.image_file).string(), "laser frame must be 8-bit BGR");
           laser.frames.push_back(std::move(f));
         }
@@ -169,6 +169,14 @@ Capture read_capture(const fs::path& folder, const ReadOptions& options) {
     if (e.where().find(folder.string()) == 0) throw;
     throw InputError(file.string() + ": " + e.where(), std::string(e.what()).substr(e.where().size() + 2));
   }
+}
+
+cv::Mat load_laser_frame(const fs::path& folder, const Capture& c, size_t i) {
+  const View& f = c.laser->frames.at(i);
+  const std::string key = "laser.frames[" + std::to_string(i) + "].image";
+  cv::Mat img = read_image(folder, f.image_file, key, c.camera_of(f), cv::IMREAD_UNCHANGED, true);
+  if (img.channels() != 3) throw InputError((folder / f.image_file).string(), "laser frame must be 8-bit BGR");
+  return img;
 }
 
 namespace {

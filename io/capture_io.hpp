@@ -9,11 +9,16 @@
 namespace beamgrasp::io {
 
 struct ReadOptions {
-  bool decode_images = true;  // false: validate capture.json and file presence only
+  bool decode_images = true;        // false: validate capture.json and file presence only
+  bool decode_laser_frames = true;  // false: leave the frames' images for load_laser_frame (streaming)
 };
 
 // Reads and validates a capture folder. Throws InputError naming the key or file at fault.
 Capture read_capture(const std::filesystem::path& folder, const ReadOptions& options = {});
+
+// Decodes laser frame `index` of a capture read without its frames, with the same checks as
+// read_capture (exists, decodes, 8-bit BGR, the camera's size); throws InputError naming the file.
+cv::Mat load_laser_frame(const std::filesystem::path& folder, const Capture& capture, size_t index);
 
 // Writes `capture` to `folder` atomically: everything goes to a temporary sibling folder, which is
 // renamed to `folder` when complete (an existing folder is replaced only then). Images are written

@@ -26,3 +26,15 @@ endif()
 if(EXISTS ${WORK}/broken-out/model.ply)
   message(FATAL_ERROR "a failed model left output behind")
 endif()
+# A laser frame that does not decode: the frames are decoded one at a time while modelling, and the
+# error still names the file and leaves nothing behind.
+file(COPY ${SOURCE}/datasets/hexnut-flat/ DESTINATION ${WORK}/broken-laser)
+file(WRITE ${WORK}/broken-laser/laser/010.png "garbage")
+execute_process(COMMAND ${BEAMGRASP} plan ${WORK}/broken-laser --out ${WORK}/broken-laser-out RESULT_VARIABLE rc
+                ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 1 OR NOT err MATCHES "laser/010.png")
+  message(FATAL_ERROR "an undecodable laser frame should exit 1 naming it: ${rc} ${err}")
+endif()
+if(EXISTS ${WORK}/broken-laser-out/grasp.json)
+  message(FATAL_ERROR "a failed plan left output behind")
+endif()
