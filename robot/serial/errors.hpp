@@ -1,0 +1,35 @@
+// Typed errors of the controller link (libfranka's pattern): each carries the command at fault and
+// the last state the controller reported.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace beamgrasp::robot {
+
+class RobotError : public std::runtime_error {
+ public:
+  RobotError(const std::string& kind, std::string command, std::string last_state, const std::string& what)
+      : std::runtime_error(kind + " error in '" + command + "': " + what + " (last state: " + last_state + ")"),
+        command_(std::move(command)),
+        last_state_(std::move(last_state)) {}
+  const std::string& command() const { return command_; }
+  const std::string& last_state() const { return last_state_; }
+
+ private:
+  std::string command_, last_state_;
+};
+
+#define BEAMGRASP_ROBOT_ERROR(Name, kind)                                                 \
+  class Name : public RobotError {                                                        \
+   public:                                                                                \
+    Name(std::string command, std::string last_state, const std::string& what)            \
+        : RobotError(kind, std::move(command), std::move(last_state), what) {}            \
+  };
+BEAMGRASP_ROBOT_ERROR(ConnectionError, "connection")  // the link is gone
+BEAMGRASP_ROBOT_ERROR(ProtocolError, "protocol")      // a reply that does not parse or match
+BEAMGRASP_ROBOT_ERROR(MotionError, "motion")          // the controller refused or aborted a motion
+BEAMGRASP_ROBOT_ERROR(TimeoutError, "timeout")        // no reply in time
+#undef BEAMGRASP_ROBOT_ERROR
+
+}  // namespace beamgrasp::robot

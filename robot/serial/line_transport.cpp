@@ -1,0 +1,102 @@
+#include "robot/serial/line_transport.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include "robot/serial/errors.hpp"
+
+namespace beamgrasp::robot {
+
+namespace {
+speed_t baud_constant(int baud) {
+  switch (baud) {
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    case 57600: return B57600;
+    case 115200: return B115200;
+    default: return 0;
+  }
+}
+}  // namespace
+
+void make_raw(int fd, int baud, const std::string& name) {
+  termios t{};
+  if (tcgetattr(fd, &t) != 0) throw ConnectionError("open " + name, "closed", std::strerror(errno));
+  cfmakeraw(&t);
+  t.c_cflag &= ~(CSTOPB | PARENB | CRTSCTS);  // 8N1, no RTS/CTS
+  t.c_cflag |= CS8 | CLOCAL | CREAD;
+  t.c_cc[VMIN] = 0;
+  t.c_cc[VTIME] = 0;
+  const speed_t s = baud_constant(baud);
+  if (!s) throw ConnectionError("open " + name, "closed", "unsupported baud rate " + std::to_string(baud));
+  cfsetispeed(&t, s);
+  cfsetospeed(&t, s);
+  if (tcsetattr(fd, TCSANOW, &t) != 0) throw ConnectionError("open " + name, "closed", std::strerror(errno));
+}
+
+std::unique_ptr<FdTransport> open_serial(const std::string& device, int baud) {
+  const int fd = ::open(device.c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) throw ConnectionError("open " + device, "closed", std::strerror(errno));
+  try {
+    make_raw(fd, baud, device);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  return std::make_unique<FdTransport>(fd, true, device);
+}
+
+FdTransport::FdTransport(int fd, bool owns, std::string name) : fd_(fd), owns_(owns), name_(std::move(name)) {}
+
+FdTransport::~FdTransport() {
+  if (owns_ && fd_ >= 0) ::close(fd_);
+}
+
+void FdTransport::write_line(const std::string& line) {
+  const std::string out = line + "\n";
+  size_t done = 0;
+  while (done < out.size()) {
+    const ssize_t n = ::write(fd_, out.data() + done, out.size() - done);
+    if (n < 0) {
+      if (errno == EINTR || errno == EAGAIN) continue;
+      throw ConnectionError(line, "unknown", name_ + ": write failed: " + std::strerror(errno));
+    }
+    done += size_t(n);
+  }
+}
+
+std::optional<std::string> FdTransport::read_line(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const auto nl = buffer_.find('\n');
+    if (nl != std::string::npos) {
+      std::string line = buffer_.substr(0, nl);
+      buffer_.erase(0, nl + 1);
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      return line;
+    }
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return std::nullopt;
+    pollfd p{fd_, POLLIN, 0};
+    const int r = ::poll(&p, 1, int(left.count()));
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw ConnectionError("read", "unknown", name_ + ": poll failed: " + std::strerror(errno));
+    if (r == 0) return std::nullopt;
+    char buf[256];
+    const ssize_t n = ::read(fd_, buf, sizeof buf);
+    if (n > 0) {
+      buffer_.append(buf, size_t(n));
+      continue;
+    }
+    if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+    // 0 bytes after POLLIN, POLLHUP, or EIO (a pty whose other end closed): the link is gone.
+    throw ConnectionError("read", "unknown", name_ + ": the other end closed the link");
+  }
+}
+
+}  // namespace beamgrasp::robot

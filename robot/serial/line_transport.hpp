@@ -1,0 +1,44 @@
+// A line-oriented byte transport for the controller link: a serial port (termios: baud, 8N1, raw,
+// no RTS/CTS, which the CRS C500C did not honour) or either end of a pseudo-terminal.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace beamgrasp::robot {
+
+class LineTransport {
+ public:
+  virtual ~LineTransport() = default;
+  // Sends one line (a newline is appended). Throws ConnectionError when the link is gone.
+  virtual void write_line(const std::string& line) = 0;
+  // The next line without its newline, or nullopt when none arrived within `timeout`.
+  // Throws ConnectionError when the link closed.
+  virtual std::optional<std::string> read_line(std::chrono::milliseconds timeout) = 0;
+};
+
+// Over a file descriptor (a serial device or a pty end); closes it on destruction when it owns it.
+class FdTransport : public LineTransport {
+ public:
+  FdTransport(int fd, bool owns, std::string name);
+  ~FdTransport() override;
+  void write_line(const std::string& line) override;
+  std::optional<std::string> read_line(std::chrono::milliseconds timeout) override;
+  int fd() const { return fd_; }
+
+ private:
+  int fd_;
+  bool owns_;
+  std::string name_;
+  std::string buffer_;
+};
+
+// Opens a serial device raw at `baud` (9600 .. 115200), 8N1, no flow control.
+std::unique_ptr<FdTransport> open_serial(const std::string& device, int baud);
+
+// Puts a terminal file descriptor (a serial port or a pty end) into raw 8N1 mode at `baud`.
+void make_raw(int fd, int baud, const std::string& name);
+
+}  // namespace beamgrasp::robot
