@@ -5,6 +5,10 @@ add_library(beamgrasp_robot
   sim/rig.cpp
   serial/line_transport.cpp
   serial/rapl.cpp
+  arm/kinematics.cpp
 )
 target_include_directories(beamgrasp_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beamgrasp_robot PUBLIC beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE TBB::tbb util)
+target_include_directories(beamgrasp_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(beamgrasp_robot PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
+target_compile_definitions(beamgrasp_robot PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

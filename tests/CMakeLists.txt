@@ -9,6 +9,7 @@ add_executable(beamgrasp_tests
   io/capture_io_test.cpp
   robot/sim_rig_test.cpp
   robot/serial_driver_test.cpp
+  robot/kinematics_test.cpp
 )
 target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_robot beamgrasp_io beamgrasp_engine GTest::gtest_main)
 target_compile_definitions(beamgrasp_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

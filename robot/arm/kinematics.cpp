@@ -1,0 +1,106 @@
+#include "robot/arm/kinematics.hpp"
+
+#include <cmath>
+
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
+#include <urdf_parser/urdf_parser.h>
+
+#include "engine/errors.hpp"
+
+namespace beamgrasp::robot {
+
+namespace {
+
+KDL::Frame to_kdl(const urdf::Pose& p) {
+  return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+                    KDL::Vector(p.position.x, p.position.y, p.position.z));
+}
+
+}  // namespace
+
+struct ArmKinematics::Impl {
+  KDL::Chain chain;
+};
+
+std::string default_arm_urdf() { return std::string(BEAMGRASP_SOURCE_DIR) + "/robot/arm/crs_f3_like.urdf"; }
+
+ArmKinematics::ArmKinematics(const std::string& file, const std::string& base, const std::string& tip)
+    : impl_(std::make_unique<Impl>()) {
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(file);
+  if (!model) throw InputError(file, "cannot parse the URDF");
+  // Walk from the tip up to the base, then build the chain base -> tip (kdl_parser drags in ROS).
+  std::vector<urdf::JointConstSharedPtr> joints;
+  urdf::LinkConstSharedPtr link = model->getLink(tip);
+  if (!link) throw InputError(file, "no link '" + tip + "'");
+  while (link && link->name != base) {
+    if (!link->parent_joint) throw InputError(file, "no chain from '" + base + "' to '" + tip + "'");
+    joints.push_back(link->parent_joint);
+    link = model->getLink(link->parent_joint->parent_link_name);
+  }
+  if (!link) throw InputError(file, "no chain from '" + base + "' to '" + tip + "'");
+  int revolute = 0;
+  for (auto it = joints.rbegin(); it != joints.rend(); ++it) {
+    const auto& j = *it;
+    const KDL::Frame origin = to_kdl(j->parent_to_joint_origin_transform);
+    if (j->type == urdf::Joint::REVOLUTE) {
+      if (revolute >= 6) throw InputError(file, "more than six revolute joints");
+      const KDL::Vector axis(j->axis.x, j->axis.y, j->axis.z);
+      impl_->chain.addSegment(
+          KDL::Segment(j->child_link_name, KDL::Joint(j->name, origin.p, origin.M * axis, KDL::Joint::RotAxis), origin));
+      lower_[revolute] = j->limits ? j->limits->lower : -M_PI;
+      upper_[revolute] = j->limits ? j->limits->upper : M_PI;
+      ++revolute;
+    } else if (j->type == urdf::Joint::FIXED) {
+      impl_->chain.addSegment(KDL::Segment(j->child_link_name, KDL::Joint(KDL::Joint::None), origin));
+    } else {
+      throw InputError(file, "joint '" + j->name + "' is neither revolute nor fixed");
+    }
+  }
+  if (revolute != 6) throw InputError(file, "expected six revolute joints, found " + std::to_string(revolute));
+}
+
+ArmKinematics::~ArmKinematics() = default;
+
+Pose ArmKinematics::forward(const Joints& q) const {
+  KDL::ChainFkSolverPos_recursive fk(impl_->chain);
+  KDL::JntArray jq(6);
+  for (int i = 0; i < 6; ++i) jq(i) = q[i];
+  KDL::Frame f;
+  fk.JntToCart(jq, f);
+  Pose p = Pose::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) p(r, c) = f.M(r, c);
+    p(r, 3) = 1000.0 * f.p[r];  // URDF metres -> mm
+  }
+  return p;
+}
+
+bool ArmKinematics::within_limits(const Joints& q) const {
+  for (int i = 0; i < 6; ++i)
+    if (!(q[i] >= lower_[i] - 1e-9 && q[i] <= upper_[i] + 1e-9)) return false;
+  return true;
+}
+
+std::optional<Joints> ArmKinematics::inverse(const Pose& target, const Joints& seed, double tol_mm) const {
+  KDL::ChainIkSolverPos_LMA ik(impl_->chain, 1e-10, 2000);
+  KDL::Frame goal;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) goal.M(r, c) = target(r, c);
+    goal.p[r] = target(r, 3) / 1000.0;
+  }
+  KDL::JntArray q0(6), q(6);
+  for (int i = 0; i < 6; ++i) q0(i) = seed[i];
+  if (ik.CartToJnt(q0, goal, q) < 0) return std::nullopt;
+  Joints out;
+  for (int i = 0; i < 6; ++i) out[i] = std::remainder(q(i), 2 * M_PI);  // wrap to (-pi, pi]
+  if (!within_limits(out)) return std::nullopt;
+  const Pose reached = forward(out);
+  const double err = (reached.topRightCorner<3, 1>() - target.topRightCorner<3, 1>()).norm();
+  const double rot = (reached.topLeftCorner<3, 3>() - target.topLeftCorner<3, 3>()).norm();
+  if (err > tol_mm || rot > 1e-4) return std::nullopt;
+  return out;
+}
+
+}  // namespace beamgrasp::robot

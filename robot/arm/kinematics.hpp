@@ -1,0 +1,42 @@
+// The arm: a URDF (read with urdfdom) turned into a KDL chain from `base` to `tool`; forward and
+// inverse kinematics with KDL, joint limits from the URDF, every pose checked for reachability.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "engine/pose.hpp"
+
+namespace beamgrasp::robot {
+
+using Joints = std::array<double, 6>;  // rad
+
+class ArmKinematics {
+ public:
+  // Reads the URDF; throws InputError naming the file when it cannot be parsed or has no
+  // six-joint chain from base_link to tip_link.
+  ArmKinematics(const std::string& urdf_file, const std::string& base_link = "base",
+                const std::string& tip_link = "tool");
+  ~ArmKinematics();
+
+  // base_from_tip at the joints (mm).
+  Pose forward(const Joints& q) const;
+  // Joints reaching base_from_tip (mm) within the limits, starting from `seed` (the IK branch
+  // nearest the current joints); nullopt when no solution within tol_mm is found.
+  std::optional<Joints> inverse(const Pose& base_from_tip, const Joints& seed, double tol_mm = 0.01) const;
+  bool within_limits(const Joints& q) const;
+  const Joints& lower() const { return lower_; }
+  const Joints& upper() const { return upper_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  Joints lower_{}, upper_{};
+};
+
+// The default arm shipped with the project (robot/arm/crs_f3_like.urdf).
+std::string default_arm_urdf();
+
+}  // namespace beamgrasp::robot

@@ -1,0 +1,78 @@
+// The arm's URDF through urdfdom and KDL agrees with the modified-DH table it was written from;
+// inverse kinematics returns to the same pose within the joint limits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "engine/errors.hpp"
+#include "robot/arm/kinematics.hpp"
+
+using namespace beamgrasp;
+using namespace beamgrasp::robot;
+
+namespace {
+
+// Craig's modified DH, computed independently of the URDF: T = RotX(alpha) TransX(a) RotZ(theta) TransZ(d).
+Pose dh_forward(const Joints& q) {
+  const double rows[6][4] = {{0, 0, 330, 0}, {-90, 0, 0, -90}, {0, 305, 0, -90}, {-90, 0, 330, 0}, {90, 0, 0, 0}, {-90, 0, 76, 180}};
+  Pose t = Pose::Identity();
+  for (int i = 0; i < 6; ++i) {
+    const double alpha = rows[i][0] * M_PI / 180, a = rows[i][1], d = rows[i][2], theta = q[i] + rows[i][3] * M_PI / 180;
+    Pose rx = Pose::Identity(), tx = Pose::Identity(), rz = Pose::Identity(), tz = Pose::Identity();
+    rx.topLeftCorner<3, 3>() = Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    tx(0, 3) = a;
+    rz.topLeftCorner<3, 3>() = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    tz(2, 3) = d;
+    t = t * rx * tx * rz * tz;
+  }
+  Pose tool = Pose::Identity();
+  tool(2, 3) = 180;  // the tool frame, 180 mm out along the flange's z
+  return t * tool;
+}
+
+}  // namespace
+
+TEST(ArmKinematics, UrdfChainMatchesTheDhTable) {
+  const ArmKinematics arm(default_arm_urdf());
+  std::mt19937 rng(3);
+  for (int n = 0; n < 50; ++n) {
+    Joints q;
+    for (int i = 0; i < 6; ++i) q[i] = std::uniform_real_distribution<double>(arm.lower()[i], arm.upper()[i])(rng);
+    const Pose a = arm.forward(q), b = dh_forward(q);
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-6) << n;
+  }
+  EXPECT_NEAR(arm.upper()[1], 90 * M_PI / 180, 1e-9);
+}
+
+TEST(ArmKinematics, InverseReturnsToThePoseWithinTheLimits) {
+  const ArmKinematics arm(default_arm_urdf());
+  std::mt19937 rng(5);
+  int solved = 0;
+  for (int n = 0; n < 40; ++n) {
+    Joints q;
+    for (int i = 0; i < 6; ++i) q[i] = std::uniform_real_distribution<double>(0.7 * arm.lower()[i], 0.7 * arm.upper()[i])(rng);
+    const Pose target = arm.forward(q);
+    Joints seed = q;
+    for (double& s : seed) s += 0.1;  // start near the current joints (the nearest branch)
+    const auto sol = arm.inverse(target, seed);
+    if (!sol) continue;
+    ++solved;
+    EXPECT_TRUE(arm.within_limits(*sol));
+    EXPECT_LT((arm.forward(*sol) - target).cwiseAbs().maxCoeff(), 0.01);
+  }
+  EXPECT_GE(solved, 36);
+}
+
+TEST(ArmKinematics, FarPoseIsUnreachableAndBadFilesAreNamed) {
+  const ArmKinematics arm(default_arm_urdf());
+  Pose far = Pose::Identity();
+  far(0, 3) = 3000;  // three metres out: beyond the 1.2 m reach
+  EXPECT_FALSE(arm.inverse(far, Joints{}));
+  try {
+    ArmKinematics bad("/nonexistent/arm.urdf");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/arm.urdf"), std::string::npos);
+  }
+}
