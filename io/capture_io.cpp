@@ -15,19 +15,6 @@ namespace beamgrasp::io {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// Resolves a relative path inside the capture folder; rejects absolute paths and '..' escapes.
-fs::path resolve_inside(const fs::path& folder, const std::string& rel, const std::string& key) {
-  if (rel.empty()) throw InputError(key, "empty path");
-  const fs::path p(rel);
-  if (p.is_absolute()) throw InputError(key, "absolute path '" + rel + "' is not allowed");
-  const fs::path norm = p.lexically_normal();
-  if (norm.empty() || *norm.begin() == "..")
-    throw InputError(key, "path '" + rel + "' leaves the capture folder");
-  return folder / norm;
-}
-
 CameraModel read_camera(const json& j, const std::string& path) {
   CameraModel cam;
   cam.width = integer(require(j, "width", path), path + ".width");
@@ -44,6 +31,33 @@ CameraModel read_camera(const json& j, const std::string& path) {
   }
   return cam;
 }
+
+json camera_json(const CameraModel& cam) {
+  json j;
+  j["width"] = cam.width;
+  j["height"] = cam.height;
+  json k = json::array();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) k.push_back(cam.K(r, c));
+  j["K"] = k;
+  if (cam.has_distortion()) j["dist"] = std::vector<double>(cam.dist.begin(), cam.dist.end());
+  return j;
+}
+
+
+namespace {
+
+// Resolves a relative path inside the capture folder; rejects absolute paths and '..' escapes.
+fs::path resolve_inside(const fs::path& folder, const std::string& rel, const std::string& key) {
+  if (rel.empty()) throw InputError(key, "empty path");
+  const fs::path p(rel);
+  if (p.is_absolute()) throw InputError(key, "absolute path '" + rel + "' is not allowed");
+  const fs::path norm = p.lexically_normal();
+  if (norm.empty() || *norm.begin() == "..")
+    throw InputError(key, "path '" + rel + "' leaves the capture folder");
+  return folder / norm;
+}
+
 
 cv::Mat read_image(const fs::path& folder, const std::string& rel, const std::string& key,
                    const CameraModel& cam, int flags, bool decode) {
@@ -181,17 +195,6 @@ cv::Mat load_laser_frame(const fs::path& folder, const Capture& c, size_t i) {
 
 namespace {
 
-json camera_json(const CameraModel& cam) {
-  json j;
-  j["width"] = cam.width;
-  j["height"] = cam.height;
-  json k = json::array();
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) k.push_back(cam.K(r, c));
-  j["K"] = k;
-  if (cam.has_distortion()) j["dist"] = std::vector<double>(cam.dist.begin(), cam.dist.end());
-  return j;
-}
 
 void write_png(const fs::path& file, const cv::Mat& img) {
   fs::create_directories(file.parent_path());

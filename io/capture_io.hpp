@@ -3,6 +3,9 @@
 
 #include <filesystem>
 #include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "engine/capture.hpp"
 
@@ -12,6 +15,10 @@ struct ReadOptions {
   bool decode_images = true;        // false: validate capture.json and file presence only
   bool decode_laser_frames = true;  // false: leave the frames' images for load_laser_frame (streaming)
 };
+
+// The capture's `camera` block (also the calibration file's); errors name `path`.
+CameraModel read_camera(const nlohmann::json& j, const std::string& path);
+nlohmann::json camera_json(const CameraModel& cam);
 
 // Reads and validates a capture folder. Throws InputError naming the key or file at fault.
 Capture read_capture(const std::filesystem::path& folder, const ReadOptions& options = {});

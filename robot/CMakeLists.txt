@@ -6,6 +6,15 @@ add_library(beamgrasp_robot
   serial/line_transport.cpp
   serial/rapl.cpp
   arm/kinematics.cpp
+  acquisition_plan.cpp
+  calibration.cpp
+  motion.cpp
+  sim/world.cpp
+  sim/devices.cpp
+  sim/workcell.cpp
+  cycle/acquire.cpp
+  cycle/pick.cpp
+  cycle/calibrate.cpp
 )
 target_include_directories(beamgrasp_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beamgrasp_robot PUBLIC beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE TBB::tbb util)

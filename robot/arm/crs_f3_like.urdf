@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- A six-axis arm like the CRS F3, from the CRS A465's modified-DH rows (alpha, a, d, theta
      offset; mm, deg): each joint origin is RotX(alpha) TransX(a) TransZ(d) RotZ(offset), in metres
-     as URDF requires. The tool (jaw tip centre) and camera are fixed frames on the flange. -->
+     as URDF requires. The tool (jaw tip centre), camera and laser are fixed frames on the flange. -->
 <robot name="crs_f3_like">
   <link name="base"/>
   <link name="link1"/>
@@ -22,4 +22,8 @@
   <joint name="tool_fixed" type="fixed"><parent link="flange"/><child link="tool"/><origin xyz="0 0 0.180" rpy="0 0 0"/></joint>
   <link name="camera"/>
   <joint name="camera_fixed" type="fixed"><parent link="flange"/><child link="camera"/><origin xyz="0.070 0 0.050" rpy="0 0 0"/></joint>
+  <!-- The line laser: the light fans out from this frame's origin in its x-z plane (normal along
+       its y), tilted 24.8 degrees about x so the sheet crosses the optical axis 286 mm out. -->
+  <link name="laser"/>
+  <joint name="laser_fixed" type="fixed"><parent link="flange"/><child link="laser"/><origin xyz="0.070 -0.108955 0.100287" rpy="-0.432408 0 0"/></joint>
 </robot>

@@ -22,7 +22,20 @@ KDL::Frame to_kdl(const urdf::Pose& p) {
 
 struct ArmKinematics::Impl {
   KDL::Chain chain;
+  urdf::ModelInterfaceSharedPtr model;
+  std::string file;
 };
+
+namespace {
+Pose to_pose(const KDL::Frame& f) {
+  Pose p = Pose::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) p(r, c) = f.M(r, c);
+    p(r, 3) = 1000.0 * f.p[r];  // URDF metres -> mm
+  }
+  return p;
+}
+}  // namespace
 
 std::string default_arm_urdf() { return std::string(BEAMGRASP_SOURCE_DIR) + "/robot/arm/crs_f3_like.urdf"; }
 
@@ -30,6 +43,8 @@ ArmKinematics::ArmKinematics(const std::string& file, const std::string& base, c
     : impl_(std::make_unique<Impl>()) {
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(file);
   if (!model) throw InputError(file, "cannot parse the URDF");
+  impl_->model = model;
+  impl_->file = file;
   // Walk from the tip up to the base, then build the chain base -> tip (kdl_parser drags in ROS).
   std::vector<urdf::JointConstSharedPtr> joints;
   urdf::LinkConstSharedPtr link = model->getLink(tip);
@@ -69,12 +84,34 @@ Pose ArmKinematics::forward(const Joints& q) const {
   for (int i = 0; i < 6; ++i) jq(i) = q[i];
   KDL::Frame f;
   fk.JntToCart(jq, f);
-  Pose p = Pose::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) p(r, c) = f.M(r, c);
-    p(r, 3) = 1000.0 * f.p[r];  // URDF metres -> mm
+  return to_pose(f);
+}
+
+std::vector<Eigen::Vector3d> ArmKinematics::segment_origins(const Joints& q) const {
+  std::vector<Eigen::Vector3d> out{Eigen::Vector3d::Zero()};
+  KDL::Frame f = KDL::Frame::Identity();
+  int j = 0;
+  for (unsigned s = 0; s < impl_->chain.getNrOfSegments(); ++s) {
+    const KDL::Segment& seg = impl_->chain.getSegment(s);
+    const double angle = seg.getJoint().getType() == KDL::Joint::None ? 0.0 : q[j++];
+    f = f * seg.pose(angle);
+    out.push_back(1000.0 * Eigen::Vector3d(f.p[0], f.p[1], f.p[2]));
   }
-  return p;
+  return out;
+}
+
+Pose ArmKinematics::fixed_frame(const std::string& parent, const std::string& child) const {
+  Pose child_to_parent = Pose::Identity();  // parent_from_child, built from the child upwards
+  urdf::LinkConstSharedPtr link = impl_->model->getLink(child);
+  if (!link) throw InputError(impl_->file, "no link '" + child + "'");
+  while (link->name != parent) {
+    const auto& j = link->parent_joint;
+    if (!j || j->type != urdf::Joint::FIXED)
+      throw InputError(impl_->file, "no fixed joints from '" + parent + "' to '" + child + "'");
+    child_to_parent = to_pose(to_kdl(j->parent_to_joint_origin_transform)) * child_to_parent;
+    link = impl_->model->getLink(j->parent_link_name);
+  }
+  return child_to_parent;
 }
 
 bool ArmKinematics::within_limits(const Joints& q) const {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "engine/pose.hpp"
 
@@ -27,6 +28,12 @@ class ArmKinematics {
   // nearest the current joints); nullopt when no solution within tol_mm is found.
   std::optional<Joints> inverse(const Pose& base_from_tip, const Joints& seed, double tol_mm = 0.01) const;
   bool within_limits(const Joints& q) const;
+  // Each segment's frame origin in the base frame (mm), base first: the arm's links run between
+  // them, so clearance checks test points along these.
+  std::vector<Eigen::Vector3d> segment_origins(const Joints& q) const;
+  // parent_from_child for a child reached from the parent through fixed joints only (the camera,
+  // laser and tool frames on the flange); throws InputError naming the URDF when there is none.
+  Pose fixed_frame(const std::string& parent, const std::string& child) const;
   const Joints& lower() const { return lower_; }
   const Joints& upper() const { return upper_; }
 

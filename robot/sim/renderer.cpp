@@ -24,11 +24,35 @@ constexpr double kAmbient = 0.25;  // room light: no face the camera sees is bla
 
 }  // namespace
 
-SimScene::SimScene(const TriangleMesh& object_in_world) {
+
+int Checkerboard::colour_at(double x, double y) const {
+  // Square (a, b), a in 0..cols, b in 0..rows, spans x in [x0 + (a-1)s, x0 + a s] and
+  // y in [y0 - b s, y0 - (b-1) s]; black when a + b is even.
+  const auto& board = spec;
+  const double fa = (x - board.first_corner.x()) / board.square + 1.0;
+  const double fb = (board.first_corner.y() - y) / board.square + 1.0;
+  const double margin = white_border / board.square;
+  const int cols = board.cols, rows = board.rows;
+  if (fa < -margin || fa > cols + 1 + margin || fb < -margin || fb > rows + 1 + margin) return -1;
+  if (fa < 0 || fa >= cols + 1 || fb < 0 || fb >= rows + 1) return 1;
+  const int a = int(std::floor(fa)), b = int(std::floor(fb));
+  return (a + b) % 2 == 0 ? 0 : 1;
+}
+
+const Surface& SimScene::surface_at(int tag, const Eigen::Vector3d& p) const {
+  if (board_ && tag == kPadTag) {
+    const int c = board_->colour_at(p.x(), p.y());
+    if (c == 0) return ink_;
+    if (c == 1) return paper_;
+  }
+  return surfaces_[tag];
+}
+
+SimScene::SimScene(const TriangleMesh& object_in_world, std::optional<Checkerboard> board) : board_(board) {
   surfaces_[kObjectTag] = {0.62, 0.65, 0.25, 40.0};  // machined steel, grey
   surfaces_[kPadTag] = {0.035, 0.20, 0.02, 10.0};    // black pad (the laser still shows on it)
   surfaces_[kTableTag] = {0.45, 0.45, 0.02, 10.0};   // table beyond the pad
-  rays_.add_mesh(object_in_world, kObjectTag);
+  if (!object_in_world.triangles.empty()) rays_.add_mesh(object_in_world, kObjectTag);
   rays_.add_mesh(square(500.0, 0.0), kPadTag);       // pad top at z = 0, 1 m square
   rays_.add_mesh(square(3000.0, -2.0), kTableTag);   // the table around it, 2 mm lower
   rays_.commit();
@@ -90,7 +114,7 @@ cv::Mat SimScene::render_gray(const CameraModel& cam, const Pose& camera_from_wo
           const Eigen::Vector3d p = eye + h.t * dir.normalized();
           Eigen::Vector3d n = h.normal;
           if (n.dot(dir) > 0) n = -n;  // the pad and table are single-sided squares
-          const Surface& m = surfaces_[h.tag];
+          const Surface& m = surface_at(h.tag, p);
           Eigen::Vector3d l = led - p;
           const double dist = l.norm();
           l /= dist;
@@ -145,7 +169,7 @@ cv::Mat SimScene::render_laser(const CameraModel& cam, const Pose& camera_from_w
       if (cos_in <= 0) continue;
       if (rays_.occluded(p + 1e-3 * n, to_laser, 0.0, dist - 1e-3)) continue;  // laser shadow
       const double profile = std::exp(-0.5 * (off / laser.sheet_sigma_mm) * (off / laser.sheet_sigma_mm));
-      red.at<float>(py, px) = float(laser.gain * surfaces_[h.tag].red_albedo * std::sqrt(cos_in) * profile);
+      red.at<float>(py, px) = float(laser.gain * surface_at(h.tag, p).red_albedo * std::sqrt(cos_in) * profile);
     }
   });
   cv::Mat bgr(cam.height, cam.width, CV_8UC3);

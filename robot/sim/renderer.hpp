@@ -11,6 +11,7 @@
 #include "engine/camera.hpp"
 #include "engine/mesh.hpp"
 #include "engine/raycast.hpp"
+#include "robot/calibration.hpp"
 
 namespace beamgrasp::sim {
 
@@ -36,10 +37,20 @@ struct LaserSettings {
   double gain = 260.0;               // grey levels on a red-albedo-1 surface facing the laser
 };
 
+// A printed checkerboard lying on the pad for calibration (the frame is BoardSpec's). The square
+// outside the first corner is black, the one beside it white, which fixes the corner order.
+struct Checkerboard {
+  robot::BoardSpec spec;
+  double white_border = 15.0;         // mm of white paper around the squares
+  // 0 black, 1 white, -1 off the paper.
+  int colour_at(double x, double y) const;
+};
+
 class SimScene {
  public:
-  // `object_in_world`: the object mesh already placed by its world_from_object pose.
-  explicit SimScene(const TriangleMesh& object_in_world);
+  // `object_in_world`: the object mesh already placed by its world_from_object pose (may be empty),
+  // with an optional checkerboard on the pad.
+  explicit SimScene(const TriangleMesh& object_in_world, std::optional<Checkerboard> board = {});
 
   // 8-bit grey image under the LED.
   cv::Mat render_gray(const CameraModel& cam, const Pose& camera_from_world, const RenderSettings& s) const;
@@ -56,9 +67,13 @@ class SimScene {
 
  private:
   const std::vector<Eigen::Vector3f>& ray_grid(const CameraModel& cam, int supersample) const;
+  // The surface under a hit: the board's paper and ink where the board lies, else the tag's.
+  const Surface& surface_at(int tag, const Eigen::Vector3d& p) const;
 
   RayScene rays_;
   Surface surfaces_[4];
+  std::optional<Checkerboard> board_;
+  Surface paper_{0.80, 0.80, 0.02, 10.0}, ink_{0.05, 0.25, 0.02, 10.0};
   struct RayGrid {
     CameraModel camera;
     int supersample = 0;

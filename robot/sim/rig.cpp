@@ -17,16 +17,15 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 }  // namespace
 
 Pose default_robot_from_world() {
-  // The table's world origin sits 420 mm in front of the robot base, axes turned 90 degrees.
+  // The table's world origin sits 340 mm in front of the robot base, world x pointing away from
+  // it: the eight circle views (azimuth -110..100) then face the arm's side of the object, and the
+  // gap in the circle lies beyond the object, where an arm of this reach cannot look back from.
+  // (The bundled captures were rendered with an earlier placement, 420 mm; each records its own.)
   Eigen::Matrix3d r;
   r = Eigen::AngleAxisd(90 * kDeg, Eigen::Vector3d::UnitZ());
-  return make_pose(r, Eigen::Vector3d(0, 420, 0));
+  return make_pose(r, Eigen::Vector3d(0, 340, 0));
 }
 
-Pose laser_scan_pose(const AcquisitionPlan& plan, double x_plane, double y_centre) {
-  const Eigen::Vector3d eye(x_plane - plan.scan_offset, y_centre, plan.scan_height);
-  return look_at(eye, Eigen::Vector3d(x_plane, y_centre, 0.0));
-}
 
 SimCapture simulate_capture(const TriangleMesh& object, const Pose& world_from_object, const SimRigSettings& s) {
   SimCapture out;
@@ -45,7 +44,7 @@ SimCapture simulate_capture(const TriangleMesh& object, const Pose& world_from_o
   // II.C: the overview image from straight above the world origin, then centre on the edges.
   View overview;
   overview.image_file = "overview.png";
-  overview.camera_from_world = look_at(Eigen::Vector3d(0, 0, plan.overview_height), Eigen::Vector3d::Zero());
+  overview.camera_from_world = robot::overview_pose(plan);
   render.seed = s.render.seed * 7919u + 1u;
   overview.image = scene.render_gray(cam, overview.camera_from_world, render);
   report("overview", 1, 1);
@@ -66,14 +65,7 @@ SimCapture simulate_capture(const TriangleMesh& object, const Pose& world_from_o
   x_hi = std::min(x_hi, c.workspace.max.x());
 
   // II.D: straight down at the view range, then around the circle.
-  const Eigen::Vector3d target(centre.x(), centre.y(), plan.target_height);
-  std::vector<Pose> poses{look_at(target + Eigen::Vector3d(0, 0, plan.view_range), target)};
-  const double el = plan.elevation_deg * kDeg;
-  for (double az_deg : plan.azimuths_deg) {
-    const double az = az_deg * kDeg;
-    const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-    poses.push_back(look_at(target + plan.view_range * dir, target));
-  }
+  const std::vector<Pose> poses = robot::view_poses(plan, centre);
   for (size_t i = 0; i < poses.size(); ++i) {
     View v;
     v.camera_from_world = poses[i];

@@ -1,0 +1,87 @@
+#include "robot/calibration.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "engine/errors.hpp"
+#include "io/capture_io.hpp"
+#include "io/json_fields.hpp"
+#include "robot/interfaces.hpp"
+
+namespace beamgrasp::robot {
+
+using io::json;
+
+Calibration read_calibration(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "cannot open the calibration file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), std::string("not valid JSON: ") + e.what());
+  }
+  try {
+    if (io::text(io::require(j, "format", ""), "format") != "calibration/1")
+      throw InputError("format", "expected \"calibration/1\"");
+    Calibration c;
+    c.camera = io::read_camera(io::require(j, "camera", ""), "camera");
+    c.robot_from_world = io::rigid_pose(io::require(j, "robot_from_world", ""), "robot_from_world");
+    c.flange_from_camera = io::rigid_pose(io::require(j, "flange_from_camera", ""), "flange_from_camera");
+    c.flange_from_tool = io::rigid_pose(io::require(j, "flange_from_tool", ""), "flange_from_tool");
+    const json& laser = io::require(j, "laser", "");
+    const auto pl = io::numbers(io::require(laser, "plane_in_camera", "laser"), "laser.plane_in_camera", 4);
+    c.laser_plane_in_camera = Eigen::Vector4d(pl[0], pl[1], pl[2], pl[3]);
+    if (std::abs(c.laser_plane_in_camera.head<3>().norm() - 1.0) > 1e-6)
+      throw InputError("laser.plane_in_camera", "normal (nx, ny, nz) must be a unit vector");
+    const auto o = io::numbers(io::require(laser, "origin_in_camera", "laser"), "laser.origin_in_camera", 3);
+    c.laser_origin_in_camera = Eigen::Vector3d(o[0], o[1], o[2]);
+    if (j.contains("fit")) {
+      const json& fit = j["fit"];
+      if (fit.contains("reprojection_px")) c.reprojection_px = io::number(fit["reprojection_px"], "fit.reprojection_px");
+      if (fit.contains("laser_plane_rms_mm"))
+        c.laser_plane_rms_mm = io::number(fit["laser_plane_rms_mm"], "fit.laser_plane_rms_mm");
+      if (fit.contains("images")) c.images = io::integer(fit["images"], "fit.images");
+    }
+    return c;
+  } catch (const InputError& e) {
+    throw InputError(file.string() + ": " + e.where(), std::string(e.what()).substr(e.where().size() + 2));
+  }
+}
+
+void write_calibration(const std::filesystem::path& file, const Calibration& c) {
+  json j;
+  j["format"] = "calibration/1";
+  j["camera"] = io::camera_json(c.camera);
+  j["robot_from_world"] = io::pose_json(c.robot_from_world);
+  j["flange_from_camera"] = io::pose_json(c.flange_from_camera);
+  j["flange_from_tool"] = io::pose_json(c.flange_from_tool);
+  j["laser"] = {{"plane_in_camera", io::vector_json(c.laser_plane_in_camera)},
+                {"origin_in_camera", io::vector_json(c.laser_origin_in_camera)}};
+  j["fit"] = {{"reprojection_px", c.reprojection_px}, {"laser_plane_rms_mm", c.laser_plane_rms_mm}, {"images", c.images}};
+  if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path());
+  io::write_text_atomically(file.string(), j.dump(2) + "\n");
+}
+
+Pose BoardSpec::world_from_board() const {
+  Pose p = Pose::Identity();
+  p(1, 1) = -1;
+  p(2, 2) = -1;
+  p(0, 3) = first_corner.x();
+  p(1, 3) = first_corner.y();
+  return p;
+}
+
+Pose Rig::flange_for_camera(const Pose& world_from_camera) const {
+  return calibration.robot_from_world * world_from_camera * rigid_inverse(calibration.flange_from_camera);
+}
+
+Pose Rig::flange_for_tool(const Pose& world_from_tool) const {
+  return calibration.robot_from_world * world_from_tool * rigid_inverse(calibration.flange_from_tool);
+}
+
+Pose Rig::camera_from_world(const Pose& base_from_flange) const {
+  return rigid_inverse(rigid_inverse(calibration.robot_from_world) * base_from_flange * calibration.flange_from_camera);
+}
+
+}  // namespace beamgrasp::robot

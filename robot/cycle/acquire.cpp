@@ -1,0 +1,187 @@
+#include "robot/cycle/acquire.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "engine/centering.hpp"
+#include "engine/errors.hpp"
+#include "engine/silhouette.hpp"
+#include "robot/motion.hpp"
+#include "robot/serial/errors.hpp"
+
+namespace beamgrasp::robot {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// A silhouette view does not care about the camera's roll about its optical axis: when the arm
+// cannot reach the planned roll, another one will do.
+Pose rolled(const Pose& camera_from_world, double deg) {
+  Pose r = Pose::Identity();
+  r.topLeftCorner<3, 3>() =
+      Eigen::AngleAxisd(deg * 3.14159265358979323846 / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return r * camera_from_world;  // rotates the camera frame about its own z
+}
+
+struct StageTimer {
+  Rig& rig;
+  CycleLog& log;
+  std::string name;
+  Clock::time_point t0 = Clock::now();
+  double m0 = rig.robot.motion_seconds();
+  ~StageTimer() { log.stages.push_back({name, ms_since(t0), rig.robot.motion_seconds() - m0}); }
+};
+
+}  // namespace
+
+double check_moves(const Rig& rig, const Joints& start, const std::vector<Waypoint6>& targets) {
+  Joints q = start;
+  double seconds = 0;
+  for (const Waypoint6& w : targets) {
+    const PlannedMotion m = rig.planner.plan(q, w.base_from_flange, w.kind, w.name, w.speed_mm_s);
+    q = m.path.back();
+    seconds += m.duration;
+  }
+  return seconds;
+}
+
+Acquisition acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, const std::function<cv::Mat()>& true_mask) {
+  Acquisition out;
+  Capture& c = out.capture;
+  const Calibration& cal = rig.calibration;
+  const AcquisitionPlan& plan = s.plan;
+  c.camera = cal.camera;
+  c.robot_from_world = cal.robot_from_world;
+
+  // II.C: overview and centering.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double x_lo = 0, x_hi = 0;
+  {
+    StageTimer timer{rig, log, "overview"};
+    const Pose target = rig.flange_for_camera(rigid_inverse(overview_pose(plan)));
+    rig.robot.move(target, MotionKind::Joint, "overview");
+    const Frame f = rig.camera.grab();
+    View v;
+    v.image_file = "overview.png";
+    v.image = f.image;
+    v.camera_from_world = rig.camera_from_world(rig.robot.flange_at(f.time_s));
+    const auto est = find_object_centre(v.image, c.camera, v.camera_from_world);
+    if (!est) throw PipelineError("overview: no object edges found on the table (is the object under the camera?)");
+    centre = est->centre;
+    x_lo = est->min_xy.x() - plan.laser_margin;
+    x_hi = est->max_xy.x() + plan.laser_margin;
+    c.overview = std::move(v);
+    log.event("centred over (" + std::to_string(int(std::lround(centre.x()))) + ", " +
+              std::to_string(int(std::lround(centre.y()))) + ") mm");
+  }
+
+  // II.D: the nine views, each at the planned roll or the nearest reachable one.
+  for (;;) {
+    StageTimer timer{rig, log, out.recentred ? "views (re-centred)" : "views"};
+    c.views.clear();
+    out.true_masks.clear();
+    std::vector<Pose> cameras = view_poses(plan, centre);
+    Joints q = rig.robot.state().joints;
+    std::vector<Waypoint6> moves;
+    for (size_t i = 0; i < cameras.size(); ++i) {
+      const std::string name = "view " + std::to_string(i);
+      bool found = false;
+      std::string last;
+      for (double roll : {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0}) {
+        const Pose cam = rolled(cameras[i], roll);
+        const Waypoint6 w{name, rig.flange_for_camera(rigid_inverse(cam)), MotionKind::Joint};
+        try {
+          q = rig.planner.plan(q, w.base_from_flange, w.kind, w.name).path.back();
+        } catch (const MotionError& e) {
+          last = e.what();
+          continue;
+        }
+        cameras[i] = cam;
+        moves.push_back(w);
+        found = true;
+        break;
+      }
+      if (!found) throw MotionError(name, "before any view motion", "unreachable at every roll: " + last);
+    }
+    bool recentre = false;
+    for (size_t i = 0; i < moves.size(); ++i) {
+      rig.robot.move(moves[i].base_from_flange, MotionKind::Joint, moves[i].name);
+      const Frame f = rig.camera.grab();
+      View v;
+      v.image = f.image;
+      v.camera_from_world = rig.camera_from_world(rig.robot.flange_at(f.time_s));
+      if (true_mask) out.true_masks.push_back(true_mask());
+      if (i == 0) {
+        // The top view sees the whole footprint: a silhouette cut by the border means the centre is
+        // off (or the object is large); move over its middle and start the views again.
+        const Silhouette sil = extract_silhouette(v.image, SilhouetteSettings{}, "view 0");
+        if (sil.touches_border && out.recentred < s.max_recentre) {
+          if (const auto est = find_object_centre(v.image, c.camera, v.camera_from_world)) {
+            centre = est->centre;
+            x_lo = std::min(x_lo, est->min_xy.x() - plan.laser_margin);
+            x_hi = std::max(x_hi, est->max_xy.x() + plan.laser_margin);
+            ++out.recentred;
+            log.event("the top view's silhouette touches the image border: re-centring over (" +
+                      std::to_string(int(std::lround(centre.x()))) + ", " + std::to_string(int(std::lround(centre.y()))) +
+                      ") mm");
+            recentre = true;
+            break;
+          }
+        }
+      }
+      c.views.push_back(std::move(v));
+      log.event("view " + std::to_string(i + 1) + "/" + std::to_string(moves.size()));
+    }
+    if (!recentre) break;
+  }
+  out.centre = centre;
+  c.workspace.min = Eigen::Vector3d(centre.x() - plan.workspace_size / 2, centre.y() - plan.workspace_size / 2, 0);
+  c.workspace.max = Eigen::Vector3d(centre.x() + plan.workspace_size / 2, centre.y() + plan.workspace_size / 2,
+                                    plan.workspace_size);
+  x_lo = std::max(x_lo, c.workspace.min.x());
+  x_hi = std::min(x_hi, c.workspace.max.x());
+
+  // II.F: one straight-line sweep with the laser on, frames grabbed as the arm moves.
+  {
+    StageTimer timer{rig, log, "laser sweep"};
+    beamgrasp::Laser laser;  // the capture's laser block (robot::Laser is the device)
+    laser.plane_in_camera = cal.laser_plane_in_camera;
+    laser.origin_in_camera = cal.laser_origin_in_camera;
+    const double speed = s.sweep_speed_mm_s > 0 ? s.sweep_speed_mm_s : plan.laser_spacing / rig.camera.frame_period_s();
+    const std::vector<Waypoint6> sweep{
+        {"laser sweep start", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, x_lo, centre.y()))),
+         MotionKind::Joint},
+        {"laser sweep", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, x_hi, centre.y()))),
+         MotionKind::Straight, speed}};
+    check_moves(rig, rig.robot.state().joints, sweep);
+    rig.robot.move(sweep[0].base_from_flange, sweep[0].kind, sweep[0].name);
+    rig.laser.set(true);
+    rig.robot.move(sweep[1].base_from_flange, sweep[1].kind, sweep[1].name, speed, false);
+    try {
+      do {
+        const Frame f = rig.camera.grab();
+        View v;
+        v.image = f.image;
+        v.camera_from_world = rig.camera_from_world(rig.robot.flange_at(f.time_s));
+        laser.frames.push_back(std::move(v));
+      } while (rig.robot.state().moving);
+    } catch (...) {
+      rig.laser.set(false);
+      throw;
+    }
+    rig.laser.set(false);
+    log.event("laser sweep: " + std::to_string(laser.frames.size()) + " frames over " +
+              std::to_string(int(std::lround(x_hi - x_lo))) + " mm at " + std::to_string(int(std::lround(speed))) +
+              " mm/s");
+    c.laser = std::move(laser);
+  }
+  return out;
+}
+
+}  // namespace beamgrasp::robot

@@ -1,0 +1,42 @@
+// The acquisition sequence of II.C, II.D and II.F, written once against the Rig interfaces:
+// overview and centering, the nine silhouette views (re-centred when the top view's silhouette
+// touches the image border), and the laser sweep as one straight-line move with frames grabbed
+// while the arm moves. Every waypoint is planned and checked before the first motion.
+#pragma once
+
+#include "engine/capture.hpp"
+#include "robot/acquisition_plan.hpp"
+#include "robot/cycle/log.hpp"
+#include "robot/interfaces.hpp"
+
+namespace beamgrasp::robot {
+
+struct AcquireSettings {
+  AcquisitionPlan plan;
+  double sweep_speed_mm_s = 0;   // 0: plan.laser_spacing per camera frame
+  int max_recentre = 2;          // re-centerings allowed when the top view touches the border
+};
+
+struct Acquisition {
+  Capture capture;               // images decoded in memory, poses from the controller's reports
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int recentred = 0;
+  std::vector<cv::Mat> true_masks;  // simulation only (filled by the caller's camera), else empty
+};
+
+// `true_mask`, when given, is asked for the ground-truth mask of the frame just grabbed (the
+// simulated camera has one); leave it empty on a real rig.
+Acquisition acquire(Rig& rig, const AcquireSettings& settings, CycleLog& log,
+                    const std::function<cv::Mat()>& true_mask = {});
+
+// Plans every move of `targets` in order from the robot's joints now (full dense checks) without
+// moving; throws MotionError naming the first that cannot be made. Returns the motion seconds.
+struct Waypoint6 {
+  std::string name;
+  Pose base_from_flange;
+  MotionKind kind;
+  double speed_mm_s = 0;
+};
+double check_moves(const Rig& rig, const Joints& start, const std::vector<Waypoint6>& targets);
+
+}  // namespace beamgrasp::robot

@@ -1,0 +1,399 @@
+#include "robot/cycle/calibrate.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/camera.hpp"
+#include "engine/errors.hpp"
+#include "engine/laser.hpp"
+#include "robot/motion.hpp"
+#include "robot/serial/errors.hpp"
+
+namespace beamgrasp::robot {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+Pose from_cv(const cv::Mat& rvec, const cv::Mat& tvec) {
+  cv::Mat r;
+  cv::Rodrigues(rvec, r);
+  Pose p = Pose::Identity();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) p(i, j) = r.at<double>(i, j);
+    p(i, 3) = tvec.at<double>(i);
+  }
+  return p;
+}
+
+double grey_at(const cv::Mat& g, const cv::Point2f& p) {
+  const int x = std::clamp(int(std::lround(p.x)), 0, g.cols - 1), y = std::clamp(int(std::lround(p.y)), 0, g.rows - 1);
+  return g.at<uint8_t>(y, x);
+}
+
+// OpenCV may list the corners from either end, or mirrored. Put them in the board's own order:
+// image handedness as seen from above (the board's z runs into the table, away from the camera)
+// and the black square outside the first corner.
+void canonical_order(std::vector<cv::Point2f>& c, int cols, int rows, const cv::Mat& grey) {
+  auto at = [&](int i, int j) -> cv::Point2f& { return c[size_t(j) * cols + i]; };
+  const cv::Point2f ex = at(1, 0) - at(0, 0), ey = at(0, 1) - at(0, 0);
+  if (ex.x * ey.y - ex.y * ey.x < 0)
+    for (int j = 0; j < rows; ++j) std::reverse(c.begin() + j * cols, c.begin() + (j + 1) * cols);
+  const cv::Point2f c0 = at(0, 0), dx = at(1, 0) - c0, dy = at(0, 1) - c0;
+  const double outside = grey_at(grey, c0 - 0.5f * dx - 0.5f * dy);  // square (0, 0): black
+  const double beside = grey_at(grey, c0 + 0.5f * dx - 0.5f * dy);   // square (1, 0): white
+  if (outside > beside) std::reverse(c.begin(), c.end());
+}
+
+Pose average_pose(const std::vector<Pose>& poses) {
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  for (const Pose& p : poses) {
+    t += p.topRightCorner<3, 1>();
+    m += p.topLeftCorner<3, 3>();
+  }
+  // The rotation nearest the mean matrix (its polar factor).
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d r = svd.matrixU() * svd.matrixV().transpose();
+  if (r.determinant() < 0) {
+    Eigen::Matrix3d u = svd.matrixU();
+    u.col(2) *= -1;
+    r = u * svd.matrixV().transpose();
+  }
+  return make_pose(r, t / double(poses.size()));
+}
+
+struct PlaneFit {
+  Eigen::Vector4d plane{0, 0, 1, 0};
+  int inliers = 0;
+  double rms = 0;
+};
+
+Eigen::Vector4d least_squares_plane(const std::vector<Eigen::Vector3d>& pts) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) mean += p;
+  mean /= double(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : pts) cov += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  const Eigen::Vector3d n = es.eigenvectors().col(0).normalized();
+  Eigen::Vector4d pl;
+  pl << n, -n.dot(mean);
+  return pl;
+}
+
+// RANSAC (seeded) for the inliers, then least squares on them.
+PlaneFit robust_plane(const std::vector<Eigen::Vector3d>& pts, double inlier_mm, unsigned seed) {
+  PlaneFit best;
+  if (pts.size() < 3) return best;
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+  for (int it = 0; it < 400; ++it) {
+    const Eigen::Vector3d a = pts[pick(rng)], b = pts[pick(rng)], c = pts[pick(rng)];
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() < 1e-6) continue;
+    const Eigen::Vector3d u = n.normalized();
+    int count = 0;
+    for (const auto& p : pts) count += std::abs(u.dot(p - a)) < inlier_mm;
+    if (count > best.inliers) {
+      best.inliers = count;
+      best.plane << u, -u.dot(a);
+    }
+  }
+  std::vector<Eigen::Vector3d> in;
+  for (int pass = 0; pass < 2; ++pass) {
+    in.clear();
+    for (const auto& p : pts)
+      if (std::abs(best.plane.head<3>().dot(p) + best.plane[3]) < inlier_mm) in.push_back(p);
+    if (in.size() < 3) return best;
+    best.plane = least_squares_plane(in);
+  }
+  best.inliers = int(in.size());
+  double ss = 0;
+  for (const auto& p : in) ss += std::pow(best.plane.head<3>().dot(p) + best.plane[3], 2);
+  best.rms = std::sqrt(ss / double(in.size()));
+  return best;
+}
+
+// A small rigid motion from a 6-vector (rotation vector, translation).
+Pose exp_pose(const Eigen::Matrix<double, 6, 1>& x) {
+  Pose p = Pose::Identity();
+  const Eigen::Vector3d w = x.head<3>();
+  if (w.norm() > 0) p.topLeftCorner<3, 3>() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  p.topRightCorner<3, 1>() = x.tail<3>();
+  return p;
+}
+
+// Joint refinement over every corner of every image: the intrinsics, flange_from_camera and
+// robot_from_board, with each image's camera pose tied to the robot's reported flange pose instead
+// of being free (calibrateCamera's six unknowns an image). Levenberg-Marquardt, numeric Jacobian.
+struct JointModel {
+  CameraModel camera;
+  Pose flange_from_camera, robot_from_board;
+};
+
+JointModel refine_jointly(const JointModel& start, const std::vector<Pose>& base_from_flange,
+                          const std::vector<std::vector<cv::Point3f>>& object_points,
+                          const std::vector<std::vector<cv::Point2f>>& image_points, double* rms_px) {
+  constexpr int kParams = 8 + 12;  // fx fy cx cy k1 k2 p1 p2, two pose increments
+  using Vec = Eigen::Matrix<double, kParams, 1>;
+  auto model_of = [&](const Vec& x) {
+    JointModel m = start;
+    m.camera.K(0, 0) += x[0];
+    m.camera.K(1, 1) += x[1];
+    m.camera.K(0, 2) += x[2];
+    m.camera.K(1, 2) += x[3];
+    m.camera.dist[0] += x[4];
+    m.camera.dist[1] += x[5];
+    m.camera.dist[2] += x[6];
+    m.camera.dist[3] += x[7];
+    m.flange_from_camera = start.flange_from_camera * exp_pose(x.segment<6>(8));
+    m.robot_from_board = start.robot_from_board * exp_pose(x.segment<6>(14));
+    return m;
+  };
+  size_t n = 0;
+  for (const auto& v : image_points) n += v.size();
+  auto residuals = [&](const Vec& x) {
+    const JointModel m = model_of(x);
+    Eigen::VectorXd r(2 * n);
+    size_t k = 0;
+    for (size_t i = 0; i < image_points.size(); ++i) {
+      const Pose camera_from_board = rigid_inverse(base_from_flange[i] * m.flange_from_camera) * m.robot_from_board;
+      for (size_t j = 0; j < image_points[i].size(); ++j) {
+        const cv::Point3f& o = object_points[i][j];
+        const auto uv = project(m.camera, camera_from_board, Eigen::Vector3d(o.x, o.y, o.z));
+        r[2 * k] = uv ? uv->x() - image_points[i][j].x : 1e3;
+        r[2 * k + 1] = uv ? uv->y() - image_points[i][j].y : 1e3;
+        ++k;
+      }
+    }
+    return r;
+  };
+  Vec x = Vec::Zero();
+  Eigen::VectorXd r = residuals(x);
+  double cost = r.squaredNorm(), lambda = 1e-3;
+  // Central-difference steps, each on its parameter's scale.
+  Vec h;
+  h << 1e-3, 1e-3, 1e-3, 1e-3, 1e-6, 1e-6, 1e-7, 1e-7, 1e-7, 1e-7, 1e-7, 1e-5, 1e-5, 1e-5, 1e-7, 1e-7, 1e-7, 1e-5,
+      1e-5, 1e-5;
+  for (int it = 0; it < 30; ++it) {
+    Eigen::MatrixXd jac(2 * n, kParams);
+    for (int p = 0; p < kParams; ++p) {
+      Vec a = x, b = x;
+      a[p] += h[p];
+      b[p] -= h[p];
+      jac.col(p) = (residuals(a) - residuals(b)) / (2 * h[p]);
+    }
+    const Eigen::MatrixXd jtj = jac.transpose() * jac;
+    const Eigen::VectorXd jtr = jac.transpose() * r;
+    bool improved = false, converged = false;
+    for (int tries = 0; tries < 8 && !improved; ++tries) {
+      Eigen::MatrixXd a = jtj;
+      a.diagonal() += lambda * jtj.diagonal();
+      const Vec step = a.ldlt().solve(-jtr);
+      const Eigen::VectorXd r2 = residuals(x + step);
+      if (r2.squaredNorm() < cost) {
+        converged = cost - r2.squaredNorm() < 1e-10 * cost;
+        x += step;
+        r = r2;
+        cost = r2.squaredNorm();
+        lambda = std::max(1e-9, lambda / 10);
+        improved = true;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved || converged) break;
+  }
+  *rms_px = std::sqrt(cost / double(n));
+  return model_of(x);
+}
+
+}  // namespace
+
+CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const CalibrationPlan& plan,
+                             const Pose& flange_from_laser, CycleLog& log) {
+  CalibrationOutcome out;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double m0 = rig.robot.motion_seconds();
+  const Eigen::Vector3d centre(board.first_corner.x() + (board.cols - 1) * board.square / 2,
+                               board.first_corner.y() - (board.rows - 1) * board.square / 2, 0.0);
+  std::vector<std::vector<cv::Point3f>> object_points;
+  std::vector<std::vector<cv::Point2f>> image_points;
+  std::vector<Pose> base_from_flange;
+  std::vector<cv::Mat> laser_frames;
+  std::vector<cv::Point3f> board_pts;
+  for (int j = 0; j < board.rows; ++j)
+    for (int i = 0; i < board.cols; ++i) board_pts.emplace_back(float(i * board.square), float(j * board.square), 0.f);
+  cv::Size image_size(rig.calibration.camera.width, rig.calibration.camera.height);
+
+  // Poses spread over the reachable half-circle (the arm cannot look from behind its own base),
+  // over a band of elevations and ranges, rolled either way: Tsai's method needs rotations about
+  // several axes.
+  for (int k = 0; k < plan.poses; ++k) {
+    const double f = plan.poses > 1 ? double(k) / (plan.poses - 1) : 0.5;
+    const double az = (-100.0 + 200.0 * f) * kDeg;
+    const double el = (plan.elevation_min_deg + (90.0 - plan.elevation_min_deg) * ((k * 7) % 5) / 4.0) * kDeg;
+    const double range = plan.range_min + (plan.range_max - plan.range_min) * ((k * 3) % 4) / 3.0;
+    const double roll = plan.roll_deg * ((k % 3) - 1.0);
+    // Aim off the board's centre too, so the board sweeps the whole image (the principal point and
+    // the distortion are only pinned down by corners near the image's edges).
+    const Eigen::Vector3d aim = centre + Eigen::Vector3d(15.0 * ((k % 3) - 1.0), 10.0 * (((k / 3) % 3) - 1.0), 0.0);
+    const Eigen::Vector3d eye = aim + range * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                                                std::sin(el));
+    const Pose cam0 = look_at(eye, aim);
+    const std::string name = "calibration pose " + std::to_string(k);
+    ++out.poses_tried;
+    // The planned roll, else the nearest one the wrist reaches (the board looks the same rolled).
+    bool reached = false;
+    std::string why;
+    for (double extra : {0.0, 90.0, -90.0, 180.0}) {
+      Pose r = Pose::Identity();
+      r.topLeftCorner<3, 3>() = Eigen::AngleAxisd((roll + extra) * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      try {
+        rig.robot.move(rig.flange_for_camera(rigid_inverse(r * cam0)), MotionKind::Joint, name);
+        reached = true;
+        break;
+      } catch (const MotionError& e) {
+        why = e.what();
+      }
+    }
+    if (!reached) {
+      log.event(name + " skipped: " + why);
+      continue;
+    }
+    const Frame board_frame = rig.camera.grab();
+    const Pose reported = rig.robot.flange_at(board_frame.time_s);
+    rig.laser.set(true);
+    const Frame line_frame = rig.camera.grab();
+    rig.laser.set(false);
+    cv::Mat grey = board_frame.image;
+    if (grey.channels() == 3) cv::cvtColor(grey, grey, cv::COLOR_BGR2GRAY);
+    std::vector<cv::Point2f> corners;
+    if (!cv::findChessboardCornersSB(grey, cv::Size(board.cols, board.rows), corners,
+                                     cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_ACCURACY)) {
+      log.event(name + ": no board found");
+      continue;
+    }
+    // Sub-pixel refinement on the image gradient (the saddle point of each corner).
+    cv::cornerSubPix(grey, corners, cv::Size(5, 5), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-4));
+    canonical_order(corners, board.cols, board.rows, grey);
+    ++out.boards_found;
+    object_points.push_back(board_pts);
+    image_points.push_back(corners);
+    auto& kept = out.corners.emplace_back();
+    for (const auto& p : corners) kept.emplace_back(p.x, p.y);
+    base_from_flange.push_back(reported);
+    laser_frames.push_back(line_frame.image);
+  }
+  if (out.boards_found < 6)
+    throw PipelineError("calibration: the board was found in " + std::to_string(out.boards_found) + " of " +
+                        std::to_string(out.poses_tried) + " poses; at least 6 are needed");
+
+  // Intrinsics. k3 stays 0 (an 8.5 mm lens needs no sixth-order term) and so do the tangential
+  // terms: on a good lens they are under a tenth of a pixel, and fitting them lets the principal
+  // point wander by pixels along with them (a 2.8 px drift measured here turned into 0.14 degrees of
+  // hand-eye error).
+  cv::Mat k, dist;
+  std::vector<cv::Mat> rvecs, tvecs;
+  const double rms = cv::calibrateCamera(object_points, image_points, image_size, k, dist, rvecs, tvecs,
+                                         cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST,
+                                         cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+  Calibration& cal = out.calibration;
+  cal.camera.width = image_size.width;
+  cal.camera.height = image_size.height;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) cal.camera.K(i, j) = k.at<double>(i, j);
+  for (int i = 0; i < 5; ++i) cal.camera.dist[i] = dist.at<double>(i);
+  cal.reprojection_px = rms;
+  cal.images = out.boards_found;
+
+  // Hand-eye (Tsai): gripper = flange, target = board.
+  std::vector<cv::Mat> r_g2b, t_g2b, r_t2c, t_t2c;
+  std::vector<Pose> camera_from_board;
+  for (size_t i = 0; i < rvecs.size(); ++i) {
+    cv::Mat r, t;
+    cv::eigen2cv(Eigen::Matrix3d(base_from_flange[i].topLeftCorner<3, 3>()), r);
+    cv::eigen2cv(Eigen::Vector3d(base_from_flange[i].topRightCorner<3, 1>()), t);
+    r_g2b.push_back(r);
+    t_g2b.push_back(t);
+    cv::Mat rm;
+    cv::Rodrigues(rvecs[i], rm);
+    r_t2c.push_back(rm);
+    t_t2c.push_back(tvecs[i]);
+    camera_from_board.push_back(from_cv(rvecs[i], tvecs[i]));
+  }
+  cv::Mat r_c2g, t_c2g;
+  cv::calibrateHandEye(r_g2b, t_g2b, r_t2c, t_t2c, r_c2g, t_c2g, cv::CALIB_HAND_EYE_TSAI);
+  Eigen::Matrix3d rc;
+  Eigen::Vector3d tc;
+  cv::cv2eigen(r_c2g, rc);
+  cv::cv2eigen(t_c2g, tc);
+  cal.flange_from_camera = make_pose(rc, tc);
+  std::vector<Pose> robot_from_world;
+  const Pose board_from_world = rigid_inverse(board.world_from_board());
+  for (size_t i = 0; i < camera_from_board.size(); ++i)
+    robot_from_world.push_back(base_from_flange[i] * cal.flange_from_camera * camera_from_board[i] * board_from_world);
+  cal.robot_from_world = average_pose(robot_from_world);
+
+  // Tsai's closed form and calibrateCamera's per-image poses leave the principal point and the
+  // distortion loosely pinned (they trade against each image's free pose). Refine everything
+  // together, with the camera poses tied to the arm's: twenty unknowns for all the corners.
+  JointModel joint{cal.camera, cal.flange_from_camera, cal.robot_from_world * rigid_inverse(board_from_world)};
+  double refined_rms = 0;
+  joint = refine_jointly(joint, base_from_flange, object_points, image_points, &refined_rms);
+  cal.camera = joint.camera;
+  cal.flange_from_camera = joint.flange_from_camera;
+  cal.robot_from_world = joint.robot_from_board * board_from_world;
+  cal.reprojection_px = refined_rms;
+  for (size_t i = 0; i < camera_from_board.size(); ++i)
+    camera_from_board[i] = rigid_inverse(base_from_flange[i] * cal.flange_from_camera) * joint.robot_from_board;
+  cal.flange_from_tool = rig.calibration.flange_from_tool;  // from the gripper's drawing
+
+  out.camera_from_board = camera_from_board;
+  out.base_from_flange = base_from_flange;
+
+  // The light plane: each line pixel's ray meets the board's plane (known from the same pose).
+  std::vector<Eigen::Vector3d> pts;
+  for (size_t i = 0; i < laser_frames.size(); ++i) {
+    const Eigen::Vector3d n = camera_from_board[i].block<3, 1>(0, 2);
+    const Eigen::Vector3d o = camera_from_board[i].topRightCorner<3, 1>();
+    for (const StripePeak& p : find_stripe_peaks(laser_frames[i])) {
+      const Eigen::Vector3d ray = pixel_ray(cal.camera, p.u, p.v);
+      const double denom = n.dot(ray);
+      if (std::abs(denom) < 1e-6) continue;
+      pts.push_back(ray * (n.dot(o) / denom));
+    }
+  }
+  out.laser_points = int(pts.size());
+  const PlaneFit fit = robust_plane(pts, plan.plane_inlier_mm, plan.seed);
+  if (fit.inliers < 100) throw PipelineError("calibration: too few laser line points on the board (" +
+                                             std::to_string(fit.inliers) + " inliers)");
+  out.laser_inliers = fit.inliers;
+  cal.laser_plane_in_camera = fit.plane;
+  if (cal.laser_plane_in_camera[3] > 0) cal.laser_plane_in_camera = -cal.laser_plane_in_camera;
+  cal.laser_plane_rms_mm = fit.rms;
+  // The light's origin from the mounting drawing, moved onto the fitted plane.
+  Eigen::Vector3d origin = transform_point(rigid_inverse(cal.flange_from_camera), flange_from_laser.topRightCorner<3, 1>());
+  origin -= (cal.laser_plane_in_camera.head<3>().dot(origin) + cal.laser_plane_in_camera[3]) *
+            cal.laser_plane_in_camera.head<3>();
+  cal.laser_origin_in_camera = origin;
+  log.stages.push_back({"calibrate", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(),
+                        rig.robot.motion_seconds() - m0});
+  char line[200];
+  std::snprintf(line, sizeof line, "calibrated from %d board images: reprojection %.3f px, laser plane rms %.3f mm",
+                out.boards_found, cal.reprojection_px, fit.rms);
+  log.event(line);
+  return out;
+}
+
+}  // namespace beamgrasp::robot

@@ -1,0 +1,28 @@
+// What a cycle reports while it runs and after: stages with their compute and motion time, and
+// the events (re-centering, fallbacks, failures) in order.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace beamgrasp::robot {
+
+struct StageReport {
+  std::string name;
+  double compute_ms = 0;   // wall time on this machine
+  double motion_s = 0;     // the robot's time: motion, gripper and exposures
+};
+
+struct CycleLog {
+  std::vector<StageReport> stages;
+  std::vector<std::string> events;
+  std::function<void(const std::string&)> progress;  // one line per step, for the terminal
+
+  void event(const std::string& e) {
+    events.push_back(e);
+    if (progress) progress(e);
+  }
+};
+
+}  // namespace beamgrasp::robot

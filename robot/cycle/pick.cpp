@@ -1,0 +1,98 @@
+#include "robot/cycle/pick.hpp"
+
+#include <cmath>
+
+#include "robot/cycle/acquire.hpp"
+#include "robot/motion.hpp"
+#include "robot/serial/errors.hpp"
+
+namespace beamgrasp::robot {
+
+namespace {
+
+std::string mm(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f mm", v);
+  return b;
+}
+
+}  // namespace
+
+PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripper, const PlanSettings& plan,
+                const PickSettings& s, CycleLog& log) {
+  PickResult result;
+  if (ranked.empty()) {
+    result.reason = "no grasp was planned";
+    return result;
+  }
+  for (size_t rank = 0; rank < ranked.size(); ++rank) {
+    const Grasp& g = ranked[rank];
+    PickAttempt attempt;
+    attempt.rank = int(rank);
+    attempt.planned_width = g.width;
+    // Both jaw orders give the same grasp; take the one whose path plans, nearest joint 6 first.
+    std::vector<Waypoint6> moves;
+    std::string why;
+    for (bool flip : {false, true}) {
+      Grasp twin = g;
+      if (flip) twin.world_from_tool = jaw_flipped(g.world_from_tool);
+      std::vector<Waypoint6> candidate;
+      for (const Waypoint& w : grasp_waypoints(twin, gripper, plan)) {
+        const MotionKind kind = w.name == "approach" ? MotionKind::Joint : MotionKind::Straight;
+        const double speed = w.name == "grasp" ? s.approach_speed_mm_s : s.lift_speed_mm_s;
+        candidate.push_back({w.name, rig.flange_for_tool(w.world_from_tool), kind, kind == MotionKind::Joint ? 0 : speed});
+      }
+      // Retreat: back up along the approach if the grip is refused (same pose as approach).
+      try {
+        check_moves(rig, rig.robot.state().joints, candidate);
+      } catch (const MotionError& e) {
+        why = e.what();
+        continue;
+      }
+      moves = candidate;
+      attempt.flipped = flip;
+      break;
+    }
+    if (moves.empty()) {
+      attempt.outcome = "unreachable: " + why;
+      log.event("grasp " + std::to_string(rank) + " unreachable, trying the next");
+      result.attempts.push_back(attempt);
+      continue;
+    }
+    rig.robot.open_gripper(gripper.max_opening);
+    rig.robot.move(moves[0].base_from_flange, moves[0].kind, "approach");
+    rig.robot.move(moves[1].base_from_flange, moves[1].kind, "grasp", moves[1].speed_mm_s);
+    const double target = std::max(0.0, g.width - s.squeeze_mm);
+    attempt.measured_width = rig.robot.close_gripper(target);
+    const double error = attempt.measured_width - g.width;
+    if (attempt.measured_width <= target + 0.05 || std::abs(error) > s.width_tolerance_mm) {
+      attempt.outcome = attempt.measured_width <= target + 0.05
+                            ? "nothing between the jaws (closed to " + mm(attempt.measured_width) + ")"
+                            : "jaws stopped at " + mm(attempt.measured_width) + ", planned " + mm(g.width);
+      log.event("grasp " + std::to_string(rank) + ": " + attempt.outcome + "; backing off");
+      rig.robot.open_gripper(gripper.max_opening);
+      rig.robot.move(moves[0].base_from_flange, MotionKind::Straight, "retreat", s.lift_speed_mm_s);
+      result.attempts.push_back(attempt);
+      continue;
+    }
+    rig.robot.move(moves[2].base_from_flange, moves[2].kind, "lift", moves[2].speed_mm_s);
+    // The width after the lift says whether the object slipped out.
+    const double after = rig.robot.state().gripper_width;
+    if (std::abs(after - attempt.measured_width) > 0.5) {
+      attempt.outcome = "the object slipped during the lift";
+      result.attempts.push_back(attempt);
+      continue;
+    }
+    attempt.outcome = "held";
+    result.attempts.push_back(attempt);
+    result.held = true;
+    result.rank = int(rank);
+    result.world_from_tool = attempt.flipped ? jaw_flipped(g.world_from_tool) : g.world_from_tool;
+    log.event("grasp " + std::to_string(rank) + " held at " + mm(attempt.measured_width) + " (planned " + mm(g.width) + ")");
+    return result;
+  }
+  result.reason = "no ranked grasp held: " + result.attempts.back().outcome;
+  return result;
+}
+
+}  // namespace beamgrasp::robot

@@ -1,0 +1,82 @@
+// The simulated robot, camera and laser: the Rig interfaces over the SimWorld. Time is simulated:
+// the robot's clock advances by each motion's planned duration and by each camera exposure, so a
+// cycle reports how long it would take on the arm.
+#pragma once
+
+#include <random>
+
+#include "robot/interfaces.hpp"
+#include "robot/motion.hpp"
+#include "robot/sim/world.hpp"
+
+namespace beamgrasp::sim {
+
+class SimRobot : public robot::Robot {
+ public:
+  SimRobot(const robot::MotionPlanner& planner, const SimWorld& world, const Gripper& gripper, const SimErrors& errors,
+           const robot::Joints& home);
+
+  void move(const Pose& base_from_flange, robot::MotionKind kind, const std::string& name, double speed_mm_s = 0,
+            bool wait = true) override;
+  void wait_until_stopped() override;
+  double close_gripper(double width_mm) override;
+  void open_gripper(double width_mm) override;
+  robot::RobotState state() override;
+  Pose flange_at(double time_s) override;
+  void stop() override;
+  double motion_seconds() const override { return motion_seconds_; }
+
+  // Simulation only: where the flange really is at time_s (the reported pose with the move's error).
+  Pose actual_flange_at(double time_s) const;
+  void advance(double seconds) { now_ += seconds; }
+  double now() const { return now_; }
+  const JawClosing& last_closing() const { return last_closing_; }
+  Pose actual_world_from_tool() const;
+  int moves() const { return moves_; }
+
+ private:
+  robot::Joints joints_at(double t) const;
+
+  const robot::MotionPlanner& planner_;
+  const SimWorld& world_;
+  Gripper gripper_;
+  SimErrors errors_;
+  std::mt19937 rng_;
+  robot::PlannedMotion motion_;   // the current (or last) motion
+  double motion_start_ = 0;
+  Pose error_ = Pose::Identity(), previous_error_ = Pose::Identity();
+  double now_ = 0, motion_seconds_ = 0, gripper_width_;
+  int moves_ = 0;
+  JawClosing last_closing_;
+  static constexpr double kGripperSeconds = 0.5;  // pneumatic jaws, open or close
+};
+
+class SimLaser : public robot::Laser {
+ public:
+  void set(bool on) override { on_ = on; }
+  bool on() const { return on_; }
+
+ private:
+  bool on_ = false;
+};
+
+class SimCamera : public robot::Camera {
+ public:
+  SimCamera(const SimWorld& world, SimRobot& robot, const SimLaser& laser, RenderSettings render,
+            double laser_timing_ms = 0);
+  robot::Frame grab() override;
+  double frame_period_s() const override { return 1.0 / 30.0; }
+  int frames() const { return frames_; }
+  const cv::Mat& last_true_mask() const { return last_mask_; }
+
+ private:
+  const SimWorld& world_;
+  SimRobot& robot_;
+  const SimLaser& laser_;
+  RenderSettings render_;
+  double timing_s_;
+  int frames_ = 0;
+  cv::Mat last_mask_;
+};
+
+}  // namespace beamgrasp::sim
