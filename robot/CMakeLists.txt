@@ -15,6 +15,7 @@ add_library(beamgrasp_robot
   cycle/acquire.cpp
   cycle/pick.cpp
   cycle/calibrate.cpp
+  cycle/run_cycle.cpp
 )
 target_include_directories(beamgrasp_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beamgrasp_robot PUBLIC beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE TBB::tbb util)

@@ -10,8 +10,8 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 AcquisitionPlan arm_acquisition_plan() {
   AcquisitionPlan p;
-  p.elevation_deg = 55.0;
-  p.scan_offset = -120.0;
+  p.elevation_deg = 60.0;
+  p.scan_offset = -100.0;
   return p;
 }
 

@@ -25,7 +25,7 @@ struct AcquisitionPlan {
 };
 
 // The plan the arm flies: every pose within the F3-like arm's reach and wrist limits from the rig's
-// table placement. The circle views are tilted 35 degrees from vertical (elevation 55) instead of
+// table placement. The circle views are tilted 30 degrees from vertical (elevation 60) instead of
 // 45, and the laser sweep looks back towards the base from beyond the stripe (the free-flying
 // default's camera would sit too close to the base for the wrist to bend back). The bundled
 // captures were rendered with the free-flying defaults.

@@ -11,6 +11,7 @@ add_executable(beamgrasp_tests
   robot/serial_driver_test.cpp
   robot/kinematics_test.cpp
   robot/calibration_test.cpp
+  robot/cycle_test.cpp
 )
 target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_robot beamgrasp_io beamgrasp_engine GTest::gtest_main)
 target_compile_definitions(beamgrasp_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -129,7 +129,8 @@ std::optional<Joints> ArmKinematics::inverse(const Pose& target, const Joints& s
   }
   KDL::JntArray q0(6), q(6);
   for (int i = 0; i < 6; ++i) q0(i) = seed[i];
-  if (ik.CartToJnt(q0, goal, q) < 0) return std::nullopt;
+  const int rc = ik.CartToJnt(q0, goal, q);
+  if (rc < 0) return std::nullopt;
   Joints out;
   for (int i = 0; i < 6; ++i) out[i] = std::remainder(q(i), 2 * M_PI);  // wrap to (-pi, pi]
   if (!within_limits(out)) return std::nullopt;

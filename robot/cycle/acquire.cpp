@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Geometry>
 
@@ -27,6 +28,21 @@ Pose rolled(const Pose& camera_from_world, double deg) {
   r.topLeftCorner<3, 3>() =
       Eigen::AngleAxisd(deg * 3.14159265358979323846 / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return r * camera_from_world;  // rotates the camera frame about its own z
+}
+
+// The first roll of `camera` about its optical axis whose move from q plans; updates q.
+std::optional<Waypoint6> reachable_roll(const Rig& rig, Joints& q, const Pose& camera_from_world,
+                                        const std::string& name, std::string* why) {
+  for (double roll : {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0}) {
+    const Waypoint6 w{name, rig.flange_for_camera(rigid_inverse(rolled(camera_from_world, roll))), MotionKind::Joint};
+    try {
+      q = rig.planner.plan(q, w.base_from_flange, w.kind, w.name).path.back();
+      return w;
+    } catch (const MotionError& e) {
+      *why = e.what();
+    }
+  }
+  return std::nullopt;
 }
 
 struct StageTimer {
@@ -64,8 +80,11 @@ Acquisition acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, const std
   double x_lo = 0, x_hi = 0;
   {
     StageTimer timer{rig, log, "overview"};
-    const Pose target = rig.flange_for_camera(rigid_inverse(overview_pose(plan)));
-    rig.robot.move(target, MotionKind::Joint, "overview");
+    Joints q = rig.robot.state().joints;
+    std::string why;
+    const auto target = reachable_roll(rig, q, overview_pose(plan), "overview", &why);
+    if (!target) throw MotionError("overview", "before any motion", "unreachable at every roll: " + why);
+    rig.robot.move(target->base_from_flange, MotionKind::Joint, "overview");
     const Frame f = rig.camera.grab();
     View v;
     v.image_file = "overview.png";
@@ -86,28 +105,15 @@ Acquisition acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, const std
     StageTimer timer{rig, log, out.recentred ? "views (re-centred)" : "views"};
     c.views.clear();
     out.true_masks.clear();
-    std::vector<Pose> cameras = view_poses(plan, centre);
+    const std::vector<Pose> cameras = view_poses(plan, centre);
     Joints q = rig.robot.state().joints;
     std::vector<Waypoint6> moves;
     for (size_t i = 0; i < cameras.size(); ++i) {
       const std::string name = "view " + std::to_string(i);
-      bool found = false;
-      std::string last;
-      for (double roll : {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0}) {
-        const Pose cam = rolled(cameras[i], roll);
-        const Waypoint6 w{name, rig.flange_for_camera(rigid_inverse(cam)), MotionKind::Joint};
-        try {
-          q = rig.planner.plan(q, w.base_from_flange, w.kind, w.name).path.back();
-        } catch (const MotionError& e) {
-          last = e.what();
-          continue;
-        }
-        cameras[i] = cam;
-        moves.push_back(w);
-        found = true;
-        break;
-      }
-      if (!found) throw MotionError(name, "before any view motion", "unreachable at every roll: " + last);
+      std::string why;
+      const auto w = reachable_roll(rig, q, cameras[i], name, &why);
+      if (!w) throw MotionError(name, "before any view motion", "unreachable at every roll: " + why);
+      moves.push_back(*w);
     }
     bool recentre = false;
     for (size_t i = 0; i < moves.size(); ++i) {

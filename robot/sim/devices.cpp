@@ -73,6 +73,13 @@ double SimRobot::close_gripper(double width) {
   last_closing_ = world_.has_object() ? world_.close_jaws(actual_world_from_tool(), gripper_, gripper_width_, width)
                                       : JawClosing{width, {false, false}, 0};
   gripper_width_ = last_closing_.width;
+  last_hold_ = {};
+  if (world_.has_object()) {
+    Grasp g;
+    g.world_from_tool = actual_world_from_tool();
+    g.width = gripper_width_;
+    last_hold_ = check_grasp_on_truth(g, gripper_, world_.object_in_world(), 0.5);
+  }
   now_ += kGripperSeconds;
   motion_seconds_ += kGripperSeconds;
   return gripper_width_;
@@ -98,16 +105,21 @@ void SimRobot::stop() {
   motion_start_ = now_;
 }
 
-SimCamera::SimCamera(const SimWorld& world, SimRobot& robot, const SimLaser& laser, RenderSettings render,
+CameraMount mount_on(SimRobot& robot) {
+  return {[&robot](double t) { return robot.actual_flange_at(t); }, [&robot] { return robot.now(); },
+          [&robot](double dt) { robot.advance(dt); }};
+}
+
+SimCamera::SimCamera(const SimWorld& world, CameraMount mount, const SimLaser& laser, RenderSettings render,
                      double laser_timing_ms)
-    : world_(world), robot_(robot), laser_(laser), render_(render), timing_s_(laser_timing_ms / 1000.0) {}
+    : world_(world), mount_(std::move(mount)), laser_(laser), render_(render), timing_s_(laser_timing_ms / 1000.0) {}
 
 robot::Frame SimCamera::grab() {
-  const double mid = robot_.now() + frame_period_s() / 2;
+  const double mid = mount_.now() + frame_period_s() / 2;
   const RigAsBuilt& rig = world_.rig();
   const double exposed_at = laser_.on() ? mid + timing_s_ : mid;
   const Pose world_from_camera =
-      rigid_inverse(rig.robot_from_world) * robot_.actual_flange_at(exposed_at) * rig.flange_from_camera;
+      rigid_inverse(rig.robot_from_world) * mount_.actual_base_from_flange(exposed_at) * rig.flange_from_camera;
   const Pose camera_from_world = rigid_inverse(world_from_camera);
   RenderSettings r = render_;
   r.seed = render_.seed * 7919u + unsigned(frames_);
@@ -122,7 +134,7 @@ robot::Frame SimCamera::grab() {
     last_mask_ = world_.scene().render_mask(rig.camera, camera_from_world);
   }
   ++frames_;
-  robot_.advance(frame_period_s());
+  mount_.expose(frame_period_s());
   return f;
 }
 

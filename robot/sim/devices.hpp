@@ -3,7 +3,10 @@
 // cycle reports how long it would take on the arm.
 #pragma once
 
+#include <functional>
 #include <random>
+
+#include "engine/grasp_eval.hpp"
 
 #include "robot/interfaces.hpp"
 #include "robot/motion.hpp"
@@ -31,6 +34,8 @@ class SimRobot : public robot::Robot {
   void advance(double seconds) { now_ += seconds; }
   double now() const { return now_; }
   const JawClosing& last_closing() const { return last_closing_; }
+  // The last close judged on the true object at the jaws' real pose (both touch, force closure).
+  const GraspTruthCheck& last_hold() const { return last_hold_; }
   Pose actual_world_from_tool() const;
   int moves() const { return moves_; }
 
@@ -48,6 +53,7 @@ class SimRobot : public robot::Robot {
   double now_ = 0, motion_seconds_ = 0, gripper_width_;
   int moves_ = 0;
   JawClosing last_closing_;
+  GraspTruthCheck last_hold_;
   static constexpr double kGripperSeconds = 0.5;  // pneumatic jaws, open or close
 };
 
@@ -60,9 +66,19 @@ class SimLaser : public robot::Laser {
   bool on_ = false;
 };
 
+// Where the simulated camera's flange really is at a time, and the clock it runs on: the
+// simulated robot's, or a real controller's reports against the wall clock (the controller
+// emulator over a serial link).
+struct CameraMount {
+  std::function<Pose(double time_s)> actual_base_from_flange;
+  std::function<double()> now;
+  std::function<void(double seconds)> expose;  // a frame's exposure passes (a simulated clock advances)
+};
+CameraMount mount_on(SimRobot& robot);
+
 class SimCamera : public robot::Camera {
  public:
-  SimCamera(const SimWorld& world, SimRobot& robot, const SimLaser& laser, RenderSettings render,
+  SimCamera(const SimWorld& world, CameraMount mount, const SimLaser& laser, RenderSettings render,
             double laser_timing_ms = 0);
   robot::Frame grab() override;
   double frame_period_s() const override { return 1.0 / 30.0; }
@@ -71,7 +87,7 @@ class SimCamera : public robot::Camera {
 
  private:
   const SimWorld& world_;
-  SimRobot& robot_;
+  CameraMount mount_;
   const SimLaser& laser_;
   RenderSettings render_;
   double timing_s_;

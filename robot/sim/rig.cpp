@@ -17,13 +17,13 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 }  // namespace
 
 Pose default_robot_from_world() {
-  // The table's world origin sits 340 mm in front of the robot base, world x pointing away from
+  // The table's world origin sits 400 mm in front of the robot base, world x pointing away from
   // it: the eight circle views (azimuth -110..100) then face the arm's side of the object, and the
   // gap in the circle lies beyond the object, where an arm of this reach cannot look back from.
   // (The bundled captures were rendered with an earlier placement, 420 mm; each records its own.)
   Eigen::Matrix3d r;
   r = Eigen::AngleAxisd(90 * kDeg, Eigen::Vector3d::UnitZ());
-  return make_pose(r, Eigen::Vector3d(0, 340, 0));
+  return make_pose(r, Eigen::Vector3d(0, 400, 0));
 }
 
 

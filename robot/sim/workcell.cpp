@@ -22,7 +22,7 @@ SimWorkcell::SimWorkcell(const robot::ArmKinematics& arm, TriangleMesh object, c
               s.limits),
       world(as_built, std::move(object), world_from_object, board),
       robot(planner, world, s.gripper, s.errors, home_joints(arm, as_built.robot_from_world)),
-      camera(world, robot, laser, s.render, s.errors.laser_timing_ms) {}
+      camera(world, mount_on(robot), laser, s.render, s.errors.laser_timing_ms) {}
 
 robot::Calibration SimWorkcell::nominal_calibration() const {
   robot::Calibration c = rig_as_built(planner.arm(), false, 0).as_calibration();  // the drawings
