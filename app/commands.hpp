@@ -1,6 +1,7 @@
 // The beamgrasp program's subcommands. Each registers its options on the CLI11 app and runs when
 // chosen. Exit statuses (documented in --help): 0 success, 1 bad input (a file, key or value),
-// 2 bad usage, 3 the pipeline could not go on (nothing to grasp, model carved away), 4 internal.
+// 2 bad usage, 3 the pipeline could not go on (nothing to grasp, model carved away, the pick did not
+// hold), 4 internal, 5 the robot refused a motion or faulted (it was stopped).
 #pragma once
 
 #include <functional>
@@ -9,7 +10,7 @@
 
 namespace beamgrasp::app {
 
-enum ExitStatus { kOk = 0, kBadInput = 1, kUsage = 2, kPipeline = 3, kInternal = 4 };
+enum ExitStatus { kOk = 0, kBadInput = 1, kUsage = 2, kPipeline = 3, kInternal = 4, kRobot = 5 };
 
 // Registers `capture`; the returned function runs it.
 std::function<int()> add_capture_command(CLI::App& app);
@@ -17,6 +18,10 @@ std::function<int()> add_capture_command(CLI::App& app);
 std::function<int()> add_model_command(CLI::App& app);
 // Registers `plan`.
 std::function<int()> add_plan_command(CLI::App& app);
+// Registers `run`.
+std::function<int()> add_run_command(CLI::App& app);
+// Registers `calibrate`.
+std::function<int()> add_calibrate_command(CLI::App& app);
 // Registers `bench`.
 std::function<int()> add_bench_command(CLI::App& app);
 

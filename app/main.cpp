@@ -7,13 +7,15 @@
 #include "app/commands.hpp"
 #include "engine/errors.hpp"
 #include "kernels/dispatch.hpp"
+#include "robot/serial/errors.hpp"
 
 int main(int argc, char** argv) {
   using namespace beamgrasp::app;
   CLI::App app{"beamgrasp: model and grasp an unknown object (Bone, Lambert and Edwards)"};
   app.footer(
       "Exit status: 0 success, 1 bad input (the message names the file, key or value), 2 bad usage,\n"
-      "3 the pipeline could not go on (e.g. no grasp found), 4 internal error.");
+      "3 the pipeline could not go on (e.g. no grasp found, the pick did not hold), 4 internal error,\n"
+      "5 the robot refused a motion or faulted (motion was stopped; the message names the command).");
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Log debug messages (the active kernel variant among them)");
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
   reg(add_capture_command(app));
   reg(add_model_command(app));
   reg(add_plan_command(app));
+  reg(add_run_command(app));
+  reg(add_calibrate_command(app));
   reg(add_bench_command(app));
   try {
     app.parse(argc, argv);
@@ -46,6 +50,12 @@ int main(int argc, char** argv) {
   } catch (const beamgrasp::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kBadInput;
+  } catch (const CLI::Error& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kUsage;
+  } catch (const beamgrasp::robot::RobotError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kRobot;
   } catch (const beamgrasp::PipelineError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kPipeline;

@@ -5,6 +5,8 @@ add_library(beamgrasp_robot
   sim/rig.cpp
   serial/line_transport.cpp
   serial/rapl.cpp
+  serial/pose6.cpp
+  serial/serial_robot.cpp
   arm/kinematics.cpp
   acquisition_plan.cpp
   calibration.cpp
@@ -16,6 +18,7 @@ add_library(beamgrasp_robot
   cycle/pick.cpp
   cycle/calibrate.cpp
   cycle/run_cycle.cpp
+  video_camera.cpp
 )
 target_include_directories(beamgrasp_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beamgrasp_robot PUBLIC beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE TBB::tbb util)

@@ -67,8 +67,9 @@ double check_moves(const Rig& rig, const Joints& start, const std::vector<Waypoi
   return seconds;
 }
 
-Acquisition acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, const std::function<cv::Mat()>& true_mask) {
-  Acquisition out;
+void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out,
+             const std::function<cv::Mat()>& true_mask) {
+  out = Acquisition{};
   Capture& c = out.capture;
   const Calibration& cal = rig.calibration;
   const AcquisitionPlan& plan = s.plan;
@@ -156,7 +157,8 @@ Acquisition acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, const std
   // II.F: one straight-line sweep with the laser on, frames grabbed as the arm moves.
   {
     StageTimer timer{rig, log, "laser sweep"};
-    beamgrasp::Laser laser;  // the capture's laser block (robot::Laser is the device)
+    c.laser.emplace();  // the capture's laser block (robot::Laser is the device)
+    beamgrasp::Laser& laser = *c.laser;
     laser.plane_in_camera = cal.laser_plane_in_camera;
     laser.origin_in_camera = cal.laser_origin_in_camera;
     const double speed = s.sweep_speed_mm_s > 0 ? s.sweep_speed_mm_s : plan.laser_spacing / rig.camera.frame_period_s();
@@ -185,9 +187,7 @@ Acquisition acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, const std
     log.event("laser sweep: " + std::to_string(laser.frames.size()) + " frames over " +
               std::to_string(int(std::lround(x_hi - x_lo))) + " mm at " + std::to_string(int(std::lround(speed))) +
               " mm/s");
-    c.laser = std::move(laser);
   }
-  return out;
 }
 
 }  // namespace beamgrasp::robot

@@ -25,9 +25,10 @@ struct Acquisition {
 };
 
 // `true_mask`, when given, is asked for the ground-truth mask of the frame just grabbed (the
-// simulated camera has one); leave it empty on a real rig.
-Acquisition acquire(Rig& rig, const AcquireSettings& settings, CycleLog& log,
-                    const std::function<cv::Mat()>& true_mask = {});
+// simulated camera has one); leave it empty on a real rig. Fills `out` as it goes, so when a
+// motion fails (it throws) what was acquired so far is still there.
+void acquire(Rig& rig, const AcquireSettings& settings, CycleLog& log, Acquisition& out,
+             const std::function<cv::Mat()>& true_mask = {});
 
 // Plans every move of `targets` in order from the robot's joints now (full dense checks) without
 // moving; throws MotionError naming the first that cannot be made. Returns the motion seconds.

@@ -4,9 +4,9 @@
 
 namespace beamgrasp::robot {
 
-CycleResult run_cycle(Rig& rig, const CycleSettings& s, CycleLog& log, const std::function<cv::Mat()>& true_mask) {
-  CycleResult r;
-  r.acquisition = acquire(rig, s.acquire, log, true_mask);
+void run_cycle(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
+               const std::function<cv::Mat()>& true_mask) {
+  acquire(rig, s.acquire, log, r.acquisition, true_mask);
 
   const auto t0 = std::chrono::steady_clock::now();
   r.model = build_model(r.acquisition.capture, s.model);
@@ -21,7 +21,7 @@ CycleResult run_cycle(Rig& rig, const CycleSettings& s, CycleLog& log, const std
   if (r.plan.grasps.empty()) {
     log.event("plan: no grasp (" + r.plan.reason + ")");
     r.pick.reason = "no grasp was planned: " + r.plan.reason;
-    return r;
+    return;
   }
   log.event("plan: " + std::to_string(r.plan.grasps.size()) + " ranked grasps, best width " +
             std::to_string(r.plan.grasps.front().width).substr(0, 5) + " mm");
@@ -31,7 +31,6 @@ CycleResult run_cycle(Rig& rig, const CycleSettings& s, CycleLog& log, const std
   r.pick = pick(rig, r.plan.grasps, s.gripper, s.plan, s.pick, log);
   log.stages.push_back({"pick", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t2).count(),
                         rig.robot.motion_seconds() - m0});
-  return r;
 }
 
 }  // namespace beamgrasp::robot

@@ -32,8 +32,8 @@ struct CycleResult {
 };
 
 // Throws MotionError (and the driver's typed errors) when the robot refuses or faults: the run
-// stops there; what was acquired so far is in `partial` when given.
-CycleResult run_cycle(Rig& rig, const CycleSettings& settings, CycleLog& log,
-                      const std::function<cv::Mat()>& true_mask = {});
+// stops there, and `out` keeps what was acquired, modelled and planned so far.
+void run_cycle(Rig& rig, const CycleSettings& settings, CycleLog& log, CycleResult& out,
+               const std::function<cv::Mat()>& true_mask = {});
 
 }  // namespace beamgrasp::robot

@@ -95,6 +95,7 @@ void RaplDriver::set_speed(int pct) { transact("SPEED " + std::to_string(pct), f
 void RaplDriver::grip(double w) { transact("GRIP " + std::to_string(w), true); }
 void RaplDriver::open_gripper() { transact("OPEN", true); }
 void RaplDriver::ping() { transact("PING", false); }
+void RaplDriver::set_laser(bool on) { transact(on ? "LASER 1" : "LASER 0", false); }
 
 void RaplDriver::abort() {
   transact("ABORT", false);
@@ -109,6 +110,12 @@ Pose6 RaplDriver::where(double* grip_width) {
   if (grip_width) *grip_width = g;
   last_state_ = "at" + pose_args(p);
   return p;
+}
+
+bool RaplDriver::moving() {
+  const std::string r = transact("FINISH", true);
+  if (r != "BUSY" && r != "DONE") throw ProtocolError("FINISH", last_state_, "unexpected '" + r + "'");
+  return r == "BUSY";
 }
 
 void RaplDriver::wait_finished() {
@@ -135,6 +142,7 @@ void RaplDriver::wait_finished() {
 
 RaplEmulator::RaplEmulator(std::unique_ptr<LineTransport> link, Options options)
     : link_(std::move(link)), options_(std::move(options)) {
+  pose_ = options_.home;
   last_heard_ = std::chrono::steady_clock::now();
   thread_ = std::thread([this] { run(); });
 }
@@ -184,6 +192,12 @@ std::string RaplEmulator::handle(const std::string& verb, const std::string& arg
     halted_ = false;
     return "OK";
   }
+  if (verb == "LASER") {
+    int on = -1;
+    if (!(in >> on) || (on != 0 && on != 1)) return "ERR SYNTAX expected LASER 0 or 1";
+    laser_ = on == 1;
+    return "OK";
+  }
   if (verb == "WHERE") return "OK" + pose_args(pose_) + " " + std::to_string(grip_);
   if (verb == "FINISH") return moving_ ? "OK BUSY" : "OK DONE";
   if (verb == "SPEED") {
@@ -197,6 +211,10 @@ std::string RaplEmulator::handle(const std::string& verb, const std::string& arg
     Pose6 p{};
     if (!parse_pose(in, p)) return "ERR SYNTAX expected x y z rx ry rz";
     if (p[2] < 0) return "ERR REACH the pose is below the table";
+    if (options_.backend.check_reach) {
+      const std::string why = options_.backend.check_reach(p);
+      if (!why.empty()) return "ERR REACH " + why;
+    }
     start_ = pose_;
     target_ = p;
     const double dist = std::hypot(p[0] - pose_[0], p[1] - pose_[1], p[2] - pose_[2]);
@@ -208,7 +226,8 @@ std::string RaplEmulator::handle(const std::string& verb, const std::string& arg
   if (verb == "GRIP" || verb == "OPEN") {
     double w = 60.0;
     if (verb == "GRIP" && (!(in >> w) || w < 0 || w > 60)) return "ERR RANGE width must be 0..60 mm";
-    grip_ = w;
+    // Closing stops on whatever lies between the jaws (the simulated scene), opening does not.
+    grip_ = options_.backend.close_jaws && w < grip_ ? options_.backend.close_jaws(pose_, grip_, w) : w;
     return "OK";
   }
   return "ERR SYNTAX unknown verb " + verb;

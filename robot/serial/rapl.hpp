@@ -11,6 +11,7 @@
 //   FINISH                 -> OK BUSY while moving, OK DONE when stopped
 //   ABORT                  stop now                                             -> OK
 //   PING                   heartbeat                                            -> OK
+//   LASER 0|1              the wrist laser's output line off / on              -> OK
 // Heartbeat: a controller that hears nothing for heartbeat_ms while the arm moves stops it and
 // answers later motion verbs "ERR HALT host fell silent" until ABORT. So a host that dies, or a
 // cable that is pulled mid-move, ends in a stopped arm.
@@ -19,6 +20,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -26,10 +28,11 @@
 
 #include "robot/serial/errors.hpp"
 #include "robot/serial/line_transport.hpp"
+#include "robot/serial/pose6.hpp"
 
 namespace beamgrasp::robot {
 
-using Pose6 = std::array<double, 6>;  // x, y, z (mm), rx, ry, rz (deg)
+// Pose6: x, y, z (mm), rx, ry, rz (deg); see robot/serial/pose6.hpp.
 
 class RaplDriver {
  public:
@@ -47,8 +50,10 @@ class RaplDriver {
   void open_gripper();
   Pose6 where(double* grip_width = nullptr);
   void wait_finished();                   // polls FINISH until DONE, within motion_timeout
+  bool moving();                          // one FINISH: true while BUSY
   void abort();
   void ping();
+  void set_laser(bool on);
   const std::string& last_state() const { return last_state_; }
 
  private:
@@ -68,11 +73,19 @@ class RaplDriver {
 class RaplEmulator {
  public:
   enum class Fault { None, NoReply, Garbled, ErrorReply, DisconnectAfterAck };
+  // What a simulated arm and scene behind the controller decide: whether a target can be reached
+  // (an empty answer, or why not), and where the jaws stop when closing at the current pose.
+  struct Backend {
+    std::function<std::string(const Pose6& target)> check_reach;
+    std::function<double(const Pose6& at, double from_width, double to_width)> close_jaws;
+  };
   struct Options {
     double max_speed_mm_s = 250.0;
     std::chrono::milliseconds heartbeat{1000};
     Fault fault = Fault::None;
     std::string fault_verb = "MOVE";  // the verb the fault hits
+    Backend backend;
+    Pose6 home{400, 0, 300, 180, 0, 0};
   };
   RaplEmulator(std::unique_ptr<LineTransport> link, Options options);
   ~RaplEmulator();
@@ -92,7 +105,7 @@ class RaplEmulator {
   mutable std::mutex mutex_;
   Pose6 pose_{400, 0, 300, 180, 0, 0}, start_{}, target_{};
   double grip_ = 60.0, speed_pct_ = 50.0;
-  bool moving_ = false, halted_ = false;
+  bool moving_ = false, halted_ = false, laser_ = false;
   std::chrono::steady_clock::time_point move_start_, last_heard_;
   double move_seconds_ = 0;
   std::atomic<bool> stop_{false};

@@ -36,7 +36,7 @@ CycleRun run_on(const TriangleMesh& object, sim::PoseKind pose, unsigned seed, c
   }
   robot::Rig rig = cell.rig(cal);
   CycleRun run;
-  run.result = robot::run_cycle(rig, robot::CycleSettings{}, run.log, [&] { return cell.camera.last_true_mask(); });
+  robot::run_cycle(rig, robot::CycleSettings{}, run.log, run.result, [&] { return cell.camera.last_true_mask(); });
   run.motion_s = cell.robot.motion_seconds();
   run.truth_hold = cell.robot.last_hold().pass();
   for (const auto& e : run.log.events) run.events += e + "\n";
