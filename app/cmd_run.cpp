@@ -233,8 +233,8 @@ std::function<int()> add_run_command(CLI::App& app) {
     double compute_ms = 0;
     json stages = json::array();
     for (const auto& st : log.stages) {
-      stages.push_back({{"name", st.name}, {"compute_ms", st.compute_ms}, {"motion_s", st.motion_s}});
-      compute_ms += st.compute_ms;
+      stages.push_back({{"name", st.name}, {"wall_ms", st.wall_ms}, {"motion_s", st.motion_s}});
+      compute_ms += st.wall_ms;
     }
     json run;
     run["format"] = "run/1";
@@ -246,7 +246,7 @@ std::function<int()> add_run_command(CLI::App& app) {
     run["calibration"] = calibration_json(cal, cal_source);
     run["stages"] = stages;
     run["motion_s"] = motion_s;
-    run["compute_ms"] = compute_ms;
+    run["wall_ms"] = compute_ms;
     run["events"] = log.events;
     run["status"] = status == kOk ? "held" : !error.empty() ? "stopped" : "not held";
     if (!error.empty()) run["error"] = error;
@@ -289,8 +289,8 @@ std::function<int()> add_run_command(CLI::App& app) {
       io::write_text_atomically((out / "run.json").string(), run.dump(2) + "\n");
     }
     std::printf("stages:\n");
-    for (const auto& st : log.stages) std::printf("  %-20s compute %8.1f ms   robot %6.1f s\n", st.name.c_str(), st.compute_ms, st.motion_s);
-    std::printf("cycle: robot %.1f s (paper: ~48 s for a whole experiment), compute %.0f ms; pick %s%s\n", motion_s,
+    for (const auto& st : log.stages) std::printf("  %-20s host %9.1f ms   robot %6.1f s\n", st.name.c_str(), st.wall_ms, st.motion_s);
+    std::printf("cycle: robot %.1f s (paper: ~48 s for a whole experiment), host %.0f ms; pick %s%s\n", motion_s,
                 compute_ms, result.pick.held ? "HELD" : "NOT HELD",
                 pick.contains("held_on_truth") ? (pick["held_on_truth"].get<bool>() ? " (held on the true object)"
                                                                                   : " (the true object is NOT held)")

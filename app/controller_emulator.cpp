@@ -9,7 +9,14 @@
 #include <thread>
 #include <unistd.h>
 
+#include <memory>
+#include <string>
+
+#include "io/mesh_io.hpp"
+#include "robot/motion.hpp"
 #include "robot/serial/rapl.hpp"
+#include "robot/sim/objects.hpp"
+#include "robot/sim/workcell.hpp"
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
@@ -19,14 +26,52 @@ void on_signal(int) { g_stop = 1; }
 int main(int argc, char** argv) {
   using namespace beamgrasp::robot;
   RaplEmulator::Options options;
+  std::string object, pose = "flat";
+  unsigned seed = 1;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--heartbeat-ms") && i + 1 < argc) options.heartbeat = std::chrono::milliseconds(std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--speed") && i + 1 < argc) options.max_speed_mm_s = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--object") && i + 1 < argc) object = argv[++i];
+    else if (!std::strcmp(argv[i], "--pose") && i + 1 < argc) pose = argv[++i];
+    else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = unsigned(std::atoi(argv[++i]));
     else {
-      std::fprintf(stderr, "usage: %s [--heartbeat-ms N] [--speed MM_PER_S]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--heartbeat-ms N] [--speed MM_PER_S] [--object hexnut|bracket|MESH "
+                           "[--pose flat|tilted|random] [--seed N]]\n", argv[0]);
       return 2;
     }
   }
+  // The simulated arm and scene behind the controller.
+  using namespace beamgrasp;
+  const robot::ArmKinematics arm(robot::default_arm_urdf(), "base", "flange");
+  TriangleMesh mesh;
+  Pose world_from_object = Pose::Identity();
+  if (!object.empty()) {
+    try {
+      mesh = object == "hexnut" ? sim::make_hex_nut() : object == "bracket" ? sim::make_bracket() : io::read_mesh(object);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "error: %s\n", e.what());
+      return 1;
+    }
+    const sim::PoseKind kind = pose == "tilted" ? sim::PoseKind::Tilted : pose == "random" ? sim::PoseKind::Random
+                                                                                         : sim::PoseKind::Flat;
+    world_from_object = sim::object_pose(mesh, kind, seed);
+  }
+  sim::WorkcellSettings ws;
+  sim::SimWorkcell cell(arm, mesh, world_from_object, ws);
+  robot::Joints joints = sim::home_joints(arm, cell.as_built.robot_from_world);
+  options.home = robot::pose6_of(arm.forward(joints));
+  options.backend.check_reach = [&](const Pose6& target) -> std::string {
+    const auto q = cell.planner.solve(robot::pose_of(target), joints);
+    if (!q) return "out of reach within the joint limits";
+    joints = *q;
+    return "";
+  };
+  options.backend.close_jaws = [&](const Pose6& at, double from, double to) {
+    if (!cell.world.has_object()) return to;
+    const Pose world_from_tool =
+        rigid_inverse(cell.as_built.robot_from_world) * robot::pose_of(at) * cell.as_built.flange_from_tool;
+    return cell.world.close_jaws(world_from_tool, ws.gripper, from, to).width;
+  };
   int master = -1, slave = -1;
   char name[256] = {0};
   if (openpty(&master, &slave, name, nullptr, nullptr) != 0) {

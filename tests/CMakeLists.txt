@@ -12,6 +12,7 @@ add_executable(beamgrasp_tests
   robot/kinematics_test.cpp
   robot/calibration_test.cpp
   robot/cycle_test.cpp
+  robot/motion_test.cpp
 )
 target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_robot beamgrasp_io beamgrasp_engine GTest::gtest_main)
 target_compile_definitions(beamgrasp_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,7 +10,7 @@ namespace beamgrasp::robot {
 
 struct StageReport {
   std::string name;
-  double compute_ms = 0;   // wall time on this machine
+  double wall_ms = 0;      // host time (in simulation it includes rendering the camera's frames)
   double motion_s = 0;     // the robot's time: motion, gripper and exposures
 };
 

@@ -128,6 +128,7 @@ robot::Frame SimCamera::grab() {
   if (laser_.on()) {
     LaserSettings ls{rig.laser_plane_in_camera, rig.laser_origin_in_camera};
     r.noise_sigma = 0;
+    r.supersample = 1;  // the dimmed background needs no anti-aliasing; the stripe is one ray a pixel anyway
     f.image = world_.scene().render_laser(rig.camera, camera_from_world, ls, r);
   } else {
     f.image = world_.scene().render_gray(rig.camera, camera_from_world, r);

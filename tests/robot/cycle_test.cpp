@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/silhouette.hpp"
 #include "robot/cycle/run_cycle.hpp"
+#include "robot/serial/errors.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/workcell.hpp"
 
@@ -56,6 +58,114 @@ TEST(Cycle, HexNutFlatIsPickedAndHeldOnTheTrueObject) {
   EXPECT_GT(run.motion_s, 10.0);
   EXPECT_LT(run.motion_s, 60.0);
   std::printf("hex nut flat: motion %.1f s\n%s", run.motion_s, run.events.c_str());
+}
+
+TEST(Cycle, TiltedBracketIsPickedAndHeld) {
+  const CycleRun run = run_on(sim::make_bracket(), sim::PoseKind::Tilted, 2);
+  ASSERT_TRUE(run.result.pick.held) << run.result.pick.reason << "\n" << run.events;
+  EXPECT_TRUE(run.truth_hold) << run.events;
+}
+
+// The levels a real arm and rig have: the F3's repeatability is +-0.05 mm; a good hand-eye
+// calibration is within 0.5 mm and 0.1 degree (this project's calibration test asks that); frame
+// time stamps from a USB camera are off by a few milliseconds.
+TEST(Cycle, StillPicksWithTheErrorsOfARealArm) {
+  sim::SimErrors e;
+  e.pose_mm = 0.1;
+  e.pose_deg = 0.05;
+  e.hand_eye_mm = 0.5;
+  e.hand_eye_deg = 0.1;
+  e.laser_timing_ms = 5.0;
+  e.seed = 3;
+  const CycleRun run = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1, e);
+  ASSERT_TRUE(run.result.pick.held) << run.result.pick.reason << "\n" << run.events;
+  EXPECT_TRUE(run.truth_hold) << run.events;
+}
+
+// A camera whose first frame (the overview) is shifted, as a glare or a wrong edge would bias the
+// centering: the top view's silhouette then runs off the image, and the cycle re-centres on it.
+class BiasedOverviewCamera : public robot::Camera {
+ public:
+  explicit BiasedOverviewCamera(robot::Camera& inner) : inner_(inner) {}
+  robot::Frame grab() override {
+    robot::Frame f = inner_.grab();
+    if (frames_++ == 0) {
+      const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 0, 0, 1, -205);
+      cv::Mat moved;
+      cv::warpAffine(f.image, moved, shift, f.image.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+      f.image = moved;
+    }
+    return f;
+  }
+  double frame_period_s() const override { return inner_.frame_period_s(); }
+
+ private:
+  robot::Camera& inner_;
+  int frames_ = 0;
+};
+
+TEST(Cycle, ASilhouetteCutByTheImageBorderTriggersRecentering) {
+  sim::WorkcellSettings ws;
+  const TriangleMesh nut = sim::make_hex_nut();
+  sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
+  BiasedOverviewCamera camera(cell.camera);
+  robot::Rig rig{cell.robot, camera, cell.laser, cell.planner, cell.as_built.as_calibration()};
+  robot::CycleLog log;
+  robot::Acquisition acq;
+  robot::acquire(rig, robot::AcquireSettings{robot::arm_acquisition_plan()}, log, acq);
+  EXPECT_EQ(acq.recentred, 1);
+  EXPECT_LT(acq.centre.head<2>().norm(), 3.0) << "re-centred at " << acq.centre.transpose();
+  ASSERT_EQ(acq.capture.views.size(), 9u);
+  const Silhouette top = extract_silhouette(acq.capture.views[0].image, SilhouetteSettings{}, "top");
+  EXPECT_FALSE(top.touches_border);
+}
+
+TEST(Cycle, AFailedGraspFallsBackToTheNextInTheRankedList) {
+  // The first grasp is the planner's best moved 50 mm off the object: the jaws close on nothing,
+  // the width check fails it, the arm backs off and the next one holds.
+  static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
+  ASSERT_FALSE(planned.result.plan.grasps.empty());
+  Grasp empty = planned.result.plan.grasps.front();
+  empty.world_from_tool(0, 3) += 50.0;
+  const std::vector<Grasp> ranked{empty, planned.result.plan.grasps.front()};
+  sim::WorkcellSettings ws;
+  const TriangleMesh nut = sim::make_hex_nut();
+  sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
+  robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+  robot::CycleLog log;
+  const robot::CycleSettings cs;
+  const robot::PickResult r = robot::pick(rig, ranked, cs.gripper, cs.plan, cs.pick, log);
+  ASSERT_EQ(r.attempts.size(), 2u);
+  EXPECT_NE(r.attempts[0].outcome.find("nothing between the jaws"), std::string::npos) << r.attempts[0].outcome;
+  EXPECT_TRUE(r.held);
+  EXPECT_EQ(r.rank, 1);
+  EXPECT_TRUE(cell.robot.last_hold().pass());
+}
+
+TEST(Cycle, AnUnreachableWaypointStopsTheRunBeforeAnyMotion) {
+  sim::WorkcellSettings ws;
+  const TriangleMesh nut = sim::make_hex_nut();
+  sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
+  robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+  robot::CycleLog log;
+  robot::Acquisition acq;
+  robot::AcquireSettings s{robot::arm_acquisition_plan()};
+  s.plan.overview_height = 1500;  // beyond the arm's reach at every roll
+  try {
+    robot::acquire(rig, s, log, acq);
+    FAIL() << "the overview is out of reach";
+  } catch (const robot::MotionError& e) {
+    EXPECT_EQ(e.command(), "overview");
+  }
+  EXPECT_EQ(cell.robot.moves(), 0);
+  EXPECT_EQ(cell.robot.motion_seconds(), 0.0);
+  // A gripper command outside its range is refused by name too.
+  try {
+    cell.robot.close_gripper(75.0);
+    FAIL();
+  } catch (const robot::MotionError& e) {
+    EXPECT_NE(e.command().find("GRIP"), std::string::npos);
+  }
 }
 
 }  // namespace
