@@ -206,6 +206,9 @@ std::function<int()> add_run_command(CLI::App& app) {
     robot::CycleSettings cs;
     cs.gripper = ws.gripper;
     cs.model.beam_size = opt->beam_size;
+    // A rendered camera behind a real-time controller grabs a frame per render: sweep slower so the
+    // frames stay about 1 mm apart.
+    if (serial && opt->camera == "sim") cs.acquire.sweep_speed_mm_s = 10.0;
     robot::CycleResult result;
     std::string error;
     int status = kOk;

@@ -35,3 +35,9 @@ add_test(NAME model_cli_on_a_bundled_capture
 add_test(NAME plan_cli_on_a_bundled_capture
          COMMAND ${CMAKE_COMMAND} -DBEAMGRASP=$<TARGET_FILE:beamgrasp> -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli-plan -P ${PROJECT_SOURCE_DIR}/tests/app/plan_cli_test.cmake)
+# The whole cycle from the command line: calibrate, run on the simulated workcell, run over the
+# serial line against the controller emulator, a controller lost mid-run, bad usage and input.
+add_test(NAME run_cli_whole_cycle
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/run_cli_test.sh $<TARGET_FILE:beamgrasp>
+                 $<TARGET_FILE:beamgrasp-controller-emulator> ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
+set_tests_properties(run_cli_whole_cycle PROPERTIES TIMEOUT 900)

@@ -1,0 +1,69 @@
+#!/bin/bash
+# beamgrasp calibrate and run, end to end: the simulated workcell; the same cycle over the serial
+# line against the controller emulator (backed by the simulated arm and scene); a disconnect in the
+# middle of the run; bad usage and bad input. Usage: run_cli_test.sh BEAMGRASP EMULATOR WORKDIR
+set -u
+BG=$1 EMU=$2 W=$3
+rm -rf "$W" && mkdir -p "$W"
+fail() { echo "FAIL: $*"; exit 1; }
+json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
+
+# 1. Calibration file from the simulated rig.
+"$BG" calibrate --robot sim --out "$W/cal.json" > "$W/cal.log" 2>&1 || fail "calibrate: $(tail -3 "$W/cal.log")"
+grep -q "reprojection" "$W/cal.log" || fail "calibrate printed no figures"
+[ "$(json "$W/cal.json" 'd["format"]')" = calibration/1 ] || fail "calibration file format"
+
+# 2. The whole cycle on the simulated workcell, kept under --out.
+"$BG" run --robot sim --object hexnut --pose flat --seed 1 --calibration "$W/cal.json" --out "$W/sim" > "$W/sim.log" 2>&1
+rc=$?
+[ $rc -eq 0 ] || fail "sim run exited $rc: $(tail -5 "$W/sim.log")"
+for f in capture/capture.json capture/truth/object.ply grasp.json run.json model.ply; do
+  [ -e "$W/sim/$f" ] || fail "sim run: no $f"
+done
+[ "$(json "$W/sim/run.json" 'd["status"]')" = held ] || fail "sim run.json status"
+[ "$(json "$W/sim/run.json" 'd["pick"]["held_on_truth"]')" = True ] || fail "sim run: not held on the true object"
+[ "$(json "$W/sim/run.json" 'len(d["stages"]) >= 5 and d["motion_s"] > 5')" = True ] || fail "sim run.json stages/motion"
+python3 "$(dirname "$0")/../../tools/check_capture.py" "$W/sim/capture" > /dev/null || fail "the run's capture breaks the spec"
+
+# 3. The same over the serial line, against the emulator on a pseudo-terminal.
+"$EMU" --object hexnut --pose flat --seed 1 > "$W/emu.out" 2> "$W/emu.err" &
+EMU_PID=$!
+for _ in $(seq 50); do [ -s "$W/emu.out" ] && break; sleep 0.1; done
+PTY=$(head -1 "$W/emu.out")
+[ -n "$PTY" ] || fail "the emulator printed no device"
+timeout 300 "$BG" run --robot "serial:$PTY" --calibration "$W/cal.json" --object hexnut --out "$W/serial" > "$W/serial.log" 2>&1
+rc=$?
+kill $EMU_PID 2>/dev/null; wait $EMU_PID 2>/dev/null
+[ $rc -eq 0 ] || fail "serial run exited $rc: $(tail -5 "$W/serial.log")"
+[ "$(json "$W/serial/run.json" 'd["status"]')" = held ] || fail "serial run.json status"
+
+# 4. The controller vanishes mid-run: the run stops with a connection or timeout error naming the
+# command, exit 5, and keeps the capture so far and the log.
+"$EMU" --object hexnut --pose flat --seed 1 > "$W/emu2.out" 2> /dev/null &
+EMU_PID=$!
+for _ in $(seq 50); do [ -s "$W/emu2.out" ] && break; sleep 0.1; done
+PTY=$(head -1 "$W/emu2.out")
+timeout 120 "$BG" run --robot "serial:$PTY" --calibration "$W/cal.json" --object hexnut --out "$W/cut" > "$W/cut.log" 2>&1 &
+RUN_PID=$!
+for _ in $(seq 300); do grep -q "view 3/9" "$W/cut.log" 2>/dev/null && break; sleep 0.1; done
+kill -9 $EMU_PID; wait $EMU_PID 2>/dev/null
+wait $RUN_PID
+rc=$?
+[ $rc -eq 5 ] || fail "a lost controller: exit $rc, expected 5: $(tail -5 "$W/cut.log")"
+grep -Eq "error: (connection|timeout|protocol) error in '" "$W/cut.log" || fail "the error names no command: $(tail -3 "$W/cut.log")"
+[ "$(json "$W/cut/run.json" 'd["status"]')" = stopped ] || fail "cut run.json status"
+[ -e "$W/cut/capture/capture.json" ] || fail "the capture so far was not kept"
+
+# 5. Bad usage and bad input.
+"$BG" run --robot bogus > /dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] || fail "--robot bogus: exit $rc, expected 2"
+"$BG" run --robot serial:/dev/null > "$W/nocal.log" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--calibration" "$W/nocal.log" || fail "serial without a calibration: exit $rc"
+"$BG" run --robot sim --calibration "$W/missing.json" > "$W/missing.log" 2>&1; rc=$?
+[ $rc -eq 1 ] && grep -q "missing.json" "$W/missing.log" || fail "a missing calibration file: exit $rc"
+echo '{"format": "calibration/1"}' > "$W/bad.json"
+"$BG" run --robot sim --calibration "$W/bad.json" > "$W/bad.log" 2>&1; rc=$?
+[ $rc -eq 1 ] && grep -q "bad.json: camera" "$W/bad.log" || fail "a calibration without camera: exit $rc $(cat "$W/bad.log")"
+"$BG" run --robot serial:/dev/does-not-exist --calibration "$W/cal.json" > "$W/nodev.log" 2>&1; rc=$?
+[ $rc -eq 5 ] && grep -q "does-not-exist" "$W/nodev.log" || fail "a missing serial device: exit $rc"
+echo "run CLI: all checks passed"
