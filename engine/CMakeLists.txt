@@ -8,6 +8,7 @@ add_library(beamgrasp_engine
   laser.cpp
   silhouette.cpp
   beam_volume.cpp
+  skip_field.cpp
   combine.cpp
   laser_carve.cpp
   model_mesh.cpp

@@ -83,7 +83,9 @@ kernels::SilhouetteView silhouette_view(const CameraModel& cam, const Pose& came
   return v;
 }
 
-void carve_view(const BeamModel& m, const kernels::SilhouetteView& view_in, const CarveSettings& s, BeamData& d) {
+void carve_view(const BeamModel& m, const kernels::SilhouetteView& view_in, const CarveSettings& s, BeamData& d,
+                const kernels::SkipField* field) {
+  const bool skipping = s.skip && field != nullptr;
   kernels::SilhouetteView view = view_in;
   view.min_depth = s.min_depth;
   // Fixed blocks of beams: each beam is carved alone, so threads cannot change the result.
@@ -94,7 +96,11 @@ void carve_view(const BeamModel& m, const kernels::SilhouetteView& view_in, cons
       if (d.count[b] == 0) continue;
       int n = 0;
       const kernels::BeamLine line = m.line(b);
-      const int st = kernels::carve_beam_with(s.kernels->lattice_test, view, line, d.of(b), d.count[b], s.refine_tol,
+      const int st =
+          skipping ? kernels::carve_beam_skipping(view, *field, line, d.of(b), d.count[b], s.refine_tol,
+                                                  s.single_interval ? 1 : 0, out, BeamData::kMaxIntervals, &n,
+                                                  s.kernels->lattice_test)
+                   : kernels::carve_beam_with(s.kernels->lattice_test, view, line, d.of(b), d.count[b], s.refine_tol,
                                               s.single_interval ? 1 : 0, out, BeamData::kMaxIntervals, &n);
       if (st != kernels::kCarveOk) {
         ++overflow;  // too many pieces to hold: leave this beam uncarved by this view (keep material)

@@ -10,6 +10,7 @@
 
 #include "engine/capture.hpp"
 #include "kernels/carve.hpp"
+#include "kernels/carve_skip.hpp"
 #include "kernels/dispatch.hpp"
 
 namespace beamgrasp {
@@ -58,13 +59,21 @@ struct CarveSettings {
   double min_depth = 1.0;       // mm in front of the camera
   // The kernel variant: the run-time choice (BEAMGRASP_KERNELS forces one); all give identical beams.
   const kernels::KernelSet* kernels = &kernels::active_kernels();
+  // Skip lattice points whose answer a distance field makes certain (kernels/carve_skip.hpp):
+  // identical beams from 10-15x fewer projections, but its probes are scalar: on the bundled
+  // captures at 2 mm it is slower than the dense AVX-512 test (17-23 ms against 14-16 ms for the
+  // nine views), so it is off until its probes are vectorised too.
+  bool skip = false;
 };
 
 kernels::SilhouetteView silhouette_view(const CameraModel& cam, const Pose& camera_from_world,
                                         const cv::Mat& mask, OutsideImage outside);
 
 // Carves every beam against one view (threads over beams; the result does not depend on them).
-void carve_view(const BeamModel& m, const kernels::SilhouetteView& view, const CarveSettings& s, BeamData& d);
+// With `field` (the view mask's skip field) and s.skip, the skipping kernel runs instead of the
+// dense lattice test.
+void carve_view(const BeamModel& m, const kernels::SilhouetteView& view, const CarveSettings& s, BeamData& d,
+                const kernels::SkipField* field = nullptr);
 
 // Whether a world point lies in the model: inside an interval of both the X beam and the Y beam
 // whose cross-sections contain it.

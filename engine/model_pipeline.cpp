@@ -1,4 +1,5 @@
 #include "engine/model_pipeline.hpp"
+#include "engine/skip_field.hpp"
 
 #include <chrono>
 
@@ -45,9 +46,15 @@ void ModelStream::add_view(size_t i, const View& v) {
   have_view_[i] = 1;
   ms_.silhouettes += ms_since(t0);
   t0 = std::chrono::steady_clock::now();
-  carve_view(beams_, silhouette_view(capture_.camera_of(v), v.camera_from_world, silhouettes_[i].mask,
-                                     capture_.outside_image),
-             s_.carve, data_);
+  const kernels::SilhouetteView sv =
+      silhouette_view(capture_.camera_of(v), v.camera_from_world, silhouettes_[i].mask, capture_.outside_image);
+  if (s_.carve.skip) {
+    const SkipFieldImage field = make_skip_field(silhouettes_[i].mask, capture_.outside_image, sv.camera);
+    const kernels::SkipField f = field.field();
+    carve_view(beams_, sv, s_.carve, data_, &f);
+  } else {
+    carve_view(beams_, sv, s_.carve, data_);
+  }
   ms_.carve += ms_since(t0);
 }
 

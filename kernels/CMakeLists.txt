@@ -4,6 +4,7 @@
 add_library(beamgrasp_kernels
   camera_project_ref.cpp
   carve_ref.cpp
+  carve_skip_ref.cpp
   facet_group_ref.cpp
   dispatch.cpp
   carve_sse42.cpp

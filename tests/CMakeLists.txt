@@ -6,6 +6,7 @@ add_executable(beamgrasp_tests
   engine/grasp_test.cpp
   kernels/carve_test.cpp
   kernels/carve_variants_test.cpp
+  kernels/carve_skip_test.cpp
   io/capture_io_test.cpp
   robot/sim_rig_test.cpp
   robot/serial_driver_test.cpp
