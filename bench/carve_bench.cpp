@@ -11,6 +11,7 @@
 #include "engine/model_pipeline.hpp"
 #include "engine/patches.hpp"
 #include "engine/silhouette.hpp"
+#include "engine/skip_field.hpp"
 #include "kernels/dispatch.hpp"
 
 using namespace beamgrasp;
@@ -37,13 +38,20 @@ const CarveScene& scene(const std::string& name, double beam) {
 void carve_all(const CarveScene& s, const CarveSettings& cs, BeamData& d) {
   for (size_t i = 0; i < s.capture->views.size(); ++i) {
     const View& v = s.capture->views[i];
-    carve_view(s.model, silhouette_view(s.capture->camera_of(v), v.camera_from_world, s.silhouettes[i].mask,
-                                        s.capture->outside_image),
-               cs, d);
+    const kernels::SilhouetteView sv =
+        silhouette_view(s.capture->camera_of(v), v.camera_from_world, s.silhouettes[i].mask, s.capture->outside_image);
+    if (cs.skip) {
+      // The skip field is part of the kernel's cost: built here, per view, inside the timing.
+      const SkipFieldImage field = make_skip_field(s.silhouettes[i].mask, s.capture->outside_image, sv.camera);
+      const kernels::SkipField f = field.field();
+      carve_view(s.model, sv, cs, d, &f);
+    } else {
+      carve_view(s.model, sv, cs, d);
+    }
   }
 }
 
-void BM_Carve(benchmark::State& state, const char* variant, int threads) {
+void BM_Carve(benchmark::State& state, const char* variant, int threads, bool skip = false) {
   const kernels::KernelSet* k = kernels::find_kernel_set(variant);
   if (!k) {
     state.SkipWithError("variant not supported on this CPU");
@@ -53,6 +61,7 @@ void BM_Carve(benchmark::State& state, const char* variant, int threads) {
   const CarveScene& s = scene("bracket-tilted", 2.0);
   CarveSettings cs;
   cs.kernels = k;
+  cs.skip = skip;
   for (auto _ : state) {
     BeamData d(s.model);
     carve_all(s, cs, d);
@@ -71,6 +80,10 @@ BENCHMARK_CAPTURE(BM_Carve, avx2_1thread, "avx2", 1)->Unit(benchmark::kMilliseco
 BENCHMARK_CAPTURE(BM_Carve, avx512_1thread, "avx512", 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Carve, reference_2threads, "reference", 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Carve, avx512_2threads, "avx512", 2)->Unit(benchmark::kMillisecond);
+// The exact skipping kernel (kernels/carve_skip.hpp), its dense stretches on the given variant.
+BENCHMARK_CAPTURE(BM_Carve, skip_reference_1thread, "reference", 1, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, skip_avx512_1thread, "avx512", 1, true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, skip_avx512_2threads, "avx512", 2, true)->Unit(benchmark::kMillisecond);
 
 namespace {
 

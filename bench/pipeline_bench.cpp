@@ -8,6 +8,7 @@
 
 #include "bench/bench_data.hpp"
 #include "engine/grasp.hpp"
+#include "engine/laser.hpp"
 #include "engine/model_pipeline.hpp"
 #include "io/grasp_io.hpp"
 
@@ -19,6 +20,18 @@ double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return double(u.ru_maxrss) / 1024.0;
+}
+
+// II.F's stripe search over every laser frame of a capture: the plain column scan (the
+// specification) against the fast one (OpenCV's vectorised dominance, lit pixels found row by row).
+void BM_StripePeaks(benchmark::State& state, const char* name, bool reference) {
+  const Capture& c = bench::bundled(name);
+  size_t peaks = 0;
+  for (auto _ : state)
+    for (const View& f : c.laser->frames) peaks += (reference ? find_stripe_peaks_ref(f.image) : find_stripe_peaks(f.image)).size();
+  benchmark::DoNotOptimize(peaks);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(double(c.laser->frames.size()) * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s) {
@@ -50,6 +63,8 @@ void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s) {
 
 }  // namespace
 
+BENCHMARK_CAPTURE(BM_StripePeaks, bracket_tilted_reference, "bracket-tilted", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_StripePeaks, bracket_tilted_fast, "bracket-tilted", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EndToEnd, hexnut_flat, "hexnut-flat", 2.18)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EndToEnd, hexnut_tilted, "hexnut-tilted", 2.18)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EndToEnd, bracket_flat, "bracket-flat", 3.74)->Arg(200)->Unit(benchmark::kMillisecond);

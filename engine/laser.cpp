@@ -13,6 +13,59 @@ namespace beamgrasp {
 std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtractSettings& s) {
   std::vector<StripePeak> peaks;
   if (bgr.empty() || bgr.channels() != 3) return peaks;
+  // 1. Red dominance R - max(G, B), with OpenCV's vectorised per-element operations.
+  cv::Mat ch[3], gb, dom;
+  cv::split(bgr, ch);
+  cv::max(ch[0], ch[1], gb);
+  cv::subtract(ch[2], gb, dom, cv::noArray(), CV_16S);
+  // 2. The pixels at or above the threshold, found row by row, listed per column.
+  const int rows = bgr.rows, cols = bgr.cols;
+  std::vector<int> count(cols, 0);
+  std::vector<std::pair<int, int>> lit;  // (column, row), in row order
+  for (int y = 0; y < rows; ++y) {
+    const int16_t* d = dom.ptr<int16_t>(y);
+    for (int x = 0; x < cols; ++x)
+      if (d[x] >= s.red_threshold) lit.emplace_back(x, y);
+  }
+  if (lit.empty()) return peaks;
+  // Counting sort by column keeps rows ascending within a column.
+  for (const auto& [x, y] : lit) ++count[x];
+  std::vector<int> start(cols + 1, 0);
+  for (int x = 0; x < cols; ++x) start[x + 1] = start[x] + count[x];
+  std::vector<int> by_column(lit.size());
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (const auto& [x, y] : lit) by_column[fill[x]++] = y;
+  }
+  // 3. Per column, the same runs as the reference: each starts at the next lit pixel at or after
+  // where the last run ended.
+  const int quarter = s.red_threshold / 4;
+  for (int x = 0; x < cols; ++x) {
+    int y = 0;
+    for (int c = start[x]; c < start[x + 1]; ++c) {
+      if (by_column[c] < y) continue;
+      y = by_column[c];
+      int y0 = y;
+      while (y0 > 0 && dom.at<int16_t>(y0 - 1, x) >= quarter) --y0;
+      int y1 = y;
+      while (y1 + 1 < rows && dom.at<int16_t>(y1 + 1, x) >= quarter) ++y1;
+      double sw = 0, swy = 0, peak = 0;
+      for (int k = y0; k <= y1; ++k) {
+        const double w = std::max<int>(0, dom.at<int16_t>(k, x));
+        sw += w;
+        swy += w * k;
+        peak = std::max(peak, w);
+      }
+      if (y1 - y0 + 1 <= s.max_run && sw > 0) peaks.push_back({double(x), swy / sw, peak, y0, y1});
+      y = y1 + 1;
+    }
+  }
+  return peaks;
+}
+
+std::vector<StripePeak> find_stripe_peaks_ref(const cv::Mat& bgr, const LaserExtractSettings& s) {
+  std::vector<StripePeak> peaks;
+  if (bgr.empty() || bgr.channels() != 3) return peaks;
   // 1. Red dominance per pixel.
   cv::Mat dom(bgr.rows, bgr.cols, CV_16S);
   for (int y = 0; y < bgr.rows; ++y) {

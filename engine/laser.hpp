@@ -27,8 +27,13 @@ struct StripePeak {
   int v_first, v_last;             // the lit run's rows in this column (dominance >= threshold / 4)
 };
 
-// The stripe's sub-pixel peaks, column by column (several per column possible).
+// The stripe's sub-pixel peaks, column by column (several per column possible), in column order
+// and, within a column, top to bottom.
 std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtractSettings& s = {});
+// The specification find_stripe_peaks must match peak for peak: the plain column-by-column scan.
+// The fast one computes the dominance with OpenCV's vectorised arithmetic, finds the lit pixels
+// row by row (the image's memory order) and visits only columns that have any.
+std::vector<StripePeak> find_stripe_peaks_ref(const cv::Mat& bgr, const LaserExtractSettings& s = {});
 
 struct LaserPoint {
   Eigen::Vector3d world;           // mm

@@ -1,10 +1,13 @@
-// The laser stripe on a plate at a known height triangulates back to that height.
+// The laser stripe on a plate at a known height triangulates back to that height; the fast stripe
+// search equals its reference.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <random>
 
 #include "engine/errors.hpp"
 #include "engine/laser.hpp"
+#include "io/capture_io.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/rig.hpp"
 
@@ -43,4 +46,35 @@ TEST(LaserSurface, PlaneThroughTheCameraCentreIsAnError) {
   l.plane_in_camera = Eigen::Vector4d(1, 0, 0, 0);
   c.laser = l;
   EXPECT_THROW(extract_laser_surface(c), PipelineError);
+}
+
+// The fast stripe search gives the reference's peaks, peak for peak, on every laser frame of two
+// bundled captures and on noisy random frames (runs touching the image's top and bottom rows,
+// overlong runs, several runs a column).
+TEST(LaserPeaks, FastSearchEqualsTheReference) {
+  auto same = [](const std::vector<StripePeak>& a, const std::vector<StripePeak>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (a[i].u != b[i].u || a[i].v != b[i].v || a[i].strength != b[i].strength || a[i].v_first != b[i].v_first ||
+          a[i].v_last != b[i].v_last)
+        return false;
+    return true;
+  };
+  size_t total = 0;
+  for (const char* name : {"hexnut-tilted", "bracket-flat"}) {
+    const Capture c = io::read_capture(std::string(BEAMGRASP_SOURCE_DIR) + "/datasets/" + name);
+    for (size_t i = 0; i < c.laser->frames.size(); ++i) {
+      const auto ref = find_stripe_peaks_ref(c.laser->frames[i].image);
+      ASSERT_TRUE(same(find_stripe_peaks(c.laser->frames[i].image), ref)) << name << " frame " << i;
+      total += ref.size();
+    }
+  }
+  EXPECT_GT(total, 5000u);
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    cv::Mat img(97, 131, CV_8UC3);
+    cv::randu(img, cv::Scalar::all(0), cv::Scalar::all(trial % 2 ? 255 : 60));
+    const auto ref = find_stripe_peaks_ref(img);
+    ASSERT_TRUE(same(find_stripe_peaks(img), ref)) << "trial " << trial;
+  }
 }
