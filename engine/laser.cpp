@@ -21,12 +21,14 @@ std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtract
   // 2. The pixels at or above the threshold, found row by row, listed per column.
   const int rows = bgr.rows, cols = bgr.cols;
   std::vector<int> count(cols, 0);
+  // (cv::compare and cv::findNonZero are vectorised; the stripe lights a few pixels a column.)
+  cv::Mat lit_mask;
+  cv::compare(dom, s.red_threshold, lit_mask, cv::CMP_GE);
+  std::vector<cv::Point> lit_points;  // row order
+  cv::findNonZero(lit_mask, lit_points);
   std::vector<std::pair<int, int>> lit;  // (column, row), in row order
-  for (int y = 0; y < rows; ++y) {
-    const int16_t* d = dom.ptr<int16_t>(y);
-    for (int x = 0; x < cols; ++x)
-      if (d[x] >= s.red_threshold) lit.emplace_back(x, y);
-  }
+  lit.reserve(lit_points.size());
+  for (const cv::Point& p : lit_points) lit.emplace_back(p.x, p.y);
   if (lit.empty()) return peaks;
   // Counting sort by column keeps rows ascending within a column.
   for (const auto& [x, y] : lit) ++count[x];
