@@ -13,22 +13,20 @@ namespace beamgrasp {
 std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtractSettings& s) {
   std::vector<StripePeak> peaks;
   if (bgr.empty() || bgr.channels() != 3) return peaks;
-  // 1. Red dominance R - max(G, B), with OpenCV's vectorised per-element operations.
-  cv::Mat ch[3], gb, dom;
-  cv::split(bgr, ch);
-  cv::max(ch[0], ch[1], gb);
-  cv::subtract(ch[2], gb, dom, cv::noArray(), CV_16S);
-  // 2. The pixels at or above the threshold, found row by row, listed per column.
+  // 1. Red dominance R - max(G, B), and the pixels at or above the threshold, in one pass in the
+  // image's memory order. (OpenCV's split / max / subtract / findNonZero were measured slower here:
+  // each call pays its thread pool's start-up on a 640 x 480 frame.)
   const int rows = bgr.rows, cols = bgr.cols;
+  cv::Mat dom(rows, cols, CV_16S);
   std::vector<int> count(cols, 0);
-  // (cv::compare and cv::findNonZero are vectorised; the stripe lights a few pixels a column.)
-  cv::Mat lit_mask;
-  cv::compare(dom, s.red_threshold, lit_mask, cv::CMP_GE);
-  std::vector<cv::Point> lit_points;  // row order
-  cv::findNonZero(lit_mask, lit_points);
   std::vector<std::pair<int, int>> lit;  // (column, row), in row order
-  lit.reserve(lit_points.size());
-  for (const cv::Point& p : lit_points) lit.emplace_back(p.x, p.y);
+  for (int y = 0; y < rows; ++y) {
+    const auto* in = bgr.ptr<cv::Vec3b>(y);
+    auto* d = dom.ptr<int16_t>(y);
+    for (int x = 0; x < cols; ++x) d[x] = int16_t(int(in[x][2]) - std::max(int(in[x][0]), int(in[x][1])));
+    for (int x = 0; x < cols; ++x)
+      if (d[x] >= s.red_threshold) lit.emplace_back(x, y);
+  }
   if (lit.empty()) return peaks;
   // Counting sort by column keeps rows ascending within a column.
   for (const auto& [x, y] : lit) ++count[x];

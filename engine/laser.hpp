@@ -31,8 +31,8 @@ struct StripePeak {
 // and, within a column, top to bottom.
 std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtractSettings& s = {});
 // The specification find_stripe_peaks must match peak for peak: the plain column-by-column scan.
-// The fast one computes the dominance with OpenCV's vectorised arithmetic, finds the lit pixels
-// row by row (the image's memory order) and visits only columns that have any.
+// The fast one finds the lit pixels row by row (the image's memory order) and then visits only
+// the columns that have any.
 std::vector<StripePeak> find_stripe_peaks_ref(const cv::Mat& bgr, const LaserExtractSettings& s = {});
 
 struct LaserPoint {
