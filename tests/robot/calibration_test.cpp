@@ -42,88 +42,85 @@ const Calibrated& calibrated() {
   return c;
 }
 
-// Each board image's corners against the true projection (the detector's own error), and the
-// figures the issue asks for, printed for the record.
-TEST(Calibration, CornersAndSummary) {
-  const auto& c = calibrated();
-  const robot::BoardSpec board;
-  double ss = 0;
-  int count = 0;
-  for (size_t i = 0; i < c.outcome.camera_from_board.size(); ++i) {
-    const Pose world_from_camera =
-        rigid_inverse(c.truth.robot_from_world) * c.outcome.base_from_flange[i] * c.truth.flange_from_camera;
-    for (int j = 0; j < board.rows; ++j)
-      for (int q = 0; q < board.cols; ++q) {
-        const Eigen::Vector3d pw = transform_point(board.world_from_board(), Eigen::Vector3d(q * board.square, j * board.square, 0));
-        const auto uv = project(c.truth.camera, rigid_inverse(world_from_camera), pw);
-        ASSERT_TRUE(uv);
-        ss += (c.outcome.corners[i][size_t(j) * board.cols + q] - *uv).squaredNorm();
-        ++count;
-      }
+// One calibration, checked against every tolerance of the issue (one test: each of gtest's tests
+// runs in its own process under ctest, and the calibration takes 20 s).
+TEST(Calibration, RecoversTheRigAsBuiltWithinTheTolerances) {
+  {  // CornersAndSummary
+    const auto& c = calibrated();
+    const robot::BoardSpec board;
+    double ss = 0;
+    int count = 0;
+    for (size_t i = 0; i < c.outcome.camera_from_board.size(); ++i) {
+      const Pose world_from_camera =
+          rigid_inverse(c.truth.robot_from_world) * c.outcome.base_from_flange[i] * c.truth.flange_from_camera;
+      for (int j = 0; j < board.rows; ++j)
+        for (int q = 0; q < board.cols; ++q) {
+          const Eigen::Vector3d pw = transform_point(board.world_from_board(), Eigen::Vector3d(q * board.square, j * board.square, 0));
+          const auto uv = project(c.truth.camera, rigid_inverse(world_from_camera), pw);
+          ASSERT_TRUE(uv);
+          ss += (c.outcome.corners[i][size_t(j) * board.cols + q] - *uv).squaredNorm();
+          ++count;
+        }
+    }
+    const double corner_rms = std::sqrt(ss / count);
+    EXPECT_LT(corner_rms, 0.15);
+    const auto& cal = c.outcome.calibration;
+    const Pose& fc = cal.flange_from_camera;
+    std::printf("calibration: %d images, corners %.3f px rms from truth, reprojection %.3f px, hand-eye %.3f mm %.4f deg, "
+                "table %.3f mm %.4f deg, laser plane rms %.3f mm\n",
+                c.outcome.boards_found, corner_rms, cal.reprojection_px,
+                (fc.topRightCorner<3, 1>() - c.truth.flange_from_camera.topRightCorner<3, 1>()).norm(),
+                angle_deg(fc.topLeftCorner<3, 3>(), c.truth.flange_from_camera.topLeftCorner<3, 3>()),
+                (cal.robot_from_world.topRightCorner<3, 1>() - c.truth.robot_from_world.topRightCorner<3, 1>()).norm(),
+                angle_deg(cal.robot_from_world.topLeftCorner<3, 3>(), c.truth.robot_from_world.topLeftCorner<3, 3>()),
+                cal.laser_plane_rms_mm);
   }
-  const double corner_rms = std::sqrt(ss / count);
-  EXPECT_LT(corner_rms, 0.15);
-  const auto& cal = c.outcome.calibration;
-  const Pose& fc = cal.flange_from_camera;
-  std::printf("calibration: %d images, corners %.3f px rms from truth, reprojection %.3f px, hand-eye %.3f mm %.4f deg, "
-              "table %.3f mm %.4f deg, laser plane rms %.3f mm\n",
-              c.outcome.boards_found, corner_rms, cal.reprojection_px,
-              (fc.topRightCorner<3, 1>() - c.truth.flange_from_camera.topRightCorner<3, 1>()).norm(),
-              angle_deg(fc.topLeftCorner<3, 3>(), c.truth.flange_from_camera.topLeftCorner<3, 3>()),
-              (cal.robot_from_world.topRightCorner<3, 1>() - c.truth.robot_from_world.topRightCorner<3, 1>()).norm(),
-              angle_deg(cal.robot_from_world.topLeftCorner<3, 3>(), c.truth.robot_from_world.topLeftCorner<3, 3>()),
-              cal.laser_plane_rms_mm);
-}
-
-TEST(Calibration, FindsTheBoardInMostPoses) {
-  const auto& c = calibrated();
-  EXPECT_GE(c.outcome.boards_found, 18) << "of " << c.outcome.poses_tried << "\n" << c.events;
-}
-
-TEST(Calibration, IntrinsicsReprojectUnderAThirdOfAPixel) {
-  const auto& c = calibrated();
-  EXPECT_LT(c.outcome.calibration.reprojection_px, 0.3);
-  const CameraModel& k = c.outcome.calibration.camera;
-  EXPECT_NEAR(k.fx(), c.truth.camera.fx(), 0.005 * c.truth.camera.fx());
-  EXPECT_NEAR(k.cx(), c.truth.camera.cx(), 3.0);
-  EXPECT_NEAR(k.cy(), c.truth.camera.cy(), 3.0);
-  EXPECT_NEAR(k.dist[0], c.truth.camera.dist[0], 0.02);
-}
-
-TEST(Calibration, HandEyeRecoversTheCameraMountAsBuilt) {
-  const auto& c = calibrated();
-  const Pose& got = c.outcome.calibration.flange_from_camera;
-  const Pose& truth = c.truth.flange_from_camera;
-  const double mm = (got.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm();
-  const double deg = angle_deg(got.topLeftCorner<3, 3>(), truth.topLeftCorner<3, 3>());
-  EXPECT_LT(mm, 0.5);
-  EXPECT_LT(deg, 0.1);
-  // It found the build, not the drawing: the drawing is further off than the tolerance.
-  const Pose& drawn = c.nominal.flange_from_camera;
-  EXPECT_GT((drawn.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm(), 1.0);
-  // And it stays consistent with the URDF (within the mounting tolerance of a few mm).
-  EXPECT_LT((got.topRightCorner<3, 1>() - drawn.topRightCorner<3, 1>()).norm(), 8.0);
-}
-
-TEST(Calibration, TableFrameInTheRobotBase) {
-  const auto& c = calibrated();
-  const Pose& got = c.outcome.calibration.robot_from_world;
-  const Pose& truth = c.truth.robot_from_world;
-  EXPECT_LT((got.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm(), 0.5);
-  EXPECT_LT(angle_deg(got.topLeftCorner<3, 3>(), truth.topLeftCorner<3, 3>()), 0.1);
-}
-
-TEST(Calibration, LaserPlaneNormalWithinATenthOfADegree) {
-  const auto& c = calibrated();
-  const Eigen::Vector3d got = c.outcome.calibration.laser_plane_in_camera.head<3>();
-  const Eigen::Vector3d truth = c.truth.laser_plane_in_camera.head<3>();
-  const double deg = std::acos(std::min(1.0, std::abs(got.dot(truth)))) * 180.0 / M_PI;
-  EXPECT_LT(deg, 0.1);
-  // The plane's offset: the point where it crosses the optical axis agrees within 0.5 mm.
-  const double z_got = -c.outcome.calibration.laser_plane_in_camera[3] / got.z();
-  const double z_truth = -c.truth.laser_plane_in_camera[3] / truth.z();
-  EXPECT_NEAR(z_got, z_truth, 0.5);
-  EXPECT_LT(c.outcome.calibration.laser_plane_rms_mm, 0.1);
+  {  // FindsTheBoardInMostPoses
+    const auto& c = calibrated();
+    EXPECT_GE(c.outcome.boards_found, 18) << "of " << c.outcome.poses_tried << "\n" << c.events;
+  }
+  {  // IntrinsicsReprojectUnderAThirdOfAPixel
+    const auto& c = calibrated();
+    EXPECT_LT(c.outcome.calibration.reprojection_px, 0.3);
+    const CameraModel& k = c.outcome.calibration.camera;
+    EXPECT_NEAR(k.fx(), c.truth.camera.fx(), 0.005 * c.truth.camera.fx());
+    EXPECT_NEAR(k.cx(), c.truth.camera.cx(), 3.0);
+    EXPECT_NEAR(k.cy(), c.truth.camera.cy(), 3.0);
+    EXPECT_NEAR(k.dist[0], c.truth.camera.dist[0], 0.02);
+  }
+  {  // HandEyeRecoversTheCameraMountAsBuilt
+    const auto& c = calibrated();
+    const Pose& got = c.outcome.calibration.flange_from_camera;
+    const Pose& truth = c.truth.flange_from_camera;
+    const double mm = (got.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm();
+    const double deg = angle_deg(got.topLeftCorner<3, 3>(), truth.topLeftCorner<3, 3>());
+    EXPECT_LT(mm, 0.5);
+    EXPECT_LT(deg, 0.1);
+    // It found the build, not the drawing: the drawing is further off than the tolerance.
+    const Pose& drawn = c.nominal.flange_from_camera;
+    EXPECT_GT((drawn.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm(), 1.0);
+    // And it stays consistent with the URDF (within the mounting tolerance of a few mm).
+    EXPECT_LT((got.topRightCorner<3, 1>() - drawn.topRightCorner<3, 1>()).norm(), 8.0);
+  }
+  {  // TableFrameInTheRobotBase
+    const auto& c = calibrated();
+    const Pose& got = c.outcome.calibration.robot_from_world;
+    const Pose& truth = c.truth.robot_from_world;
+    EXPECT_LT((got.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm(), 0.5);
+    EXPECT_LT(angle_deg(got.topLeftCorner<3, 3>(), truth.topLeftCorner<3, 3>()), 0.1);
+  }
+  {  // LaserPlaneNormalWithinATenthOfADegree
+    const auto& c = calibrated();
+    const Eigen::Vector3d got = c.outcome.calibration.laser_plane_in_camera.head<3>();
+    const Eigen::Vector3d truth = c.truth.laser_plane_in_camera.head<3>();
+    const double deg = std::acos(std::min(1.0, std::abs(got.dot(truth)))) * 180.0 / M_PI;
+    EXPECT_LT(deg, 0.1);
+    // The plane's offset: the point where it crosses the optical axis agrees within 0.5 mm.
+    const double z_got = -c.outcome.calibration.laser_plane_in_camera[3] / got.z();
+    const double z_truth = -c.truth.laser_plane_in_camera[3] / truth.z();
+    EXPECT_NEAR(z_got, z_truth, 0.5);
+    EXPECT_LT(c.outcome.calibration.laser_plane_rms_mm, 0.1);
+  }
 }
 
 }  // namespace
