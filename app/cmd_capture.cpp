@@ -38,13 +38,8 @@ std::function<int()> add_capture_command(CLI::App& app) {
   sub->add_option("--noise", opt->noise, "Sensor noise in the silhouette views, grey levels")->check(CLI::Range(0.0, 50.0));
   sub->add_flag("--no-distortion", opt->no_distortion, "Render without lens distortion");
   return [opt]() {
-    TriangleMesh mesh;
-    if (opt->object == "hexnut") mesh = sim::make_hex_nut();
-    else if (opt->object == "bracket") mesh = sim::make_bracket();
-    else mesh = io::read_mesh(opt->object);
-    const sim::PoseKind kind = opt->pose == "flat"     ? sim::PoseKind::Flat
-                               : opt->pose == "tilted" ? sim::PoseKind::Tilted
-                                                       : sim::PoseKind::Random;
+    const TriangleMesh mesh = sim::named_object(opt->object);
+    const sim::PoseKind kind = sim::pose_kind(opt->pose);
     const Pose world_from_object = sim::object_pose(mesh, kind, opt->seed);
     sim::SimRigSettings s;
     s.plan.elevation_deg = opt->elevation;

@@ -115,13 +115,8 @@ std::function<int()> add_run_command(CLI::App& app) {
     robot::CycleLog log;
     log.progress = [&](const std::string& line) { std::printf("[%6.1f s] %s\n", elapsed(), line.c_str()); std::fflush(stdout); };
 
-    TriangleMesh mesh;
-    if (opt->object == "hexnut") mesh = sim::make_hex_nut();
-    else if (opt->object == "bracket") mesh = sim::make_bracket();
-    else mesh = io::read_mesh(opt->object);
-    const sim::PoseKind kind = opt->pose == "flat"     ? sim::PoseKind::Flat
-                               : opt->pose == "tilted" ? sim::PoseKind::Tilted
-                                                       : sim::PoseKind::Random;
+    const TriangleMesh mesh = sim::named_object(opt->object);
+    const sim::PoseKind kind = sim::pose_kind(opt->pose);
     const Pose world_from_object = sim::object_pose(mesh, kind, opt->seed);
     opt->errors.seed = opt->seed;
     const bool serial = opt->robot.rfind("serial:", 0) == 0;

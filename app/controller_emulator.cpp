@@ -12,7 +12,6 @@
 #include <memory>
 #include <string>
 
-#include "io/mesh_io.hpp"
 #include "robot/motion.hpp"
 #include "robot/serial/rapl.hpp"
 #include "robot/sim/objects.hpp"
@@ -47,14 +46,12 @@ int main(int argc, char** argv) {
   Pose world_from_object = Pose::Identity();
   if (!object.empty()) {
     try {
-      mesh = object == "hexnut" ? sim::make_hex_nut() : object == "bracket" ? sim::make_bracket() : io::read_mesh(object);
+      mesh = sim::named_object(object);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "error: %s\n", e.what());
       return 1;
     }
-    const sim::PoseKind kind = pose == "tilted" ? sim::PoseKind::Tilted : pose == "random" ? sim::PoseKind::Random
-                                                                                         : sim::PoseKind::Flat;
-    world_from_object = sim::object_pose(mesh, kind, seed);
+    world_from_object = sim::object_pose(mesh, sim::pose_kind(pose), seed);
   }
   sim::WorkcellSettings ws;
   sim::SimWorkcell cell(arm, mesh, world_from_object, ws);

@@ -10,6 +10,30 @@
 
 namespace beamgrasp {
 
+namespace {
+
+// The run of column x lit at row y: widened to where the profile falls to a quarter of the
+// threshold (so the centroid sees the profile's tails symmetrically), and its dominance-weighted
+// centroid appended when the run is not overlong. Returns the row after the run.
+int take_run(const cv::Mat& dom, int x, int y, const LaserExtractSettings& s, std::vector<StripePeak>& peaks) {
+  const int quarter = s.red_threshold / 4;
+  int y0 = y;
+  while (y0 > 0 && dom.at<int16_t>(y0 - 1, x) >= quarter) --y0;
+  int y1 = y;
+  while (y1 + 1 < dom.rows && dom.at<int16_t>(y1 + 1, x) >= quarter) ++y1;
+  double sw = 0, swy = 0, peak = 0;
+  for (int k = y0; k <= y1; ++k) {
+    const double w = std::max<int>(0, dom.at<int16_t>(k, x));
+    sw += w;
+    swy += w * k;
+    peak = std::max(peak, w);
+  }
+  if (y1 - y0 + 1 <= s.max_run && sw > 0) peaks.push_back({double(x), swy / sw, peak, y0, y1});
+  return y1 + 1;
+}
+
+}  // namespace
+
 std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtractSettings& s) {
   std::vector<StripePeak> peaks;
   if (bgr.empty() || bgr.channels() != 3) return peaks;
@@ -39,26 +63,10 @@ std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtract
   }
   // 3. Per column, the same runs as the reference: each starts at the next lit pixel at or after
   // where the last run ended.
-  const int quarter = s.red_threshold / 4;
   for (int x = 0; x < cols; ++x) {
     int y = 0;
-    for (int c = start[x]; c < start[x + 1]; ++c) {
-      if (by_column[c] < y) continue;
-      y = by_column[c];
-      int y0 = y;
-      while (y0 > 0 && dom.at<int16_t>(y0 - 1, x) >= quarter) --y0;
-      int y1 = y;
-      while (y1 + 1 < rows && dom.at<int16_t>(y1 + 1, x) >= quarter) ++y1;
-      double sw = 0, swy = 0, peak = 0;
-      for (int k = y0; k <= y1; ++k) {
-        const double w = std::max<int>(0, dom.at<int16_t>(k, x));
-        sw += w;
-        swy += w * k;
-        peak = std::max(peak, w);
-      }
-      if (y1 - y0 + 1 <= s.max_run && sw > 0) peaks.push_back({double(x), swy / sw, peak, y0, y1});
-      y = y1 + 1;
-    }
+    for (int c = start[x]; c < start[x + 1]; ++c)
+      if (by_column[c] >= y) y = take_run(dom, x, by_column[c], s, peaks);
   }
   return peaks;
 }
@@ -82,21 +90,7 @@ std::vector<StripePeak> find_stripe_peaks_ref(const cv::Mat& bgr, const LaserExt
         ++y;
         continue;
       }
-      // Widen the run to where the profile falls to a quarter of the threshold, so that the
-      // centroid sees the profile's tails symmetrically.
-      int y0 = y;
-      while (y0 > 0 && dom.at<int16_t>(y0 - 1, x) >= s.red_threshold / 4) --y0;
-      int y1 = y;
-      while (y1 + 1 < bgr.rows && dom.at<int16_t>(y1 + 1, x) >= s.red_threshold / 4) ++y1;
-      double sw = 0, swy = 0, peak = 0;
-      for (int k = y0; k <= y1; ++k) {
-        const double w = std::max<int>(0, dom.at<int16_t>(k, x));
-        sw += w;
-        swy += w * k;
-        peak = std::max(peak, w);
-      }
-      if (y1 - y0 + 1 <= s.max_run && sw > 0) peaks.push_back({double(x), swy / sw, peak, y0, y1});
-      y = y1 + 1;
+      y = take_run(dom, x, y, s, peaks);
     }
   }
   return peaks;

@@ -1,5 +1,7 @@
 #include "robot/sim/objects.hpp"
 
+#include "io/mesh_io.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -283,6 +285,16 @@ Pose object_pose(const TriangleMesh& mesh, PoseKind kind, unsigned seed) {
     }
   }
   return Pose::Identity();
+}
+
+TriangleMesh named_object(const std::string& name) {
+  if (name == "hexnut") return make_hex_nut();
+  if (name == "bracket") return make_bracket();
+  return io::read_mesh(name);
+}
+
+PoseKind pose_kind(const std::string& name) {
+  return name == "tilted" ? PoseKind::Tilted : name == "random" ? PoseKind::Random : PoseKind::Flat;
 }
 
 }  // namespace beamgrasp::sim

@@ -34,4 +34,9 @@ enum class PoseKind { Flat, Tilted, Random };
 // drawn from `seed`). The pose always lifts the object to rest at z >= 0 touching z = 0.
 Pose object_pose(const TriangleMesh& mesh, PoseKind kind, unsigned seed);
 
+// What the command line names: "hexnut", "bracket", or a mesh file (PLY, STL, OBJ; mm; throws
+// InputError naming it); "flat", "tilted" or "random" (anything else is "flat"; the CLI checks).
+TriangleMesh named_object(const std::string& name);
+PoseKind pose_kind(const std::string& name);
+
 }  // namespace beamgrasp::sim
