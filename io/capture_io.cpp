@@ -104,14 +104,7 @@ View read_view(const json& j, const std::string& path, const fs::path& folder,
 
 Capture read_capture(const fs::path& folder, const ReadOptions& options) {
   const fs::path file = folder / "capture.json";
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "cannot open (is this a capture folder?)");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(file.string(), std::string("not valid JSON: ") + e.what());
-  }
+  const json j = read_json_file(file.string(), "(is this a capture folder?)");
   try {
     Capture c;
     const std::string format = text(require(j, "format", ""), "format");

@@ -63,14 +63,7 @@ void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& 
 }
 
 Gripper read_gripper(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "cannot open gripper file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(file.string(), std::string("not valid JSON: ") + e.what());
-  }
+  const json j = read_json_file(file.string(), "gripper file");
   if (!j.is_object()) throw InputError(file.string(), "expected a JSON object");
   Gripper g;
   auto field = [&](const char* key, double& value) {

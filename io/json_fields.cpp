@@ -67,6 +67,16 @@ json pose_json(const Pose& p) {
   return a;
 }
 
+json read_json_file(const std::string& file, const std::string& what_if_missing) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file, "cannot open " + what_if_missing);
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(file, std::string("not valid JSON: ") + e.what());
+  }
+}
+
 void write_text_atomically(const std::string& file, const std::string& body) {
   const std::filesystem::path target(file);
   const std::filesystem::path tmp =

@@ -28,6 +28,10 @@ json vector_json(const V& v) {
   return a;
 }
 
+// Reads and parses a JSON file; throws InputError naming the file ("cannot open" + what_if_missing,
+// or "not valid JSON").
+json read_json_file(const std::string& file, const std::string& what_if_missing);
+
 // Writes text to `file` through a temporary name in the same folder, then renames it.
 void write_text_atomically(const std::string& file, const std::string& text);
 

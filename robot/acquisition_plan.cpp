@@ -31,6 +31,13 @@ std::vector<Pose> view_poses(const AcquisitionPlan& plan, const Eigen::Vector3d&
   return poses;
 }
 
+Workspace workspace_around(const AcquisitionPlan& plan, const Eigen::Vector3d& centre) {
+  Workspace w;
+  w.min = Eigen::Vector3d(centre.x() - plan.workspace_size / 2, centre.y() - plan.workspace_size / 2, 0);
+  w.max = Eigen::Vector3d(centre.x() + plan.workspace_size / 2, centre.y() + plan.workspace_size / 2, plan.workspace_size);
+  return w;
+}
+
 Pose laser_scan_pose(const AcquisitionPlan& plan, double x_plane, double y_centre) {
   const Eigen::Vector3d eye(x_plane - plan.scan_offset, y_centre, plan.scan_height);
   return look_at(eye, Eigen::Vector3d(x_plane, y_centre, 0.0));

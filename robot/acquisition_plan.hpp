@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "engine/capture.hpp"
 #include "engine/pose.hpp"
 
 namespace beamgrasp::robot {
@@ -34,6 +35,8 @@ AcquisitionPlan arm_acquisition_plan();
 Pose overview_pose(const AcquisitionPlan& plan);
 // The nine II.D camera poses around `centre` (world): straight down first, then the circle.
 std::vector<Pose> view_poses(const AcquisitionPlan& plan, const Eigen::Vector3d& centre);
+// The beam volume's cube (plan.workspace_size) standing on the table around `centre`.
+Workspace workspace_around(const AcquisitionPlan& plan, const Eigen::Vector3d& centre);
 // The laser sweep's camera pose when the light plane sits at world x = x_plane.
 Pose laser_scan_pose(const AcquisitionPlan& plan, double x_plane, double y_centre);
 

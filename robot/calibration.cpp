@@ -13,14 +13,7 @@ namespace beamgrasp::robot {
 using io::json;
 
 Calibration read_calibration(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "cannot open the calibration file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {
-    throw InputError(file.string(), std::string("not valid JSON: ") + e.what());
-  }
+  const json j = io::read_json_file(file.string(), "the calibration file");
   try {
     if (io::text(io::require(j, "format", ""), "format") != "calibration/1")
       throw InputError("format", "expected \"calibration/1\"");

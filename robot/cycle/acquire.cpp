@@ -148,9 +148,7 @@ void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out
     if (!recentre) break;
   }
   out.centre = centre;
-  c.workspace.min = Eigen::Vector3d(centre.x() - plan.workspace_size / 2, centre.y() - plan.workspace_size / 2, 0);
-  c.workspace.max = Eigen::Vector3d(centre.x() + plan.workspace_size / 2, centre.y() + plan.workspace_size / 2,
-                                    plan.workspace_size);
+  c.workspace = workspace_around(plan, centre);
   x_lo = std::max(x_lo, c.workspace.min.x());
   x_hi = std::min(x_hi, c.workspace.max.x());
 

@@ -58,9 +58,7 @@ SimCapture simulate_capture(const TriangleMesh& object, const Pose& world_from_o
     }
   }
   c.overview = overview;
-  c.workspace.min = Eigen::Vector3d(centre.x() - plan.workspace_size / 2, centre.y() - plan.workspace_size / 2, 0);
-  c.workspace.max = Eigen::Vector3d(centre.x() + plan.workspace_size / 2, centre.y() + plan.workspace_size / 2,
-                                    plan.workspace_size);
+  c.workspace = robot::workspace_around(plan, centre);
   x_lo = std::max(x_lo, c.workspace.min.x());
   x_hi = std::min(x_hi, c.workspace.max.x());
 
