@@ -7,23 +7,26 @@
 #include <opencv2/calib3d.hpp>
 
 #include "engine/errors.hpp"
+#include "kernels/dispatch.hpp"
 
 namespace beamgrasp {
 
 namespace {
 
+int dominance(const cv::Mat& bgr, int y, int x) { return kernels::red_dominance(bgr.ptr<unsigned char>(y) + 3 * x); }
+
 // The run of column x lit at row y: widened to where the profile falls to a quarter of the
 // threshold (so the centroid sees the profile's tails symmetrically), and its dominance-weighted
 // centroid appended when the run is not overlong. Returns the row after the run.
-int take_run(const cv::Mat& dom, int x, int y, const LaserExtractSettings& s, std::vector<StripePeak>& peaks) {
+int take_run(const cv::Mat& bgr, int x, int y, const LaserExtractSettings& s, std::vector<StripePeak>& peaks) {
   const int quarter = s.red_threshold / 4;
   int y0 = y;
-  while (y0 > 0 && dom.at<int16_t>(y0 - 1, x) >= quarter) --y0;
+  while (y0 > 0 && dominance(bgr, y0 - 1, x) >= quarter) --y0;
   int y1 = y;
-  while (y1 + 1 < dom.rows && dom.at<int16_t>(y1 + 1, x) >= quarter) ++y1;
+  while (y1 + 1 < bgr.rows && dominance(bgr, y1 + 1, x) >= quarter) ++y1;
   double sw = 0, swy = 0, peak = 0;
   for (int k = y0; k <= y1; ++k) {
-    const double w = std::max<int>(0, dom.at<int16_t>(k, x));
+    const double w = std::max<int>(0, dominance(bgr, k, x));
     sw += w;
     swy += w * k;
     peak = std::max(peak, w);
@@ -32,27 +35,31 @@ int take_run(const cv::Mat& dom, int x, int y, const LaserExtractSettings& s, st
   return y1 + 1;
 }
 
+bool is_bgr8(const cv::Mat& m) { return !m.empty() && m.type() == CV_8UC3; }
+
 }  // namespace
 
 std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtractSettings& s) {
+  return find_stripe_peaks_with(kernels::active_kernels().first_lit_pixel, bgr, s);
+}
+
+std::vector<StripePeak> find_stripe_peaks_with(kernels::FirstLitPixel first_lit, const cv::Mat& bgr,
+                                               const LaserExtractSettings& s) {
   std::vector<StripePeak> peaks;
-  if (bgr.empty() || bgr.channels() != 3) return peaks;
-  // 1. Red dominance R - max(G, B), and the pixels at or above the threshold, in one pass in the
-  // image's memory order. (OpenCV's split / max / subtract / findNonZero were measured slower here:
-  // each call pays its thread pool's start-up on a 640 x 480 frame.)
+  if (!is_bgr8(bgr)) return peaks;
+  // 1. The lit pixels, row by row in the image's memory order (the SIMD kernel streams over the
+  // unlit rows; OpenCV's split / max / findNonZero were measured slower here: each call pays its
+  // thread pool's start-up on a 640 x 480 frame).
   const int rows = bgr.rows, cols = bgr.cols;
-  cv::Mat dom(rows, cols, CV_16S);
   std::vector<int> count(cols, 0);
   std::vector<std::pair<int, int>> lit;  // (column, row), in row order
   for (int y = 0; y < rows; ++y) {
-    const auto* in = bgr.ptr<cv::Vec3b>(y);
-    auto* d = dom.ptr<int16_t>(y);
-    for (int x = 0; x < cols; ++x) d[x] = int16_t(int(in[x][2]) - std::max(int(in[x][0]), int(in[x][1])));
-    for (int x = 0; x < cols; ++x)
-      if (d[x] >= s.red_threshold) lit.emplace_back(x, y);
+    const unsigned char* row = bgr.ptr<unsigned char>(y);
+    for (int x = first_lit(row, cols, 0, s.red_threshold); x < cols; x = first_lit(row, cols, x + 1, s.red_threshold))
+      lit.emplace_back(x, y);
   }
   if (lit.empty()) return peaks;
-  // Counting sort by column keeps rows ascending within a column.
+  // 2. Counting sort by column keeps rows ascending within a column.
   for (const auto& [x, y] : lit) ++count[x];
   std::vector<int> start(cols + 1, 0);
   for (int x = 0; x < cols; ++x) start[x + 1] = start[x] + count[x];
@@ -66,31 +73,24 @@ std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtract
   for (int x = 0; x < cols; ++x) {
     int y = 0;
     for (int c = start[x]; c < start[x + 1]; ++c)
-      if (by_column[c] >= y) y = take_run(dom, x, by_column[c], s, peaks);
+      if (by_column[c] >= y) y = take_run(bgr, x, by_column[c], s, peaks);
   }
   return peaks;
 }
 
 std::vector<StripePeak> find_stripe_peaks_ref(const cv::Mat& bgr, const LaserExtractSettings& s) {
   std::vector<StripePeak> peaks;
-  if (bgr.empty() || bgr.channels() != 3) return peaks;
-  // 1. Red dominance per pixel.
-  cv::Mat dom(bgr.rows, bgr.cols, CV_16S);
-  for (int y = 0; y < bgr.rows; ++y) {
-    const auto* in = bgr.ptr<cv::Vec3b>(y);
-    auto* out = dom.ptr<int16_t>(y);
-    for (int x = 0; x < bgr.cols; ++x)
-      out[x] = int16_t(int(in[x][2]) - std::max(int(in[x][0]), int(in[x][1])));
-  }
-  // 2. Per column, each run above threshold gives one peak: its dominance-weighted centroid.
+  if (!is_bgr8(bgr)) return peaks;
+  // Per column, each run of red dominance above threshold gives one peak: its dominance-weighted
+  // centroid.
   for (int x = 0; x < bgr.cols; ++x) {
     int y = 0;
     while (y < bgr.rows) {
-      if (dom.at<int16_t>(y, x) < s.red_threshold) {
+      if (dominance(bgr, y, x) < s.red_threshold) {
         ++y;
         continue;
       }
-      y = take_run(dom, x, y, s, peaks);
+      y = take_run(bgr, x, y, s, peaks);
     }
   }
   return peaks;

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "engine/capture.hpp"
+#include "kernels/stripe.hpp"
 
 namespace beamgrasp {
 
@@ -27,12 +28,15 @@ struct StripePeak {
   int v_first, v_last;             // the lit run's rows in this column (dominance >= threshold / 4)
 };
 
-// The stripe's sub-pixel peaks, column by column (several per column possible), in column order
-// and, within a column, top to bottom.
+// The stripe's sub-pixel peaks of an 8-bit BGR image, column by column (several per column
+// possible), in column order and, within a column, top to bottom. The lit pixels are found row by
+// row (the image's memory order) with the active kernel set's lit-pixel search, then only the
+// columns that have any are visited.
 std::vector<StripePeak> find_stripe_peaks(const cv::Mat& bgr, const LaserExtractSettings& s = {});
+// The same with a given lit-pixel search (a kernel variant): identical peaks for every variant.
+std::vector<StripePeak> find_stripe_peaks_with(kernels::FirstLitPixel first_lit, const cv::Mat& bgr,
+                                               const LaserExtractSettings& s = {});
 // The specification find_stripe_peaks must match peak for peak: the plain column-by-column scan.
-// The fast one finds the lit pixels row by row (the image's memory order) and then visits only
-// the columns that have any.
 std::vector<StripePeak> find_stripe_peaks_ref(const cv::Mat& bgr, const LaserExtractSettings& s = {});
 
 struct LaserPoint {

@@ -8,6 +8,82 @@
 
 namespace beamgrasp {
 
+namespace {
+
+// The x range, per band of z, of the segments from a point to c: the plain walk over the bands it
+// crosses (the specification of add_fan_to_bands, and its path for segments not rising to c).
+void add_segment_to_bands(const Eigen::Vector3d& a, const Eigen::Vector3d& c, double z0, double cell, int nz,
+                          Eigen::Vector2d* range) {
+  const double zlo = std::max(std::min(a.z(), c.z()), z0);
+  const double zhi = std::min(std::max(a.z(), c.z()), z0 + nz * cell);
+  if (zlo > zhi) return;
+  const double dz = c.z() - a.z();
+  auto x_at = [&](double z) { return std::abs(dz) < 1e-9 ? a.x() : a.x() + std::clamp((z - a.z()) / dz, 0.0, 1.0) * (c.x() - a.x()); };
+  for (int iz = int(std::floor((zlo - z0) / cell)); iz < nz; ++iz) {
+    const double blo = z0 + iz * cell, bhi = blo + cell;
+    if (blo > zhi) break;
+    double x0 = x_at(std::max(blo, zlo)), x1 = x_at(std::min(bhi, zhi));
+    if (std::abs(dz) < 1e-9) {
+      x0 = std::min(a.x(), c.x());
+      x1 = std::max(a.x(), c.x());
+    }
+    Eigen::Vector2d& r = range[iz];
+    r[0] = std::min({r[0], x0, x1});
+    r[1] = std::max({r[1], x0, x1});
+  }
+}
+
+// The same for a fan of segments from every point up to one apex c (a camera centre or the light's
+// origin), in O(points + bands) instead of O(points x bands): every segment is the line
+// x(z) = c.x + (z - c.z) k through the apex, so over the segments already below a band's floor the
+// extreme x at any height z < c.z comes from the largest and smallest slope k; a segment starting
+// inside a band adds its own start and its x at the band's top.
+void add_fan_to_bands(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& c, double z0, double cell,
+                      int nz, Eigen::Vector2d* range) {
+  const double grid_top = z0 + nz * cell;
+  // Points by the band whose (floor, top] holds them; below the grid: band -1 (below every floor).
+  std::vector<std::vector<std::pair<double, double>>> starting(size_t(nz) + 1);  // (x, slope k), index iz + 1
+  for (const Eigen::Vector3d& a : points) {
+    if (c.z() - a.z() < 1e-6) {  // not rising to the apex (or nearly level): walk it
+      add_segment_to_bands(a, c, z0, cell, nz, range);
+      continue;
+    }
+    if (a.z() > grid_top) continue;
+    const double k = (c.x() - a.x()) / (c.z() - a.z());
+    const int iz = a.z() <= z0 ? -1 : std::min(nz - 1, int(std::ceil((a.z() - z0) / cell)) - 1);
+    starting[size_t(iz + 1)].emplace_back(a.x(), k);
+  }
+  double kmin = 1e300, kmax = -1e300;
+  auto absorb = [&](int iz) {
+    for (const auto& [x, k] : starting[size_t(iz + 1)]) {
+      kmin = std::min(kmin, k);
+      kmax = std::max(kmax, k);
+    }
+  };
+  absorb(-1);
+  for (int iz = 0; iz < nz; ++iz) {
+    const double blo = z0 + iz * cell;
+    if (blo > c.z()) break;
+    const double top = std::min({blo + cell, c.z(), grid_top});
+    Eigen::Vector2d& r = range[iz];
+    if (kmin <= kmax) {  // segments crossing the floor: x at the floor and at the top, extreme slopes
+      for (double z : {blo, top}) {
+        const double below = z - c.z();  // <= 0
+        r[0] = std::min(r[0], c.x() + below * kmax);
+        r[1] = std::max(r[1], c.x() + below * kmin);
+      }
+    }
+    for (const auto& [x, k] : starting[size_t(iz + 1)]) {
+      const double xt = c.x() + (top - c.z()) * k;
+      r[0] = std::min({r[0], x, xt});
+      r[1] = std::max({r[1], x, xt});
+    }
+    absorb(iz);
+  }
+}
+
+}  // namespace
+
 LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& lit) {
   LaserEvidence ev;
   if (!capture.laser) return ev;
@@ -66,31 +142,15 @@ LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& 
   ev.cell_frames.assign(size_t(ev.nx) * ev.nz, {});
   // Per frame and band, the x range its segments span (min / max only: cheap, and a superset).
   std::vector<Eigen::Vector2d> range(ev.frames.size() * size_t(ev.nz), Eigen::Vector2d(1e30, -1e30));
-  auto span = [&](int f, const Eigen::Vector3d& a, const Eigen::Vector3d& c) {
-    const double zlo = std::max(std::min(a.z(), c.z()), ev.z0);
-    const double zhi = std::min(std::max(a.z(), c.z()), ev.z0 + ev.nz * ev.cell_mm);
-    if (zlo > zhi) return;
-    const double dz = c.z() - a.z();
-    auto x_at = [&](double z) { return std::abs(dz) < 1e-9 ? a.x() : a.x() + std::clamp((z - a.z()) / dz, 0.0, 1.0) * (c.x() - a.x()); };
-    for (int iz = int(std::floor((zlo - ev.z0) / ev.cell_mm)); iz < ev.nz; ++iz) {
-      const double blo = ev.z0 + iz * ev.cell_mm, bhi = blo + ev.cell_mm;
-      if (blo > zhi) break;
-      double x0 = x_at(std::max(blo, zlo)), x1 = x_at(std::min(bhi, zhi));
-      if (std::abs(dz) < 1e-9) {
-        x0 = std::min(a.x(), c.x());
-        x1 = std::max(a.x(), c.x());
-      }
-      Eigen::Vector2d& r = range[size_t(f) * ev.nz + iz];
-      r[0] = std::min({r[0], x0, x1});
-      r[1] = std::max({r[1], x0, x1});
-    }
-  };
+  std::vector<std::vector<Eigen::Vector3d>> frame_points(ev.frames.size());
   for (const auto* points : {&lit.surface, &lit.table})
-    for (const LaserPoint& p : *points) {
-      const LaserEvidence::Frame& fr = ev.frames[size_t(p.frame)];
-      span(p.frame, p.world, fr.centre);
-      if (fr.has_light) span(p.frame, p.world, fr.light_origin);
-    }
+    for (const LaserPoint& p : *points) frame_points[size_t(p.frame)].push_back(p.world);
+  for (size_t f = 0; f < ev.frames.size(); ++f) {
+    const LaserEvidence::Frame& fr = ev.frames[f];
+    Eigen::Vector2d* bands = &range[f * size_t(ev.nz)];
+    add_fan_to_bands(frame_points[f], fr.centre, ev.z0, ev.cell_mm, ev.nz, bands);
+    if (fr.has_light) add_fan_to_bands(frame_points[f], fr.light_origin, ev.z0, ev.cell_mm, ev.nz, bands);
+  }
   // Each cell lists the frames whose range (plus 1 mm for the pixels around each ray) covers it.
   for (size_t f = 0; f < ev.frames.size(); ++f)
     for (int iz = 0; iz < ev.nz; ++iz) {
@@ -155,6 +215,12 @@ double refine(const LaserEvidence& e, const LaserCarveSettings& s, const kernels
 }
 
 }  // namespace
+
+bool laser_proves_empty_ref(const LaserEvidence& e, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
+  for (const LaserEvidence::Frame& f : e.frames)
+    if (frame_proves_empty(f, s, p)) return true;
+  return false;
+}
 
 bool laser_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
   const int ix = int(std::floor((p.x() - e.x0) / e.cell_mm)), iz = int(std::floor((p.z() - e.z0) / e.cell_mm));

@@ -66,8 +66,10 @@ struct LaserEvidence {
 // From the triangulated laser points (surface and table) and the capture's frames and light plane.
 LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& laser);
 
-// True when some frame proves the world point p empty.
+// True when some frame proves the world point p empty (testing the frames p's culling cell lists).
 bool laser_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, const Eigen::Vector3d& p);
+// The specification laser_proves_empty must equal: every frame tested.
+bool laser_proves_empty_ref(const LaserEvidence& e, const LaserCarveSettings& s, const Eigen::Vector3d& p);
 
 // Carves every beam where the laser proves it empty; returns the number of beams changed.
 int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSettings& s, bool single_interval,

@@ -6,14 +6,15 @@ add_library(beamgrasp_kernels
   carve_ref.cpp
   carve_skip_ref.cpp
   facet_group_ref.cpp
+  stripe_ref.cpp
   dispatch.cpp
-  carve_sse42.cpp
-  carve_avx2.cpp
-  carve_avx512.cpp
+  isa_sse42.cpp
+  isa_avx2.cpp
+  isa_avx512.cpp
 )
 target_include_directories(beamgrasp_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beamgrasp_kernels PRIVATE xsimd)
 target_compile_options(beamgrasp_kernels PRIVATE -ffp-contract=off)
-set_source_files_properties(carve_sse42.cpp PROPERTIES COMPILE_OPTIONS "-msse4.2")
-set_source_files_properties(carve_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-set_source_files_properties(carve_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw")
+set_source_files_properties(isa_sse42.cpp PROPERTIES COMPILE_OPTIONS "-msse4.2")
+set_source_files_properties(isa_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+set_source_files_properties(isa_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512cd;-mavx512dq;-mavx512bw")

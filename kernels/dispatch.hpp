@@ -5,6 +5,7 @@
 
 #include "kernels/carve.hpp"
 #include "kernels/facet_group.hpp"
+#include "kernels/stripe.hpp"
 
 namespace beamgrasp::kernels {
 
@@ -12,6 +13,7 @@ struct KernelSet {
   const char* name;
   LatticeTest lattice_test;
   FacetJoinTest facet_join;
+  FirstLitPixel first_lit_pixel;
 };
 
 // Every variant this CPU can run, best first, the reference last.

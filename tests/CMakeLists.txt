@@ -2,11 +2,13 @@ include(GoogleTest)
 add_executable(beamgrasp_tests
   engine/pose_test.cpp
   engine/laser_test.cpp
+  engine/laser_carve_test.cpp
   engine/model_test.cpp
   engine/grasp_test.cpp
   kernels/carve_test.cpp
   kernels/carve_variants_test.cpp
   kernels/carve_skip_test.cpp
+  kernels/stripe_variants_test.cpp
   io/capture_io_test.cpp
   robot/sim_rig_test.cpp
   robot/serial_driver_test.cpp

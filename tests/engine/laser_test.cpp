@@ -8,6 +8,7 @@
 #include "engine/errors.hpp"
 #include "engine/laser.hpp"
 #include "io/capture_io.hpp"
+#include "kernels/dispatch.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/rig.hpp"
 
@@ -48,10 +49,11 @@ TEST(LaserSurface, PlaneThroughTheCameraCentreIsAnError) {
   EXPECT_THROW(extract_laser_surface(c), PipelineError);
 }
 
-// The fast stripe search gives the reference's peaks, peak for peak, on every laser frame of two
-// bundled captures and on noisy random frames (runs touching the image's top and bottom rows,
-// overlong runs, several runs a column).
-TEST(LaserPeaks, FastSearchEqualsTheReference) {
+// The fast stripe search, with every kernel variant the CPU supports, gives the reference's peaks,
+// peak for peak, on every laser frame of two bundled captures and on noisy random frames (runs
+// touching the image's top and bottom rows, overlong runs, several runs a column, odd widths, a
+// region of a larger image so rows are not contiguous).
+TEST(LaserPeaks, FastSearchEqualsTheReferenceForEveryVariant) {
   auto same = [](const std::vector<StripePeak>& a, const std::vector<StripePeak>& b) {
     if (a.size() != b.size()) return false;
     for (size_t i = 0; i < a.size(); ++i)
@@ -60,21 +62,28 @@ TEST(LaserPeaks, FastSearchEqualsTheReference) {
         return false;
     return true;
   };
+  const kernels::KernelSet* sets;
+  const int nsets = kernels::supported_kernel_sets(&sets);
   size_t total = 0;
   for (const char* name : {"hexnut-tilted", "bracket-flat"}) {
     const Capture c = io::read_capture(std::string(BEAMGRASP_SOURCE_DIR) + "/datasets/" + name);
     for (size_t i = 0; i < c.laser->frames.size(); ++i) {
       const auto ref = find_stripe_peaks_ref(c.laser->frames[i].image);
       ASSERT_TRUE(same(find_stripe_peaks(c.laser->frames[i].image), ref)) << name << " frame " << i;
+      for (int k = 0; k < nsets; ++k)
+        ASSERT_TRUE(same(find_stripe_peaks_with(sets[k].first_lit_pixel, c.laser->frames[i].image), ref))
+            << name << " frame " << i << " " << sets[k].name;
       total += ref.size();
     }
   }
   EXPECT_GT(total, 5000u);
   std::mt19937 rng(7);
   for (int trial = 0; trial < 20; ++trial) {
-    cv::Mat img(97, 131, CV_8UC3);
-    cv::randu(img, cv::Scalar::all(0), cv::Scalar::all(trial % 2 ? 255 : 60));
+    cv::Mat big(97, 131 + trial, CV_8UC3);
+    cv::randu(big, cv::Scalar::all(0), cv::Scalar::all(trial % 2 ? 255 : 60));
+    const cv::Mat img = trial % 3 == 0 ? big(cv::Rect(3, 2, big.cols - 7, big.rows - 5)) : big;
     const auto ref = find_stripe_peaks_ref(img);
-    ASSERT_TRUE(same(find_stripe_peaks(img), ref)) << "trial " << trial;
+    for (int k = 0; k < nsets; ++k)
+      ASSERT_TRUE(same(find_stripe_peaks_with(sets[k].first_lit_pixel, img), ref)) << "trial " << trial << " " << sets[k].name;
   }
 }

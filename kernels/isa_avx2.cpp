@@ -1,6 +1,7 @@
-// The SIMD lattice test built for AVX2 (this file alone gets -mavx2 -mfma; FMA is not used:
+// Every kernel's SIMD variant built for AVX2 with FMA (this file alone gets -mavx2 -mfma;
 // -ffp-contract=off keeps the reference's rounding).
 #include "kernels/carve_simd.hpp"
+#include "kernels/stripe_simd.hpp"
 
 namespace beamgrasp::kernels {
 using Avx2Fma = xsimd::fma3<xsimd::avx2>;
@@ -12,5 +13,8 @@ void lattice_test_avx2(const SilhouetteView& v, const BeamLine& b, long first, i
 void facet_join_avx2(const double* nx, const double* ny, const double* nz, const double* d, int seed, int first,
                       int count, double cos_tol, double dist_tol, unsigned char* join) {
   FacetJoinSimd{}(Avx2Fma{}, nx, ny, nz, d, seed, first, count, cos_tol, dist_tol, join);
+}
+int first_lit_pixel_avx2(const unsigned char* row, int width, int from, int threshold) {
+  return FirstLitPixelSimd{}(Avx2Fma{}, row, width, from, threshold);
 }
 }  // namespace beamgrasp::kernels

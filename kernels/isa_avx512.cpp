@@ -1,5 +1,6 @@
-// The SIMD lattice test built for AVX-512 (F, CD, DQ, BW; this file alone gets those flags).
+// Every kernel's SIMD variant built for AVX-512 (F, CD, DQ, BW; this file alone gets those flags).
 #include "kernels/carve_simd.hpp"
+#include "kernels/stripe_simd.hpp"
 
 namespace beamgrasp::kernels {
 template void LatticeTestSimd::operator()<xsimd::avx512bw>(xsimd::avx512bw, const SilhouetteView&, const BeamLine&,
@@ -10,5 +11,8 @@ void lattice_test_avx512(const SilhouetteView& v, const BeamLine& b, long first,
 void facet_join_avx512(const double* nx, const double* ny, const double* nz, const double* d, int seed, int first,
                       int count, double cos_tol, double dist_tol, unsigned char* join) {
   FacetJoinSimd{}(xsimd::avx512bw{}, nx, ny, nz, d, seed, first, count, cos_tol, dist_tol, join);
+}
+int first_lit_pixel_avx512(const unsigned char* row, int width, int from, int threshold) {
+  return FirstLitPixelSimd{}(xsimd::avx512bw{}, row, width, from, threshold);
 }
 }  // namespace beamgrasp::kernels

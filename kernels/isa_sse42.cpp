@@ -1,5 +1,6 @@
-// The SIMD lattice test built for SSE4.2 (this file alone gets -msse4.2).
+// Every kernel's SIMD variant built for SSE4.2 (this file alone gets -msse4.2).
 #include "kernels/carve_simd.hpp"
+#include "kernels/stripe_simd.hpp"
 
 namespace beamgrasp::kernels {
 template void LatticeTestSimd::operator()<xsimd::sse4_2>(xsimd::sse4_2, const SilhouetteView&, const BeamLine&, long,
@@ -10,5 +11,8 @@ void lattice_test_sse42(const SilhouetteView& v, const BeamLine& b, long first, 
 void facet_join_sse42(const double* nx, const double* ny, const double* nz, const double* d, int seed, int first,
                       int count, double cos_tol, double dist_tol, unsigned char* join) {
   FacetJoinSimd{}(xsimd::sse4_2{}, nx, ny, nz, d, seed, first, count, cos_tol, dist_tol, join);
+}
+int first_lit_pixel_sse42(const unsigned char* row, int width, int from, int threshold) {
+  return FirstLitPixelSimd{}(xsimd::sse4_2{}, row, width, from, threshold);
 }
 }  // namespace beamgrasp::kernels
