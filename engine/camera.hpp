@@ -37,8 +37,9 @@ kernels::ProjectionCamera projection_camera(const CameraModel& cam, const Pose& 
 std::optional<Eigen::Vector2d> project(const CameraModel& cam, const Pose& camera_from_world,
                                        const Eigen::Vector3d& p_world, double min_depth = 1.0);
 
-// Normalised image coordinates (x/z, y/z) of distorted pixels: cv::undistortPoints iterated to
-// 1e-12, or the plain pinhole inverse when there is no distortion.
+// Normalised image coordinates (x/z, y/z) of distorted pixels: the inverse of the lens model to
+// rounding (Newton's method; cv::undistortPoints iterated to 1e-12 px where Newton fails), or the
+// plain pinhole inverse when there is no distortion.
 std::vector<Eigen::Vector2d> undistort_pixels(const CameraModel& cam, const std::vector<Eigen::Vector2d>& pixels);
 
 // The unit ray direction (camera frame) through pixel (u, v), undoing the lens distortion.
