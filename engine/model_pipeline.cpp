@@ -1,13 +1,15 @@
 #include "engine/model_pipeline.hpp"
-#include "engine/skip_field.hpp"
 
 #include <chrono>
+#include <exception>
 
 #include <opencv2/core.hpp>
 #include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
 
 #include "engine/errors.hpp"
 #include "engine/model_mesh.hpp"
+#include "engine/skip_field.hpp"
 
 namespace beamgrasp {
 
@@ -40,12 +42,15 @@ ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
 
 void ModelStream::add_view(size_t i, const View& v) {
   // II.D the silhouette, then II.E carving by it.
-  auto t0 = std::chrono::steady_clock::now();
-  Silhouette sil = view_silhouette(v, i, s_.silhouettes);
-  silhouettes_[i] = std::move(sil);
+  const auto t0 = std::chrono::steady_clock::now();
+  silhouettes_[i] = view_silhouette(v, i, s_.silhouettes);
   have_view_[i] = 1;
   ms_.silhouettes += ms_since(t0);
-  t0 = std::chrono::steady_clock::now();
+  carve_by(i, v);
+}
+
+void ModelStream::carve_by(size_t i, const View& v) {
+  const auto t0 = std::chrono::steady_clock::now();
   const kernels::SilhouetteView sv =
       silhouette_view(capture_.camera_of(v), v.camera_from_world, silhouettes_[i].mask, capture_.outside_image);
   if (s_.carve.skip) {
@@ -58,19 +63,67 @@ void ModelStream::add_view(size_t i, const View& v) {
   ms_.carve += ms_since(t0);
 }
 
+namespace {
+// Runs work(i) for i in [0, n) on every core; the first failure by index is rethrown, so a bad
+// input names the same view or frame whatever the thread count.
+template <class Work>
+void for_each_index_in_parallel(size_t n, Work work) {
+  std::vector<std::exception_ptr> failed(n);
+  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    try {
+      work(i);
+    } catch (...) {
+      failed[i] = std::current_exception();
+    }
+  });
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+}
+}  // namespace
+
+void ModelStream::add_views(const std::vector<View>& views) {
+  // The silhouettes of all views on every core, then the carving in view order (itself parallel
+  // over beams): the result is add_view's, view by view.
+  if (views.size() != silhouettes_.size())
+    throw PipelineError("add_views: " + std::to_string(views.size()) + " views given, the capture has " +
+                        std::to_string(silhouettes_.size()));
+  const auto t0 = std::chrono::steady_clock::now();
+  for_each_index_in_parallel(views.size(), [&](size_t i) { silhouettes_[i] = view_silhouette(views[i], i, s_.silhouettes); });
+  ms_.silhouettes += ms_since(t0);
+  for (size_t i = 0; i < views.size(); ++i) {
+    have_view_[i] = 1;
+    carve_by(i, views[i]);
+  }
+}
+
 void ModelStream::add_laser_frame(size_t i, const View& f) {
   // II.F the stripe of this frame, triangulated.
   const auto t0 = std::chrono::steady_clock::now();
+  triangulate(i, f);
+  ms_.laser += ms_since(t0);
+}
+
+void ModelStream::add_laser_frames(const std::vector<View>& frames) {
+  // Every frame's stripe on every core; each frame keeps its own points, joined in frame order.
+  if (frames.size() != frame_points_.size())
+    throw PipelineError("add_laser_frames: " + std::to_string(frames.size()) + " frames given, the capture has " +
+                        std::to_string(frame_points_.size()));
+  const auto t0 = std::chrono::steady_clock::now();
+  for_each_index_in_parallel(frames.size(), [&](size_t i) { triangulate(i, frames[i]); });
+  ms_.laser += ms_since(t0);
+}
+
+void ModelStream::triangulate(size_t i, const View& f) {
   const Laser& laser = *capture_.laser;
   if (std::abs(laser.plane_in_camera[3]) < 1e-6)
     throw PipelineError("laser.plane_in_camera: the light plane passes through the camera centre, so every "
                         "camera ray is parallel to it; check the laser calibration");
   if (f.image.empty())
     throw PipelineError("laser.frames[" + std::to_string(i) + "] (" + f.image_file + "): image not decoded");
-  frame_points_[i] = {};
+  LaserSurface points;
   triangulate_frame(find_stripe_peaks(f.image, s_.laser), capture_.camera_of(f), laser.plane_in_camera,
-                    f.camera_from_world, int(i), s_.laser.table_tolerance, frame_points_[i]);
-  ms_.laser += ms_since(t0);
+                    f.camera_from_world, int(i), s_.laser.table_tolerance, points);
+  frame_points_[i] = std::move(points);
 }
 
 ModelResult ModelStream::finish() {
@@ -118,9 +171,8 @@ ModelResult ModelStream::finish() {
 ModelResult build_model(const Capture& capture, const ModelSettings& settings) {
   // The paper's sections in order: II.D-II.E per view, II.F per frame, then II.G and the surface.
   ModelStream stream(capture, settings);
-  for (size_t i = 0; i < capture.views.size(); ++i) stream.add_view(i, capture.views[i]);
-  if (capture.laser)
-    for (size_t i = 0; i < capture.laser->frames.size(); ++i) stream.add_laser_frame(i, capture.laser->frames[i]);
+  stream.add_views(capture.views);
+  if (capture.laser) stream.add_laser_frames(capture.laser->frames);
   return stream.finish();
 }
 

@@ -53,9 +53,16 @@ class ModelStream {
   ModelStream(const Capture& capture, const ModelSettings& settings);
   void add_view(size_t index, const View& view);
   void add_laser_frame(size_t index, const View& frame);
+  // Every view (laser frame) at once, as indices 0, 1, ...: the silhouettes (stripes) on every
+  // core; the same result as adding them one by one.
+  void add_views(const std::vector<View>& views);
+  void add_laser_frames(const std::vector<View>& frames);
   ModelResult finish();
 
  private:
+  void carve_by(size_t index, const View& view);
+  void triangulate(size_t index, const View& frame);
+
   const Capture& capture_;
   ModelSettings s_;
   BeamModel beams_;

@@ -103,7 +103,9 @@ TEST(Model, FlatNutHoleIsCarved) {
 
 TEST(Model, EmptySilhouetteNamesTheView) {
   Capture c = io::read_capture(dataset("hexnut-flat"));
+  // Two bad views, segmented in parallel: the first by index is named, whichever thread failed first.
   c.views[3].image = cv::Mat(480, 640, CV_8U, cv::Scalar(8));
+  c.views[6].image = cv::Mat(480, 640, CV_8U, cv::Scalar(8));
   try {
     build_model(c, {});
     FAIL() << "expected a PipelineError";
