@@ -3,6 +3,7 @@
 // a sweep over beam sizes; peak resident memory.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 #include <sys/resource.h>
 
@@ -40,9 +41,12 @@ void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s) {
   ms.beam_size = double(state.range(0)) / 100.0;
   const auto out = std::filesystem::temp_directory_path() / "beamgrasp-bench-grasp.json";
   ModelTimings last;
+  double plan_ms = 0;
   for (auto _ : state) {
     const ModelResult m = build_model(c, ms);
+    const auto t0 = std::chrono::steady_clock::now();
     const PlanResult p = plan_grasp(m.mesh, Gripper{}, PlanSettings{});
+    plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     io::GraspFileInputs in;
     in.plan = &p;
     io::write_grasp_file(out, in);
@@ -52,7 +56,9 @@ void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s) {
   state.counters["silhouettes_ms"] = last.silhouettes;
   state.counters["carve_ms"] = last.carve;
   state.counters["laser_ms"] = last.laser;
-  state.counters["combine_ms"] = last.combine + last.mesh;
+  state.counters["combine_ms"] = last.combine;
+  state.counters["mesh_ms"] = last.mesh;
+  state.counters["plan_ms"] = plan_ms;
   state.counters["paper_s"] = paper_s;
   state.counters["peak_rss_MB"] = peak_rss_mb();
   // Runs per second times the paper's seconds: how many times faster than Table 1 (and the budget).
@@ -63,6 +69,21 @@ void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s) {
 
 }  // namespace
 
+namespace {
+
+// III.A-B alone: the grasp plan on the model of a bundled capture (modelled once).
+void BM_Plan(benchmark::State& state, const char* name) {
+  const ModelResult m = build_model(bench::bundled(name), {});
+  size_t found = 0;
+  for (auto _ : state) found += plan_grasp(m.mesh, Gripper{}, PlanSettings{}).grasps.size();
+  benchmark::DoNotOptimize(found);
+  state.counters["facets"] = double(m.mesh.triangles.size());
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_Plan, bracket_tilted, "bracket-tilted")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, hexnut_flat, "hexnut-flat")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_StripePeaks, bracket_tilted_reference, "bracket-tilted", true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_StripePeaks, bracket_tilted_fast, "bracket-tilted", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EndToEnd, hexnut_flat, "hexnut-flat", 2.18)->Arg(200)->Unit(benchmark::kMillisecond);

@@ -16,6 +16,7 @@ add_library(beamgrasp_engine
   evaluate.cpp
   patches.cpp
   grasp.cpp
+  triangle_overlap.cpp
   grasp_eval.cpp
 )
 target_include_directories(beamgrasp_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,23 +1,21 @@
 #include "engine/grasp.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <random>
 
-#include <boost/geometry.hpp>
 #include <spdlog/spdlog.h>
-#include <boost/geometry/geometries/point_xy.hpp>
-#include <boost/geometry/geometries/polygon.hpp>
+#include <tbb/parallel_for.h>
+
+#include "engine/triangle_overlap.hpp"
 
 namespace beamgrasp {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-namespace bg = boost::geometry;
-using Point2 = bg::model::d2::point_xy<double>;
-using Polygon2 = bg::model::polygon<Point2>;
 
 struct Hit {
   double t;
@@ -46,38 +44,50 @@ std::optional<Hit> cast_on_patch(const TriangleMesh& mesh, const Patch& patch, c
   return best;
 }
 
-// The triangles of a patch projected onto the plane spanned by (u, w).
-std::vector<Polygon2> project_patch(const TriangleMesh& mesh, const Patch& patch, const Eigen::Vector3d& u,
-                                    const Eigen::Vector3d& w) {
-  std::vector<Polygon2> out;
+// The triangles of a patch projected onto the plane spanned by (u, w), with their bounding boxes;
+// degenerate ones (under 1e-9 mm^2) dropped.
+struct ProjectedPatch {
+  std::vector<std::array<Eigen::Vector2d, 3>> triangles;
+  std::vector<Eigen::Vector4d> boxes;  // (min u, min w, max u, max w)
+};
+
+ProjectedPatch project_patch(const TriangleMesh& mesh, const Patch& patch, const Eigen::Vector3d& u,
+                             const Eigen::Vector3d& w) {
+  ProjectedPatch out;
   for (int f : patch.facets) {
     const auto& t = mesh.triangles[f];
-    Polygon2 poly;
-    for (int k : {0, 1, 2, 0}) {
-      const Eigen::Vector3d& p = mesh.vertices[t[k]];
-      bg::append(poly.outer(), Point2(p.dot(u), p.dot(w)));
-    }
-    bg::correct(poly);
-    if (bg::area(poly) > 1e-9) out.push_back(std::move(poly));
+    std::array<Eigen::Vector2d, 3> q;
+    for (int k = 0; k < 3; ++k) q[size_t(k)] = Eigen::Vector2d(mesh.vertices[t[k]].dot(u), mesh.vertices[t[k]].dot(w));
+    if (std::abs(signed_triangle_area(q.data())) <= 1e-9) continue;
+    out.triangles.push_back(q);
+    out.boxes.emplace_back(std::min({q[0].x(), q[1].x(), q[2].x()}), std::min({q[0].y(), q[1].y(), q[2].y()}),
+                           std::max({q[0].x(), q[1].x(), q[2].x()}), std::max({q[0].y(), q[1].y(), q[2].y()}));
   }
   return out;
 }
 
 // Common projected area: the facets of a nearly flat patch do not overlap in projection, so the
-// overlap of the two patches is the sum of their facets' pairwise overlaps (exact polygons).
+// overlap of the two patches is the sum of their facets' pairwise overlaps (exact, by convex
+// clipping), over the pairs whose boxes meet (b's triangles swept in order of min u).
 double common_projected_area(const TriangleMesh& mesh, const Patch& a, const Patch& b, const Eigen::Vector3d& axis) {
   const Eigen::Vector3d u = axis.unitOrthogonal(), w = axis.cross(u);
-  const auto pa = project_patch(mesh, a, u, w), pb = project_patch(mesh, b, u, w);
-  std::vector<bg::model::box<Point2>> boxes_b;
-  for (const auto& p : pb) boxes_b.push_back(bg::return_envelope<bg::model::box<Point2>>(p));
+  const ProjectedPatch pa = project_patch(mesh, a, u, w), pb = project_patch(mesh, b, u, w);
+  std::vector<int> by_u(pb.triangles.size());
+  for (size_t j = 0; j < by_u.size(); ++j) by_u[j] = int(j);
+  std::sort(by_u.begin(), by_u.end(), [&](int i, int j) { return pb.boxes[size_t(i)][0] < pb.boxes[size_t(j)][0]; });
+  double widest = 0;  // the widest b triangle in u bounds how far left of a box a meeting one starts
+  for (const auto& bx : pb.boxes) widest = std::max(widest, bx[2] - bx[0]);
+  std::vector<double> starts(by_u.size());
+  for (size_t j = 0; j < by_u.size(); ++j) starts[j] = pb.boxes[size_t(by_u[j])][0];
   double area = 0;
-  for (const auto& p : pa) {
-    const auto box_a = bg::return_envelope<bg::model::box<Point2>>(p);
-    for (size_t j = 0; j < pb.size(); ++j) {
-      if (bg::disjoint(box_a, boxes_b[j])) continue;
-      std::vector<Polygon2> inter;
-      bg::intersection(p, pb[j], inter);
-      for (const auto& q : inter) area += bg::area(q);
+  for (size_t i = 0; i < pa.triangles.size(); ++i) {
+    const Eigen::Vector4d& ba = pa.boxes[i];
+    for (auto it = std::lower_bound(starts.begin(), starts.end(), ba[0] - widest);
+         it != starts.end() && *it <= ba[2]; ++it) {
+      const int j = by_u[size_t(it - starts.begin())];
+      const Eigen::Vector4d& bb = pb.boxes[size_t(j)];
+      if (bb[2] < ba[0] || bb[1] > ba[3] || bb[3] < ba[1]) continue;
+      area += triangle_overlap_area(pa.triangles[i].data(), pb.triangles[size_t(j)].data());
     }
   }
   return area;
@@ -176,10 +186,14 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
     for (size_t j = i + 1; j < big.size(); ++j) {
       const Patch &a = r.patches[big[i]], &b = r.patches[big[j]];
       if (a.normal.dot(b.normal) > -cos_par) continue;
-      // Step 8: the common projected area along the mean closing axis (from a towards b).
-      const Eigen::Vector3d y = (b.normal - a.normal).normalized();
-      pairs.push_back({big[i], big[j], common_projected_area(r.surface, a, b, y), y});
+      pairs.push_back({big[i], big[j], 0.0, (b.normal - a.normal).normalized()});
     }
+  // Step 8: the common projected area along the mean closing axis (from a towards b), each pair
+  // on its own (any core, same result).
+  tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
+    Pair& p = pairs[k];
+    p.area = common_projected_area(r.surface, r.patches[p.a], r.patches[p.b], p.y);
+  });
   r.pairs = int(pairs.size());
   if (pairs.empty()) {
     r.reason = big.size() < 2 ? "fewer than two flat patches above the area threshold" : "no anti-parallel patch pair";

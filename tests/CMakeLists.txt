@@ -4,6 +4,7 @@ add_executable(beamgrasp_tests
   engine/laser_test.cpp
   engine/laser_carve_test.cpp
   engine/camera_test.cpp
+  engine/triangle_overlap_test.cpp
   engine/model_test.cpp
   engine/grasp_test.cpp
   kernels/carve_test.cpp
