@@ -303,9 +303,12 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
       continue;
     }
     // Robustness: the object moved by a random rigid error; the jaws close along the same line.
+    // The perturbations are drawn in order from the one seeded stream; the trials then run on
+    // every core, each writing its own flag (an integer count: no thread-dependent rounding).
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    int held = 0;
-    for (int t = 0; t < s.robustness_trials; ++t) {
+    const int trials = std::max(0, s.robustness_trials);
+    std::vector<Pose> inverse(static_cast<size_t>(trials));
+    for (int t = 0; t < trials; ++t) {
       Eigen::Vector3d axis(u(rng), u(rng), u(rng));
       if (axis.norm() < 1e-9) axis = Eigen::Vector3d::UnitZ();
       const double angle = u(rng) * s.perturb_deg * kPi / 180.0;
@@ -313,13 +316,16 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
       if (shift.norm() > 1) shift.normalize();
       // The closing line in the perturbed object's frame: object_from_world of the perturbation.
       const Eigen::Matrix3d rp = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
-      const Pose perturbed = make_pose(rp, s.perturb_mm * shift);
-      const Pose inv = rigid_inverse(perturbed);
-      Contact p0, p1;
-      if (!closing_contacts(r.surface, facets, a, b, transform_point(inv, tip), rotate_vector(inv, y), p0, p1)) continue;
-      held += two_contact_force_closure(p0.point, p0.normal, p1.point, p1.normal, s.friction);
+      inverse[size_t(t)] = rigid_inverse(make_pose(rp, s.perturb_mm * shift));
     }
-    g.robustness = s.robustness_trials > 0 ? double(held) / s.robustness_trials : 0.0;
+    std::vector<char> held(static_cast<size_t>(trials), 0);
+    tbb::parallel_for(0, trials, [&](int t) {
+      const Pose& inv = inverse[size_t(t)];
+      Contact p0, p1;
+      held[size_t(t)] = closing_contacts(r.surface, facets, a, b, transform_point(inv, tip), rotate_vector(inv, y), p0, p1) &&
+                        two_contact_force_closure(p0.point, p0.normal, p1.point, p1.normal, s.friction);
+    });
+    g.robustness = trials > 0 ? double(std::count(held.begin(), held.end(), 1)) / trials : 0.0;
     r.grasps.push_back(g);
   }
   if (r.grasps.empty()) {

@@ -3,7 +3,10 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdint>
-#include <unordered_map>
+#include <utility>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "kernels/dispatch.hpp"
 #include "kernels/facet_group.hpp"
@@ -13,37 +16,87 @@ namespace beamgrasp {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-std::vector<std::vector<int>> vertex_neighbours(const TriangleMesh& mesh) {
-  std::vector<std::vector<int>> nb(mesh.vertices.size());
+// A graph as compressed rows: the neighbours of node i are nbr[first[i] .. first[i + 1]), ascending
+// and without repeats.
+struct Adjacency {
+  std::vector<int> first, nbr;
+  // From (node, neighbour) pairs, in any order: bucketed by node (counting sort), then each short
+  // row sorted and its repeats dropped.
+  Adjacency(size_t nodes, const std::vector<std::pair<int, int>>& links) : first(nodes + 1, 0) {
+    std::vector<int> start(nodes + 1, 0);
+    for (const auto& [a, b] : links) ++start[size_t(a) + 1];
+    for (size_t i = 0; i < nodes; ++i) start[i + 1] += start[i];
+    std::vector<int> bucket(links.size());
+    {
+      std::vector<int> fill(start.begin(), start.end() - 1);
+      for (const auto& [a, b] : links) bucket[size_t(fill[size_t(a)]++)] = b;
+    }
+    nbr.reserve(links.size());
+    for (size_t i = 0; i < nodes; ++i) {
+      int* lo = bucket.data() + start[i];
+      int* hi = bucket.data() + start[i + 1];
+      std::sort(lo, hi);
+      nbr.insert(nbr.end(), lo, std::unique(lo, hi));
+      first[i + 1] = int(nbr.size());
+    }
+  }
+  const int* begin(int i) const { return nbr.data() + first[size_t(i)]; }
+  const int* end(int i) const { return nbr.data() + first[size_t(i) + 1]; }
+  int size(int i) const { return first[size_t(i) + 1] - first[size_t(i)]; }
+};
+
+Adjacency vertex_neighbours(const TriangleMesh& mesh) {
+  std::vector<std::pair<int, int>> links;
+  links.reserve(6 * mesh.triangles.size());
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
-      nb[t[k]].push_back(t[(k + 1) % 3]);
-      nb[t[k]].push_back(t[(k + 2) % 3]);
+      links.emplace_back(t[k], t[(k + 1) % 3]);
+      links.emplace_back(t[k], t[(k + 2) % 3]);
     }
-  for (auto& v : nb) {
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
+  return Adjacency(mesh.vertices.size(), links);
+}
+
+// Facets sharing an edge are neighbours.
+Adjacency facet_neighbours(const TriangleMesh& mesh) {
+  const int n = int(mesh.triangles.size());
+  std::vector<std::pair<std::uint64_t, int>> edges;  // (edge key, facet), sorted so an edge's facets meet
+  edges.reserve(3 * size_t(n));
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const auto [a, b] = std::minmax(mesh.triangles[i][k], mesh.triangles[i][(k + 1) % 3]);
+      edges.emplace_back((std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b), i);
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::pair<int, int>> links;
+  for (size_t lo = 0, hi; lo < edges.size(); lo = hi) {
+    for (hi = lo + 1; hi < edges.size() && edges[hi].first == edges[lo].first;) ++hi;
+    for (size_t x = lo; x < hi; ++x)
+      for (size_t y = lo; y < hi; ++y)
+        if (edges[x].second != edges[y].second) links.emplace_back(edges[x].second, edges[y].second);
   }
-  return nb;
+  return Adjacency(size_t(n), links);
 }
 }  // namespace
 
 TriangleMesh smooth_surface(const TriangleMesh& mesh, int iterations) {
   TriangleMesh out = mesh;
-  const auto nb = vertex_neighbours(mesh);
+  const Adjacency nb = vertex_neighbours(mesh);
   std::vector<Eigen::Vector3d> next(out.vertices.size());
   for (int it = 0; it < 2 * iterations; ++it) {
     const double w = it % 2 == 0 ? 0.5 : -0.53;  // Taubin's lambda, mu
-    for (size_t i = 0; i < out.vertices.size(); ++i) {
-      if (nb[i].empty()) {
-        next[i] = out.vertices[i];
-        continue;
+    // Each vertex from the last pass alone: any core, the same sums in the same order.
+    tbb::parallel_for(tbb::blocked_range<int>(0, int(out.vertices.size()), 1024), [&](const tbb::blocked_range<int>& r) {
+      for (int i = r.begin(); i < r.end(); ++i) {
+        if (nb.size(i) == 0) {
+          next[size_t(i)] = out.vertices[size_t(i)];
+          continue;
+        }
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (const int* j = nb.begin(i); j != nb.end(i); ++j) mean += out.vertices[size_t(*j)];
+        mean /= double(nb.size(i));
+        next[size_t(i)] = out.vertices[size_t(i)] + w * (mean - out.vertices[size_t(i)]);
       }
-      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (int j : nb[i]) mean += out.vertices[j];
-      mean /= double(nb[i].size());
-      next[i] = out.vertices[i] + w * (mean - out.vertices[i]);
-    }
+    });
     out.vertices.swap(next);
   }
   return out;
@@ -83,25 +136,16 @@ int group_facets(const TriangleMesh& mesh, const Facets& f, const PatchSettings&
     return kernels::group_facets_with(kernels::active_kernels().facet_join, nx.data(), ny.data(), nz.data(),
                                       f.offset.data(), n, cos_tol, s.distance_tol, labels.data());
   }
-  // Facets sharing an edge are neighbours.
-  std::unordered_map<std::uint64_t, std::vector<int>> by_edge;
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) {
-      const auto [a, b] = std::minmax(mesh.triangles[i][k], mesh.triangles[i][(k + 1) % 3]);
-      by_edge[(std::uint64_t(a) << 32) | std::uint64_t(b)].push_back(i);
-    }
-  std::vector<std::vector<int>> adj(n);
-  for (const auto& [e, fs] : by_edge)
-    for (int a : fs)
-      for (int b : fs)
-        if (a != b) adj[a].push_back(b);
+  // Neighbours in ascending facet order: the growth order, so the patches, depend on the mesh
+  // alone (not on a hash table's layout).
+  const Adjacency adj = facet_neighbours(mesh);
   // Grown breadth-first across neighbours only. Departures from the paper's seed test, for the
   // beam grid's surface whose small facets' normals scatter: seeds are taken largest facet first
   // (ties by index), and a facet is compared with the patch's running area-weighted plane (normal
   // and offset) rather than with the seed alone.
   std::vector<int> seeds(n);
   for (int i = 0; i < n; ++i) seeds[i] = i;
-  std::stable_sort(seeds.begin(), seeds.end(), [&](int a, int b) { return f.area[a] > f.area[b]; });
+  std::sort(seeds.begin(), seeds.end(), [&](int a, int b) { return f.area[a] > f.area[b] || (f.area[a] == f.area[b] && a < b); });
   int patches = 0;
   std::vector<int> queue;
   for (int seed : seeds) {
@@ -111,7 +155,8 @@ int group_facets(const TriangleMesh& mesh, const Facets& f, const PatchSettings&
     Eigen::Vector3d sum_n = f.area[seed] * f.normal[seed];
     double sum_d = f.area[seed] * f.offset[seed], sum_a = f.area[seed];
     for (size_t q = 0; q < queue.size(); ++q)
-      for (int g : adj[queue[q]]) {
+      for (const int* it = adj.begin(queue[q]); it != adj.end(queue[q]); ++it) {
+        const int g = *it;
         if (labels[g] >= 0) continue;
         const Eigen::Vector3d mean_n = sum_n.normalized();
         const double plane_d = mean_n.dot(f.centroid[g]);
