@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <unordered_map>
 
+#include <tbb/parallel_for.h>
+
 namespace beamgrasp {
 
 namespace {
@@ -19,6 +21,18 @@ double signed_distance(const double* iv, int n, double s, double cap) {
   return std::max(best, -cap);
 }
 
+// A tetrahedron's corners on one side of the surface: at most four, no allocation.
+struct SmallList {
+  int item[4];
+  int n = 0;
+  void push_back(int v) { item[n++] = v; }
+  bool empty() const { return n == 0; }
+  size_t size() const { return size_t(n); }
+  int operator[](size_t i) const { return item[i]; }
+  const int* begin() const { return item; }
+  const int* end() const { return item + n; }
+};
+
 }  // namespace
 
 TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d) {
@@ -29,17 +43,26 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d) {
   const double cap = 8.0 * m.beam_size;
   std::vector<float> f(size_t(gx) * gy * gz, float(-cap));
   auto idx = [&](int i, int j, int k) { return (size_t(k) * gy + j) * gx + i; };
-  for (int k = 0; k < m.nz; ++k)
+  // A node row along x whose x beam is empty keeps -cap (the minimum with the y beam's distance,
+  // itself at least -cap); row_lit marks the node rows holding a positive value. Slices of z on
+  // every core: each node is written once, from its own two beams.
+  std::vector<char> row_lit(size_t(gy) * gz, 0);
+  tbb::parallel_for(0, m.nz, [&](int k) {
     for (int j = 0; j < m.ny; ++j) {
       const int bx = k * m.ny + j;
+      if (d.count[bx] == 0) continue;
+      bool lit = false;
       for (int i = 0; i < m.nx; ++i) {
         const int by = m.nx_beams() + k * m.nx + i;
         double v = std::min(signed_distance(d.of(bx), d.count[bx], m.x_centre(i), cap),
                             signed_distance(d.of(by), d.count[by], m.y_centre(j), cap));
         if (v == 0.0) v = -1e-6;  // no value exactly on the surface
         f[idx(i + 1, j + 1, k + 1)] = float(v);
+        lit = lit || v > 0;
       }
+      row_lit[size_t(k + 1) * gy + size_t(j + 1)] = lit;
     }
+  });
   auto node_pos = [&](int i, int j, int k) {
     return Eigen::Vector3d(m.x_centre(i - 1), m.y_centre(j - 1), m.z_centre(k - 1));
   };
@@ -61,7 +84,11 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d) {
   static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
   static const int tets[6][4] = {{0, 5, 1, 6}, {0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}};
   for (int k = 0; k + 1 < gz; ++k)
-    for (int j = 0; j + 1 < gy; ++j)
+    for (int j = 0; j + 1 < gy; ++j) {
+      // A row of cells whose four node rows hold no positive value has no surface.
+      if (!row_lit[size_t(k) * gy + j] && !row_lit[size_t(k) * gy + j + 1] && !row_lit[size_t(k + 1) * gy + j] &&
+          !row_lit[size_t(k + 1) * gy + j + 1])
+        continue;
       for (int i = 0; i + 1 < gx; ++i) {
         size_t id[8];
         int inside = 0;
@@ -73,7 +100,7 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d) {
         Eigen::Vector3d pos[8];
         for (int c = 0; c < 8; ++c) pos[c] = node_pos(i + corner[c][0], j + corner[c][1], k + corner[c][2]);
         for (const auto& t : tets) {
-          std::vector<int> in, out;
+          SmallList in, out;
           for (int q = 0; q < 4; ++q) (f[id[t[q]]] > 0 ? in : out).push_back(t[q]);
           if (in.empty() || out.empty()) continue;
           auto v = [&](int a, int b) {
@@ -104,6 +131,7 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d) {
           }
         }
       }
+    }
   return mesh;
 }
 
