@@ -173,11 +173,11 @@ bool frame_proves_empty(const LaserEvidence::Frame& f, const LaserCarveSettings&
   if (c[2] > 1.0) {
     double u, v;
     kernels::camera_to_pixel(f.camera, c, u, v);
-    if (u > -0.5 && u < f.camera.width - 0.5) {
-      const auto& col = f.columns[size_t(std::lround(u))];
+    if (u > -0.5 && u < f.camera.width - 0.5 && v > -1e6 && v < 1e6) {
+      const auto& col = f.columns[size_t(kernels::nearest_int(u))];
       if (!col.empty()) {
         const double dist = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-        const long row = std::lround(v);
+        const long row = kernels::nearest_int(v);
         for (const auto& pk : col)
           if (row >= pk.v_first && row <= pk.v_last && std::abs(v - pk.v) <= s.band_px &&
               dist < pk.depth - s.margin - s.depth_per_px * std::abs(v - pk.v))

@@ -15,6 +15,17 @@ struct ProjectionCamera {
   int width, height;           // px
 };
 
+// The nearest integer, halves away from zero: std::lround's answer for |x| < 2^52, inline (lround
+// is a call into libm, and the nearest pixel is taken for every projected point). The truncation
+// toward zero is exact, so is x minus it, so the comparison with one half decides exactly.
+inline long nearest_int(double x) {
+  long t = static_cast<long>(x);
+  const double frac = x - static_cast<double>(t);
+  if (frac >= 0.5) ++t;
+  else if (frac <= -0.5) --t;
+  return t;
+}
+
 // Maps world point (x, y, z) to camera coordinates.
 inline void world_to_camera(const ProjectionCamera& cam, double x, double y, double z, double out[3]) {
   out[0] = cam.R[0] * x + cam.R[1] * y + cam.R[2] * z + cam.t[0];

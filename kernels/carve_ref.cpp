@@ -34,7 +34,7 @@ bool point_inside_view_ref(const SilhouetteView& view, const BeamLine& beam, dou
   camera_to_pixel(view.camera, c, u, v);
   // Nearest pixel; a projection far off the image (or NaN) must not overflow the integer cast.
   if (!(u > -1e6 && u < 1e6 && v > -1e6 && v < 1e6)) return view.outside_keep != 0;
-  const long iu = std::lround(u), iv = std::lround(v);
+  const long iu = nearest_int(u), iv = nearest_int(v);  // |u|, |v| < 1e6 here
   if (iu < 0 || iv < 0 || iu >= view.camera.width || iv >= view.camera.height) return view.outside_keep != 0;
   return view.mask[iv * static_cast<long>(view.stride) + iu] != 0;
 }

@@ -37,7 +37,7 @@ Probe probe(const SilhouetteView& view, const SkipField& f, const BeamLine& beam
     r.inside = view.outside_keep != 0;
     return r;
   }
-  const long iu = std::lround(u), iv = std::lround(v);
+  const long iu = nearest_int(u), iv = nearest_int(v);  // |u|, |v| < 1e6 here
   if (iu < 0 || iv < 0 || iu >= view.camera.width || iv >= view.camera.height) r.inside = view.outside_keep != 0;
   else r.inside = view.mask[iv * static_cast<long>(view.stride) + iu] != 0;
   const double inv_z = 1.0 / c[2];

@@ -1,6 +1,8 @@
 // The carving reference on hand-made cases: its documented semantics.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
 #include <vector>
 
 #include "engine/beam_volume.hpp"
@@ -95,4 +97,21 @@ TEST(CarveRef, IntersectIntervals) {
   ASSERT_EQ(intersect_intervals(a, 2, b, 2, out, 4), 3);
   EXPECT_EQ(std::vector<double>(out, out + 6), (std::vector<double>{1, 2, 3, 4, 5, 6}));
   EXPECT_EQ(intersect_intervals(a, 2, b, 2, out, 2), -1);
+}
+
+// The inline nearest-pixel rounding is std::lround's: at halves of both signs, one ulp either side
+// of them, and on random values over the range the kernels allow (|x| < 1e6).
+TEST(NearestInt, EqualsLround) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1e6, 1e6);
+  for (int i = 0; i < 200000; ++i) {
+    const double x = i % 2 ? u(rng) : u(rng) * 1e-4;
+    ASSERT_EQ(kernels::nearest_int(x), std::lround(x)) << x;
+  }
+  for (long n = -2000; n <= 2000; ++n)
+    for (double x : {n + 0.5, n - 0.5, double(n)})
+      for (double y : {x, std::nextafter(x, -1e9), std::nextafter(x, 1e9)}) ASSERT_EQ(kernels::nearest_int(y), std::lround(y)) << y;
+  EXPECT_EQ(kernels::nearest_int(0.49999999999999994), 0);
+  EXPECT_EQ(kernels::nearest_int(-0.49999999999999994), 0);
+  EXPECT_EQ(kernels::nearest_int(999999.5), 1000000);
 }
