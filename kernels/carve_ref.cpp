@@ -1,6 +1,7 @@
 #include "kernels/carve.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace beamgrasp::kernels {
 
@@ -83,26 +84,15 @@ int carve_beam_with(LatticeTest test, const SilhouetteView& view, const BeamLine
   double run_start = 0.0;
   double first_in = 0.0, last_in = 0.0;
   bool any_in = false;
-  // 2. The point tests, a chunk of lattice points at a time.
-  constexpr int kChunk = 256;
-  unsigned char flags[kChunk];
-  long chunk_first = i_lo;
-  int chunk_count = 0;
-  for (long i = i_lo; i <= i_hi + 1; ++i) {
-    if (i <= i_hi && i >= chunk_first + chunk_count) {
-      chunk_first = i;
-      chunk_count = static_cast<int>(i_hi - i + 1 < kChunk ? i_hi - i + 1 : kChunk);
-      test(view, beam, chunk_first, chunk_count, flags);
-    }
+  // A run opens at inside lattice point i (refined against i - 1) or closes at outside point i
+  // (refined between i - 1 and i).
+  auto transition = [&](long i) {
     const double s = beam.lattice_origin + static_cast<double>(i) * step;
-    // One lattice point beyond the span closes the last run.
-    const bool inside = i <= i_hi && flags[i - chunk_first] != 0;
-    if (inside && !prev_in) {
-      // 3. A run opens: refine against the outside neighbour.
+    if (!prev_in) {
       run_start = refine(view, beam, s, s - step, tol);
       if (!any_in) first_in = run_start;
       any_in = true;
-    } else if (!inside && prev_in) {
+    } else {
       const double s_prev = beam.lattice_origin + static_cast<double>(i - 1) * step;
       const double run_end = refine(view, beam, s_prev, s, tol);
       last_in = run_end;
@@ -115,8 +105,25 @@ int carve_beam_with(LatticeTest test, const SilhouetteView& view, const BeamLine
         }
       }
     }
-    prev_in = inside;
+    prev_in = !prev_in;
+  };
+  // 2. The point tests, a chunk of lattice points at a time; within a chunk, memchr finds the next
+  // flag that differs from the current state (flags are 0 or 1), so long runs cost no loop.
+  constexpr int kChunk = 256;
+  unsigned char flags[kChunk];
+  for (long chunk_first = i_lo; chunk_first <= i_hi;) {
+    const int chunk_count = static_cast<int>(i_hi - chunk_first + 1 < kChunk ? i_hi - chunk_first + 1 : kChunk);
+    test(view, beam, chunk_first, chunk_count, flags);
+    for (int j = 0; j < chunk_count;) {
+      const void* hit = std::memchr(flags + j, prev_in ? 0 : 1, static_cast<size_t>(chunk_count - j));
+      if (!hit) break;
+      j = static_cast<int>(static_cast<const unsigned char*>(hit) - flags);
+      transition(chunk_first + j);
+    }
+    chunk_first += chunk_count;
   }
+  // One lattice point beyond the span closes the last run.
+  if (prev_in) transition(i_hi + 1);
   if (single_interval && any_in) {
     view_iv[0] = first_in;
     view_iv[1] = last_in;
