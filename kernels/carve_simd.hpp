@@ -16,6 +16,82 @@
 
 namespace beamgrasp::kernels {
 
+// The flags of W lattice points from their rounded pixel coordinates, with the mask bytes fetched
+// by a vector gather where the ISA has one. Returns false where it has none (the caller's scalar
+// loop then does it). Same decisions as the reference: behind the camera (or at min_depth) 0; a
+// non-finite or off-image pixel outside_keep; else the mask byte != 0. The gather reads the 8
+// bytes at min(index, size - 8) and shifts the wanted byte down, so it never reads past the mask;
+// indices are formed in doubles (exact: integers below 2^53) and converted by the 2^52 trick.
+template <class Arch, class B, class BB>
+bool gather_flags(Arch, const SilhouetteView&, const B&, const B&, const BB&, const BB&, unsigned char*) {
+  return false;
+}
+
+inline bool mask_is_gatherable(const SilhouetteView& view, double& last_word) {
+  const double size = static_cast<double>(view.camera.height - 1) * view.stride + view.camera.width;
+  last_word = size - 8.0;
+  return view.camera.width > 0 && view.camera.height > 0 && size >= 8.0;
+}
+
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+template <class B, class BB>
+bool gather_flags(xsimd::avx512bw, const SilhouetteView& view, const B& ru, const B& rv, const BB& front,
+                  const BB& finite, unsigned char* out) {
+  double last_word;
+  if (!mask_is_gatherable(view, last_word)) return false;
+  const __m512d u = ru, v = rv, zero = _mm512_setzero_pd();
+  const __mmask8 fr = front, fin = finite;
+  const __mmask8 in_image = _mm512_cmp_pd_mask(u, zero, _CMP_GE_OQ) &
+                            _mm512_cmp_pd_mask(u, _mm512_set1_pd(view.camera.width), _CMP_LT_OQ) &
+                            _mm512_cmp_pd_mask(v, zero, _CMP_GE_OQ) &
+                            _mm512_cmp_pd_mask(v, _mm512_set1_pd(view.camera.height), _CMP_LT_OQ);
+  const __mmask8 look = fr & fin & in_image;
+  const __m512d index = _mm512_maskz_mov_pd(look, _mm512_add_pd(_mm512_mul_pd(v, _mm512_set1_pd(view.stride)), u));
+  const __m512d word = _mm512_min_pd(index, _mm512_set1_pd(last_word));
+  const __m512d magic = _mm512_set1_pd(4503599627370496.0);  // 2^52
+  const __m512i word_i = _mm512_sub_epi64(_mm512_castpd_si512(_mm512_add_pd(word, magic)), _mm512_castpd_si512(magic));
+  const __m512i shift_i =
+      _mm512_sub_epi64(_mm512_castpd_si512(_mm512_add_pd(_mm512_sub_pd(index, word), magic)), _mm512_castpd_si512(magic));
+  const __m512i bytes = _mm512_i64gather_epi64(word_i, static_cast<const void*>(view.mask), 1);
+  const __m512i byte = _mm512_and_si512(_mm512_srlv_epi64(bytes, _mm512_slli_epi64(shift_i, 3)), _mm512_set1_epi64(0xFF));
+  const __mmask8 set = _mm512_test_epi64_mask(byte, byte);
+  const __mmask8 keep = view.outside_keep != 0 ? static_cast<__mmask8>(fr & ~look) : static_cast<__mmask8>(0);
+  const __mmask8 result = static_cast<__mmask8>((look & set) | keep);
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(out), _mm512_cvtepi64_epi8(_mm512_maskz_set1_epi64(result, 1)));
+  return true;
+}
+#endif
+
+#if defined(__AVX2__) && defined(__FMA__)
+template <class B, class BB>
+bool gather_flags(xsimd::fma3<xsimd::avx2>, const SilhouetteView& view, const B& ru, const B& rv, const BB& front,
+                  const BB& finite, unsigned char* out) {
+  double last_word;
+  if (!mask_is_gatherable(view, last_word)) return false;
+  const __m256d u = ru, v = rv, zero = _mm256_setzero_pd();
+  const __m256d fr = front, fin = finite;
+  const __m256d in_image = _mm256_and_pd(
+      _mm256_and_pd(_mm256_cmp_pd(u, zero, _CMP_GE_OQ), _mm256_cmp_pd(u, _mm256_set1_pd(view.camera.width), _CMP_LT_OQ)),
+      _mm256_and_pd(_mm256_cmp_pd(v, zero, _CMP_GE_OQ), _mm256_cmp_pd(v, _mm256_set1_pd(view.camera.height), _CMP_LT_OQ)));
+  const __m256d look = _mm256_and_pd(_mm256_and_pd(fr, fin), in_image);
+  // No fused multiply-add here: the index is an exact integer either way, but keep one rounding.
+  const __m256d index = _mm256_and_pd(look, _mm256_add_pd(_mm256_mul_pd(v, _mm256_set1_pd(view.stride)), u));
+  const __m256d word = _mm256_min_pd(index, _mm256_set1_pd(last_word));
+  const __m256d magic = _mm256_set1_pd(4503599627370496.0);  // 2^52
+  const __m256i word_i = _mm256_sub_epi64(_mm256_castpd_si256(_mm256_add_pd(word, magic)), _mm256_castpd_si256(magic));
+  const __m256i shift_i =
+      _mm256_sub_epi64(_mm256_castpd_si256(_mm256_add_pd(_mm256_sub_pd(index, word), magic)), _mm256_castpd_si256(magic));
+  const __m256i bytes = _mm256_i64gather_epi64(reinterpret_cast<const long long*>(view.mask), word_i, 1);
+  const __m256i byte = _mm256_and_si256(_mm256_srlv_epi64(bytes, _mm256_slli_epi64(shift_i, 3)), _mm256_set1_epi64x(0xFF));
+  const __m256d unset = _mm256_castsi256_pd(_mm256_cmpeq_epi64(byte, _mm256_setzero_si256()));
+  const __m256d set = _mm256_andnot_pd(unset, look);
+  const __m256d keep = view.outside_keep != 0 ? _mm256_andnot_pd(look, fr) : zero;
+  const int result = _mm256_movemask_pd(_mm256_or_pd(set, keep));
+  for (int j = 0; j < 4; ++j) out[j] = static_cast<unsigned char>((result >> j) & 1);
+  return true;
+}
+#endif
+
 struct LatticeTestSimd {
   template <class Arch>
   void operator()(Arch, const SilhouetteView& view, const BeamLine& beam, long first, int count,
@@ -60,8 +136,10 @@ void LatticeTestSimd::operator()(Arch, const SilhouetteView& view, const BeamLin
     const B u = fx * xd + cx, v = fy * yd + cy;
     const auto front = pz > min_depth;
     const auto finite = (u > neg_big) && (u < big) && (v > neg_big) && (v < big);
-    xsimd::round(u).store_aligned(us);
-    xsimd::round(v).store_aligned(vs);
+    const B ru = xsimd::round(u), rv = xsimd::round(v);
+    if (gather_flags(Arch{}, view, ru, rv, front, finite, inside + k)) continue;
+    ru.store_aligned(us);
+    rv.store_aligned(vs);
     xsimd::select(front, xsimd::select(finite, B(1.0), B(2.0)), B(0.0)).store_aligned(ok);
     for (int j = 0; j < W; ++j) {
       unsigned char in = 0;
