@@ -1,8 +1,13 @@
-// Carving kernels per variant: 7,200 beams (2 mm, 120 mm cube) against the 9 views of a bundled
-// capture, one thread and all threads; beams per second and the ratio to the reference.
+// Kernels per variant. Carving: 7,200 beams (2 mm, 120 mm cube) against the 9 views of a bundled
+// capture, one thread and all threads. Facet grouping on the bracket's surface. The stripe's
+// lit-pixel search over every laser frame of a capture. Each prints its rate and x_reference, its
+// speed over the scalar reference on one thread, measured in the same run.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <map>
 
 #include <tbb/global_control.h>
 
@@ -51,6 +56,37 @@ void carve_all(const CarveScene& s, const CarveSettings& cs, BeamData& d) {
   }
 }
 
+// Seconds per run of `run`, the best of five: the reference's time, measured once outside any
+// benchmark's timing, so every variant can print its ratio to it (x_reference) from the same run.
+template <class Run>
+double best_seconds(Run run) {
+  double best = 1e30;
+  for (int i = 0; i < 5; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best;
+}
+
+// The counter that prints reference_seconds / (this benchmark's seconds per iteration).
+benchmark::Counter ratio_to(double reference_seconds) {
+  return benchmark::Counter(reference_seconds, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+double carve_reference_seconds(const CarveScene& s) {
+  static const double t = [&] {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    CarveSettings cs;
+    cs.kernels = kernels::find_kernel_set("reference");
+    return best_seconds([&] {
+      BeamData d(s.model);
+      carve_all(s, cs, d);
+    });
+  }();
+  return t;
+}
+
 void BM_Carve(benchmark::State& state, const char* variant, int threads, bool skip = false) {
   const kernels::KernelSet* k = kernels::find_kernel_set(variant);
   if (!k) {
@@ -70,6 +106,7 @@ void BM_Carve(benchmark::State& state, const char* variant, int threads, bool sk
   state.counters["beams_per_s"] = benchmark::Counter(double(s.model.beam_count()) * double(state.iterations()),
                                                      benchmark::Counter::kIsRate);
   state.counters["views"] = double(s.capture->views.size());
+  state.counters["x_reference"] = ratio_to(carve_reference_seconds(s));  // the 1-thread dense reference
 }
 
 }  // namespace
@@ -109,11 +146,13 @@ void BM_FacetGroup(benchmark::State& state, const char* variant) {
   }();
   const int n = int(soa[0].size());
   std::vector<int> labels(n);
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(kernels::group_facets_with(k->facet_join, soa[0].data(), soa[1].data(), soa[2].data(),
-                                                        soa[3].data(), n, std::cos(12 * 3.14159265358979 / 180), 2.0,
-                                                        labels.data()));
-  }
+  auto group = [&](kernels::FacetJoinTest join) {
+    return kernels::group_facets_with(join, soa[0].data(), soa[1].data(), soa[2].data(), soa[3].data(), n,
+                                      std::cos(12 * 3.14159265358979 / 180), 2.0, labels.data());
+  };
+  static const double reference_s = best_seconds([&] { group(kernels::facet_join_ref); });
+  for (auto _ : state) benchmark::DoNotOptimize(group(k->facet_join));
+  state.counters["x_reference"] = ratio_to(reference_s);
   state.counters["facets"] = n;
   state.counters["facets_per_s"] = benchmark::Counter(double(n) * double(state.iterations()), benchmark::Counter::kIsRate);
 }
@@ -124,3 +163,37 @@ BENCHMARK_CAPTURE(BM_FacetGroup, reference, "reference")->Unit(benchmark::kMilli
 BENCHMARK_CAPTURE(BM_FacetGroup, sse42, "sse4.2")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FacetGroup, avx2, "avx2")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FacetGroup, avx512, "avx512")->Unit(benchmark::kMillisecond);
+
+namespace {
+
+// II.F's lit-pixel search (kernels/stripe.hpp) per variant, alone: every row of every laser frame
+// of the tilted bracket; pixels per second.
+void BM_StripeLitPixels(benchmark::State& state, const char* variant) {
+  const kernels::KernelSet* k = kernels::find_kernel_set(variant);
+  if (!k) {
+    state.SkipWithError("variant not supported on this CPU");
+    return;
+  }
+  const Capture& c = bench::bundled("bracket-tilted");
+  auto scan = [&](kernels::FirstLitPixel search) {
+    long lit = 0;
+    for (const View& f : c.laser->frames)
+      for (int y = 0; y < f.image.rows; ++y) {
+        const unsigned char* row = f.image.ptr<unsigned char>(y);
+        for (int x = search(row, f.image.cols, 0, 20); x < f.image.cols; x = search(row, f.image.cols, x + 1, 20)) ++lit;
+      }
+    return lit;
+  };
+  static const double reference_s = best_seconds([&] { benchmark::DoNotOptimize(scan(kernels::first_lit_pixel_ref)); });
+  for (auto _ : state) benchmark::DoNotOptimize(scan(k->first_lit_pixel));
+  const double pixels = double(c.laser->frames.size()) * 640.0 * 480.0;
+  state.counters["pixels_per_s"] = benchmark::Counter(pixels * double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["x_reference"] = ratio_to(reference_s);
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_StripeLitPixels, reference, "reference")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_StripeLitPixels, sse42, "sse4.2")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_StripeLitPixels, avx2, "avx2")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_StripeLitPixels, avx512, "avx512")->Unit(benchmark::kMillisecond);
