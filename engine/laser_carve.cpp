@@ -94,7 +94,7 @@ LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& 
     fr.camera = projection_camera(cam, f.camera_from_world);
     const Pose world_from_camera = rigid_inverse(f.camera_from_world);
     fr.centre = world_from_camera.topRightCorner<3, 1>();
-    fr.columns.resize(cam.width);
+    fr.column_first.assign(size_t(cam.width) + 1, 0);
     fr.has_light = laser.origin_in_camera.has_value();
     if (fr.has_light) {
       fr.light_origin = transform_point(world_from_camera, *laser.origin_in_camera);
@@ -108,12 +108,28 @@ LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& 
     }
     ev.frames.push_back(std::move(fr));
   }
+  // Each column's peaks in the order the points come (surface, then table), by counting sort.
+  auto column_of = [&](const LaserPoint& p) {
+    const int col = int(std::lround(p.u));
+    return col < 0 || col + 1 >= int(ev.frames[size_t(p.frame)].column_first.size()) ? -1 : col;
+  };
+  for (const auto* points : {&lit.surface, &lit.table})
+    for (const LaserPoint& p : *points)
+      if (const int col = column_of(p); col >= 0) ++ev.frames[size_t(p.frame)].column_first[size_t(col) + 1];
+  std::vector<std::vector<int>> fill(ev.frames.size());
+  for (size_t f = 0; f < ev.frames.size(); ++f) {
+    LaserEvidence::Frame& fr = ev.frames[f];
+    for (size_t x = 1; x < fr.column_first.size(); ++x) fr.column_first[x] += fr.column_first[x - 1];
+    fr.peaks.resize(size_t(fr.column_first.back()));
+    fill[f].assign(fr.column_first.begin(), fr.column_first.end() - 1);
+  }
   for (const auto* points : {&lit.surface, &lit.table})
     for (const LaserPoint& p : *points) {
       LaserEvidence::Frame& fr = ev.frames[size_t(p.frame)];
-      const int col = int(std::lround(p.u));
-      if (col < 0 || col >= int(fr.columns.size())) continue;
-      fr.columns[size_t(col)].push_back({p.v, float((p.world - p.camera_centre).norm()), p.v_first, p.v_last});
+      const int col = column_of(p);
+      if (col < 0) continue;
+      fr.peaks[size_t(fill[size_t(p.frame)][size_t(col)]++)] = {p.v, float((p.world - p.camera_centre).norm()), p.v_first,
+                                                               p.v_last};
       if (fr.has_light) {
         const Eigen::Vector3d q = p.world - fr.light_origin;
         fr.profile.emplace_back(std::atan2(q.dot(fr.e1), q.dot(fr.e2)), q.norm());
@@ -174,13 +190,15 @@ bool frame_proves_empty(const LaserEvidence::Frame& f, const LaserCarveSettings&
     double u, v;
     kernels::camera_to_pixel(f.camera, c, u, v);
     if (u > -0.5 && u < f.camera.width - 0.5 && v > -1e6 && v < 1e6) {
-      const auto& col = f.columns[size_t(kernels::nearest_int(u))];
-      if (!col.empty()) {
+      const long x = kernels::nearest_int(u);
+      const LaserEvidence::ColumnPeak* begin = f.peaks.data() + f.column_first[size_t(x)];
+      const LaserEvidence::ColumnPeak* end = f.peaks.data() + f.column_first[size_t(x) + 1];
+      if (begin != end) {
         const double dist = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
         const long row = kernels::nearest_int(v);
-        for (const auto& pk : col)
-          if (row >= pk.v_first && row <= pk.v_last && std::abs(v - pk.v) <= s.band_px &&
-              dist < pk.depth - s.margin - s.depth_per_px * std::abs(v - pk.v))
+        for (const LaserEvidence::ColumnPeak* pk = begin; pk != end; ++pk)
+          if (row >= pk->v_first && row <= pk->v_last && std::abs(v - pk->v) <= s.band_px &&
+              dist < pk->depth - s.margin - s.depth_per_px * std::abs(v - pk->v))
             return true;
       }
     }

@@ -48,7 +48,10 @@ struct LaserEvidence {
   struct Frame {
     kernels::ProjectionCamera camera;
     Eigen::Vector3d centre;                       // camera centre, world
-    std::vector<std::vector<ColumnPeak>> columns; // (width) peaks per image column
+    // Peaks per image column as compressed rows: column x's are peaks[column_first[x] ..
+    // column_first[x + 1]) (one flat array: the test of every point reads it).
+    std::vector<int> column_first;                // (width + 1)
+    std::vector<ColumnPeak> peaks;
     bool has_light = false;
     Eigen::Vector3d light_origin, plane_normal, e1, e2;  // world; e1, e2 span the light plane
     double plane_d = 0;
