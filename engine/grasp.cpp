@@ -318,11 +318,30 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
       const Eigen::Matrix3d rp = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
       inverse[size_t(t)] = rigid_inverse(make_pose(rp, s.perturb_mm * shift));
     }
+    // Only facets a perturbed closing line can reach are cast on (the same hits, far fewer tests):
+    // the perturbation P = (R, t) moves a facet point q onto the nominal line or the line misses
+    // it, and |R q + t - q| <= angle |q| + |t|; a facet (centroid c, vertices within rho of c) is
+    // reachable only if dist(c, line) - rho <= perturb_mm + angle (|c| + rho).
+    const double max_angle = s.perturb_deg * kPi / 180.0;
+    auto reachable = [&](const Patch& p) {
+      Patch near = p;
+      near.facets.clear();
+      for (int f : p.facets) {
+        const Eigen::Vector3d& c = facets.centroid[size_t(f)];
+        double rho = 0;
+        for (int k = 0; k < 3; ++k) rho = std::max(rho, (r.surface.vertices[r.surface.triangles[f][k]] - c).norm());
+        const Eigen::Vector3d off = c - tip;
+        const double dist = (off - off.dot(y) * y).norm();
+        if (dist - rho <= s.perturb_mm + max_angle * (c.norm() + rho) + 1e-6) near.facets.push_back(f);
+      }
+      return near;
+    };
+    const Patch a_near = reachable(a), b_near = reachable(b);
     std::vector<char> held(static_cast<size_t>(trials), 0);
     tbb::parallel_for(0, trials, [&](int t) {
       const Pose& inv = inverse[size_t(t)];
       Contact p0, p1;
-      held[size_t(t)] = closing_contacts(r.surface, facets, a, b, transform_point(inv, tip), rotate_vector(inv, y), p0, p1) &&
+      held[size_t(t)] = closing_contacts(r.surface, facets, a_near, b_near, transform_point(inv, tip), rotate_vector(inv, y), p0, p1) &&
                         two_contact_force_closure(p0.point, p0.normal, p1.point, p1.normal, s.friction);
     });
     g.robustness = trials > 0 ? double(std::count(held.begin(), held.end(), 1)) / trials : 0.0;
