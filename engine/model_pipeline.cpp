@@ -127,19 +127,20 @@ void ModelStream::triangulate(size_t i, const View& f) {
 }
 
 ModelResult ModelStream::finish() {
-  ModelResult r{beams_, BeamData(beams_), BeamData(beams_), {}, {}, {}, {}, ms_, {}};
+  // The silhouette model is kept as it is; the combined one starts as its copy and is carved in
+  // place (two copies of the beam data, no zeroed scratch: 30 MB each at 0.5 mm).
+  ModelResult r{beams_, data_, data_, {}, {}, {}, {}, ms_, {}};
   for (size_t i = 0; i < have_view_.size(); ++i)
     if (!have_view_[i]) throw PipelineError("views[" + std::to_string(i) + "] never arrived");
   r.silhouettes = silhouettes_;
   for (size_t i = 0; i < r.silhouettes.size(); ++i)
     if (r.silhouettes[i].touches_border)
       r.warnings.push_back("views[" + std::to_string(i) + "]: silhouette touches the image border");
-  BeamData data = data_;
+  BeamData& data = r.combined;
   if (data.overflowed) r.warnings.push_back(std::to_string(data.overflowed) + " beam carvings skipped (too many intervals)");
   if (data.non_empty() == 0)
     throw PipelineError("the silhouettes carved the model to nothing: check the calibration (camera poses, "
                         "intrinsics) and the workspace");
-  r.silhouette_only = data;
   // The laser points in frame order, whatever order the frames came in.
   for (const LaserSurface& f : frame_points_) {
     r.laser.surface.insert(r.laser.surface.end(), f.surface.begin(), f.surface.end());
@@ -155,7 +156,6 @@ ModelResult ModelStream::finish() {
   }
   if (data.non_empty() == 0)
     throw PipelineError("the laser surface cut the model to nothing: check the laser plane calibration");
-  r.combined = std::move(data);
   r.ms.combine = ms_since(t0);
 
   // The surface.
