@@ -7,6 +7,7 @@
 //     Only lattice points in or bracketing the current intervals are tested, so the view order,
 //     streaming and threads cannot change which points are tested.
 //  2. A point is inside the view when it lies more than min_depth (1 mm) in front of the camera
+//     (camera coordinates formed as base + s * dir, BeamInCamera below)
 //     and the mask is set at its nearest pixel (u, v rounded half away from zero), projected with
 //     the view's distortion as cv::projectPoints does it. A point whose nearest pixel is off the
 //     image is outside (outside_keep = 0: "carve") or inside (outside_keep = 1: "keep").
@@ -47,8 +48,30 @@ struct BeamLine {
 // Status codes: kernels return them, never throw.
 enum CarveStatus : int { kCarveOk = 0, kCarveTooManyIntervals = 1 };
 
+// The beam's centre line in the view's camera frame, c(s) = base + s * dir: the point test forms
+// every point's camera coordinates so (3 multiply-adds, not a rigid transform per point). base is
+// the camera-frame image of the beam's point at axis coordinate 0, dir the rotation's column.
+struct BeamInCamera {
+  double base[3], dir[3];
+};
+inline BeamInCamera beam_in_camera(const ProjectionCamera& cam, const BeamLine& beam) {
+  double o[3] = {beam.origin[0], beam.origin[1], beam.origin[2]};
+  o[beam.axis] = 0.0;
+  BeamInCamera b;
+  world_to_camera(cam, o[0], o[1], o[2], b.base);
+  for (int j = 0; j < 3; ++j) b.dir[j] = cam.R[3 * j + beam.axis];
+  return b;
+}
+inline void beam_point_in_camera(const BeamInCamera& b, double s, double c[3]) {
+  c[0] = b.base[0] + s * b.dir[0];
+  c[1] = b.base[1] + s * b.dir[1];
+  c[2] = b.base[2] + s * b.dir[2];
+}
+
 // True when the point at axis coordinate s on the beam is inside the view.
 bool point_inside_view_ref(const SilhouetteView& view, const BeamLine& beam, double s);
+// The same with the beam's camera-frame line already formed (identical answer).
+bool point_inside_view_at(const SilhouetteView& view, const BeamInCamera& line, double s);
 
 // Carves one beam against one view. in: n_in intervals (a0, b0, a1, b1, ...), sorted and disjoint.
 // out: up to max_out intervals; *n_out receives the count. Returns kCarveOk or

@@ -7,18 +7,11 @@ namespace beamgrasp::kernels {
 
 namespace {
 
-inline void beam_point(const BeamLine& beam, double s, double p[3]) {
-  p[0] = beam.origin[0];
-  p[1] = beam.origin[1];
-  p[2] = beam.origin[2];
-  p[beam.axis] = s;
-}
-
 // Bisection between an inside coordinate and an outside one; returns the final outside bound.
-double refine(const SilhouetteView& view, const BeamLine& beam, double inside_s, double outside_s, double tol) {
+double refine(const SilhouetteView& view, const BeamInCamera& line, double inside_s, double outside_s, double tol) {
   while (std::fabs(outside_s - inside_s) > tol) {
     const double mid = 0.5 * (inside_s + outside_s);
-    if (point_inside_view_ref(view, beam, mid)) inside_s = mid;
+    if (point_inside_view_at(view, line, mid)) inside_s = mid;
     else outside_s = mid;
   }
   return outside_s;
@@ -27,9 +20,12 @@ double refine(const SilhouetteView& view, const BeamLine& beam, double inside_s,
 }  // namespace
 
 bool point_inside_view_ref(const SilhouetteView& view, const BeamLine& beam, double s) {
-  double p[3], c[3];
-  beam_point(beam, s, p);
-  world_to_camera(view.camera, p[0], p[1], p[2], c);
+  return point_inside_view_at(view, beam_in_camera(view.camera, beam), s);
+}
+
+bool point_inside_view_at(const SilhouetteView& view, const BeamInCamera& line, double s) {
+  double c[3];
+  beam_point_in_camera(line, s, c);
   if (!(c[2] > view.min_depth)) return false;
   double u, v;
   camera_to_pixel(view.camera, c, u, v);
@@ -58,8 +54,9 @@ int intersect_intervals(const double* a, int na, const double* b, int nb, double
 }
 
 void lattice_test_ref(const SilhouetteView& view, const BeamLine& beam, long first, int count, unsigned char* inside) {
+  const BeamInCamera line = beam_in_camera(view.camera, beam);
   for (int k = 0; k < count; ++k)
-    inside[k] = point_inside_view_ref(view, beam, beam.lattice_origin + static_cast<double>(first + k) * beam.lattice_step);
+    inside[k] = point_inside_view_at(view, line, beam.lattice_origin + static_cast<double>(first + k) * beam.lattice_step);
 }
 
 int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in, double tol,
@@ -80,6 +77,7 @@ int carve_beam_with(LatticeTest test, const SilhouetteView& view, const BeamLine
   // 1. The lattice indices bracketing the current span.
   const long i_lo = static_cast<long>(std::floor((in[0] - beam.lattice_origin) / step));
   const long i_hi = static_cast<long>(std::ceil((in[2 * n_in - 1] - beam.lattice_origin) / step));
+  const BeamInCamera line = beam_in_camera(view.camera, beam);
   bool prev_in = false;
   double run_start = 0.0;
   double first_in = 0.0, last_in = 0.0;
@@ -89,12 +87,12 @@ int carve_beam_with(LatticeTest test, const SilhouetteView& view, const BeamLine
   auto transition = [&](long i) {
     const double s = beam.lattice_origin + static_cast<double>(i) * step;
     if (!prev_in) {
-      run_start = refine(view, beam, s, s - step, tol);
+      run_start = refine(view, line, s, s - step, tol);
       if (!any_in) first_in = run_start;
       any_in = true;
     } else {
       const double s_prev = beam.lattice_origin + static_cast<double>(i - 1) * step;
-      const double run_end = refine(view, beam, s_prev, s, tol);
+      const double run_end = refine(view, line, s_prev, s, tol);
       last_in = run_end;
       if (!single_interval) {
         if (nv == kMaxView) status = kCarveTooManyIntervals;

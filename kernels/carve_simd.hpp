@@ -104,9 +104,9 @@ void LatticeTestSimd::operator()(Arch, const SilhouetteView& view, const BeamLin
   using B = xsimd::batch<double, Arch>;
   constexpr int W = static_cast<int>(B::size);
   const ProjectionCamera& c = view.camera;
-  const B r0(c.R[0]), r1(c.R[1]), r2(c.R[2]), r3(c.R[3]), r4(c.R[4]), r5(c.R[5]), r6(c.R[6]), r7(c.R[7]),
-      r8(c.R[8]);
-  const B t0(c.t[0]), t1(c.t[1]), t2(c.t[2]);
+  const BeamInCamera line = beam_in_camera(c, beam);
+  const B base0(line.base[0]), base1(line.base[1]), base2(line.base[2]);
+  const B dir0(line.dir[0]), dir1(line.dir[1]), dir2(line.dir[2]);
   const B fx(c.fx), fy(c.fy), cx(c.cx), cy(c.cy), k1(c.k1), k2(c.k2), k3(c.k3), p1(c.p1), p2(c.p2);
   const B one(1.0), two(2.0), min_depth(view.min_depth), big(1e6), neg_big(-1e6);
   const B origin(beam.lattice_origin), step(beam.lattice_step);
@@ -118,13 +118,9 @@ void LatticeTestSimd::operator()(Arch, const SilhouetteView& view, const BeamLin
     // s = lattice_origin + double(first + k + lane) * step, exactly as the reference forms it.
     const B index = B(static_cast<double>(first + k)) + lanes;
     const B s = origin + index * step;
-    B x(beam.origin[0]), y(beam.origin[1]), z(beam.origin[2]);
-    if (beam.axis == 0) x = s;
-    else if (beam.axis == 1) y = s;
-    else z = s;
-    const B px = r0 * x + r1 * y + r2 * z + t0;
-    const B py = r3 * x + r4 * y + r5 * z + t1;
-    const B pz = r6 * x + r7 * y + r8 * z + t2;
+    const B px = base0 + s * dir0;
+    const B py = base1 + s * dir1;
+    const B pz = base2 + s * dir2;
     const B inv_z = one / pz;
     const B xn = px * inv_z, yn = py * inv_z;
     const B rr2 = xn * xn + yn * yn;

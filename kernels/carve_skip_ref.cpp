@@ -20,11 +20,10 @@ struct Probe {
 
 // The reference's point test (point_inside_view_ref), written out so that the projection it
 // computes also serves the skip; the same operations in the same order, so the same answer.
-Probe probe(const SilhouetteView& view, const SkipField& f, const BeamLine& beam, double s) {
+Probe probe(const SilhouetteView& view, const SkipField& f, const BeamInCamera& line, double s) {
   Probe r{};
-  double p[3] = {beam.origin[0], beam.origin[1], beam.origin[2]}, c[3];
-  p[beam.axis] = s;
-  world_to_camera(view.camera, p[0], p[1], p[2], c);
+  double c[3];
+  beam_point_in_camera(line, s, c);
   r.depth = c[2];
   r.in_front = c[2] > view.min_depth;
   if (!r.in_front) {
@@ -69,9 +68,10 @@ void lattice_test_skipping(const SilhouetteView& view, const SkipField& f, const
                            int count, unsigned char* inside, int* probes, LatticeTest dense) {
   int k = 0;
   int n_probes = 0;
+  const BeamInCamera line = beam_in_camera(view.camera, beam);
   while (k < count) {
     const double s = beam.lattice_origin + static_cast<double>(first + k) * beam.lattice_step;
-    const Probe pr = probe(view, f, beam, s);
+    const Probe pr = probe(view, f, line, s);
     ++n_probes;
     inside[k] = pr.inside;
     if (!pr.has_margin || k + 1 == count) {
@@ -87,10 +87,9 @@ void lattice_test_skipping(const SilhouetteView& view, const SkipField& f, const
     }
     // The farthest later point still within the margin: estimate from the next point's motion,
     // then check the candidate itself (shrinking it until it passes).
-    double p[3] = {beam.origin[0], beam.origin[1], beam.origin[2]}, c[3];
+    double c[3];
     auto normalised_at = [&](int j, double& xn, double& yn, double& depth) {
-      p[beam.axis] = beam.lattice_origin + static_cast<double>(first + j) * beam.lattice_step;
-      world_to_camera(view.camera, p[0], p[1], p[2], c);
+      beam_point_in_camera(line, beam.lattice_origin + static_cast<double>(first + j) * beam.lattice_step, c);
       depth = c[2];
       const double inv_z = 1.0 / c[2];
       xn = c[0] * inv_z;
