@@ -71,9 +71,12 @@ void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s) {
 
 namespace {
 
-// III.A-B alone: the grasp plan on the model of a bundled capture (modelled once).
+// III.A-B alone: the grasp plan on the model of a bundled capture (modelled once, at the beam
+// size in hundredths of a mm).
 void BM_Plan(benchmark::State& state, const char* name) {
-  const ModelResult m = build_model(bench::bundled(name), {});
+  ModelSettings ms;
+  ms.beam_size = double(state.range(0)) / 100.0;
+  const ModelResult m = build_model(bench::bundled(name), ms);
   size_t found = 0;
   for (auto _ : state) found += plan_grasp(m.mesh, Gripper{}, PlanSettings{}).grasps.size();
   benchmark::DoNotOptimize(found);
@@ -82,8 +85,8 @@ void BM_Plan(benchmark::State& state, const char* name) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_Plan, bracket_tilted, "bracket-tilted")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Plan, hexnut_flat, "hexnut-flat")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, bracket_tilted, "bracket-tilted")->Arg(200)->Arg(50)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, hexnut_flat, "hexnut-flat")->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_StripePeaks, bracket_tilted_reference, "bracket-tilted", true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_StripePeaks, bracket_tilted_fast, "bracket-tilted", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EndToEnd, hexnut_flat, "hexnut-flat", 2.18)->Arg(200)->Unit(benchmark::kMillisecond);

@@ -102,19 +102,36 @@ bool box_contains(const Box& b, const Eigen::Vector3d& p) {
 std::string check_approach(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& g, const PlanSettings& s) {
   const auto boxes = finger_boxes(g, g.max_opening);
   const int steps = 12;
+  // The approach only slides the boxes along the tool's z (by up to approach_offset), so a vertex
+  // can enter box b only if, in the grasp's tool frame, it lies within b's x and y extents and the
+  // z range the slide sweeps (1e-6 mm slack for the rounding of the per-step transforms). Those
+  // vertices are tested exactly as before, step by step; the others never can be.
+  const Pose tool_from_grasp_world = rigid_inverse(grasp_pose);
+  std::vector<std::vector<size_t>> candidates(boxes.size());
+  for (size_t k = 0; k < model.vertices.size(); ++k) {
+    const Eigen::Vector3d q = transform_point(tool_from_grasp_world, model.vertices[k]);
+    for (size_t bi = 0; bi < boxes.size(); ++bi) {
+      const Box& b = boxes[bi];
+      const Eigen::Vector3d d = q - b.centre;
+      if (std::abs(d.x()) <= b.half.x() + 1e-6 && std::abs(d.y()) <= b.half.y() + 1e-6 &&
+          d.z() <= b.half.z() + 1e-6 && d.z() >= -b.half.z() - std::abs(s.approach_offset) - 1e-6)
+        candidates[bi].push_back(k);
+    }
+  }
   for (int i = 0; i <= steps; ++i) {
     const double back = s.approach_offset * double(steps - i) / steps;
     const Pose pose = grasp_pose * make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -back));
     const Pose tool_from_world = rigid_inverse(pose);
-    for (const Box& b : boxes) {
+    for (size_t bi = 0; bi < boxes.size(); ++bi) {
+      const Box& b = boxes[bi];
       for (int c = 0; c < 8; ++c) {
         const Eigen::Vector3d corner =
             b.centre + Eigen::Vector3d(c & 1 ? b.half.x() : -b.half.x(), c & 2 ? b.half.y() : -b.half.y(),
                                        c & 4 ? b.half.z() : -b.half.z());
         if (transform_point(pose, corner).z() < s.table_clearance) return "fingers hit the table";
       }
-      for (const auto& v : model.vertices)
-        if (box_contains(b, transform_point(tool_from_world, v))) return "fingers hit the object";
+      for (size_t k : candidates[bi])
+        if (box_contains(b, transform_point(tool_from_world, model.vertices[k]))) return "fingers hit the object";
     }
   }
   return "";

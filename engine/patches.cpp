@@ -143,9 +143,11 @@ int group_facets(const TriangleMesh& mesh, const Facets& f, const PatchSettings&
   // beam grid's surface whose small facets' normals scatter: seeds are taken largest facet first
   // (ties by index), and a facet is compared with the patch's running area-weighted plane (normal
   // and offset) rather than with the seed alone.
+  std::vector<std::pair<double, int>> by_area(static_cast<size_t>(n));  // (-area, index): largest first, ties by index
+  for (int i = 0; i < n; ++i) by_area[size_t(i)] = {-f.area[i], i};
+  std::sort(by_area.begin(), by_area.end());
   std::vector<int> seeds(n);
-  for (int i = 0; i < n; ++i) seeds[i] = i;
-  std::sort(seeds.begin(), seeds.end(), [&](int a, int b) { return f.area[a] > f.area[b] || (f.area[a] == f.area[b] && a < b); });
+  for (int i = 0; i < n; ++i) seeds[size_t(i)] = by_area[size_t(i)].second;
   int patches = 0;
   std::vector<int> queue;
   for (int seed : seeds) {
@@ -154,18 +156,22 @@ int group_facets(const TriangleMesh& mesh, const Facets& f, const PatchSettings&
     queue.assign(1, seed);
     Eigen::Vector3d sum_n = f.area[seed] * f.normal[seed];
     double sum_d = f.area[seed] * f.offset[seed], sum_a = f.area[seed];
+    // The running plane changes only when a facet joins: formed then, not per test (the same values).
+    Eigen::Vector3d mean_n = sum_n.normalized();
+    double mean_d = sum_d / sum_a;
     for (size_t q = 0; q < queue.size(); ++q)
       for (const int* it = adj.begin(queue[q]); it != adj.end(queue[q]); ++it) {
         const int g = *it;
         if (labels[g] >= 0) continue;
-        const Eigen::Vector3d mean_n = sum_n.normalized();
         const double plane_d = mean_n.dot(f.centroid[g]);
-        if (mean_n.dot(f.normal[g]) >= cos_tol && std::abs(plane_d - sum_d / sum_a) < s.distance_tol) {
+        if (mean_n.dot(f.normal[g]) >= cos_tol && std::abs(plane_d - mean_d) < s.distance_tol) {
           labels[g] = patches;
           queue.push_back(g);
           sum_n += f.area[g] * f.normal[g];
           sum_d += f.area[g] * f.offset[g];
           sum_a += f.area[g];
+          mean_n = sum_n.normalized();
+          mean_d = sum_d / sum_a;
         }
       }
     ++patches;
