@@ -56,24 +56,36 @@ Adjacency vertex_neighbours(const TriangleMesh& mesh) {
   return Adjacency(mesh.vertices.size(), links);
 }
 
-// Facets sharing an edge are neighbours.
+// Facets sharing an edge are neighbours: through each vertex's facets (compressed rows by counting
+// sort), the facets of both of an edge's vertices.
 Adjacency facet_neighbours(const TriangleMesh& mesh) {
   const int n = int(mesh.triangles.size());
-  std::vector<std::pair<std::uint64_t, int>> edges;  // (edge key, facet), sorted so an edge's facets meet
-  edges.reserve(3 * size_t(n));
+  const size_t nv = mesh.vertices.size();
+  std::vector<int> first(nv + 1, 0);
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++first[size_t(t[k]) + 1];
+  for (size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
+  std::vector<int> around(size_t(first.back()));
+  {
+    std::vector<int> fill(first.begin(), first.end() - 1);
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k) around[size_t(fill[size_t(mesh.triangles[i][k])]++)] = i;
+  }
+  std::vector<std::pair<int, int>> links;
+  links.reserve(3 * size_t(n));
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) {
-      const auto [a, b] = std::minmax(mesh.triangles[i][k], mesh.triangles[i][(k + 1) % 3]);
-      edges.emplace_back((std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b), i);
+      const int a = mesh.triangles[i][k], b = mesh.triangles[i][(k + 1) % 3];
+      for (int x = first[size_t(a)]; x < first[size_t(a) + 1]; ++x) {
+        const int g = around[size_t(x)];
+        if (g == i) continue;
+        for (int y = first[size_t(b)]; y < first[size_t(b) + 1]; ++y)
+          if (around[size_t(y)] == g) {
+            links.emplace_back(i, g);
+            break;
+          }
+      }
     }
-  std::sort(edges.begin(), edges.end());
-  std::vector<std::pair<int, int>> links;
-  for (size_t lo = 0, hi; lo < edges.size(); lo = hi) {
-    for (hi = lo + 1; hi < edges.size() && edges[hi].first == edges[lo].first;) ++hi;
-    for (size_t x = lo; x < hi; ++x)
-      for (size_t y = lo; y < hi; ++y)
-        if (edges[x].second != edges[y].second) links.emplace_back(edges[x].second, edges[y].second);
-  }
   return Adjacency(size_t(n), links);
 }
 }  // namespace
