@@ -56,6 +56,13 @@ void carve_all(const CarveScene& s, const CarveSettings& cs, BeamData& d) {
   }
 }
 
+// The named variant, or nullptr after marking the benchmark skipped when this CPU lacks it.
+const kernels::KernelSet* supported_or_skip(benchmark::State& state, const char* variant) {
+  const kernels::KernelSet* k = kernels::find_kernel_set(variant);
+  if (!k) state.SkipWithError("variant not supported on this CPU");
+  return k;
+}
+
 // Seconds per run of `run`, the best of five: the reference's time, measured once outside any
 // benchmark's timing, so every variant can print its ratio to it (x_reference) from the same run.
 template <class Run>
@@ -88,11 +95,8 @@ double carve_reference_seconds(const CarveScene& s) {
 }
 
 void BM_Carve(benchmark::State& state, const char* variant, int threads, bool skip = false) {
-  const kernels::KernelSet* k = kernels::find_kernel_set(variant);
-  if (!k) {
-    state.SkipWithError("variant not supported on this CPU");
-    return;
-  }
+  const kernels::KernelSet* k = supported_or_skip(state, variant);
+  if (!k) return;
   tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
   const CarveScene& s = scene("bracket-tilted", 2.0);
   CarveSettings cs;
@@ -127,11 +131,8 @@ namespace {
 // The paper's facet grouping (III.A) per variant, on the smoothed model surface of the tilted
 // bracket; facets per second.
 void BM_FacetGroup(benchmark::State& state, const char* variant) {
-  const kernels::KernelSet* k = kernels::find_kernel_set(variant);
-  if (!k) {
-    state.SkipWithError("variant not supported on this CPU");
-    return;
-  }
+  const kernels::KernelSet* k = supported_or_skip(state, variant);
+  if (!k) return;
   static const std::vector<double>* soa = [] {
     const ModelResult m = build_model(bench::bundled("bracket-tilted"), {});
     const Facets f = facet_geometry(smooth_surface(m.mesh, 10));
@@ -169,11 +170,8 @@ namespace {
 // II.F's lit-pixel search (kernels/stripe.hpp) per variant, alone: every row of every laser frame
 // of the tilted bracket; pixels per second.
 void BM_StripeLitPixels(benchmark::State& state, const char* variant) {
-  const kernels::KernelSet* k = kernels::find_kernel_set(variant);
-  if (!k) {
-    state.SkipWithError("variant not supported on this CPU");
-    return;
-  }
+  const kernels::KernelSet* k = supported_or_skip(state, variant);
+  if (!k) return;
   const Capture& c = bench::bundled("bracket-tilted");
   auto scan = [&](kernels::FirstLitPixel search) {
     long lit = 0;

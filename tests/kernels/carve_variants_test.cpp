@@ -12,20 +12,13 @@
 #include "engine/beam_volume.hpp"
 #include "kernels/carve.hpp"
 #include "kernels/dispatch.hpp"
+#include "tests/kernels/variants.hpp"
 #include "kernels/facet_group.hpp"
 
 using namespace beamgrasp;
 using namespace beamgrasp::kernels;
 
 namespace {
-
-std::vector<const KernelSet*> variants() {
-  const KernelSet* sets;
-  const int n = supported_kernel_sets(&sets);
-  std::vector<const KernelSet*> v;
-  for (int i = 0; i < n; ++i) v.push_back(&sets[i]);
-  return v;
-}
 
 // A random view of a random blob mask, with distortion, looking at the origin.
 struct RandomScene {
@@ -105,12 +98,8 @@ TEST_P(CarveVariant, HandMadeCases) {
   EXPECT_EQ(n, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Supported, CarveVariant, ::testing::ValuesIn(variants()),
-                         [](const auto& info) {
-                           std::string n = info.param->name;
-                           for (auto& ch : n) if (ch == '.') ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Supported, CarveVariant, ::testing::ValuesIn(beamgrasp::test::supported_variants()),
+                         beamgrasp::test::VariantName{});
 
 TEST(CarveThreads, ResultDoesNotDependOnTheThreadCount) {
   Workspace ws;

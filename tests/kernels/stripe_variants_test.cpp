@@ -9,19 +9,12 @@
 #include <vector>
 
 #include "kernels/dispatch.hpp"
+#include "tests/kernels/variants.hpp"
 #include "kernels/stripe.hpp"
 
 using namespace beamgrasp::kernels;
 
 namespace {
-
-std::vector<const KernelSet*> variants() {
-  const KernelSet* sets;
-  const int n = supported_kernel_sets(&sets);
-  std::vector<const KernelSet*> v;
-  for (int i = 0; i < n; ++i) v.push_back(&sets[i]);
-  return v;
-}
 
 class StripeVariant : public ::testing::TestWithParam<const KernelSet*> {};
 
@@ -65,10 +58,5 @@ TEST_P(StripeVariant, OneLitPixelIsFoundWhereverItIsAndShiftedBytesAreNot) {
   EXPECT_EQ(search(dark.data(), width, 0, 1), width);
 }
 
-INSTANTIATE_TEST_SUITE_P(Kernels, StripeVariant, ::testing::ValuesIn(variants()),
-                         [](const auto& info) {
-                           std::string n = info.param->name;
-                           for (auto& ch : n)
-                             if (ch == '.') ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Kernels, StripeVariant, ::testing::ValuesIn(beamgrasp::test::supported_variants()),
+                         beamgrasp::test::VariantName{});
