@@ -54,14 +54,9 @@ enum CarveStatus : int { kCarveOk = 0, kCarveTooManyIntervals = 1 };
 struct BeamInCamera {
   double base[3], dir[3];
 };
-inline BeamInCamera beam_in_camera(const ProjectionCamera& cam, const BeamLine& beam) {
-  double o[3] = {beam.origin[0], beam.origin[1], beam.origin[2]};
-  o[beam.axis] = 0.0;
-  BeamInCamera b;
-  world_to_camera(cam, o[0], o[1], o[2], b.base);
-  for (int j = 0; j < 3; ++j) b.dir[j] = cam.R[3 * j + beam.axis];
-  return b;
-}
+// Out of line (carve_ref.cpp, baseline flags): the SIMD files call it, and an inline copy compiled
+// with their ISA flags could be the one the linker keeps for baseline callers.
+BeamInCamera beam_in_camera(const ProjectionCamera& cam, const BeamLine& beam);
 inline void beam_point_in_camera(const BeamInCamera& b, double s, double c[3]) {
   c[0] = b.base[0] + s * b.dir[0];
   c[1] = b.base[1] + s * b.dir[1];

@@ -19,6 +19,15 @@ double refine(const SilhouetteView& view, const BeamInCamera& line, double insid
 
 }  // namespace
 
+BeamInCamera beam_in_camera(const ProjectionCamera& cam, const BeamLine& beam) {
+  double o[3] = {beam.origin[0], beam.origin[1], beam.origin[2]};
+  o[beam.axis] = 0.0;
+  BeamInCamera b;
+  world_to_camera(cam, o[0], o[1], o[2], b.base);
+  for (int j = 0; j < 3; ++j) b.dir[j] = cam.R[3 * j + beam.axis];
+  return b;
+}
+
 bool point_inside_view_ref(const SilhouetteView& view, const BeamLine& beam, double s) {
   return point_inside_view_at(view, beam_in_camera(view.camera, beam), s);
 }

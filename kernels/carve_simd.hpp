@@ -27,7 +27,8 @@ bool gather_flags(Arch, const SilhouetteView&, const B&, const B&, const BB&, co
   return false;
 }
 
-inline bool mask_is_gatherable(const SilhouetteView& view, double& last_word) {
+// Internal linkage: each ISA file keeps its own copy (an inline one could be merged across them).
+static inline bool mask_is_gatherable(const SilhouetteView& view, double& last_word) {
   const double size = static_cast<double>(view.camera.height - 1) * view.stride + view.camera.width;
   last_word = size - 8.0;
   return view.camera.width > 0 && view.camera.height > 0 && size >= 8.0;
