@@ -182,28 +182,24 @@ LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& 
 
 namespace {
 
-bool frame_proves_empty(const LaserEvidence::Frame& f, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
-  // 1. Line of sight.
-  double c[3];
-  kernels::world_to_camera(f.camera, p.x(), p.y(), p.z(), c);
-  if (c[2] > 1.0) {
-    double u, v;
-    kernels::camera_to_pixel(f.camera, c, u, v);
-    if (u > -0.5 && u < f.camera.width - 0.5 && v > -1e6 && v < 1e6) {
-      const long x = kernels::nearest_int(u);
-      const LaserEvidence::ColumnPeak* begin = f.peaks.data() + f.column_first[size_t(x)];
-      const LaserEvidence::ColumnPeak* end = f.peaks.data() + f.column_first[size_t(x) + 1];
-      if (begin != end) {
-        const double dist = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-        const long row = kernels::nearest_int(v);
-        for (const LaserEvidence::ColumnPeak* pk = begin; pk != end; ++pk)
-          if (row >= pk->v_first && row <= pk->v_last && std::abs(v - pk->v) <= s.band_px &&
-              dist < pk->depth - s.margin - s.depth_per_px * std::abs(v - pk->v))
-            return true;
-      }
-    }
-  }
-  // 2. Light path.
+// The line-of-sight proof from the point's projection into the frame (u, v px; range: its distance
+// from the camera centre), the point already known to lie in front of the camera.
+bool sight_proves_empty(const LaserEvidence::Frame& f, const LaserCarveSettings& s, double u, double v, double range) {
+  if (!(u > -0.5 && u < f.camera.width - 0.5 && v > -1e6 && v < 1e6)) return false;
+  const long x = kernels::nearest_int(u);
+  const LaserEvidence::ColumnPeak* begin = f.peaks.data() + f.column_first[size_t(x)];
+  const LaserEvidence::ColumnPeak* end = f.peaks.data() + f.column_first[size_t(x) + 1];
+  if (begin == end) return false;
+  const long row = kernels::nearest_int(v);
+  for (const LaserEvidence::ColumnPeak* pk = begin; pk != end; ++pk)
+    if (row >= pk->v_first && row <= pk->v_last && std::abs(v - pk->v) <= s.band_px &&
+        range < pk->depth - s.margin - s.depth_per_px * std::abs(v - pk->v))
+      return true;
+  return false;
+}
+
+// The light-path proof.
+bool light_proves_empty(const LaserEvidence::Frame& f, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
   if (!f.has_light || f.profile.size() < 2) return false;
   if (std::abs(f.plane_normal.dot(p) + f.plane_d) > s.sheet_half_width) return false;
   const Eigen::Vector3d q = p - f.light_origin;
@@ -217,6 +213,44 @@ bool frame_proves_empty(const LaserEvidence::Frame& f, const LaserCarveSettings&
   const double w = b.x() > a.x() ? (angle - a.x()) / (b.x() - a.x()) : 0.0;
   const double range = a.y() + w * (b.y() - a.y());
   return q.norm() < range - s.margin;
+}
+
+// Both proofs of one frame, the point projected by the scalar reference.
+bool frame_proves_empty(const LaserEvidence::Frame& f, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
+  const double origin[3] = {p.x(), p.y(), p.z()};
+  double u = 0, v = 0, range = 0;
+  unsigned char front = 0;
+  kernels::project_along_axis_ref(f.camera, origin, 0, origin, 1, 1.0, &u, &v, &range, &front);
+  return (front && sight_proves_empty(f, s, u, v, range)) || light_proves_empty(f, s, p);
+}
+
+// Which of the points `origin` + (axis coordinate sc[k]), k < n, some frame proves empty, for
+// points sharing one culling cell (so one frame list): each frame's projections of all of them by
+// the active SIMD variant (the reference's values), then the proofs point by point. skip[k] marks
+// points that need no test. The same answers as laser_proves_empty point by point.
+void cell_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, const std::vector<int>& frames,
+                       kernels::ProjectAlongAxis project, const double origin[3], int axis, const double* sc, int n,
+                       const unsigned char* skip, unsigned char* proven, double* u, double* v, double* range,
+                       unsigned char* front) {
+  int open = 0;
+  for (int k = 0; k < n; ++k) {
+    proven[k] = 0;
+    open += !skip[k];
+  }
+  for (int f : frames) {
+    if (open == 0) return;
+    const LaserEvidence::Frame& fr = e.frames[size_t(f)];
+    project(fr.camera, origin, axis, sc, n, 1.0, u, v, range, front);
+    for (int k = 0; k < n; ++k) {
+      if (skip[k] || proven[k]) continue;
+      Eigen::Vector3d p(origin[0], origin[1], origin[2]);
+      p[axis] = sc[k];
+      if ((front[k] && sight_proves_empty(fr, s, u[k], v[k], range[k])) || light_proves_empty(fr, s, p)) {
+        proven[k] = 1;
+        --open;
+      }
+    }
+  }
 }
 
 // Refines a boundary between a kept coordinate and an empty one; returns the kept side's bound.
@@ -240,10 +274,16 @@ bool laser_proves_empty_ref(const LaserEvidence& e, const LaserCarveSettings& s,
   return false;
 }
 
+long LaserEvidence::cell_of(const Eigen::Vector3d& p) const {
+  const int ix = int(std::floor((p.x() - x0) / cell_mm)), iz = int(std::floor((p.z() - z0) / cell_mm));
+  if (ix < 0 || iz < 0 || ix >= nx || iz >= nz) return -1;
+  return long(iz) * nx + ix;
+}
+
 bool laser_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
-  const int ix = int(std::floor((p.x() - e.x0) / e.cell_mm)), iz = int(std::floor((p.z() - e.z0) / e.cell_mm));
-  if (ix < 0 || iz < 0 || ix >= e.nx || iz >= e.nz) return false;  // no segment passes here
-  for (int f : e.cell_frames[size_t(iz) * e.nx + ix])
+  const long cell = e.cell_of(p);
+  if (cell < 0) return false;  // no segment passes here
+  for (int f : e.cell_frames[size_t(cell)])
     if (frame_proves_empty(e.frames[size_t(f)], s, p)) return true;
   return false;
 }
@@ -251,25 +291,47 @@ bool laser_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, con
 int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSettings& s, bool single_interval,
                 BeamData& d) {
   if (e.frames.empty()) return 0;
+  const kernels::ProjectAlongAxis project = s.kernels->project_along_axis;
   std::vector<int> changed(m.beam_count(), 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, m.beam_count(), 64), [&](const tbb::blocked_range<int>& r) {
     double kept[2 * 64], out[2 * BeamData::kMaxIntervals];
+    std::vector<double> sc, u, v, range;
+    std::vector<unsigned char> skip, proven, front;
     for (int b = r.begin(); b < r.end(); ++b) {
       if (d.count[b] == 0) continue;
       const kernels::BeamLine l = m.line(b);
       const double* in = d.of(b);
       const long i_lo = long(std::floor((in[0] - l.lattice_origin) / l.lattice_step));
       const long i_hi = long(std::ceil((in[2 * d.count[b] - 1] - l.lattice_origin) / l.lattice_step));
+      // The proofs at every lattice point of the span, a culling cell's run of points at a time.
+      // Only points inside the current intervals need the test; the rest are carved already.
+      const size_t np = size_t(i_hi - i_lo + 1);
+      for (auto* buf : {&sc, &u, &v, &range}) buf->resize(np);
+      for (auto* buf : {&skip, &proven, &front}) buf->resize(np);
+      for (size_t k = 0; k < np; ++k) {
+        sc[k] = l.lattice_origin + double(i_lo + long(k)) * l.lattice_step;
+        skip[k] = !d.contains(b, sc[k]);
+        proven[k] = 0;
+      }
+      auto cell_of = [&](size_t k) {
+        Eigen::Vector3d p(l.origin[0], l.origin[1], l.origin[2]);
+        p[l.axis] = sc[k];
+        return e.cell_of(p);
+      };
+      for (size_t a = 0, z; a < np; a = z) {
+        const long cell = cell_of(a);
+        for (z = a + 1; z < np && cell_of(z) == cell;) ++z;
+        if (cell < 0) continue;  // no segment passes here
+        cell_proves_empty(e, s, e.cell_frames[size_t(cell)], project, l.origin, l.axis, &sc[a], int(z - a), &skip[a],
+                          &proven[a], &u[a], &v[a], &range[a], &front[a]);
+      }
       int n = 0;
       bool prev_kept = false, overflow = false;
       double start = 0, first = 0, last = 0;
       bool any = false;
       for (long i = i_lo; i <= i_hi + 1; ++i) {
         const double sc = l.lattice_origin + double(i) * l.lattice_step;
-        Eigen::Vector3d p(l.origin[0], l.origin[1], l.origin[2]);
-        p[l.axis] = sc;
-        // Only points inside the current intervals need the test; the rest are carved already.
-        const bool is_kept = i <= i_hi && (!d.contains(b, sc) || !laser_proves_empty(e, s, p));
+        const bool is_kept = i <= i_hi && (skip[size_t(i - i_lo)] || !proven[size_t(i - i_lo)]);
         if (is_kept && !prev_kept) {
           start = i == i_lo ? sc : refine(e, s, l, sc, sc - l.lattice_step);
           if (!any) first = start;

@@ -24,6 +24,7 @@
 #include "engine/beam_volume.hpp"
 #include "engine/capture.hpp"
 #include "engine/laser.hpp"
+#include "kernels/dispatch.hpp"
 
 namespace beamgrasp {
 
@@ -36,6 +37,8 @@ struct LaserCarveSettings {
   double max_angle_gap = 0.004;   // rad between neighbouring lit points of one frame
   double max_range_jump = 1.5;    // mm between neighbouring lit points of one frame
   double refine_tol = 0.02;       // mm
+  // The projection kernel's variant (BEAMGRASP_KERNELS forces one); all give identical beams.
+  const kernels::KernelSet* kernels = &kernels::active_kernels();
 };
 
 // What the laser frames prove, prepared once per capture.
@@ -64,6 +67,7 @@ struct LaserEvidence {
   double cell_mm = 2.0, x0 = 0.0, z0 = -5.0;
   int nx = 0, nz = 0;
   std::vector<std::vector<int>> cell_frames;     // (nz x nx)
+  long cell_of(const Eigen::Vector3d& p) const;  // index into cell_frames, -1 off the grid
 };
 
 // From the triangulated laser points (surface and table) and the capture's frames and light plane.

@@ -49,10 +49,15 @@ inline void camera_to_pixel(const ProjectionCamera& cam, const double pc[3], dou
   v = cam.fy * yd + cam.cy;
 }
 
-// Projects many world points; returns false for a point whose depth is not above min_depth
-// (its u, v are then left as NaN). Out arrays are n long.
-void project_points_ref(const ProjectionCamera& cam, const double* xyz /* (n x 3), mm */, int n,
-                        double min_depth, double* u /* (n), px */, double* v /* (n), px */,
-                        bool* in_front /* (n) */);
+// The points of a line along world axis `axis` (the point `origin` with that coordinate replaced by
+// s[k], k < n) in one camera, each exactly as world_to_camera then camera_to_pixel form it:
+// in_front[k] = (camera-frame z > min_depth); where in front, u[k], v[k] (px) and range[k] = the
+// camera-frame point's length sqrt((x^2 + y^2) + z^2); elsewhere u, v, range are unspecified.
+// SIMD variants must give exactly these values (same operations, same order, no contraction).
+using ProjectAlongAxis = void (*)(const ProjectionCamera& cam, const double origin[3], int axis, const double* s,
+                                  int n, double min_depth, double* u, double* v, double* range,
+                                  unsigned char* in_front);
+void project_along_axis_ref(const ProjectionCamera& cam, const double origin[3], int axis, const double* s, int n,
+                            double min_depth, double* u, double* v, double* range, unsigned char* in_front);
 
 }  // namespace beamgrasp::kernels

@@ -1,20 +1,19 @@
 #include "kernels/camera_project.hpp"
 
-#include <limits>
+#include <cmath>
 
 namespace beamgrasp::kernels {
 
-void project_points_ref(const ProjectionCamera& cam, const double* xyz, int n, double min_depth,
-                        double* u, double* v, bool* in_front) {
-  for (int i = 0; i < n; ++i) {
-    double pc[3];
-    world_to_camera(cam, xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2], pc);
-    in_front[i] = pc[2] > min_depth;
-    if (in_front[i]) {
-      camera_to_pixel(cam, pc, u[i], v[i]);
-    } else {
-      u[i] = v[i] = std::numeric_limits<double>::quiet_NaN();
-    }
+void project_along_axis_ref(const ProjectionCamera& cam, const double origin[3], int axis, const double* s, int n,
+                            double min_depth, double* u, double* v, double* range, unsigned char* in_front) {
+  for (int k = 0; k < n; ++k) {
+    double p[3] = {origin[0], origin[1], origin[2]}, c[3];
+    p[axis] = s[k];
+    world_to_camera(cam, p[0], p[1], p[2], c);
+    in_front[k] = c[2] > min_depth;
+    if (!in_front[k]) continue;
+    camera_to_pixel(cam, c, u[k], v[k]);
+    range[k] = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
   }
 }
 

@@ -20,6 +20,12 @@ BEAMGRASP_FACET_JOIN(facet_join_avx512);
 int first_lit_pixel_sse42(const unsigned char*, int, int, int);
 int first_lit_pixel_avx2(const unsigned char*, int, int, int);
 int first_lit_pixel_avx512(const unsigned char*, int, int, int);
+#define BEAMGRASP_PROJECT_ALONG_AXIS(name) \
+  void name(const ProjectionCamera&, const double*, int, const double*, int, double, double*, double*, double*, unsigned char*)
+BEAMGRASP_PROJECT_ALONG_AXIS(project_along_axis_sse42);
+BEAMGRASP_PROJECT_ALONG_AXIS(project_along_axis_avx2);
+BEAMGRASP_PROJECT_ALONG_AXIS(project_along_axis_avx512);
+#undef BEAMGRASP_PROJECT_ALONG_AXIS
 
 namespace {
 
@@ -28,10 +34,10 @@ struct Table {
   int count = 0;
   Table() {
     const auto cpu = xsimd::available_architectures();
-    if (cpu.avx512f && cpu.avx512cd && cpu.avx512dq && cpu.avx512bw) sets[count++] = {"avx512", lattice_test_avx512, facet_join_avx512, first_lit_pixel_avx512};
-    if (cpu.fma3_avx2) sets[count++] = {"avx2", lattice_test_avx2, facet_join_avx2, first_lit_pixel_avx2};
-    if (cpu.sse4_2) sets[count++] = {"sse4.2", lattice_test_sse42, facet_join_sse42, first_lit_pixel_sse42};
-    sets[count++] = {"reference", lattice_test_ref, facet_join_ref, first_lit_pixel_ref};
+    if (cpu.avx512f && cpu.avx512cd && cpu.avx512dq && cpu.avx512bw) sets[count++] = {"avx512", lattice_test_avx512, facet_join_avx512, first_lit_pixel_avx512, project_along_axis_avx512};
+    if (cpu.fma3_avx2) sets[count++] = {"avx2", lattice_test_avx2, facet_join_avx2, first_lit_pixel_avx2, project_along_axis_avx2};
+    if (cpu.sse4_2) sets[count++] = {"sse4.2", lattice_test_sse42, facet_join_sse42, first_lit_pixel_sse42, project_along_axis_sse42};
+    sets[count++] = {"reference", lattice_test_ref, facet_join_ref, first_lit_pixel_ref, project_along_axis_ref};
   }
 };
 

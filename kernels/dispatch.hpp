@@ -14,6 +14,7 @@ struct KernelSet {
   LatticeTest lattice_test;
   FacetJoinTest facet_join;
   FirstLitPixel first_lit_pixel;
+  ProjectAlongAxis project_along_axis;
 };
 
 // Every variant this CPU can run, best first, the reference last.

@@ -1,5 +1,6 @@
 // Every kernel's SIMD variant built for AVX-512 (F, CD, DQ, BW; this file alone gets those flags).
 #include "kernels/carve_simd.hpp"
+#include "kernels/project_simd.hpp"
 #include "kernels/stripe_simd.hpp"
 
 namespace beamgrasp::kernels {
@@ -14,5 +15,9 @@ void facet_join_avx512(const double* nx, const double* ny, const double* nz, con
 }
 int first_lit_pixel_avx512(const unsigned char* row, int width, int from, int threshold) {
   return FirstLitPixelSimd{}(xsimd::avx512bw{}, row, width, from, threshold);
+}
+void project_along_axis_avx512(const ProjectionCamera& c, const double origin[3], int axis, const double* s, int n,
+                            double min_depth, double* u, double* v, double* range, unsigned char* in_front) {
+  ProjectAlongAxisSimd{}(xsimd::avx512bw{}, c, origin, axis, s, n, min_depth, u, v, range, in_front);
 }
 }  // namespace beamgrasp::kernels

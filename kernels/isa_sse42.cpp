@@ -1,5 +1,6 @@
 // Every kernel's SIMD variant built for SSE4.2 (this file alone gets -msse4.2).
 #include "kernels/carve_simd.hpp"
+#include "kernels/project_simd.hpp"
 #include "kernels/stripe_simd.hpp"
 
 namespace beamgrasp::kernels {
@@ -14,5 +15,9 @@ void facet_join_sse42(const double* nx, const double* ny, const double* nz, cons
 }
 int first_lit_pixel_sse42(const unsigned char* row, int width, int from, int threshold) {
   return FirstLitPixelSimd{}(xsimd::sse4_2{}, row, width, from, threshold);
+}
+void project_along_axis_sse42(const ProjectionCamera& c, const double origin[3], int axis, const double* s, int n,
+                            double min_depth, double* u, double* v, double* range, unsigned char* in_front) {
+  ProjectAlongAxisSimd{}(xsimd::sse4_2{}, c, origin, axis, s, n, min_depth, u, v, range, in_front);
 }
 }  // namespace beamgrasp::kernels

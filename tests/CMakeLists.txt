@@ -11,6 +11,7 @@ add_executable(beamgrasp_tests
   kernels/carve_variants_test.cpp
   kernels/carve_skip_test.cpp
   kernels/stripe_variants_test.cpp
+  kernels/project_variants_test.cpp
   io/capture_io_test.cpp
   robot/sim_rig_test.cpp
   robot/serial_driver_test.cpp

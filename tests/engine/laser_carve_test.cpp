@@ -3,12 +3,17 @@
 // workspace and at points along the lines of sight and light paths (where the proofs hold).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "engine/laser.hpp"
 #include "engine/laser_carve.hpp"
+#include "engine/model_pipeline.hpp"
 #include "io/capture_io.hpp"
+#include "kernels/dispatch.hpp"
 
 using namespace beamgrasp;
 
@@ -41,4 +46,51 @@ TEST(LaserEvidence, CullingGridGivesTheAnswerOfTestingEveryFrame) {
     }
     EXPECT_GT(proven, tested / 10) << name;  // the proofs do hold at many of these points
   }
+}
+
+// The carving by the laser, its proofs batched per culling cell and projected by each kernel
+// variant, gives every variant the same beams, and keeps exactly the lattice points no frame
+// proves empty (away from the refined ends, which bisection moves by less than a lattice step).
+TEST(LaserCarve, KeepsWhatNoFrameProvesEmptyWithEveryVariant) {
+  const Capture c = io::read_capture(std::string(BEAMGRASP_SOURCE_DIR) + "/datasets/bracket-tilted");
+  const ModelResult m = build_model(c, {});
+  const LaserEvidence ev = gather_laser_evidence(c, m.laser);
+  const kernels::KernelSet* sets;
+  const int nsets = kernels::supported_kernel_sets(&sets);
+  std::vector<BeamData> carved;
+  for (int k = 0; k < nsets; ++k) {
+    LaserCarveSettings s;
+    s.kernels = &sets[k];
+    BeamData d = m.silhouette_only;
+    laser_carve(m.beams, ev, s, false, d);
+    carved.push_back(d);
+  }
+  const BeamData& d = carved.back();  // the reference is listed last
+  for (int k = 0; k + 1 < nsets; ++k) {
+    ASSERT_EQ(carved[size_t(k)].count, d.count) << sets[k].name;
+    for (int b = 0; b < m.beams.beam_count(); ++b)
+      ASSERT_TRUE(std::equal(d.of(b), d.of(b) + 2 * d.count[b], carved[size_t(k)].of(b))) << sets[k].name << " beam " << b;
+  }
+  const LaserCarveSettings s;
+  int kept = 0, proven = 0;
+  for (int b = 0; b < m.beams.beam_count(); b += 3) {
+    if (m.silhouette_only.count[b] == 0) continue;
+    const kernels::BeamLine l = m.beams.line(b);
+    auto near_an_end = [&](double x) {
+      for (int i = 0; i < 2 * d.count[b]; ++i)
+        if (std::abs(d.of(b)[i] - x) <= l.lattice_step) return true;
+      return false;
+    };
+    for (long i = 0; l.lattice_origin + double(i) * l.lattice_step < m.beams.axis_hi(b); ++i) {
+      const double x = l.lattice_origin + double(i) * l.lattice_step;
+      if (!m.silhouette_only.contains(b, x) || near_an_end(x)) continue;
+      Eigen::Vector3d p(l.origin[0], l.origin[1], l.origin[2]);
+      p[l.axis] = x;
+      const bool empty = laser_proves_empty_ref(ev, s, p);
+      ASSERT_EQ(d.contains(b, x), !empty) << "beam " << b << " at " << x;
+      (empty ? proven : kept)++;
+    }
+  }
+  EXPECT_GT(kept, 1000);
+  EXPECT_GT(proven, 1000);
 }
