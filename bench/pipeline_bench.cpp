@@ -41,12 +41,17 @@ void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s) {
   ms.beam_size = double(state.range(0)) / 100.0;
   const auto out = std::filesystem::temp_directory_path() / "beamgrasp-bench-grasp.json";
   ModelTimings last;
-  double plan_ms = 0;
+  double plan_ms = 0, model_ms = 0;
+  auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+  };
   for (auto _ : state) {
+    const auto tm = std::chrono::steady_clock::now();
     const ModelResult m = build_model(c, ms);
+    model_ms = since(tm);
     const auto t0 = std::chrono::steady_clock::now();
     const PlanResult p = plan_grasp(m.mesh, Gripper{}, PlanSettings{});
-    plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    plan_ms = since(t0);
     io::GraspFileInputs in;
     in.plan = &p;
     io::write_grasp_file(out, in);
@@ -59,6 +64,9 @@ void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s) {
   state.counters["combine_ms"] = last.combine;
   state.counters["mesh_ms"] = last.mesh;
   state.counters["plan_ms"] = plan_ms;
+  // What build_model spends outside its stages: setting up and copying the beam data.
+  state.counters["model_other_ms"] =
+      model_ms - (last.silhouettes + last.carve + last.laser + last.combine + last.mesh);
   state.counters["paper_s"] = paper_s;
   state.counters["peak_rss_MB"] = peak_rss_mb();
   // Runs per second times the paper's seconds: how many times faster than Table 1 (and the budget).

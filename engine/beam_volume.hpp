@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "engine/capture.hpp"
+#include "engine/huge_pages.hpp"
 #include "kernels/carve.hpp"
 #include "kernels/carve_skip.hpp"
 #include "kernels/dispatch.hpp"
@@ -41,7 +42,7 @@ BeamModel make_beam_model(const Workspace& ws, double beam_size, double lattice_
 
 struct BeamData {
   static constexpr int kMaxIntervals = 16;
-  std::vector<double> intervals;  // (nbeam x kMaxIntervals x 2), mm along the beam's axis
+  std::vector<double, HugePageAllocator<double>> intervals;  // (nbeam x kMaxIntervals x 2), mm along the axis
   std::vector<int> count;         // (nbeam), intervals in use
   int overflowed = 0;             // beam carvings skipped: they needed more than kMaxIntervals
 

@@ -1,4 +1,5 @@
 #include "engine/model_mesh.hpp"
+#include "engine/huge_pages.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -41,7 +42,7 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d) {
   // A generous clamp keeps the field linear across a nearly horizontal face (its distance along x
   // or y to the interval end is long), so crossings on the z edges are interpolated, not stepped.
   const double cap = 8.0 * m.beam_size;
-  std::vector<float> f(size_t(gx) * gy * gz, float(-cap));
+  std::vector<float, HugePageAllocator<float>> f(size_t(gx) * gy * gz, float(-cap));
   auto idx = [&](int i, int j, int k) { return (size_t(k) * gy + j) * gx + i; };
   // A node row along x whose x beam is empty keeps -cap (the minimum with the y beam's distance,
   // itself at least -cap); row_lit marks the node rows holding a positive value. Slices of z on
