@@ -241,11 +241,17 @@ void cell_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, cons
     if (open == 0) return;
     const LaserEvidence::Frame& fr = e.frames[size_t(f)];
     project(fr.camera, origin, axis, sc, n, 1.0, u, v, range, front);
+    const bool light = fr.has_light && fr.profile.size() >= 2;
     for (int k = 0; k < n; ++k) {
       if (skip[k] || proven[k]) continue;
-      Eigen::Vector3d p(origin[0], origin[1], origin[2]);
-      p[axis] = sc[k];
-      if ((front[k] && sight_proves_empty(fr, s, u[k], v[k], range[k])) || light_proves_empty(fr, s, p)) {
+      bool empty = front[k] && sight_proves_empty(fr, s, u[k], v[k], range[k]);
+      if (!empty && light) {
+        Eigen::Vector3d p(origin[0], origin[1], origin[2]);
+        p[axis] = sc[k];
+        // light_proves_empty's first test, here: most points are off the sheet.
+        if (std::abs(fr.plane_normal.dot(p) + fr.plane_d) <= s.sheet_half_width) empty = light_proves_empty(fr, s, p);
+      }
+      if (empty) {
         proven[k] = 1;
         --open;
       }
