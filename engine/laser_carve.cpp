@@ -303,6 +303,7 @@ int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSett
     double kept[2 * 64], out[2 * BeamData::kMaxIntervals];
     std::vector<double> sc, u, v, range;
     std::vector<unsigned char> skip, proven, front;
+    std::vector<long> cell;
     for (int b = r.begin(); b < r.end(); ++b) {
       if (d.count[b] == 0) continue;
       const kernels::BeamLine l = m.line(b);
@@ -319,16 +320,16 @@ int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSett
         skip[k] = !d.contains(b, sc[k]);
         proven[k] = 0;
       }
-      auto cell_of = [&](size_t k) {
+      cell.resize(np);
+      for (size_t k = 0; k < np; ++k) {
         Eigen::Vector3d p(l.origin[0], l.origin[1], l.origin[2]);
         p[l.axis] = sc[k];
-        return e.cell_of(p);
-      };
+        cell[k] = e.cell_of(p);
+      }
       for (size_t a = 0, z; a < np; a = z) {
-        const long cell = cell_of(a);
-        for (z = a + 1; z < np && cell_of(z) == cell;) ++z;
-        if (cell < 0) continue;  // no segment passes here
-        cell_proves_empty(e, s, e.cell_frames[size_t(cell)], project, l.origin, l.axis, &sc[a], int(z - a), &skip[a],
+        for (z = a + 1; z < np && cell[z] == cell[a];) ++z;
+        if (cell[a] < 0) continue;  // no segment passes here
+        cell_proves_empty(e, s, e.cell_frames[size_t(cell[a])], project, l.origin, l.axis, &sc[a], int(z - a), &skip[a],
                           &proven[a], &u[a], &v[a], &range[a], &front[a]);
       }
       int n = 0;
