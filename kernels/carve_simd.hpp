@@ -13,6 +13,7 @@
 
 #include "kernels/carve.hpp"
 #include "kernels/facet_group.hpp"
+#include "kernels/lens_simd.hpp"
 
 namespace beamgrasp::kernels {
 
@@ -108,8 +109,8 @@ void LatticeTestSimd::operator()(Arch, const SilhouetteView& view, const BeamLin
   const BeamInCamera line = beam_in_camera(c, beam);
   const B base0(line.base[0]), base1(line.base[1]), base2(line.base[2]);
   const B dir0(line.dir[0]), dir1(line.dir[1]), dir2(line.dir[2]);
-  const B fx(c.fx), fy(c.fy), cx(c.cx), cy(c.cy), k1(c.k1), k2(c.k2), k3(c.k3), p1(c.p1), p2(c.p2);
-  const B one(1.0), two(2.0), min_depth(view.min_depth), big(1e6), neg_big(-1e6);
+  const LensSimd<B> lens(c);
+  const B min_depth(view.min_depth), big(1e6), neg_big(-1e6);
   const B origin(beam.lattice_origin), step(beam.lattice_step);
   alignas(64) double lane[W], us[W], vs[W], ok[W];
   for (int k = 0; k < W; ++k) lane[k] = static_cast<double>(k);
@@ -122,15 +123,8 @@ void LatticeTestSimd::operator()(Arch, const SilhouetteView& view, const BeamLin
     const B px = base0 + s * dir0;
     const B py = base1 + s * dir1;
     const B pz = base2 + s * dir2;
-    const B inv_z = one / pz;
-    const B xn = px * inv_z, yn = py * inv_z;
-    const B rr2 = xn * xn + yn * yn;
-    const B rr4 = rr2 * rr2;
-    const B rr6 = rr4 * rr2;
-    const B radial = one + k1 * rr2 + k2 * rr4 + k3 * rr6;
-    const B xd = xn * radial + two * p1 * xn * yn + p2 * (rr2 + two * xn * xn);
-    const B yd = yn * radial + p1 * (rr2 + two * yn * yn) + two * p2 * xn * yn;
-    const B u = fx * xd + cx, v = fy * yd + cy;
+    B u, v;
+    lens.to_pixel(px, py, pz, u, v);
     const auto front = pz > min_depth;
     const auto finite = (u > neg_big) && (u < big) && (v > neg_big) && (v < big);
     const B ru = xsimd::round(u), rv = xsimd::round(v);

@@ -7,6 +7,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include "kernels/camera_project.hpp"
+#include "kernels/lens_simd.hpp"
 
 namespace beamgrasp::kernels {
 
@@ -19,8 +20,8 @@ struct ProjectAlongAxisSimd {
     const B r0(c.R[0]), r1(c.R[1]), r2(c.R[2]), r3(c.R[3]), r4(c.R[4]), r5(c.R[5]), r6(c.R[6]), r7(c.R[7]),
         r8(c.R[8]);
     const B t0(c.t[0]), t1(c.t[1]), t2(c.t[2]);
-    const B fx(c.fx), fy(c.fy), cx(c.cx), cy(c.cy), k1(c.k1), k2(c.k2), k3(c.k3), p1(c.p1), p2(c.p2);
-    const B one(1.0), two(2.0), depth(min_depth);
+    const LensSimd<B> lens(c);
+    const B one(1.0), depth(min_depth);
     alignas(64) double front[W];
     int k = 0;
     for (; k + W <= n; k += W) {
@@ -32,16 +33,10 @@ struct ProjectAlongAxisSimd {
       const B px = r0 * x + r1 * y + r2 * z + t0;
       const B py = r3 * x + r4 * y + r5 * z + t1;
       const B pz = r6 * x + r7 * y + r8 * z + t2;
-      const B inv_z = one / pz;
-      const B xn = px * inv_z, yn = py * inv_z;
-      const B rr2 = xn * xn + yn * yn;
-      const B rr4 = rr2 * rr2;
-      const B rr6 = rr4 * rr2;
-      const B radial = one + k1 * rr2 + k2 * rr4 + k3 * rr6;
-      const B xd = xn * radial + two * p1 * xn * yn + p2 * (rr2 + two * xn * xn);
-      const B yd = yn * radial + p1 * (rr2 + two * yn * yn) + two * p2 * xn * yn;
-      (fx * xd + cx).store_unaligned(u + k);
-      (fy * yd + cy).store_unaligned(v + k);
+      B uk, vk;
+      lens.to_pixel(px, py, pz, uk, vk);
+      uk.store_unaligned(u + k);
+      vk.store_unaligned(v + k);
       xsimd::sqrt(px * px + py * py + pz * pz).store_unaligned(range + k);
       xsimd::select(pz > depth, one, B(0.0)).store_aligned(front);
       for (int j = 0; j < W; ++j) in_front[k + j] = front[j] != 0.0;
