@@ -12,6 +12,7 @@
 #include "engine/skip_field.hpp"
 #include "io/capture_io.hpp"
 #include "kernels/carve_skip.hpp"
+#include "tests/kernels/random_scene.hpp"
 
 using namespace beamgrasp;
 using namespace beamgrasp::kernels;
@@ -25,15 +26,7 @@ struct Scene {
   explicit Scene(unsigned seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1, 1);
-    CameraModel cam = default_camera(true);
-    cam.dist = {0.2 * u(rng), 0.1 * u(rng), 0.002 * u(rng), 0.002 * u(rng), 0.05 * u(rng)};
-    mask.assign(640 * 480, 0);
-    for (int b = 0; b < 6; ++b) {
-      const double cx = 320 + 300 * u(rng), cy = 240 + 200 * u(rng), r = 5 + 80 * std::abs(u(rng));
-      for (int y = 0; y < 480; ++y)
-        for (int x = 0; x < 640; ++x)
-          if ((x - cx) * (x - cx) + (y - cy) * (y - cy) < r * r) mask[y * 640 + x] = 255;
-    }
+    const CameraModel cam = test::random_camera_and_discs(rng, {300, 200, 5, 80}, mask);
     // Salt: single pixels, the hardest case for a skip.
     for (int k = 0; k < 200; ++k) mask[std::uniform_int_distribution<int>(0, 640 * 480 - 1)(rng)] ^= 255;
     const Eigen::Vector3d eye(150 * u(rng), 150 * u(rng), 20 + 200 * std::abs(u(rng)));

@@ -12,8 +12,9 @@
 #include "engine/beam_volume.hpp"
 #include "kernels/carve.hpp"
 #include "kernels/dispatch.hpp"
-#include "tests/kernels/variants.hpp"
 #include "kernels/facet_group.hpp"
+#include "tests/kernels/random_scene.hpp"
+#include "tests/kernels/variants.hpp"
 
 using namespace beamgrasp;
 using namespace beamgrasp::kernels;
@@ -27,15 +28,7 @@ struct RandomScene {
   explicit RandomScene(unsigned seed) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1, 1);
-    CameraModel cam = default_camera(true);
-    cam.dist = {0.2 * u(rng), 0.1 * u(rng), 0.002 * u(rng), 0.002 * u(rng), 0.05 * u(rng)};
-    mask.assign(640 * 480, 0);
-    for (int b = 0; b < 6; ++b) {  // a few random discs
-      const double cx = 320 + 150 * u(rng), cy = 240 + 100 * u(rng), r = 20 + 60 * std::abs(u(rng));
-      for (int y = 0; y < 480; ++y)
-        for (int x = 0; x < 640; ++x)
-          if ((x - cx) * (x - cx) + (y - cy) * (y - cy) < r * r) mask[y * 640 + x] = 255;
-    }
+    const CameraModel cam = test::random_camera_and_discs(rng, {150, 100, 20, 60}, mask);
     const Eigen::Vector3d eye(150 * u(rng), 150 * u(rng), 150 + 150 * std::abs(u(rng)));
     view = silhouette_view(cam, look_at(eye, Eigen::Vector3d(0, 0, 10)), cv::Mat(480, 640, CV_8U, mask.data()),
                            seed % 2 ? OutsideImage::Keep : OutsideImage::Carve);
