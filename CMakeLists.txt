@@ -33,6 +33,10 @@ find_package(assimp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
+# MuJoCo (Debian libmujoco-dev 2.2.2), the physics judge of simulated picks. Found by hand: the
+# package's CMake config names qhull's headers, which nothing of ours includes.
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 
 add_subdirectory(kernels)
 add_subdirectory(engine)

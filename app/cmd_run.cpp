@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +22,7 @@
 #include "robot/serial/serial_robot.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/rig.hpp"
+#include "robot/sim/sim_run.hpp"
 #include "robot/sim/workcell.hpp"
 #include "robot/video_camera.hpp"
 
@@ -37,6 +39,7 @@ struct RunOptions {
   double beam_size = 2.0;
   sim::SimErrors errors;
   int baud = 115200;
+  bool no_physics = false;
 };
 
 // Sends the laser command to the controller and tells the simulated camera (serial runs with a
@@ -53,24 +56,6 @@ class TeeLaser : public robot::Laser {
   robot::Laser &a_, &b_;
 };
 
-struct Devices {
-  std::unique_ptr<sim::SimWorkcell> cell;              // sim
-  std::unique_ptr<robot::MotionPlanner> planner;       // serial
-  std::unique_ptr<robot::RaplDriver> driver;
-  std::unique_ptr<robot::SerialRobot> serial;
-  std::unique_ptr<robot::SerialLaser> serial_laser;
-  std::unique_ptr<sim::SimLaser> sim_laser;
-  std::unique_ptr<TeeLaser> tee;
-  std::unique_ptr<sim::SimWorld> world;
-  std::unique_ptr<robot::Camera> camera;
-  robot::Robot* robot = nullptr;
-  robot::Laser* laser = nullptr;
-  robot::Camera* cam = nullptr;
-  const robot::MotionPlanner* plan = nullptr;
-  std::function<cv::Mat()> true_mask;
-  std::function<bool()> truth_hold;                    // sim: the last close held on the true object
-};
-
 json errors_json(const sim::SimErrors& e) {
   return {{"robot_pose_mm", e.pose_mm}, {"robot_pose_deg", e.pose_deg}, {"hand_eye_mm", e.hand_eye_mm},
           {"hand_eye_deg", e.hand_eye_deg}, {"laser_timing_ms", e.laser_timing_ms}, {"seed", e.seed}};
@@ -79,6 +64,202 @@ json errors_json(const sim::SimErrors& e) {
 json calibration_json(const robot::Calibration& c, const std::string& source) {
   return {{"source", source}, {"reprojection_px", c.reprojection_px}, {"laser_plane_rms_mm", c.laser_plane_rms_mm},
           {"images", c.images}};
+}
+
+// What a run leaves for its report, from either path (simulated workcell or serial line).
+struct RunRecord {
+  robot::Calibration cal, used;      // as calibrated or loaded; as used (with the hand-eye error)
+  std::string cal_source;
+  Pose world_from_object = Pose::Identity();
+  robot::CycleResult result;
+  std::string error;                 // what stopped the cycle
+  int status = kOk;
+  double motion_s = 0;
+  std::optional<bool> truth_geometric, truth_physics;  // simulation: the truth about a reported hold
+  std::string physics_detail, failure_stage, failure_reason;
+  std::optional<ModelAccuracy> accuracy;
+  bool simulated_camera = true;      // the capture has truth/ (a rendered camera)
+};
+
+// The cycle over a serial line: the controller (or its emulator) drives the arm; the camera is
+// rendered at the pose the controller reports, or a real one.
+void run_serial(const RunOptions& opt, const sim::SimObject& object, const Pose& world_from_object,
+                const Gripper& gripper, const robot::Calibration& cal, robot::CycleLog& log, RunRecord& rec) {
+  using Clock = std::chrono::steady_clock;
+  const robot::ArmKinematics& arm = sim::default_arm();
+  sim::WorkcellSettings ws;
+  ws.gripper = gripper;
+  ws.render.seed = opt.seed;
+  rec.cal = cal;
+  rec.cal_source = opt.calibration;
+  rec.used = cal;
+  const sim::RigAsBuilt built = sim::rig_as_built(arm, true, ws.build_seed);
+  robot::MotionPlanner planner(arm, cal.robot_from_world,
+                               robot::default_flange_body(cal.flange_from_camera, built.flange_from_laser,
+                                                          cal.flange_from_tool, ws.gripper.max_opening, ws.limits),
+                               ws.limits);
+  robot::RaplDriver driver(robot::open_serial(opt.robot.substr(7), opt.baud), robot::RaplDriver::Options{});
+  robot::SerialRobot robot(driver, planner, ws.gripper.max_opening);
+  robot::SerialLaser serial_laser(driver);
+  std::unique_ptr<sim::SimWorld> world;
+  sim::SimLaser sim_laser;
+  std::unique_ptr<TeeLaser> tee;
+  std::unique_ptr<robot::Camera> camera;
+  robot::Laser* laser = &serial_laser;
+  std::function<cv::Mat()> true_mask;
+  if (opt.camera == "sim") {
+    world = std::make_unique<sim::SimWorld>(built, object.mesh, world_from_object);
+    tee = std::make_unique<TeeLaser>(serial_laser, sim_laser);
+    laser = tee.get();
+    const auto t0 = Clock::now();
+    sim::CameraMount mount{[&robot](double t) { return robot.flange_at(t); },
+                           [t0] { return std::chrono::duration<double>(Clock::now() - t0).count(); }, [](double) {}};
+    auto sc = std::make_unique<sim::SimCamera>(*world, mount, sim_laser, ws.render);
+    true_mask = [p = sc.get()] { return p->last_true_mask(); };
+    camera = std::move(sc);
+  } else {
+    camera = std::make_unique<robot::VideoCamera>(opt.camera);
+    rec.simulated_camera = false;
+  }
+  robot::Rig rig{robot, *camera, *laser, planner, cal};
+  robot::CycleSettings cs;
+  cs.gripper = gripper;
+  cs.model.beam_size = opt.beam_size;
+  cs.pick.width_tolerance_mm = std::max(cs.pick.width_tolerance_mm, 1.5 * opt.beam_size);
+  // A rendered camera behind a real-time controller grabs a frame per render: sweep slower so the
+  // frames stay about 1 mm apart.
+  if (opt.camera == "sim") cs.acquire.sweep_speed_mm_s = 10.0;
+  try {
+    robot::run_cycle(rig, cs, log, rec.result, true_mask);
+    rec.status = rec.result.pick.held ? kOk : kPipeline;
+    if (!rec.result.pick.held) {
+      rec.failure_stage = rec.result.plan.grasps.empty() ? "plan" : "pick";
+      rec.failure_reason = rec.result.pick.reason;
+    }
+  } catch (const robot::RobotError& e) {
+    rec.error = e.what();
+    rec.status = kRobot;
+    rec.failure_stage = "robot";
+  } catch (const PipelineError& e) {
+    rec.error = e.what();
+    rec.status = kPipeline;
+    rec.failure_stage = "model";
+  }
+  if (!rec.error.empty()) {
+    rec.failure_reason = rec.error;
+    log.event("stopped: " + rec.error);
+    try {
+      robot.stop();
+    } catch (const std::exception& e) {
+      log.event(std::string("the stop command failed too: ") + e.what());
+    }
+  }
+  rec.motion_s = robot.motion_seconds();
+  if (rec.result.model)
+    rec.accuracy = evaluate_model(rec.result.model->beams, rec.result.model->combined, rec.result.model->mesh,
+                                  transformed(object.mesh, world_from_object));
+}
+
+// One wording for the outcome: what the cycle itself knows (held or not), and apart from it what
+// the truth says in simulation.
+std::string truth_line(const RunRecord& r) {
+  if (!r.truth_geometric && !r.truth_physics) return "";
+  const bool truth = r.truth_physics ? *r.truth_physics : *r.truth_geometric;
+  std::string s = truth ? "the true object is held" : "the true object is NOT held";
+  if (r.truth_physics) s += " (physics: " + r.physics_detail + ")";
+  if (r.truth_geometric) s += std::string("; pad rays: ") + (*r.truth_geometric ? "both jaws on the object, force closure" : "fail");
+  return s;
+}
+
+void write_run_outputs(const RunOptions& opt, const sim::SimObject& object, RunRecord& rec, const robot::CycleLog& log) {
+  const fs::path out = opt.out;
+  const double motion_s = rec.motion_s;
+  double compute_ms = 0;
+  json stages = json::array();
+  for (const auto& st : log.stages) {
+    stages.push_back({{"name", st.name}, {"wall_ms", st.wall_ms}, {"motion_s", st.motion_s}});
+    compute_ms += st.wall_ms;
+  }
+  json run;
+  run["format"] = "run/1";
+  run["robot"] = opt.robot;
+  run["object"] = opt.object;
+  run["pose"] = opt.pose;
+  run["seed"] = opt.seed;
+  run["errors"] = errors_json(opt.errors);
+  run["calibration"] = calibration_json(rec.cal, rec.cal_source);
+  run["stages"] = stages;
+  run["motion_s"] = motion_s;
+  run["wall_ms"] = compute_ms;
+  run["events"] = log.events;
+  const bool held = rec.result.pick.held;
+  run["status"] = !rec.error.empty() ? "stopped" : held ? "held" : "not held";
+  if (!rec.error.empty()) run["error"] = rec.error;
+  if (!rec.failure_stage.empty()) run["failure"] = {{"stage", rec.failure_stage}, {"reason", rec.failure_reason}};
+  json pick = {{"held", held}, {"rank", rec.result.pick.rank}, {"reason", rec.result.pick.reason}};
+  json attempts = json::array();
+  for (const auto& a : rec.result.pick.attempts)
+    attempts.push_back({{"rank", a.rank}, {"jaws_flipped", a.flipped}, {"outcome", a.outcome},
+                        {"planned_width", a.planned_width}, {"measured_width", a.measured_width}});
+  pick["attempts"] = attempts;
+  if (rec.truth_geometric || rec.truth_physics) {
+    json truth;
+    if (rec.truth_geometric) truth["pad_rays"] = *rec.truth_geometric;
+    if (rec.truth_physics) {
+      truth["physics"] = *rec.truth_physics;
+      truth["physics_detail"] = rec.physics_detail;
+    }
+    pick["truth"] = truth;
+    pick["held_on_truth"] = rec.truth_physics ? *rec.truth_physics : *rec.truth_geometric;
+  }
+  run["pick"] = pick;
+  if (rec.accuracy)
+    run["model"] = {{"triangles", rec.result.model->mesh.triangles.size()}, {"combined_iou", rec.accuracy->iou},
+                    {"missed_fraction", rec.accuracy->missed_fraction}, {"top_rms_mm", rec.accuracy->top_rms}};
+  if (out.empty()) return;
+  Capture& c = rec.result.acquisition.capture;
+  if (!c.views.empty()) {
+    if (rec.simulated_camera) {
+      c.truth = Truth{"truth/object.ply", rec.world_from_object};
+      sim::SimCapture sc{c, object.mesh, rec.result.acquisition.true_masks};
+      sim::write_sim_capture(sc, out / "capture");
+    } else {
+      io::write_capture(c, out / "capture");
+    }
+  }
+  if (rec.result.model) {
+    io::GraspFileInputs gi;
+    gi.plan = &rec.result.plan;
+    gi.gripper = opt.gripper.empty() ? Gripper{} : io::read_gripper(opt.gripper);
+    gi.settings = robot::CycleSettings{}.plan;
+    gi.robot_from_world = rec.used.robot_from_world;
+    const auto& ms = rec.result.model->ms;
+    gi.timings_ms = {{"silhouettes", ms.silhouettes}, {"carve", ms.carve}, {"laser", ms.laser}, {"combine", ms.combine + ms.mesh}};
+    io::write_grasp_file(out / "grasp.json", gi);
+    io::write_ply(out / "model.ply", rec.result.model->mesh);
+  }
+  io::write_text_atomically((out / "run.json").string(), run.dump(2) + "\n");
+}
+
+void print_summary(const RunRecord& rec, const robot::CycleLog& log) {
+  double compute_ms = 0;
+  std::printf("stages:\n");
+  for (const auto& st : log.stages) {
+    std::printf("  %-20s host %9.1f ms   robot %6.1f s\n", st.name.c_str(), st.wall_ms, st.motion_s);
+    compute_ms += st.wall_ms;
+  }
+  std::printf("cycle: robot %.1f s (paper: ~48 s for a whole experiment), host %.0f ms\n", rec.motion_s, compute_ms);
+  const std::string truth = truth_line(rec);
+  if (!rec.error.empty()) {
+    std::printf("pick: not made (stopped)\n");
+    std::fprintf(stderr, "error: %s\n", rec.error.c_str());
+  } else if (rec.result.pick.held) {
+    std::printf("pick: held\n");
+  } else {
+    std::printf("pick: not held\n");
+    std::fprintf(stderr, "pick failed: %s\n", rec.result.pick.reason.c_str());
+  }
+  if (!truth.empty()) std::printf("truth: %s\n", truth.c_str());
 }
 
 }  // namespace
@@ -106,6 +287,8 @@ std::function<int()> add_run_command(CLI::App& app) {
   sub->add_option("--hand-eye-error-mm", opt->errors.hand_eye_mm, "sim: error added to the calibrated camera-to-wrist, mm")
       ->check(CLI::Range(0.0, 20.0));
   sub->add_option("--hand-eye-error-deg", opt->errors.hand_eye_deg, "sim: the same, degrees")->check(CLI::Range(0.0, 10.0));
+  sub->add_flag("--no-physics", opt->no_physics, "sim: judge the hold by rays from the pads only, not by the physics "
+                                                 "simulation (MuJoCo: close with 30 N, lift 100 mm, hold 1 s, shake)");
   sub->add_option("--laser-timing-ms", opt->errors.laser_timing_ms, "sim: laser frames exposed this late after their stamp")
       ->check(CLI::Range(-200.0, 200.0));
   return [opt]() {
@@ -115,187 +298,54 @@ std::function<int()> add_run_command(CLI::App& app) {
     robot::CycleLog log;
     log.progress = [&](const std::string& line) { std::printf("[%6.1f s] %s\n", elapsed(), line.c_str()); std::fflush(stdout); };
 
-    const TriangleMesh mesh = sim::named_object(opt->object);
+    const sim::SimObject object = sim::sim_object(opt->object);
     const sim::PoseKind kind = sim::pose_kind(opt->pose);
-    const Pose world_from_object = sim::object_pose(mesh, kind, opt->seed);
     opt->errors.seed = opt->seed;
     const bool serial = opt->robot.rfind("serial:", 0) == 0;
     if (!serial && opt->robot != "sim") throw CLI::ValidationError("--robot", "expected sim or serial:DEVICE, got '" + opt->robot + "'");
     if (serial && opt->calibration.empty())
       throw CLI::ValidationError("--calibration", "a serial run needs a calibration file (beamgrasp calibrate writes one)");
     const fs::path out = opt->out;
+    Gripper gripper;
+    if (!opt->gripper.empty()) gripper = io::read_gripper(opt->gripper);
+    std::optional<robot::Calibration> loaded;
+    if (!opt->calibration.empty()) loaded = robot::read_calibration(opt->calibration);
     if (!out.empty()) fs::create_directories(out);
 
-    const robot::ArmKinematics arm(robot::default_arm_urdf(), "base", "flange");
-    sim::WorkcellSettings ws;
-    if (!opt->gripper.empty()) ws.gripper = io::read_gripper(opt->gripper);
-    ws.errors = opt->errors;
-    ws.render.seed = opt->seed;
-
-    // Calibration: loaded, or found on the simulated rig with the board on the table.
-    robot::Calibration cal;
-    std::string cal_source = opt->calibration;
-    if (!opt->calibration.empty()) {
-      cal = robot::read_calibration(opt->calibration);
-    } else {
-      log.event("calibrating: the checkerboard on the table");
-      sim::WorkcellSettings bs = ws;
-      bs.errors = {};  // the board poses are taken at rest, with the arm's repeatability
-      bs.render.supersample = 3;
-      bs.render.noise_sigma = 1.0;
-      sim::SimWorkcell board(arm, {}, Pose::Identity(), bs, sim::Checkerboard{});
-      robot::Rig rig = board.rig(board.nominal_calibration());
-      cal = robot::calibrate(rig, robot::BoardSpec{}, robot::CalibrationPlan{}, board.as_built.flange_from_laser, log)
-                .calibration;
-      cal_source = "calibrated";
-      if (!out.empty()) robot::write_calibration(out / "calibration.json", cal);
-    }
-    robot::Calibration used = cal;
-    if (opt->errors.hand_eye_mm > 0 || opt->errors.hand_eye_deg > 0) {
-      std::mt19937 rng(opt->seed * 31u + 7u);
-      used.flange_from_camera = used.flange_from_camera * sim::random_pose_error(rng, opt->errors.hand_eye_mm, opt->errors.hand_eye_deg);
-    }
-
-    Devices d;
+    RunRecord rec;
     if (!serial) {
-      d.cell = std::make_unique<sim::SimWorkcell>(arm, mesh, world_from_object, ws);
-      d.robot = &d.cell->robot;
-      d.laser = &d.cell->laser;
-      d.cam = &d.cell->camera;
-      d.plan = &d.cell->planner;
-      d.true_mask = [&d] { return d.cell->camera.last_true_mask(); };
-      d.truth_hold = [&d] { return d.cell->robot.last_hold().pass(); };
+      sim::SimRunSpec spec;
+      spec.object = object;
+      spec.pose = kind;
+      spec.seed = opt->seed;
+      spec.errors = opt->errors;
+      spec.calibration = loaded;
+      spec.gripper = gripper;
+      spec.beam_size = opt->beam_size;
+      spec.physics = !opt->no_physics;
+      sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
+      rec.cal = o.calibration;
+      rec.cal_source = loaded ? opt->calibration : "calibrated";
+      if (o.calibrated && !out.empty()) robot::write_calibration(out / "calibration.json", o.calibration);
+      rec.world_from_object = o.world_from_object;
+      rec.motion_s = o.motion_s;
+      rec.result = std::move(o.result);
+      rec.error = o.error;
+      rec.status = o.exit_status;
+      rec.truth_geometric = o.truth_geometric;
+      rec.truth_physics = o.truth_physics;
+      rec.physics_detail = o.physics_detail;
+      rec.failure_stage = o.failure_stage;
+      rec.failure_reason = o.failure_reason;
+      rec.accuracy = o.accuracy;
+      rec.used = rec.cal;
     } else {
-      const sim::RigAsBuilt built = sim::rig_as_built(arm, true, ws.build_seed);
-      d.planner = std::make_unique<robot::MotionPlanner>(
-          arm, used.robot_from_world,
-          robot::default_flange_body(used.flange_from_camera, built.flange_from_laser, used.flange_from_tool,
-                                     ws.gripper.max_opening, ws.limits),
-          ws.limits);
-      d.plan = d.planner.get();
-      d.driver = std::make_unique<robot::RaplDriver>(robot::open_serial(opt->robot.substr(7), opt->baud),
-                                                     robot::RaplDriver::Options{});
-      d.serial = std::make_unique<robot::SerialRobot>(*d.driver, *d.planner, ws.gripper.max_opening);
-      d.serial_laser = std::make_unique<robot::SerialLaser>(*d.driver);
-      d.robot = d.serial.get();
-      if (opt->camera == "sim") {
-        d.world = std::make_unique<sim::SimWorld>(built, mesh, world_from_object);
-        d.sim_laser = std::make_unique<sim::SimLaser>();
-        d.tee = std::make_unique<TeeLaser>(*d.serial_laser, *d.sim_laser);
-        d.laser = d.tee.get();
-        auto* robot = d.serial.get();
-        const auto t0 = Clock::now();
-        sim::CameraMount mount{[robot](double t) { return robot->flange_at(t); },
-                               [t0] { return std::chrono::duration<double>(Clock::now() - t0).count(); },
-                               [](double) {}};
-        d.camera = std::make_unique<sim::SimCamera>(*d.world, mount, *d.sim_laser, ws.render);
-        auto* sc = static_cast<sim::SimCamera*>(d.camera.get());
-        d.true_mask = [sc] { return sc->last_true_mask(); };
-      } else {
-        d.laser = d.serial_laser.get();
-        d.camera = std::make_unique<robot::VideoCamera>(opt->camera);
-      }
-      d.cam = d.camera.get();
+      rec.world_from_object = sim::object_pose(object.mesh, kind, opt->seed);
+      run_serial(*opt, object, rec.world_from_object, gripper, *loaded, log, rec);
     }
-    robot::Rig rig{*d.robot, *d.cam, *d.laser, *d.plan, used};
-    robot::CycleSettings cs;
-    cs.gripper = ws.gripper;
-    cs.model.beam_size = opt->beam_size;
-    // A rendered camera behind a real-time controller grabs a frame per render: sweep slower so the
-    // frames stay about 1 mm apart.
-    if (serial && opt->camera == "sim") cs.acquire.sweep_speed_mm_s = 10.0;
-    robot::CycleResult result;
-    std::string error;
-    int status = kOk;
-    try {
-      robot::run_cycle(rig, cs, log, result, d.true_mask);
-      status = result.pick.held ? kOk : kPipeline;
-    } catch (const robot::RobotError& e) {
-      error = e.what();
-      status = kRobot;
-    } catch (const PipelineError& e) {
-      error = e.what();
-      status = kPipeline;
-    }
-    if (!error.empty()) {
-      log.event("stopped: " + error);
-      try {
-        d.robot->stop();
-      } catch (const std::exception& e) {
-        log.event(std::string("the stop command failed too: ") + e.what());
-      }
-    }
-
-    // Report.
-    const double motion_s = d.robot->motion_seconds();
-    double compute_ms = 0;
-    json stages = json::array();
-    for (const auto& st : log.stages) {
-      stages.push_back({{"name", st.name}, {"wall_ms", st.wall_ms}, {"motion_s", st.motion_s}});
-      compute_ms += st.wall_ms;
-    }
-    json run;
-    run["format"] = "run/1";
-    run["robot"] = opt->robot;
-    run["object"] = opt->object;
-    run["pose"] = opt->pose;
-    run["seed"] = opt->seed;
-    run["errors"] = errors_json(opt->errors);
-    run["calibration"] = calibration_json(cal, cal_source);
-    run["stages"] = stages;
-    run["motion_s"] = motion_s;
-    run["wall_ms"] = compute_ms;
-    run["events"] = log.events;
-    run["status"] = status == kOk ? "held" : !error.empty() ? "stopped" : "not held";
-    if (!error.empty()) run["error"] = error;
-    json pick = {{"held", result.pick.held}, {"rank", result.pick.rank}, {"reason", result.pick.reason}};
-    json attempts = json::array();
-    for (const auto& a : result.pick.attempts)
-      attempts.push_back({{"rank", a.rank}, {"jaws_flipped", a.flipped}, {"outcome", a.outcome},
-                          {"planned_width", a.planned_width}, {"measured_width", a.measured_width}});
-    pick["attempts"] = attempts;
-    if (d.truth_hold && !result.pick.attempts.empty()) pick["held_on_truth"] = d.truth_hold();
-    run["pick"] = pick;
-    const TriangleMesh truth_in_world = transformed(mesh, world_from_object);
-    if (result.model) {
-      const ModelAccuracy acc = evaluate_model(result.model->beams, result.model->combined, result.model->mesh, truth_in_world);
-      run["model"] = {{"triangles", result.model->mesh.triangles.size()}, {"combined_iou", acc.iou},
-                      {"missed_fraction", acc.missed_fraction}, {"top_rms_mm", acc.top_rms}};
-    }
-    if (!out.empty()) {
-      Capture& c = result.acquisition.capture;
-      if (!c.views.empty()) {
-        if (!serial || opt->camera == "sim") {
-          c.truth = Truth{"truth/object.ply", world_from_object};
-          sim::SimCapture sc{c, mesh, result.acquisition.true_masks};
-          sim::write_sim_capture(sc, out / "capture");
-        } else {
-          io::write_capture(c, out / "capture");
-        }
-      }
-      if (result.model) {
-        io::GraspFileInputs gi;
-        gi.plan = &result.plan;
-        gi.gripper = cs.gripper;
-        gi.settings = cs.plan;
-        gi.robot_from_world = used.robot_from_world;
-        gi.timings_ms = {{"silhouettes", result.model->ms.silhouettes}, {"carve", result.model->ms.carve},
-                         {"laser", result.model->ms.laser}, {"combine", result.model->ms.combine + result.model->ms.mesh}};
-        io::write_grasp_file(out / "grasp.json", gi);
-        io::write_ply(out / "model.ply", result.model->mesh);
-      }
-      io::write_text_atomically((out / "run.json").string(), run.dump(2) + "\n");
-    }
-    std::printf("stages:\n");
-    for (const auto& st : log.stages) std::printf("  %-20s host %9.1f ms   robot %6.1f s\n", st.name.c_str(), st.wall_ms, st.motion_s);
-    std::printf("cycle: robot %.1f s (paper: ~48 s for a whole experiment), host %.0f ms; pick %s%s\n", motion_s,
-                compute_ms, result.pick.held ? "HELD" : "NOT HELD",
-                pick.contains("held_on_truth") ? (pick["held_on_truth"].get<bool>() ? " (held on the true object)"
-                                                                                  : " (the true object is NOT held)")
-                                               : "");
-    if (!error.empty()) std::fprintf(stderr, "error: %s\n", error.c_str());
-    else if (!result.pick.held) std::fprintf(stderr, "pick failed: %s\n", result.pick.reason.c_str());
-    return status;
+    write_run_outputs(*opt, object, rec, log);
+    print_summary(rec, log);
+    return rec.status;
   };
 }
 

@@ -18,10 +18,14 @@ add_library(beamgrasp_robot
   cycle/pick.cpp
   cycle/calibrate.cpp
   cycle/run_cycle.cpp
+  sim/object_set.cpp
+  sim/physics_hold.cpp
+  sim/sim_run.cpp
   video_camera.cpp
 )
 target_include_directories(beamgrasp_robot PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(beamgrasp_robot PUBLIC beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE TBB::tbb util)
+target_link_libraries(beamgrasp_robot PUBLIC beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE TBB::tbb util ${MUJOCO_LIBRARY})
+target_include_directories(beamgrasp_robot SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 target_include_directories(beamgrasp_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(beamgrasp_robot PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
 target_compile_definitions(beamgrasp_robot PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

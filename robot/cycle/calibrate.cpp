@@ -217,41 +217,78 @@ JointModel refine_jointly(const JointModel& start, const std::vector<Pose>& base
   return model_of(x);
 }
 
+// Reprojection RMS of each image under a joint model (camera poses tied to the arm's).
+std::vector<double> per_image_rms(const JointModel& m, const std::vector<Pose>& base_from_flange,
+                                  const std::vector<std::vector<cv::Point3f>>& object_points,
+                                  const std::vector<std::vector<cv::Point2f>>& image_points) {
+  std::vector<double> out;
+  for (size_t i = 0; i < image_points.size(); ++i) {
+    const Pose camera_from_board = rigid_inverse(base_from_flange[i] * m.flange_from_camera) * m.robot_from_board;
+    double ss = 0;
+    for (size_t j = 0; j < image_points[i].size(); ++j) {
+      const cv::Point3f& o = object_points[i][j];
+      const auto uv = project(m.camera, camera_from_board, Eigen::Vector3d(o.x, o.y, o.z));
+      ss += uv ? std::pow(uv->x() - image_points[i][j].x, 2) + std::pow(uv->y() - image_points[i][j].y, 2) : 1e6;
+    }
+    out.push_back(std::sqrt(ss / double(std::max<size_t>(1, image_points[i].size()))));
+  }
+  return out;
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
 }  // namespace
 
-CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const CalibrationPlan& plan,
-                             const Pose& flange_from_laser, CycleLog& log) {
-  CalibrationOutcome out;
-  const auto t0 = std::chrono::steady_clock::now();
-  const double m0 = rig.robot.motion_seconds();
-  const Eigen::Vector3d centre(board.first_corner.x() + (board.cols - 1) * board.square / 2,
-                               board.first_corner.y() - (board.rows - 1) * board.square / 2, 0.0);
+namespace {
+
+// What one pass over the calibration poses collected: per board image, its corners, the arm's
+// reported flange pose, and the frame with the laser on.
+struct BoardViews {
   std::vector<std::vector<cv::Point3f>> object_points;
   std::vector<std::vector<cv::Point2f>> image_points;
   std::vector<Pose> base_from_flange;
   std::vector<cv::Mat> laser_frames;
+  int tried = 0;
+  void drop(size_t i) {
+    object_points.erase(object_points.begin() + long(i));
+    image_points.erase(image_points.begin() + long(i));
+    base_from_flange.erase(base_from_flange.begin() + long(i));
+    laser_frames.erase(laser_frames.begin() + long(i));
+  }
+  size_t size() const { return image_points.size(); }
+};
+
+// Stage 1: the board views. Poses spread over the reachable half-circle (the arm cannot look from
+// behind its own base), over a band of elevations and ranges, rolled either way: Tsai's method
+// needs rotations about several axes. `attempt` > 0 shifts the whole pattern (other azimuths,
+// aims and rolls), for a retry that does not repeat the same images.
+BoardViews collect_board_views(Rig& rig, const BoardSpec& board, const CalibrationPlan& plan, int attempt,
+                               CycleLog& log) {
+  BoardViews v;
+  const Eigen::Vector3d centre(board.first_corner.x() + (board.cols - 1) * board.square / 2,
+                               board.first_corner.y() - (board.rows - 1) * board.square / 2, 0.0);
   std::vector<cv::Point3f> board_pts;
   for (int j = 0; j < board.rows; ++j)
     for (int i = 0; i < board.cols; ++i) board_pts.emplace_back(float(i * board.square), float(j * board.square), 0.f);
-  cv::Size image_size(rig.calibration.camera.width, rig.calibration.camera.height);
-
-  // Poses spread over the reachable half-circle (the arm cannot look from behind its own base),
-  // over a band of elevations and ranges, rolled either way: Tsai's method needs rotations about
-  // several axes.
+  const double shift = attempt == 0 ? 0.0 : (attempt % 2 ? 0.5 : -0.5) * (1.0 + attempt / 2);  // of one pose step
   for (int k = 0; k < plan.poses; ++k) {
-    const double f = plan.poses > 1 ? double(k) / (plan.poses - 1) : 0.5;
+    const double f = plan.poses > 1 ? std::clamp((double(k) + shift) / (plan.poses - 1), 0.0, 1.0) : 0.5;
     const double az = (-100.0 + 200.0 * f) * kDeg;
-    const double el = (plan.elevation_min_deg + (90.0 - plan.elevation_min_deg) * ((k * 7) % 5) / 4.0) * kDeg;
-    const double range = plan.range_min + (plan.range_max - plan.range_min) * ((k * 3) % 4) / 3.0;
-    const double roll = plan.roll_deg * ((k % 3) - 1.0);
+    const double el = (plan.elevation_min_deg + (90.0 - plan.elevation_min_deg) * ((k * 7 + attempt) % 5) / 4.0) * kDeg;
+    const double range = plan.range_min + (plan.range_max - plan.range_min) * ((k * 3 + attempt) % 4) / 3.0;
+    const double roll = plan.roll_deg * (((k + attempt) % 3) - 1.0);
     // Aim off the board's centre too, so the board sweeps the whole image (the principal point and
     // the distortion are only pinned down by corners near the image's edges).
-    const Eigen::Vector3d aim = centre + Eigen::Vector3d(15.0 * ((k % 3) - 1.0), 10.0 * (((k / 3) % 3) - 1.0), 0.0);
+    const Eigen::Vector3d aim = centre + Eigen::Vector3d(15.0 * ((k % 3) - 1.0), 10.0 * (((k / 3 + attempt) % 3) - 1.0), 0.0);
     const Eigen::Vector3d eye = aim + range * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
                                                                 std::sin(el));
     const Pose cam0 = look_at(eye, aim);
     const std::string name = "calibration pose " + std::to_string(k);
-    ++out.poses_tried;
+    ++v.tried;
     // The planned roll, else the nearest one the wrist reaches (the board looks the same rolled).
     bool reached = false;
     std::string why;
@@ -287,43 +324,50 @@ CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const Calibration
     cv::cornerSubPix(grey, corners, cv::Size(5, 5), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-4));
     canonical_order(corners, board.cols, board.rows, grey);
-    ++out.boards_found;
-    object_points.push_back(board_pts);
-    image_points.push_back(corners);
-    auto& kept = out.corners.emplace_back();
-    for (const auto& p : corners) kept.emplace_back(p.x, p.y);
-    base_from_flange.push_back(reported);
-    laser_frames.push_back(line_frame.image);
+    v.object_points.push_back(board_pts);
+    v.image_points.push_back(corners);
+    v.base_from_flange.push_back(reported);
+    v.laser_frames.push_back(line_frame.image);
   }
-  if (out.boards_found < 6)
-    throw PipelineError("calibration: the board was found in " + std::to_string(out.boards_found) + " of " +
-                        std::to_string(out.poses_tried) + " poses; at least 6 are needed");
+  return v;
+}
 
+// Stages 2-4 on a set of board views: intrinsics (calibrateCamera), hand-eye (Tsai), then the
+// joint refinement, with the figures the gate judges.
+struct Solution {
+  Calibration calibration;
+  std::vector<Pose> camera_from_board;  // per image, tied to the arm
+  std::vector<double> image_rms;        // px, per image, under the joint model
+  double hand_eye_mm = 0, hand_eye_deg = 0;  // RMS spread of the board's pose in the base over images
+};
+
+Solution solve(const BoardViews& v, const BoardSpec& board, cv::Size image_size) {
+  Solution sol;
   // Intrinsics. k3 stays 0 (an 8.5 mm lens needs no sixth-order term) and so do the tangential
   // terms: on a good lens they are under a tenth of a pixel, and fitting them lets the principal
-  // point wander by pixels along with them (a 2.8 px drift measured here turned into 0.14 degrees of
-  // hand-eye error).
+  // point wander by pixels along with them (a 2.8 px drift measured here turned into 0.14 degrees
+  // of hand-eye error).
   cv::Mat k, dist;
   std::vector<cv::Mat> rvecs, tvecs;
-  const double rms = cv::calibrateCamera(object_points, image_points, image_size, k, dist, rvecs, tvecs,
+  const double rms = cv::calibrateCamera(v.object_points, v.image_points, image_size, k, dist, rvecs, tvecs,
                                          cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST,
                                          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
-  Calibration& cal = out.calibration;
+  Calibration& cal = sol.calibration;
   cal.camera.width = image_size.width;
   cal.camera.height = image_size.height;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) cal.camera.K(i, j) = k.at<double>(i, j);
   for (int i = 0; i < 5; ++i) cal.camera.dist[i] = dist.at<double>(i);
   cal.reprojection_px = rms;
-  cal.images = out.boards_found;
+  cal.images = int(v.size());
 
   // Hand-eye (Tsai): gripper = flange, target = board.
   std::vector<cv::Mat> r_g2b, t_g2b, r_t2c, t_t2c;
   std::vector<Pose> camera_from_board;
   for (size_t i = 0; i < rvecs.size(); ++i) {
     cv::Mat r, t;
-    cv::eigen2cv(Eigen::Matrix3d(base_from_flange[i].topLeftCorner<3, 3>()), r);
-    cv::eigen2cv(Eigen::Vector3d(base_from_flange[i].topRightCorner<3, 1>()), t);
+    cv::eigen2cv(Eigen::Matrix3d(v.base_from_flange[i].topLeftCorner<3, 3>()), r);
+    cv::eigen2cv(Eigen::Vector3d(v.base_from_flange[i].topRightCorner<3, 1>()), t);
     r_g2b.push_back(r);
     t_g2b.push_back(t);
     cv::Mat rm;
@@ -342,7 +386,7 @@ CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const Calibration
   std::vector<Pose> robot_from_world;
   const Pose board_from_world = rigid_inverse(board.world_from_board());
   for (size_t i = 0; i < camera_from_board.size(); ++i)
-    robot_from_world.push_back(base_from_flange[i] * cal.flange_from_camera * camera_from_board[i] * board_from_world);
+    robot_from_world.push_back(v.base_from_flange[i] * cal.flange_from_camera * camera_from_board[i] * board_from_world);
   cal.robot_from_world = average_pose(robot_from_world);
 
   // Tsai's closed form and calibrateCamera's per-image poses leave the principal point and the
@@ -350,24 +394,84 @@ CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const Calibration
   // together, with the camera poses tied to the arm's: twenty unknowns for all the corners.
   JointModel joint{cal.camera, cal.flange_from_camera, cal.robot_from_world * rigid_inverse(board_from_world)};
   double refined_rms = 0;
-  joint = refine_jointly(joint, base_from_flange, object_points, image_points, &refined_rms);
+  joint = refine_jointly(joint, v.base_from_flange, v.object_points, v.image_points, &refined_rms);
   cal.camera = joint.camera;
   cal.flange_from_camera = joint.flange_from_camera;
   cal.robot_from_world = joint.robot_from_board * board_from_world;
   cal.reprojection_px = refined_rms;
-  for (size_t i = 0; i < camera_from_board.size(); ++i)
-    camera_from_board[i] = rigid_inverse(base_from_flange[i] * cal.flange_from_camera) * joint.robot_from_board;
-  cal.flange_from_tool = rig.calibration.flange_from_tool;  // from the gripper's drawing
+  sol.image_rms = per_image_rms(joint, v.base_from_flange, v.object_points, v.image_points);
+  for (size_t i = 0; i < v.size(); ++i)
+    sol.camera_from_board.push_back(rigid_inverse(v.base_from_flange[i] * cal.flange_from_camera) * joint.robot_from_board);
 
-  out.camera_from_board = camera_from_board;
-  out.base_from_flange = base_from_flange;
+  // The hand-eye residual: each image's own board pose (PnP with the refined intrinsics), carried
+  // into the base through the arm and the hand-eye, against the one board pose of the joint model.
+  cv::Mat kk, dd;
+  cv::eigen2cv(cal.camera.K, kk);
+  dd = cv::Mat(1, 5, CV_64F);
+  for (int i = 0; i < 5; ++i) dd.at<double>(i) = cal.camera.dist[i];
+  double ss_mm = 0, ss_deg = 0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    cv::Mat rv, tv;
+    cv::solvePnP(v.object_points[i], v.image_points[i], kk, dd, rv, tv);
+    const Pose robot_from_board = v.base_from_flange[i] * cal.flange_from_camera * from_cv(rv, tv);
+    ss_mm += (robot_from_board.topRightCorner<3, 1>() - joint.robot_from_board.topRightCorner<3, 1>()).squaredNorm();
+    const Eigen::AngleAxisd d(Eigen::Matrix3d(robot_from_board.topLeftCorner<3, 3>().transpose() *
+                                              joint.robot_from_board.topLeftCorner<3, 3>()));
+    ss_deg += std::pow(d.angle() / kDeg, 2);
+  }
+  sol.hand_eye_mm = std::sqrt(ss_mm / double(std::max<size_t>(1, v.size())));
+  sol.hand_eye_deg = std::sqrt(ss_deg / double(std::max<size_t>(1, v.size())));
+  return sol;
+}
 
-  // The light plane: each line pixel's ray meets the board's plane (known from the same pose).
+// Solves, then drops the worst image while it is an outlier (a misdetected or misordered board,
+// whose corners no single camera model explains) and enough images remain; solves again each time.
+Solution solve_without_outliers(BoardViews& v, const BoardSpec& board, cv::Size image_size,
+                                const CalibrationPlan& plan, CycleLog& log) {
+  Solution sol = solve(v, board, image_size);
+  while (int(v.size()) > plan.min_boards) {
+    const auto worst = std::max_element(sol.image_rms.begin(), sol.image_rms.end());
+    const double limit = std::max(plan.outlier_image_px, 4.0 * median_of(sol.image_rms));
+    if (*worst <= limit) break;
+    char line[160];
+    std::snprintf(line, sizeof line, "calibration: board image %d dropped (%.2f px against a median of %.2f px)",
+                  int(worst - sol.image_rms.begin()), *worst, median_of(sol.image_rms));
+    log.event(line);
+    v.drop(size_t(worst - sol.image_rms.begin()));
+    sol = solve(v, board, image_size);
+  }
+  return sol;
+}
+
+// The gate: what is wrong with a solution, or "" when it may be used.
+std::string gate(const Solution& sol, int boards, const CalibrationPlan& plan) {
+  char b[200];
+  if (boards < plan.min_boards) {
+    std::snprintf(b, sizeof b, "the board was found in %d images; at least %d are needed", boards, plan.min_boards);
+    return b;
+  }
+  if (!(sol.calibration.reprojection_px <= plan.max_reprojection_px)) {
+    std::snprintf(b, sizeof b, "reprojection error %.3f px is over the %.2f px limit", sol.calibration.reprojection_px,
+                  plan.max_reprojection_px);
+    return b;
+  }
+  if (!(sol.hand_eye_mm <= plan.max_hand_eye_mm) || !(sol.hand_eye_deg <= plan.max_hand_eye_deg)) {
+    std::snprintf(b, sizeof b, "hand-eye residual %.2f mm %.3f deg is over the %.2f mm %.2f deg limit", sol.hand_eye_mm,
+                  sol.hand_eye_deg, plan.max_hand_eye_mm, plan.max_hand_eye_deg);
+    return b;
+  }
+  return "";
+}
+
+// Stage 5: the light plane. Each line pixel's ray meets the board's plane (known from the same
+// pose); a seeded RANSAC plane through those points, then least squares on its inliers.
+void fit_light_plane(const BoardViews& v, const Solution& sol, const CalibrationPlan& plan, const Pose& flange_from_laser,
+                     Calibration& cal, CalibrationOutcome& out) {
   std::vector<Eigen::Vector3d> pts;
-  for (size_t i = 0; i < laser_frames.size(); ++i) {
-    const Eigen::Vector3d n = camera_from_board[i].block<3, 1>(0, 2);
-    const Eigen::Vector3d o = camera_from_board[i].topRightCorner<3, 1>();
-    for (const StripePeak& p : find_stripe_peaks(laser_frames[i])) {
+  for (size_t i = 0; i < v.laser_frames.size(); ++i) {
+    const Eigen::Vector3d n = sol.camera_from_board[i].block<3, 1>(0, 2);
+    const Eigen::Vector3d o = sol.camera_from_board[i].topRightCorner<3, 1>();
+    for (const StripePeak& p : find_stripe_peaks(v.laser_frames[i])) {
       const Eigen::Vector3d ray = pixel_ray(cal.camera, p.u, p.v);
       const double denom = n.dot(ray);
       if (std::abs(denom) < 1e-6) continue;
@@ -376,8 +480,9 @@ CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const Calibration
   }
   out.laser_points = int(pts.size());
   const PlaneFit fit = robust_plane(pts, plan.plane_inlier_mm, plan.seed);
-  if (fit.inliers < 100) throw PipelineError("calibration: too few laser line points on the board (" +
-                                             std::to_string(fit.inliers) + " inliers)");
+  if (fit.inliers < 100)
+    throw CalibrationError("calibration: too few laser line points on the board (" + std::to_string(fit.inliers) +
+                           " inliers; at least 100 are needed)");
   out.laser_inliers = fit.inliers;
   cal.laser_plane_in_camera = fit.plane;
   if (cal.laser_plane_in_camera[3] > 0) cal.laser_plane_in_camera = -cal.laser_plane_in_camera;
@@ -387,13 +492,58 @@ CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const Calibration
   origin -= (cal.laser_plane_in_camera.head<3>().dot(origin) + cal.laser_plane_in_camera[3]) *
             cal.laser_plane_in_camera.head<3>();
   cal.laser_origin_in_camera = origin;
-  log.stages.push_back({"calibrate", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(),
-                        rig.robot.motion_seconds() - m0});
-  char line[200];
-  std::snprintf(line, sizeof line, "calibrated from %d board images: reprojection %.3f px, laser plane rms %.3f mm",
-                out.boards_found, cal.reprojection_px, fit.rms);
-  log.event(line);
-  return out;
+}
+
+}  // namespace
+
+CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const CalibrationPlan& plan,
+                             const Pose& flange_from_laser, CycleLog& log) {
+  CalibrationOutcome out;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double m0 = rig.robot.motion_seconds();
+  const cv::Size image_size(rig.calibration.camera.width, rig.calibration.camera.height);
+  std::string failure;
+  for (int attempt = 0; attempt <= plan.retries; ++attempt) {
+    if (attempt > 0) log.event("calibration rejected (" + failure + "); retrying with other poses");
+    BoardViews views = collect_board_views(rig, board, plan, attempt, log);
+    out.poses_tried += views.tried;
+    out.boards_found = int(views.size());
+    out.attempts = attempt + 1;
+    if (int(views.size()) < std::max(plan.min_boards, 6)) {
+      char b[160];
+      std::snprintf(b, sizeof b, "the board was found in %d of %d poses; at least %d are needed", int(views.size()),
+                    views.tried, plan.min_boards);
+      failure = b;
+      continue;
+    }
+    const Solution sol = solve_without_outliers(views, board, image_size, plan, log);
+    out.hand_eye_residual_mm = sol.hand_eye_mm;
+    out.hand_eye_residual_deg = sol.hand_eye_deg;
+    out.boards_found = int(views.size());
+    out.calibration = sol.calibration;
+    failure = gate(sol, int(views.size()), plan);
+    if (!failure.empty()) continue;
+    Calibration& cal = out.calibration;
+    cal.flange_from_tool = rig.calibration.flange_from_tool;  // from the gripper's drawing
+    out.camera_from_board = sol.camera_from_board;
+    out.base_from_flange = views.base_from_flange;
+    for (const auto& c : views.image_points) {
+      auto& kept = out.corners.emplace_back();
+      for (const auto& p : c) kept.emplace_back(p.x, p.y);
+    }
+    fit_light_plane(views, sol, plan, flange_from_laser, cal, out);
+    log.stages.push_back({"calibrate", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(),
+                          rig.robot.motion_seconds() - m0});
+    char line[240];
+    std::snprintf(line, sizeof line,
+                  "calibrated from %d board images: reprojection %.3f px, hand-eye residual %.2f mm %.3f deg, "
+                  "laser plane rms %.3f mm",
+                  out.boards_found, cal.reprojection_px, sol.hand_eye_mm, sol.hand_eye_deg, cal.laser_plane_rms_mm);
+    log.event(line);
+    return out;
+  }
+  throw CalibrationError("calibration failed after " + std::to_string(plan.retries + 1) + " attempts: " + failure +
+                         "; check the board, its lighting and the poses (nothing was written)");
 }
 
 }  // namespace beamgrasp::robot

@@ -62,13 +62,14 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
     rig.robot.open_gripper(gripper.max_opening);
     rig.robot.move(moves[0].base_from_flange, moves[0].kind, "approach");
     rig.robot.move(moves[1].base_from_flange, moves[1].kind, "grasp", moves[1].speed_mm_s);
-    const double target = std::max(0.0, g.width - s.squeeze_mm);
+    const double target = std::max(0.0, g.width - s.close_beyond_mm);
     attempt.measured_width = rig.robot.close_gripper(target);
     const double error = attempt.measured_width - g.width;
-    if (attempt.measured_width <= target + 0.05 || std::abs(error) > s.width_tolerance_mm) {
-      attempt.outcome = attempt.measured_width <= target + 0.05
-                            ? "nothing between the jaws (closed to " + mm(attempt.measured_width) + ")"
-                            : "jaws stopped at " + mm(attempt.measured_width) + ", planned " + mm(g.width);
+    const bool closed_fully = attempt.measured_width <= target + 0.05;
+    if (closed_fully || std::abs(error) > s.width_tolerance_mm) {
+      attempt.outcome = closed_fully ? "nothing between the jaws (closed to " + mm(attempt.measured_width) + ")"
+                                     : "jaws stopped at " + mm(attempt.measured_width) + ", planned " + mm(g.width) +
+                                           " +- " + mm(s.width_tolerance_mm) + ": not the planned surfaces";
       log.event("grasp " + std::to_string(rank) + ": " + attempt.outcome + "; backing off");
       rig.robot.open_gripper(gripper.max_opening);
       rig.robot.move(moves[0].base_from_flange, MotionKind::Straight, "retreat", s.lift_speed_mm_s);

@@ -1,7 +1,8 @@
 // The pick of III.B step 12, written once against the Rig interfaces: open, approach, grasp
-// (straight line), close, check the jaw width against the plan, lift (straight line). An
-// unreachable grasp, or one whose jaws stop at the wrong width (nothing between them, or not the
-// planned surfaces), falls back to the next in the ranked list.
+// (straight line), close with the force limit toward well under the planned width, judge where the
+// jaws stopped against the planned width and its uncertainty, lift (straight line). An unreachable
+// grasp, or one whose jaws stop at the wrong width (closed fully: nothing between them; or far from
+// the plan: not the planned surfaces), falls back to the next in the ranked list.
 #pragma once
 
 #include <string>
@@ -14,8 +15,13 @@
 namespace beamgrasp::robot {
 
 struct PickSettings {
-  double squeeze_mm = 2.0;          // close this far below the planned width
-  double width_tolerance_mm = 3.0;  // a stop width further than this from the plan is a failed pick
+  // The jaws close, force-limited, toward this far below the planned width, as a real gripper
+  // closes until it stalls on the part: the stop width, not the command, says what is held. It is
+  // well beyond any model error, so a model 2 mm too wide still closes on the part.
+  double close_beyond_mm = 10.0;
+  // A stop width further than this from the plan means the jaws are not on the planned surfaces.
+  // The cycle sets it from the model's stated error (beam size, calibration), never under this.
+  double width_tolerance_mm = 3.0;
   double approach_speed_mm_s = 50;  // the last straight-line move onto the object
   double lift_speed_mm_s = 50;
 };
@@ -28,7 +34,7 @@ struct PickAttempt {
 };
 
 struct PickResult {
-  bool held = false;                // the jaws closed at the planned width and stayed there at lift
+  bool held = false;                // the jaws stopped on something near the planned width and stayed there at lift
   int rank = -1;                    // the grasp that held
   Pose world_from_tool = Pose::Identity();  // as commanded, of the grasp that held
   std::vector<PickAttempt> attempts;

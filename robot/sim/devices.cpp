@@ -70,7 +70,8 @@ double SimRobot::close_gripper(double width) {
   if (!(width >= 0 && width <= gripper_.max_opening))
     throw robot::MotionError("GRIP " + std::to_string(width), "gripper at " + std::to_string(gripper_width_) + " mm",
                              "width outside the gripper's range 0.." + std::to_string(gripper_.max_opening) + " mm");
-  last_closing_ = world_.has_object() ? world_.close_jaws(actual_world_from_tool(), gripper_, gripper_width_, width)
+  last_close_pose_ = actual_world_from_tool();
+  last_closing_ = world_.has_object() ? world_.close_jaws(last_close_pose_, gripper_, gripper_width_, width)
                                       : JawClosing{width, {false, false}, 0};
   gripper_width_ = last_closing_.width;
   last_hold_ = {};

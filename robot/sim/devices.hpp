@@ -36,6 +36,8 @@ class SimRobot : public robot::Robot {
   const JawClosing& last_closing() const { return last_closing_; }
   // The last close judged on the true object at the jaws' real pose (both touch, force closure).
   const GraspTruthCheck& last_hold() const { return last_hold_; }
+  // Where the jaws really were (tool frame, world) when they last closed.
+  const Pose& last_close_world_from_tool() const { return last_close_pose_; }
   Pose actual_world_from_tool() const;
   int moves() const { return moves_; }
 
@@ -54,6 +56,7 @@ class SimRobot : public robot::Robot {
   int moves_ = 0;
   JawClosing last_closing_;
   GraspTruthCheck last_hold_;
+  Pose last_close_pose_ = Pose::Identity();
   static constexpr double kGripperSeconds = 0.5;  // pneumatic jaws, open or close
 };
 

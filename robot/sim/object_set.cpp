@@ -1,0 +1,327 @@
+#include "robot/sim/object_set.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "engine/errors.hpp"
+#include "engine/raycast.hpp"
+#include "io/mesh_io.hpp"
+#include "robot/sim/objects.hpp"
+
+namespace beamgrasp::sim {
+
+namespace {
+
+using std::numbers::pi;
+using Polygon = std::vector<Eigen::Vector2d>;  // convex, counter-clockwise seen from +z
+
+// A closed prism: the polygon at z0 and z1 (vertices, fans on both caps), placed by `where`.
+TriangleMesh prism(const Polygon& poly, double z0, double z1, const Pose& where = Pose::Identity()) {
+  TriangleMesh m;
+  const int n = int(poly.size());
+  for (const auto& p : poly) m.vertices.emplace_back(p.x(), p.y(), z0);
+  for (const auto& p : poly) m.vertices.emplace_back(p.x(), p.y(), z1);
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    m.triangles.emplace_back(i, j, n + j);
+    m.triangles.emplace_back(i, n + j, n + i);
+  }
+  for (int i = 1; i + 1 < n; ++i) {
+    m.triangles.emplace_back(0, i + 1, i);          // bottom, -z
+    m.triangles.emplace_back(n, n + i, n + i + 1);  // top, +z
+  }
+  return transformed(m, where);
+}
+
+Polygon rectangle(double sx, double sy, double cx = 0, double cy = 0) {
+  return {{cx - sx / 2, cy - sy / 2}, {cx + sx / 2, cy - sy / 2}, {cx + sx / 2, cy + sy / 2}, {cx - sx / 2, cy + sy / 2}};
+}
+
+Polygon regular(int n, double r, double phase = 0) {
+  Polygon p;
+  for (int i = 0; i < n; ++i) p.emplace_back(r * std::cos(phase + 2 * pi * i / n), r * std::sin(phase + 2 * pi * i / n));
+  return p;
+}
+
+// An object made of convex prisms: its mesh is their closed meshes together (overlapping where
+// they join, as the bracket's plates do), its parts their vertices.
+struct Builder {
+  SimObject o;
+  explicit Builder(std::string name) { o.name = std::move(name); }
+  void add(const TriangleMesh& part) {
+    append_mesh(o.mesh, part);
+    o.parts.push_back(part.vertices);
+  }
+};
+
+// Parts of a solid lofted around the z axis of `frame` with a hole (the nut, the bracket's plates,
+// the ring): every vertex lies at one of a shared set of angles, so the vertices at two
+// consecutive angles span one convex sector (the hole's chord, the outer profile, the faces).
+std::vector<ConvexPart> sectors(const TriangleMesh& mesh, const Pose& frame_from_object = Pose::Identity()) {
+  std::map<long long, std::vector<Eigen::Vector3d>> by_angle;
+  for (const auto& v : mesh.vertices) {
+    const Eigen::Vector3d q = transform_point(frame_from_object, v);
+    const long long key = std::llround(std::atan2(q.y(), q.x()) * 1e7);
+    by_angle[key].push_back(v);
+  }
+  std::vector<ConvexPart> parts;
+  for (auto it = by_angle.begin(); it != by_angle.end(); ++it) {
+    auto next = std::next(it);
+    if (next == by_angle.end()) next = by_angle.begin();
+    ConvexPart p = it->second;
+    p.insert(p.end(), next->second.begin(), next->second.end());
+    parts.push_back(std::move(p));
+  }
+  return parts;
+}
+
+SimObject ring() {
+  SimObject o{"ring", {}, {}, true};
+  const int n = 64;
+  const double ro = 22, ri = 15, h = 12;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * pi * i / n, b = 2 * pi * (i + 1) / n;
+    const Polygon sector{{ri * std::cos(a), ri * std::sin(a)}, {ro * std::cos(a), ro * std::sin(a)},
+                         {ro * std::cos(b), ro * std::sin(b)}, {ri * std::cos(b), ri * std::sin(b)}};
+    o.parts.push_back(prism(sector, 0, h).vertices);
+  }
+  // The mesh as one closed solid (no internal faces between sectors).
+  TriangleMesh& m = o.mesh;
+  auto ring_pts = [&](double r, double z) {
+    for (int i = 0; i < n; ++i) m.vertices.emplace_back(r * std::cos(2 * pi * i / n), r * std::sin(2 * pi * i / n), z);
+  };
+  ring_pts(ro, 0);
+  ring_pts(ro, h);
+  ring_pts(ri, 0);
+  ring_pts(ri, h);
+  const int OB = 0, OT = n, IB = 2 * n, IT = 3 * n;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    m.triangles.emplace_back(OB + i, OB + j, OT + j);  // outer wall
+    m.triangles.emplace_back(OB + i, OT + j, OT + i);
+    m.triangles.emplace_back(IB + i, IT + j, IB + j);  // inner wall, towards the axis
+    m.triangles.emplace_back(IB + i, IT + i, IT + j);
+    m.triangles.emplace_back(OT + i, OT + j, IT + j);  // top
+    m.triangles.emplace_back(OT + i, IT + j, IT + i);
+    m.triangles.emplace_back(OB + i, IB + j, OB + j);  // bottom
+    m.triangles.emplace_back(OB + i, IB + i, IB + j);
+  }
+  return o;
+}
+
+SimObject star() {
+  // Five points, outer radius 26 mm, inner 11 mm, 15 mm high: a pentagon core and five
+  // triangular points, each sunk 0.2 mm into the core.
+  Builder b("star");
+  const double ro = 26, ri = 11, h = 15;
+  const Polygon core = regular(5, ri, pi / 2 + pi / 5);
+  b.add(prism(core, 0, h));
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Vector2d tip(ro * std::cos(pi / 2 + 2 * pi * k / 5), ro * std::sin(pi / 2 + 2 * pi * k / 5));
+    const Eigen::Vector2d a = core[size_t((k + 4) % 5)], c = core[size_t(k)];
+    const Eigen::Vector2d in = -0.2 * tip.normalized();
+    b.add(prism({c + in, a + in, tip}, 0, h));
+  }
+  return b.o;
+}
+
+SimObject gear() {
+  // A 36 mm disc, 10 mm thick, with 12 teeth 4 mm long and 4 mm wide, each sunk 0.5 mm into it.
+  Builder b("gear");
+  const double r = 18, h = 10;
+  b.add(prism(regular(48, r), 0, h));
+  for (int k = 0; k < 12; ++k) {
+    const double a = 2 * pi * k / 12;
+    Eigen::Matrix3d rot;
+    rot = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ());
+    b.add(prism(rectangle(4.5, 4, r + 2 - 0.25, 0), 0, h, make_pose(rot, Eigen::Vector3d::Zero())));
+  }
+  return b.o;
+}
+
+SimObject t_profile() {
+  // An upright T: a 6 x 24 web standing on the table under a 40 x 6 flange, 40 mm long (y).
+  Builder b("t-profile");
+  b.add(prism(rectangle(6, 40), 0, 24));
+  b.add(prism(rectangle(40, 40), 23.9, 29.9));
+  return b.o;
+}
+
+SimObject wedge() {
+  // A 30 mm base, 25 mm high triangle (one vertical face), extruded 45 mm along y.
+  Builder b("wedge");
+  const Polygon side{{-15, 0}, {15, 0}, {-15, 25}};  // in x-z
+  Eigen::Matrix3d r;
+  r = Eigen::AngleAxisd(pi / 2, Eigen::Vector3d::UnitX());  // (x, y, z) -> (x, -z, y)
+  b.add(prism(side, -22.5, 22.5, make_pose(r, Eigen::Vector3d::Zero())));
+  return b.o;
+}
+
+SimObject single(const std::string& name, const TriangleMesh& m) {
+  SimObject o{name, m, {m.vertices}, true};
+  return o;
+}
+
+}  // namespace
+
+std::vector<std::string> object_set_names() {
+  return {"cylinder", "box", "tall-box", "wedge", "t-profile", "ring", "plate", "star", "gear", "hex-prism"};
+}
+
+SimObject sim_object(const std::string& name) {
+  if (name == "hexnut") {
+    SimObject o{name, make_hex_nut(), {}, true};
+    o.parts = sectors(o.mesh);
+    return o;
+  }
+  if (name == "bracket") {
+    // Two plates with holes: each lofted around its hole's axis.
+    SimObject o{name, make_bracket(), {}, true};
+    TriangleMesh base, upright;
+    const size_t half = o.mesh.vertices.size() / 2;
+    base.vertices.assign(o.mesh.vertices.begin(), o.mesh.vertices.begin() + long(half));
+    upright.vertices.assign(o.mesh.vertices.begin() + long(half), o.mesh.vertices.end());
+    o.parts = sectors(base);
+    Eigen::Matrix3d r;
+    r = Eigen::AngleAxisd(pi / 2, Eigen::Vector3d::UnitX());
+    const Pose object_from_plate = make_pose(r, Eigen::Vector3d(0, -12, 3 - 0.1 + 15));
+    for (auto& p : sectors(upright, rigid_inverse(object_from_plate))) o.parts.push_back(std::move(p));
+    return o;
+  }
+  if (name == "cylinder") return single(name, prism(regular(48, 18), 0, 40));
+  if (name == "box") return single(name, prism(rectangle(50, 32), 0, 20));
+  if (name == "tall-box") return single(name, prism(rectangle(26, 30), 0, 55));
+  if (name == "plate") return single(name, prism(rectangle(50, 36), 0, 5));
+  if (name == "hex-prism") return single(name, make_hex_prism(24, 30));
+  if (name == "wedge") return wedge();
+  if (name == "t-profile") return t_profile();
+  if (name == "ring") return ring();
+  if (name == "star") return star();
+  if (name == "gear") return gear();
+  const std::string ext = name.size() > 4 ? name.substr(name.size() - 4) : "";
+  if (ext != ".ply" && ext != ".stl" && ext != ".obj" && ext != ".PLY" && ext != ".STL" && ext != ".OBJ") {
+    std::string known = "hexnut, bracket";
+    for (const auto& n : object_set_names()) known += ", " + n;
+    throw InputError("object '" + name + "'", "not a known object (" + known + ") nor a mesh file (.ply, .stl, .obj)");
+  }
+  SimObject o{name, io::read_mesh(name), {}, false};
+  o.parts = decompose_convex(o.mesh);
+  o.exact_parts = o.parts.size() == 1;
+  return o;
+}
+
+std::vector<ConvexPart> decompose_convex(const TriangleMesh& mesh, double voxel_mm) {
+  // 1. Connected components (by shared vertices).
+  const int nv = int(mesh.vertices.size());
+  std::vector<int> up(static_cast<size_t>(nv));
+  for (int i = 0; i < nv; ++i) up[size_t(i)] = i;
+  auto find = [&](int x) {
+    while (up[size_t(x)] != x) x = up[size_t(x)] = up[size_t(up[size_t(x)])];
+    return x;
+  };
+  for (const auto& t : mesh.triangles)
+    for (int k = 1; k < 3; ++k) up[size_t(find(t[k]))] = find(t[0]);
+  std::map<int, TriangleMesh> components;
+  std::vector<int> local(static_cast<size_t>(nv), -1);
+  for (const auto& t : mesh.triangles) {
+    TriangleMesh& c = components[find(t[0])];
+    Eigen::Vector3i lt;
+    for (int k = 0; k < 3; ++k) {
+      if (local[size_t(t[k])] < 0) {
+        local[size_t(t[k])] = int(c.vertices.size());
+        c.vertices.push_back(mesh.vertices[size_t(t[k])]);
+      }
+      lt[k] = local[size_t(t[k])];
+    }
+    c.triangles.push_back(lt);
+  }
+  std::vector<ConvexPart> parts;
+  for (const auto& [root, c] : components) {
+    // 2. Convex: every vertex on the inner side of every facet's plane.
+    Eigen::Vector3d lo, hi;
+    mesh_bounds(c, lo, hi);
+    const double tol = 1e-6 * (hi - lo).norm() + 1e-9;
+    bool convex = true;
+    for (const auto& t : c.triangles) {
+      const Eigen::Vector3d &a = c.vertices[size_t(t[0])], &b = c.vertices[size_t(t[1])], &cc = c.vertices[size_t(t[2])];
+      const Eigen::Vector3d n = (b - a).cross(cc - a);
+      if (n.norm() < 1e-12) continue;
+      for (const auto& v : c.vertices)
+        if (n.normalized().dot(v - a) > tol) {
+          convex = false;
+          break;
+        }
+      if (!convex) break;
+    }
+    if (convex) {
+      parts.push_back(c.vertices);
+      continue;
+    }
+    // 3. Voxels whose centres are inside (the parity of crossings along +z), then boxes: runs
+    // along x, extended over y while the next row has the same run, then over z likewise.
+    RayScene scene;
+    scene.add_mesh(c, 1);
+    scene.commit();
+    const Eigen::Vector3i n = ((hi - lo) / voxel_mm).array().ceil().cast<int>().max(1);
+    auto inside = [&](int i, int j) {
+      // One ray per column: the z ranges inside.
+      std::vector<char> col(size_t(n.z()), 0);
+      const Eigen::Vector3d o(lo.x() + (i + 0.5) * voxel_mm, lo.y() + (j + 0.5) * voxel_mm, lo.z() - 1.0);
+      std::vector<double> hits;
+      double t0 = 0;
+      for (int guard = 0; guard < 1000; ++guard) {
+        const RayHit h = scene.intersect(o, Eigen::Vector3d::UnitZ(), t0, 1e9);
+        if (!h.hit) break;
+        hits.push_back(h.t);
+        t0 = h.t + 1e-7;
+      }
+      for (size_t k = 0; k + 1 < hits.size(); k += 2)
+        for (int z = 0; z < n.z(); ++z) {
+          const double zc = lo.z() - o.z() + (z + 0.5) * voxel_mm;
+          if (zc > hits[k] && zc < hits[k + 1]) col[size_t(z)] = 1;
+        }
+      return col;
+    };
+    std::vector<char> filled(size_t(n.x()) * n.y() * n.z(), 0);
+    auto at = [&](int i, int j, int z) -> char& { return filled[(size_t(z) * n.y() + j) * n.x() + i]; };
+    for (int j = 0; j < n.y(); ++j)
+      for (int i = 0; i < n.x(); ++i) {
+        const auto col = inside(i, j);
+        for (int z = 0; z < n.z(); ++z) at(i, j, z) = col[size_t(z)];
+      }
+    for (int z = 0; z < n.z(); ++z)
+      for (int j = 0; j < n.y(); ++j)
+        for (int i = 0; i < n.x(); ++i) {
+          if (!at(i, j, z)) continue;
+          int i1 = i;
+          while (i1 + 1 < n.x() && at(i1 + 1, j, z)) ++i1;
+          auto row_full = [&](int jj, int zz) {
+            for (int ii = i; ii <= i1; ++ii)
+              if (!at(ii, jj, zz)) return false;
+            return true;
+          };
+          int j1 = j;
+          while (j1 + 1 < n.y() && row_full(j1 + 1, z)) ++j1;
+          int z1 = z;
+          auto layer_full = [&](int zz) {
+            for (int jj = j; jj <= j1; ++jj)
+              if (!row_full(jj, zz)) return false;
+            return true;
+          };
+          while (z1 + 1 < n.z() && layer_full(z1 + 1)) ++z1;
+          for (int zz = z; zz <= z1; ++zz)
+            for (int jj = j; jj <= j1; ++jj)
+              for (int ii = i; ii <= i1; ++ii) at(ii, jj, zz) = 0;
+          ConvexPart box;
+          for (int k = 0; k < 8; ++k)
+            box.emplace_back(lo.x() + (k & 1 ? i1 + 1 : i) * voxel_mm, lo.y() + (k & 2 ? j1 + 1 : j) * voxel_mm,
+                             lo.z() + (k & 4 ? z1 + 1 : z) * voxel_mm);
+          parts.push_back(std::move(box));
+        }
+  }
+  return parts;
+}
+
+}  // namespace beamgrasp::sim

@@ -1,0 +1,38 @@
+// Objects for evaluating the whole cycle: the paper's hex nut and bracket, an object set of our
+// own (simple machined and moulded shapes a 60 mm gripper can take), and any closed mesh file,
+// each with the convex parts the physics simulation collides (MuJoCo collides convex geoms only).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/mesh.hpp"
+
+namespace beamgrasp::sim {
+
+using ConvexPart = std::vector<Eigen::Vector3d>;  // points whose convex hull is one part, object mm
+
+struct SimObject {
+  std::string name;
+  TriangleMesh mesh;                   // object coordinates, mm, base at z = 0 (closed components)
+  std::vector<ConvexPart> parts;       // their union is the solid (exact for the procedural shapes)
+  bool exact_parts = true;             // false: a voxel decomposition of a mesh file
+};
+
+// The evaluation set beyond the nut and the bracket, by name: cylinder, box, tall-box, wedge,
+// t-profile, ring, plate, star, gear, hex-prism.
+std::vector<std::string> object_set_names();
+
+// "hexnut", "bracket", a name of the object set, or a mesh file (PLY, STL, OBJ; mm; throws
+// InputError naming it, and for an unknown name).
+SimObject sim_object(const std::string& name);
+
+// A sound convex decomposition of a closed mesh: each connected component that is convex is one
+// part; any other is cut into boxes of voxels (`voxel_mm`) whose centres lie inside it, merged
+// into as few boxes as a greedy sweep finds. The union is within half a voxel of the solid.
+std::vector<ConvexPart> decompose_convex(const TriangleMesh& mesh, double voxel_mm = 1.0);
+
+// Volume of a part's convex hull (mm^3), for checks.
+double convex_part_volume(const ConvexPart& part);
+
+}  // namespace beamgrasp::sim

@@ -1,0 +1,42 @@
+// The pick judged by physics (MuJoCo): the true object, as convex parts, rests on the table under
+// gravity; the open parallel jaws stand where the arm really put them; they close with a force
+// limit, lift 100 mm, hold 1 s and shake. The object is held when it rose with the jaws and did
+// not move in them. A propped pose is kept (welded where it stands) until a jaw first touches it.
+#pragma once
+
+#include <string>
+
+#include "engine/grasp.hpp"
+#include "robot/sim/object_set.hpp"
+
+namespace beamgrasp::sim {
+
+struct PhysicsHoldSettings {
+  double grip_force_n = 30.0;      // the gripper's force limit
+  double friction = 0.5;           // Coulomb, jaws and table against the object
+  double density_kg_m3 = 7850.0;   // steel
+  double lift_mm = 100.0, lift_s = 1.0;
+  double hold_s = 1.0;
+  double shake_mm = 10.0, shake_hz = 3.0, shake_s = 1.0;  // the jaws' sideways shake after the hold
+  double slip_limit_mm = 5.0;      // the object moved this far in the jaws: not held
+  double timestep_s = 0.0005;
+};
+
+struct PhysicsHold {
+  bool held = false;
+  double width_mm = 0;            // where the jaws stopped
+  double rise_mm = 0;             // how far the object's centre rose
+  double slip_mm = 0;             // how far it moved relative to the jaws after closing
+  bool touched = false;           // a jaw touched the object while closing
+  std::string detail;             // what happened, in words
+};
+
+// world_from_tool: the jaws' real pose when they closed (tool frame: origin at the jaw tip centre,
+// z the approach, y the closing axis). Throws PipelineError if MuJoCo refuses the model.
+PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_from_object, const Pose& world_from_tool,
+                                    const Gripper& gripper, const PhysicsHoldSettings& settings);
+
+// The volume of a convex part's hull (mm^3), as the physics engine computes it.
+double physics_part_volume(const ConvexPart& part);
+
+}  // namespace beamgrasp::sim

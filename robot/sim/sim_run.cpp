@@ -1,0 +1,155 @@
+#include "robot/sim/sim_run.hpp"
+
+#include <chrono>
+
+#include "engine/errors.hpp"
+#include "robot/cycle/calibrate.hpp"
+#include "robot/serial/errors.hpp"
+#include "robot/sim/physics_hold.hpp"
+
+namespace beamgrasp::sim {
+
+const robot::ArmKinematics& default_arm() {
+  static const robot::ArmKinematics arm(robot::default_arm_urdf(), "base", "flange");
+  return arm;
+}
+
+SimErrors errors_at_level(double level) {
+  SimErrors e;
+  e.pose_mm = 0.1 * level;
+  e.pose_deg = 0.05 * level;
+  e.hand_eye_mm = 0.5 * level;
+  e.hand_eye_deg = 0.1 * level;
+  e.laser_timing_ms = 5.0 * level;
+  return e;
+}
+
+namespace {
+
+// The stage a robot error stopped, from the command it names.
+std::string stage_of_command(const std::string& command) {
+  if (command.rfind("calibration", 0) == 0) return "calibrate";
+  for (const char* pick : {"approach", "grasp", "lift", "retreat", "GRIP", "OPEN"})
+    if (command.rfind(pick, 0) == 0) return "pick";
+  return "acquire";
+}
+
+}  // namespace
+
+SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  SimRunOutcome out;
+  out.world_from_object = object_pose(spec.object.mesh, spec.pose, spec.seed);
+  SimErrors errors = spec.errors;
+  errors.seed = spec.seed;
+  WorkcellSettings ws;
+  ws.gripper = spec.gripper;
+  ws.errors = errors;
+  ws.render.seed = spec.seed;
+  auto finish = [&] {
+    out.host_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return out;
+  };
+
+  // Calibration: given, or found on the simulated rig with the board on the table.
+  if (spec.calibration) {
+    out.calibration = *spec.calibration;
+  } else {
+    log.event("calibrating: the checkerboard on the table");
+    WorkcellSettings bs = ws;
+    bs.errors = {};  // the board poses are taken at rest, with the arm's repeatability
+    bs.render.supersample = 3;
+    bs.render.noise_sigma = 1.0;
+    SimWorkcell board(default_arm(), {}, Pose::Identity(), bs, Checkerboard{});
+    robot::Rig rig = board.rig(board.nominal_calibration());
+    robot::CalibrationPlan plan;
+    plan.seed = spec.seed;
+    try {
+      out.calibration = robot::calibrate(rig, robot::BoardSpec{}, plan, board.as_built.flange_from_laser, log).calibration;
+    } catch (const robot::CalibrationError& e) {
+      out.failure_stage = "calibrate";
+      out.failure_reason = out.error = e.what();
+      out.exit_status = 3;
+      return finish();
+    } catch (const robot::RobotError& e) {
+      out.failure_stage = "calibrate";
+      out.failure_reason = out.error = e.what();
+      out.exit_status = 5;
+      return finish();
+    }
+    out.calibrated = true;
+  }
+  robot::Calibration used = out.calibration;
+  if (errors.hand_eye_mm > 0 || errors.hand_eye_deg > 0) {
+    std::mt19937 rng(spec.seed * 31u + 7u);
+    used.flange_from_camera = used.flange_from_camera * random_pose_error(rng, errors.hand_eye_mm, errors.hand_eye_deg);
+  }
+
+  SimWorkcell cell(default_arm(), spec.object.mesh, out.world_from_object, ws);
+  robot::Rig rig = cell.rig(used);
+  robot::CycleSettings cs;
+  cs.gripper = spec.gripper;
+  cs.model.beam_size = spec.beam_size;
+  // The model's stated error: a beam, plus what calibration and the arm add at the grasp.
+  cs.pick.width_tolerance_mm = std::max(cs.pick.width_tolerance_mm, 1.5 * spec.beam_size);
+  try {
+    robot::run_cycle(rig, cs, log, out.result, [&cell] { return cell.camera.last_true_mask(); });
+  } catch (const robot::RobotError& e) {
+    out.error = e.what();
+    out.exit_status = 5;
+    out.failure_stage = stage_of_command(e.command());
+    out.failure_reason = e.what();
+    log.event("stopped: " + out.error);
+    cell.robot.stop();
+  } catch (const PipelineError& e) {
+    out.error = e.what();
+    out.exit_status = 3;
+    out.failure_stage = out.result.model ? "plan" : "model";
+    out.failure_reason = e.what();
+    log.event("stopped: " + out.error);
+  }
+  out.motion_s = cell.robot.motion_seconds();
+  if (out.result.model)
+    out.accuracy = evaluate_model(out.result.model->beams, out.result.model->combined, out.result.model->mesh,
+                                  cell.world.object_in_world());
+  if (!out.result.plan.grasps.empty()) out.planned_width = out.result.plan.grasps.front().width;
+  if (!out.error.empty()) return finish();
+
+  const robot::PickResult& pick = out.result.pick;
+  if (out.result.plan.grasps.empty()) {
+    out.failure_stage = "plan";
+    out.failure_reason = out.result.plan.reason;
+    out.exit_status = 3;
+    return finish();
+  }
+  if (!pick.held) {
+    out.failure_stage = "pick";
+    out.failure_reason = pick.reason;
+    out.exit_status = 3;
+    return finish();
+  }
+  // The cycle says held: what does the truth say, at the jaws' real pose when they closed?
+  out.planned_width = out.result.plan.grasps[size_t(pick.rank)].width;
+  out.true_width = cell.robot.last_closing().width;
+  out.truth_geometric = cell.robot.last_hold().pass();
+  if (spec.physics) {
+    const PhysicsHold ph = judge_hold_with_physics(spec.object, out.world_from_object,
+                                                   cell.robot.last_close_world_from_tool(), spec.gripper,
+                                                   PhysicsHoldSettings{});
+    out.truth_physics = ph.held;
+    out.physics_detail = ph.detail;
+  }
+  const bool truth = out.truth_physics ? *out.truth_physics : *out.truth_geometric;
+  if (truth) {
+    out.success = true;
+  } else {
+    out.failure_stage = "truth";
+    out.failure_reason = out.truth_physics ? "the jaws reported a hold, but in the physics simulation " + out.physics_detail
+                                           : "the jaws reported a hold, but the true object is not held (rays from the pads)";
+    out.exit_status = 3;
+  }
+  return finish();
+}
+
+}  // namespace beamgrasp::sim

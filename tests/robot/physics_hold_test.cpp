@@ -1,0 +1,104 @@
+// The physics judge of a pick (MuJoCo): a known-good grasp holds, known-bad ones drop; the convex
+// parts of every object add up to its solid.
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "engine/mesh.hpp"
+#include "robot/sim/objects.hpp"
+#include "robot/sim/physics_hold.hpp"
+
+namespace beamgrasp {
+namespace {
+
+// Jaws pointing down (tool z = -world z), closing along world `closing` (horizontal), tip at `tip`.
+Pose jaws_down(const Eigen::Vector3d& tip, const Eigen::Vector3d& closing) {
+  Eigen::Matrix3d r;
+  r.col(1) = closing.normalized();
+  r.col(2) = -Eigen::Vector3d::UnitZ();
+  r.col(0) = r.col(1).cross(r.col(2));
+  return make_pose(r, tip);
+}
+
+TEST(PhysicsHold, ABoxGraspedAcrossItsFacesIsLiftedAndHeld) {
+  const sim::SimObject box = sim::sim_object("box");  // 50 x 32 x 20
+  const Pose flat = sim::object_pose(box.mesh, sim::PoseKind::Flat, 1);
+  const sim::PhysicsHold h = sim::judge_hold_with_physics(box, flat, jaws_down({0, 0, 15}, {0, 1, 0}), Gripper{},
+                                                          sim::PhysicsHoldSettings{});
+  EXPECT_TRUE(h.held) << h.detail;
+  EXPECT_NEAR(h.width_mm, 32.0, 0.5) << h.detail;
+  EXPECT_GT(h.rise_mm, 95.0);
+}
+
+TEST(PhysicsHold, TheHexNutGraspedAcrossItsFlatsIsHeld) {
+  const sim::SimObject nut = sim::sim_object("hexnut");
+  const Pose flat = sim::object_pose(nut.mesh, sim::PoseKind::Flat, 1);
+  // Across two flats (30 mm): the flats' normals are at 30 + 60k degrees (a corner on +x).
+  const Eigen::Vector3d across(std::cos(M_PI / 6), std::sin(M_PI / 6), 0);
+  const sim::PhysicsHold h =
+      sim::judge_hold_with_physics(nut, flat, jaws_down({0, 0, 12}, across), Gripper{}, sim::PhysicsHoldSettings{});
+  EXPECT_TRUE(h.held) << h.detail;
+  EXPECT_NEAR(h.width_mm, 30.0, 0.5) << h.detail;
+}
+
+TEST(PhysicsHold, JawsBesideTheObjectCloseOnNothing) {
+  const sim::SimObject box = sim::sim_object("box");
+  const Pose flat = sim::object_pose(box.mesh, sim::PoseKind::Flat, 1);
+  const sim::PhysicsHold h = sim::judge_hold_with_physics(box, flat, jaws_down({100, 0, 15}, {1, 0, 0}), Gripper{},
+                                                          sim::PhysicsHoldSettings{});
+  EXPECT_FALSE(h.held);
+  EXPECT_FALSE(h.touched) << h.detail;
+}
+
+TEST(PhysicsHold, AWedgeSqueezedOnItsSlopeOnASlipperySurfaceIsDropped) {
+  // The wedge's vertical back face against its 40-degree slope: the slope's normal is far outside
+  // a friction cone of 0.2, so the squeeze pushes the wedge out of the jaws.
+  const sim::SimObject wedge = sim::sim_object("wedge");
+  const Pose flat = sim::object_pose(wedge.mesh, sim::PoseKind::Flat, 1);
+  sim::PhysicsHoldSettings slippery;
+  slippery.friction = 0.2;
+  const sim::PhysicsHold h =
+      sim::judge_hold_with_physics(wedge, flat, jaws_down({0, 0, 14}, {1, 0, 0}), Gripper{}, slippery);
+  EXPECT_FALSE(h.held) << h.detail;
+  EXPECT_TRUE(h.touched) << h.detail;
+  // The same grasp across its 45 mm length (two parallel end faces) holds.
+  const sim::PhysicsHold ok =
+      sim::judge_hold_with_physics(wedge, flat, jaws_down({-8, 0, 10}, {0, 1, 0}), Gripper{}, slippery);
+  EXPECT_TRUE(ok.held) << ok.detail;
+}
+
+TEST(PhysicsHold, ABoxGraspedAcrossACornerIsDropped) {
+  // Jaws closing along the box's diagonal at one corner: each pad meets an edge at 45 degrees and
+  // the box turns out of the jaws (or never sits between them).
+  const sim::SimObject box = sim::sim_object("box");
+  const Pose flat = sim::object_pose(box.mesh, sim::PoseKind::Flat, 1);
+  const sim::PhysicsHold h = sim::judge_hold_with_physics(box, flat, jaws_down({25, 16, 15}, {1, -1, 0}), Gripper{},
+                                                          sim::PhysicsHoldSettings{});
+  EXPECT_FALSE(h.held) << h.detail;
+  EXPECT_TRUE(h.touched) << h.detail;
+}
+
+// The parts of each object, as the physics engine builds their hulls, add up to the mesh's volume
+// (they may overlap by the 0.1-0.5 mm that joins the procedural parts).
+TEST(PhysicsHold, ConvexPartsAddUpToEachSolid) {
+  std::vector<std::string> names = sim::object_set_names();
+  names.insert(names.begin(), {"hexnut", "bracket"});
+  for (const auto& name : names) {
+    const sim::SimObject o = sim::sim_object(name);
+    double parts = 0;
+    for (const auto& p : o.parts) parts += sim::physics_part_volume(p);
+    const double solid = mesh_volume(o.mesh);
+    EXPECT_GT(parts, 0.97 * solid) << name;
+    EXPECT_LT(parts, 1.03 * solid) << name;
+    std::printf("%-10s %3zu parts, %8.0f mm^3 (mesh %8.0f)\n", name.c_str(), o.parts.size(), parts, solid);
+  }
+  // A mesh read from a file is decomposed into voxel boxes within half a voxel of its solid.
+  const auto boxes = sim::decompose_convex(sim::make_hex_nut(), 1.0);
+  double v = 0;
+  for (const auto& p : boxes) v += sim::physics_part_volume(p);
+  EXPECT_NEAR(v, mesh_volume(sim::make_hex_nut()), 0.06 * mesh_volume(sim::make_hex_nut()));
+  EXPECT_GT(boxes.size(), 4u);
+}
+
+}  // namespace
+}  // namespace beamgrasp
