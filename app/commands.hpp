@@ -22,6 +22,8 @@ std::function<int()> add_plan_command(CLI::App& app);
 std::function<int()> add_run_command(CLI::App& app);
 // Registers `calibrate`.
 std::function<int()> add_calibrate_command(CLI::App& app);
+// Registers `eval`.
+std::function<int()> add_eval_command(CLI::App& app);
 // Registers `bench`.
 std::function<int()> add_bench_command(CLI::App& app);
 

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   reg(add_plan_command(app));
   reg(add_run_command(app));
   reg(add_calibrate_command(app));
+  reg(add_eval_command(app));
   reg(add_bench_command(app));
   try {
     app.parse(argc, argv);

@@ -19,6 +19,7 @@ add_executable(beamgrasp_tests
   robot/calibration_test.cpp
   robot/cycle_test.cpp
   robot/physics_hold_test.cpp
+  robot/sim_run_test.cpp
   robot/motion_test.cpp
 )
 target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_robot beamgrasp_io beamgrasp_engine GTest::gtest_main)

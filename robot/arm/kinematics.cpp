@@ -78,8 +78,12 @@ ArmKinematics::ArmKinematics(const std::string& file, const std::string& base, c
 
 ArmKinematics::~ArmKinematics() = default;
 
+// KDL's joints cache their last pose in mutable members, so one chain must never be evaluated on
+// two threads at once (eval runs cycles side by side; a shared chain gave sporadically wrong poses
+// and "straight line leaves the joint limits"). Each call works on its own copy (a few segments).
 Pose ArmKinematics::forward(const Joints& q) const {
-  KDL::ChainFkSolverPos_recursive fk(impl_->chain);
+  const KDL::Chain chain = impl_->chain;
+  KDL::ChainFkSolverPos_recursive fk(chain);
   KDL::JntArray jq(6);
   for (int i = 0; i < 6; ++i) jq(i) = q[i];
   KDL::Frame f;
@@ -89,10 +93,11 @@ Pose ArmKinematics::forward(const Joints& q) const {
 
 std::vector<Eigen::Vector3d> ArmKinematics::segment_origins(const Joints& q) const {
   std::vector<Eigen::Vector3d> out{Eigen::Vector3d::Zero()};
+  const KDL::Chain chain = impl_->chain;  // see forward()
   KDL::Frame f = KDL::Frame::Identity();
   int j = 0;
-  for (unsigned s = 0; s < impl_->chain.getNrOfSegments(); ++s) {
-    const KDL::Segment& seg = impl_->chain.getSegment(s);
+  for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
+    const KDL::Segment& seg = chain.getSegment(s);
     const double angle = seg.getJoint().getType() == KDL::Joint::None ? 0.0 : q[j++];
     f = f * seg.pose(angle);
     out.push_back(1000.0 * Eigen::Vector3d(f.p[0], f.p[1], f.p[2]));
@@ -121,7 +126,8 @@ bool ArmKinematics::within_limits(const Joints& q) const {
 }
 
 std::optional<Joints> ArmKinematics::inverse(const Pose& target, const Joints& seed, double tol_mm) const {
-  KDL::ChainIkSolverPos_LMA ik(impl_->chain, 1e-10, 2000);
+  const KDL::Chain chain = impl_->chain;  // see forward()
+  KDL::ChainIkSolverPos_LMA ik(chain, 1e-10, 2000);
   KDL::Frame goal;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) goal.M(r, c) = target(r, c);

@@ -36,6 +36,19 @@ std::string stage_of_command(const std::string& command) {
 
 }  // namespace
 
+robot::Calibration calibrate_sim_rig(unsigned seed, robot::CycleLog& log) {
+  log.event("calibrating: the checkerboard on the table");
+  WorkcellSettings bs;
+  bs.render.seed = seed;
+  bs.render.supersample = 3;
+  bs.render.noise_sigma = 1.0;  // the board poses are taken at rest, with the arm's repeatability
+  SimWorkcell board(default_arm(), {}, Pose::Identity(), bs, Checkerboard{});
+  robot::Rig rig = board.rig(board.nominal_calibration());
+  robot::CalibrationPlan plan;
+  plan.seed = seed;
+  return robot::calibrate(rig, robot::BoardSpec{}, plan, board.as_built.flange_from_laser, log).calibration;
+}
+
 SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
@@ -56,17 +69,8 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   if (spec.calibration) {
     out.calibration = *spec.calibration;
   } else {
-    log.event("calibrating: the checkerboard on the table");
-    WorkcellSettings bs = ws;
-    bs.errors = {};  // the board poses are taken at rest, with the arm's repeatability
-    bs.render.supersample = 3;
-    bs.render.noise_sigma = 1.0;
-    SimWorkcell board(default_arm(), {}, Pose::Identity(), bs, Checkerboard{});
-    robot::Rig rig = board.rig(board.nominal_calibration());
-    robot::CalibrationPlan plan;
-    plan.seed = spec.seed;
     try {
-      out.calibration = robot::calibrate(rig, robot::BoardSpec{}, plan, board.as_built.flange_from_laser, log).calibration;
+      out.calibration = calibrate_sim_rig(spec.seed, log);
     } catch (const robot::CalibrationError& e) {
       out.failure_stage = "calibrate";
       out.failure_reason = out.error = e.what();

@@ -50,6 +50,10 @@ struct SimRunOutcome {
 // failure_stage. Throws InputError for a bad specification.
 SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log);
 
+// Calibrates the simulated rig from the checkerboard (sensor noise seeded). Throws
+// robot::CalibrationError when the gate refuses every attempt.
+robot::Calibration calibrate_sim_rig(unsigned seed, robot::CycleLog& log);
+
 // The arm the simulated workcell uses (the URDF's), loaded once.
 const robot::ArmKinematics& default_arm();
 

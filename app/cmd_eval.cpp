@@ -1,0 +1,289 @@
+// `beamgrasp eval`: the whole simulated cycle over a grid of objects x poses x seeds x error levels,
+// on every core, with the success rate a user cares about and every failure's stage and reason.
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+#include "app/commands.hpp"
+#include "app/eval_report.hpp"
+#include "engine/errors.hpp"
+#include "io/grasp_io.hpp"
+#include "io/json_fields.hpp"
+#include "robot/calibration.hpp"
+#include "robot/cycle/calibrate.hpp"
+#include "robot/sim/sim_run.hpp"
+
+namespace beamgrasp::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct EvalOptions {
+  std::string objects = "hexnut,bracket", poses = "flat,tilted,random", seeds = "1-5", levels = "1";
+  std::string out, calibration, calibrate = "once", gripper;
+  int jobs = 0;
+  double beam_size = 2.0;
+  bool no_physics = false;
+  double min_success = -1;
+};
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// "1-50", "3", "1,4,9-12".
+std::vector<unsigned> parse_seeds(const std::string& text) {
+  std::vector<unsigned> seeds;
+  for (const std::string& part : split(text)) {
+    const auto dash = part.find('-');
+    try {
+      size_t used = 0;
+      if (dash == std::string::npos) {
+        const unsigned long v = std::stoul(part, &used);
+        if (used != part.size()) throw std::invalid_argument(part);
+        seeds.push_back(unsigned(v));
+      } else {
+        const unsigned long a = std::stoul(part.substr(0, dash)), b = std::stoul(part.substr(dash + 1));
+        if (b < a || b - a > 100000) throw std::invalid_argument(part);
+        for (unsigned long v = a; v <= b; ++v) seeds.push_back(unsigned(v));
+      }
+    } catch (const std::logic_error&) {
+      throw CLI::ValidationError("--seeds", "expected N, A-B or a comma list of them, got '" + part + "'");
+    }
+  }
+  if (seeds.empty()) throw CLI::ValidationError("--seeds", "no seed given");
+  return seeds;
+}
+
+std::vector<double> parse_levels(const std::string& text) {
+  std::vector<double> levels;
+  for (const std::string& part : split(text)) {
+    size_t used = 0;
+    double v = -1;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::logic_error&) {
+      used = 0;
+    }
+    if (used != part.size() || !(v >= 0 && v <= 10))
+      throw CLI::ValidationError("--error-levels", "expected numbers from 0 to 10, got '" + part + "'");
+    levels.push_back(v);
+  }
+  if (levels.empty()) throw CLI::ValidationError("--error-levels", "no level given");
+  return levels;
+}
+
+// Names, "set" (the object set), or a folder (each PLY, STL or OBJ file in it, sorted).
+std::vector<std::string> expand_objects(const std::string& text) {
+  std::vector<std::string> out;
+  for (const std::string& name : split(text)) {
+    if (name == "set") {
+      for (const auto& n : sim::object_set_names()) out.push_back(n);
+    } else if (fs::is_directory(name)) {
+      std::vector<std::string> files;
+      for (const auto& e : fs::directory_iterator(name)) {
+        std::string ext = e.path().extension().string();
+        for (auto& c : ext) c = char(std::tolower(c));
+        if (e.is_regular_file() && (ext == ".ply" || ext == ".stl" || ext == ".obj")) files.push_back(e.path().string());
+      }
+      if (files.empty()) throw InputError(name, "no mesh file (.ply, .stl, .obj) in this folder");
+      std::sort(files.begin(), files.end());
+      out.insert(out.end(), files.begin(), files.end());
+    } else {
+      out.push_back(name);
+    }
+  }
+  if (out.empty()) throw CLI::ValidationError("--objects", "no object given");
+  return out;
+}
+
+struct GridRun {
+  std::string object, pose;
+  unsigned seed;
+  double level;
+};
+
+EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot::CycleLog& log) {
+  EvalRecord r;
+  r.object = g.object;
+  r.pose = g.pose;
+  r.seed = g.seed;
+  r.level = g.level;
+  r.success = o.success;
+  r.failure_stage = o.failure_stage;
+  r.failure_reason = o.failure_reason;
+  if (o.accuracy) {
+    r.iou = o.accuracy->iou;
+    r.top_rms_mm = o.accuracy->top_rms;
+    r.missed_fraction = o.accuracy->missed_fraction;
+  }
+  r.planned_width = o.planned_width;
+  r.true_width = o.true_width;
+  r.motion_s = o.motion_s;
+  r.host_ms = o.host_ms;
+  r.attempts = int(o.result.pick.attempts.size());
+  if (o.truth_geometric) r.truth_geometric = *o.truth_geometric;
+  if (o.truth_physics) r.truth_physics = *o.truth_physics;
+  for (const auto& st : log.stages) r.stage_ms[st.name] += st.wall_ms;
+  return r;
+}
+
+std::string short_name(const std::string& object) { return fs::path(object).filename().string(); }
+
+}  // namespace
+
+std::function<int()> add_eval_command(CLI::App& app) {
+  auto opt = std::make_shared<EvalOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "eval", "Run the whole simulated cycle over objects x poses x seeds x error levels and report the pick success "
+              "rate (Wilson 95%), the failures by stage and reason, and the times. Writes DIR/results.jsonl, "
+              "DIR/summary.md, DIR/success.png. Exits 0, or 3 when the rate is under --min-success.");
+  sub->add_option("--objects", opt->objects, "Comma list: hexnut, bracket, the object set's names, 'set' (all of them), "
+                                             "mesh files, or folders of mesh files");
+  sub->add_option("--poses", opt->poses, "Comma list of flat, tilted, random");
+  sub->add_option("--seeds", opt->seeds, "Seeds: N, A-B, or a comma list of them");
+  sub->add_option("--error-levels", opt->levels,
+                  "Comma list of error levels: 0 none, 1 a real arm's (pose 0.1 mm 0.05 deg a move, hand-eye 0.5 mm "
+                  "0.1 deg, laser frames 5 ms late), L: L times those");
+  sub->add_option("--out", opt->out, "Output folder (written under a temporary name, then renamed)")->required();
+  sub->add_option("--jobs", opt->jobs, "Runs at once (default: the cores); the results do not depend on it")
+      ->check(CLI::Range(1, 64));
+  sub->add_option("--calibration", opt->calibration, "Calibration file for every run (else --calibrate)");
+  sub->add_option("--calibrate", opt->calibrate, "once: calibrate the simulated rig once (seed 1) for all runs; each: "
+                                                 "every run calibrates itself (seeded by its seed; slow)")
+      ->check(CLI::IsMember({"once", "each"}));
+  sub->add_option("--gripper", opt->gripper, "Gripper JSON (see plan --help)");
+  sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
+  sub->add_flag("--no-physics", opt->no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
+  sub->add_option("--min-success", opt->min_success, "Exit 3 when the overall success rate is under this (0-1)")
+      ->check(CLI::Range(0.0, 1.0));
+  std::string command_line;
+  return [opt]() {
+    const std::vector<std::string> objects = expand_objects(opt->objects);
+    std::vector<std::string> poses = split(opt->poses);
+    for (const auto& p : poses)
+      if (p != "flat" && p != "tilted" && p != "random")
+        throw CLI::ValidationError("--poses", "expected flat, tilted or random, got '" + p + "'");
+    if (poses.empty()) throw CLI::ValidationError("--poses", "no pose given");
+    const std::vector<unsigned> seeds = parse_seeds(opt->seeds);
+    const std::vector<double> levels = parse_levels(opt->levels);
+    // Every object is read (and decomposed) once, before any run: a bad file fails at once.
+    std::map<std::string, sim::SimObject> loaded;
+    for (const auto& o : objects) loaded.emplace(o, sim::sim_object(o));
+    Gripper gripper;
+    if (!opt->gripper.empty()) gripper = io::read_gripper(opt->gripper);
+    const fs::path out = opt->out;
+    if (fs::exists(out) && !(fs::is_directory(out) && fs::exists(out / "results.jsonl")))
+      throw InputError(out.string(), "exists and is not an evaluation folder (no results.jsonl): refusing to replace it");
+    const fs::path tmp = out.string() + ".tmp-" + std::to_string(::getpid());
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+
+    std::vector<GridRun> grid;
+    for (const auto& o : objects)
+      for (const auto& p : poses)
+        for (double l : levels)
+          for (unsigned s : seeds) grid.push_back({o, p, s, l});
+
+    // The calibration every run uses, unless each calibrates itself.
+    std::optional<robot::Calibration> calibration;
+    if (!opt->calibration.empty()) {
+      calibration = robot::read_calibration(opt->calibration);
+    } else if (opt->calibrate == "once") {
+      robot::CycleLog log;
+      std::printf("eval: calibrating the simulated rig (seed 1)\n");
+      std::fflush(stdout);
+      calibration = sim::calibrate_sim_rig(1, log);  // CalibrationError: exit 3, nothing run
+      robot::write_calibration(tmp / "calibration.json", *calibration);
+    }
+
+    const bool tty = ::isatty(STDOUT_FILENO);
+    std::vector<EvalRecord> records(grid.size());
+    std::atomic<size_t> next{0};
+    std::atomic<int> done{0}, held{0};
+    std::mutex print;
+    std::exception_ptr failure;
+    auto worker = [&] {
+      for (size_t i = next++; i < grid.size(); i = next++) {
+        const GridRun& g = grid[i];
+        sim::SimRunSpec spec;
+        spec.object = loaded.at(g.object);
+        spec.pose = sim::pose_kind(g.pose);
+        spec.seed = g.seed;
+        spec.errors = sim::errors_at_level(g.level);
+        spec.calibration = calibration;
+        spec.gripper = gripper;
+        spec.beam_size = opt->beam_size;
+        spec.physics = !opt->no_physics;
+        robot::CycleLog log;
+        try {
+          const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
+          records[i] = record_of(g, o, log);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(print);
+          if (!failure) failure = std::current_exception();
+          next = grid.size();
+          return;
+        }
+        const int d = ++done, h = held += records[i].success;
+        std::lock_guard<std::mutex> lock(print);
+        if (tty) {
+          const int width = 30, fill = int(width * double(d) / grid.size());
+          std::printf("\r[%s%s] %d/%zu held %d (%.1f%%)  %-40.40s", std::string(size_t(fill), '#').c_str(),
+                      std::string(size_t(width - fill), ' ').c_str(), d, grid.size(), h, 100.0 * h / d,
+                      (short_name(g.object) + " " + g.pose + " seed " + std::to_string(g.seed)).c_str());
+        } else {
+          std::printf("eval %d/%zu: %s %s seed %u level %g: %s\n", d, grid.size(), short_name(g.object).c_str(),
+                      g.pose.c_str(), g.seed, g.level,
+                      records[i].success ? "held" : (records[i].failure_stage + ": " + records[i].failure_reason).c_str());
+        }
+        std::fflush(stdout);
+      }
+    };
+    const int jobs = opt->jobs > 0 ? opt->jobs : int(std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> pool;
+    for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+    if (tty) std::printf("\n");
+    if (failure) {
+      fs::remove_all(tmp);
+      std::rethrow_exception(failure);
+    }
+
+    std::string results;
+    for (const auto& r : records) results += r.to_json().dump() + "\n";
+    std::ostringstream cmd;
+    cmd << "beamgrasp eval --objects " << opt->objects << " --poses " << opt->poses << " --seeds " << opt->seeds
+        << " --error-levels " << opt->levels << (opt->no_physics ? " --no-physics" : "") << " --beam-size "
+        << opt->beam_size;
+    const std::string md = summary_markdown(records, cmd.str());
+    io::write_text_atomically((tmp / "results.jsonl").string(), results);
+    io::write_text_atomically((tmp / "summary.md").string(), md);
+    write_success_plot(records, tmp / "success.png");
+    // The new folder replaces the old one whole.
+    const fs::path old = out.string() + ".old-" + std::to_string(::getpid());
+    if (fs::exists(out)) fs::rename(out, old);
+    fs::rename(tmp, out);
+    fs::remove_all(old);
+    std::printf("%s", md.c_str());
+    std::printf("\nwrote %s/results.jsonl, summary.md, success.png\n", out.c_str());
+    const double rate = overall_success(records);
+    if (opt->min_success >= 0 && rate < opt->min_success) {
+      std::fprintf(stderr, "eval: success rate %.1f%% is under --min-success %.1f%%\n", 100 * rate, 100 * opt->min_success);
+      return int(kPipeline);
+    }
+    return int(kOk);
+  };
+}
+
+}  // namespace beamgrasp::app

@@ -1,0 +1,215 @@
+#include "app/eval_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <sstream>
+#include <unistd.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace beamgrasp::app {
+
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const size_t i = size_t(pos);
+  const double f = pos - double(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+std::string level_name(double l) { return fmt("%g", l); }
+
+}  // namespace
+
+nlohmann::json EvalRecord::to_json() const {
+  nlohmann::json j;
+  j["object"] = object;
+  j["pose"] = pose;
+  j["seed"] = seed;
+  j["error_level"] = level;
+  j["success"] = success;
+  j["failure_stage"] = failure_stage;
+  j["failure_reason"] = failure_reason;
+  j["model"] = nlohmann::json::object();
+  if (iou >= 0) j["model"] = {{"iou", iou}, {"top_rms_mm", top_rms_mm}, {"missed_fraction", missed_fraction}};
+  j["planned_width_mm"] = planned_width;
+  j["true_width_mm"] = true_width;
+  j["attempts"] = attempts;
+  j["truth"] = {{"pad_rays", truth_geometric < 0 ? nlohmann::json() : nlohmann::json(truth_geometric == 1)},
+                {"physics", truth_physics < 0 ? nlohmann::json() : nlohmann::json(truth_physics == 1)}};
+  j["cycle_s"] = motion_s;
+  j["host_ms"] = host_ms;
+  j["stage_host_ms"] = stage_ms;
+  return j;
+}
+
+std::pair<double, double> wilson_interval(int k, int n, double z) {
+  if (n <= 0) return {0.0, 1.0};
+  const double p = double(k) / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n)) / (1 + z2 / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+double overall_success(const std::vector<EvalRecord>& records) {
+  if (records.empty()) return 0;
+  return double(std::count_if(records.begin(), records.end(), [](const EvalRecord& r) { return r.success; })) /
+         double(records.size());
+}
+
+std::string summary_markdown(const std::vector<EvalRecord>& records, const std::string& command) {
+  std::ostringstream md;
+  md << "# beamgrasp eval\n\n`" << command << "`\n\n";
+  auto rate_cells = [](int k, int n) {
+    const auto [lo, hi] = wilson_interval(k, n);
+    return std::to_string(k) + "/" + std::to_string(n) + " | " + fmt("%.1f%%", 100.0 * k / std::max(1, n)) + " | " +
+           fmt("%.1f", 100 * lo) + "-" + fmt("%.1f%%", 100 * hi);
+  };
+  // By object, pose and level (grid order of first appearance).
+  struct Key {
+    std::string object, pose;
+    double level;
+    bool operator<(const Key& o) const {
+      return std::tie(object, pose, level) < std::tie(o.object, o.pose, o.level);
+    }
+  };
+  std::vector<Key> order;
+  std::map<Key, std::pair<int, int>> cells;
+  std::map<double, std::pair<int, int>> by_level;
+  for (const auto& r : records) {
+    const Key k{r.object, r.pose, r.level};
+    if (!cells.count(k)) order.push_back(k);
+    auto& c = cells[k];
+    c.first += r.success;
+    ++c.second;
+    by_level[r.level].first += r.success;
+    ++by_level[r.level].second;
+  }
+  md << "## Success by object, pose and error level\n\n| object | pose | level | held | rate | Wilson 95% |\n"
+        "|---|---|---|---|---|---|\n";
+  for (const Key& k : order)
+    md << "| " << k.object << " | " << k.pose << " | " << level_name(k.level) << " | "
+       << rate_cells(cells[k].first, cells[k].second) << " |\n";
+  md << "\n## All objects and poses, by error level\n\n| level | held | rate | Wilson 95% |\n|---|---|---|---|\n";
+  for (const auto& [l, c] : by_level) md << "| " << level_name(l) << " | " << rate_cells(c.first, c.second) << " |\n";
+  const int total_ok = int(std::count_if(records.begin(), records.end(), [](const EvalRecord& r) { return r.success; }));
+  md << "| all | " << rate_cells(total_ok, int(records.size())) << " |\n";
+
+  // Failures by stage and reason.
+  std::map<std::pair<std::string, std::string>, int> fails;
+  for (const auto& r : records)
+    if (!r.success) ++fails[{r.failure_stage, r.failure_reason.substr(0, 160)}];
+  md << "\n## Failures by stage and reason\n\n";
+  if (fails.empty()) md << "None.\n";
+  else {
+    md << "| stage | reason | runs |\n|---|---|---|\n";
+    std::vector<std::pair<int, std::pair<std::string, std::string>>> sorted;
+    for (const auto& [k, n] : fails) sorted.push_back({-n, k});
+    std::sort(sorted.begin(), sorted.end());
+    for (const auto& [n, k] : sorted) {
+      std::string reason = k.second;
+      std::replace(reason.begin(), reason.end(), '|', '/');
+      md << "| " << k.first << " | " << reason << " | " << -n << " |\n";
+    }
+  }
+  // Times.
+  std::vector<double> cycle, host;
+  std::map<std::string, std::vector<double>> stages;
+  std::vector<std::string> stage_order;
+  for (const auto& r : records) {
+    if (r.motion_s > 0) cycle.push_back(r.motion_s);
+    host.push_back(r.host_ms);
+    for (const auto& [name, ms] : r.stage_ms) {
+      if (!stages.count(name)) stage_order.push_back(name);
+      stages[name].push_back(ms);
+    }
+  }
+  md << "\n## Times\n\nRobot cycle time (simulated motion, gripper and exposures): median "
+     << fmt("%.1f s", quantile(cycle, 0.5)) << ", p95 " << fmt("%.1f s", quantile(cycle, 0.95))
+     << ". Host time per run (rendering the simulated camera included): median " << fmt("%.0f ms", quantile(host, 0.5))
+     << ", p95 " << fmt("%.0f ms", quantile(host, 0.95)) << ".\n\n| stage | host median | host p95 |\n|---|---|---|\n";
+  for (const auto& name : stage_order)
+    md << "| " << name << " | " << fmt("%.1f ms", quantile(stages[name], 0.5)) << " | "
+       << fmt("%.1f ms", quantile(stages[name], 0.95)) << " |\n";
+  // Model accuracy and width.
+  std::vector<double> iou, width_err;
+  for (const auto& r : records) {
+    if (r.iou >= 0) iou.push_back(r.iou);
+    if (r.success && r.true_width > 0) width_err.push_back(r.planned_width - r.true_width);
+  }
+  md << "\nModel IoU at the beam size: median " << fmt("%.3f", quantile(iou, 0.5)) << ", p5 " << fmt("%.3f", quantile(iou, 0.05))
+     << ". Planned minus true width of the grasps held: median " << fmt("%+.2f mm", quantile(width_err, 0.5)) << ", p5 "
+     << fmt("%+.2f", quantile(width_err, 0.05)) << ", p95 " << fmt("%+.2f mm", quantile(width_err, 0.95)) << ".\n";
+  return md.str();
+}
+
+void write_success_plot(const std::vector<EvalRecord>& records, const std::filesystem::path& png) {
+  const int W = 720, H = 480, left = 70, right = 170, top = 40, bottom = 60;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  std::set<double> levels;
+  std::vector<std::string> objects;
+  for (const auto& r : records) {
+    levels.insert(r.level);
+    if (std::find(objects.begin(), objects.end(), r.object) == objects.end()) objects.push_back(r.object);
+  }
+  objects.push_back("all");
+  const double lmax = levels.empty() ? 1.0 : std::max(1.0, *levels.rbegin());
+  auto px = [&](double level) { return int(left + (W - left - right) * level / lmax); };
+  // The rate axis spans 50-100%: below that the run is broken, and the differences that matter
+  // are at the top.
+  auto py = [&](double rate) { return int(top + (H - top - bottom) * (1.0 - std::clamp((rate - 0.5) / 0.5, 0.0, 1.0))); };
+  const cv::Scalar grey(200, 200, 200), black(0, 0, 0);
+  for (int p = 50; p <= 100; p += 10) {
+    cv::line(img, {left, py(p / 100.0)}, {W - right, py(p / 100.0)}, grey, 1);
+    cv::putText(img, std::to_string(p) + "%", {8, py(p / 100.0) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  }
+  for (double l : levels) {
+    cv::line(img, {px(l), top}, {px(l), H - bottom}, grey, 1);
+    cv::putText(img, level_name(l), {px(l) - 5, H - bottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
+  }
+  cv::putText(img, "error level (1: a real arm's errors)", {left + 120, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1,
+              cv::LINE_AA);
+  cv::putText(img, "pick success rate (Wilson 95%)", {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.55, black, 1, cv::LINE_AA);
+  for (size_t oi = 0; oi < objects.size(); ++oi) {
+    const bool all = objects[oi] == "all";
+    const cv::Scalar colour = all ? black : cv::Scalar(60 + (oi * 97) % 180, 40 + (oi * 53) % 200, 200 - (oi * 71) % 180);
+    cv::Point prev(-1, -1);
+    for (double l : levels) {
+      int k = 0, n = 0;
+      for (const auto& r : records)
+        if (r.level == l && (all || r.object == objects[oi])) {
+          k += r.success;
+          ++n;
+        }
+      if (n == 0) continue;
+      const double off = (double(oi) - objects.size() / 2.0) * 2.0;  // spread the bars apart
+      const cv::Point p(px(l) + int(off), py(double(k) / n));
+      const auto [lo, hi] = wilson_interval(k, n);
+      cv::line(img, {p.x, py(lo)}, {p.x, py(hi)}, colour, 1);
+      cv::circle(img, p, all ? 5 : 3, colour, cv::FILLED, cv::LINE_AA);
+      if (prev.x >= 0) cv::line(img, prev, p, colour, all ? 3 : 1, cv::LINE_AA);
+      prev = p;
+    }
+    cv::line(img, {W - right + 15, top + 18 * int(oi) + 8}, {W - right + 35, top + 18 * int(oi) + 8}, colour, all ? 3 : 2);
+    cv::putText(img, objects[oi], {W - right + 40, top + 18 * int(oi) + 13}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
+                cv::LINE_AA);
+  }
+  // Atomically: a temporary name beside it, then rename.
+  const std::filesystem::path tmp = png.string() + ".tmp-" + std::to_string(::getpid()) + ".png";
+  cv::imwrite(tmp.string(), img);
+  std::filesystem::rename(tmp, png);
+}
+
+}  // namespace beamgrasp::app

@@ -1,0 +1,42 @@
+// `beamgrasp eval`'s report: one record per simulated cycle, and the summary a user reads (success
+// rate with its Wilson 95% interval per object, pose and error level; failures by stage and
+// reason; cycle and host times), as Markdown and as a PNG plot of success against error level.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace beamgrasp::app {
+
+struct EvalRecord {
+  std::string object, pose;
+  unsigned seed = 0;
+  double level = 0;
+  bool success = false;
+  std::string failure_stage, failure_reason;
+  double iou = -1, top_rms_mm = -1, missed_fraction = -1;  // -1: no model
+  double planned_width = 0, true_width = 0;
+  double motion_s = 0, host_ms = 0;
+  int attempts = 0;
+  int truth_geometric = -1, truth_physics = -1;  // -1 unknown, 0 no, 1 yes
+  std::map<std::string, double> stage_ms;         // host time per stage
+  nlohmann::json to_json() const;
+};
+
+// Wilson score interval for k successes in n trials at 95% (z = 1.96); {0, 1} for n = 0.
+std::pair<double, double> wilson_interval(int k, int n, double z = 1.96);
+
+// The summary as Markdown (also printed): the table by object, pose and level, the totals by
+// level, the failures by stage and reason, cycle time median and p95, host time per stage.
+std::string summary_markdown(const std::vector<EvalRecord>& records, const std::string& command);
+
+// Success rate against error level, one line per object and one for all (with Wilson bars).
+void write_success_plot(const std::vector<EvalRecord>& records, const std::filesystem::path& png);
+
+double overall_success(const std::vector<EvalRecord>& records);
+
+}  // namespace beamgrasp::app

@@ -1,0 +1,50 @@
+// One simulated cycle as `run` and `eval` run it: the verdict and its stages; two cycles on two
+// threads give what each gives alone (eval's results do not depend on --jobs).
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "robot/sim/sim_run.hpp"
+
+namespace beamgrasp {
+namespace {
+
+sim::SimRunSpec spec_for(const std::string& object, sim::PoseKind pose, unsigned seed, double level) {
+  sim::SimRunSpec s;
+  s.object = sim::sim_object(object);
+  s.pose = pose;
+  s.seed = seed;
+  s.errors = sim::errors_at_level(level);
+  s.calibration = sim::rig_as_built(sim::default_arm(), true, 1).as_calibration();
+  s.physics = false;
+  return s;
+}
+
+std::string events(const robot::CycleLog& log) {
+  std::string e;
+  for (const auto& x : log.events) e += "  " + x + "\n";
+  return e;
+}
+
+TEST(SimRun, TwoCyclesOnTwoThreadsGiveWhatEachGivesAlone) {
+  const sim::SimRunSpec a = spec_for("hexnut", sim::PoseKind::Flat, 1, 1.0);
+  const sim::SimRunSpec b = spec_for("hexnut", sim::PoseKind::Flat, 2, 1.0);
+  robot::CycleLog la, lb, la2, lb2;
+  const sim::SimRunOutcome alone_a = sim::run_sim_cycle(a, la);
+  const sim::SimRunOutcome alone_b = sim::run_sim_cycle(b, lb);
+  sim::SimRunOutcome together_a, together_b;
+  std::thread ta([&] { together_a = sim::run_sim_cycle(a, la2); });
+  std::thread tb([&] { together_b = sim::run_sim_cycle(b, lb2); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(alone_a.success, together_a.success) << events(la) << "---\n" << events(la2);
+  EXPECT_EQ(alone_b.success, together_b.success) << events(lb) << "---\n" << events(lb2);
+  EXPECT_EQ(alone_a.failure_reason, together_a.failure_reason);
+  EXPECT_EQ(alone_a.planned_width, together_a.planned_width);
+  EXPECT_EQ(alone_b.planned_width, together_b.planned_width);
+  EXPECT_EQ(alone_a.motion_s, together_a.motion_s);
+  EXPECT_TRUE(alone_a.success) << alone_a.failure_stage << ": " << alone_a.failure_reason << "\n" << events(la);
+}
+
+}  // namespace
+}  // namespace beamgrasp
