@@ -16,6 +16,7 @@ add_library(beamgrasp_engine
   evaluate.cpp
   patches.cpp
   grasp.cpp
+  pad_grasps.cpp
   triangle_overlap.cpp
   grasp_eval.cpp
 )

@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
+#include "engine/pad_grasps.hpp"
 #include "engine/triangle_overlap.hpp"
 
 namespace beamgrasp {
@@ -151,6 +152,11 @@ bool closing_contacts(const TriangleMesh& mesh, const Facets& f, const Patch& a,
 
 }  // namespace
 
+std::string approach_blocked(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& gripper,
+                             const PlanSettings& settings) {
+  return check_approach(model, grasp_pose, gripper, settings);
+}
+
 bool two_contact_force_closure(const Eigen::Vector3d& p0, const Eigen::Vector3d& n0, const Eigen::Vector3d& p1,
                                const Eigen::Vector3d& n1, double mu) {
   const Eigen::Vector3d line = p1 - p0;
@@ -285,16 +291,53 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
     c1.patch = pr.b;
     g.width = (c1.point - c0.point).dot(y);
     // The pads reach back from the tips along -z: enough of each patch must lie under them.
-    bool overlap = true;
-    for (const Patch* pt : {&a, &b}) {
-      double zmin = 1e30, zmax = -1e30;
-      for (int f : pt->facets)
-        for (int k = 0; k < 3; ++k) {
-          const double zt = (r.surface.vertices[r.surface.triangles[f][k]] - tip).dot(z);
-          zmin = std::min(zmin, zt);
-          zmax = std::max(zmax, zt);
+    auto pad_overlap = [&](const Eigen::Vector3d& at, double* deepest) {
+      bool ok = true;
+      *deepest = 1e30;
+      for (const Patch* pt : {&a, &b}) {
+        double zmin = 1e30, zmax = -1e30;
+        for (int f : pt->facets)
+          for (int k = 0; k < 3; ++k) {
+            const double zt = (r.surface.vertices[r.surface.triangles[f][k]] - at).dot(z);
+            zmin = std::min(zmin, zt);
+            zmax = std::max(zmax, zt);
+          }
+        *deepest = std::min(*deepest, zmax);
+        ok = ok && std::min(0.0, zmax) - std::max(-gripper.jaw_length, zmin) >= s.min_pad_overlap;
+      }
+      return ok;
+    };
+    double deepest = 0;
+    bool overlap = pad_overlap(tip, &deepest);
+    if (!overlap) {
+      // Departure from the paper: on a thin part (a plate lying flat, 5 mm of edge) the centroids'
+      // midpoint leaves the pads mostly above the patches. Slide the tip along the approach until
+      // the shallower patch's deepest point meets it, as far as the fingers keep clear of the
+      // table, and take the closing line there.
+      double lowest = 1e30;  // the open fingers' lowest corner above the table, at this tip
+      for (const Box& bx : finger_boxes(gripper, gripper.max_opening))
+        for (int c = 0; c < 8; ++c) {
+          const Eigen::Vector3d corner = bx.centre + Eigen::Vector3d(c & 1 ? bx.half.x() : -bx.half.x(),
+                                                                     c & 2 ? bx.half.y() : -bx.half.y(),
+                                                                     c & 4 ? bx.half.z() : -bx.half.z());
+          lowest = std::min(lowest, transform_point(make_pose(rot, tip), corner).z());
         }
-      overlap = overlap && std::min(0.0, zmax) - std::max(-gripper.jaw_length, zmin) >= s.min_pad_overlap;
+      const double room = z.z() < -1e-9 ? (lowest - s.table_clearance) / -z.z() : 1e30;  // descent allowed, mm
+      const double slide = std::min(deepest, room);
+      const Eigen::Vector3d moved = tip + slide * z;
+      Contact m0, m1;
+      double unused = 0;
+      if (std::abs(slide) > 1e-9 && closing_contacts(r.surface, facets, a, b, moved, y, m0, m1) &&
+          pad_overlap(moved, &unused)) {
+        tip = moved;
+        c0.point = m0.point;
+        c0.normal = m0.normal;
+        c1.point = m1.point;
+        c1.normal = m1.normal;
+        g.world_from_tool = make_pose(rot, tip);
+        g.width = (c1.point - c0.point).dot(y);
+        overlap = true;
+      }
     }
     if (!overlap) {
       reject("too little of a patch under the pads");
@@ -363,6 +406,14 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
     });
     g.robustness = trials > 0 ? double(std::count(held.begin(), held.end(), 1)) / trials : 0.0;
     r.grasps.push_back(g);
+  }
+  // Departure from the paper: when the patch pairs give fewer grasps than asked for (a model whose
+  // faces broke into small patches), close the pads on the model itself for the rest.
+  if (s.pad_fallback && int(r.grasps.size()) < s.top_k) {
+    const int before = int(r.grasps.size());
+    for (Grasp& g : pad_contact_grasps(model, gripper, s, PadGraspSettings{}, s.top_k - before, r.rejected))
+      r.grasps.push_back(g);
+    r.pad_grasps = int(r.grasps.size()) - before;
   }
   if (r.grasps.empty()) {
     // The most common rejection says why.

@@ -38,6 +38,7 @@ struct PlanSettings {
   double perturb_mm = 2.0, perturb_deg = 2.0;
   unsigned seed = 1;
   int top_k = 1;                  // accepted grasps to return, best first
+  bool pad_fallback = true;       // fill up to top_k with grasps found by closing the pads on the model
 };
 
 struct Contact {
@@ -72,6 +73,7 @@ struct PlanResult {
   };
   std::vector<Rejection> rejections;    // every rejected candidate, in the order examined
   std::string reason;             // why nothing was found (empty when found)
+  int pad_grasps = 0;             // of `grasps`, the last this many came from closing the pads on the model
 };
 
 // Plans on the model's closed surface mesh (world mm). Never throws for "no grasp": see reason.

@@ -49,3 +49,7 @@ add_test(NAME run_cli_whole_cycle
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/run_cli_test.sh $<TARGET_FILE:beamgrasp>
                  $<TARGET_FILE:beamgrasp-controller-emulator> ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
 set_tests_properties(run_cli_whole_cycle PROPERTIES TIMEOUT 900)
+# The pick as a measured rate: a small evaluation grid on the simulated workcell must all hold.
+add_test(NAME eval_cli_small_grid
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/eval_cli_test.sh $<TARGET_FILE:beamgrasp> ${CMAKE_CURRENT_BINARY_DIR}/cli-eval)
+set_tests_properties(eval_cli_small_grid PROPERTIES TIMEOUT 900)

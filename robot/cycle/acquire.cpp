@@ -160,12 +160,23 @@ void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out
     laser.plane_in_camera = cal.laser_plane_in_camera;
     laser.origin_in_camera = cal.laser_origin_in_camera;
     const double speed = s.sweep_speed_mm_s > 0 ? s.sweep_speed_mm_s : plan.laser_spacing / rig.camera.frame_period_s();
-    const std::vector<Waypoint6> sweep{
-        {"laser sweep start", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, x_lo, centre.y()))),
-         MotionKind::Joint},
-        {"laser sweep", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, x_hi, centre.y()))),
-         MotionKind::Straight, speed}};
-    check_moves(rig, rig.robot.state().joints, sweep);
+    // Along +x, else along -x: the other start puts the wrist elsewhere, and a line that meets a
+    // joint limit one way may clear it the other (the frames carry their own poses either way).
+    std::vector<Waypoint6> sweep;
+    for (int dir = 0; dir < 2; ++dir) {
+      const double from = dir == 0 ? x_lo : x_hi, to = dir == 0 ? x_hi : x_lo;
+      sweep = {{"laser sweep start", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, from, centre.y()))),
+                MotionKind::Joint},
+               {"laser sweep", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, to, centre.y()))),
+                MotionKind::Straight, speed}};
+      try {
+        check_moves(rig, rig.robot.state().joints, sweep);
+        break;
+      } catch (const MotionError& e) {
+        if (dir == 1) throw;
+        log.event(std::string("laser sweep along +x refused (") + e.what() + "); sweeping along -x");
+      }
+    }
     rig.robot.move(sweep[0].base_from_flange, sweep[0].kind, sweep[0].name);
     rig.laser.set(true);
     rig.robot.move(sweep[1].base_from_flange, sweep[1].kind, sweep[1].name, speed, false);

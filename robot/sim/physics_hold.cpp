@@ -93,7 +93,7 @@ PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_f
   x << "<mujoco><compiler angle=\"radian\" exactmeshinertia=\"true\"/>\n"
     << "<size nconmax=\"500\" njmax=\"2000\"/>\n"
     << "<option timestep=\"" << s.timestep_s << "\" gravity=\"0 0 -9.81\" "
-    << "cone=\"elliptic\" impratio=\"10\"/>\n"
+    << "cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"" << s.noslip_iterations << "\"/>\n"
     << "<default><geom friction=\"" << s.friction << " 0.005 0.0001\" "
     << "condim=\"4\" solref=\"0.002 1\"/></default>\n"
     << "<asset>" << part_assets(object.parts) << "</asset>\n<worldbody>\n"
@@ -228,11 +228,13 @@ PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_f
     set_hand(hand0 + Eigen::Vector3d(0, 0, smooth * s.lift_mm * kM), Eigen::Vector3d(0, 0, rate * s.lift_mm * kM));
     mj_step(M, D);
   }
+  const double after_lift = (in_hand() - rel0).norm();
   const Eigen::Vector3d top = hand0 + Eigen::Vector3d(0, 0, s.lift_mm * kM);
   for (double u = 0; u < s.hold_s; u += s.timestep_s) {
     set_hand(top);
     mj_step(M, D);
   }
+  const double after_hold = (in_hand() - rel0).norm();
   const double w = 2 * std::numbers::pi * s.shake_hz;
   for (double u = 0; u < s.shake_s; u += s.timestep_s) {
     const double a = s.shake_mm * kM * std::sin(w * u);
@@ -247,10 +249,14 @@ PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_f
   // 5. The verdict.
   out.rise_mm = object_pos().z() - start.z();
   out.slip_mm = (in_hand() - rel0).norm();
-  out.held = out.rise_mm > 0.8 * s.lift_mm && out.slip_mm < s.slip_limit_mm;
-  char b[200];
-  std::snprintf(b, sizeof b, "the object rose %.1f mm of %.0f and moved %.1f mm in the jaws (closed to %.1f mm)",
-                out.rise_mm, s.lift_mm, out.slip_mm, out.width_mm);
+  // Held: the object rose with the jaws and is still between them. It may have turned in them (a
+  // cylinder across its diameter swings about the closing line): that is reported, not a drop.
+  out.held = out.rise_mm > 0.8 * s.lift_mm && touching() && out.slip_mm < s.slip_limit_mm;
+  char b[240];
+  std::snprintf(b, sizeof b,
+                "the object rose %.1f mm of %.0f and moved %.1f mm in the jaws (%.1f lifted, %.1f held, then shaken; "
+                "closed to %.1f mm)",
+                out.rise_mm, s.lift_mm, out.slip_mm, after_lift, after_hold, out.width_mm);
   out.detail = out.held ? std::string("held: ") + b : std::string("dropped: ") + b;
   return out;
 }

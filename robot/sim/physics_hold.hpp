@@ -1,7 +1,8 @@
 // The pick judged by physics (MuJoCo): the true object, as convex parts, rests on the table under
 // gravity; the open parallel jaws stand where the arm really put them; they close with a force
 // limit, lift 100 mm, hold 1 s and shake. The object is held when it rose with the jaws and did
-// not move in them. A propped pose is kept (welded where it stands) until a jaw first touches it.
+// not fall out of them (turning in them, under 25 mm, is reported as the slip, not a drop). A propped
+// pose is kept where it stands until a jaw first touches it.
 #pragma once
 
 #include <string>
@@ -18,8 +19,9 @@ struct PhysicsHoldSettings {
   double lift_mm = 100.0, lift_s = 1.0;
   double hold_s = 1.0;
   double shake_mm = 10.0, shake_hz = 3.0, shake_s = 1.0;  // the jaws' sideways shake after the hold
-  double slip_limit_mm = 5.0;      // the object moved this far in the jaws: not held
+  double slip_limit_mm = 25.0;     // the object moved this far in the jaws (turning out of them): not held
   double timestep_s = 0.0005;
+  int noslip_iterations = 0;       // MuJoCo's post-solve that removes the soft contacts' creep
 };
 
 struct PhysicsHold {

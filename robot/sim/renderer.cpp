@@ -93,6 +93,26 @@ void add_noise(cv::Mat& img, double sigma, unsigned seed) {
 
 }  // namespace
 
+double SimScene::led_radiance(const Eigen::Vector3d& eye, const Eigen::Vector3d& dir, const RayHit& h,
+                              const Eigen::Vector3d& led, const RenderSettings& s) const {
+  const Eigen::Vector3d p = eye + h.t * dir.normalized();
+  Eigen::Vector3d n = h.normal;
+  if (n.dot(dir) > 0) n = -n;  // the pad and table are single-sided squares
+  const Surface& m = surface_at(h.tag, p);
+  Eigen::Vector3d l = led - p;
+  const double dist = l.norm();
+  l /= dist;
+  double value = kAmbient * m.albedo;
+  const double cos_in = n.dot(l);
+  if (cos_in > 0 && !rays_.occluded(p + 1e-3 * n, l, 0.0, dist)) {
+    const double falloff = (kReferenceRange * kReferenceRange) / (dist * dist);
+    const Eigen::Vector3d half = (l - dir.normalized()).normalized();
+    const double spec = m.specular * std::pow(std::max(0.0, n.dot(half)), m.shininess);
+    value += s.led_gain * falloff * (m.albedo * cos_in + spec);
+  }
+  return value;
+}
+
 cv::Mat SimScene::render_gray(const CameraModel& cam, const Pose& camera_from_world,
                               const RenderSettings& s) const {
   const int ss = std::max(1, s.supersample);
@@ -111,22 +131,7 @@ cv::Mat SimScene::render_gray(const CameraModel& cam, const Pose& camera_from_wo
           const Eigen::Vector3d dir = rot * grid[size_t(py * ss + sy) * w + px * ss + sx].cast<double>();
           const RayHit h = rays_.intersect(eye, dir.normalized(), 0.0, 1e5);
           if (!h.hit) continue;
-          const Eigen::Vector3d p = eye + h.t * dir.normalized();
-          Eigen::Vector3d n = h.normal;
-          if (n.dot(dir) > 0) n = -n;  // the pad and table are single-sided squares
-          const Surface& m = surface_at(h.tag, p);
-          Eigen::Vector3d l = led - p;
-          const double dist = l.norm();
-          l /= dist;
-          double value = kAmbient * m.albedo;
-          const double cos_in = n.dot(l);
-          if (cos_in > 0 && !rays_.occluded(p + 1e-3 * n, l, 0.0, dist)) {
-            const double falloff = (kReferenceRange * kReferenceRange) / (dist * dist);
-            const Eigen::Vector3d half = (l - dir.normalized()).normalized();
-            const double spec = m.specular * std::pow(std::max(0.0, n.dot(half)), m.shininess);
-            value += s.led_gain * falloff * (m.albedo * cos_in + spec);
-          }
-          sum += value;
+          sum += led_radiance(eye, dir, h, led, s);
         }
       radiance.at<float>(py, px) = float(255.0 * 0.9 * sum / (ss * ss));
     }
@@ -142,21 +147,27 @@ cv::Mat SimScene::render_laser(const CameraModel& cam, const Pose& camera_from_w
   RenderSettings dim = s;
   dim.led_gain *= 0.35;  // the LED is dimmed while scanning so the stripe stands out
   dim.noise_sigma = 0;
-  const cv::Mat grey = render_gray(cam, camera_from_world, dim);
   const Pose world_from_camera = rigid_inverse(camera_from_world);
   const Eigen::Matrix3d rot = world_from_camera.topLeftCorner<3, 3>();
   const Eigen::Vector3d eye = world_from_camera.topRightCorner<3, 1>();
   const Eigen::Vector3d origin_w = transform_point(world_from_camera, laser.origin_in_camera);
   const Eigen::Vector3d n_w = rot * laser.plane_in_camera.head<3>();
   const double d_w = -n_w.dot(origin_w);
+  const Eigen::Vector3d led = transform_point(world_from_camera, dim.led_in_camera);
   const auto& grid = ray_grid(cam, 1);  // the stripe's profile is smooth: one ray a pixel
+  // With one ray a pixel for the grey image too, both come from the same primary hit (what a
+  // separate grey render would give, value for value, at a third fewer rays).
+  const bool shared = std::max(1, dim.supersample) == 1;
+  cv::Mat grey = shared ? cv::Mat(cam.height, cam.width, CV_8U, cv::Scalar(0)) : render_gray(cam, camera_from_world, dim);
   cv::Mat red(cam.height, cam.width, CV_32F, cv::Scalar(0));
   const double cutoff = 4.0 * laser.sheet_sigma_mm;
   tbb::parallel_for(0, cam.height, [&](int py) {
     for (int px = 0; px < cam.width; ++px) {
-      const Eigen::Vector3d dir = (rot * grid[size_t(py) * cam.width + px].cast<double>()).normalized();
+      const Eigen::Vector3d ray = rot * grid[size_t(py) * cam.width + px].cast<double>();
+      const Eigen::Vector3d dir = ray.normalized();
       const RayHit h = rays_.intersect(eye, dir, 0.0, 1e5);
       if (!h.hit) continue;
+      if (shared) grey.at<uint8_t>(py, px) = cv::saturate_cast<uint8_t>(float(255.0 * 0.9 * led_radiance(eye, ray, h, led, dim)));
       const Eigen::Vector3d p = eye + h.t * dir;
       const double off = n_w.dot(p) + d_w;  // signed distance from the light plane, mm
       if (std::abs(off) > cutoff) continue;

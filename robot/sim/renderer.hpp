@@ -54,6 +54,9 @@ class SimScene {
 
   // 8-bit grey image under the LED.
   cv::Mat render_gray(const CameraModel& cam, const Pose& camera_from_world, const RenderSettings& s) const;
+  // The LED-lit radiance (before the 255 * 0.9 scale) of a primary hit along `dir` (any length).
+  double led_radiance(const Eigen::Vector3d& eye, const Eigen::Vector3d& dir, const RayHit& h,
+                      const Eigen::Vector3d& led, const RenderSettings& s) const;
   // 8-bit BGR laser frame: the LED-lit scene, dimmed, in grey, plus the red stripe.
   cv::Mat render_laser(const CameraModel& cam, const Pose& camera_from_world, const LaserSettings& laser,
                        const RenderSettings& s) const;

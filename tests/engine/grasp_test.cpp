@@ -97,6 +97,25 @@ TEST(Grasp, ThinPlateLyingFlatIsNotGraspedThroughTheTable) {
   EXPECT_TRUE(r.grasps.empty()) << "a 3 mm plate leaves too little under the pads";
 }
 
+// A 5 mm plate lying flat: at its edges' centroids (2.5 mm up) the 20 mm pads would hold only
+// 2.5 mm of edge; the tip slides down the approach until the fingers just clear the table, and the
+// plate is grasped across its edges with 4 mm under the pads.
+TEST(Grasp, PlateLyingFlatIsGraspedAcrossItsEdgesWithTheTipLowered) {
+  const PlanSettings s = exact_mesh_settings();
+  const PlanResult r = plan_grasp(sim::make_box(50, 36, 5), Gripper{}, s);
+  ASSERT_FALSE(r.grasps.empty()) << r.reason;
+  const Grasp& g = r.grasps.front();
+  EXPECT_NEAR(g.width, 36.0, 1e-6);  // across the 36 mm, the longer edges' faces
+  EXPECT_NEAR(g.world_from_tool(2, 3), s.table_clearance, 1e-6);
+  for (const Box& b : finger_boxes(Gripper{}, Gripper{}.max_opening))
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d c = b.centre + Eigen::Vector3d(k & 1 ? b.half.x() : -b.half.x(),
+                                                           k & 2 ? b.half.y() : -b.half.y(),
+                                                           k & 4 ? b.half.z() : -b.half.z());
+      EXPECT_GE(transform_point(g.world_from_tool, c).z(), s.table_clearance - 1e-9);
+    }
+}
+
 TEST(Grasp, ConnectivityNeverJoinsSeparateCoplanarFaces) {
   // Two boxes side by side with a gap: their tops are coplanar but separate.
   TriangleMesh two = sim::make_box(20, 20, 10);

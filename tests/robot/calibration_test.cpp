@@ -125,3 +125,60 @@ TEST(Calibration, RecoversTheRigAsBuiltWithinTheTolerances) {
 
 }  // namespace
 }  // namespace beamgrasp
+
+namespace beamgrasp {
+namespace {
+
+// Seed 5's noise makes OpenCV return one board's corners in the wrong order: calibrated with it,
+// the joint fit reached 52 px and the cycle went on. The gate drops that image (one image, far
+// off every other) and the solution passes; the rig as built is still recovered.
+TEST(CalibrationGate, AMisorderedBoardIsDroppedAndSeed5Calibrates) {
+  static const robot::ArmKinematics arm(robot::default_arm_urdf(), "base", "flange");
+  sim::WorkcellSettings ws;
+  ws.render.noise_sigma = 1.0;
+  ws.render.supersample = 3;
+  ws.render.seed = 5;
+  sim::SimWorkcell cell(arm, {}, Pose::Identity(), ws, sim::Checkerboard{});
+  robot::Rig rig = cell.rig(cell.nominal_calibration());
+  robot::CycleLog log;
+  robot::CalibrationPlan plan;
+  plan.seed = 5;
+  const robot::CalibrationOutcome out = robot::calibrate(rig, robot::BoardSpec{}, plan, cell.as_built.flange_from_laser, log);
+  std::string events;
+  for (const auto& e : log.events) events += e + "\n";
+  EXPECT_NE(events.find("dropped"), std::string::npos) << events;
+  EXPECT_LE(out.calibration.reprojection_px, plan.max_reprojection_px);
+  EXPECT_GE(out.boards_found, plan.min_boards);
+  EXPECT_LE(out.hand_eye_residual_mm, plan.max_hand_eye_mm);
+  EXPECT_LT((out.calibration.flange_from_camera.topRightCorner<3, 1>() - cell.as_built.flange_from_camera.topRightCorner<3, 1>()).norm(), 0.5);
+  EXPECT_LT(angle_deg(out.calibration.flange_from_camera.topLeftCorner<3, 3>(), cell.as_built.flange_from_camera.topLeftCorner<3, 3>()), 0.1);
+}
+
+// A gate no solution can pass (too many boards asked for) is retried with other poses, then the
+// calibration is refused with a message that says what was wrong; nothing is returned.
+TEST(CalibrationGate, ASolutionOutsideTheGateIsRefusedAfterTheRetries) {
+  static const robot::ArmKinematics arm(robot::default_arm_urdf(), "base", "flange");
+  sim::WorkcellSettings ws;
+  ws.render.noise_sigma = 1.0;
+  sim::SimWorkcell cell(arm, {}, Pose::Identity(), ws, sim::Checkerboard{});
+  robot::Rig rig = cell.rig(cell.nominal_calibration());
+  robot::CycleLog log;
+  robot::CalibrationPlan plan;
+  plan.poses = 8;
+  plan.min_boards = 12;  // 8 poses can never give 12 boards
+  plan.retries = 1;
+  try {
+    robot::calibrate(rig, robot::BoardSpec{}, plan, cell.as_built.flange_from_laser, log);
+    FAIL() << "a calibration from 8 poses passed a gate of 12 boards";
+  } catch (const robot::CalibrationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("at least 12"), std::string::npos) << what;
+    EXPECT_NE(what.find("2 attempts"), std::string::npos) << what;
+  }
+  std::string events;
+  for (const auto& e : log.events) events += e + "\n";
+  EXPECT_NE(events.find("retrying with other poses"), std::string::npos) << events;
+}
+
+}  // namespace
+}  // namespace beamgrasp

@@ -142,6 +142,28 @@ TEST(Cycle, AFailedGraspFallsBackToTheNextInTheRankedList) {
   EXPECT_TRUE(cell.robot.last_hold().pass());
 }
 
+// The jaws close, force-limited, toward well under the plan: a model 2 mm too wide (or narrow) still
+// closes on the part and reads as held, where closing only 2 mm under the plan read as empty.
+TEST(Cycle, AModelTwoMillimetresOffStillReadsAsHeld) {
+  static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
+  ASSERT_FALSE(planned.result.plan.grasps.empty());
+  for (double error : {2.0, 2.5, -2.0}) {
+    Grasp off = planned.result.plan.grasps.front();
+    off.width += error;
+    sim::WorkcellSettings ws;
+    const TriangleMesh nut = sim::make_hex_nut();
+    sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
+    robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+    robot::CycleLog log;
+    const robot::CycleSettings cs;
+    const robot::PickResult r = robot::pick(rig, {off}, cs.gripper, cs.plan, cs.pick, log);
+    ASSERT_EQ(r.attempts.size(), 1u);
+    EXPECT_TRUE(r.held) << "width error " << error << ": " << r.attempts[0].outcome;
+    EXPECT_NEAR(r.attempts[0].measured_width, 30.0, 0.3);
+    EXPECT_TRUE(cell.robot.last_hold().pass());
+  }
+}
+
 TEST(Cycle, AnUnreachableWaypointStopsTheRunBeforeAnyMotion) {
   sim::WorkcellSettings ws;
   const TriangleMesh nut = sim::make_hex_nut();

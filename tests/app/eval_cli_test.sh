@@ -1,0 +1,54 @@
+#!/bin/bash
+# beamgrasp eval end to end: a small grid (6 runs: the nut, the bracket and a cylinder, flat and
+# tilted, at a real arm's errors, calibrated once on the simulated rig) must all be held, judged
+# by physics; its outputs; a re-run gives the same results; bad usage and input.
+# Usage: eval_cli_test.sh BEAMGRASP WORKDIR
+set -u
+BG=$1 W=$2
+rm -rf "$W" && mkdir -p "$W"
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$BG" eval --objects hexnut,bracket,cylinder --poses flat,tilted --seeds 1 --error-levels 1 --out "$W/ev" \
+  --min-success 1.0 > "$W/ev.log" 2>&1
+rc=$?
+[ $rc -eq 0 ] || fail "eval exited $rc: $(tail -30 "$W/ev.log")"
+for f in results.jsonl summary.md success.png calibration.json; do [ -s "$W/ev/$f" ] || fail "no $f"; done
+[ "$(wc -l < "$W/ev/results.jsonl")" -eq 6 ] || fail "results.jsonl has $(wc -l < "$W/ev/results.jsonl") lines, expected 6"
+python3 - "$W/ev/results.jsonl" <<'PY' || fail "results.jsonl content"
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+for r in rows:
+    assert r["success"] is True, r
+    assert r["truth"]["physics"] is True, r
+    assert r["model"]["iou"] > 0.3, r
+    assert abs(r["planned_width_mm"] - r["true_width_mm"]) < 4.0, r
+    assert r["cycle_s"] > 5, r
+PY
+grep -q "Wilson 95%" "$W/ev/summary.md" || fail "summary has no Wilson interval"
+grep -q "| all | 6/6 | 100.0%" "$W/ev/summary.md" || fail "summary total: $(grep '| all' "$W/ev/summary.md")"
+python3 -c "import sys; d=open(sys.argv[1],'rb').read(8); sys.exit(d != b'\x89PNG\r\n\x1a\n')" "$W/ev/success.png" || fail "success.png is no PNG"
+
+# The same arguments give the same results (times aside), here with one job instead of two.
+"$BG" eval --objects hexnut --poses tilted --seeds 1 --error-levels 1 --calibration "$W/ev/calibration.json" \
+  --jobs 1 --out "$W/again" > "$W/again.log" 2>&1 || fail "re-run: $(tail -5 "$W/again.log")"
+python3 - "$W/ev/results.jsonl" "$W/again/results.jsonl" <<'PY' || fail "a re-run differs"
+import json, sys
+strip = lambda r: {k: v for k, v in r.items() if k not in ("host_ms", "stage_host_ms")}
+a = [strip(json.loads(l)) for l in open(sys.argv[1])]
+b = [strip(json.loads(l)) for l in open(sys.argv[2])]
+match = [r for r in a if r["object"] == "hexnut" and r["pose"] == "tilted"]
+assert match == b, (match, b)
+PY
+
+# Bad usage (exit 2) and bad input (exit 1), each named.
+"$BG" eval --seeds x --out "$W/bad" > "$W/b1.log" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--seeds" "$W/b1.log" || fail "--seeds x: exit $rc"
+"$BG" eval --poses sideways --out "$W/bad" > "$W/b2.log" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--poses" "$W/b2.log" || fail "--poses sideways: exit $rc"
+"$BG" eval --objects "$W/missing.ply" --out "$W/bad" > "$W/b3.log" 2>&1; rc=$?
+[ $rc -eq 1 ] && grep -q "missing.ply" "$W/b3.log" || fail "a missing mesh: exit $rc $(cat "$W/b3.log")"
+mkdir -p "$W/precious" && echo keep > "$W/precious/notes.txt"
+"$BG" eval --objects hexnut --seeds 1 --out "$W/precious" > "$W/b4.log" 2>&1; rc=$?
+[ $rc -eq 1 ] && [ -e "$W/precious/notes.txt" ] || fail "an existing non-eval folder: exit $rc"
+[ ! -e "$W/bad" ] || fail "a refused eval left its output folder"
+echo "eval CLI: all checks passed"
