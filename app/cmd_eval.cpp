@@ -113,7 +113,7 @@ struct GridRun {
   double level;
 };
 
-EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot::CycleLog& log) {
+EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot::CycleLog& log, double beam_size) {
   EvalRecord r;
   r.object = g.object;
   r.pose = g.pose;
@@ -129,6 +129,7 @@ EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot:
   }
   r.planned_width = o.planned_width;
   r.true_width = o.true_width;
+  r.beam_size = beam_size;
   r.motion_s = o.motion_s;
   r.host_ms = o.host_ms;
   r.attempts = int(o.result.pick.attempts.size());
@@ -228,7 +229,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
         robot::CycleLog log;
         try {
           const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
-          records[i] = record_of(g, o, log);
+          records[i] = record_of(g, o, log, opt->beam_size);
         } catch (...) {
           std::lock_guard<std::mutex> lock(print);
           if (!failure) failure = std::current_exception();

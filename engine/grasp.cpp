@@ -218,10 +218,9 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
     p.area = common_projected_area(r.surface, r.patches[p.a], r.patches[p.b], p.y);
   });
   r.pairs = int(pairs.size());
-  if (pairs.empty()) {
-    r.reason = big.size() < 2 ? "fewer than two flat patches above the area threshold" : "no anti-parallel patch pair";
-    return r;
-  }
+  const std::string no_pairs =
+      pairs.empty() ? (big.size() < 2 ? "fewer than two flat patches above the area threshold" : "no anti-parallel patch pair")
+                    : "";
   // Step 9: largest common projected area first.
   std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& p, const Pair& q) { return p.area > q.area; });
 
@@ -411,11 +410,13 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
   // faces broke into small patches), close the pads on the model itself for the rest.
   if (s.pad_fallback && int(r.grasps.size()) < s.top_k) {
     const int before = int(r.grasps.size());
-    for (Grasp& g : pad_contact_grasps(model, gripper, s, PadGraspSettings{}, s.top_k - before, r.rejected))
+    for (Grasp& g : pad_contact_grasps(model, gripper, s, PadGraspSettings{}, s.top_k - before, r.pad_rejected))
       r.grasps.push_back(g);
     r.pad_grasps = int(r.grasps.size()) - before;
   }
-  if (r.grasps.empty()) {
+  if (r.grasps.empty() && !no_pairs.empty()) {
+    r.reason = no_pairs;
+  } else if (r.grasps.empty()) {
     // The most common rejection says why.
     std::string why = "no candidate passed";
     int most = 0;
@@ -425,6 +426,16 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
         why = k;
       }
     r.reason = "no grasp: every anti-parallel pair was rejected (most often: " + why + ")";
+  }
+  if (r.grasps.empty() && !r.pad_rejected.empty()) {
+    std::string why;
+    int most = 0;
+    for (const auto& [k, n] : r.pad_rejected)
+      if (n > most) {
+        most = n;
+        why = k;
+      }
+    r.reason += "; closing the pads on the model found none either (" + why + ")";
   }
   return r;
 }

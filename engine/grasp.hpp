@@ -73,6 +73,7 @@ struct PlanResult {
   };
   std::vector<Rejection> rejections;    // every rejected candidate, in the order examined
   std::string reason;             // why nothing was found (empty when found)
+  std::map<std::string, int> pad_rejected;  // the pads' candidates rejected, by reason
   int pad_grasps = 0;             // of `grasps`, the last this many came from closing the pads on the model
 };
 

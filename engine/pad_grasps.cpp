@@ -18,6 +18,7 @@ constexpr int kGrid = 7;  // rays along each side of a pad
 struct PadContact {
   double travel = 1e30;              // mm the jaw closes before it touches
   int rays = 0;                      // rays within the contact band
+  int rows = 0, columns = 0;         // distinct rows (along the approach) and columns among them
   Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();  // means
 };
 
@@ -40,12 +41,16 @@ PadContact close_pad(const RayScene& scene, const Pose& T, const Gripper& g, int
       c.travel = std::min(c.travel, t[idx]);
     }
   if (c.travel >= 1e29) return c;
+  bool row[kGrid] = {}, column[kGrid] = {};
   for (int idx = 0; idx < kGrid * kGrid; ++idx)
     if (t[idx] <= c.travel + band) {
       ++c.rays;
       c.point += p[idx];
       c.normal += n[idx];
+      column[idx / kGrid] = row[idx % kGrid] = true;
     }
+  c.rows = int(std::count(row, row + kGrid, true));
+  c.columns = int(std::count(column, column + kGrid, true));
   c.point /= c.rays;
   if (c.normal.norm() > 1e-12) c.normal.normalize();
   return c;
@@ -61,7 +66,10 @@ struct Candidate {
 };
 
 bool sound(const Candidate& c, const Gripper& g, const PlanSettings& plan, const PadGraspSettings& s) {
-  return c.jaw[0].rays >= s.min_pad_rays && c.jaw[1].rays >= s.min_pad_rays && c.width > 0 && c.width <= g.max_opening &&
+  // Two rows at least: the contact reaches min_pad_overlap (3 mm) along the approach, as the
+  // patch pairs' pads must (the rows are 3.3 mm apart on a 20 mm pad).
+  auto spread = [&](const PadContact& j) { return j.rays >= s.min_pad_rays && j.rows >= 2 && j.columns >= 2; };
+  return spread(c.jaw[0]) && spread(c.jaw[1]) && c.width > 0 && c.width <= g.max_opening &&
          two_contact_force_closure(c.jaw[0].point, c.jaw[0].normal, c.jaw[1].point, c.jaw[1].normal, plan.friction);
 }
 

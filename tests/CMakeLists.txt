@@ -7,6 +7,7 @@ add_executable(beamgrasp_tests
   engine/triangle_overlap_test.cpp
   engine/model_test.cpp
   engine/grasp_test.cpp
+  engine/pad_grasps_test.cpp
   kernels/carve_test.cpp
   kernels/carve_variants_test.cpp
   kernels/carve_skip_test.cpp

@@ -22,6 +22,11 @@ for f in capture/capture.json capture/truth/object.ply grasp.json run.json model
 done
 [ "$(json "$W/sim/run.json" 'd["status"]')" = held ] || fail "sim run.json status"
 [ "$(json "$W/sim/run.json" 'd["pick"]["held_on_truth"]')" = True ] || fail "sim run: not held on the true object"
+[ "$(json "$W/sim/run.json" 'd["pick"]["truth"]["physics"]')" = True ] || fail "sim run: physics says not held"
+# One wording: what the cycle knows, and apart from it what the truth says; never both in one line.
+grep -qx "pick: held" "$W/sim.log" || fail "no 'pick: held' line: $(tail -3 "$W/sim.log")"
+grep -q "^truth: the true object is held (physics: held" "$W/sim.log" || fail "no truth line: $(tail -3 "$W/sim.log")"
+! grep -q "NOT HELD (held" "$W/sim.log" || fail "a contradictory outcome line"
 [ "$(json "$W/sim/run.json" 'len(d["stages"]) >= 5 and d["motion_s"] > 5')" = True ] || fail "sim run.json stages/motion"
 python3 "$(dirname "$0")/../../tools/check_capture.py" "$W/sim/capture" > /dev/null || fail "the run's capture breaks the spec"
 
