@@ -136,6 +136,7 @@ EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot:
   if (o.truth_geometric) r.truth_geometric = *o.truth_geometric;
   if (o.truth_physics) r.truth_physics = *o.truth_physics;
   for (const auto& st : log.stages) r.stage_ms[st.name] += st.wall_ms;
+  if (o.judge_ms > 0) r.stage_ms["judge (physics, not in the cycle)"] = o.judge_ms;
   return r;
 }
 

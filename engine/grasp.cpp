@@ -225,6 +225,7 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
   std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& p, const Pair& q) { return p.area > q.area; });
 
   std::mt19937 rng(s.seed);
+  std::optional<RayScene> model_scene;  // the smoothed surface, built when the first candidate gets this far
   const double steep = std::sin(s.steepest_closing_deg * kPi / 180.0);
   for (const Pair& pr : pairs) {
     if (int(r.grasps.size()) >= s.top_k) break;
@@ -310,9 +311,10 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
     bool overlap = pad_overlap(tip, &deepest);
     if (!overlap) {
       // Departure from the paper: on a thin part (a plate lying flat, 5 mm of edge) the centroids'
-      // midpoint leaves the pads mostly above the patches. Slide the tip along the approach until
-      // the shallower patch's deepest point meets it, as far as the fingers keep clear of the
-      // table, and take the closing line there.
+      // midpoint leaves the pads mostly above the patches. Slide the tip along the approach, in
+      // 0.5 mm steps, no further than the shallower patch's deepest point nor than the fingers keep
+      // clear of the table, until enough of both patches lies under the pads; take the closing line
+      // there. The least slide that works, so a thick part's grasp moves no further than it must.
       double lowest = 1e30;  // the open fingers' lowest corner above the table, at this tip
       for (const Box& bx : finger_boxes(gripper, gripper.max_opening))
         for (int c = 0; c < 8; ++c) {
@@ -322,12 +324,12 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
           lowest = std::min(lowest, transform_point(make_pose(rot, tip), corner).z());
         }
       const double room = z.z() < -1e-9 ? (lowest - s.table_clearance) / -z.z() : 1e30;  // descent allowed, mm
-      const double slide = std::min(deepest, room);
-      const Eigen::Vector3d moved = tip + slide * z;
-      Contact m0, m1;
-      double unused = 0;
-      if (std::abs(slide) > 1e-9 && closing_contacts(r.surface, facets, a, b, moved, y, m0, m1) &&
-          pad_overlap(moved, &unused)) {
+      const double limit = std::min(deepest, room);
+      for (int step = 1; !overlap && limit > 0 && 0.5 * (step - 1) < limit; ++step) {
+        const Eigen::Vector3d moved = tip + std::min(0.5 * step, limit) * z;
+        Contact m0, m1;
+        double unused = 0;
+        if (!pad_overlap(moved, &unused) || !closing_contacts(r.surface, facets, a, b, moved, y, m0, m1)) continue;
         tip = moved;
         c0.point = m0.point;
         c0.normal = m0.normal;
@@ -359,6 +361,20 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
     const std::string blocked = check_approach(model, g.world_from_tool, gripper, s);
     if (!blocked.empty()) {
       reject(blocked);
+      continue;
+    }
+    // The jaws close from fully open: the whole pads, not just the closing line, must first meet
+    // the planned patches (a star's points in front of its inner faces stop them wider). On the
+    // smoothed surface the width was measured on (the beam grid's steps would stop them early).
+    if (!model_scene) {
+      model_scene.emplace();
+      model_scene->add_mesh(r.surface, 1);
+      model_scene->commit();
+    }
+    const double stop = pad_stop_width(*model_scene, g.world_from_tool, gripper);
+    if (std::abs(stop - g.width) > s.pad_stop_tolerance) {
+      spdlog::debug("pads stop at {:.2f} mm, the patches are {:.2f} mm apart", stop, g.width);
+      reject("the pads meet the model elsewhere first");
       continue;
     }
     // Robustness: the object moved by a random rigid error; the jaws close along the same line.

@@ -38,6 +38,7 @@ struct PlanSettings {
   double perturb_mm = 2.0, perturb_deg = 2.0;
   unsigned seed = 1;
   int top_k = 1;                  // accepted grasps to return, best first
+  double pad_stop_tolerance = 3.0;  // mm the pads' stop on the model may differ from the patches' width (the pick's tolerance)
   bool pad_fallback = true;       // fill up to top_k with grasps found by closing the pads on the model
 };
 

@@ -13,7 +13,8 @@ namespace beamgrasp {
 
 namespace {
 
-constexpr int kGrid = 7;  // rays along each side of a pad
+constexpr int kCols = 7;   // rays across a pad's width
+constexpr int kRows = 13;  // rays along its length, back from the tip (1.7 mm apart on 20 mm)
 
 struct PadContact {
   double travel = 1e30;              // mm the jaw closes before it touches
@@ -26,14 +27,14 @@ struct PadContact {
 PadContact close_pad(const RayScene& scene, const Pose& T, const Gripper& g, int side, double opening, double band) {
   const double sign = side == 0 ? -1.0 : 1.0;
   const Eigen::Vector3d dir = rotate_vector(T, Eigen::Vector3d(0, -sign, 0));
-  double t[kGrid * kGrid];
-  Eigen::Vector3d p[kGrid * kGrid], n[kGrid * kGrid];
+  double t[kCols * kRows];
+  Eigen::Vector3d p[kCols * kRows], n[kCols * kRows];
   PadContact c;
-  for (int i = 0; i < kGrid; ++i)
-    for (int k = 0; k < kGrid; ++k) {
-      const int idx = i * kGrid + k;
+  for (int i = 0; i < kCols; ++i)
+    for (int k = 0; k < kRows; ++k) {
+      const int idx = i * kRows + k;
       const Eigen::Vector3d o = transform_point(
-          T, Eigen::Vector3d((i / double(kGrid - 1) - 0.5) * g.jaw_width, sign * opening / 2, -g.jaw_length * k / (kGrid - 1.0)));
+          T, Eigen::Vector3d((i / double(kCols - 1) - 0.5) * g.jaw_width, sign * opening / 2, -g.jaw_length * k / (kRows - 1.0)));
       const RayHit h = scene.intersect(o, dir, 0.0, opening);
       t[idx] = h.hit ? h.t : 1e30;
       p[idx] = o + h.t * dir;
@@ -41,16 +42,16 @@ PadContact close_pad(const RayScene& scene, const Pose& T, const Gripper& g, int
       c.travel = std::min(c.travel, t[idx]);
     }
   if (c.travel >= 1e29) return c;
-  bool row[kGrid] = {}, column[kGrid] = {};
-  for (int idx = 0; idx < kGrid * kGrid; ++idx)
+  bool row[kRows] = {}, column[kCols] = {};
+  for (int idx = 0; idx < kCols * kRows; ++idx)
     if (t[idx] <= c.travel + band) {
       ++c.rays;
       c.point += p[idx];
       c.normal += n[idx];
-      column[idx / kGrid] = row[idx % kGrid] = true;
+      column[idx / kRows] = row[idx % kRows] = true;
     }
-  c.rows = int(std::count(row, row + kGrid, true));
-  c.columns = int(std::count(column, column + kGrid, true));
+  c.rows = int(std::count(row, row + kRows, true));
+  c.columns = int(std::count(column, column + kCols, true));
   c.point /= c.rays;
   if (c.normal.norm() > 1e-12) c.normal.normalize();
   return c;
@@ -66,14 +67,21 @@ struct Candidate {
 };
 
 bool sound(const Candidate& c, const Gripper& g, const PlanSettings& plan, const PadGraspSettings& s) {
-  // Two rows at least: the contact reaches min_pad_overlap (3 mm) along the approach, as the
-  // patch pairs' pads must (the rows are 3.3 mm apart on a 20 mm pad).
+  // Two rows at least (1.7 mm apart on a 20 mm pad) and two columns: a contact along the approach,
+  // not a line on an edge.
   auto spread = [&](const PadContact& j) { return j.rays >= s.min_pad_rays && j.rows >= 2 && j.columns >= 2; };
   return spread(c.jaw[0]) && spread(c.jaw[1]) && c.width > 0 && c.width <= g.max_opening &&
          two_contact_force_closure(c.jaw[0].point, c.jaw[0].normal, c.jaw[1].point, c.jaw[1].normal, plan.friction);
 }
 
 }  // namespace
+
+double pad_stop_width(const RayScene& scene, const Pose& grasp_pose, const Gripper& g) {
+  const PadContact a = close_pad(scene, grasp_pose, g, 0, g.max_opening, 0.0);
+  const PadContact b = close_pad(scene, grasp_pose, g, 1, g.max_opening, 0.0);
+  if (a.travel >= 1e29 || b.travel >= 1e29) return 0.0;
+  return g.max_opening - a.travel - b.travel;
+}
 
 std::vector<Grasp> pad_contact_grasps(const TriangleMesh& model, const Gripper& g, const PlanSettings& plan,
                                       const PadGraspSettings& s, int wanted, std::map<std::string, int>& rejected) {
@@ -127,7 +135,7 @@ std::vector<Grasp> pad_contact_grasps(const TriangleMesh& model, const Gripper& 
   // 3. Accept in order: the approach clear, not a near-duplicate of one accepted; robustness as
   // the share of seeded pose errors (perturb_mm across, perturb_deg about the vertical) after which
   // the pads still make a sound contact.
-  const double cell = (g.jaw_width / kGrid) * (g.jaw_length / kGrid);  // mm^2 a ray stands for
+  const double cell = (g.jaw_width / kCols) * (g.jaw_length / kRows);  // mm^2 a ray stands for
   std::vector<const Candidate*> taken;
   for (size_t i : order) {
     if (int(out.size()) >= wanted) break;

@@ -4,7 +4,7 @@
 // pads meet. Departure from the paper, which plans on patch pairs only.
 //
 // Method: from above, for closing axes every 10 degrees about the vertical, tip positions across
-// the model (offsets along the jaws' width) and tip heights from the table up, each pad is a 7 x 7
+// the model (offsets along the jaws' width) and tip heights from the table up, each pad is a 7 x 13
 // grid of rays cast along the closing axis onto the model (Embree); a jaw stops where its first
 // ray hits, and the rays within 0.5 mm of that are its contact. A candidate needs contact on both
 // jaws (at least min_pad_rays each), a width within the opening, force closure of the two mean
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "engine/grasp.hpp"
+#include "engine/raycast.hpp"
 
 namespace beamgrasp {
 
@@ -26,8 +27,8 @@ struct PadGraspSettings {
   int offsets = 5;                // each way
   double height_step_mm = 5.0;    // tip heights above the lowest the table allows
   int heights = 4;
-  int min_pad_rays = 4;           // of the 49 on a pad (4 is about 30 mm^2 on a 20 x 20 pad)
-  double contact_band_mm = 0.5;   // rays hitting this close to the first are in contact
+  int min_pad_rays = 6;           // of the 91 on a pad (6 is about 25 mm^2 on a 20 x 20 pad)
+  double contact_band_mm = 0.75;  // rays hitting this close to the first are in contact (a beam model's roughness)
 };
 
 // Up to `wanted` grasps, best first, in the same form as plan_grasp's (contacts' patch = -1;
@@ -35,6 +36,10 @@ struct PadGraspSettings {
 std::vector<Grasp> pad_contact_grasps(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& plan,
                                       const PadGraspSettings& settings, int wanted,
                                       std::map<std::string, int>& rejected);
+
+// Where the pads, closing from fully open at `grasp_pose`, first meet the model: the width the
+// jaws would stop at (0 when a pad meets nothing). `scene` holds the model.
+double pad_stop_width(const RayScene& scene, const Pose& grasp_pose, const Gripper& gripper);
 
 // The open fingers along the approach clear the table and the model (the check plan_grasp makes).
 std::string approach_blocked(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& gripper,

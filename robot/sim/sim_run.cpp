@@ -137,6 +137,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   out.planned_width = out.result.plan.grasps[size_t(pick.rank)].width;
   out.true_width = cell.robot.last_closing().width;
   out.truth_geometric = cell.robot.last_hold().pass();
+  const auto judge0 = Clock::now();
   if (spec.physics) {
     const PhysicsHold ph = judge_hold_with_physics(spec.object, out.world_from_object,
                                                    cell.robot.last_close_world_from_tool(), spec.gripper,
@@ -144,6 +145,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
     out.truth_physics = ph.held;
     out.physics_detail = ph.detail;
   }
+  out.judge_ms = std::chrono::duration<double, std::milli>(Clock::now() - judge0).count();
   const bool truth = out.truth_physics ? *out.truth_physics : *out.truth_geometric;
   if (truth) {
     out.success = true;

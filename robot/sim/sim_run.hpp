@@ -44,6 +44,7 @@ struct SimRunOutcome {
   std::optional<ModelAccuracy> accuracy;
   double planned_width = 0, true_width = 0;    // of the grasp picked (true: along its closing line)
   double motion_s = 0, host_ms = 0;
+  double judge_ms = 0;                         // host time of the truth checks (the physics mostly)
 };
 
 // Never throws for what a cycle can do wrong (calibration refused, motion refused, no grasp): see

@@ -84,8 +84,10 @@ TEST(Grasp, WiderThanTheOpeningEverywhereIsNotFound) {
   EXPECT_EQ(listed, r.rejected.at("wider than the gripper opening"));
 }
 
+// 2 mm of plate: with the tip 1 mm over the table the pads would hold a 1 mm strip of its edge
+// (one row of the pads' rays); the patch pairs need 3 mm under the pads.
 TEST(Grasp, ThinPlateLyingFlatIsNotGraspedThroughTheTable) {
-  const PlanResult r = plan_grasp(sim::make_box(40, 30, 3), Gripper{}, exact_mesh_settings());
+  const PlanResult r = plan_grasp(sim::make_box(40, 30, 2), Gripper{}, exact_mesh_settings());
   for (const Grasp& g : r.grasps)
     for (const Box& b : finger_boxes(Gripper{}, Gripper{}.max_opening))
       for (int k = 0; k < 8; ++k) {
@@ -94,19 +96,21 @@ TEST(Grasp, ThinPlateLyingFlatIsNotGraspedThroughTheTable) {
                                                              k & 4 ? b.half.z() : -b.half.z());
         EXPECT_GE(transform_point(g.world_from_tool, c).z(), 0.0);
       }
-  EXPECT_TRUE(r.grasps.empty()) << "a 3 mm plate leaves too little under the pads";
+  EXPECT_TRUE(r.grasps.empty()) << "a 2 mm plate leaves too little under the pads";
 }
 
 // A 5 mm plate lying flat: at its edges' centroids (2.5 mm up) the 20 mm pads would hold only
-// 2.5 mm of edge; the tip slides down the approach until the fingers just clear the table, and the
-// plate is grasped across its edges with 4 mm under the pads.
+// 2.5 mm of edge; the tip slides down the approach (never closer to the table than the fingers
+// allow) until 3 mm of edge lies under them, and the
+// plate is grasped across its edges with 3 mm under the pads.
 TEST(Grasp, PlateLyingFlatIsGraspedAcrossItsEdgesWithTheTipLowered) {
   const PlanSettings s = exact_mesh_settings();
   const PlanResult r = plan_grasp(sim::make_box(50, 36, 5), Gripper{}, s);
   ASSERT_FALSE(r.grasps.empty()) << r.reason;
   const Grasp& g = r.grasps.front();
   EXPECT_NEAR(g.width, 36.0, 1e-6);  // across the 36 mm, the longer edges' faces
-  EXPECT_NEAR(g.world_from_tool(2, 3), s.table_clearance, 1e-6);
+  // The least slide that leaves 3 mm of edge under the pads: the tip 2 mm up, the fingers clear.
+  EXPECT_NEAR(g.world_from_tool(2, 3), 5.0 - s.min_pad_overlap, 1e-6);
   for (const Box& b : finger_boxes(Gripper{}, Gripper{}.max_opening))
     for (int k = 0; k < 8; ++k) {
       const Eigen::Vector3d c = b.centre + Eigen::Vector3d(k & 1 ? b.half.x() : -b.half.x(),
