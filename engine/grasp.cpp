@@ -426,7 +426,7 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
   // faces broke into small patches), close the pads on the model itself for the rest.
   if (s.pad_fallback && int(r.grasps.size()) < s.top_k) {
     const int before = int(r.grasps.size());
-    for (Grasp& g : pad_contact_grasps(model, gripper, s, PadGraspSettings{}, s.top_k - before, r.pad_rejected))
+    for (Grasp& g : pad_contact_grasps(r.surface, model, gripper, s, PadGraspSettings{}, s.top_k - before, r.pad_rejected))
       r.grasps.push_back(g);
     r.pad_grasps = int(r.grasps.size()) - before;
   }

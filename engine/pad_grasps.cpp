@@ -66,12 +66,21 @@ struct Candidate {
   int score_rays = 0;                 // the smaller contact
 };
 
-bool sound(const Candidate& c, const Gripper& g, const PlanSettings& plan, const PadGraspSettings& s) {
+// Why a closed candidate is no grasp, or "" when it is one.
+std::string unsound(const Candidate& c, const Gripper& g, const PlanSettings& plan, const PadGraspSettings& s) {
+  if (c.jaw[0].travel >= 1e29 || c.jaw[1].travel >= 1e29) return "pads: a jaw meets nothing";
   // Two rows at least (1.7 mm apart on a 20 mm pad) and two columns: a contact along the approach,
   // not a line on an edge.
   auto spread = [&](const PadContact& j) { return j.rays >= s.min_pad_rays && j.rows >= 2 && j.columns >= 2; };
-  return spread(c.jaw[0]) && spread(c.jaw[1]) && c.width > 0 && c.width <= g.max_opening &&
-         two_contact_force_closure(c.jaw[0].point, c.jaw[0].normal, c.jaw[1].point, c.jaw[1].normal, plan.friction);
+  if (!spread(c.jaw[0]) || !spread(c.jaw[1])) return "pads: too little contact on a jaw";
+  if (!(c.width > 0 && c.width <= g.max_opening)) return "pads: wider than the opening";
+  if (!two_contact_force_closure(c.jaw[0].point, c.jaw[0].normal, c.jaw[1].point, c.jaw[1].normal, plan.friction))
+    return "pads: no force closure";
+  return "";
+}
+
+bool sound(const Candidate& c, const Gripper& g, const PlanSettings& plan, const PadGraspSettings& s) {
+  return unsound(c, g, plan, s).empty();
 }
 
 }  // namespace
@@ -83,13 +92,14 @@ double pad_stop_width(const RayScene& scene, const Pose& grasp_pose, const Gripp
   return g.max_opening - a.travel - b.travel;
 }
 
-std::vector<Grasp> pad_contact_grasps(const TriangleMesh& model, const Gripper& g, const PlanSettings& plan,
+std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const TriangleMesh& model, const Gripper& g,
+                                      const PlanSettings& plan,
                                       const PadGraspSettings& s, int wanted, std::map<std::string, int>& rejected) {
   std::vector<Grasp> out;
   Eigen::Vector3d lo, hi;
-  if (wanted <= 0 || !mesh_bounds(model, lo, hi)) return out;
+  if (wanted <= 0 || !mesh_bounds(surface, lo, hi)) return out;
   RayScene scene;
-  scene.add_mesh(model, 1);
+  scene.add_mesh(surface, 1);
   scene.commit();
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
 
@@ -106,6 +116,7 @@ std::vector<Grasp> pad_contact_grasps(const TriangleMesh& model, const Gripper& 
   const Eigen::Vector3d z(0, 0, -1);  // approach from above
   tbb::parallel_for(size_t(0), cands.size(), [&](size_t i) {
     Candidate& c = cands[i];
+    c.width = -1;
     const double th = c.axis_deg * std::numbers::pi / 180.0;
     const Eigen::Vector3d y(std::cos(th), std::sin(th), 0), x = y.cross(z);
     Eigen::Matrix3d r;
@@ -123,8 +134,9 @@ std::vector<Grasp> pad_contact_grasps(const TriangleMesh& model, const Gripper& 
   // 2. Best first: the larger smaller contact, then nearer the middle, lower, by axis.
   std::vector<size_t> order;
   for (size_t i = 0; i < cands.size(); ++i) {
-    if (sound(cands[i], g, plan, s)) order.push_back(i);
-    else ++rejected["pads: no sound two-sided contact"];
+    const std::string why = unsound(cands[i], g, plan, s);
+    if (why.empty()) order.push_back(i);
+    else ++rejected[why];
   }
   std::sort(order.begin(), order.end(), [&](size_t i, size_t j) {
     const Candidate &a = cands[i], &b = cands[j];

@@ -24,16 +24,19 @@ namespace beamgrasp {
 struct PadGraspSettings {
   double axis_step_deg = 10.0;    // closing axes about the vertical
   double offset_step_mm = 3.0;    // tip offsets along the jaws' width, both ways from the centre
-  int offsets = 5;                // each way
+  int offsets = 7;                // each way
   double height_step_mm = 5.0;    // tip heights above the lowest the table allows
-  int heights = 4;
+  int heights = 6;
   int min_pad_rays = 6;           // of the 91 on a pad (6 is about 25 mm^2 on a 20 x 20 pad)
   double contact_band_mm = 0.75;  // rays hitting this close to the first are in contact (a beam model's roughness)
 };
 
 // Up to `wanted` grasps, best first, in the same form as plan_grasp's (contacts' patch = -1;
 // common_area is the smaller pad contact area). Rejection reasons are counted into `rejected`.
-std::vector<Grasp> pad_contact_grasps(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& plan,
+// `surface`: what the pads close on (plan_grasp passes the Taubin-smoothed surface: the beam grid's
+// steps would scatter the first hits); `model`: what the approach must clear.
+std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const TriangleMesh& model, const Gripper& gripper,
+                                      const PlanSettings& plan,
                                       const PadGraspSettings& settings, int wanted,
                                       std::map<std::string, int>& rejected);
 

@@ -10,7 +10,7 @@ namespace beamgrasp {
 namespace {
 
 std::vector<Grasp> pads_on(const TriangleMesh& m, int wanted, std::map<std::string, int>& rejected) {
-  return pad_contact_grasps(m, Gripper{}, PlanSettings{}, PadGraspSettings{}, wanted, rejected);
+  return pad_contact_grasps(m, m, Gripper{}, PlanSettings{}, PadGraspSettings{}, wanted, rejected);
 }
 
 TEST(PadGrasps, ABoxIsClosedOnAcrossItsFacesAtTheWidthTheJawsStopAt) {
@@ -43,7 +43,7 @@ TEST(PadGrasps, AGearIsHeldAcrossItsTeethOrItsRim) {
 TEST(PadGrasps, AnObjectWiderThanTheOpeningEverywhereGivesNothing) {
   std::map<std::string, int> rejected;
   EXPECT_TRUE(pads_on(sim::make_box(80, 70, 20), 3, rejected).empty());
-  EXPECT_GT(rejected["pads: no sound two-sided contact"], 0);
+  EXPECT_GT(rejected["pads: wider than the opening"] + rejected["pads: a jaw meets nothing"], 0);
 }
 
 TEST(PadGrasps, PlanFillsUpWithPadGraspsOnlyWhenThePairsGiveTooFew) {
