@@ -125,7 +125,7 @@ void run_serial(const RunOptions& opt, const sim::SimObject& object, const Pose&
   robot::CycleSettings cs;
   cs.gripper = gripper;
   cs.model.beam_size = opt.beam_size;
-  cs.pick.width_tolerance_mm = std::max(cs.pick.width_tolerance_mm, 1.5 * opt.beam_size);
+  cs.pick.width_tolerance_mm = robot::pick_width_tolerance(cs.pick, opt.beam_size);
   // A rendered camera behind a real-time controller grabs a frame per render: sweep slower so the
   // frames stay about 1 mm apart.
   if (opt.camera == "sim") cs.acquire.sweep_speed_mm_s = 10.0;

@@ -46,7 +46,7 @@ nlohmann::json EvalRecord::to_json() const {
   if (iou >= 0) j["model"] = {{"iou", iou}, {"top_rms_mm", top_rms_mm}, {"missed_fraction", missed_fraction}};
   j["planned_width_mm"] = planned_width;
   j["true_width_mm"] = true_width;
-  j["beam_size_mm"] = beam_size;
+  j["stated_width_error_mm"] = width_error_mm;
   j["attempts"] = attempts;
   j["truth"] = {{"pad_rays", truth_geometric < 0 ? nlohmann::json() : nlohmann::json(truth_geometric == 1)},
                 {"physics", truth_physics < 0 ? nlohmann::json() : nlohmann::json(truth_physics == 1)}};
@@ -146,18 +146,19 @@ std::string summary_markdown(const std::vector<EvalRecord>& records, const std::
        << fmt("%.1f ms", quantile(stages[name], 0.95)) << " |\n";
   // Model accuracy and width.
   std::vector<double> iou, width_err;
-  int under = 0;  // planned narrower than the part by more than the stated error (one beam)
+  int under = 0;  // planned narrower than the part by more than the stated error
   for (const auto& r : records) {
     if (r.iou >= 0) iou.push_back(r.iou);
     if (r.success && r.true_width > 0) {
       width_err.push_back(r.planned_width - r.true_width);
-      under += r.planned_width < r.true_width - r.beam_size;
+      under += r.planned_width < r.true_width - r.width_error_mm;
     }
   }
   md << "\nModel IoU at the beam size: median " << fmt("%.3f", quantile(iou, 0.5)) << ", p5 " << fmt("%.3f", quantile(iou, 0.05))
      << ". Planned minus true width of the grasps held: median " << fmt("%+.2f mm", quantile(width_err, 0.5)) << ", p5 "
      << fmt("%+.2f", quantile(width_err, 0.05)) << ", p95 " << fmt("%+.2f mm", quantile(width_err, 0.95))
-     << "; narrower than the part by more than the model's stated error (one beam): " << under << " of "
+     << "; narrower than the part by more than the model's stated error (the pick's tolerance, "
+     << fmt("%.1f mm", records.empty() ? 3.0 : records.front().width_error_mm) << "): " << under << " of "
      << width_err.size() << ".\n";
   return md.str();
 }

@@ -18,6 +18,10 @@ std::string mm(double v) {
 
 }  // namespace
 
+double pick_width_tolerance(const PickSettings& s, double beam_size_mm) {
+  return std::max(s.width_tolerance_mm, 1.5 * beam_size_mm);
+}
+
 PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripper, const PlanSettings& plan,
                 const PickSettings& s, CycleLog& log) {
   PickResult result;

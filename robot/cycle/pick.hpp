@@ -41,6 +41,10 @@ struct PickResult {
   std::string reason;               // why nothing held
 };
 
+// The width uncertainty the pick allows a plan: the model's stated width error, at least
+// settings.width_tolerance_mm and 1.5 beams (a beam's quantisation on each side, plus calibration).
+double pick_width_tolerance(const PickSettings& settings, double beam_size_mm);
+
 PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripper, const PlanSettings& plan,
                 const PickSettings& settings, CycleLog& log);
 

@@ -96,7 +96,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   cs.gripper = spec.gripper;
   cs.model.beam_size = spec.beam_size;
   // The model's stated error: a beam, plus what calibration and the arm add at the grasp.
-  cs.pick.width_tolerance_mm = std::max(cs.pick.width_tolerance_mm, 1.5 * spec.beam_size);
+  cs.pick.width_tolerance_mm = robot::pick_width_tolerance(cs.pick, spec.beam_size);
   try {
     robot::run_cycle(rig, cs, log, out.result, [&cell] { return cell.camera.last_true_mask(); });
   } catch (const robot::RobotError& e) {

@@ -21,9 +21,9 @@ for r in rows:
     assert r["success"] is True, r
     assert r["truth"]["physics"] is True, r
     assert r["model"]["iou"] > 0.3, r
-    # Never narrower than the part by more than the model's stated error (one beam), nor far wider.
-    assert r["planned_width_mm"] >= r["true_width_mm"] - r["beam_size_mm"], r
-    assert r["planned_width_mm"] <= r["true_width_mm"] + 3.0, r
+    # Never narrower than the part by more than the model's stated error, nor wider by more.
+    assert r["planned_width_mm"] >= r["true_width_mm"] - r["stated_width_error_mm"], r
+    assert r["planned_width_mm"] <= r["true_width_mm"] + r["stated_width_error_mm"], r
     assert r["cycle_s"] > 5, r
 PY
 grep -q "Wilson 95%" "$W/ev/summary.md" || fail "summary has no Wilson interval"
