@@ -174,7 +174,7 @@ void write_success_plot(const std::vector<EvalRecord>& records, const std::files
   }
   objects.push_back("all");
   const double lmax = levels.empty() ? 1.0 : std::max(1.0, *levels.rbegin());
-  auto px = [&](double level) { return int(left + (W - left - right) * level / lmax); };
+  auto px = [&](double level) { return int(left + 20 + (W - left - right - 50) * level / lmax); };  // clear of the legend
   // The rate axis spans 50-100%: below that the run is broken, and the differences that matter
   // are at the top.
   auto py = [&](double rate) { return int(top + (H - top - bottom) * (1.0 - std::clamp((rate - 0.5) / 0.5, 0.0, 1.0))); };
