@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/debug_pictures.hpp"
 #include "app/model_outputs.hpp"
 #include "engine/model_pipeline.hpp"
 #include "io/capture_io.hpp"
@@ -18,6 +19,7 @@ struct ModelOptions {
   double beam_size = 2.0;
   bool paper = false;
   bool eval = false;
+  std::string debug;
 };
 }  // namespace
 
@@ -29,6 +31,9 @@ std::function<int()> add_model_command(CLI::App& app) {
   sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
   sub->add_flag("--paper", opt->paper, "The paper's method: one interval per beam, outer-contour fill");
   sub->add_flag("--eval", opt->eval, "Compare with the capture's truth/ (synthetic captures)");
+  sub->add_option("--debug", opt->debug,
+                  "Also write pictures here: each view with its silhouette boundary and holes, each laser frame "
+                  "with its points");
   return [opt]() {
     Capture capture;
     ModelSettings s;
@@ -36,6 +41,7 @@ std::function<int()> add_model_command(CLI::App& app) {
     s.paper = opt->paper;
     const ModelResult r = stream_model_from_folder(opt->capture, capture, s);
     const nlohmann::json j = write_model_outputs(opt->out, opt->capture, capture, r, opt->paper, opt->eval);
+    if (!opt->debug.empty()) write_debug_pictures(opt->debug, opt->capture, capture, r);
     std::printf("model: %d of %d beams, %zu surface points, volume %.0f mm^3, carve %.1f ms, combine %.1f ms",
                 r.combined.non_empty(), r.beams.beam_count(), r.surface_points.size(), mesh_volume(r.mesh), r.ms.carve,
                 r.ms.combine);

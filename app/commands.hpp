@@ -24,6 +24,10 @@ std::function<int()> add_run_command(CLI::App& app);
 std::function<int()> add_calibrate_command(CLI::App& app);
 // Registers `eval`.
 std::function<int()> add_eval_command(CLI::App& app);
+// Registers `import`.
+std::function<int()> add_import_command(CLI::App& app);
+// Registers `loo`.
+std::function<int()> add_loo_command(CLI::App& app);
 // Registers `bench`.
 std::function<int()> add_bench_command(CLI::App& app);
 

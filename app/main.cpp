@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
   reg(add_run_command(app));
   reg(add_calibrate_command(app));
   reg(add_eval_command(app));
+  reg(add_import_command(app));
+  reg(add_loo_command(app));
   reg(add_bench_command(app));
   try {
     app.parse(argc, argv);

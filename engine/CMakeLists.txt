@@ -7,6 +7,9 @@ add_library(beamgrasp_engine
   centering.cpp
   laser.cpp
   silhouette.cpp
+  hole_evidence.cpp
+  reprojection.cpp
+  leave_one_out.cpp
   beam_volume.cpp
   skip_field.cpp
   combine.cpp

@@ -38,6 +38,7 @@ ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
       data_(beams_),
       silhouettes_(capture.views.size()),
       have_view_(capture.views.size(), 0),
+      view_poses_(capture.views.size(), {capture.camera, Pose::Identity()}),
       frame_points_(capture.laser ? capture.laser->frames.size() : 0) {}
 
 void ModelStream::add_view(size_t i, const View& v) {
@@ -45,20 +46,21 @@ void ModelStream::add_view(size_t i, const View& v) {
   const auto t0 = std::chrono::steady_clock::now();
   silhouettes_[i] = view_silhouette(v, i, s_.silhouettes);
   have_view_[i] = 1;
+  view_poses_[i] = {capture_.camera_of(v), v.camera_from_world};
   ms_.silhouettes += ms_since(t0);
-  carve_by(i, v);
+  carve_by(i, data_);
 }
 
-void ModelStream::carve_by(size_t i, const View& v) {
+void ModelStream::carve_by(size_t i, BeamData& data) {
   const auto t0 = std::chrono::steady_clock::now();
   const kernels::SilhouetteView sv =
-      silhouette_view(capture_.camera_of(v), v.camera_from_world, silhouettes_[i].mask, capture_.outside_image);
+      silhouette_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image);
   if (s_.carve.skip) {
     const SkipFieldImage field = make_skip_field(silhouettes_[i].mask, capture_.outside_image, sv.camera);
     const kernels::SkipField f = field.field();
-    carve_view(beams_, sv, s_.carve, data_, &f);
+    carve_view(beams_, sv, s_.carve, data, &f);
   } else {
-    carve_view(beams_, sv, s_.carve, data_);
+    carve_view(beams_, sv, s_.carve, data);
   }
   ms_.carve += ms_since(t0);
 }
@@ -92,7 +94,8 @@ void ModelStream::add_views(const std::vector<View>& views) {
   ms_.silhouettes += ms_since(t0);
   for (size_t i = 0; i < views.size(); ++i) {
     have_view_[i] = 1;
-    carve_by(i, views[i]);
+    view_poses_[i] = {capture_.camera_of(views[i]), views[i].camera_from_world};
+    carve_by(i, data_);
   }
 }
 
@@ -126,15 +129,53 @@ void ModelStream::triangulate(size_t i, const View& f) {
   frame_points_[i] = std::move(points);
 }
 
+void ModelStream::carve_confirmed_holes(const LaserSurface& laser, BeamData& data) {
+  // A candidate is confirmed where this view's line of sight to a table point is already free in
+  // the laser-carved model (engine/hole_evidence.hpp); then the view carves again with it cleared.
+  const double step = 0.5 * beams_.beam_size;
+  const LineIsFree free = [&](const Eigen::Vector3d& eye, const Eigen::Vector3d& t) {
+    // From one beam above the table point (the bottom row of beams holds the table contact) up
+    // to where the line leaves the workspace.
+    const Eigen::Vector3d d = (eye - t).normalized();
+    for (double s = beams_.beam_size; s < 2000.0; s += step) {
+      const Eigen::Vector3d p = t + s * d;
+      if ((p.array() < beams_.lo.array()).any() || (p.array() > beams_.hi.array()).any()) break;
+      if (model_contains(beams_, data, p)) return false;
+    }
+    return true;
+  };
+  const std::vector<TableSighting> sightings = table_sightings(capture_, laser.table);
+  // A hole carved opens lines of sight for the other views: repeat until nothing more is confirmed.
+  std::vector<char> done(silhouettes_.size(), 0);
+  for (bool more = true; more;) {
+    more = false;
+    for (size_t i = 0; i < silhouettes_.size(); ++i) {
+      Silhouette& sil = silhouettes_[i];
+      if (done[i] || sil.hole_candidates.empty()) continue;
+      const ConfirmedHoles holes =
+          confirm_holes(sil.hole_candidates, view_poses_[i].first, view_poses_[i].second, sightings, laser.surface, free, s_.holes);
+      spdlog::debug("views[{}]: {} candidate holes, {} table points in them, {} of {} lines of sight proven empty: {} "
+                    "confirmed ({} weakly)",
+                    i, holes.candidates, holes.table_points, holes.lines_free, holes.lines_tested, holes.confirmed,
+                    holes.confirmed_weakly);
+      if (holes.confirmed == 0) continue;
+      sil.mask = sil.mask & ~holes.mask;
+      sil.holes_kept = holes.confirmed;
+      carve_by(i, data);
+      done[i] = 1;
+      more = true;
+    }
+  }
+}
+
 ModelResult ModelStream::finish() {
   // The silhouette model is kept as it is; the combined one starts as its copy and is carved in
   // place (two copies of the beam data, no zeroed scratch: 30 MB each at 0.5 mm).
-  ModelResult r{beams_, data_, data_, {}, {}, {}, {}, ms_, {}};
   for (size_t i = 0; i < have_view_.size(); ++i)
     if (!have_view_[i]) throw PipelineError("views[" + std::to_string(i) + "] never arrived");
-  r.silhouettes = silhouettes_;
-  for (size_t i = 0; i < r.silhouettes.size(); ++i)
-    if (r.silhouettes[i].touches_border)
+  ModelResult r{beams_, data_, data_, {}, {}, {}, {}, ms_, {}};
+  for (size_t i = 0; i < silhouettes_.size(); ++i)
+    if (silhouettes_[i].touches_border)
       r.warnings.push_back("views[" + std::to_string(i) + "]: silhouette touches the image border");
   BeamData& data = r.combined;
   if (data.overflowed) r.warnings.push_back(std::to_string(data.overflowed) + " beam carvings skipped (too many intervals)");
@@ -154,9 +195,11 @@ ModelResult ModelStream::finish() {
     if (s_.paper) cookie_cut(beams_, laser_height_map(beams_, r.laser, s_.combine.dilate), s_.combine, data);
     else laser_carve(beams_, gather_laser_evidence(capture_, r.laser), s_.laser_carve, false, data);
   }
+  carve_confirmed_holes(r.laser, data);
   if (data.non_empty() == 0)
     throw PipelineError("the laser surface cut the model to nothing: check the laser plane calibration");
   r.ms.combine = ms_since(t0);
+  r.silhouettes = silhouettes_;  // with the confirmed holes cleared
 
   // The surface.
   t0 = std::chrono::steady_clock::now();

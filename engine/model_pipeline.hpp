@@ -9,6 +9,7 @@
 #include "engine/laser.hpp"
 #include "engine/laser_carve.hpp"
 #include "engine/mesh.hpp"
+#include "engine/hole_evidence.hpp"
 #include "engine/silhouette.hpp"
 
 namespace beamgrasp {
@@ -17,6 +18,7 @@ struct ModelSettings {
   double beam_size = 2.0;       // mm
   bool paper = false;           // the paper's single-interval beams and outer-contour fill
   SilhouetteSettings silhouettes;
+  HoleEvidenceSettings holes;    // which candidate holes the laser confirms
   CarveSettings carve;
   LaserExtractSettings laser;
   CombineSettings combine;        // paper mode: the cookie cutter
@@ -29,7 +31,7 @@ struct ModelTimings {
 
 struct ModelResult {
   BeamModel beams;
-  BeamData silhouette_only;     // after carving, before the laser
+  BeamData silhouette_only;     // after carving, before the laser (candidate holes filled)
   BeamData combined;
   LaserSurface laser;
   std::vector<Silhouette> silhouettes;
@@ -60,7 +62,8 @@ class ModelStream {
   ModelResult finish();
 
  private:
-  void carve_by(size_t index, const View& view);
+  void carve_by(size_t index, BeamData& data);
+  void carve_confirmed_holes(const LaserSurface& laser, BeamData& data);
   void triangulate(size_t index, const View& frame);
 
   const Capture& capture_;
@@ -69,6 +72,7 @@ class ModelStream {
   BeamData data_;
   std::vector<Silhouette> silhouettes_;
   std::vector<char> have_view_;
+  std::vector<std::pair<CameraModel, Pose>> view_poses_;  // each view's camera, as it arrived
   std::vector<LaserSurface> frame_points_;
   ModelTimings ms_;
 };

@@ -1,6 +1,7 @@
 #include "engine/silhouette.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <opencv2/imgproc.hpp>
 
@@ -37,56 +38,267 @@ bool touches_border(const cv::Mat& mask) {
          cv::countNonZero(mask.col(w - 1));
 }
 
-}  // namespace
+// Where the object runs out of the frame its edge band stops at the border and encloses nothing,
+// so the fill would leave it out: the border pixels clearly brighter than the pad (the border's
+// median, as most of the border is pad) become edge pixels, which closes the band along the border.
+void close_along_the_border(const cv::Mat& grey, const SilhouetteSettings& s, cv::Mat& edges) {
+  const int w = grey.cols, h = grey.rows;
+  std::vector<cv::Point> border;
+  for (int x = 0; x < w; ++x) border.insert(border.end(), {{x, 0}, {x, h - 1}});
+  for (int y = 1; y + 1 < h; ++y) border.insert(border.end(), {{0, y}, {w - 1, y}});
+  int hist[256] = {0};
+  for (const auto& p : border) ++hist[grey.at<uint8_t>(p)];
+  int median = 0;
+  for (int acc = 0; median < 256; ++median)
+    if (2 * (acc += hist[median]) >= int(border.size())) break;
+  const double level = median + 2.0 * s.min_contrast;
+  for (const auto& p : border)
+    if (grey.at<uint8_t>(p) > level) edges.at<uint8_t>(p) = 255;
+}
 
-Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s, const std::string& view_name) {
-  cv::Mat grey;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  else grey = image;
-  // 1. Edges.
-  const cv::Mat edges = detect_edges(grey, s.edges);
-  // 2. Boundary following with the full nesting.
+// The edge method (steps 1-3 of II.D, plus the pad-like inner regions cleared when not paper_fill):
+// a region at or outside the true boundary.
+cv::Mat edge_fill(const cv::Mat& grey, const SilhouetteSettings& s, int& holes) {
+  cv::Mat edges = detect_edges(grey, s.edges);
+  if (!s.paper_fill) close_along_the_border(grey, s, edges);
   std::vector<std::vector<cv::Point>> contours;
   std::vector<cv::Vec4i> hierarchy;
   cv::findContours(edges, contours, hierarchy, cv::RETR_TREE, cv::CHAIN_APPROX_NONE);
   std::vector<int> depth(contours.size(), 0);
   for (size_t i = 0; i < contours.size(); ++i)
     for (int p = hierarchy[i][3]; p >= 0; p = hierarchy[p][3]) ++depth[i];
-  // 3. Fill the outer boundaries of edge regions (even depth) that are large enough.
-  Silhouette out;
-  out.mask = cv::Mat::zeros(grey.size(), CV_8U);
+  // Fill the outer boundaries of edge regions (even depth) that are large enough.
+  cv::Mat mask = cv::Mat::zeros(grey.size(), CV_8U);
   std::vector<size_t> order(contours.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return depth[a] < depth[b]; });
   for (size_t i : order)
     if (depth[i] % 2 == 0 && (s.paper_fill ? depth[i] == 0 : true) &&
         std::abs(cv::contourArea(contours[i])) >= s.min_region_area)
-      cv::drawContours(out.mask, contours, int(i), cv::Scalar(255), cv::FILLED);
-  if (cv::countNonZero(out.mask) == 0)
+      cv::drawContours(mask, contours, int(i), cv::Scalar(255), cv::FILLED);
+  holes = 0;
+  if (s.paper_fill || cv::countNonZero(mask) == 0) return mask;
+  // The pad's grey: everything outside the filled outer regions.
+  cv::Mat outside;
+  cv::bitwise_not(mask, outside);
+  const double bg = median_of(grey, outside);
+  // Inner regions (odd depth) that look like the pad: clear them, innermost last.
+  for (size_t i : order) {
+    if (depth[i] % 2 == 0) {
+      if (depth[i] > 0 && std::abs(cv::contourArea(contours[i])) >= s.min_region_area)
+        cv::drawContours(mask, contours, int(i), cv::Scalar(255), cv::FILLED);
+      continue;
+    }
+    if (std::abs(cv::contourArea(contours[i])) < s.min_region_area) continue;
+    // The region's median grey, over its bounding box only.
+    const cv::Rect box = cv::boundingRect(contours[i]);
+    cv::Mat region = cv::Mat::zeros(box.size(), CV_8U);
+    cv::drawContours(region, contours, int(i), cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0, -box.tl());
+    const double m = median_of(grey(box), region);
+    if (bg >= 0 && m >= 0 && std::abs(m - bg) <= s.background_tolerance) {
+      cv::drawContours(mask, contours, int(i), cv::Scalar(0), cv::FILLED);
+      ++holes;
+    }
+  }
+  return mask;
+}
+
+// The region-based half of the coarse silhouette: connected regions clearly brighter than the pad
+// (its median grey plus min_contrast) that hold a pixel far brighter still. The edge band alone
+// leaks wherever a stretch of the outline has too little contrast to make an edge (a shadowed
+// flank against a black background, or the object running out of the frame): its fill then
+// loses the whole inside. The bright region cannot leak that way.
+cv::Mat bright_region(const cv::Mat& grey, const cv::Mat& edge_region, const SilhouetteSettings& s) {
+  cv::Mat outside;
+  cv::bitwise_not(edge_region, outside);
+  const double pad = std::max(0.0, median_of(grey, outside));
+  cv::Mat low;
+  cv::threshold(grey, low, pad + s.min_contrast, 255, cv::THRESH_BINARY);
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(low, labels, stats, centroids, 8, CV_32S);
+  std::vector<uint8_t> strong(size_t(n), 0);
+  const double strong_level = pad + 3.0 * s.min_contrast;
+  for (int y = 0; y < grey.rows; ++y) {
+    const auto* g = grey.ptr<uint8_t>(y);
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < grey.cols; ++x)
+      if (l[x] > 0 && g[x] > strong_level) strong[size_t(l[x])] = 255;
+  }
+  for (int l = 1; l < n; ++l)
+    if (stats.at<int>(l, cv::CC_STAT_AREA) < s.min_region_area) strong[size_t(l)] = 0;
+  strong[0] = 0;
+  cv::Mat out(grey.size(), CV_8U);
+  for (int y = 0; y < grey.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    auto* o = out.ptr<uint8_t>(y);
+    for (int x = 0; x < grey.cols; ++x) o[x] = strong[size_t(l[x])];
+  }
+  return out;
+}
+
+// `mask` with every region enclosed by it filled (its outer contours, filled).
+cv::Mat fill_enclosed(const cv::Mat& mask) {
+  std::vector<std::vector<cv::Point>> outer;
+  cv::findContours(mask.clone(), outer, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  cv::Mat solid = cv::Mat::zeros(mask.size(), CV_8U);
+  cv::drawContours(solid, outer, -1, cv::Scalar(255), cv::FILLED);
+  return solid;
+}
+
+// `regions` without its connected components smaller than min_area.
+cv::Mat without_small_components(const cv::Mat& regions, double min_area, int& kept) {
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(regions, labels, stats, centroids, 8, CV_32S);
+  std::vector<uint8_t> keep(size_t(n), 0);
+  kept = 0;
+  for (int l = 1; l < n; ++l)
+    if (stats.at<int>(l, cv::CC_STAT_AREA) >= min_area) {
+      keep[size_t(l)] = 255;
+      ++kept;
+    }
+  cv::Mat out(regions.size(), CV_8U);
+  for (int y = 0; y < regions.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    auto* o = out.ptr<uint8_t>(y);
+    for (int x = 0; x < regions.cols; ++x) o[x] = keep[size_t(l[x])];
+  }
+  return out;
+}
+
+}  // namespace
+
+cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const SilhouetteSettings& s) {
+  CV_Assert(grey.type() == CV_8U && coarse.type() == CV_8U && grey.size() == coarse.size());
+  cv::Mat out = coarse.clone();
+  if (cv::countNonZero(coarse) == 0) return out;
+  // The pixels to decide: inside the coarse region, within band_px of its boundary (holes included).
+  const int band = std::max(1, s.band_px);
+  cv::Mat deep;
+  cv::erode(coarse, deep, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * band + 1, 2 * band + 1)), {-1, -1},
+            1, cv::BORDER_REPLICATE);
+  cv::Mat in_band = coarse & ~deep;
+  const cv::Rect band_box = cv::boundingRect(in_band);
+  if (band_box.empty()) return out;
+  // Work within the band's box, widened by the pad window.
+  const int margin = s.pad_window / 2 + 2;
+  const cv::Rect roi = (band_box + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) &
+                       cv::Rect(0, 0, grey.cols, grey.rows);
+  const cv::Mat g = grey(roi), c = coarse(roi), b = in_band(roi);
+  cv::Mat g32;
+  g.convertTo(g32, CV_32F);
+  // B: the local pad level, the mean of the pad pixels (outside the coarse region) in the window.
+  cv::Mat pad, pad_sum, pad_count;
+  cv::bitwise_not(c, pad);
+  pad.convertTo(pad, CV_32F, 1.0 / 255.0);
+  const cv::Size win(s.pad_window, s.pad_window);
+  cv::boxFilter(g32.mul(pad), pad_sum, CV_32F, win, {-1, -1}, false, cv::BORDER_REPLICATE);
+  cv::boxFilter(pad, pad_count, CV_32F, win, {-1, -1}, false, cv::BORDER_REPLICATE);
+  cv::Mat pad_u8;
+  cv::bitwise_not(c, pad_u8);
+  const double pad_median = std::max(0.0, median_of(g, pad_u8));
+  // The pad's noise (mean absolute deviation from its local level, as a Gaussian sigma) sets the
+  // contrast floor: a pad pixel must not pass as object by noise alone.
+  double dev = 0;
+  long n_dev = 0;
+  for (int y = 0; y < g.rows; ++y) {
+    const float* gv = g32.ptr<float>(y);
+    const float* ps = pad_sum.ptr<float>(y);
+    const float* pc = pad_count.ptr<float>(y);
+    const uint8_t* pm = pad_u8.ptr<uint8_t>(y);
+    for (int x = 0; x < g.cols; ++x)
+      if (pm[x] && pc[x] > 0.5f) {
+        dev += std::abs(gv[x] - ps[x] / pc[x]);
+        ++n_dev;
+      }
+  }
+  const double sigma = n_dev ? 1.2533 * dev / double(n_dev) : 0.0;
+  const double half_floor = 0.5 * std::max(s.min_contrast, 8.0 * sigma);
+  // 1. Clearly brighter than the pad: every pixel of the band above the contrast floor.
+  auto pad_level_at = [&](int y, int x) {
+    const float count = pad_count.at<float>(y, x);
+    return count > 0.5f ? double(pad_sum.at<float>(y, x)) / count : pad_median;
+  };
+  cv::Mat o = out(roi);
+  for (int y = 0; y < g.rows; ++y) {
+    const uint8_t* gv = g.ptr<uint8_t>(y);
+    const uint8_t* bv = b.ptr<uint8_t>(y);
+    uint8_t* ov = o.ptr<uint8_t>(y);
+    for (int x = 0; x < g.cols; ++x)
+      if (bv[x]) ov[x] = gv[x] > pad_level_at(y, x) + half_floor ? 255 : 0;
+  }
+  // 2. Its outer layer (a 4-neighbour is not object) holds the pixels the boundary crosses. Each
+  // keeps its place when it is at least half way from the pad to the object beside it: the median
+  // of its 8 neighbours inside the layer (the surface the boundary pixel mixes with the pad: a
+  // dark rim's own level, not the bright face beyond it, nor a highlight; a median, so that noise
+  // does not bias it), or, on a part too thin to have an inside, its brightest object neighbour.
+  cv::Mat low = o.clone(), inner;
+  cv::erode(low, inner, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)), {-1, -1}, 1, cv::BORDER_REPLICATE);
+  for (int y = 0; y < g.rows; ++y)
+    for (int x = 0; x < g.cols; ++x) {
+      if (!b.at<uint8_t>(y, x) || !low.at<uint8_t>(y, x) || inner.at<uint8_t>(y, x)) continue;
+      int inside[8], n_inside = 0, brightest = -1;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int yy = y + dy, xx = x + dx;
+          if ((dy == 0 && dx == 0) || yy < 0 || xx < 0 || yy >= g.rows || xx >= g.cols || !low.at<uint8_t>(yy, xx)) continue;
+          const int v = g.at<uint8_t>(yy, xx);
+          if (inner.at<uint8_t>(yy, xx)) inside[n_inside++] = v;
+          brightest = std::max(brightest, v);
+        }
+      double object_level;
+      if (n_inside > 0) {
+        std::sort(inside, inside + n_inside);
+        object_level = n_inside % 2 ? inside[n_inside / 2] : 0.5 * (inside[n_inside / 2 - 1] + inside[n_inside / 2]);
+      } else {
+        object_level = std::max<int>(brightest, g.at<uint8_t>(y, x));
+      }
+      const double pad_level = pad_level_at(y, x);
+      if (g.at<uint8_t>(y, x) - pad_level < 0.5 * (object_level - pad_level)) o.at<uint8_t>(y, x) = 0;
+    }
+  return out;
+}
+
+Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s, const std::string& view_name) {
+  cv::Mat grey;
+  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  else grey = image;
+  Silhouette out;
+  int pad_like = 0;
+  cv::Mat coarse = edge_fill(grey, s, pad_like);
+  if (!s.paper_fill) coarse |= bright_region(grey, coarse, s);
+  if (cv::countNonZero(coarse) == 0)
     throw PipelineError(view_name + ": empty silhouette (the object is not seen in this view)");
-  if (!s.paper_fill) {
-    // 4. The background's grey: everything outside the filled outer regions.
-    cv::Mat outside;
-    cv::bitwise_not(out.mask, outside);
-    const double bg = median_of(grey, outside);
-    // 5. Inner regions (odd depth) that look like the pad are holes: clear them, innermost last.
-    for (size_t i : order) {
-      if (depth[i] % 2 == 0) {
-        if (depth[i] > 0 && std::abs(cv::contourArea(contours[i])) >= s.min_region_area)
-          cv::drawContours(out.mask, contours, int(i), cv::Scalar(255), cv::FILLED);
-        continue;
-      }
-      if (std::abs(cv::contourArea(contours[i])) < s.min_region_area) continue;
-      // The region's median grey, over its bounding box only.
-      const cv::Rect box = cv::boundingRect(contours[i]);
-      cv::Mat region = cv::Mat::zeros(box.size(), CV_8U);
-      cv::drawContours(region, contours, int(i), cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(), 0,
-                       -box.tl());
-      const double m = median_of(grey(box), region);
-      if (bg >= 0 && m >= 0 && std::abs(m - bg) <= s.background_tolerance) {
-        cv::drawContours(out.mask, contours, int(i), cv::Scalar(0), cv::FILLED);
-        ++out.holes_kept;
-      }
+  if (s.paper_fill) {
+    out.mask = coarse;
+  } else {
+    // The boundary at the mid-level, holes' included; then dark creases and shadow lines that
+    // reach the outline closed (a morphological closing of `close_px`). A channel a few pixels
+    // wide in one view's silhouette carves a slab through every beam it crosses, and the real
+    // photographs' creases (the dino's) would eat the model from fifteen sides; a true gap that
+    // narrow is lost, which errs towards keeping material.
+    int kept = 0;
+    cv::Mat refined = without_small_components(refine_boundary(grey, coarse, s), s.min_region_area, kept);
+    if (kept == 0) throw PipelineError(view_name + ": empty silhouette (the object is not seen in this view)");
+    if (s.close_px > 0) {
+      const cv::Mat disc =
+          cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * s.close_px + 1, 2 * s.close_px + 1));
+      cv::morphologyEx(refined, refined, cv::MORPH_CLOSE, disc, {-1, -1}, 1, cv::BORDER_REPLICATE);
+    }
+    out.mask = fill_enclosed(refined);
+    if (pad_like > 0) {
+      // Candidates: the enclosed regions the edge method found pad-like (refined boundaries).
+      cv::Mat enclosed = out.mask & ~refined, labels;
+      const cv::Mat pad_like_regions = fill_enclosed(coarse) & ~coarse;
+      const int n = cv::connectedComponents(enclosed, labels, 8, CV_32S);
+      std::vector<uint8_t> keep(size_t(n), 0);
+      for (int y = 0; y < labels.rows; ++y)
+        for (int x = 0; x < labels.cols; ++x)
+          if (pad_like_regions.at<uint8_t>(y, x)) keep[size_t(labels.at<int>(y, x))] = 255;
+      keep[0] = 0;
+      for (int y = 0; y < labels.rows; ++y)
+        for (int x = 0; x < labels.cols; ++x) enclosed.at<uint8_t>(y, x) = keep[size_t(labels.at<int>(y, x))];
+      out.hole_candidates = without_small_components(enclosed, s.min_region_area, out.hole_candidate_count);
+      if (out.hole_candidate_count == 0) out.hole_candidates.release();
     }
   }
   out.touches_border = touches_border(out.mask);
@@ -112,6 +324,15 @@ std::vector<Silhouette> extract_silhouettes(const Capture& capture, const Silhou
   std::vector<Silhouette> out;
   for (size_t i = 0; i < capture.views.size(); ++i) out.push_back(view_silhouette(capture.views[i], i, s));
   return out;
+}
+
+double boundary_offset_px(const cv::Mat& mask, const cv::Mat& truth) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(truth.clone(), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  double length = 0;
+  for (const auto& c : contours) length += cv::arcLength(c, true);
+  if (length <= 0) return 0.0;
+  return double(cv::countNonZero(mask) - cv::countNonZero(truth)) / length;
 }
 
 }  // namespace beamgrasp

@@ -4,6 +4,7 @@ add_library(beamgrasp_io
   capture_io.cpp
   mesh_io.cpp
   grasp_io.cpp
+  multiview_import.cpp
 )
 target_include_directories(beamgrasp_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beamgrasp_io PUBLIC beamgrasp_engine nlohmann_json::nlohmann_json PRIVATE assimp::assimp)

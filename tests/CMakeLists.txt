@@ -6,6 +6,8 @@ add_executable(beamgrasp_tests
   engine/camera_test.cpp
   engine/triangle_overlap_test.cpp
   engine/model_test.cpp
+  engine/silhouette_test.cpp
+  engine/real_set_test.cpp
   engine/grasp_test.cpp
   engine/pad_grasps_test.cpp
   kernels/carve_test.cpp
@@ -14,6 +16,7 @@ add_executable(beamgrasp_tests
   kernels/stripe_variants_test.cpp
   kernels/project_variants_test.cpp
   io/capture_io_test.cpp
+  io/multiview_import_test.cpp
   robot/sim_rig_test.cpp
   robot/serial_driver_test.cpp
   robot/kinematics_test.cpp
@@ -54,3 +57,8 @@ set_tests_properties(run_cli_whole_cycle PROPERTIES TIMEOUT 900)
 add_test(NAME eval_cli_small_grid
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/eval_cli_test.sh $<TARGET_FILE:beamgrasp> ${CMAKE_CURRENT_BINARY_DIR}/cli-eval)
 set_tests_properties(eval_cli_small_grid PROPERTIES TIMEOUT 900)
+# Real multi-view sets in (the Middlebury dino when ../shared is here): import, loo, model --debug.
+add_test(NAME import_loo_cli_real_set
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/import_loo_cli_test.sh $<TARGET_FILE:beamgrasp> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli-import)
+set_tests_properties(import_loo_cli_real_set PROPERTIES TIMEOUT 600)

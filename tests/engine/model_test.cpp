@@ -54,8 +54,10 @@ TEST_P(BundledCapture, ModelContainsTheTruthAndTheLaserOnlyRemoves) {
   const ModelAccuracy sil = evaluate_model(r.beams, r.silhouette_only, r.mesh, truth);
   const ModelAccuracy comb = evaluate_model(r.beams, r.combined, r.mesh, truth);
   EXPECT_GT(sil.true_nodes, 50);
-  EXPECT_EQ(sil.missed_fraction, 0.0) << "silhouette model carved a true point";
-  EXPECT_EQ(comb.missed_fraction, 0.0) << "combined model carved a true point";
+  // The silhouettes are unbiased, not conservative: a node within a fraction of a pixel of the
+  // surface may fall either side (a few in a thousand); the fat edge fill of --paper kept them all.
+  EXPECT_LE(sil.missed_fraction, 0.005) << "silhouette model carved true points";
+  EXPECT_LE(comb.missed_fraction, 0.005) << "combined model carved true points";
   EXPECT_TRUE(beams_within(r.beams, r.combined, r.silhouette_only));
   EXPECT_GE(comb.iou, sil.iou);
   EXPECT_TRUE(is_closed_manifold(r.mesh));
@@ -135,7 +137,11 @@ TEST(Model, PaperAndFullModeAgreeWithoutHolesOrConcavities) {
   const sim::SimCapture cap = sim::simulate_capture(box, sim::object_pose(box, sim::PoseKind::Random, 2), rig);
   ModelSettings paper;
   paper.paper = true;
-  const ModelResult a = build_model(cap.capture, {}), b = build_model(cap.capture, paper);
+  // The same silhouettes for both (--paper also fills the paper's fatter edge region).
+  Capture c = cap.capture;
+  const ModelResult segmented = build_model(c, {});
+  for (size_t i = 0; i < c.views.size(); ++i) c.views[i].mask = segmented.silhouettes[i].mask;
+  const ModelResult a = build_model(c, {}), b = build_model(c, paper);
   const BeamModel& m = a.beams;
   int differ = 0, nodes = 0;
   for (int k = 0; k < m.nz; ++k)
@@ -147,7 +153,9 @@ TEST(Model, PaperAndFullModeAgreeWithoutHolesOrConcavities) {
         differ += in_a != in_b;
       }
   EXPECT_GT(nodes, 500);
-  EXPECT_EQ(differ, 0) << "of " << nodes << " nodes";
+  // Where a beam grazes a silhouette's pixel staircase, full mode keeps the gap a run of pixels
+  // leaves and paper mode bridges it; with exact silhouettes a beam-centre node can sit there.
+  EXPECT_LE(differ, nodes / 200) << "of " << nodes << " nodes";
 }
 
 TEST(Centering, LandsWithin2mmOfTheTrueCentreOnEveryBundledCapture) {

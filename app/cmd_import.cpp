@@ -1,0 +1,77 @@
+// `beamgrasp import FORMAT SOURCE --out CAPTURE`: a public multi-view set into a capture folder.
+#include <cstdio>
+
+#include "app/commands.hpp"
+#include "engine/errors.hpp"
+#include "io/multiview_import.hpp"
+
+namespace beamgrasp::app {
+
+namespace {
+struct ImportOptions {
+  std::string format, source, out, images, masks, up = "z", outside = "keep";
+  std::vector<std::string> leave_out, only;
+  std::vector<double> box;
+  double scale = 0;  // 0: the format's default (Middlebury: metres to mm)
+  bool all_views = false;
+};
+}  // namespace
+
+std::function<int()> add_import_command(CLI::App& app) {
+  auto opt = std::make_shared<ImportOptions>();
+  CLI::App* sub = app.add_subcommand("import", "Write a capture from a public multi-view set (Middlebury, projection matrices)");
+  sub->add_option("format", opt->format, "middlebury (a folder with *_par.txt) or pmatrix (a list of 3x4 P matrices)")
+      ->required()
+      ->check(CLI::IsMember({"middlebury", "pmatrix"}));
+  sub->add_option("source", opt->source,
+                  "middlebury: the folder (or its *_par.txt); pmatrix: a file of lines 'image p11 ... p34', or a "
+                  "folder of NAME.P / NAME.txt files beside the images")
+      ->required();
+  sub->add_option("--out", opt->out, "Capture folder to write (replaced only when complete)")->required();
+  sub->add_option("--images", opt->images, "pmatrix: the folder holding the images (default: beside the matrices)");
+  sub->add_option("--masks", opt->masks, "Folder of ready-made masks, matched to the images by file stem");
+  sub->add_option("--leave-out", opt->leave_out,
+                  "A view (image name or stem) kept out of the views and written with its camera under truth/");
+  sub->add_option("--only", opt->only, "Take only these views (names or stems)");
+  sub->add_flag("--all-views", opt->all_views, "middlebury: take every view, not only *_good_silhouette_images.txt");
+  sub->add_option("--scale", opt->scale, "Source units to mm (default: middlebury 1000, pmatrix 1)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--up", opt->up, "The source axis that points up in the capture: x, y, z, -x, -y, -z")
+      ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z"}));
+  sub->add_option("--box", opt->box, "Workspace, mm in the capture frame: xmin ymin zmin xmax ymax zmax "
+                                     "(default: what at least half the views see)")
+      ->expected(6);
+  sub->add_option("--outside", opt->outside, "outside_image: keep (the object may leave the frame) or carve")
+      ->check(CLI::IsMember({"keep", "carve"}));
+  return [opt]() {
+    std::vector<io::SourceView> views;
+    io::ImportSettings s;
+    if (opt->format == "middlebury") {
+      views = io::read_middlebury(opt->source);
+      s.scale = 1000.0;
+      if (!opt->all_views) s.only = io::middlebury_good_views(opt->source);
+    } else {
+      views = io::read_projection_matrices(opt->source, opt->images);
+      s.scale = 1.0;
+    }
+    if (opt->scale > 0) s.scale = opt->scale;
+    if (!opt->only.empty()) s.only = opt->only;
+    s.up = opt->up;
+    s.outside = opt->outside == "keep" ? OutsideImage::Keep : OutsideImage::Carve;
+    s.masks = opt->masks;
+    s.leave_out = opt->leave_out;
+    if (!opt->box.empty()) {
+      Workspace w{{opt->box[0], opt->box[1], opt->box[2]}, {opt->box[3], opt->box[4], opt->box[5]}};
+      if (!(w.min.array() < w.max.array()).all()) throw InputError("--box", "each min must be below its max");
+      s.box = w;
+    }
+    const io::ImportReport r = io::import_multiview(views, s, opt->out);
+    std::printf("import: %d views (%d with masks), %d held out under truth/, workspace [%.1f %.1f %.1f] to "
+                "[%.1f %.1f %.1f] mm -> %s\n",
+                r.views, r.masks, r.held_out, r.workspace.min.x(), r.workspace.min.y(), r.workspace.min.z(),
+                r.workspace.max.x(), r.workspace.max.y(), r.workspace.max.z(), opt->out.c_str());
+    return int(kOk);
+  };
+}
+
+}  // namespace beamgrasp::app

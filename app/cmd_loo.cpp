@@ -1,0 +1,103 @@
+// `beamgrasp loo CAPTURE`: leave-one-out silhouette agreement (data without ground truth), and the
+// held-out views under truth/held_out.json when the capture has them.
+#include <cstdio>
+#include <iostream>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "app/commands.hpp"
+#include "engine/leave_one_out.hpp"
+#include "engine/silhouette.hpp"
+#include "io/capture_io.hpp"
+#include "io/multiview_import.hpp"
+
+namespace beamgrasp::app {
+
+namespace {
+struct LooOptions {
+  std::string capture;
+  int view = -1;
+  double beam_size = 2.0;
+  bool paper = false, json = false;
+  double min_median = 0;
+};
+
+nlohmann::json agreement_json(const SilhouetteAgreement& a) {
+  return {{"iou", a.iou}, {"missed", a.missed}, {"extra", a.extra}, {"model_px", a.model_px},
+          {"silhouette_px", a.silhouette_px}};
+}
+}  // namespace
+
+std::function<int()> add_loo_command(CLI::App& app) {
+  auto opt = std::make_shared<LooOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "loo", "Leave-one-out: carve with all views but one, reproject into it, compare with its silhouette");
+  sub->add_option("capture", opt->capture, "Capture folder")->required();
+  sub->add_option("--view", opt->view, "Only this view (index into views)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
+  sub->add_flag("--paper", opt->paper, "The paper's method: one interval per beam, outer-contour fill");
+  sub->add_flag("--json", opt->json, "Print JSON instead of the table");
+  sub->add_option("--min-median", opt->min_median, "Exit status 3 when the median IoU is below this")
+      ->check(CLI::Range(0.0, 1.0));
+  return [opt]() {
+    const Capture capture = io::read_capture(opt->capture);
+    // Every fold repeats the same warnings (a silhouette at the border, no laser): only errors.
+    if (spdlog::get_level() > spdlog::level::debug) spdlog::set_level(spdlog::level::err);
+    ModelSettings s;
+    s.beam_size = opt->beam_size;
+    s.paper = opt->paper;
+    std::optional<size_t> only;
+    if (opt->view >= 0) only = size_t(opt->view);
+    const LeaveOneOut loo = leave_one_out(capture, s, only);
+    // Held-out views, when the import left some under truth/: compared with their masks when
+    // they have them, else with their own silhouette.
+    std::vector<std::string> names;
+    const std::vector<View> held = io::read_held_out_views(opt->capture, &names);
+    std::vector<SilhouetteAgreement> held_agreement;
+    for (size_t i = 0; i < held.size(); ++i) {
+      SilhouetteSettings ss = s.silhouettes;
+      ss.paper_fill = opt->paper;
+      const cv::Mat sil = !held[i].mask.empty() ? held[i].mask : view_silhouette(held[i], i, ss).mask;
+      held_agreement.push_back(held_out_agreement(capture, s, held[i], *held[i].camera, sil));
+    }
+    if (opt->json) {
+      nlohmann::json j;
+      j["views"] = nlohmann::json::array();
+      for (const auto& v : loo.views) {
+        nlohmann::json vj = agreement_json(v.agreement);
+        vj["view"] = v.index;
+        vj["image"] = capture.views[v.index].image_file;
+        j["views"].push_back(vj);
+      }
+      j["median_iou"] = loo.median_iou;
+      j["min_iou"] = loo.min_iou;
+      j["held_out"] = nlohmann::json::array();
+      for (size_t i = 0; i < held.size(); ++i) {
+        nlohmann::json hj = agreement_json(held_agreement[i]);
+        hj["name"] = names[i];
+        hj["against"] = held[i].mask.empty() ? "silhouette" : "mask";
+        j["held_out"].push_back(hj);
+      }
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::printf("view  image            IoU    missed  extra\n");
+      for (const auto& v : loo.views)
+        std::printf("%4zu  %-15s  %.3f  %.3f   %.3f\n", v.index, capture.views[v.index].image_file.c_str(), v.agreement.iou,
+                    v.agreement.missed, v.agreement.extra);
+      std::printf("median IoU %.3f, lowest %.3f over %zu views\n", loo.median_iou, loo.min_iou, loo.views.size());
+      for (size_t i = 0; i < held.size(); ++i)
+        std::printf("held out %s (against its %s): IoU %.3f, missed %.3f, extra %.3f\n", names[i].c_str(),
+                    held[i].mask.empty() ? "silhouette" : "mask", held_agreement[i].iou, held_agreement[i].missed,
+                    held_agreement[i].extra);
+    }
+    if (opt->min_median > 0 && loo.median_iou < opt->min_median) {
+      std::fprintf(stderr, "error: median IoU %.3f is below --min-median %.3f\n", loo.median_iou, opt->min_median);
+      return int(kPipeline);
+    }
+    return int(kOk);
+  };
+}
+
+}  // namespace beamgrasp::app

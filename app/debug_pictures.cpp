@@ -1,0 +1,105 @@
+#include "app/debug_pictures.hpp"
+
+#include <unistd.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/errors.hpp"
+#include "engine/reprojection.hpp"
+#include "engine/silhouette.hpp"
+#include "io/capture_io.hpp"
+#include "io/multiview_import.hpp"
+
+namespace beamgrasp::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+cv::Mat colour_copy(const cv::Mat& img) {
+  cv::Mat out;
+  if (img.channels() == 1) cv::cvtColor(img, out, cv::COLOR_GRAY2BGR);
+  else out = img.clone();
+  return out;
+}
+
+void draw_outline(cv::Mat& img, const cv::Mat& mask, const cv::Scalar& colour) {
+  if (mask.empty()) return;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  cv::drawContours(img, contours, -1, colour, 1, cv::LINE_8);
+}
+
+void write(const fs::path& file, const cv::Mat& img) {
+  if (!cv::imwrite(file.string(), img)) throw InputError(file.string(), "cannot write image");
+}
+
+}  // namespace
+
+void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, const Capture& capture,
+                          const ModelResult& r) {
+  const fs::path target = fs::absolute(dir).lexically_normal();
+  const fs::path tmp = target.parent_path() / (target.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp / "views");
+  try {
+    for (size_t i = 0; i < capture.views.size() && i < r.silhouettes.size(); ++i) {
+      const Silhouette& sil = r.silhouettes[i];
+      cv::Mat img = colour_copy(capture.views[i].image);
+      if (!sil.hole_candidates.empty()) {
+        draw_outline(img, sil.hole_candidates & sil.mask, {0, 220, 255});   // kept: yellow
+        draw_outline(img, sil.hole_candidates & ~sil.mask, {0, 0, 255});    // carved: red
+      }
+      // The outer boundary (holes excluded) in green.
+      cv::Mat outer = sil.mask.clone();
+      if (!sil.hole_candidates.empty()) outer |= sil.hole_candidates;
+      draw_outline(img, outer, {0, 255, 0});
+      // The model reprojected, in blue: where it parts from the green line, the other views (or
+      // the laser) carved what this one sees, or kept what it does not.
+      draw_outline(img, reproject_mesh(r.mesh, capture.camera_of(capture.views[i]), capture.views[i].camera_from_world),
+                   {255, 128, 0});
+      char name[32];
+      std::snprintf(name, sizeof name, "%02zu.png", i);
+      write(tmp / "views" / name, img);
+    }
+    // Views held out under truth/ (an import's --leave-out): their own silhouette and the model.
+    std::vector<std::string> names;
+    const std::vector<View> held = io::read_held_out_views(capture_dir, &names);
+    for (size_t i = 0; i < held.size(); ++i) {
+      cv::Mat img = colour_copy(held[i].image);
+      const cv::Mat sil = !held[i].mask.empty() ? held[i].mask : view_silhouette(held[i], i, {}).mask;
+      draw_outline(img, sil, {0, 255, 0});
+      draw_outline(img, reproject_mesh(r.mesh, *held[i].camera, held[i].camera_from_world), {255, 128, 0});
+      write(tmp / "views" / ("held_out_" + fs::path(names[i]).stem().string() + ".png"), img);
+    }
+    if (capture.laser && !capture.laser->frames.empty()) {
+      fs::create_directories(tmp / "laser");
+      std::vector<std::vector<const LaserPoint*>> by_frame(capture.laser->frames.size());
+      for (const auto* set : {&r.laser.surface, &r.laser.table})
+        for (const LaserPoint& p : *set)
+          if (p.frame >= 0 && size_t(p.frame) < by_frame.size()) by_frame[size_t(p.frame)].push_back(&p);
+      for (size_t f = 0; f < capture.laser->frames.size(); ++f) {
+        const cv::Mat frame = capture.laser->frames[f].image.empty() ? io::load_laser_frame(capture_dir, capture, f)
+                                                                     : capture.laser->frames[f].image;
+        cv::Mat img = colour_copy(frame);
+        for (const LaserPoint* p : by_frame[f]) {
+          const bool table = p->world.z() < 1.0;
+          img.at<cv::Vec3b>(std::clamp(int(std::lround(p->v)), 0, img.rows - 1), std::clamp(int(std::lround(p->u)), 0, img.cols - 1)) =
+              table ? cv::Vec3b(255, 0, 255) : cv::Vec3b(255, 255, 0);
+        }
+        char name[32];
+        std::snprintf(name, sizeof name, "%03zu.png", f);
+        write(tmp / "laser" / name, img);
+      }
+    }
+    if (fs::exists(target)) fs::remove_all(target);
+    fs::rename(tmp, target);
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace beamgrasp::app

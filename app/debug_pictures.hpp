@@ -1,0 +1,20 @@
+// `model --debug DIR`: pictures to see what the segmentation and the laser found.
+//  - views/NN.png: each view with its silhouette's boundary (green), the candidate holes that were
+//    not confirmed (yellow), the confirmed, carved holes (red), and the model reprojected (blue);
+//  - laser/NNN.png: each laser frame with its triangulated points drawn over it (object cyan,
+//    table magenta).
+// The folder is written under a temporary name and renamed when complete.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "engine/capture.hpp"
+#include "engine/model_pipeline.hpp"
+
+namespace beamgrasp::app {
+
+void write_debug_pictures(const std::filesystem::path& dir, const std::string& capture_dir, const Capture& capture,
+                          const ModelResult& r);
+
+}  // namespace beamgrasp::app

@@ -1,0 +1,70 @@
+// Holes only where the evidence holds. A dark region inside a view's outline looks the same whether
+// it is the pad seen through a hole or a shadow on the object (the dino's, or a bore's own wall in
+// shade), so the silhouette keeps it filled as a candidate (engine/silhouette.hpp) and this step
+// confirms it with independent evidence: the laser. Each table point T the laser lit ends two
+// lines proven empty: the light's path from the laser to T, and the laser camera's line of sight
+// to T. A table point that projects into a candidate confirms it when this view's own line of
+// sight to T is proven empty too: it lies within `max_angle_deg` of one of those lines (so it runs
+// beside it through the same opening), or the laser-carved model is free along it
+// (`line_is_free`). Then the view's pixel there sees the table through the object, and the whole
+// candidate is a through-hole. Behind a shadow, the line to T runs through the object, where no
+// laser evidence reaches, so a shadow is never confirmed so.
+// A weaker class of evidence confirms what the strong one cannot reach (a view looking through a
+// propped nut's bore at 45 degrees, where only that view's own hole would clear the line): the
+// table behind the candidate is lit (`min_points` table points project into it) and no lit point
+// of the object's surface does (into the candidate shrunk by `refute_margin_px`, at most
+// `max_refuting` of them, for triangulation noise at its rim). A shadow on a surface the laser
+// reached holds lit surface points; a through-hole cannot. A capture without laser frames carves
+// no candidate: the hull errs towards keeping material, as a hull must.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "engine/camera.hpp"
+#include "engine/capture.hpp"
+#include "engine/laser.hpp"
+#include "engine/pose.hpp"
+
+namespace beamgrasp {
+
+struct HoleEvidenceSettings {
+  double max_angle_deg = 8.0;   // between this view's line to T and a line the laser proved empty
+  int min_points = 3;           // table points that must confirm a candidate
+  bool weak_evidence = true;    // also: the table lit behind it and no lit surface in it
+  int refute_margin_px = 2;     // the candidate shrunk by this for the surface test
+  int max_refuting = 1;         // lit surface points tolerated in it (outliers)
+  int max_tries = 400;          // table points tested per candidate at most (spread over all of them)
+};
+
+// Whether the segment from `a` to `b` (world, mm) is free of the model.
+using LineIsFree = std::function<bool(const Eigen::Vector3d& a, const Eigen::Vector3d& b)>;
+
+struct ConfirmedHoles {
+  cv::Mat mask;                 // 8-bit, 255 in the confirmed candidates; empty when none
+  int confirmed = 0;            // candidates confirmed (by either class of evidence)
+  int confirmed_weakly = 0;     // of which by the weak class alone
+  int candidates = 0;           // candidates examined
+  int table_points = 0;         // table points projecting into a candidate
+  int lines_tested = 0, lines_free = 0;
+};
+
+// A table point with the start of each line the laser proved empty up to it (world, mm).
+struct TableSighting {
+  Eigen::Vector3d point;
+  Eigen::Vector3d camera_centre;               // the laser frame's camera
+  std::optional<Eigen::Vector3d> light_origin; // where the light fanned out from, when known
+};
+
+// The table sightings of a capture's laser points.
+std::vector<TableSighting> table_sightings(const Capture& capture, const std::vector<LaserPoint>& table);
+
+// The candidates of `hole_candidates` (8-bit, 255 candidate) that the table sightings confirm.
+ConfirmedHoles confirm_holes(const cv::Mat& hole_candidates, const CameraModel& cam, const Pose& camera_from_world,
+                             const std::vector<TableSighting>& table, const std::vector<LaserPoint>& surface,
+                             const LineIsFree& line_is_free, const HoleEvidenceSettings& s = {});
+
+}  // namespace beamgrasp

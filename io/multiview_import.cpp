@@ -1,0 +1,383 @@
+#include "io/multiview_import.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <Eigen/SVD>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/errors.hpp"
+#include "io/capture_io.hpp"
+#include "io/json_fields.hpp"
+
+namespace beamgrasp::io {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// The nearest rotation (SVD): calibrations written to 6 or 7 digits are orthonormal only to ~1e-6,
+// and the capture format asks for 1e-6.
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m) {
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d r = svd.matrixU() * svd.matrixV().transpose();
+  if (r.determinant() < 0) {
+    Eigen::Matrix3d u = svd.matrixU();
+    u.col(2) *= -1;
+    r = u * svd.matrixV().transpose();
+  }
+  return r;
+}
+
+fs::path par_file_of(const fs::path& p, const char* suffix) {
+  if (fs::is_regular_file(p)) {
+    if (std::string(suffix) == "_par.txt") return p;
+    const std::string stem = p.filename().string();
+    const auto cut = stem.rfind("_par.txt");
+    return p.parent_path() / (stem.substr(0, cut) + suffix);
+  }
+  if (!fs::is_directory(p)) throw InputError(p.string(), "no such folder or file");
+  for (const auto& e : fs::directory_iterator(p)) {
+    const std::string n = e.path().filename().string();
+    if (n.size() > std::string(suffix).size() && n.compare(n.size() - std::string(suffix).size(), std::string::npos, suffix) == 0)
+      return e.path();
+  }
+  return {};
+}
+
+std::string stem_of(const std::string& name) { return fs::path(name).stem().string(); }
+
+bool named_in(const std::string& name, const std::vector<std::string>& list) {
+  for (const auto& n : list)
+    if (n == name || n == stem_of(name) || stem_of(n) == stem_of(name)) return true;
+  return false;
+}
+
+fs::path image_beside(const fs::path& dir, const std::string& stem) {
+  for (const char* ext : {".png", ".jpg", ".jpeg", ".ppm", ".pgm", ".bmp", ".tif", ".tiff"}) {
+    const fs::path p = dir / (stem + ext);
+    if (fs::exists(p)) return p;
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<SourceView> read_middlebury(const fs::path& folder_or_par) {
+  const fs::path par = par_file_of(folder_or_par, "_par.txt");
+  if (par.empty()) throw InputError(folder_or_par.string(), "no *_par.txt file (a Middlebury folder has one)");
+  std::ifstream in(par);
+  if (!in) throw InputError(par.string(), "cannot open");
+  int n = 0;
+  if (!(in >> n) || n <= 0) throw InputError(par.string(), "the first line must be the view count");
+  std::vector<SourceView> out;
+  std::string line;
+  std::getline(in, line);
+  for (int i = 0; i < n; ++i) {
+    if (!std::getline(in, line)) throw InputError(par.string(), "has " + std::to_string(i) + " views, the first line says " + std::to_string(n));
+    std::istringstream ls(line);
+    SourceView v;
+    double k[9], r[9], t[3];
+    ls >> v.name;
+    for (double& x : k) ls >> x;
+    for (double& x : r) ls >> x;
+    for (double& x : t) ls >> x;
+    if (!ls) throw InputError(par.string() + " line " + std::to_string(i + 2), "expected name, 9 K, 9 R and 3 t numbers");
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        v.K(a, b) = k[3 * a + b];
+        v.R(a, b) = r[3 * a + b];
+      }
+    v.R = nearest_rotation(v.R);
+    v.t = Eigen::Vector3d(t[0], t[1], t[2]);
+    v.image = par.parent_path() / v.name;
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::vector<std::string> middlebury_good_views(const fs::path& folder_or_par) {
+  const fs::path f = par_file_of(folder_or_par, "_good_silhouette_images.txt");
+  std::vector<std::string> out;
+  if (f.empty() || !fs::exists(f)) return out;
+  std::ifstream in(f);
+  for (std::string name; in >> name;) out.push_back(name);
+  return out;
+}
+
+SourceView decompose_projection(const Eigen::Matrix<double, 3, 4>& P, const std::string& where) {
+  if (!P.allFinite() || P.leftCols<3>().determinant() == 0.0)
+    throw InputError(where, "the projection matrix is degenerate (its left 3x3 is singular)");
+  cv::Mat p_cv;
+  cv::eigen2cv(P, p_cv);
+  cv::Mat k_cv, r_cv, c_cv;
+  cv::decomposeProjectionMatrix(p_cv, k_cv, r_cv, c_cv);
+  Eigen::Matrix3d K, R;
+  Eigen::Vector4d C4;
+  cv::cv2eigen(k_cv, K);
+  cv::cv2eigen(r_cv, R);
+  cv::cv2eigen(c_cv, C4);
+  // K R = M up to scale; make K's diagonal positive (negating the matching rows of R) and R a
+  // rotation (a negative overall scale of P flips all three).
+  for (int i = 0; i < 3; ++i)
+    if (K(i, i) < 0) {
+      K.col(i) *= -1;
+      R.row(i) *= -1;
+    }
+  if (R.determinant() < 0) R = -R;
+  K /= K(2, 2);
+  const Eigen::Vector3d C = C4.head<3>() / C4[3];
+  SourceView v;
+  v.K = K;
+  v.R = nearest_rotation(R);
+  v.t = -v.R * C;
+  return v;
+}
+
+std::vector<SourceView> read_projection_matrices(const fs::path& source, const fs::path& image_dir_in) {
+  std::vector<SourceView> out;
+  auto add = [&](const std::string& stem, const std::vector<double>& p, const std::string& where, const fs::path& dir) {
+    if (p.size() != 12) throw InputError(where, "expected 12 numbers (a 3x4 projection matrix), found " + std::to_string(p.size()));
+    Eigen::Matrix<double, 3, 4> P;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 4; ++b) P(a, b) = p[size_t(4 * a + b)];
+    SourceView v = decompose_projection(P, where);
+    const fs::path image = fs::path(stem).has_extension() && fs::exists(dir / stem) ? dir / stem : image_beside(dir, stem_of(stem));
+    if (image.empty()) throw InputError(where, "no image named " + stem + " in " + dir.string());
+    v.image = image;
+    v.name = image.filename().string();
+    out.push_back(v);
+  };
+  if (fs::is_directory(source)) {
+    const fs::path dir = image_dir_in.empty() ? source : image_dir_in;
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(source)) {
+      const std::string ext = e.path().extension().string();
+      if (ext == ".P" || ext == ".p" || (ext == ".txt" && !image_beside(dir, e.path().stem().string()).empty()))
+        files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    if (files.empty()) throw InputError(source.string(), "no NAME.P or NAME.txt projection files with images");
+    for (const fs::path& f : files) {
+      std::ifstream in(f);
+      std::vector<double> p;
+      for (std::string w; in >> w;) {
+        char* end = nullptr;
+        const double x = std::strtod(w.c_str(), &end);
+        if (end && *end == '\0') p.push_back(x);
+        else if (!p.empty()) throw InputError(f.string(), "not a number: " + w);
+      }
+      add(f.stem().string(), p, f.string(), dir);
+    }
+  } else {
+    std::ifstream in(source);
+    if (!in) throw InputError(source.string(), "cannot open");
+    const fs::path dir = image_dir_in.empty() ? source.parent_path() : image_dir_in;
+    int line_no = 0;
+    for (std::string line; std::getline(in, line);) {
+      ++line_no;
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream ls(line);
+      std::string name;
+      ls >> name;
+      if (name.empty()) continue;
+      std::vector<double> p;
+      for (double x; ls >> x;) p.push_back(x);
+      add(name, p, source.string() + " line " + std::to_string(line_no), dir);
+    }
+    if (out.empty()) throw InputError(source.string(), "no views (lines of: image p11 ... p34)");
+  }
+  return out;
+}
+
+Eigen::Matrix3d up_rotation(const std::string& up) {
+  // Columns: where the capture's x, y, z come from, so that the source axis `up` becomes +z.
+  Eigen::Vector3d u;
+  if (up == "x") u = Eigen::Vector3d::UnitX();
+  else if (up == "y") u = Eigen::Vector3d::UnitY();
+  else if (up == "z") u = Eigen::Vector3d::UnitZ();
+  else if (up == "-x") u = -Eigen::Vector3d::UnitX();
+  else if (up == "-y") u = -Eigen::Vector3d::UnitY();
+  else if (up == "-z") u = -Eigen::Vector3d::UnitZ();
+  else throw InputError("--up", "must be x, y, z, -x, -y or -z, not '" + up + "'");
+  // A right-handed frame (a, b, u): capture = M source with rows a, b, u.
+  const Eigen::Vector3d a = std::abs(u.x()) > 0.5 ? Eigen::Vector3d(u.y(), u.z(), u.x()) : Eigen::Vector3d(u.z(), u.x(), u.y());
+  const Eigen::Vector3d b = u.cross(a);
+  Eigen::Matrix3d m;
+  m.row(0) = a.transpose();
+  m.row(1) = b.transpose();
+  m.row(2) = u.transpose();
+  return m;
+}
+
+namespace {
+
+// The box (capture frame, mm) of points that at least `fraction` of the views see inside their image:
+// sampled on a grid around the point nearest every optical axis.
+Workspace common_field_of_view(const std::vector<View>& views, const std::vector<CameraModel>& cams, double fraction) {
+  // The point nearest all optical axes (least squares).
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  std::vector<double> reach;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const Pose w = rigid_inverse(views[i].camera_from_world);
+    const Eigen::Vector3d o = w.topRightCorner<3, 1>(), d = w.block<3, 1>(0, 2);
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - d * d.transpose();
+    A += P;
+    b += P * o;
+  }
+  const Eigen::Vector3d centre = A.ldlt().solve(b);
+  for (size_t i = 0; i < views.size(); ++i) {
+    const Pose w = rigid_inverse(views[i].camera_from_world);
+    const double dist = (w.topRightCorner<3, 1>() - centre).norm();
+    const CameraModel& c = cams[i];
+    const double half = 0.5 * std::hypot(double(c.width), double(c.height)) / std::min(c.K(0, 0), c.K(1, 1));
+    reach.push_back(dist * half);
+  }
+  std::sort(reach.begin(), reach.end());
+  const double r = reach[reach.size() / 2];
+  constexpr int kGrid = 40;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  const size_t need = std::max<size_t>(1, size_t(std::ceil(fraction * double(views.size()) - 1e-9)));
+  for (int a = 0; a < kGrid; ++a)
+    for (int bb = 0; bb < kGrid; ++bb)
+      for (int c = 0; c < kGrid; ++c) {
+        const Eigen::Vector3d p = centre + r * (Eigen::Vector3d(a, bb, c) * (2.0 / (kGrid - 1)) - Eigen::Vector3d::Ones());
+        size_t seen = 0;
+        for (size_t i = 0; i < views.size() && seen < need; ++i) {
+          const auto px = project(cams[i], views[i].camera_from_world, p);
+          if (px && px->x() >= -0.5 && px->y() >= -0.5 && px->x() <= cams[i].width - 0.5 && px->y() <= cams[i].height - 0.5)
+            ++seen;
+        }
+        if (seen >= need) {
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
+        }
+      }
+  if (!(lo.x() <= hi.x())) throw InputError("--box", "the views share no field of view: give the workspace with --box");
+  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(r / (kGrid - 1));
+  return Workspace{lo - pad, hi + pad};
+}
+
+}  // namespace
+
+ImportReport import_multiview(const std::vector<SourceView>& sources, const ImportSettings& s, const fs::path& out) {
+  if (!(s.scale > 0) || !std::isfinite(s.scale)) throw InputError("--scale", "must be a positive number");
+  const Eigen::Matrix3d M = up_rotation(s.up);  // capture = scale * M * source
+  Capture c;
+  c.outside_image = s.outside;
+  std::vector<View> held;
+  std::vector<std::string> held_names;
+  std::vector<CameraModel> cams, held_cams;
+  ImportReport report;
+  for (const SourceView& src : sources) {
+    const bool leave_out = named_in(src.name, s.leave_out);
+    if (!leave_out && !s.only.empty() && !named_in(src.name, s.only)) continue;
+    View v;
+    v.image = cv::imread(src.image.string(), cv::IMREAD_COLOR);
+    if (v.image.empty()) throw InputError(src.image.string(), "cannot decode the image");
+    CameraModel cam;
+    cam.width = v.image.cols;
+    cam.height = v.image.rows;
+    cam.K = src.K;
+    // x_cam_mm = scale (R X + t) = R M^T X_mm + scale t.
+    v.camera_from_world = make_pose(src.R * M.transpose(), s.scale * src.t);
+    if (!s.masks.empty()) {
+      const fs::path m = image_beside(s.masks, stem_of(src.name));
+      if (m.empty()) throw InputError((s.masks / src.name).string(), "no mask for this view in --masks");
+      v.mask = cv::imread(m.string(), cv::IMREAD_GRAYSCALE);
+      if (v.mask.empty() || v.mask.size() != v.image.size())
+        throw InputError(m.string(), "cannot decode the mask, or its size is not the image's");
+      cv::threshold(v.mask, v.mask, 127, 255, cv::THRESH_BINARY);
+    }
+    if (leave_out) {
+      held.push_back(std::move(v));
+      held_cams.push_back(cam);
+      held_names.push_back(src.name);
+    } else {
+      v.camera = cam;
+      cams.push_back(cam);
+      c.views.push_back(std::move(v));
+    }
+  }
+  for (const std::string& n : s.leave_out)
+    if (!named_in(n, held_names)) throw InputError("--leave-out", "no view named " + n);
+  if (c.views.empty()) throw InputError("views", "no views to import (check --only and --leave-out)");
+  // One camera block when every view shares it.
+  c.camera = cams.front();
+  bool shared = true;
+  for (const auto& k : cams) shared = shared && k.K == c.camera.K && k.width == c.camera.width && k.height == c.camera.height;
+  if (shared)
+    for (auto& v : c.views) v.camera.reset();
+  c.workspace = s.box ? *s.box : common_field_of_view(c.views, cams, s.fov_fraction);
+  for (const auto& v : c.views) report.masks += !v.mask.empty();
+  report.views = int(c.views.size());
+  report.held_out = int(held.size());
+  report.workspace = c.workspace;
+  for (size_t i = 0; i < c.views.size(); ++i) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "views/%02zu.png", i);
+    c.views[i].image_file = buf;
+    std::snprintf(buf, sizeof buf, "masks/%02zu.png", i);
+    c.views[i].mask_file = buf;
+  }
+  write_capture(c, out, [&](const fs::path& tmp) {
+    if (held.empty()) return;
+    fs::create_directories(tmp / "truth" / "held_out");
+    json j;
+    j["format"] = "held-out/1";
+    j["views"] = json::array();
+    for (size_t i = 0; i < held.size(); ++i) {
+      const std::string stem = stem_of(held_names[i]);
+      json vj;
+      vj["name"] = held_names[i];
+      vj["image"] = "truth/held_out/" + stem + ".png";
+      vj["camera"] = camera_json(held_cams[i]);
+      vj["camera_from_world"] = pose_json(held[i].camera_from_world);
+      if (!cv::imwrite((tmp / "truth" / "held_out" / (stem + ".png")).string(), held[i].image))
+        throw InputError((tmp / "truth" / "held_out").string(), "cannot write image");
+      if (!held[i].mask.empty()) {
+        vj["mask"] = "truth/held_out/" + stem + "_mask.png";
+        cv::imwrite((tmp / "truth" / "held_out" / (stem + "_mask.png")).string(), held[i].mask);
+      }
+      j["views"].push_back(vj);
+    }
+    std::ofstream f(tmp / "truth" / "held_out.json");
+    f << j.dump(2) << "\n";
+    if (!f) throw InputError((tmp / "truth" / "held_out.json").string(), "write failed");
+  });
+  return report;
+}
+
+std::vector<View> read_held_out_views(const fs::path& folder, std::vector<std::string>* names) {
+  std::vector<View> out;
+  const fs::path file = folder / "truth" / "held_out.json";
+  if (!fs::exists(file)) return out;
+  const json j = read_json_file(file.string(), "");
+  const json& views = require(j, "views", file.string());
+  for (size_t i = 0; i < views.size(); ++i) {
+    const std::string path = file.string() + ": views[" + std::to_string(i) + "]";
+    View v;
+    v.image_file = text(require(views[i], "image", path), path + ".image");
+    v.camera = read_camera(require(views[i], "camera", path), path + ".camera");
+    v.camera_from_world = rigid_pose(require(views[i], "camera_from_world", path), path + ".camera_from_world");
+    v.image = cv::imread((folder / v.image_file).string(), cv::IMREAD_COLOR);
+    if (v.image.empty()) throw InputError((folder / v.image_file).string(), "cannot decode the held-out image");
+    if (views[i].contains("mask")) {
+      v.mask_file = text(views[i]["mask"], path + ".mask");
+      v.mask = cv::imread((folder / v.mask_file).string(), cv::IMREAD_GRAYSCALE);
+      if (v.mask.empty()) throw InputError((folder / v.mask_file).string(), "cannot decode the held-out mask");
+    }
+    if (names) names->push_back(views[i].contains("name") ? views[i]["name"].get<std::string>() : v.image_file);
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+}  // namespace beamgrasp::io

@@ -1,0 +1,75 @@
+// Real photographs: the Middlebury dino (../shared/data), imported and carved in default mode at
+// 2 mm. Leave-one-out silhouette agreement over the 15 good views, its shadows never carved (no
+// laser confirms them), and the hull holds the authors' tight box.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "engine/leave_one_out.hpp"
+#include "io/capture_io.hpp"
+#include "io/multiview_import.hpp"
+
+using namespace beamgrasp;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path dino_folder() { return fs::path(BEAMGRASP_SOURCE_DIR) / ".." / "shared" / "data" / "middlebury-dinoSparseRing"; }
+
+// The dino capture (the 15 good views), imported once per test binary.
+const Capture* dino() {
+  static const Capture* c = [] {
+    const fs::path out = fs::temp_directory_path() / ("beamgrasp_dino_" + std::to_string(::getpid()));
+    io::ImportSettings s;
+    s.scale = 1000.0;
+    s.only = io::middlebury_good_views(dino_folder());
+    io::import_multiview(io::read_middlebury(dino_folder()), s, out);
+    auto* capture = new Capture(io::read_capture(out));
+    fs::remove_all(out);
+    return capture;
+  }();
+  return c;
+}
+
+}  // namespace
+
+TEST(RealSet, DinoLeaveOneOutAgreesAndShadowsAreNotCarved) {
+  if (!fs::exists(dino_folder())) GTEST_SKIP() << "no ../shared/data/middlebury-dinoSparseRing: the real set is not here";
+  const Capture& c = *dino();
+  ASSERT_EQ(c.views.size(), 15u);
+  const LeaveOneOut loo = leave_one_out(c, {});
+  for (const auto& v : loo.views)
+    std::printf("view %zu: IoU %.3f missed %.3f extra %.3f\n", v.index, v.agreement.iou, v.agreement.missed, v.agreement.extra);
+  std::printf("median %.3f lowest %.3f\n", loo.median_iou, loo.min_iou);
+  EXPECT_GE(loo.median_iou, 0.92);
+  // The lowest is dinoSR0014: no other view bounds the hull along its lines of sight, so the rest
+  // leave it 0.17 extra (model --debug on an import with --leave-out dinoSR0014 shows it).
+  EXPECT_GE(loo.min_iou, 0.80);
+  // Its dark shadows are candidates at most: nothing confirms them, so nothing is carved by them.
+  const ModelResult r = build_model(c, {});
+  int candidates = 0;
+  for (const Silhouette& s : r.silhouettes) {
+    EXPECT_EQ(s.holes_kept, 0);
+    candidates += s.hole_candidate_count;
+  }
+  std::printf("%d candidate holes over the views, none carved\n", candidates);
+  // The hull must contain the object: the authors' tight box (mm), to a beam.
+  Eigen::Vector3d lo = r.mesh.vertices.front(), hi = lo;
+  for (const auto& v : r.mesh.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const Eigen::Vector3d tight_lo(-61.897, -18.874, -57.845), tight_hi(10.897, 68.227, 15.495);
+  EXPECT_TRUE((lo.array() <= tight_lo.array() + 2.0).all() && (hi.array() >= tight_hi.array() - 2.0).all())
+      << "model box " << lo.transpose() << " .. " << hi.transpose();
+}
+
+TEST(RealSet, DinoPaperModeLeaveOneOut) {
+  if (!fs::exists(dino_folder())) GTEST_SKIP() << "no ../shared/data/middlebury-dinoSparseRing: the real set is not here";
+  ModelSettings paper;
+  paper.paper = true;
+  const LeaveOneOut loo = leave_one_out(*dino(), paper);
+  std::printf("paper: median %.3f lowest %.3f\n", loo.median_iou, loo.min_iou);
+  EXPECT_GE(loo.median_iou, 0.90);
+}
