@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/SVD>
+
 namespace beamgrasp {
 
 bool is_rigid(const Pose& pose, double tol) {
@@ -12,6 +14,17 @@ bool is_rigid(const Pose& pose, double tol) {
   const Eigen::Matrix3d r = pose.topLeftCorner<3, 3>();
   if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > tol) return false;
   return std::abs(r.determinant() - 1.0) <= tol;
+}
+
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m) {
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d r = svd.matrixU() * svd.matrixV().transpose();
+  if (r.determinant() < 0) {
+    Eigen::Matrix3d u = svd.matrixU();
+    u.col(2) *= -1;
+    r = u * svd.matrixV().transpose();
+  }
+  return r;
 }
 
 Pose look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {

@@ -41,6 +41,10 @@ bool is_rigid(const Pose& pose, double tol = 1e-6);
 // the world; looking straight down, the image x axis is world +x.
 Pose look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target);
 
+// The rotation nearest `m` in the Frobenius norm (its polar factor, by SVD; a reflection is turned
+// into the nearest rotation): for averaged rotations and for calibrations printed to 6-7 digits.
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m);
+
 // Camera centre in world coordinates of a camera_from_world pose.
 inline Eigen::Vector3d camera_centre(const Pose& camera_from_world) {
   return rigid_inverse(camera_from_world).topRightCorner<3, 1>();

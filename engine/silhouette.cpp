@@ -56,6 +56,17 @@ void close_along_the_border(const cv::Mat& grey, const SilhouetteSettings& s, cv
     if (grey.at<uint8_t>(p) > level) edges.at<uint8_t>(p) = 255;
 }
 
+// The mask of the labels `keep` marks (255 or 0 per label).
+cv::Mat mask_of_labels(const cv::Mat& labels, const std::vector<uint8_t>& keep) {
+  cv::Mat out(labels.size(), CV_8U);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    auto* o = out.ptr<uint8_t>(y);
+    for (int x = 0; x < labels.cols; ++x) o[x] = keep[size_t(l[x])];
+  }
+  return out;
+}
+
 // The edge method (steps 1-3 of II.D, plus the pad-like inner regions cleared when not paper_fill):
 // a region at or outside the true boundary.
 cv::Mat edge_fill(const cv::Mat& grey, const SilhouetteSettings& s, int& holes) {
@@ -127,13 +138,7 @@ cv::Mat bright_region(const cv::Mat& grey, const cv::Mat& edge_region, const Sil
   for (int l = 1; l < n; ++l)
     if (stats.at<int>(l, cv::CC_STAT_AREA) < s.min_region_area) strong[size_t(l)] = 0;
   strong[0] = 0;
-  cv::Mat out(grey.size(), CV_8U);
-  for (int y = 0; y < grey.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
-    auto* o = out.ptr<uint8_t>(y);
-    for (int x = 0; x < grey.cols; ++x) o[x] = strong[size_t(l[x])];
-  }
-  return out;
+  return mask_of_labels(labels, strong);
 }
 
 // `mask` with every region enclosed by it filled (its outer contours, filled).
@@ -156,13 +161,7 @@ cv::Mat without_small_components(const cv::Mat& regions, double min_area, int& k
       keep[size_t(l)] = 255;
       ++kept;
     }
-  cv::Mat out(regions.size(), CV_8U);
-  for (int y = 0; y < regions.rows; ++y) {
-    const int* l = labels.ptr<int>(y);
-    auto* o = out.ptr<uint8_t>(y);
-    for (int x = 0; x < regions.cols; ++x) o[x] = keep[size_t(l[x])];
-  }
-  return out;
+  return mask_of_labels(labels, keep);
 }
 
 }  // namespace
@@ -285,6 +284,9 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
       cv::morphologyEx(refined, refined, cv::MORPH_CLOSE, disc, {-1, -1}, 1, cv::BORDER_REPLICATE);
     }
     out.mask = fill_enclosed(refined);
+    if (s.margin_px > 0)
+      cv::dilate(out.mask, out.mask,
+                 cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * s.margin_px + 1, 2 * s.margin_px + 1)));
     if (pad_like > 0) {
       // Candidates: the enclosed regions the edge method found pad-like (refined boundaries).
       cv::Mat enclosed = out.mask & ~refined, labels;
@@ -295,9 +297,8 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
         for (int x = 0; x < labels.cols; ++x)
           if (pad_like_regions.at<uint8_t>(y, x)) keep[size_t(labels.at<int>(y, x))] = 255;
       keep[0] = 0;
-      for (int y = 0; y < labels.rows; ++y)
-        for (int x = 0; x < labels.cols; ++x) enclosed.at<uint8_t>(y, x) = keep[size_t(labels.at<int>(y, x))];
-      out.hole_candidates = without_small_components(enclosed, s.min_region_area, out.hole_candidate_count);
+      out.hole_candidates = without_small_components(mask_of_labels(labels, keep), s.min_region_area,
+                                                     out.hole_candidate_count);
       if (out.hole_candidate_count == 0) out.hole_candidates.release();
     }
   }

@@ -37,6 +37,10 @@ struct SilhouetteSettings {
   int pad_window = 21;                 // px: the window the local pad level is averaged over
   double min_contrast = 14.0;          // grey levels: object minus pad, at the least (the floor c)
   int close_px = 4;                    // px: channels narrower than twice this are closed
+  // px added all round after the boundary is placed (0: none). A rig whose views are registered
+  // only to its calibration's accuracy sets it: views misregistered by a pixel or two carve each
+  // other's rims, and a hull must contain the object.
+  int margin_px = 0;
 };
 
 struct Silhouette {

@@ -5,7 +5,6 @@
 #include <fstream>
 #include <sstream>
 
-#include <Eigen/SVD>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -21,19 +20,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-// The nearest rotation (SVD): calibrations written to 6 or 7 digits are orthonormal only to ~1e-6,
-// and the capture format asks for 1e-6.
-Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m) {
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d r = svd.matrixU() * svd.matrixV().transpose();
-  if (r.determinant() < 0) {
-    Eigen::Matrix3d u = svd.matrixU();
-    u.col(2) *= -1;
-    r = u * svd.matrixV().transpose();
-  }
-  return r;
-}
 
 fs::path par_file_of(const fs::path& p, const char* suffix) {
   if (fs::is_regular_file(p)) {
@@ -94,7 +80,7 @@ std::vector<SourceView> read_middlebury(const fs::path& folder_or_par) {
         v.K(a, b) = k[3 * a + b];
         v.R(a, b) = r[3 * a + b];
       }
-    v.R = nearest_rotation(v.R);
+    v.R = nearest_rotation(v.R);  // printed to ~1e-6; the capture format asks for 1e-6
     v.t = Eigen::Vector3d(t[0], t[1], t[2]);
     v.image = par.parent_path() / v.name;
     out.push_back(v);

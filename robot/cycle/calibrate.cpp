@@ -60,15 +60,8 @@ Pose average_pose(const std::vector<Pose>& poses) {
     t += p.topRightCorner<3, 1>();
     m += p.topLeftCorner<3, 3>();
   }
-  // The rotation nearest the mean matrix (its polar factor).
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d r = svd.matrixU() * svd.matrixV().transpose();
-  if (r.determinant() < 0) {
-    Eigen::Matrix3d u = svd.matrixU();
-    u.col(2) *= -1;
-    r = u * svd.matrixV().transpose();
-  }
-  return make_pose(r, t / double(poses.size()));
+  // The rotation nearest the mean matrix.
+  return make_pose(nearest_rotation(m), t / double(poses.size()));
 }
 
 struct PlaneFit {
