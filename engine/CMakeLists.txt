@@ -11,6 +11,8 @@ add_library(beamgrasp_engine
   reprojection.cpp
   leave_one_out.cpp
   beam_volume.cpp
+  silhouette_boundary.cpp
+  contour_carve.cpp
   skip_field.cpp
   combine.cpp
   laser_carve.cpp

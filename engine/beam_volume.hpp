@@ -54,8 +54,14 @@ struct BeamData {
   double occupied_length(int b) const;
 };
 
+// How a view carves: crossing each beam with the silhouette's boundary segments (exact, the
+// default) or testing the beam's lattice of points against the mask (the paper's way, refined by
+// bisection; kept as the reference the contour carve is checked against).
+enum class CarveMethod { Contour, Lattice };
+
 struct CarveSettings {
-  double refine_tol = 0.02;     // mm, bisection bracket
+  CarveMethod method = CarveMethod::Contour;
+  double refine_tol = 0.02;     // mm, bisection bracket (lattice)
   bool single_interval = false; // paper mode
   double min_depth = 1.0;       // mm in front of the camera
   // The kernel variant: the run-time choice (BEAMGRASP_KERNELS forces one); all give identical beams.

@@ -7,6 +7,7 @@
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
+#include "engine/contour_carve.hpp"
 #include "engine/errors.hpp"
 #include "engine/model_mesh.hpp"
 #include "engine/skip_field.hpp"
@@ -55,7 +56,11 @@ void ModelStream::carve_by(size_t i, BeamData& data) {
   const auto t0 = std::chrono::steady_clock::now();
   const kernels::SilhouetteView sv =
       silhouette_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image);
-  if (s_.carve.skip) {
+  if (s_.carve.method == CarveMethod::Contour) {
+    const ViewContour contour = view_contour(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask,
+                                             capture_.outside_image, beams_, s_.carve.min_depth);
+    carve_view_contour(beams_, contour, s_.carve, data);
+  } else if (s_.carve.skip) {
     const SkipFieldImage field = make_skip_field(silhouettes_[i].mask, capture_.outside_image, sv.camera);
     const kernels::SkipField f = field.field();
     carve_view(beams_, sv, s_.carve, data, &f);

@@ -5,6 +5,7 @@ add_library(beamgrasp_kernels
   camera_project_ref.cpp
   carve_ref.cpp
   carve_skip_ref.cpp
+  contour_carve_ref.cpp
   facet_group_ref.cpp
   stripe_ref.cpp
   dispatch.cpp

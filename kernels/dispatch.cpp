@@ -36,13 +36,13 @@ struct Table {
     const auto cpu = xsimd::available_architectures();
     if (cpu.avx512f && cpu.avx512cd && cpu.avx512dq && cpu.avx512bw)
       sets[count++] = {"avx512", lattice_test_avx512, facet_join_avx512, first_lit_pixel_avx512,
-                       project_along_axis_avx512};
+                       project_along_axis_avx512, segment_side_test_ref};
     if (cpu.fma3_avx2)
-      sets[count++] = {"avx2", lattice_test_avx2, facet_join_avx2, first_lit_pixel_avx2, project_along_axis_avx2};
+      sets[count++] = {"avx2", lattice_test_avx2, facet_join_avx2, first_lit_pixel_avx2, project_along_axis_avx2, segment_side_test_ref};
     if (cpu.sse4_2)
       sets[count++] = {"sse4.2", lattice_test_sse42, facet_join_sse42, first_lit_pixel_sse42,
-                       project_along_axis_sse42};
-    sets[count++] = {"reference", lattice_test_ref, facet_join_ref, first_lit_pixel_ref, project_along_axis_ref};
+                       project_along_axis_sse42, segment_side_test_ref};
+    sets[count++] = {"reference", lattice_test_ref, facet_join_ref, first_lit_pixel_ref, project_along_axis_ref, segment_side_test_ref};
   }
 };
 

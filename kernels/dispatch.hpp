@@ -4,6 +4,7 @@
 #pragma once
 
 #include "kernels/carve.hpp"
+#include "kernels/contour_carve.hpp"
 #include "kernels/facet_group.hpp"
 #include "kernels/stripe.hpp"
 
@@ -15,6 +16,7 @@ struct KernelSet {
   FacetJoinTest facet_join;
   FirstLitPixel first_lit_pixel;
   ProjectAlongAxis project_along_axis;
+  SegmentSideTest segment_side_test;
 };
 
 // Every variant this CPU can run, best first, the reference last.
