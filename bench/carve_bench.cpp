@@ -13,6 +13,7 @@
 
 #include "bench/bench_data.hpp"
 #include "engine/beam_volume.hpp"
+#include "engine/contour_carve.hpp"
 #include "engine/model_pipeline.hpp"
 #include "engine/patches.hpp"
 #include "engine/silhouette.hpp"
@@ -43,6 +44,13 @@ const CarveScene& scene(const std::string& name, double beam) {
 void carve_all(const CarveScene& s, const CarveSettings& cs, BeamData& d) {
   for (size_t i = 0; i < s.capture->views.size(); ++i) {
     const View& v = s.capture->views[i];
+    if (cs.method == CarveMethod::Contour) {
+      // The boundary, its undistortion and its bins are part of the carve's cost: inside the timing.
+      const ViewContour contour = view_contour(s.capture->camera_of(v), v.camera_from_world, s.silhouettes[i].mask,
+                                               s.capture->outside_image, s.model, cs.min_depth);
+      carve_view_contour(s.model, contour, cs, d);
+      continue;
+    }
     const kernels::SilhouetteView sv =
         silhouette_view(s.capture->camera_of(v), v.camera_from_world, s.silhouettes[i].mask, s.capture->outside_image);
     if (cs.skip) {
@@ -85,6 +93,7 @@ double carve_reference_seconds(const CarveScene& s) {
   static const double t = [&] {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     CarveSettings cs;
+    cs.method = CarveMethod::Lattice;
     cs.kernels = kernels::find_kernel_set("reference");
     return best_seconds([&] {
       BeamData d(s.model);
@@ -94,12 +103,28 @@ double carve_reference_seconds(const CarveScene& s) {
   return t;
 }
 
-void BM_Carve(benchmark::State& state, const char* variant, int threads, bool skip = false) {
+// The contour carve's own scalar reference, one thread: its variants' x_contour_reference.
+double contour_reference_seconds(const CarveScene& s) {
+  static const double t = [&] {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    CarveSettings cs;
+    cs.kernels = kernels::find_kernel_set("reference");
+    return best_seconds([&] {
+      BeamData d(s.model);
+      carve_all(s, cs, d);
+    });
+  }();
+  return t;
+}
+
+void BM_Carve(benchmark::State& state, const char* variant, int threads, bool skip = false,
+              CarveMethod method = CarveMethod::Lattice) {
   const kernels::KernelSet* k = supported_or_skip(state, variant);
   if (!k) return;
   tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
   const CarveScene& s = scene("bracket-tilted", 2.0);
   CarveSettings cs;
+  cs.method = method;
   cs.kernels = k;
   cs.skip = skip;
   for (auto _ : state) {
@@ -110,7 +135,8 @@ void BM_Carve(benchmark::State& state, const char* variant, int threads, bool sk
   state.counters["beams_per_s"] = benchmark::Counter(double(s.model.beam_count()) * double(state.iterations()),
                                                      benchmark::Counter::kIsRate);
   state.counters["views"] = double(s.capture->views.size());
-  state.counters["x_reference"] = ratio_to(carve_reference_seconds(s));  // the 1-thread dense reference
+  state.counters["x_reference"] = ratio_to(carve_reference_seconds(s));  // the 1-thread dense lattice reference
+  if (method == CarveMethod::Contour) state.counters["x_contour_reference"] = ratio_to(contour_reference_seconds(s));
 }
 
 }  // namespace
@@ -125,6 +151,16 @@ BENCHMARK_CAPTURE(BM_Carve, avx512_2threads, "avx512", 2)->Unit(benchmark::kMill
 BENCHMARK_CAPTURE(BM_Carve, skip_reference_1thread, "reference", 1, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Carve, skip_avx512_1thread, "avx512", 1, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Carve, skip_avx512_2threads, "avx512", 2, true)->Unit(benchmark::kMillisecond);
+// The contour carve (kernels/contour_carve.hpp), boundary extraction and binning included.
+BENCHMARK_CAPTURE(BM_Carve, contour_reference_1thread, "reference", 1, false, CarveMethod::Contour)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, contour_avx2_1thread, "avx2", 1, false, CarveMethod::Contour)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, contour_avx512_1thread, "avx512", 1, false, CarveMethod::Contour)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, contour_reference_2threads, "reference", 2, false, CarveMethod::Contour)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, contour_avx512_2threads, "avx512", 2, false, CarveMethod::Contour)
+    ->Unit(benchmark::kMillisecond);
 
 namespace {
 

@@ -54,13 +54,16 @@ struct BeamData {
   double occupied_length(int b) const;
 };
 
-// How a view carves: crossing each beam with the silhouette's boundary segments (exact, the
-// default) or testing the beam's lattice of points against the mask (the paper's way, refined by
-// bisection; kept as the reference the contour carve is checked against).
-enum class CarveMethod { Contour, Lattice };
+// How a view carves: testing the beam's lattice of points against the mask (the paper's way,
+// refined by bisection: the default) or crossing each beam with the silhouette's boundary segments
+// (kernels/contour_carve.hpp: exact for the mask, 3-5x faster). The contour carve agrees with the
+// lattice at every lattice point of the bundled captures and holds as many picks on the evaluation
+// grid, but the robot cycle's propped bracket (tests/robot/cycle_test.cpp) is held 0 of 3 times with
+// it against 3 of 3 with the lattice, for a reason not yet found: it stays opt-in until that is.
+enum class CarveMethod { Lattice, Contour };
 
 struct CarveSettings {
-  CarveMethod method = CarveMethod::Contour;
+  CarveMethod method = CarveMethod::Lattice;
   double refine_tol = 0.02;     // mm, bisection bracket (lattice)
   bool single_interval = false; // paper mode
   double min_depth = 1.0;       // mm in front of the camera

@@ -42,28 +42,49 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d) {
   // A generous clamp keeps the field linear across a nearly horizontal face (its distance along x
   // or y to the interval end is long), so crossings on the z edges are interpolated, not stepped.
   const double cap = 8.0 * m.beam_size;
-  std::vector<float, HugePageAllocator<float>> f(size_t(gx) * gy * gz, float(-cap));
+  // Each node keeps both beams' distances: the surface is where either one ends (the model is the
+  // intersection of the two stacks), so each edge's vertex is found from each constraint on its own.
+  std::vector<float, HugePageAllocator<float>> fx(size_t(gx) * gy * gz, float(-cap)), fy(fx.size(), float(-cap));
+  std::vector<float, HugePageAllocator<float>> f(fx.size(), float(-cap));  // min of the two: inside when > 0
   auto idx = [&](int i, int j, int k) { return (size_t(k) * gy + j) * gx + i; };
-  // A node row along x whose x beam is empty keeps -cap (the minimum with the y beam's distance,
-  // itself at least -cap); row_lit marks the node rows holding a positive value. Slices of z on
-  // every core: each node is written once, from its own two beams.
+  // A node row along x whose x beam is empty keeps -cap; row_lit marks the node rows holding a
+  // positive value. Slices of z on every core: each node is written once, from its own two beams.
   std::vector<char> row_lit(size_t(gy) * gz, 0);
   tbb::parallel_for(0, m.nz, [&](int k) {
     for (int j = 0; j < m.ny; ++j) {
       const int bx = k * m.ny + j;
-      if (d.count[bx] == 0) continue;
       bool lit = false;
       for (int i = 0; i < m.nx; ++i) {
         const int by = m.nx_beams() + k * m.nx + i;
-        double v = std::min(signed_distance(d.of(bx), d.count[bx], m.x_centre(i), cap),
-                            signed_distance(d.of(by), d.count[by], m.y_centre(j), cap));
-        if (v == 0.0) v = -1e-6;  // no value exactly on the surface
-        f[idx(i + 1, j + 1, k + 1)] = float(v);
-        lit = lit || v > 0;
+        double vx = signed_distance(d.of(bx), d.count[bx], m.x_centre(i), cap);
+        double vy = signed_distance(d.of(by), d.count[by], m.y_centre(j), cap);
+        if (vx == 0.0) vx = -1e-6;  // no value exactly on the surface
+        if (vy == 0.0) vy = -1e-6;
+        const size_t n = idx(i + 1, j + 1, k + 1);
+        fx[n] = float(vx);
+        fy[n] = float(vy);
+        f[n] = std::min(fx[n], fy[n]);
+        lit = lit || f[n] > 0;
       }
       row_lit[size_t(k + 1) * gy + size_t(j + 1)] = lit;
     }
   });
+  // Where a grid edge leaves the model: from its inside node, the first place where either stack's
+  // interval ends. Each stack's distance is interpolated on its own; a distance clamped at -cap (an
+  // empty beam, or one whose end is further than cap) says only that the surface lies somewhere
+  // between the two nodes, and the midpoint is the unbiased guess. Interpolating the minimum of the
+  // two instead pulls every vertex towards the inside node wherever the other stack is the nearer
+  // one: the inward bias of the model's surface.
+  auto exit_fraction = [&](size_t in, size_t out) {
+    double t = 1.0;
+    for (const auto* c : {&fx, &fy}) {
+      const double vi = (*c)[in], vo = (*c)[out];
+      if (vo > 0) continue;  // this stack keeps the outside node: not where the model ends
+      const double tc = vo <= -cap + 1e-6 ? 0.5 : vi / (vi - vo);
+      t = std::min(t, tc);
+    }
+    return t;
+  };
   auto node_pos = [&](int i, int j, int k) {
     return Eigen::Vector3d(m.x_centre(i - 1), m.y_centre(j - 1), m.z_centre(k - 1));
   };
@@ -75,9 +96,9 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d) {
     const std::uint64_t key = (std::uint64_t(a) << 32) | std::uint64_t(b);
     auto it = edge_vertex.find(key);
     if (it != edge_vertex.end()) return it->second;
-    const double fa = f[a], fb = f[b];
-    const double t = fa / (fa - fb);
-    mesh.vertices.push_back(pa + t * (pb - pa));
+    const bool a_in = f[a] > 0;
+    const double t = a_in ? exit_fraction(a, b) : exit_fraction(b, a);
+    mesh.vertices.push_back(a_in ? Eigen::Vector3d(pa + t * (pb - pa)) : Eigen::Vector3d(pb + t * (pa - pb)));
     const int id = int(mesh.vertices.size()) - 1;
     edge_vertex.emplace(key, id);
     return id;

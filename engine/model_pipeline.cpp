@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <exception>
+#include <memory>
 
 #include <opencv2/core.hpp>
 #include <spdlog/spdlog.h>
@@ -52,14 +53,21 @@ void ModelStream::add_view(size_t i, const View& v) {
   carve_by(i, data_);
 }
 
-void ModelStream::carve_by(size_t i, BeamData& data) {
+ViewContour ModelStream::contour_of(size_t i) const {
+  return view_contour(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image,
+                      beams_, s_.carve.min_depth);
+}
+
+void ModelStream::carve_by(size_t i, BeamData& data, const ViewContour* ready) {
   const auto t0 = std::chrono::steady_clock::now();
   const kernels::SilhouetteView sv =
       silhouette_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image);
   if (s_.carve.method == CarveMethod::Contour) {
-    const ViewContour contour = view_contour(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask,
-                                             capture_.outside_image, beams_, s_.carve.min_depth);
-    carve_view_contour(beams_, contour, s_.carve, data);
+    if (ready) {
+      carve_view_contour(beams_, *ready, s_.carve, data);
+    } else {
+      carve_view_contour(beams_, contour_of(i), s_.carve, data);
+    }
   } else if (s_.carve.skip) {
     const SkipFieldImage field = make_skip_field(silhouettes_[i].mask, capture_.outside_image, sv.camera);
     const kernels::SkipField f = field.field();
@@ -100,8 +108,16 @@ void ModelStream::add_views(const std::vector<View>& views) {
   for (size_t i = 0; i < views.size(); ++i) {
     have_view_[i] = 1;
     view_poses_[i] = {capture_.camera_of(views[i]), views[i].camera_from_world};
-    carve_by(i, data_);
   }
+  // The contour carve's per-view preparation (boundary, lens, bins) on every core too; the beams are
+  // then carved view by view, each view on every core.
+  std::vector<std::unique_ptr<ViewContour>> contours(views.size());
+  if (s_.carve.method == CarveMethod::Contour) {
+    const auto t1 = std::chrono::steady_clock::now();
+    for_each_index_in_parallel(views.size(), [&](size_t i) { contours[i] = std::make_unique<ViewContour>(contour_of(i)); });
+    ms_.carve += ms_since(t1);
+  }
+  for (size_t i = 0; i < views.size(); ++i) carve_by(i, data_, contours[i].get());
 }
 
 void ModelStream::add_laser_frame(size_t i, const View& f) {

@@ -6,6 +6,7 @@
 
 #include "engine/beam_volume.hpp"
 #include "engine/combine.hpp"
+#include "engine/contour_carve.hpp"
 #include "engine/laser.hpp"
 #include "engine/laser_carve.hpp"
 #include "engine/mesh.hpp"
@@ -62,7 +63,9 @@ class ModelStream {
   ModelResult finish();
 
  private:
-  void carve_by(size_t index, BeamData& data);
+  // Carves `data` by view `index` (with its contour when already prepared).
+  void carve_by(size_t index, BeamData& data, const ViewContour* ready = nullptr);
+  ViewContour contour_of(size_t index) const;
   void carve_confirmed_holes(const LaserSurface& laser, BeamData& data);
   void triangulate(size_t index, const View& frame);
 

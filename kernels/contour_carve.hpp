@@ -69,8 +69,10 @@ inline double pencil_angle(double a, double b) {
 }
 
 // Carves one beam against one view's boundary. in: n_in sorted disjoint intervals; out: up to
-// max_out (the count in *n_out). Returns kCarveOk, or kCarveTooManyIntervals (out then holds the
-// first max_out). Same contract as carve_beam_ref.
+// max_out (the count in *n_out). A beam grazing a pixel staircase can be cut into more pieces than
+// max_out: the narrowest gaps are then closed (material kept, as a hull must), so the answer always
+// fits. Returns kCarveOk, or kCarveTooManyIntervals only past 1,024 crossings (out is then
+// unspecified and the caller keeps the beam as it was).
 int carve_beam_contour_ref(const ContourPencil& pencil, const BeamLine& beam, const double* in, int n_in,
                            int single_interval, double* out, int max_out, int* n_out);
 

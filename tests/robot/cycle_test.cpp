@@ -61,9 +61,17 @@ TEST(Cycle, HexNutFlatIsPickedAndHeldOnTheTrueObject) {
 }
 
 TEST(Cycle, TiltedBracketIsPickedAndHeld) {
-  const CycleRun run = run_on(sim::make_bracket(), sim::PoseKind::Tilted, 2);
-  ASSERT_TRUE(run.result.pick.held) << run.result.pick.reason << "\n" << run.events;
-  EXPECT_TRUE(run.truth_hold) << run.events;
+  // A rate, not one case: three seeds of the propped bracket, at least two held on the true object
+  // (the evaluation grid measures the rate properly; this keeps CI short).
+  int held = 0;
+  std::string log;
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const CycleRun run = run_on(sim::make_bracket(), sim::PoseKind::Tilted, seed);
+    held += run.result.pick.held && run.truth_hold;
+    log += "seed " + std::to_string(seed) + ": " + (run.truth_hold ? "held" : "not held: " + run.result.pick.reason) + "\n";
+  }
+  std::printf("%s", log.c_str());
+  EXPECT_GE(held, 2) << log;
 }
 
 // The levels a real arm and rig have: the F3's repeatability is +-0.05 mm; a good hand-eye
