@@ -29,6 +29,11 @@ BEAMGRASP_PROJECT_ALONG_AXIS(project_along_axis_avx512);
 
 namespace {
 
+// segment_side_test has no SIMD variant yet: every set uses the reference. A beam tests only the
+// few segments of its bin (2-6 on the bundled captures), and the test is about 3% of the contour
+// carve's time (perf, BM_Carve/contour_reference_1thread); the per-view preparation (boundary
+// scan, undistortion, binning) is what bounds it. ContourVariant.EqualsTheReferenceBitForBit holds
+// any variant put here to the reference.
 struct Table {
   KernelSet sets[4];
   int count = 0;
