@@ -29,6 +29,8 @@ struct EvalOptions {
   std::string out, calibration, calibrate = "once", gripper;
   int jobs = 0;
   double beam_size = 2.0;
+  int silhouette_margin_px = -1;  // -1: the cycle's default
+  std::string carve = "lattice";
   bool no_physics = false;
   double min_success = -1;
 };
@@ -166,6 +168,11 @@ std::function<int()> add_eval_command(CLI::App& app) {
       ->check(CLI::IsMember({"once", "each"}));
   sub->add_option("--gripper", opt->gripper, "Gripper JSON (see plan --help)");
   sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
+  sub->add_option("--silhouette-margin", opt->silhouette_margin_px,
+                  "Pixels the cycle's silhouettes are grown by (default: the cycle's, 2)")
+      ->check(CLI::Range(0, 10));
+  sub->add_option("--carve", opt->carve, "How the views carve: lattice (default) or contour")
+      ->check(CLI::IsMember({"lattice", "contour"}));
   sub->add_flag("--no-physics", opt->no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
   sub->add_option("--min-success", opt->min_success, "Exit 3 when the overall success rate is under this (0-1)")
       ->check(CLI::Range(0.0, 1.0));
@@ -226,6 +233,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
         spec.calibration = calibration;
         spec.gripper = gripper;
         spec.beam_size = opt->beam_size;
+        if (opt->silhouette_margin_px >= 0) spec.silhouette_margin_px = opt->silhouette_margin_px;
+        spec.carve = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
         spec.physics = !opt->no_physics;
         robot::CycleLog log;
         try {
@@ -267,7 +276,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
     std::ostringstream cmd;
     cmd << "beamgrasp eval --objects " << opt->objects << " --poses " << opt->poses << " --seeds " << opt->seeds
         << " --error-levels " << opt->levels << (opt->no_physics ? " --no-physics" : "") << " --beam-size "
-        << opt->beam_size;
+        << opt->beam_size << (opt->silhouette_margin_px >= 0 ? " --silhouette-margin " + std::to_string(opt->silhouette_margin_px) : "")
+        << (opt->carve != "lattice" ? " --carve " + opt->carve : "");
     const std::string md = summary_markdown(records, cmd.str());
     io::write_text_atomically((tmp / "results.jsonl").string(), results);
     io::write_text_atomically((tmp / "summary.md").string(), md);

@@ -8,8 +8,10 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include "bench/bench_data.hpp"
 #include "engine/beam_volume.hpp"
@@ -42,15 +44,22 @@ const CarveScene& scene(const std::string& name, double beam) {
 }
 
 void carve_all(const CarveScene& s, const CarveSettings& cs, BeamData& d) {
+  if (cs.method == CarveMethod::Contour) {
+    // As ModelStream::add_views does it: every view's boundary, undistortion and bins on every
+    // core (inside the timing: they are the carve's cost), then the beams view by view.
+    const size_t n = s.capture->views.size();
+    std::vector<std::unique_ptr<ViewContour>> contours(n);
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+      const View& v = s.capture->views[i];
+      contours[i] = std::make_unique<ViewContour>(view_contour(s.capture->camera_of(v), v.camera_from_world,
+                                                               s.silhouettes[i].mask, s.capture->outside_image, s.model,
+                                                               cs.min_depth));
+    });
+    for (size_t i = 0; i < n; ++i) carve_view_contour(s.model, *contours[i], cs, d);
+    return;
+  }
   for (size_t i = 0; i < s.capture->views.size(); ++i) {
     const View& v = s.capture->views[i];
-    if (cs.method == CarveMethod::Contour) {
-      // The boundary, its undistortion and its bins are part of the carve's cost: inside the timing.
-      const ViewContour contour = view_contour(s.capture->camera_of(v), v.camera_from_world, s.silhouettes[i].mask,
-                                               s.capture->outside_image, s.model, cs.min_depth);
-      carve_view_contour(s.model, contour, cs, d);
-      continue;
-    }
     const kernels::SilhouetteView sv =
         silhouette_view(s.capture->camera_of(v), v.camera_from_world, s.silhouettes[i].mask, s.capture->outside_image);
     if (cs.skip) {
@@ -95,8 +104,10 @@ double carve_reference_seconds(const CarveScene& s) {
     CarveSettings cs;
     cs.method = CarveMethod::Lattice;
     cs.kernels = kernels::find_kernel_set("reference");
+    const BeamData whole(s.model);
+    BeamData d(s.model);
     return best_seconds([&] {
-      BeamData d(s.model);
+      d = whole;
       carve_all(s, cs, d);
     });
   }();
@@ -108,9 +119,12 @@ double contour_reference_seconds(const CarveScene& s) {
   static const double t = [&] {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     CarveSettings cs;
+    cs.method = CarveMethod::Contour;
     cs.kernels = kernels::find_kernel_set("reference");
+    const BeamData whole(s.model);
+    BeamData d(s.model);
     return best_seconds([&] {
-      BeamData d(s.model);
+      d = whole;
       carve_all(s, cs, d);
     });
   }();
@@ -127,8 +141,12 @@ void BM_Carve(benchmark::State& state, const char* variant, int threads, bool sk
   cs.method = method;
   cs.kernels = k;
   cs.skip = skip;
+  // The beams start whole each iteration: copied from a whole set (a copy into storage already
+  // paged in, 1.8 MB at 2 mm), not allocated, so the allocator's first touches are not timed.
+  const BeamData whole(s.model);
+  BeamData d(s.model);
   for (auto _ : state) {
-    BeamData d(s.model);
+    d = whole;
     carve_all(s, cs, d);
     benchmark::DoNotOptimize(d.count.data());
   }

@@ -1,5 +1,6 @@
 // The whole cycle on the simulated workcell: acquisition through the Rig interfaces, modelling,
 // planning and the pick, judged on the true object; recovery and the errors of a real arm.
+#include <algorithm>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -156,8 +157,10 @@ TEST(Cycle, AModelTwoMillimetresOffStillReadsAsHeld) {
   static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
   ASSERT_FALSE(planned.result.plan.grasps.empty());
   for (double error : {2.0, 2.5, -2.0}) {
+    // Off from the nut's true 30 mm across the flats (the plan itself sits within a millimetre of it).
     Grasp off = planned.result.plan.grasps.front();
-    off.width += error;
+    EXPECT_NEAR(off.width, 30.0, 1.5);
+    off.width = 30.0 + error;
     sim::WorkcellSettings ws;
     const TriangleMesh nut = sim::make_hex_nut();
     sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
@@ -200,3 +203,4 @@ TEST(Cycle, AnUnreachableWaypointStopsTheRunBeforeAnyMotion) {
 
 }  // namespace
 }  // namespace beamgrasp
+
