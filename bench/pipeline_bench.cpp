@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <sys/resource.h>
 
+#include <tbb/global_control.h>
+
 #include "bench/bench_data.hpp"
 #include "engine/grasp.hpp"
 #include "engine/laser.hpp"
@@ -132,3 +134,17 @@ void BM_LatencyAfterLastFrame(benchmark::State& state, const char* name) {
 
 BENCHMARK_CAPTURE(BM_LatencyAfterLastFrame, hexnut_tilted, "hexnut-tilted")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LatencyAfterLastFrame, bracket_tilted, "bracket-tilted")->Unit(benchmark::kMillisecond);
+
+namespace {
+
+// II.D alone: every view's silhouette of a bundled capture, on the given number of threads.
+void BM_Silhouettes(benchmark::State& state, const char* name) {
+  const Capture& c = bench::bundled(name);
+  tbb::global_control control(tbb::global_control::max_allowed_parallelism, int(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(extract_silhouettes(c, {}).size());
+  state.counters["views"] = double(c.views.size());
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_Silhouettes, bracket_tilted, "bracket-tilted")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
