@@ -56,10 +56,12 @@ struct BeamData {
 
 // How a view carves: testing the beam's lattice of points against the mask (the paper's way,
 // refined by bisection: the default) or crossing each beam with the silhouette's boundary segments
-// (kernels/contour_carve.hpp: exact for the mask, 3-5x faster). The contour carve agrees with the
+// (kernels/contour_carve.hpp: exact for the mask, 5-6x faster). The contour carve agrees with the
 // lattice at every lattice point of the bundled captures and holds as many picks on the evaluation
 // grid, but the robot cycle's propped bracket (tests/robot/cycle_test.cpp) is held 0 of 3 times with
-// it against 3 of 3 with the lattice, for a reason not yet found: it stays opt-in until that is.
+// it against 3 of 3 with the lattice: the models differ by slivers, yet the planner's patches form
+// differently and the lattice model's best pair never forms (seed 1, traced). The planner's patch
+// confetti decides, so the contour carve stays opt-in until the plan is stable to such differences.
 enum class CarveMethod { Lattice, Contour };
 
 struct CarveSettings {

@@ -60,15 +60,15 @@ ViewContour ModelStream::contour_of(size_t i) const {
 
 void ModelStream::carve_by(size_t i, BeamData& data, const ViewContour* ready) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (s_.carve.method == CarveMethod::Contour) {
+    if (ready) carve_view_contour(beams_, *ready, s_.carve, data);
+    else carve_view_contour(beams_, contour_of(i), s_.carve, data);
+    ms_.carve += ms_since(t0);
+    return;
+  }
   const kernels::SilhouetteView sv =
       silhouette_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image);
-  if (s_.carve.method == CarveMethod::Contour) {
-    if (ready) {
-      carve_view_contour(beams_, *ready, s_.carve, data);
-    } else {
-      carve_view_contour(beams_, contour_of(i), s_.carve, data);
-    }
-  } else if (s_.carve.skip) {
+  if (s_.carve.skip) {
     const SkipFieldImage field = make_skip_field(silhouettes_[i].mask, capture_.outside_image, sv.camera);
     const kernels::SkipField f = field.field();
     carve_view(beams_, sv, s_.carve, data, &f);

@@ -197,10 +197,15 @@ TEST(Model, ReadyMadeMasksInTheCaptureAreUsed) {
   EXPECT_LT(exact.missed_fraction, 0.005);
 }
 
-TEST(ModelStream, AnyArrivalOrderEqualsTheBatchResult) {
+class ModelStreamCarve : public ::testing::TestWithParam<CarveMethod> {};
+
+TEST_P(ModelStreamCarve, AnyArrivalOrderEqualsTheBatchResult) {
+  // Both carves: the contour carve's batch path prepares every view's contour up front.
   const Capture c = io::read_capture(dataset("hexnut-tilted"));
-  const ModelResult batch = build_model(c, {});
-  ModelStream stream(c, {});
+  ModelSettings settings;
+  settings.carve.method = GetParam();
+  const ModelResult batch = build_model(c, settings);
+  ModelStream stream(c, settings);
   // Frames and views interleaved, views backwards, frames odd ones first.
   const size_t nf = c.laser->frames.size();
   for (size_t i = 1; i < nf; i += 2) stream.add_laser_frame(i, c.laser->frames[i]);
@@ -220,6 +225,9 @@ TEST(ModelStream, AnyArrivalOrderEqualsTheBatchResult) {
   for (size_t i = 0; i < batch.surface_points.size(); ++i) ASSERT_EQ(streamed.surface_points[i], batch.surface_points[i]);
   EXPECT_EQ(streamed.mesh.triangles, batch.mesh.triangles);
 }
+
+INSTANTIATE_TEST_SUITE_P(Carves, ModelStreamCarve, ::testing::Values(CarveMethod::Lattice, CarveMethod::Contour),
+                         [](const auto& info) { return info.param == CarveMethod::Lattice ? "lattice" : "contour"; });
 
 TEST(ModelStream, AMissingViewIsNamed) {
   const Capture c = io::read_capture(dataset("hexnut-flat"));
