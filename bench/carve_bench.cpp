@@ -98,37 +98,21 @@ benchmark::Counter ratio_to(double reference_seconds) {
   return benchmark::Counter(reference_seconds, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-double carve_reference_seconds(const CarveScene& s) {
-  static const double t = [&] {
-    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    CarveSettings cs;
-    cs.method = CarveMethod::Lattice;
-    cs.kernels = kernels::find_kernel_set("reference");
-    const BeamData whole(s.model);
-    BeamData d(s.model);
-    return best_seconds([&] {
-      d = whole;
-      carve_all(s, cs, d);
-    });
-  }();
-  return t;
-}
-
-// The contour carve's own scalar reference, one thread: its variants' x_contour_reference.
-double contour_reference_seconds(const CarveScene& s) {
-  static const double t = [&] {
-    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    CarveSettings cs;
-    cs.method = CarveMethod::Contour;
-    cs.kernels = kernels::find_kernel_set("reference");
-    const BeamData whole(s.model);
-    BeamData d(s.model);
-    return best_seconds([&] {
-      d = whole;
-      carve_all(s, cs, d);
-    });
-  }();
-  return t;
+// One thread of a method's scalar reference, timed once per method: the lattice's is every
+// variant's x_reference, the contour carve's its variants' x_contour_reference.
+double reference_seconds(const CarveScene& s, CarveMethod method) {
+  static std::map<CarveMethod, double> cache;
+  if (auto it = cache.find(method); it != cache.end()) return it->second;
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  CarveSettings cs;
+  cs.method = method;
+  cs.kernels = kernels::find_kernel_set("reference");
+  const BeamData whole(s.model);
+  BeamData d(s.model);
+  return cache[method] = best_seconds([&] {
+    d = whole;
+    carve_all(s, cs, d);
+  });
 }
 
 void BM_Carve(benchmark::State& state, const char* variant, int threads, bool skip = false,
@@ -153,8 +137,8 @@ void BM_Carve(benchmark::State& state, const char* variant, int threads, bool sk
   state.counters["beams_per_s"] = benchmark::Counter(double(s.model.beam_count()) * double(state.iterations()),
                                                      benchmark::Counter::kIsRate);
   state.counters["views"] = double(s.capture->views.size());
-  state.counters["x_reference"] = ratio_to(carve_reference_seconds(s));  // the 1-thread dense lattice reference
-  if (method == CarveMethod::Contour) state.counters["x_contour_reference"] = ratio_to(contour_reference_seconds(s));
+  state.counters["x_reference"] = ratio_to(reference_seconds(s, CarveMethod::Lattice));  // the 1-thread dense lattice reference
+  if (method == CarveMethod::Contour) state.counters["x_contour_reference"] = ratio_to(reference_seconds(s, CarveMethod::Contour));
 }
 
 }  // namespace

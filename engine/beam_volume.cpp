@@ -88,28 +88,12 @@ void carve_view(const BeamModel& m, const kernels::SilhouetteView& view_in, cons
   const bool skipping = s.skip && field != nullptr;
   kernels::SilhouetteView view = view_in;
   view.min_depth = s.min_depth;
-  // Fixed blocks of beams: each beam is carved alone, so threads cannot change the result.
-  tbb::parallel_for(tbb::blocked_range<int>(0, m.beam_count(), 256), [&](const tbb::blocked_range<int>& r) {
-    double out[2 * BeamData::kMaxIntervals];
-    int overflow = 0;
-    for (int b = r.begin(); b < r.end(); ++b) {
-      if (d.count[b] == 0) continue;
-      int n = 0;
-      const kernels::BeamLine line = m.line(b);
-      const int st =
-          skipping ? kernels::carve_beam_skipping(view, *field, line, d.of(b), d.count[b], s.refine_tol,
-                                                  s.single_interval ? 1 : 0, out, BeamData::kMaxIntervals, &n,
-                                                  s.kernels->lattice_test)
-                   : kernels::carve_beam_with(s.kernels->lattice_test, view, line, d.of(b), d.count[b], s.refine_tol,
-                                              s.single_interval ? 1 : 0, out, BeamData::kMaxIntervals, &n);
-      if (st != kernels::kCarveOk) {
-        ++overflow;  // too many pieces to hold: leave this beam uncarved by this view (keep material)
-        continue;
-      }
-      std::copy(out, out + 2 * n, d.of(b));
-      d.count[b] = n;
-    }
-    if (overflow) __atomic_add_fetch(&d.overflowed, overflow, __ATOMIC_RELAXED);
+  carve_every_beam(m, d, [&](const kernels::BeamLine& line, const double* in, int n_in, double* out, int max_out,
+                             int* n) {
+    return skipping ? kernels::carve_beam_skipping(view, *field, line, in, n_in, s.refine_tol, s.single_interval ? 1 : 0,
+                                                   out, max_out, n, s.kernels->lattice_test)
+                    : kernels::carve_beam_with(s.kernels->lattice_test, view, line, in, n_in, s.refine_tol,
+                                               s.single_interval ? 1 : 0, out, max_out, n);
   });
 }
 

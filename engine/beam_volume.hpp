@@ -4,9 +4,12 @@
 // mjModel apart from mjData.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include <Eigen/Core>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "engine/capture.hpp"
 #include "engine/huge_pages.hpp"
@@ -77,6 +80,29 @@ struct CarveSettings {
   // nine views), so it is off until its probes are vectorised too.
   bool skip = false;
 };
+
+// Carves every beam that still holds material: carve(line, in, n_in, out, max_out, &n) returns a
+// kernel status. Fixed blocks of beams on every core; each beam is carved alone, so threads cannot
+// change the result. A beam the kernel cannot hold (too many pieces) is left as it was (material
+// kept) and counted in d.overflowed.
+template <class CarveBeam>
+void carve_every_beam(const BeamModel& m, BeamData& d, CarveBeam carve) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, m.beam_count(), 256), [&](const tbb::blocked_range<int>& r) {
+    double out[2 * BeamData::kMaxIntervals];
+    int overflow = 0;
+    for (int b = r.begin(); b < r.end(); ++b) {
+      if (d.count[b] == 0) continue;
+      int n = 0;
+      if (carve(m.line(b), d.of(b), d.count[b], out, BeamData::kMaxIntervals, &n) != kernels::kCarveOk) {
+        ++overflow;
+        continue;
+      }
+      std::copy(out, out + 2 * n, d.of(b));
+      d.count[b] = n;
+    }
+    if (overflow) __atomic_add_fetch(&d.overflowed, overflow, __ATOMIC_RELAXED);
+  });
+}
 
 kernels::SilhouetteView silhouette_view(const CameraModel& cam, const Pose& camera_from_world,
                                         const cv::Mat& mask, OutsideImage outside);

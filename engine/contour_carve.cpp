@@ -177,23 +177,10 @@ ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, 
 
 void carve_view_contour(const BeamModel& m, const ViewContour& view, const CarveSettings& s, BeamData& d) {
   const kernels::SegmentSideTest test = s.kernels->segment_side_test;
-  tbb::parallel_for(tbb::blocked_range<int>(0, m.beam_count(), 256), [&](const tbb::blocked_range<int>& r) {
-    double out[2 * BeamData::kMaxIntervals];
-    int overflow = 0;
-    for (int b = r.begin(); b < r.end(); ++b) {
-      if (d.count[b] == 0) continue;
-      int n = 0;
-      const kernels::BeamLine line = m.line(b);
-      const int st = kernels::carve_beam_contour_with(test, view.pencil(line.axis), line, d.of(b), d.count[b],
-                                                      s.single_interval ? 1 : 0, out, BeamData::kMaxIntervals, &n);
-      if (st != kernels::kCarveOk) {
-        ++overflow;  // too many pieces to hold: leave this beam uncarved by this view (keep material)
-        continue;
-      }
-      std::copy(out, out + 2 * n, d.of(b));
-      d.count[b] = n;
-    }
-    if (overflow) __atomic_add_fetch(&d.overflowed, overflow, __ATOMIC_RELAXED);
+  carve_every_beam(m, d, [&](const kernels::BeamLine& line, const double* in, int n_in, double* out, int max_out,
+                             int* n) {
+    return kernels::carve_beam_contour_with(test, view.pencil(line.axis), line, in, n_in, s.single_interval ? 1 : 0,
+                                            out, max_out, n);
   });
 }
 
