@@ -294,6 +294,9 @@ class ContourVariant : public ::testing::TestWithParam<const kernels::KernelSet*
 
 TEST_P(ContourVariant, EqualsTheReferenceBitForBit) {
   const kernels::KernelSet& k = *GetParam();
+  // A set without its own side test would only compare the reference with itself.
+  if (k.segment_side_test == kernels::segment_side_test_ref && std::string(k.name) != "reference")
+    GTEST_SKIP() << k.name << " has no SIMD segment side test yet (kernels/dispatch.cpp says why)";
   const Capture c = io::read_capture(std::string(BEAMGRASP_SOURCE_DIR) + "/datasets/bracket-tilted");
   const std::vector<Silhouette> sil = extract_silhouettes(c, {});
   const BeamModel m = make_beam_model(c.workspace, 2.0);
