@@ -1,5 +1,6 @@
 add_executable(beamgrasp main.cpp cmd_capture.cpp cmd_model.cpp cmd_plan.cpp cmd_run.cpp cmd_calibrate.cpp cmd_bench.cpp
-               cmd_eval.cpp cmd_import.cpp cmd_loo.cpp debug_pictures.cpp eval_report.cpp model_outputs.cpp)
+               cmd_eval.cpp cmd_import.cpp cmd_loo.cpp debug_pictures.cpp eval_report.cpp model_outputs.cpp
+               option_checks.cpp)
 target_link_libraries(beamgrasp PRIVATE beamgrasp_robot beamgrasp_io beamgrasp_engine CLI11::CLI11 spdlog::spdlog)
 add_executable(beamgrasp-controller-emulator controller_emulator.cpp)
 target_link_libraries(beamgrasp-controller-emulator PRIVATE beamgrasp_robot)

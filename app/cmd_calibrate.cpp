@@ -7,6 +7,7 @@
 
 #include "app/commands.hpp"
 #include "engine/errors.hpp"
+#include "io/output_folder.hpp"
 #include "robot/cycle/calibrate.hpp"
 #include "robot/sim/workcell.hpp"
 
@@ -29,6 +30,7 @@ std::function<int()> add_calibrate_command(CLI::App& app) {
   sub->add_option("--seed", opt->seed, "Seed of the sensor noise");
   sub->add_option("--poses", opt->poses, "Board views to take")->check(CLI::Range(6, 200));
   return [opt]() {
+    io::check_output_file(opt->out);  // before the 20 s of board views
     const robot::ArmKinematics arm(robot::default_arm_urdf(), "base", "flange");
     sim::WorkcellSettings ws;
     ws.render.supersample = 3;

@@ -6,6 +6,7 @@
 #include "app/commands.hpp"
 #include "engine/errors.hpp"
 #include "io/mesh_io.hpp"
+#include "io/output_folder.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/rig.hpp"
 
@@ -38,6 +39,7 @@ std::function<int()> add_capture_command(CLI::App& app) {
   sub->add_option("--noise", opt->noise, "Sensor noise in the silhouette views, grey levels")->check(CLI::Range(0.0, 50.0));
   sub->add_flag("--no-distortion", opt->no_distortion, "Render without lens distortion");
   return [opt]() {
+    io::OutputFolder::check_target(opt->out, {"capture.json"});  // before the rendering
     const TriangleMesh mesh = sim::named_object(opt->object);
     const sim::PoseKind kind = sim::pose_kind(opt->pose);
     const Pose world_from_object = sim::object_pose(mesh, kind, opt->seed);

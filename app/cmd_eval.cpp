@@ -14,6 +14,7 @@
 #include "engine/errors.hpp"
 #include "io/grasp_io.hpp"
 #include "io/json_fields.hpp"
+#include "io/output_folder.hpp"
 #include "robot/calibration.hpp"
 #include "robot/cycle/calibrate.hpp"
 #include "robot/sim/sim_run.hpp"
@@ -191,12 +192,9 @@ std::function<int()> add_eval_command(CLI::App& app) {
     for (const auto& o : objects) loaded.emplace(o, sim::sim_object(o));
     Gripper gripper;
     if (!opt->gripper.empty()) gripper = io::read_gripper(opt->gripper);
-    const fs::path out = opt->out;
-    if (fs::exists(out) && !(fs::is_directory(out) && fs::exists(out / "results.jsonl")))
-      throw InputError(out.string(), "exists and is not an evaluation folder (no results.jsonl): refusing to replace it");
-    const fs::path tmp = out.string() + ".tmp-" + std::to_string(::getpid());
-    fs::remove_all(tmp);
-    fs::create_directories(tmp);
+    io::OutputFolder folder(opt->out, {"results.jsonl"});
+    const fs::path out = folder.target();
+    const fs::path tmp = folder.path();
 
     std::vector<GridRun> grid;
     for (const auto& o : objects)
@@ -266,10 +264,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
     for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
     for (auto& t : pool) t.join();
     if (tty) std::printf("\n");
-    if (failure) {
-      fs::remove_all(tmp);
-      std::rethrow_exception(failure);
-    }
+    if (failure) std::rethrow_exception(failure);
 
     std::string results;
     for (const auto& r : records) results += r.to_json().dump() + "\n";
@@ -282,11 +277,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
     io::write_text_atomically((tmp / "results.jsonl").string(), results);
     io::write_text_atomically((tmp / "summary.md").string(), md);
     write_success_plot(records, tmp / "success.png");
-    // The new folder replaces the old one whole.
-    const fs::path old = out.string() + ".old-" + std::to_string(::getpid());
-    if (fs::exists(out)) fs::rename(out, old);
-    fs::rename(tmp, out);
-    fs::remove_all(old);
+    folder.commit();  // the new folder replaces the old one whole
     std::printf("%s", md.c_str());
     std::printf("\nwrote %s/results.jsonl, summary.md, success.png\n", out.c_str());
     const double rate = overall_success(records);

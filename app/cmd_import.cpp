@@ -3,6 +3,7 @@
 
 #include "app/commands.hpp"
 #include "engine/errors.hpp"
+#include "io/output_folder.hpp"
 #include "io/multiview_import.hpp"
 
 namespace beamgrasp::app {
@@ -44,6 +45,7 @@ std::function<int()> add_import_command(CLI::App& app) {
   sub->add_option("--outside", opt->outside, "outside_image: keep (the object may leave the frame) or carve")
       ->check(CLI::IsMember({"keep", "carve"}));
   return [opt]() {
+    io::OutputFolder::check_target(opt->out, {"capture.json"});  // before decoding the source
     std::vector<io::SourceView> views;
     io::ImportSettings s;
     if (opt->format == "middlebury") {

@@ -9,6 +9,7 @@
 #include "app/model_outputs.hpp"
 #include "engine/model_pipeline.hpp"
 #include "io/capture_io.hpp"
+#include "io/output_folder.hpp"
 
 namespace beamgrasp::app {
 
@@ -35,12 +36,14 @@ std::function<int()> add_model_command(CLI::App& app) {
                   "Also write pictures here: each view with its silhouette boundary and holes, each laser frame "
                   "with its points");
   return [opt]() {
+    io::OutputFolder out(opt->out, {"model.json"});  // refused before any work when it is not ours
     Capture capture;
     ModelSettings s;
     s.beam_size = opt->beam_size;
     s.paper = opt->paper;
     const ModelResult r = stream_model_from_folder(opt->capture, capture, s);
-    const nlohmann::json j = write_model_outputs(opt->out, opt->capture, capture, r, opt->paper, opt->eval);
+    const nlohmann::json j = write_model_outputs(out.path(), opt->capture, capture, r, opt->paper, opt->eval);
+    out.commit();
     if (!opt->debug.empty()) write_debug_pictures(opt->debug, opt->capture, capture, r);
     std::printf("model: %d of %d beams, %zu surface points, volume %.0f mm^3, carve %.1f ms, combine %.1f ms",
                 r.combined.non_empty(), r.beams.beam_count(), r.surface_points.size(), mesh_volume(r.mesh), r.ms.carve,

@@ -12,6 +12,7 @@
 #include "engine/grasp_eval.hpp"
 #include "io/capture_io.hpp"
 #include "io/grasp_io.hpp"
+#include "io/output_folder.hpp"
 #include "io/json_fields.hpp"
 
 namespace beamgrasp::app {
@@ -100,6 +101,9 @@ std::function<int()> add_plan_command(CLI::App& app) {
   sub->add_flag("--render", opt->render, "Write grasp.png: patches and the open jaws over the first view");
   sub->add_flag("--eval", opt->eval, "Check the model and the grasp against the capture's truth/");
   return [opt]() {
+    // Model and grasp land together or not at all; an existing folder is replaced only when it is
+    // a plan's or a model's output.
+    io::OutputFolder folder(opt->out, {"grasp.json", "model.json"});
     Capture capture;
     const Gripper gripper = opt->gripper.empty() ? Gripper{} : io::read_gripper(opt->gripper);
     ModelSettings ms;
@@ -113,7 +117,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     const PlanResult plan = plan_grasp(model.mesh, gripper, ps);
     const double plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const std::filesystem::path out(opt->out);
+    const std::filesystem::path out = folder.path();
     nlohmann::json mj = write_model_outputs(out, opt->capture, capture, model, opt->paper, opt->eval);
     io::GraspFileInputs gi;
     gi.plan = &plan;
@@ -124,6 +128,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
                      {"combine", model.ms.combine + model.ms.mesh}, {"plan", plan_ms}};
     io::write_grasp_file(out / "grasp.json", gi);
     if (opt->render) render_grasp(out / "grasp.png", capture, plan, gripper);
+    folder.commit();
     const double total = model.ms.silhouettes + model.ms.carve + model.ms.laser + model.ms.combine + model.ms.mesh + plan_ms;
     if (plan.grasps.empty()) {
       std::printf("no grasp: %s (%d pairs examined; %.0f ms)\n", plan.reason.c_str(), plan.pairs, total);

@@ -16,6 +16,7 @@
 #include "io/grasp_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/mesh_io.hpp"
+#include "io/output_folder.hpp"
 #include "robot/cycle/calibrate.hpp"
 #include "robot/cycle/run_cycle.hpp"
 #include "robot/serial/errors.hpp"
@@ -79,6 +80,7 @@ struct RunRecord {
   std::string physics_detail, failure_stage, failure_reason;
   std::optional<ModelAccuracy> accuracy;
   bool simulated_camera = true;      // the capture has truth/ (a rendered camera)
+  std::optional<bool> stop_confirmed;  // after an error: did the robot confirm that it stopped?
 };
 
 // The cycle over a serial line: the controller (or its emulator) drives the arm; the camera is
@@ -147,12 +149,14 @@ void run_serial(const RunOptions& opt, const sim::SimObject& object, const Pose&
   }
   if (!rec.error.empty()) {
     rec.failure_reason = rec.error;
-    log.event("stopped: " + rec.error);
+    log.event("stopping: " + rec.error);
     try {
-      robot.stop();
+      rec.stop_confirmed = robot.stop();
     } catch (const std::exception& e) {
-      log.event(std::string("the stop command failed too: ") + e.what());
+      rec.stop_confirmed = false;
+      log.event(std::string("the stop command failed: ") + e.what());
     }
+    log.event(*rec.stop_confirmed ? "stop confirmed" : "stop NOT confirmed: power the arm down");
   }
   rec.motion_s = robot.motion_seconds();
   if (rec.result.model)
@@ -171,8 +175,9 @@ std::string truth_line(const RunRecord& r) {
   return s;
 }
 
-void write_run_outputs(const RunOptions& opt, const sim::SimObject& object, RunRecord& rec, const robot::CycleLog& log) {
-  const fs::path out = opt.out;
+// Writes run.json and the rest into `out` (empty: nothing is kept).
+void write_run_outputs(const RunOptions& opt, const fs::path& out, const sim::SimObject& object, RunRecord& rec,
+                       const robot::CycleLog& log) {
   const double motion_s = rec.motion_s;
   double compute_ms = 0;
   json stages = json::array();
@@ -193,8 +198,10 @@ void write_run_outputs(const RunOptions& opt, const sim::SimObject& object, RunR
   run["wall_ms"] = compute_ms;
   run["events"] = log.events;
   const bool held = rec.result.pick.held;
-  run["status"] = !rec.error.empty() ? "stopped" : held ? "held" : "not held";
+  const bool unconfirmed = rec.stop_confirmed && !*rec.stop_confirmed;
+  run["status"] = unconfirmed ? "stop not confirmed" : !rec.error.empty() ? "stopped" : held ? "held" : "not held";
   if (!rec.error.empty()) run["error"] = rec.error;
+  if (rec.stop_confirmed) run["stop"] = *rec.stop_confirmed ? "confirmed" : "NOT confirmed: power the arm down";
   if (!rec.failure_stage.empty()) run["failure"] = {{"stage", rec.failure_stage}, {"reason", rec.failure_reason}};
   json pick = {{"held", held}, {"rank", rec.result.pick.rank}, {"reason", rec.result.pick.reason}};
   json attempts = json::array();
@@ -238,7 +245,9 @@ void write_run_outputs(const RunOptions& opt, const sim::SimObject& object, RunR
     io::write_grasp_file(out / "grasp.json", gi);
     io::write_ply(out / "model.ply", rec.result.model->mesh);
   }
-  io::write_text_atomically((out / "run.json").string(), run.dump(2) + "\n");
+  // Controller text is escaped where it enters; replace any byte that is still not UTF-8.
+  io::write_text_atomically((out / "run.json").string(),
+                            run.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
 }
 
 void print_summary(const RunRecord& rec, const robot::CycleLog& log) {
@@ -253,6 +262,8 @@ void print_summary(const RunRecord& rec, const robot::CycleLog& log) {
   if (!rec.error.empty()) {
     std::printf("pick: not made (stopped)\n");
     std::fprintf(stderr, "error: %s\n", rec.error.c_str());
+    if (rec.stop_confirmed)
+      std::fprintf(stderr, "%s\n", *rec.stop_confirmed ? "stop confirmed" : "stop NOT confirmed: power the arm down");
   } else if (rec.result.pick.held) {
     std::printf("pick: held\n");
   } else {
@@ -269,12 +280,12 @@ std::function<int()> add_run_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "run", "The whole cycle: calibrate (or --calibration), acquire, model, plan and pick, with each stage's time. "
              "Exits 0 when the pick held, 3 when it did not (or nothing was found), 5 when the robot refused or "
-             "faulted (motion stopped; the capture and log so far are kept).");
+             "faulted (it says whether the stop was confirmed; the capture and log so far are kept).");
   sub->add_option("--robot", opt->robot, "sim, or serial:DEVICE (a controller or the emulator's pseudo-terminal)");
   sub->add_option("--object", opt->object, "hexnut, bracket, or a mesh file (PLY, STL, OBJ; mm): the scene on the table");
   sub->add_option("--pose", opt->pose, "flat, tilted or random")->check(CLI::IsMember({"flat", "tilted", "random"}));
   sub->add_option("--seed", opt->seed, "Seed of the random pose, the sensor noise and the simulated errors");
-  sub->add_option("--out", opt->out, "Keep the run: DIR/capture/, DIR/grasp.json, DIR/run.json, DIR/calibration.json");
+  CLI::Option* out_option = sub->add_option("--out", opt->out, "Keep the run: DIR/capture/, DIR/grasp.json, DIR/run.json, DIR/calibration.json");
   sub->add_option("--calibration", opt->calibration, "Calibration file to load (else: calibrate on the simulated rig)");
   sub->add_option("--camera", opt->camera, "serial runs: 'sim' renders the scene at the controller's pose, else an "
                                            "OpenCV VideoCapture source (device index or path)");
@@ -291,7 +302,7 @@ std::function<int()> add_run_command(CLI::App& app) {
                                                  "simulation (MuJoCo: close with 30 N, lift 100 mm, hold 1 s, shake)");
   sub->add_option("--laser-timing-ms", opt->errors.laser_timing_ms, "sim: laser frames exposed this late after their stamp")
       ->check(CLI::Range(-200.0, 200.0));
-  return [opt]() {
+  return [opt, out_option]() {
     using Clock = std::chrono::steady_clock;
     const auto t_start = Clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t_start).count(); };
@@ -305,12 +316,15 @@ std::function<int()> add_run_command(CLI::App& app) {
     if (!serial && opt->robot != "sim") throw CLI::ValidationError("--robot", "expected sim or serial:DEVICE, got '" + opt->robot + "'");
     if (serial && opt->calibration.empty())
       throw CLI::ValidationError("--calibration", "a serial run needs a calibration file (beamgrasp calibrate writes one)");
-    const fs::path out = opt->out;
+    // The whole run lands as one folder (run.json with everything it names), also when the pick
+    // failed or the robot stopped; a crash leaves the old folder as it was.
+    std::optional<io::OutputFolder> folder;
+    if (out_option->count() > 0) folder.emplace(opt->out, std::vector<std::string>{"run.json"});
+    const fs::path out = folder ? folder->path() : fs::path();
     Gripper gripper;
     if (!opt->gripper.empty()) gripper = io::read_gripper(opt->gripper);
     std::optional<robot::Calibration> loaded;
     if (!opt->calibration.empty()) loaded = robot::read_calibration(opt->calibration);
-    if (!out.empty()) fs::create_directories(out);
 
     RunRecord rec;
     if (!serial) {
@@ -331,6 +345,7 @@ std::function<int()> add_run_command(CLI::App& app) {
       rec.motion_s = o.motion_s;
       rec.result = std::move(o.result);
       rec.error = o.error;
+      if (o.exit_status == kRobot) rec.stop_confirmed = true;  // the simulated arm stops when told
       rec.status = o.exit_status;
       rec.truth_geometric = o.truth_geometric;
       rec.truth_physics = o.truth_physics;
@@ -343,7 +358,8 @@ std::function<int()> add_run_command(CLI::App& app) {
       rec.world_from_object = sim::object_pose(object.mesh, kind, opt->seed);
       run_serial(*opt, object, rec.world_from_object, gripper, *loaded, log, rec);
     }
-    write_run_outputs(*opt, object, rec, log);
+    write_run_outputs(*opt, out, object, rec, log);
+    if (folder) folder->commit();
     print_summary(rec, log);
     return rec.status;
   };

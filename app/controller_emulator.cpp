@@ -1,6 +1,7 @@
 // beamgrasp-controller-emulator: the RAPL-3-like controller (robot/serial/rapl.hpp) on a fresh
 // pseudo-terminal, backed by the simulated arm. Prints the device path for `--robot serial:PATH`
-// and serves until interrupted. Options: --heartbeat-ms N (default 1000), --speed MM_PER_S (250).
+// and serves until interrupted. Options: --heartbeat-ms N (default 1000), --speed MM_PER_S (250), and
+// --fault KIND [--fault-verb VERB] to inject a fault (tests: a controller that answers with binary bytes).
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -33,9 +34,23 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--object") && i + 1 < argc) object = argv[++i];
     else if (!std::strcmp(argv[i], "--pose") && i + 1 < argc) pose = argv[++i];
     else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = unsigned(std::atoi(argv[++i]));
-    else {
+    else if (!std::strcmp(argv[i], "--fault-verb") && i + 1 < argc) options.fault_verb = argv[++i];
+    else if (!std::strcmp(argv[i], "--fault") && i + 1 < argc) {
+      const std::string f = argv[++i];
+      using F = RaplEmulator::Fault;
+      if (f == "noreply") options.fault = F::NoReply;
+      else if (f == "garbled") options.fault = F::Garbled;
+      else if (f == "error") options.fault = F::ErrorReply;
+      else if (f == "disconnect") options.fault = F::DisconnectAfterAck;
+      else if (f == "binary") options.fault = F::Binary;
+      else {
+        std::fprintf(stderr, "error: --fault: expected noreply, garbled, error, disconnect or binary\n");
+        return 2;
+      }
+    } else {
       std::fprintf(stderr, "usage: %s [--heartbeat-ms N] [--speed MM_PER_S] [--object hexnut|bracket|MESH "
-                           "[--pose flat|tilted|random] [--seed N]]\n", argv[0]);
+                           "[--pose flat|tilted|random] [--seed N]] [--fault noreply|garbled|error|disconnect|binary "
+                           "[--fault-verb VERB]]\n", argv[0]);
       return 2;
     }
   }

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/commands.hpp"
+#include "app/option_checks.hpp"
 #include "engine/errors.hpp"
 #include "kernels/dispatch.hpp"
 #include "robot/serial/errors.hpp"
@@ -15,7 +16,8 @@ int main(int argc, char** argv) {
   app.footer(
       "Exit status: 0 success, 1 bad input (the message names the file, key or value), 2 bad usage,\n"
       "3 the pipeline could not go on (e.g. no grasp found, the pick did not hold), 4 internal error,\n"
-      "5 the robot refused a motion or faulted (motion was stopped; the message names the command).");
+      "5 the robot refused a motion or faulted (the message names the command and says whether the stop\n"
+      "was confirmed: \"stop NOT confirmed\" means power the arm down).");
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Log debug messages (the active kernel variant among them)");
@@ -39,9 +41,17 @@ int main(int argc, char** argv) {
   reg(add_import_command(app));
   reg(add_loo_command(app));
   reg(add_bench_command(app));
+  require_finite_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // CLI11 reports an unknown first word as "A subcommand is required": name it instead.
+    if (argc > 1 && argv[1][0] != '-' && app.get_subcommands([&](CLI::App* s) { return s->check_name(argv[1]); }).empty()) {
+      std::string names;
+      for (CLI::App* s : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + s->get_name();
+      std::cerr << "error: unknown subcommand '" << argv[1] << "' (one of: " << names << ")\n";
+      return kUsage;
+    }
     const int code = app.exit(e);
     return code == 0 ? kOk : kUsage;
   }

@@ -1,6 +1,10 @@
 #include "engine/beam_volume.hpp"
 
+#include "engine/errors.hpp"
+
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -29,11 +33,29 @@ kernels::BeamLine BeamModel::line(int b) const {
   return l;
 }
 
+namespace {
+std::string g(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+}  // namespace
+
 BeamModel make_beam_model(const Workspace& ws, double beam_size, double lattice_step) {
   BeamModel m;
   m.beam_size = beam_size;
   m.lattice_step = lattice_step;
   const Eigen::Vector3d size = ws.max - ws.min;
+  // Refuse before allocating: the beams hold kMaxIntervals pieces each, and the mesh and the laser
+  // carve walk the cells. Counted in double so that a kilometre workspace cannot overflow an int.
+  const Eigen::Vector3d cells = (size / beam_size).array().floor().max(1.0);
+  const double beams = cells.z() * (cells.x() + cells.y());
+  const double grid = cells.x() * cells.y() * cells.z();
+  if (!(beams <= kMaxBeams) || !(grid <= kMaxCells))
+    throw InputError("workspace / beam size",
+                     "a " + g(size.maxCoeff()) + " mm workspace in " + g(beam_size) + " mm beams needs " + g(beams) +
+                         " beams and " + g(grid) + " cells, over the limit of " + g(kMaxBeams) + " beams and " +
+                         g(kMaxCells) + " cells (use a larger beam size or a smaller workspace)");
   m.nx = std::max(1, int(std::floor(size.x() / beam_size + 1e-9)));
   m.ny = std::max(1, int(std::floor(size.y() / beam_size + 1e-9)));
   m.nz = std::max(1, int(std::floor(size.z() / beam_size + 1e-9)));

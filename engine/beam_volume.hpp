@@ -41,6 +41,12 @@ struct BeamModel {
 // The beams filling `ws` at `beam_size` (the workspace is divided into whole beams; a remainder
 // smaller than a beam is left out evenly on both sides). lattice_step: no coarser than the pixel
 // footprint of the nearest view (0.2 mm for the rig's 300 mm range and 1150 px focal length).
+// Limits on the model's size (the README's "Limits"): 1,000,000 beams hold 256 MB of intervals;
+// 0.25 mm beams in the 120 mm cube need 460,800 beams and 110.6 M cells.
+inline constexpr double kMaxBeams = 1'000'000;
+inline constexpr double kMaxCells = 128'000'000;
+
+// Throws InputError naming "workspace / beam size" when the layout is over kMaxBeams or kMaxCells.
 BeamModel make_beam_model(const Workspace& ws, double beam_size, double lattice_step = 0.2);
 
 struct BeamData {

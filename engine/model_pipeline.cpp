@@ -204,11 +204,16 @@ ModelResult ModelStream::finish() {
     throw PipelineError("the silhouettes carved the model to nothing: check the calibration (camera poses, "
                         "intrinsics) and the workspace");
   // The laser points in frame order, whatever order the frames came in.
+  size_t dark_frames = 0;
   for (const LaserSurface& f : frame_points_) {
     r.laser.surface.insert(r.laser.surface.end(), f.surface.begin(), f.surface.end());
     r.laser.table.insert(r.laser.table.end(), f.table.begin(), f.table.end());
+    dark_frames += f.surface.empty() && f.table.empty();
   }
   if (frame_points_.empty()) r.warnings.push_back("no laser frames: the model is the silhouette model alone");
+  else if (dark_frames > 0)
+    r.warnings.push_back(std::to_string(dark_frames) + " of " + std::to_string(frame_points_.size()) +
+                         " laser frames show no laser line in the workspace (is the laser on, the plane right?)");
 
   // II.G Combination.
   auto t0 = std::chrono::steady_clock::now();

@@ -2,6 +2,8 @@
 add_library(beamgrasp_io
   json_fields.cpp
   capture_io.cpp
+  image_file.cpp
+  output_folder.cpp
   mesh_io.cpp
   grasp_io.cpp
   multiview_import.cpp

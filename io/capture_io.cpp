@@ -9,7 +9,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/errors.hpp"
+#include "io/image_file.hpp"
 #include "io/json_fields.hpp"
+#include "io/limits.hpp"
+#include "io/output_folder.hpp"
 
 namespace beamgrasp::io {
 
@@ -20,6 +23,11 @@ CameraModel read_camera(const json& j, const std::string& path) {
   cam.width = integer(require(j, "width", path), path + ".width");
   cam.height = integer(require(j, "height", path), path + ".height");
   if (cam.width <= 0 || cam.height <= 0) throw InputError(path, "width and height must be positive");
+  if (cam.width > limits::kMaxImageSide || cam.height > limits::kMaxImageSide ||
+      std::int64_t(cam.width) * cam.height > limits::kMaxImagePixels)
+    throw InputError(path, "camera of " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+                               " is over the limit of " + std::to_string(limits::kMaxImageSide) + " px a side and " +
+                               std::to_string(limits::kMaxImagePixels) + " pixels");
   const auto k = numbers(require(j, "K", path), path + ".K", 9);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) cam.K(r, c) = k[3 * r + c];
@@ -47,25 +55,49 @@ json camera_json(const CameraModel& cam) {
 
 namespace {
 
-// Resolves a relative path inside the capture folder; rejects absolute paths and '..' escapes.
-fs::path resolve_inside(const fs::path& folder, const std::string& rel, const std::string& key) {
+// True when `p` names something inside `folder` once every symlink is followed.
+bool stays_inside(const fs::path& folder, const fs::path& p) {
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(folder, ec);
+  if (ec) return false;
+  const fs::path real = fs::weakly_canonical(p, ec);
+  if (ec) return false;
+  auto r = root.begin();
+  auto q = real.begin();
+  for (; r != root.end(); ++r, ++q)
+    if (q == real.end() || *q != *r) return false;
+  return true;
+}
+
+// Resolves a relative path inside the capture folder; rejects absolute paths, '..' escapes and
+// symlinks that lead out of the folder (the spec forbids paths that leave it).
+}  // namespace
+
+fs::path resolve_in_capture(const fs::path& folder, const std::string& rel, const std::string& key) {
   if (rel.empty()) throw InputError(key, "empty path");
   const fs::path p(rel);
   if (p.is_absolute()) throw InputError(key, "absolute path '" + rel + "' is not allowed");
   const fs::path norm = p.lexically_normal();
   if (norm.empty() || *norm.begin() == "..")
     throw InputError(key, "path '" + rel + "' leaves the capture folder");
-  return folder / norm;
+  const fs::path full = folder / norm;
+  if (!stays_inside(folder, full))
+    throw InputError(key, "path '" + rel + "' leads out of the capture folder through a symbolic link");
+  return full;
 }
+
+namespace {
 
 
 cv::Mat read_image(const fs::path& folder, const std::string& rel, const std::string& key,
                    const CameraModel& cam, int flags, bool decode) {
-  const fs::path file = resolve_inside(folder, rel, key);
-  if (!fs::is_regular_file(file)) throw InputError(file.string(), "file does not exist (" + key + ")");
-  if (!decode) return {};
-  cv::Mat img = cv::imread(file.string(), flags);
-  if (img.empty()) throw InputError(file.string(), "cannot decode image (" + key + ")");
+  const fs::path file = resolve_in_capture(folder, rel, key);
+  if (!decode) {
+    if (fs::is_directory(file)) throw InputError(file.string(), "is a folder, not an image file (" + key + ")");
+    if (!fs::is_regular_file(file)) throw InputError(file.string(), "file does not exist (" + key + ")");
+    return {};
+  }
+  cv::Mat img = read_image_file(file, flags, key);
   if (img.depth() != CV_8U) throw InputError(file.string(), "image must be 8-bit (" + key + ")");
   if (img.cols != cam.width || img.rows != cam.height)
     throw InputError(file.string(), "image is " + std::to_string(img.cols) + "x" +
@@ -131,6 +163,9 @@ Capture read_capture(const fs::path& folder, const ReadOptions& options) {
 
     const json& views = require(j, "views", "");
     if (!views.is_array() || views.empty()) throw InputError("views", "need at least one view");
+    if (views.size() > size_t(limits::kMaxViews))
+      throw InputError("views", std::to_string(views.size()) + " views, over the limit of " +
+                                    std::to_string(limits::kMaxViews));
     for (size_t i = 0; i < views.size(); ++i)
       c.views.push_back(read_view(views[i], "views[" + std::to_string(i) + "]", folder, c.camera, true,
                                   options.decode_images));
@@ -143,6 +178,10 @@ Capture read_capture(const fs::path& folder, const ReadOptions& options) {
       if (std::abs(n.norm() - 1.0) > 1e-6)
         throw InputError("laser.plane_in_camera", "normal (nx, ny, nz) must be a unit vector");
       laser.plane_in_camera = Eigen::Vector4d(pl[0], pl[1], pl[2], pl[3]);
+      // d is the plane's distance from the camera centre: a plane through it triangulates nothing.
+      if (std::abs(pl[3]) < 1.0)
+        throw InputError("laser.plane_in_camera", "the light plane passes within 1 mm of the camera centre (d = " +
+                                                      std::to_string(pl[3]) + "), so no depth can be triangulated");
       if (l.contains("origin_in_camera")) {
         const auto o = numbers(l["origin_in_camera"], "laser.origin_in_camera", 3);
         laser.origin_in_camera = Eigen::Vector3d(o[0], o[1], o[2]);
@@ -150,6 +189,9 @@ Capture read_capture(const fs::path& folder, const ReadOptions& options) {
       if (l.contains("frames")) {
         const json& frames = l["frames"];
         if (!frames.is_array()) throw InputError("laser.frames", "expected an array");
+        if (frames.size() > size_t(limits::kMaxLaserFrames))
+          throw InputError("laser.frames", std::to_string(frames.size()) + " frames, over the limit of " +
+                                               std::to_string(limits::kMaxLaserFrames));
         for (size_t i = 0; i < frames.size(); ++i) {
           const bool decode = options.decode_images && options.decode_laser_frames;
           View f = read_view(frames[i], "laser.frames[" + std::to_string(i) + "]", folder, c.camera, false, decode);
@@ -164,7 +206,7 @@ Capture read_capture(const fs::path& folder, const ReadOptions& options) {
       const json& t = j["truth"];
       Truth truth;
       truth.mesh_file = text(require(t, "mesh", "truth"), "truth.mesh");
-      const fs::path mesh = resolve_inside(folder, truth.mesh_file, "truth.mesh");
+      const fs::path mesh = resolve_in_capture(folder, truth.mesh_file, "truth.mesh");
       if (!fs::is_regular_file(mesh)) throw InputError(mesh.string(), "file does not exist (truth.mesh)");
       if (t.contains("world_from_object"))
         truth.world_from_object = rigid_pose(t["world_from_object"], "truth.world_from_object");
@@ -206,14 +248,9 @@ std::string numbered(const char* dir, int i, int digits, const char* ext = ".png
 
 void write_capture(const Capture& c, const fs::path& folder,
                    const std::function<void(const fs::path&)>& extra_files) {
-  const fs::path target = fs::absolute(folder).lexically_normal();
-  const fs::path parent = target.parent_path();
-  fs::create_directories(parent);
-  const fs::path tmp = parent / (target.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp);
-  try {
+  OutputFolder folder_out(folder, {"capture.json"});
+  const fs::path tmp = folder_out.path();
+  {
     json j;
     j["format"] = "capture/1";
     j["camera"] = camera_json(c.camera);
@@ -264,20 +301,8 @@ void write_capture(const Capture& c, const fs::path& folder,
       out << j.dump(2) << "\n";
       if (!out) throw InputError((tmp / "capture.json").string(), "write failed");
     }
-    // Swap in the complete folder: an existing capture is replaced only now.
-    if (fs::exists(target)) {
-      const fs::path old = parent / (target.filename().string() + ".old-" + std::to_string(::getpid()));
-      fs::remove_all(old, ec);
-      fs::rename(target, old);
-      fs::rename(tmp, target);
-      fs::remove_all(old, ec);
-    } else {
-      fs::rename(tmp, target);
-    }
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
   }
+  folder_out.commit();
 }
 
 }  // namespace beamgrasp::io

@@ -20,6 +20,11 @@ struct ReadOptions {
 CameraModel read_camera(const nlohmann::json& j, const std::string& path);
 nlohmann::json camera_json(const CameraModel& cam);
 
+// `rel` as a path inside the capture `folder`; refuses (InputError naming `key`) an absolute path,
+// a '..' escape, or a symbolic link that leads out of the folder.
+std::filesystem::path resolve_in_capture(const std::filesystem::path& folder, const std::string& rel,
+                                         const std::string& key);
+
 // Reads and validates a capture folder. Throws InputError naming the key or file at fault.
 Capture read_capture(const std::filesystem::path& folder, const ReadOptions& options = {});
 
@@ -27,8 +32,8 @@ Capture read_capture(const std::filesystem::path& folder, const ReadOptions& opt
 // read_capture (exists, decodes, 8-bit BGR, the camera's size); throws InputError naming the file.
 cv::Mat load_laser_frame(const std::filesystem::path& folder, const Capture& capture, size_t index);
 
-// Writes `capture` to `folder` atomically: everything goes to a temporary sibling folder, which is
-// renamed to `folder` when complete (an existing folder is replaced only then). Images are written
+// Writes `capture` to `folder` as a whole (io/output_folder.hpp): an existing folder is replaced
+// only when it is a capture (holds capture.json) or empty, and only once the new one is complete. Images are written
 // from the in-memory cv::Mat fields under their *_file names (defaults are filled in when empty).
 // Files under truth/ other than images (the truth mesh) are written by `extra_files`, called with
 // the temporary folder before the rename.

@@ -1,6 +1,8 @@
 #include "io/json_fields.hpp"
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -26,6 +28,10 @@ double number(const json& value, const std::string& path) {
 
 int integer(const json& value, const std::string& path) {
   if (!value.is_number_integer()) throw InputError(path, "expected an integer");
+  // An unsigned 2^40 would wrap to 0 through get<int>(): range-check in the widest type first.
+  if (value.is_number_unsigned() ? value.get<std::uint64_t>() > std::uint64_t(INT_MAX)
+                                 : (value.get<std::int64_t>() > INT_MAX || value.get<std::int64_t>() < INT_MIN))
+    throw InputError(path, "integer " + value.dump() + " is out of range");
   return value.get<int>();
 }
 
@@ -68,6 +74,8 @@ json pose_json(const Pose& p) {
 }
 
 json read_json_file(const std::string& file, const std::string& what_if_missing) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw InputError(file, "is a folder, not a JSON file");
   std::ifstream in(file);
   if (!in) throw InputError(file, "cannot open " + what_if_missing);
   try {
@@ -79,6 +87,10 @@ json read_json_file(const std::string& file, const std::string& what_if_missing)
 
 void write_text_atomically(const std::string& file, const std::string& body) {
   const std::filesystem::path target(file);
+  std::error_code ec;
+  if (target.empty()) throw InputError("--out", "empty path");
+  if (std::filesystem::is_directory(target, ec))
+    throw InputError(file, "is a folder: an output file was expected here");
   const std::filesystem::path tmp =
       target.parent_path() / (target.filename().string() + ".tmp-" + std::to_string(::getpid()));
   {
@@ -87,12 +99,15 @@ void write_text_atomically(const std::string& file, const std::string& body) {
     out << body;
     out.flush();
     if (!out) {
-      std::error_code ec;
       std::filesystem::remove(tmp, ec);
       throw InputError(file, "write failed");
     }
   }
-  std::filesystem::rename(tmp, target);
+  std::filesystem::rename(tmp, target, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw InputError(file, "cannot write (rename into place failed)");
+  }
 }
 
 }  // namespace beamgrasp::io

@@ -10,28 +10,42 @@
 #include <assimp/scene.h>
 
 #include "engine/errors.hpp"
+#include "io/limits.hpp"
 
 namespace beamgrasp::io {
 
 namespace fs = std::filesystem;
 
 TriangleMesh read_mesh(const fs::path& file) {
+  if (fs::is_directory(file)) throw InputError(file.string(), "is a folder, not a mesh file");
   if (!fs::is_regular_file(file)) throw InputError(file.string(), "mesh file does not exist");
+  if (std::int64_t(fs::file_size(file)) > limits::kMaxMeshFileBytes)
+    throw InputError(file.string(), "mesh file is over the limit of " +
+                                        std::to_string(limits::kMaxMeshFileBytes >> 20) + " MiB");
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                         aiProcess_DropNormals | aiProcess_SortByPType);
+                         aiProcess_DropNormals | aiProcess_SortByPType | aiProcess_ValidateDataStructure);
   if (!scene || !scene->mRootNode)
     throw InputError(file.string(), std::string("cannot read mesh: ") + importer.GetErrorString());
   TriangleMesh out;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
+    if (std::int64_t(out.vertices.size()) + mesh->mNumVertices > limits::kMaxMeshVertices ||
+        std::int64_t(out.triangles.size()) + mesh->mNumFaces > limits::kMaxMeshTriangles)
+      throw InputError(file.string(), "mesh is over the limit of " + std::to_string(limits::kMaxMeshVertices) +
+                                          " vertices and " + std::to_string(limits::kMaxMeshTriangles) + " triangles");
     const int base = static_cast<int>(out.vertices.size());
     for (unsigned i = 0; i < mesh->mNumVertices; ++i)
       out.vertices.emplace_back(mesh->mVertices[i].x, mesh->mVertices[i].y, mesh->mVertices[i].z);
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines carry no surface
+      for (unsigned k = 0; k < 3; ++k)
+        if (face.mIndices[k] >= mesh->mNumVertices)
+          throw InputError(file.string(), "face " + std::to_string(f) + " names vertex " +
+                                              std::to_string(face.mIndices[k]) + " of " +
+                                              std::to_string(mesh->mNumVertices));
       out.triangles.emplace_back(base + int(face.mIndices[0]), base + int(face.mIndices[1]),
                                  base + int(face.mIndices[2]));
     }

@@ -12,6 +12,7 @@
 
 #include "engine/errors.hpp"
 #include "io/capture_io.hpp"
+#include "io/image_file.hpp"
 #include "io/json_fields.hpp"
 
 namespace beamgrasp::io {
@@ -266,8 +267,7 @@ ImportReport import_multiview(const std::vector<SourceView>& sources, const Impo
     const bool leave_out = named_in(src.name, s.leave_out);
     if (!leave_out && !s.only.empty() && !named_in(src.name, s.only)) continue;
     View v;
-    v.image = cv::imread(src.image.string(), cv::IMREAD_COLOR);
-    if (v.image.empty()) throw InputError(src.image.string(), "cannot decode the image");
+    v.image = read_image_file(src.image, cv::IMREAD_COLOR, "view " + src.name);
     CameraModel cam;
     cam.width = v.image.cols;
     cam.height = v.image.rows;
@@ -277,9 +277,8 @@ ImportReport import_multiview(const std::vector<SourceView>& sources, const Impo
     if (!s.masks.empty()) {
       const fs::path m = image_beside(s.masks, stem_of(src.name));
       if (m.empty()) throw InputError((s.masks / src.name).string(), "no mask for this view in --masks");
-      v.mask = cv::imread(m.string(), cv::IMREAD_GRAYSCALE);
-      if (v.mask.empty() || v.mask.size() != v.image.size())
-        throw InputError(m.string(), "cannot decode the mask, or its size is not the image's");
+      v.mask = read_image_file(m, cv::IMREAD_GRAYSCALE, "mask of view " + src.name);
+      if (v.mask.size() != v.image.size()) throw InputError(m.string(), "the mask's size is not the image's");
       cv::threshold(v.mask, v.mask, 127, 255, cv::THRESH_BINARY);
     }
     if (leave_out) {
@@ -353,14 +352,14 @@ std::vector<View> read_held_out_views(const fs::path& folder, std::vector<std::s
     v.image_file = text(require(views[i], "image", path), path + ".image");
     v.camera = read_camera(require(views[i], "camera", path), path + ".camera");
     v.camera_from_world = rigid_pose(require(views[i], "camera_from_world", path), path + ".camera_from_world");
-    v.image = cv::imread((folder / v.image_file).string(), cv::IMREAD_COLOR);
-    if (v.image.empty()) throw InputError((folder / v.image_file).string(), "cannot decode the held-out image");
+    v.image = read_image_file(resolve_in_capture(folder, v.image_file, path + ".image"), cv::IMREAD_COLOR,
+                              path + ".image");
     if (views[i].contains("mask")) {
       v.mask_file = text(views[i]["mask"], path + ".mask");
-      v.mask = cv::imread((folder / v.mask_file).string(), cv::IMREAD_GRAYSCALE);
-      if (v.mask.empty()) throw InputError((folder / v.mask_file).string(), "cannot decode the held-out mask");
+      v.mask = read_image_file(resolve_in_capture(folder, v.mask_file, path + ".mask"), cv::IMREAD_GRAYSCALE,
+                               path + ".mask");
     }
-    if (names) names->push_back(views[i].contains("name") ? views[i]["name"].get<std::string>() : v.image_file);
+    if (names) names->push_back(views[i].contains("name") ? text(views[i]["name"], path + ".name") : v.image_file);
     out.push_back(std::move(v));
   }
   return out;

@@ -45,7 +45,9 @@ class Robot {
   // The reported flange pose at a recent time on the robot's clock (a frame's time stamp during a
   // sweep); a controller that keeps no history answers with its pose now.
   virtual Pose flange_at(double time_s) = 0;
-  virtual void stop() = 0;
+  // Stops motion now. Returns true only when the robot confirmed that it stopped (a simulated arm
+  // always does; a controller must answer within a deadline); false means the arm may still move.
+  virtual bool stop() = 0;
   // Seconds spent moving so far (the cycle's motion time).
   virtual double motion_seconds() const = 0;
 };

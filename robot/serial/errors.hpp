@@ -12,12 +12,14 @@ class RobotError : public std::runtime_error {
   RobotError(const std::string& kind, std::string command, std::string last_state, const std::string& what)
       : std::runtime_error(kind + " error in '" + command + "': " + what + " (last state: " + last_state + ")"),
         command_(std::move(command)),
-        last_state_(std::move(last_state)) {}
+        last_state_(std::move(last_state)),
+        detail_(what) {}
   const std::string& command() const { return command_; }
   const std::string& last_state() const { return last_state_; }
+  const std::string& detail() const { return detail_; }  // the `what` it was made with
 
  private:
-  std::string command_, last_state_;
+  std::string command_, last_state_, detail_;
 };
 
 #define BEAMGRASP_ROBOT_ERROR(Name, kind)                                                 \

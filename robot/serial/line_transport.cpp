@@ -24,6 +24,46 @@ speed_t baud_constant(int baud) {
 }
 }  // namespace
 
+std::string printable(std::string_view bytes) {
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned char c : bytes) {
+    if (c >= 0x20 && c < 0x7f && c != '\\') {
+      out += char(c);
+    } else {
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return out;
+}
+
+bool is_text_line(std::string_view s) {
+  for (size_t i = 0; i < s.size();) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      if ((c < 0x20 && c != '\t') || c == 0x7f) return false;
+      ++i;
+      continue;
+    }
+    // Continuation bytes after a lead byte; 0xc0, 0xc1 and 0xf5.. never start a UTF-8 sequence.
+    const int more = (c >= 0xc2 && c <= 0xdf) ? 1 : (c >= 0xe0 && c <= 0xef) ? 2 : (c >= 0xf0 && c <= 0xf4) ? 3 : -1;
+    if (more < 0 || i + size_t(more) >= s.size()) return false;
+    unsigned cp = c & (more == 1 ? 0x1fu : more == 2 ? 0x0fu : 0x07u);
+    for (int k = 1; k <= more; ++k) {
+      const unsigned char d = static_cast<unsigned char>(s[i + size_t(k)]);
+      if ((d & 0xc0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3fu);
+    }
+    // Overlong forms, surrogates and code points past U+10FFFF are not UTF-8.
+    if ((more == 2 && cp < 0x800) || (more == 3 && (cp < 0x10000 || cp > 0x10ffff)) || (cp >= 0xd800 && cp <= 0xdfff))
+      return false;
+    i += size_t(more) + 1;
+  }
+  return true;
+}
+
 void make_raw(int fd, int baud, const std::string& name) {
   termios t{};
   if (tcgetattr(fd, &t) != 0) throw ConnectionError("open " + name, "closed", std::strerror(errno));
@@ -44,6 +84,7 @@ std::unique_ptr<FdTransport> open_serial(const std::string& device, int baud) {
   if (fd < 0) throw ConnectionError("open " + device, "closed", std::strerror(errno));
   try {
     make_raw(fd, baud, device);
+    ::tcflush(fd, TCIFLUSH);
   } catch (...) {
     ::close(fd);
     throw;
@@ -78,7 +119,18 @@ std::optional<std::string> FdTransport::read_line(std::chrono::milliseconds time
       std::string line = buffer_.substr(0, nl);
       buffer_.erase(0, nl + 1);
       if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (line.size() > kMaxLineBytes)
+        throw ProtocolError("read", "unknown", name_ + ": a line of " + std::to_string(line.size()) +
+                                                   " bytes, over the limit of " + std::to_string(kMaxLineBytes));
+      if (!is_text_line(line))
+        throw ProtocolError("read", "unknown", name_ + ": a line that is not UTF-8 text: '" + printable(line) + "'");
       return line;
+    }
+    if (buffer_.size() > kMaxLineBytes) {
+      const size_t n = buffer_.size();
+      buffer_.clear();
+      throw ProtocolError("read", "unknown", name_ + ": " + std::to_string(n) + " bytes without a line end, over the limit of " +
+                                                 std::to_string(kMaxLineBytes));
     }
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return std::nullopt;

@@ -6,8 +6,19 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace beamgrasp::robot {
+
+// The longest line the link accepts (the protocol's longest reply is under 100 bytes).
+inline constexpr size_t kMaxLineBytes = 512;
+
+// `bytes` with everything but printable ASCII written as \xNN: what a controller sent may be
+// echoed in messages and run.json without reaching the terminal as escape codes.
+std::string printable(std::string_view bytes);
+
+// True when `line` is valid UTF-8 without control characters (tab allowed).
+bool is_text_line(std::string_view line);
 
 class LineTransport {
  public:
@@ -15,7 +26,8 @@ class LineTransport {
   // Sends one line (a newline is appended). Throws ConnectionError when the link is gone.
   virtual void write_line(const std::string& line) = 0;
   // The next line without its newline, or nullopt when none arrived within `timeout`.
-  // Throws ConnectionError when the link closed.
+  // Throws ConnectionError when the link closed, ProtocolError (command "read") for a line that is
+  // not text (is_text_line) or longer than kMaxLineBytes; the bad line is dropped.
   virtual std::optional<std::string> read_line(std::chrono::milliseconds timeout) = 0;
 };
 
@@ -35,7 +47,8 @@ class FdTransport : public LineTransport {
   std::string buffer_;
 };
 
-// Opens a serial device raw at `baud` (9600 .. 115200), 8N1, no flow control.
+// Opens a serial device raw at `baud` (9600 .. 115200), 8N1, no flow control, and discards
+// whatever the device had buffered (stale bytes would fail the first command).
 std::unique_ptr<FdTransport> open_serial(const std::string& device, int baud);
 
 // Puts a terminal file descriptor (a serial port or a pty end) into raw 8N1 mode at `baud`.

@@ -52,7 +52,14 @@ std::string RaplDriver::transact_once(const std::string& command, bool motion) {
   for (;;) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     std::optional<std::string> line;
-    if (left.count() > 0) line = link_->read_line(left);
+    if (left.count() > 0) {
+      try {
+        line = link_->read_line(left);
+      } catch (const ProtocolError& e) {  // not text, or too long: name the command it answered
+        safe_abort();
+        throw ProtocolError(command, last_state_, e.detail());
+      }
+    }
     if (!line) {
       safe_abort();
       throw TimeoutError(command, last_state_, "no reply within " + std::to_string(options_.reply_timeout.count()) + " ms");
@@ -62,7 +69,7 @@ std::string RaplDriver::transact_once(const std::string& command, bool motion) {
     std::string status;
     if (!(in >> got >> status) || (status != "OK" && status != "ERR")) {
       safe_abort();
-      throw ProtocolError(command, last_state_, "unreadable reply '" + *line + "'");
+      throw ProtocolError(command, last_state_, "unreadable reply '" + printable(*line) + "'");
     }
     if (got < seq) continue;  // a late answer to an earlier command (an ABORT after a timeout)
     if (got != seq) {
@@ -73,6 +80,7 @@ std::string RaplDriver::transact_once(const std::string& command, bool motion) {
     std::getline(in, rest);
     if (!rest.empty() && rest.front() == ' ') rest.erase(0, 1);
     if (status == "ERR") {
+      rest = printable(rest);
       last_state_ = "error: " + rest;
       safe_abort();
       throw MotionError(command, last_state_, rest);
@@ -96,6 +104,56 @@ void RaplDriver::grip(double w) { transact("GRIP " + std::to_string(w), true); }
 void RaplDriver::open_gripper() { transact("OPEN", true); }
 void RaplDriver::ping() { transact("PING", false); }
 void RaplDriver::set_laser(bool on) { transact(on ? "LASER 1" : "LASER 0", false); }
+
+bool RaplDriver::stop_confirmed() {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + options_.stop_deadline;
+  long first_abort = seq_ + 1;
+  bool acknowledged = false;
+  while (Clock::now() < deadline) {
+    const long seq = ++seq_;
+    const std::string verb = acknowledged ? "FINISH" : "ABORT";
+    try {
+      link_->write_line(std::to_string(seq) + " " + verb);
+    } catch (const RobotError&) {
+      return false;  // the link is gone: nothing can confirm the stop
+    }
+    const auto try_until = std::min(deadline, Clock::now() + options_.stop_retry);
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(try_until - Clock::now());
+      if (left.count() <= 0) break;
+      std::optional<std::string> line;
+      try {
+        line = link_->read_line(left);
+      } catch (const ConnectionError&) {
+        return false;
+      } catch (const RobotError&) {
+        continue;  // a babbled line: keep listening until the deadline
+      }
+      if (!line) break;
+      std::istringstream in(*line);
+      long got = -1;
+      std::string status, rest;
+      if (!(in >> got >> status) || status != "OK") continue;
+      in >> rest;
+      if (!acknowledged && got >= first_abort && got <= seq) {
+        acknowledged = true;
+        break;
+      }
+      if (acknowledged && got == seq) {
+        if (rest == "DONE") {
+          last_state_ = "stopped (confirmed)";
+          return true;
+        }
+        std::this_thread::sleep_for(options_.poll);  // still BUSY: ask again
+        break;
+      }
+    }
+    if (!acknowledged) first_abort = std::min(first_abort, seq);
+  }
+  last_state_ = "stop NOT confirmed";
+  return false;
+}
 
 void RaplDriver::abort() {
   transact("ABORT", false);
@@ -233,6 +291,31 @@ std::string RaplEmulator::handle(const std::string& verb, const std::string& arg
   return "ERR SYNTAX unknown verb " + verb;
 }
 
+std::string RaplEmulator::answer_locked(const std::string& line, std::string& seq, std::string& verb) {
+  std::istringstream in(line);
+  in >> seq >> verb;
+  std::string args;
+  std::getline(in, args);
+  // The sequence number is echoed: keep it to digits so a reply is always one parseable line.
+  if (seq.empty() || seq.size() > 18 || seq.find_first_not_of("0123456789") != std::string::npos) {
+    seq = "0";
+    return "ERR SYNTAX expected <seq> <VERB> [args]";
+  }
+  if (verb == "BADLINE") return "ERR SYNTAX not a text line";
+  std::string reply = handle(verb, args);
+  for (char& c : reply)
+    if (c < 0x20 || c >= 0x7f) c = '?';
+  return reply;
+}
+
+std::string RaplEmulator::answer(const std::string& line) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  advance();
+  std::string seq, verb;
+  const std::string reply = answer_locked(line, seq, verb);
+  return seq + " " + reply;
+}
+
 void RaplEmulator::run() {
   while (!stop_) {
     std::optional<std::string> line;
@@ -243,20 +326,19 @@ void RaplEmulator::run() {
       moving_ = false;  // the link is gone: a controller stops the arm
       halted_ = true;
       return;
+    } catch (const ProtocolError&) {
+      line = std::string("0 BADLINE");  // not text or too long: answered as a syntax error
     }
     std::lock_guard<std::mutex> lock(mutex_);
     advance();
     if (!line) continue;
     last_heard_ = std::chrono::steady_clock::now();
-    std::istringstream in(*line);
     std::string seq, verb;
-    in >> seq >> verb;
-    std::string args;
-    std::getline(in, args);
-    std::string reply = handle(verb, args);
+    std::string reply = answer_locked(*line, seq, verb);
     const bool hit = verb == options_.fault_verb && options_.fault != Fault::None;
     if (hit && options_.fault == Fault::NoReply) continue;
     if (hit && options_.fault == Fault::Garbled) reply = "#~!garbage";
+    if (hit && options_.fault == Fault::Binary) reply = "OK \x1b]0;owned\x07\xff\xfe";
     if (hit && options_.fault == Fault::ErrorReply) {
       moving_ = false;
       reply = "ERR FAULT joint 3 servo error";

@@ -40,6 +40,10 @@ class RaplDriver {
     std::chrono::milliseconds reply_timeout{2000};
     std::chrono::milliseconds motion_timeout{30000};
     std::chrono::milliseconds poll{40};  // FINISH polling while waiting: also the heartbeat
+    // The safe stop: ABORT is sent again every stop_retry until the controller acknowledges it and
+    // then reports the arm stopped (FINISH -> DONE), or stop_deadline passes.
+    std::chrono::milliseconds stop_deadline{3000};
+    std::chrono::milliseconds stop_retry{250};
   };
   RaplDriver(std::unique_ptr<LineTransport> link, Options options);
 
@@ -52,6 +56,9 @@ class RaplDriver {
   void wait_finished();                   // polls FINISH until DONE, within motion_timeout
   bool moving();                          // one FINISH: true while BUSY
   void abort();
+  // The confirmed stop (Options::stop_deadline). Never throws: true when the controller confirmed
+  // that the arm stopped, false when it did not in time (dead, frozen or babbling).
+  bool stop_confirmed();
   void ping();
   void set_laser(bool on);
   const std::string& last_state() const { return last_state_; }
@@ -72,7 +79,8 @@ class RaplDriver {
 // simulated arm (tool pose interpolated at a set speed).
 class RaplEmulator {
  public:
-  enum class Fault { None, NoReply, Garbled, ErrorReply, DisconnectAfterAck };
+  // Binary: the reply to the fault verb carries bytes that are not text (a terminal escape, 0xff).
+  enum class Fault { None, NoReply, Garbled, ErrorReply, DisconnectAfterAck, Binary };
   // What a simulated arm and scene behind the controller decide: whether a target can be reached
   // (an empty answer, or why not), and where the jaws stop when closing at the current pose.
   struct Backend {
@@ -90,6 +98,9 @@ class RaplEmulator {
   RaplEmulator(std::unique_ptr<LineTransport> link, Options options);
   ~RaplEmulator();
 
+  // The reply line the controller sends to `line` (the protocol's parser, as the thread uses it).
+  std::string answer(const std::string& line);
+
   bool moving() const;
   bool halted() const;
   Pose6 pose() const;
@@ -98,6 +109,7 @@ class RaplEmulator {
  private:
   void run();
   std::string handle(const std::string& verb, const std::string& args);
+  std::string answer_locked(const std::string& line, std::string& seq, std::string& verb);
   void advance();
 
   std::unique_ptr<LineTransport> link_;

@@ -92,9 +92,10 @@ RobotState SerialRobot::state() {
 
 Pose SerialRobot::flange_at(double) { return pose_of(driver_.where()); }
 
-void SerialRobot::stop() {
-  driver_.abort();
+bool SerialRobot::stop() {
+  const bool confirmed = driver_.stop_confirmed();
   account();
+  return confirmed;
 }
 
 }  // namespace beamgrasp::robot

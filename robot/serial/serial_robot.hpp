@@ -25,7 +25,7 @@ class SerialRobot : public Robot {
   void open_gripper(double width_mm) override;
   RobotState state() override;
   Pose flange_at(double time_s) override;  // the controller keeps no history: its pose now
-  void stop() override;
+  bool stop() override;  // ABORT, retried until the controller confirms it, within the deadline
   double motion_seconds() const override { return motion_seconds_; }
 
  private:

@@ -97,13 +97,14 @@ void SimRobot::open_gripper(double width) {
   motion_seconds_ += kGripperSeconds;
 }
 
-void SimRobot::stop() {
+bool SimRobot::stop() {
   // Freeze where the arm is now.
   const Joints q = joints_at(now_);
   motion_ = {};
   motion_.path = {q};
   motion_.s = {0.0};
   motion_start_ = now_;
+  return true;
 }
 
 CameraMount mount_on(SimRobot& robot) {

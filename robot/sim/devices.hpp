@@ -26,7 +26,7 @@ class SimRobot : public robot::Robot {
   void open_gripper(double width_mm) override;
   robot::RobotState state() override;
   Pose flange_at(double time_s) override;
-  void stop() override;
+  bool stop() override;
   double motion_seconds() const override { return motion_seconds_; }
 
   // Simulation only: where the flange really is at time_s (the reported pose with the move's error).

@@ -56,8 +56,27 @@ wait $RUN_PID
 rc=$?
 [ $rc -eq 5 ] || fail "a lost controller: exit $rc, expected 5: $(tail -5 "$W/cut.log")"
 grep -Eq "error: (connection|timeout|protocol) error in '" "$W/cut.log" || fail "the error names no command: $(tail -3 "$W/cut.log")"
-[ "$(json "$W/cut/run.json" 'd["status"]')" = stopped ] || fail "cut run.json status"
+# Nothing is left to confirm the stop: run.json and the message must say so, not "stopped".
+[ "$(json "$W/cut/run.json" 'd["status"]')" = "stop not confirmed" ] || fail "cut run.json status"
+[ "$(json "$W/cut/run.json" 'd["stop"]')" = "NOT confirmed: power the arm down" ] || fail "cut run.json stop"
+grep -q "^stop NOT confirmed: power the arm down" "$W/cut.log" || fail "the exit message hides the unconfirmed stop"
 [ -e "$W/cut/capture/capture.json" ] || fail "the capture so far was not kept"
+
+# 4b. The controller answers a motion with bytes that are not text (a terminal escape, 0xff): a
+# protocol error (exit 5) naming the command, the stop confirmed (the controller still answers
+# ABORT), run.json written, and no raw byte echoed.
+"$EMU" --object hexnut --pose flat --seed 1 --fault binary --fault-verb MOVE > "$W/emu3.out" 2> /dev/null &
+EMU_PID=$!
+for _ in $(seq 50); do [ -s "$W/emu3.out" ] && break; sleep 0.1; done
+PTY=$(head -1 "$W/emu3.out")
+timeout 120 "$BG" run --robot "serial:$PTY" --calibration "$W/cal.json" --object hexnut --out "$W/binary" > "$W/binary.log" 2>&1
+rc=$?
+kill $EMU_PID 2>/dev/null; wait $EMU_PID 2>/dev/null
+[ $rc -eq 5 ] || fail "a binary reply: exit $rc, expected 5: $(tail -5 "$W/binary.log")"
+grep -q "protocol error in 'MOVE" "$W/binary.log" || fail "a binary reply: no protocol error naming MOVE: $(tail -3 "$W/binary.log")"
+! LC_ALL=C grep -q $'[\x01-\x08\x0b-\x1f\x7f-\xff]' "$W/binary.log" || fail "raw controller bytes reached the terminal"
+[ "$(json "$W/binary/run.json" 'd["stop"]')" = confirmed ] || fail "a binary reply: the stop was not confirmed"
+grep -q "^stop confirmed" "$W/binary.log" || fail "a binary reply: no 'stop confirmed' line"
 
 # 5. Bad usage and bad input.
 "$BG" run --robot bogus > /dev/null 2>&1; rc=$?

@@ -1,0 +1,23 @@
+// Reading one image file as untrusted input: the size is read from the header and checked against
+// the limits before anything is decoded (a 100000 x 100000 header, or a small zlib bomb, is refused
+// without allocating it), a decoder's own complaints (libpng writes to stderr) become part of the
+// error message instead of lines printed before it, and every failure names the file.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace beamgrasp::io {
+
+// Width and height as the file's header declares them, for PNG, JPEG, PNM (P1-P6) and BMP;
+// nullopt for another format or a header too short to say.
+std::optional<cv::Size> image_header_size(const std::filesystem::path& file);
+
+// Decodes `file` with cv::imread `flags` after the checks above. `key` names where the file was
+// referenced (e.g. "views[2].image") and appears in every message. Throws InputError.
+cv::Mat read_image_file(const std::filesystem::path& file, int flags, const std::string& key);
+
+}  // namespace beamgrasp::io
