@@ -58,6 +58,11 @@ set_tests_properties(run_cli_whole_cycle PROPERTIES TIMEOUT 900)
 add_test(NAME eval_cli_small_grid
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/eval_cli_test.sh $<TARGET_FILE:beamgrasp> ${CMAKE_CURRENT_BINARY_DIR}/cli-eval)
 set_tests_properties(eval_cli_small_grid PROPERTIES TIMEOUT 900)
+# Hostile but fair input: NaN options, limits, bad paths and files, output folders, random kills.
+add_test(NAME hostile_input_cli
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/hostile_input_test.sh $<TARGET_FILE:beamgrasp> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli-hostile)
+set_tests_properties(hostile_input_cli PROPERTIES TIMEOUT 600)
 # Real multi-view sets in (the Middlebury dino when ../shared is here): import, loo, model --debug.
 add_test(NAME import_loo_cli_real_set
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/import_loo_cli_test.sh $<TARGET_FILE:beamgrasp> ${PROJECT_SOURCE_DIR}
