@@ -136,7 +136,11 @@ View read_view(const json& j, const std::string& path, const fs::path& folder,
 
 Capture read_capture(const fs::path& folder, const ReadOptions& options) {
   const fs::path file = folder / "capture.json";
-  const json j = read_json_file(file.string(), "(is this a capture folder?)");
+  return capture_from_json(read_json_file(file.string(), "(is this a capture folder?)"), folder, options);
+}
+
+Capture capture_from_json(const json& j, const fs::path& folder, const ReadOptions& options) {
+  const fs::path file = folder / "capture.json";
   try {
     Capture c;
     const std::string format = text(require(j, "format", ""), "format");

@@ -27,6 +27,8 @@ std::filesystem::path resolve_in_capture(const std::filesystem::path& folder, co
 
 // Reads and validates a capture folder. Throws InputError naming the key or file at fault.
 Capture read_capture(const std::filesystem::path& folder, const ReadOptions& options = {});
+// The same checks on a parsed capture.json whose paths are relative to `folder`.
+Capture capture_from_json(const nlohmann::json& j, const std::filesystem::path& folder, const ReadOptions& options = {});
 
 // Decodes laser frame `index` of a capture read without its frames, with the same checks as
 // read_capture (exists, decodes, 8-bit BGR, the camera's size); throws InputError naming the file.

@@ -63,7 +63,10 @@ void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& 
 }
 
 Gripper read_gripper(const std::filesystem::path& file) {
-  const json j = read_json_file(file.string(), "gripper file");
+  return gripper_from_json(read_json_file(file.string(), "gripper file"), file);
+}
+
+Gripper gripper_from_json(const json& j, const std::filesystem::path& file) {
   if (!j.is_object()) throw InputError(file.string(), "expected a JSON object");
   Gripper g;
   auto field = [&](const char* key, double& value) {

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/grasp.hpp"
 
 namespace beamgrasp::io {
@@ -25,5 +27,7 @@ void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& 
 // A gripper file: JSON with any of max_opening, jaw_width, jaw_length, finger_length,
 // finger_thickness (mm); the rest keep their defaults. Throws InputError naming the file and key.
 Gripper read_gripper(const std::filesystem::path& file);
+// The same checks on a parsed document; `file` names it in every message.
+Gripper gripper_from_json(const nlohmann::json& j, const std::filesystem::path& file);
 
 }  // namespace beamgrasp::io

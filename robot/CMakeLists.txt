@@ -1,15 +1,22 @@
-# Kinematics, the simulated rig, the serial driver. Depends on engine and io.
+# The controller link (transport, RAPL driver and emulator) and the calibration file: what the
+# serial tests, the sanitizer subset and the fuzz targets need without the simulator.
+add_library(beamgrasp_robot_link
+  serial/line_transport.cpp
+  serial/rapl.cpp
+  serial/pose6.cpp
+  calibration.cpp
+)
+target_include_directories(beamgrasp_robot_link PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(beamgrasp_robot_link PUBLIC beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE util)
+
+# Kinematics, the simulated rig, the serial robot, the cycle. Depends on engine and io.
 add_library(beamgrasp_robot
   sim/objects.cpp
   sim/renderer.cpp
   sim/rig.cpp
-  serial/line_transport.cpp
-  serial/rapl.cpp
-  serial/pose6.cpp
   serial/serial_robot.cpp
   arm/kinematics.cpp
   acquisition_plan.cpp
-  calibration.cpp
   motion.cpp
   sim/world.cpp
   sim/devices.cpp
@@ -24,7 +31,7 @@ add_library(beamgrasp_robot
   video_camera.cpp
 )
 target_include_directories(beamgrasp_robot PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(beamgrasp_robot PUBLIC beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE TBB::tbb util ${MUJOCO_LIBRARY})
+target_link_libraries(beamgrasp_robot PUBLIC beamgrasp_robot_link beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE TBB::tbb util ${MUJOCO_LIBRARY})
 target_include_directories(beamgrasp_robot SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 target_include_directories(beamgrasp_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(beamgrasp_robot PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})

@@ -13,7 +13,10 @@ namespace beamgrasp::robot {
 using io::json;
 
 Calibration read_calibration(const std::filesystem::path& file) {
-  const json j = io::read_json_file(file.string(), "the calibration file");
+  return calibration_from_json(io::read_json_file(file.string(), "the calibration file"), file);
+}
+
+Calibration calibration_from_json(const json& j, const std::filesystem::path& file) {
   try {
     if (io::text(io::require(j, "format", ""), "format") != "calibration/1")
       throw InputError("format", "expected \"calibration/1\"");

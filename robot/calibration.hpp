@@ -6,6 +6,7 @@
 #include <string>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "engine/camera.hpp"
 #include "engine/pose.hpp"
@@ -37,6 +38,8 @@ struct BoardSpec {
 
 // calibration/1 JSON. Throws InputError naming the file and key.
 Calibration read_calibration(const std::filesystem::path& file);
+// The same checks on a parsed document; `file` names it in every message.
+Calibration calibration_from_json(const nlohmann::json& j, const std::filesystem::path& file);
 void write_calibration(const std::filesystem::path& file, const Calibration& c);  // atomic
 
 }  // namespace beamgrasp::robot

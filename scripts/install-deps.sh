@@ -3,7 +3,8 @@
 set -euo pipefail
 packages=(cmake g++ make pkg-config libeigen3-dev libopencv-dev libembree-dev libxsimd-dev xtl-dev
           libtbb-dev libbenchmark-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev
-          libspdlog-dev libassimp-dev libboost-dev liborocos-kdl-dev liburdfdom-dev libmujoco-dev python3)
+          libspdlog-dev libassimp-dev libboost-dev liborocos-kdl-dev liburdfdom-dev libmujoco-dev python3
+          clang libclang-rt-14-dev)  # clang: the sanitizer subset and the fuzz targets (scripts/fuzz.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

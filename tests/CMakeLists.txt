@@ -31,6 +31,24 @@ target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_robot beamgrasp_io beamg
 target_compile_definitions(beamgrasp_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(beamgrasp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The sanitizer subset (scripts/sanitize.sh): the kernels, the readers, the serial driver, one
+# model and plan, without the simulator, so that an ASan + UBSan build of it fits in CI.
+if(BEAMGRASP_SANITIZE)
+  add_executable(beamgrasp_sanitize_tests
+    kernels/carve_test.cpp
+    kernels/carve_variants_test.cpp
+    kernels/carve_skip_test.cpp
+    kernels/stripe_variants_test.cpp
+    kernels/project_variants_test.cpp
+    io/capture_io_test.cpp
+    io/multiview_import_test.cpp
+    robot/serial_driver_test.cpp
+    sanitize/model_and_plan_test.cpp
+  )
+  target_link_libraries(beamgrasp_sanitize_tests PRIVATE beamgrasp_robot_link beamgrasp_io beamgrasp_engine GTest::gtest_main)
+  target_compile_definitions(beamgrasp_sanitize_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
 # The bundled captures pass an independent reader of the spec.
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME bundled_captures_follow_the_spec
