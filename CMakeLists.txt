@@ -28,6 +28,22 @@ if(BEAMGRASP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Each library exposes only its own headers' folder: build/include/LAYER/LAYER links to the source
+# folder, so a layer that includes a header of a layer it does not link fails to compile. Installed,
+# the headers live under include/beamgrasp/LAYER with the same spelling ("engine/grasp.hpp").
+function(beamgrasp_expose_headers target layer)
+  set(stage ${CMAKE_BINARY_DIR}/include/${layer})
+  file(MAKE_DIRECTORY ${stage})
+  if(NOT EXISTS ${stage}/${layer})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${layer} ${stage}/${layer} SYMBOLIC)
+  endif()
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${stage}>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/beamgrasp>)
+endfunction()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
 find_package(embree 3.13 REQUIRED)
@@ -51,6 +67,30 @@ add_subdirectory(engine)
 add_subdirectory(io)
 add_subdirectory(robot)
 add_subdirectory(app)
+
+# The package: `cmake --install build --prefix P` puts the libraries, headers, the program and its
+# data (the arm's URDF, found beside the installed program) under P; find_package(beamgrasp) then
+# gives beamgrasp::beamgrasp (every layer) and one target per layer (tests/package shows it).
+add_library(beamgrasp_all INTERFACE)
+target_link_libraries(beamgrasp_all INTERFACE beamgrasp_robot beamgrasp_robot_link beamgrasp_io beamgrasp_engine
+                                              beamgrasp_kernels)
+set_target_properties(beamgrasp_all PROPERTIES EXPORT_NAME beamgrasp)
+foreach(layer kernels engine io robot_link robot)
+  set_target_properties(beamgrasp_${layer} PROPERTIES EXPORT_NAME ${layer})
+endforeach()
+install(TARGETS beamgrasp_kernels beamgrasp_engine beamgrasp_io beamgrasp_robot_link beamgrasp_robot beamgrasp_all
+        EXPORT beamgraspTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS beamgrasp beamgrasp-controller-emulator RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(layer kernels engine io robot)
+  install(DIRECTORY ${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/beamgrasp/${layer} FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+install(FILES robot/arm/crs_f3_like.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/beamgrasp)
+install(EXPORT beamgraspTargets NAMESPACE beamgrasp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/beamgrasp)
+configure_package_config_file(cmake/beamgraspConfig.cmake.in ${CMAKE_BINARY_DIR}/beamgraspConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/beamgrasp)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/beamgraspConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/beamgraspConfig.cmake ${CMAKE_BINARY_DIR}/beamgraspConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/beamgrasp)
 
 if(BEAMGRASP_BUILD_TESTS)
   enable_testing()

@@ -2,5 +2,6 @@ add_executable(beamgrasp main.cpp cmd_capture.cpp cmd_model.cpp cmd_plan.cpp cmd
                cmd_eval.cpp cmd_import.cpp cmd_loo.cpp debug_pictures.cpp eval_report.cpp model_outputs.cpp
                option_checks.cpp)
 target_link_libraries(beamgrasp PRIVATE beamgrasp_robot beamgrasp_io beamgrasp_engine CLI11::CLI11 spdlog::spdlog)
+target_include_directories(beamgrasp PRIVATE ${PROJECT_SOURCE_DIR})  # app/ headers
 add_executable(beamgrasp-controller-emulator controller_emulator.cpp)
 target_link_libraries(beamgrasp-controller-emulator PRIVATE beamgrasp_robot)

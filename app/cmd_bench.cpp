@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "app/commands.hpp"
@@ -19,6 +21,17 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
+
+// The paper's Table 1 time for the object a capture holds, judged by the folder's name (the bundled
+// captures and make-datasets.sh name their object); none for any other object.
+std::optional<double> paper_seconds_for(const std::string& capture) {
+  const std::string name = std::filesystem::path(capture).lexically_normal().filename().string().empty()
+                               ? std::filesystem::path(capture).lexically_normal().parent_path().filename().string()
+                               : std::filesystem::path(capture).lexically_normal().filename().string();
+  if (name.find("hexnut") != std::string::npos) return 2.18;
+  if (name.find("bracket") != std::string::npos) return 3.74;
+  return std::nullopt;
+}
 }  // namespace
 
 std::function<int()> add_bench_command(CLI::App& app) {
@@ -26,7 +39,7 @@ std::function<int()> add_bench_command(CLI::App& app) {
     std::string capture;
     int runs = 10;
     double beam_size = 2.0;
-    double paper_seconds = 3.74;
+    double paper_seconds = 0;  // 0: from the capture's object (paper_seconds_for)
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("bench", "Time modelling and planning on a capture (images decoded first)");
@@ -34,7 +47,9 @@ std::function<int()> add_bench_command(CLI::App& app) {
   sub->add_option("--runs", opt->runs, "Repetitions (the median is reported)")->check(CLI::Range(1, 1000));
   sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
   sub->add_option("--paper-seconds", opt->paper_seconds,
-                  "The paper's time for this object (Table 1: 2.18 hex nut, 3.74 bracket)");
+                  "The paper's time for this object (Table 1: 2.18 hex nut, 3.74 bracket; default: from the "
+                  "capture folder's name, none for other objects)")
+      ->check(CLI::PositiveNumber);
   return [opt]() {
     const Capture capture = io::read_capture(opt->capture);
     ModelSettings ms;
@@ -55,10 +70,14 @@ std::function<int()> add_bench_command(CLI::App& app) {
       (void)p;
     }
     const double t = median(total);
+    const std::optional<double> paper = opt->paper_seconds > 0 ? opt->paper_seconds : paper_seconds_for(opt->capture);
     std::printf("kernels %s; median of %d runs, ms: silhouettes %.1f, carve %.1f, laser %.1f, combine %.1f, plan %.1f, "
-                "total %.1f; %.1fx faster than the paper's %.2f s, %.1fx inside the 4 s budget\n",
+                "total %.1f; ",
                 kernels::active_kernels().name, opt->runs, median(sil), median(carve), median(laser), median(combine),
-                median(plan), t, 1000.0 * opt->paper_seconds / t, opt->paper_seconds, 4000.0 / t);
+                median(plan), t);
+    if (paper) std::printf("%.1fx faster than the paper's %.2f s, ", 1000.0 * *paper / t, *paper);
+    else std::printf("no paper time for this object (--paper-seconds gives one), ");
+    std::printf("%.1fx inside the 4 s budget\n", 4000.0 / t);
     return int(kOk);
   };
 }

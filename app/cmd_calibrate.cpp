@@ -2,6 +2,7 @@
 // laser plane from a checkerboard on the table, written as one calibration file. On the simulated
 // rig the result is also compared with the rig as built.
 #include <cstdio>
+#include <numbers>
 
 #include <Eigen/Geometry>
 
@@ -50,11 +51,11 @@ std::function<int()> add_calibrate_command(CLI::App& app) {
     const auto& t = board.as_built;
     auto deg = [](const Pose& a, const Pose& b) {
       return Eigen::AngleAxisd(Eigen::Matrix3d(a.topLeftCorner<3, 3>().transpose() * b.topLeftCorner<3, 3>())).angle() *
-             180.0 / 3.14159265358979323846;
+             180.0 / std::numbers::pi;
     };
     const double plane_deg =
         std::acos(std::min(1.0, std::abs(c.laser_plane_in_camera.head<3>().dot(t.laser_plane_in_camera.head<3>())))) *
-        180.0 / 3.14159265358979323846;
+        180.0 / std::numbers::pi;
     std::printf("wrote %s: %d of %d board views, reprojection %.3f px, laser plane rms %.3f mm (%d of %d points)\n",
                 opt->out.c_str(), r.boards_found, r.poses_tried, c.reprojection_px, c.laser_plane_rms_mm,
                 r.laser_inliers, r.laser_points);

@@ -62,10 +62,7 @@ void render_grasp(const std::filesystem::path& file, const Capture& capture, con
       cv::Point c[8];
       bool ok = true;
       for (int k = 0; k < 8; ++k) {
-        const Eigen::Vector3d corner = b.centre + Eigen::Vector3d(k & 1 ? b.half.x() : -b.half.x(),
-                                                                  k & 2 ? b.half.y() : -b.half.y(),
-                                                                  k & 4 ? b.half.z() : -b.half.z());
-        const auto uv = project(cam, view.camera_from_world, transform_point(best->world_from_tool, corner));
+        const auto uv = project(cam, view.camera_from_world, transform_point(best->world_from_tool, corner(b, k)));
         if (!uv) ok = false;
         else c[k] = cv::Point(int(std::lround(uv->x())), int(std::lround(uv->y())));
       }

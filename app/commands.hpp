@@ -8,9 +8,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "kernels/error.hpp"
+
 namespace beamgrasp::app {
 
-enum ExitStatus { kOk = 0, kBadInput = 1, kUsage = 2, kPipeline = 3, kInternal = 4, kRobot = 5 };
+// The values of beamgrasp::ExitStatus (kernels/error.hpp), as the ints a command returns.
+enum ExitCode { kOk = 0, kBadInput = 1, kUsage = 2, kPipeline = 3, kInternal = 4, kRobot = 5 };
+static_assert(int(ExitStatus::Robot) == kRobot && int(ExitStatus::BadInput) == kBadInput);
 
 // Registers `capture`; the returned function runs it.
 std::function<int()> add_capture_command(CLI::App& app);

@@ -6,12 +6,26 @@
 
 #include "app/commands.hpp"
 #include "app/option_checks.hpp"
-#include "engine/errors.hpp"
 #include "kernels/dispatch.hpp"
-#include "robot/serial/errors.hpp"
+#include "kernels/error.hpp"
+
+namespace {
+
+using namespace beamgrasp::app;
+
+// CLI11 reports an unknown first word as "A subcommand is required": name it instead.
+bool unknown_subcommand(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  if (!app.get_subcommands([&](CLI::App* s) { return s->check_name(argv[1]); }).empty()) return false;
+  std::string names;
+  for (CLI::App* s : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + s->get_name();
+  std::cerr << "error: unknown subcommand '" << argv[1] << "' (one of: " << names << ")\n";
+  return true;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  using namespace beamgrasp::app;
   CLI::App app{"beamgrasp: model and grasp an unknown object (Bone, Lambert and Edwards)"};
   app.footer(
       "Exit status: 0 success, 1 bad input (the message names the file, key or value), 2 bad usage,\n"
@@ -22,9 +36,10 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Log debug messages (the active kernel variant among them)");
   app.add_flag_callback("--kernels", [] {
+    const beamgrasp::kernels::KernelSet& active = beamgrasp::kernels::active_kernels();  // throws for a bad one
     const beamgrasp::kernels::KernelSet* sets;
     const int n = beamgrasp::kernels::supported_kernel_sets(&sets);
-    std::cout << "active: " << beamgrasp::kernels::active_kernels().name << " " << beamgrasp::kernels::active_kernels_note()
+    std::cout << "active: " << active.name << " " << beamgrasp::kernels::active_kernels_note()
               << "\nsupported:";
     for (int i = 0; i < n; ++i) std::cout << " " << sets[i].name;
     std::cout << "\n";
@@ -42,36 +57,25 @@ int main(int argc, char** argv) {
   reg(add_loo_command(app));
   reg(add_bench_command(app));
   require_finite_numbers(app);
+  // One catch for the whole family (kernels/error.hpp): each error carries its exit status.
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // CLI11 reports an unknown first word as "A subcommand is required": name it instead.
-    if (argc > 1 && argv[1][0] != '-' && app.get_subcommands([&](CLI::App* s) { return s->check_name(argv[1]); }).empty()) {
-      std::string names;
-      for (CLI::App* s : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + s->get_name();
-      std::cerr << "error: unknown subcommand '" << argv[1] << "' (one of: " << names << ")\n";
-      return kUsage;
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      if (unknown_subcommand(app, argc, argv)) return kUsage;
+      const int code = app.exit(e);
+      return code == 0 ? kOk : kUsage;
     }
-    const int code = app.exit(e);
-    return code == 0 ? kOk : kUsage;
-  }
-  spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
-  spdlog::debug("kernels: {} {}", beamgrasp::kernels::active_kernels().name, beamgrasp::kernels::active_kernels_note());
-  try {
+    spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
+    spdlog::debug("kernels: {} {}", beamgrasp::kernels::active_kernels().name, beamgrasp::kernels::active_kernels_note());
     for (auto& [sub, run] : runners)
       if (sub->parsed()) return run();
-  } catch (const beamgrasp::InputError& e) {
+  } catch (const beamgrasp::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return kBadInput;
+    return int(e.exit_status());
   } catch (const CLI::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kUsage;
-  } catch (const beamgrasp::robot::RobotError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kRobot;
-  } catch (const beamgrasp::PipelineError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kPipeline;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << "\n";
     return kInternal;

@@ -25,7 +25,7 @@ add_library(beamgrasp_engine
   triangle_overlap.cpp
   grasp_eval.cpp
 )
-target_include_directories(beamgrasp_engine PUBLIC ${PROJECT_SOURCE_DIR})
+beamgrasp_expose_headers(beamgrasp_engine engine)
 target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb
                       spdlog::spdlog PRIVATE embree)
 target_include_directories(beamgrasp_engine SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -88,12 +88,6 @@ int BeamData::non_empty() const {
   return n;
 }
 
-double BeamData::occupied_length(int b) const {
-  double len = 0;
-  for (int i = 0; i < count[b]; ++i) len += of(b)[2 * i + 1] - of(b)[2 * i];
-  return len;
-}
-
 kernels::SilhouetteView silhouette_view(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
                                         OutsideImage outside) {
   kernels::SilhouetteView v{};

@@ -60,7 +60,6 @@ struct BeamData {
   double* of(int b) { return &intervals[size_t(b) * kMaxIntervals * 2]; }
   bool contains(int b, double s) const;
   int non_empty() const;
-  double occupied_length(int b) const;
 };
 
 // How a view carves: testing the beam's lattice of points against the mask (the paper's way,

@@ -1,27 +1,30 @@
-// Typed errors of the input layer. Each names what was at fault (a file, a key, a view) so that a
-// user can act on the message alone.
+// Typed errors of the input layer and the pipeline. Each names what was at fault (a file, a key, a
+// view) so that a user can act on the message alone. Both derive from Error (kernels/error.hpp),
+// which carries the exit status.
 #pragma once
 
-#include <stdexcept>
 #include <string>
+
+#include "kernels/error.hpp"
 
 namespace beamgrasp {
 
-// Bad input: a capture, mesh or parameter file that does not follow its format.
-class InputError : public std::runtime_error {
+// Bad input: a capture, mesh or parameter file that does not follow its format (exit 1).
+class InputError : public Error {
  public:
   InputError(std::string where, const std::string& what)
-      : std::runtime_error(where + ": " + what), where_(std::move(where)) {}
-  const std::string& where() const { return where_; }
+      : Error(ExitStatus::BadInput, where + ": " + what), where_(std::move(where)), detail_(what) {}
+  const std::string& where() const { return where_; }   // the file, key or option at fault
+  const std::string& detail() const { return detail_; }  // what is wrong with it
 
  private:
-  std::string where_;
+  std::string where_, detail_;
 };
 
-// The data were read but the pipeline cannot go on (an empty silhouette, a model carved away).
-class PipelineError : public std::runtime_error {
+// The data were read but the pipeline cannot go on (an empty silhouette, a model carved away; exit 3).
+class PipelineError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit PipelineError(const std::string& what) : Error(ExitStatus::Pipeline, what) {}
 };
 
 }  // namespace beamgrasp

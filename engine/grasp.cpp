@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <random>
 
@@ -15,8 +16,6 @@
 namespace beamgrasp {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct Hit {
   double t;
@@ -126,10 +125,7 @@ std::string check_approach(const TriangleMesh& model, const Pose& grasp_pose, co
     for (size_t bi = 0; bi < boxes.size(); ++bi) {
       const Box& b = boxes[bi];
       for (int c = 0; c < 8; ++c) {
-        const Eigen::Vector3d corner =
-            b.centre + Eigen::Vector3d(c & 1 ? b.half.x() : -b.half.x(), c & 2 ? b.half.y() : -b.half.y(),
-                                       c & 4 ? b.half.z() : -b.half.z());
-        if (transform_point(pose, corner).z() < s.table_clearance) return "fingers hit the table";
+        if (transform_point(pose, corner(b, c)).z() < s.table_clearance) return "fingers hit the table";
       }
       for (size_t k : candidates[bi])
         if (box_contains(b, transform_point(tool_from_world, model.vertices[k]))) return "fingers hit the object";
@@ -186,24 +182,30 @@ std::vector<Waypoint> grasp_waypoints(const Grasp& g, const Gripper& gripper, co
           {"lift", lift, g.width}};
 }
 
-PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& s) {
-  PlanResult r;
-  // III.A: facets, flat patches.
-  r.surface = smooth_surface(model, s.patches.smoothing_iterations);
-  const Facets facets = facet_geometry(r.surface);
-  const int count = group_facets(r.surface, facets, s.patches, r.labels);
-  r.patches = make_patches(facets, r.labels, count);
+namespace {
 
-  // III.B steps 1-7: big enough patches, anti-parallel pairs.
+// A patch pair that may hold a grasp: patches a and b, their common projected area along the
+// closing axis y (from a towards b).
+struct Pair {
+  int a, b;
+  double area;
+  Eigen::Vector3d y;
+};
+
+// A grasp being placed on one pair: the tool's axes (y closing, z approach) and the jaw tip.
+struct Candidate {
+  Grasp g;
+  Eigen::Matrix3d rot;
+  Eigen::Vector3d x, y, z, tip;
+};
+
+// III.B steps 1-9: the patches big enough, their anti-parallel pairs, the common projected area of
+// each (every core, same result), largest first. `no_pairs` says why there are none.
+std::vector<Pair> anti_parallel_pairs(const PlanResult& r, const PlanSettings& s, std::string& no_pairs) {
   std::vector<int> big;
-  for (int i = 0; i < count; ++i)
+  for (int i = 0; i < int(r.patches.size()); ++i)
     if (r.patches[i].area >= s.min_patch_area) big.push_back(i);
-  const double cos_par = std::cos(s.parallel_deg * kPi / 180.0);
-  struct Pair {
-    int a, b;
-    double area;
-    Eigen::Vector3d y;
-  };
+  const double cos_par = std::cos(s.parallel_deg * std::numbers::pi / 180.0);
   std::vector<Pair> pairs;
   for (size_t i = 0; i < big.size(); ++i)
     for (size_t j = i + 1; j < big.size(); ++j) {
@@ -211,216 +213,239 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
       if (a.normal.dot(b.normal) > -cos_par) continue;
       pairs.push_back({big[i], big[j], 0.0, (b.normal - a.normal).normalized()});
     }
-  // Step 8: the common projected area along the mean closing axis (from a towards b), each pair
-  // on its own (any core, same result).
   tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
     Pair& p = pairs[k];
     p.area = common_projected_area(r.surface, r.patches[p.a], r.patches[p.b], p.y);
   });
-  r.pairs = int(pairs.size());
-  const std::string no_pairs =
-      pairs.empty() ? (big.size() < 2 ? "fewer than two flat patches above the area threshold" : "no anti-parallel patch pair")
-                    : "";
-  // Step 9: largest common projected area first.
+  no_pairs = pairs.empty() ? (big.size() < 2 ? "fewer than two flat patches above the area threshold"
+                                             : "no anti-parallel patch pair")
+                           : "";
   std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& p, const Pair& q) { return p.area > q.area; });
+  return pairs;
+}
 
+// Steps 10-11: the jaw tip at the centroids' midpoint, the jaws parallel to the patches, approach
+// from above. The closing line through the tip must meet both patches. Departure from the paper:
+// when it does not (the centroid of a face with a hole lies in the hole), the tip moves to the
+// nearest point, within a pad's half width, whose closing line meets both. "" or the rejection.
+std::string place_jaws(const PlanResult& r, const Facets& facets, const Pair& pr, const Gripper& gripper,
+                       const PlanSettings& s, Candidate& c) {
+  if (pr.area < s.min_common_area) return "common projected area too small";
+  const Patch &a = r.patches[pr.a], &b = r.patches[pr.b];
+  const Eigen::Vector3d mid = 0.5 * (a.centroid + b.centroid);
+  c.y = pr.y;
+  if (std::abs(c.y.z()) > std::sin(s.steepest_closing_deg * std::numbers::pi / 180.0))
+    return "closing axis too steep to approach from above";
+  c.z = (-Eigen::Vector3d::UnitZ() - (-Eigen::Vector3d::UnitZ()).dot(c.y) * c.y).normalized();
+  c.x = c.y.cross(c.z);
+  c.rot.col(0) = c.x;
+  c.rot.col(1) = c.y;
+  c.rot.col(2) = c.z;
+  Grasp& g = c.g;
+  g.world_from_tool = make_pose(c.rot, mid);
+  g.common_area = pr.area;
+  Contact& c0 = g.contacts[0];
+  Contact& c1 = g.contacts[1];
+  c.tip = mid;
+  bool met = closing_contacts(r.surface, facets, a, b, mid, c.y, c0, c1);
+  const double reach = 0.5 * gripper.jaw_width;
+  for (double rad = 1.0; !met && rad <= reach + 1e-9; rad += 1.0)
+    for (int k = 0; k < 16 && !met; ++k) {
+      const double phi = 2 * std::numbers::pi * k / 16;
+      const Eigen::Vector3d cand = mid + rad * (std::cos(phi) * c.x + std::sin(phi) * c.z);
+      if (closing_contacts(r.surface, facets, a, b, cand, c.y, c0, c1)) {
+        met = true;
+        c.tip = cand;
+      }
+    }
+  if (!met) return "closing line misses a patch";
+  g.world_from_tool = make_pose(c.rot, c.tip);
+  c0.centroid = a.centroid;
+  c0.patch_normal = a.normal;
+  c0.area = a.area;
+  c0.patch = pr.a;
+  c1.centroid = b.centroid;
+  c1.patch_normal = b.normal;
+  c1.area = b.area;
+  c1.patch = pr.b;
+  g.width = (c1.point - c0.point).dot(c.y);
+  return "";
+}
+
+// The pads reach back from the tips along -z: enough of each patch must lie under them. Departure
+// from the paper: on a thin part (a plate lying flat, 5 mm of edge) the centroids' midpoint leaves
+// the pads mostly above the patches; the tip slides along the approach, in 0.5 mm steps, no
+// further than the shallower patch's deepest point nor than the fingers keep clear of the table,
+// until enough of both lies under the pads, and the closing line is taken there (the least slide
+// that works). Then the width must fit the opening. "" or the rejection.
+std::string check_pads(const PlanResult& r, const Facets& facets, const Pair& pr, const Gripper& gripper,
+                       const PlanSettings& s, Candidate& c) {
+  const Patch &a = r.patches[pr.a], &b = r.patches[pr.b];
+  Grasp& g = c.g;
+  auto pad_overlap = [&](const Eigen::Vector3d& at, double* deepest) {
+    bool ok = true;
+    *deepest = 1e30;
+    for (const Patch* pt : {&a, &b}) {
+      double zmin = 1e30, zmax = -1e30;
+      for (int f : pt->facets)
+        for (int k = 0; k < 3; ++k) {
+          const double zt = (r.surface.vertices[r.surface.triangles[f][k]] - at).dot(c.z);
+          zmin = std::min(zmin, zt);
+          zmax = std::max(zmax, zt);
+        }
+      *deepest = std::min(*deepest, zmax);
+      ok = ok && std::min(0.0, zmax) - std::max(-gripper.jaw_length, zmin) >= s.min_pad_overlap;
+    }
+    return ok;
+  };
+  double deepest = 0;
+  bool overlap = pad_overlap(c.tip, &deepest);
+  if (!overlap) {
+    double lowest = 1e30;  // the open fingers' lowest corner above the table, at this tip
+    for (const Box& bx : finger_boxes(gripper, gripper.max_opening))
+      for (int k = 0; k < 8; ++k) lowest = std::min(lowest, transform_point(make_pose(c.rot, c.tip), corner(bx, k)).z());
+    const double room = c.z.z() < -1e-9 ? (lowest - s.table_clearance) / -c.z.z() : 1e30;  // descent allowed, mm
+    const double limit = std::min(deepest, room);
+    for (int step = 1; !overlap && limit > 0 && 0.5 * (step - 1) < limit; ++step) {
+      const Eigen::Vector3d moved = c.tip + std::min(0.5 * step, limit) * c.z;
+      Contact m0, m1;
+      double unused = 0;
+      if (!pad_overlap(moved, &unused) || !closing_contacts(r.surface, facets, a, b, moved, c.y, m0, m1)) continue;
+      c.tip = moved;
+      g.contacts[0].point = m0.point;
+      g.contacts[0].normal = m0.normal;
+      g.contacts[1].point = m1.point;
+      g.contacts[1].normal = m1.normal;
+      g.world_from_tool = make_pose(c.rot, c.tip);
+      g.width = (g.contacts[1].point - g.contacts[0].point).dot(c.y);
+      overlap = true;
+    }
+  }
+  if (!overlap) return "too little of a patch under the pads";
+  if (g.width > gripper.max_opening) return "wider than the gripper opening";
+  if (g.width <= 0) return "contacts out of order along the closing axis";
+  return "";
+}
+
+// Our check 4: force closure on the actual contacts. "" or the rejection.
+std::string check_closure(const PlanSettings& s, Candidate& c) {
+  const Contact &c0 = c.g.contacts[0], &c1 = c.g.contacts[1];
+  c.g.force_closure = two_contact_force_closure(c0.point, c0.normal, c1.point, c1.normal, s.friction);
+  return c.g.force_closure ? "" : "no force closure";
+}
+
+// The jaws close from fully open: the whole pads, not just the closing line, must first meet the
+// planned patches (a star's points in front of its inner faces stop them wider), on the smoothed
+// surface the width was measured on (the beam grid's steps would stop them early).
+std::string check_pad_stop(const RayScene& surface, const Gripper& gripper, const PlanSettings& s, const Candidate& c) {
+  const double stop = pad_stop_width(surface, c.g.world_from_tool, gripper);
+  if (std::abs(stop - c.g.width) <= s.pad_stop_tolerance) return "";
+  spdlog::debug("pads stop at {:.2f} mm, the patches are {:.2f} mm apart", stop, c.g.width);
+  return "the pads meet the model elsewhere first";
+}
+
+// Robustness: the object moved by a random rigid error; the jaws close along the same line. The
+// perturbations are drawn in order from the one seeded stream; the trials then run on every core,
+// each writing its own flag (an integer count: no thread-dependent rounding).
+double robustness(const PlanResult& r, const Facets& facets, const Pair& pr, const PlanSettings& s, const Candidate& c,
+                  std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int trials = std::max(0, s.robustness_trials);
+  std::vector<Pose> inverse(static_cast<size_t>(trials));
+  for (int t = 0; t < trials; ++t) {
+    Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+    if (axis.norm() < 1e-9) axis = Eigen::Vector3d::UnitZ();
+    const double angle = u(rng) * s.perturb_deg * std::numbers::pi / 180.0;
+    Eigen::Vector3d shift(u(rng), u(rng), u(rng));
+    if (shift.norm() > 1) shift.normalize();
+    // The closing line in the perturbed object's frame: object_from_world of the perturbation.
+    const Eigen::Matrix3d rp = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+    inverse[size_t(t)] = rigid_inverse(make_pose(rp, s.perturb_mm * shift));
+  }
+  // Only facets a perturbed closing line can reach are cast on (the same hits, far fewer tests):
+  // the perturbation P = (R, t) moves a facet point q onto the nominal line or the line misses it,
+  // and |R q + t - q| <= angle |q| + |t|; a facet (centroid c, vertices within rho of c) is
+  // reachable only if dist(c, line) - rho <= perturb_mm + angle (|c| + rho).
+  const double max_angle = s.perturb_deg * std::numbers::pi / 180.0;
+  auto reachable = [&](const Patch& p) {
+    Patch near = p;
+    near.facets.clear();
+    for (int f : p.facets) {
+      const Eigen::Vector3d& cf = facets.centroid[size_t(f)];
+      double rho = 0;
+      for (int k = 0; k < 3; ++k) rho = std::max(rho, (r.surface.vertices[r.surface.triangles[f][k]] - cf).norm());
+      const Eigen::Vector3d off = cf - c.tip;
+      const double dist = (off - off.dot(c.y) * c.y).norm();
+      if (dist - rho <= s.perturb_mm + max_angle * (cf.norm() + rho) + 1e-6) near.facets.push_back(f);
+    }
+    return near;
+  };
+  const Patch a_near = reachable(r.patches[pr.a]), b_near = reachable(r.patches[pr.b]);
+  std::vector<char> held(static_cast<size_t>(trials), 0);
+  tbb::parallel_for(0, trials, [&](int t) {
+    const Pose& inv = inverse[size_t(t)];
+    Contact p0, p1;
+    held[size_t(t)] =
+        closing_contacts(r.surface, facets, a_near, b_near, transform_point(inv, c.tip), rotate_vector(inv, c.y), p0, p1) &&
+        two_contact_force_closure(p0.point, p0.normal, p1.point, p1.normal, s.friction);
+  });
+  return trials > 0 ? double(std::count(held.begin(), held.end(), 1)) / trials : 0.0;
+}
+
+// The most common key of a rejection count.
+std::string most_common(const std::map<std::string, int>& counts, const std::string& otherwise) {
+  std::string why = otherwise;
+  int most = 0;
+  for (const auto& [k, n] : counts)
+    if (n > most) {
+      most = n;
+      why = k;
+    }
+  return why;
+}
+
+}  // namespace
+
+PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& s) {
+  PlanResult r;
+  // III.A: facets, flat patches.
+  r.surface = smooth_surface(model, s.patches.smoothing_iterations);
+  const Facets facets = facet_geometry(r.surface);
+  const int count = group_facets(r.surface, facets, s.patches, r.labels);
+  r.patches = make_patches(facets, r.labels, count);
+  // III.B: the pairs, largest common projected area first.
+  std::string no_pairs;
+  const std::vector<Pair> pairs = anti_parallel_pairs(r, s, no_pairs);
+  r.pairs = int(pairs.size());
+
+  // Each pair through the stages until top_k grasps are accepted; each stage says why it rejects.
   std::mt19937 rng(s.seed);
-  std::optional<RayScene> model_scene;  // the smoothed surface, built when the first candidate gets this far
-  const double steep = std::sin(s.steepest_closing_deg * kPi / 180.0);
+  std::optional<RayScene> surface_scene;  // built when the first candidate gets that far
+  auto pad_stop = [&](const Candidate& c) {
+    if (!surface_scene) {
+      surface_scene.emplace();
+      surface_scene->add_mesh(r.surface, 1);
+      surface_scene->commit();
+    }
+    return check_pad_stop(*surface_scene, gripper, s, c);
+  };
   for (const Pair& pr : pairs) {
     if (int(r.grasps.size()) >= s.top_k) break;
-    auto reject = [&](const std::string& why) {
+    Candidate c;
+    std::string why = place_jaws(r, facets, pr, gripper, s, c);
+    if (why.empty()) why = check_pads(r, facets, pr, gripper, s, c);
+    if (why.empty()) why = check_closure(s, c);
+    if (why.empty()) why = check_approach(model, c.g.world_from_tool, gripper, s);
+    if (why.empty()) why = pad_stop(c);
+    if (!why.empty()) {
       ++r.rejected[why];
       r.rejections.push_back({pr.a, pr.b, pr.area, why});
-      spdlog::debug("pair {}-{} (areas {:.0f}, {:.0f} mm^2, normals ({:.2f} {:.2f} {:.2f}) ({:.2f} {:.2f} {:.2f}), "
-                    "common {:.1f} mm^2): {}",
-                    pr.a, pr.b, r.patches[pr.a].area, r.patches[pr.b].area, r.patches[pr.a].normal.x(),
-                    r.patches[pr.a].normal.y(), r.patches[pr.a].normal.z(), r.patches[pr.b].normal.x(),
-                    r.patches[pr.b].normal.y(), r.patches[pr.b].normal.z(), pr.area, why);
-    };
-    if (pr.area < s.min_common_area) {
-      reject("common projected area too small");
+      spdlog::debug("pair {}-{} (areas {:.0f}, {:.0f} mm^2, common {:.1f} mm^2): {}", pr.a, pr.b,
+                    r.patches[pr.a].area, r.patches[pr.b].area, pr.area, why);
       continue;
     }
-    const Patch &a = r.patches[pr.a], &b = r.patches[pr.b];
-    // Steps 10-11: jaw tip centre at the centroids' midpoint, jaws parallel to the patches.
-    const Eigen::Vector3d mid = 0.5 * (a.centroid + b.centroid);
-    const Eigen::Vector3d y = pr.y;
-    if (std::abs(y.z()) > steep) {
-      reject("closing axis too steep to approach from above");
-      continue;
-    }
-    const Eigen::Vector3d z = (-Eigen::Vector3d::UnitZ() - (-Eigen::Vector3d::UnitZ()).dot(y) * y).normalized();
-    const Eigen::Vector3d x = y.cross(z);
-    Grasp g;
-    Eigen::Matrix3d rot;
-    rot.col(0) = x;
-    rot.col(1) = y;
-    rot.col(2) = z;
-    g.world_from_tool = make_pose(rot, mid);
-    g.common_area = pr.area;
-    Contact& c0 = g.contacts[0];
-    Contact& c1 = g.contacts[1];
-    // The closing line through the midpoint must meet both patches. Departure from the paper: when
-    // it does not (the centroid of a face with a hole lies in the hole), the tip moves to the
-    // nearest point, within a pad's half width, whose closing line meets both.
-    Eigen::Vector3d tip = mid;
-    bool met = closing_contacts(r.surface, facets, a, b, mid, y, c0, c1);
-    const double reach = 0.5 * gripper.jaw_width;
-    for (double rad = 1.0; !met && rad <= reach + 1e-9; rad += 1.0)
-      for (int k = 0; k < 16 && !met; ++k) {
-        const double phi = 2 * kPi * k / 16;
-        const Eigen::Vector3d cand = mid + rad * (std::cos(phi) * x + std::sin(phi) * z);
-        if (closing_contacts(r.surface, facets, a, b, cand, y, c0, c1)) {
-          met = true;
-          tip = cand;
-        }
-      }
-    if (!met) {
-      reject("closing line misses a patch");
-      continue;
-    }
-    g.world_from_tool = make_pose(rot, tip);
-    c0.centroid = a.centroid;
-    c0.patch_normal = a.normal;
-    c0.area = a.area;
-    c0.patch = pr.a;
-    c1.centroid = b.centroid;
-    c1.patch_normal = b.normal;
-    c1.area = b.area;
-    c1.patch = pr.b;
-    g.width = (c1.point - c0.point).dot(y);
-    // The pads reach back from the tips along -z: enough of each patch must lie under them.
-    auto pad_overlap = [&](const Eigen::Vector3d& at, double* deepest) {
-      bool ok = true;
-      *deepest = 1e30;
-      for (const Patch* pt : {&a, &b}) {
-        double zmin = 1e30, zmax = -1e30;
-        for (int f : pt->facets)
-          for (int k = 0; k < 3; ++k) {
-            const double zt = (r.surface.vertices[r.surface.triangles[f][k]] - at).dot(z);
-            zmin = std::min(zmin, zt);
-            zmax = std::max(zmax, zt);
-          }
-        *deepest = std::min(*deepest, zmax);
-        ok = ok && std::min(0.0, zmax) - std::max(-gripper.jaw_length, zmin) >= s.min_pad_overlap;
-      }
-      return ok;
-    };
-    double deepest = 0;
-    bool overlap = pad_overlap(tip, &deepest);
-    if (!overlap) {
-      // Departure from the paper: on a thin part (a plate lying flat, 5 mm of edge) the centroids'
-      // midpoint leaves the pads mostly above the patches. Slide the tip along the approach, in
-      // 0.5 mm steps, no further than the shallower patch's deepest point nor than the fingers keep
-      // clear of the table, until enough of both patches lies under the pads; take the closing line
-      // there. The least slide that works, so a thick part's grasp moves no further than it must.
-      double lowest = 1e30;  // the open fingers' lowest corner above the table, at this tip
-      for (const Box& bx : finger_boxes(gripper, gripper.max_opening))
-        for (int c = 0; c < 8; ++c) {
-          const Eigen::Vector3d corner = bx.centre + Eigen::Vector3d(c & 1 ? bx.half.x() : -bx.half.x(),
-                                                                     c & 2 ? bx.half.y() : -bx.half.y(),
-                                                                     c & 4 ? bx.half.z() : -bx.half.z());
-          lowest = std::min(lowest, transform_point(make_pose(rot, tip), corner).z());
-        }
-      const double room = z.z() < -1e-9 ? (lowest - s.table_clearance) / -z.z() : 1e30;  // descent allowed, mm
-      const double limit = std::min(deepest, room);
-      for (int step = 1; !overlap && limit > 0 && 0.5 * (step - 1) < limit; ++step) {
-        const Eigen::Vector3d moved = tip + std::min(0.5 * step, limit) * z;
-        Contact m0, m1;
-        double unused = 0;
-        if (!pad_overlap(moved, &unused) || !closing_contacts(r.surface, facets, a, b, moved, y, m0, m1)) continue;
-        tip = moved;
-        c0.point = m0.point;
-        c0.normal = m0.normal;
-        c1.point = m1.point;
-        c1.normal = m1.normal;
-        g.world_from_tool = make_pose(rot, tip);
-        g.width = (c1.point - c0.point).dot(y);
-        overlap = true;
-      }
-    }
-    if (!overlap) {
-      reject("too little of a patch under the pads");
-      continue;
-    }
-    if (g.width > gripper.max_opening) {
-      reject("wider than the gripper opening");
-      continue;
-    }
-    if (g.width <= 0) {
-      reject("contacts out of order along the closing axis");
-      continue;
-    }
-    // Step 4 of our checks: force closure on the actual contacts.
-    g.force_closure = two_contact_force_closure(c0.point, c0.normal, c1.point, c1.normal, s.friction);
-    if (!g.force_closure) {
-      reject("no force closure");
-      continue;
-    }
-    const std::string blocked = check_approach(model, g.world_from_tool, gripper, s);
-    if (!blocked.empty()) {
-      reject(blocked);
-      continue;
-    }
-    // The jaws close from fully open: the whole pads, not just the closing line, must first meet
-    // the planned patches (a star's points in front of its inner faces stop them wider). On the
-    // smoothed surface the width was measured on (the beam grid's steps would stop them early).
-    if (!model_scene) {
-      model_scene.emplace();
-      model_scene->add_mesh(r.surface, 1);
-      model_scene->commit();
-    }
-    const double stop = pad_stop_width(*model_scene, g.world_from_tool, gripper);
-    if (std::abs(stop - g.width) > s.pad_stop_tolerance) {
-      spdlog::debug("pads stop at {:.2f} mm, the patches are {:.2f} mm apart", stop, g.width);
-      reject("the pads meet the model elsewhere first");
-      continue;
-    }
-    // Robustness: the object moved by a random rigid error; the jaws close along the same line.
-    // The perturbations are drawn in order from the one seeded stream; the trials then run on
-    // every core, each writing its own flag (an integer count: no thread-dependent rounding).
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    const int trials = std::max(0, s.robustness_trials);
-    std::vector<Pose> inverse(static_cast<size_t>(trials));
-    for (int t = 0; t < trials; ++t) {
-      Eigen::Vector3d axis(u(rng), u(rng), u(rng));
-      if (axis.norm() < 1e-9) axis = Eigen::Vector3d::UnitZ();
-      const double angle = u(rng) * s.perturb_deg * kPi / 180.0;
-      Eigen::Vector3d shift(u(rng), u(rng), u(rng));
-      if (shift.norm() > 1) shift.normalize();
-      // The closing line in the perturbed object's frame: object_from_world of the perturbation.
-      const Eigen::Matrix3d rp = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
-      inverse[size_t(t)] = rigid_inverse(make_pose(rp, s.perturb_mm * shift));
-    }
-    // Only facets a perturbed closing line can reach are cast on (the same hits, far fewer tests):
-    // the perturbation P = (R, t) moves a facet point q onto the nominal line or the line misses
-    // it, and |R q + t - q| <= angle |q| + |t|; a facet (centroid c, vertices within rho of c) is
-    // reachable only if dist(c, line) - rho <= perturb_mm + angle (|c| + rho).
-    const double max_angle = s.perturb_deg * kPi / 180.0;
-    auto reachable = [&](const Patch& p) {
-      Patch near = p;
-      near.facets.clear();
-      for (int f : p.facets) {
-        const Eigen::Vector3d& c = facets.centroid[size_t(f)];
-        double rho = 0;
-        for (int k = 0; k < 3; ++k) rho = std::max(rho, (r.surface.vertices[r.surface.triangles[f][k]] - c).norm());
-        const Eigen::Vector3d off = c - tip;
-        const double dist = (off - off.dot(y) * y).norm();
-        if (dist - rho <= s.perturb_mm + max_angle * (c.norm() + rho) + 1e-6) near.facets.push_back(f);
-      }
-      return near;
-    };
-    const Patch a_near = reachable(a), b_near = reachable(b);
-    std::vector<char> held(static_cast<size_t>(trials), 0);
-    tbb::parallel_for(0, trials, [&](int t) {
-      const Pose& inv = inverse[size_t(t)];
-      Contact p0, p1;
-      held[size_t(t)] = closing_contacts(r.surface, facets, a_near, b_near, transform_point(inv, tip), rotate_vector(inv, y), p0, p1) &&
-                        two_contact_force_closure(p0.point, p0.normal, p1.point, p1.normal, s.friction);
-    });
-    g.robustness = trials > 0 ? double(std::count(held.begin(), held.end(), 1)) / trials : 0.0;
-    r.grasps.push_back(g);
+    c.g.robustness = robustness(r, facets, pr, s, c, rng);
+    r.grasps.push_back(c.g);
   }
   // Departure from the paper: when the patch pairs give fewer grasps than asked for (a model whose
   // faces broke into small patches), close the pads on the model itself for the rest.
@@ -430,29 +455,12 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
       r.grasps.push_back(g);
     r.pad_grasps = int(r.grasps.size()) - before;
   }
-  if (r.grasps.empty() && !no_pairs.empty()) {
-    r.reason = no_pairs;
-  } else if (r.grasps.empty()) {
-    // The most common rejection says why.
-    std::string why = "no candidate passed";
-    int most = 0;
-    for (const auto& [k, n] : r.rejected)
-      if (n > most) {
-        most = n;
-        why = k;
-      }
-    r.reason = "no grasp: every anti-parallel pair was rejected (most often: " + why + ")";
-  }
-  if (r.grasps.empty() && !r.pad_rejected.empty()) {
-    std::string why;
-    int most = 0;
-    for (const auto& [k, n] : r.pad_rejected)
-      if (n > most) {
-        most = n;
-        why = k;
-      }
-    r.reason += "; closing the pads on the model found none either (" + why + ")";
-  }
+  if (r.grasps.empty())
+    r.reason = !no_pairs.empty() ? no_pairs
+                                 : "no grasp: every anti-parallel pair was rejected (most often: " +
+                                       most_common(r.rejected, "no candidate passed") + ")";
+  if (r.grasps.empty() && !r.pad_rejected.empty())
+    r.reason += "; closing the pads on the model found none either (" + most_common(r.pad_rejected, "") + ")";
   return r;
 }
 

@@ -98,6 +98,11 @@ std::vector<Waypoint> grasp_waypoints(const Grasp& g, const Gripper& gripper, co
 struct Box {
   Eigen::Vector3d centre, half;
 };
+// Corner k (0..7) of the box: bit 0 picks +x, bit 1 +y, bit 2 +z (else the minus side).
+inline Eigen::Vector3d corner(const Box& b, int k) {
+  return b.centre + Eigen::Vector3d(k & 1 ? b.half.x() : -b.half.x(), k & 2 ? b.half.y() : -b.half.y(),
+                                    k & 4 ? b.half.z() : -b.half.z());
+}
 std::vector<Box> finger_boxes(const Gripper& gripper, double opening);
 
 }  // namespace beamgrasp

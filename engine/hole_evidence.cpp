@@ -1,6 +1,7 @@
 #include "engine/hole_evidence.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include <opencv2/imgproc.hpp>
 
@@ -42,7 +43,7 @@ ConfirmedHoles confirm_holes(const cv::Mat& hole_candidates, const CameraModel& 
       ++out.table_points;
     }
   }
-  const double min_cos = std::cos(s.max_angle_deg * 3.14159265358979323846 / 180.0);
+  const double min_cos = std::cos(s.max_angle_deg * std::numbers::pi / 180.0);
   auto proven_empty = [&](const TableSighting& t) {
     const Eigen::Vector3d mine = (eye - t.point).normalized();
     if (mine.dot((t.camera_centre - t.point).normalized()) >= min_cos) return true;

@@ -294,8 +294,7 @@ bool laser_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, con
   return false;
 }
 
-int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSettings& s, bool single_interval,
-                BeamData& d) {
+int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSettings& s, BeamData& d) {
   if (e.frames.empty()) return 0;
   const kernels::ProjectAlongAxis project = s.kernels->project_along_axis;
   std::vector<int> changed(m.beam_count(), 0);
@@ -362,10 +361,6 @@ int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSett
         n = 1;
         kept[0] = first;
         kept[1] = last;
-      }
-      if (single_interval && n > 1) {
-        kept[1] = kept[2 * n - 1];
-        n = 1;
       }
       const int nr = kernels::intersect_intervals(in, d.count[b], kept, n, out, BeamData::kMaxIntervals);
       if (nr < 0) continue;  // too many pieces to hold: keep the beam as it was (never lose material)

@@ -79,7 +79,6 @@ bool laser_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, con
 bool laser_proves_empty_ref(const LaserEvidence& e, const LaserCarveSettings& s, const Eigen::Vector3d& p);
 
 // Carves every beam where the laser proves it empty; returns the number of beams changed.
-int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSettings& s, bool single_interval,
-                BeamData& d);
+int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSettings& s, BeamData& d);
 
 }  // namespace beamgrasp

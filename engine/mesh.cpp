@@ -26,15 +26,6 @@ double mesh_volume(const TriangleMesh& mesh) {
   return six_v / 6.0;
 }
 
-double mesh_area(const TriangleMesh& mesh) {
-  double a = 0.0;
-  for (const auto& t : mesh.triangles)
-    a += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
-                   .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
-                   .norm();
-  return a;
-}
-
 bool mesh_bounds(const TriangleMesh& mesh, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
   if (mesh.vertices.empty()) return false;
   lo = hi = mesh.vertices[0];

@@ -23,8 +23,6 @@ TriangleMesh transformed(const TriangleMesh& mesh, const Pose& b_from_a);
 // Signed volume by the divergence theorem (positive for outward-oriented closed meshes), mm^3.
 double mesh_volume(const TriangleMesh& mesh);
 
-double mesh_area(const TriangleMesh& mesh);
-
 // Axis-aligned bounds; returns false for an empty mesh.
 bool mesh_bounds(const TriangleMesh& mesh, Eigen::Vector3d& lo, Eigen::Vector3d& hi);
 

@@ -41,7 +41,8 @@ ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
       silhouettes_(capture.views.size()),
       have_view_(capture.views.size(), 0),
       view_poses_(capture.views.size(), {capture.camera, Pose::Identity()}),
-      frame_points_(capture.laser ? capture.laser->frames.size() : 0) {}
+      frame_points_(capture.laser ? capture.laser->frames.size() : 0),
+      have_frame_(frame_points_.size(), 0) {}
 
 void ModelStream::add_view(size_t i, const View& v) {
   // II.D the silhouette, then II.E carving by it.
@@ -148,6 +149,7 @@ void ModelStream::triangulate(size_t i, const View& f) {
   triangulate_frame(find_stripe_peaks(f.image, s_.laser), capture_.camera_of(f), laser.plane_in_camera,
                     f.camera_from_world, int(i), s_.laser.table_tolerance, points);
   frame_points_[i] = std::move(points);
+  have_frame_[i] = 1;
 }
 
 void ModelStream::carve_confirmed_holes(const LaserSurface& laser, BeamData& data) {
@@ -194,6 +196,10 @@ ModelResult ModelStream::finish() {
   // place (two copies of the beam data, no zeroed scratch: 30 MB each at 0.5 mm).
   for (size_t i = 0; i < have_view_.size(); ++i)
     if (!have_view_[i]) throw PipelineError("views[" + std::to_string(i) + "] never arrived");
+  for (size_t i = 0; i < have_frame_.size(); ++i)
+    if (!have_frame_[i])
+      throw PipelineError("laser.frames[" + std::to_string(i) + "] never arrived (a model without the laser is not "
+                          "what the capture describes)");
   ModelResult r{beams_, data_, data_, {}, {}, {}, {}, ms_, {}};
   for (size_t i = 0; i < silhouettes_.size(); ++i)
     if (silhouettes_[i].touches_border)
@@ -219,7 +225,7 @@ ModelResult ModelStream::finish() {
   auto t0 = std::chrono::steady_clock::now();
   if (!r.laser.surface.empty() || !r.laser.table.empty()) {
     if (s_.paper) cookie_cut(beams_, laser_height_map(beams_, r.laser, s_.combine.dilate), s_.combine, data);
-    else laser_carve(beams_, gather_laser_evidence(capture_, r.laser), s_.laser_carve, false, data);
+    else laser_carve(beams_, gather_laser_evidence(capture_, r.laser), s_.laser_carve, data);
   }
   carve_confirmed_holes(r.laser, data);
   if (data.non_empty() == 0)

@@ -60,6 +60,7 @@ class ModelStream {
   // core; the same result as adding them one by one.
   void add_views(const std::vector<View>& views);
   void add_laser_frames(const std::vector<View>& frames);
+  // Throws PipelineError naming the first view or laser frame of the capture that never arrived.
   ModelResult finish();
 
  private:
@@ -77,6 +78,7 @@ class ModelStream {
   std::vector<char> have_view_;
   std::vector<std::pair<CameraModel, Pose>> view_poses_;  // each view's camera, as it arrived
   std::vector<LaserSurface> frame_points_;
+  std::vector<char> have_frame_;
   ModelTimings ms_;
 };
 

@@ -1,8 +1,9 @@
 #include "engine/patches.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <utility>
 
 #include <tbb/blocked_range.h>
@@ -14,7 +15,6 @@
 namespace beamgrasp {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // A graph as compressed rows: the neighbours of node i are nbr[first[i] .. first[i + 1]), ascending
 // and without repeats.
@@ -137,7 +137,7 @@ Facets facet_geometry(const TriangleMesh& mesh) {
 int group_facets(const TriangleMesh& mesh, const Facets& f, const PatchSettings& s, std::vector<int>& labels) {
   const int n = int(mesh.triangles.size());
   labels.assign(n, -1);
-  const double cos_tol = std::cos(s.flatness_deg * kPi / 180.0);
+  const double cos_tol = std::cos(s.flatness_deg * std::numbers::pi / 180.0);
   if (!s.connected) {
     std::vector<double> nx(n), ny(n), nz(n);
     for (int i = 0; i < n; ++i) {

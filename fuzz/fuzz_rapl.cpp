@@ -77,7 +77,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
   attempt([&] { driver.move({400, 0, 100, 180, 0, 0}); });
   attempt([&] { (void)driver.moving(); });
   attempt([&] { driver.grip(20); });
-  attempt([&] { driver.ping(); });
+  attempt([&] { driver.set_speed(50); });
   (void)driver.stop_confirmed();
   return 0;
 }

@@ -8,5 +8,5 @@ add_library(beamgrasp_io
   grasp_io.cpp
   multiview_import.cpp
 )
-target_include_directories(beamgrasp_io PUBLIC ${PROJECT_SOURCE_DIR})
+beamgrasp_expose_headers(beamgrasp_io io)
 target_link_libraries(beamgrasp_io PUBLIC beamgrasp_engine nlohmann_json::nlohmann_json PRIVATE assimp::assimp)

@@ -220,7 +220,7 @@ Capture capture_from_json(const json& j, const fs::path& folder, const ReadOptio
   } catch (const InputError& e) {
     // Keys are named relative to capture.json: say which capture.json.
     if (e.where().find(folder.string()) == 0) throw;
-    throw InputError(file.string() + ": " + e.where(), std::string(e.what()).substr(e.where().size() + 2));
+    throw InputError(file.string() + ": " + e.where(), e.detail());
   }
 }
 

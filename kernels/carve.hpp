@@ -63,9 +63,8 @@ inline void beam_point_in_camera(const BeamInCamera& b, double s, double c[3]) {
   c[2] = b.base[2] + s * b.dir[2];
 }
 
-// True when the point at axis coordinate s on the beam is inside the view.
-bool point_inside_view_ref(const SilhouetteView& view, const BeamLine& beam, double s);
-// The same with the beam's camera-frame line already formed (identical answer).
+// True when the point at axis coordinate s on the beam (its camera-frame line formed by
+// beam_in_camera) is inside the view: the point test of step 2.
 bool point_inside_view_at(const SilhouetteView& view, const BeamInCamera& line, double s);
 
 // Carves one beam against one view. in: n_in intervals (a0, b0, a1, b1, ...), sorted and disjoint.
@@ -75,7 +74,8 @@ int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, const doubl
                    double refine_tol, int single_interval, double* out, int max_out, int* n_out);
 
 // Evaluates the point test of step 2 at lattice points first .. first + count - 1 of the beam:
-// inside[k] = point_inside_view_ref(view, beam, lattice_origin + (first + k) * lattice_step).
+// inside[k] = point_inside_view_at(view, beam_in_camera(view.camera, beam),
+//                                  lattice_origin + (first + k) * lattice_step).
 // SIMD variants must give exactly these flags (same arithmetic, same order, no contraction).
 using LatticeTest = void (*)(const SilhouetteView& view, const BeamLine& beam, long first, int count,
                              unsigned char* inside);

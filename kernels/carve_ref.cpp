@@ -28,10 +28,6 @@ BeamInCamera beam_in_camera(const ProjectionCamera& cam, const BeamLine& beam) {
   return b;
 }
 
-bool point_inside_view_ref(const SilhouetteView& view, const BeamLine& beam, double s) {
-  return point_inside_view_at(view, beam_in_camera(view.camera, beam), s);
-}
-
 bool point_inside_view_at(const SilhouetteView& view, const BeamInCamera& line, double s) {
   double c[3];
   beam_point_in_camera(line, s, c);

@@ -18,7 +18,7 @@ struct Probe {
   double depth;
 };
 
-// The reference's point test (point_inside_view_ref), written out so that the projection it
+// The reference's point test (point_inside_view_at), written out so that the projection it
 // computes also serves the skip; the same operations in the same order, so the same answer.
 Probe probe(const SilhouetteView& view, const SkipField& f, const BeamInCamera& line, double s) {
   Probe r{};

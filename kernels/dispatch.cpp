@@ -2,30 +2,14 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include <xsimd/config/xsimd_cpuid.hpp>
 
-namespace beamgrasp::kernels {
+#include "kernels/error.hpp"
+#include "kernels/isa_variant.hpp"
 
-void lattice_test_sse42(const SilhouetteView&, const BeamLine&, long, int, unsigned char*);
-void lattice_test_avx2(const SilhouetteView&, const BeamLine&, long, int, unsigned char*);
-void lattice_test_avx512(const SilhouetteView&, const BeamLine&, long, int, unsigned char*);
-#define BEAMGRASP_FACET_JOIN(name)                                                                         \
-  void name(const double*, const double*, const double*, const double*, int, int, int, double, double, \
-            unsigned char*)
-BEAMGRASP_FACET_JOIN(facet_join_sse42);
-BEAMGRASP_FACET_JOIN(facet_join_avx2);
-BEAMGRASP_FACET_JOIN(facet_join_avx512);
-#undef BEAMGRASP_FACET_JOIN
-int first_lit_pixel_sse42(const unsigned char*, int, int, int);
-int first_lit_pixel_avx2(const unsigned char*, int, int, int);
-int first_lit_pixel_avx512(const unsigned char*, int, int, int);
-#define BEAMGRASP_PROJECT_ALONG_AXIS(name) \
-  void name(const ProjectionCamera&, const double*, int, const double*, int, double, double*, double*, double*, unsigned char*)
-BEAMGRASP_PROJECT_ALONG_AXIS(project_along_axis_sse42);
-BEAMGRASP_PROJECT_ALONG_AXIS(project_along_axis_avx2);
-BEAMGRASP_PROJECT_ALONG_AXIS(project_along_axis_avx512);
-#undef BEAMGRASP_PROJECT_ALONG_AXIS
+namespace beamgrasp::kernels {
 
 namespace {
 
@@ -40,13 +24,14 @@ struct Table {
   Table() {
     const auto cpu = xsimd::available_architectures();
     if (cpu.avx512f && cpu.avx512cd && cpu.avx512dq && cpu.avx512bw)
-      sets[count++] = {"avx512", lattice_test_avx512, facet_join_avx512, first_lit_pixel_avx512,
-                       project_along_axis_avx512, segment_side_test_ref};
+      sets[count++] = {"avx512", avx512::lattice_test, avx512::facet_join, avx512::first_lit_pixel,
+                       avx512::project_along_axis, segment_side_test_ref};
     if (cpu.fma3_avx2)
-      sets[count++] = {"avx2", lattice_test_avx2, facet_join_avx2, first_lit_pixel_avx2, project_along_axis_avx2, segment_side_test_ref};
+      sets[count++] = {"avx2", avx2::lattice_test, avx2::facet_join, avx2::first_lit_pixel, avx2::project_along_axis,
+                       segment_side_test_ref};
     if (cpu.sse4_2)
-      sets[count++] = {"sse4.2", lattice_test_sse42, facet_join_sse42, first_lit_pixel_sse42,
-                       project_along_axis_sse42, segment_side_test_ref};
+      sets[count++] = {"sse4.2", sse42::lattice_test, sse42::facet_join, sse42::first_lit_pixel,
+                       sse42::project_along_axis, segment_side_test_ref};
     sets[count++] = {"reference", lattice_test_ref, facet_join_ref, first_lit_pixel_ref, project_along_axis_ref, segment_side_test_ref};
   }
 };
@@ -79,7 +64,12 @@ const KernelSet& active_kernels() {
         g_note = "forced by BEAMGRASP_KERNELS";
         return k;
       }
-      g_note = "BEAMGRASP_KERNELS names no variant this CPU supports; using the best";
+      // Like simdjson's unsupported implementation: a forced variant that cannot run is an error,
+      // not a quiet fallback that would make a measurement or a bug report lie.
+      std::string names;
+      for (int i = 0; i < table().count; ++i) names += std::string(i ? ", " : "") + table().sets[i].name;
+      throw Error(ExitStatus::BadInput, std::string("BEAMGRASP_KERNELS: '") + forced +
+                                            "' is not a kernel variant this CPU supports (supported: " + names + ")");
     }
     return &table().sets[0];
   }();

@@ -23,7 +23,8 @@ struct KernelSet {
 int supported_kernel_sets(const KernelSet** out);  // returns the count; *out points at a static table
 
 // The active set: BEAMGRASP_KERNELS when it names a supported variant, else the best supported.
-// An unknown or unsupported name falls back to the best and is reported by active_kernels_note().
+// An unknown or unsupported name throws Error (exit status 1) naming BEAMGRASP_KERNELS and the
+// supported variants.
 const KernelSet& active_kernels();
 const char* active_kernels_note();
 

@@ -6,7 +6,7 @@ add_library(beamgrasp_robot_link
   serial/pose6.cpp
   calibration.cpp
 )
-target_include_directories(beamgrasp_robot_link PUBLIC ${PROJECT_SOURCE_DIR})
+beamgrasp_expose_headers(beamgrasp_robot_link robot)
 target_link_libraries(beamgrasp_robot_link PUBLIC beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE util)
 
 # Kinematics, the simulated rig, the serial robot, the cycle. Depends on engine and io.
@@ -30,7 +30,7 @@ add_library(beamgrasp_robot
   sim/sim_run.cpp
   video_camera.cpp
 )
-target_include_directories(beamgrasp_robot PUBLIC ${PROJECT_SOURCE_DIR})
+beamgrasp_expose_headers(beamgrasp_robot robot)
 target_link_libraries(beamgrasp_robot PUBLIC beamgrasp_robot_link beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE TBB::tbb util ${MUJOCO_LIBRARY})
 target_include_directories(beamgrasp_robot SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
 target_include_directories(beamgrasp_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})

@@ -1,11 +1,12 @@
 #include "robot/acquisition_plan.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace beamgrasp::robot {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
 AcquisitionPlan arm_acquisition_plan() {

@@ -41,7 +41,7 @@ Calibration calibration_from_json(const json& j, const std::filesystem::path& fi
     }
     return c;
   } catch (const InputError& e) {
-    throw InputError(file.string() + ": " + e.where(), std::string(e.what()).substr(e.where().size() + 2));
+    throw InputError(file.string() + ": " + e.where(), e.detail());
   }
 }
 

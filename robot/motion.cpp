@@ -2,24 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <sstream>
 
 #include <Eigen/Geometry>
 
+#include "engine/grasp.hpp"
 #include "robot/serial/errors.hpp"
 
 namespace beamgrasp::robot {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 std::string joints_text(const Joints& q) {
   std::ostringstream os;
   os.precision(1);
   os << std::fixed << "joints (deg)";
-  for (double v : q) os << " " << v * 180.0 / kPi;
+  for (double v : q) os << " " << v * 180.0 / std::numbers::pi;
   return os.str();
 }
 
@@ -53,7 +53,7 @@ double trapezoid_distance(double t, double d, double v, double a) {
 
 Pose jaw_flipped(const Pose& world_from_tool) {
   Pose flip = Pose::Identity();
-  flip.topLeftCorner<3, 3>() = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  flip.topLeftCorner<3, 3>() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return world_from_tool * flip;
 }
 
@@ -62,8 +62,7 @@ FlangeBody default_flange_body(const Pose& flange_from_camera, const Pose& flang
   FlangeBody body;
   auto box = [&](const Pose& frame, const Eigen::Vector3d& centre, const Eigen::Vector3d& half, double clearance) {
     for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3d c = centre + Eigen::Vector3d(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(),
-                                                         k & 4 ? half.z() : -half.z());
+      const Eigen::Vector3d c = corner(Box{centre, half}, k);
       body.points.push_back(transform_point(frame, c));
       body.clearance.push_back(clearance);
     }
@@ -89,9 +88,9 @@ std::optional<Joints> MotionPlanner::solve(const Pose& target, const Joints& cur
   // then with the wrist flipped and the elbow and shoulder variants, and keep the nearest.
   std::vector<Joints> seeds{current};
   Joints flip = current;
-  flip[3] = std::remainder(flip[3] + kPi, 2 * kPi);
+  flip[3] = std::remainder(flip[3] + std::numbers::pi, 2 * std::numbers::pi);
   flip[4] = -flip[4];
-  flip[5] = std::remainder(flip[5] + kPi, 2 * kPi);
+  flip[5] = std::remainder(flip[5] + std::numbers::pi, 2 * std::numbers::pi);
   seeds.push_back(flip);
   // Then seeds facing the target, elbow up, wrist either way, at a few forearm rolls.
   const double j1 = std::atan2(target(1, 3), target(0, 3));
@@ -187,7 +186,7 @@ PlannedMotion MotionPlanner::plan(const Joints& from, const Pose& target, Motion
   const Eigen::Quaterniond r0(Eigen::Matrix3d(start.topLeftCorner<3, 3>()));
   const Eigen::Quaterniond r1(Eigen::Matrix3d(target.topLeftCorner<3, 3>()));
   const double length = (p1 - p0).norm();
-  const double angle = r0.angularDistance(r1) * 180.0 / kPi;
+  const double angle = r0.angularDistance(r1) * 180.0 / std::numbers::pi;
   const int n = std::max(1, int(std::ceil(std::max(length / limits_.step_mm, angle / limits_.step_deg))));
   Joints q = from;
   m.path.push_back(q);
@@ -204,7 +203,7 @@ PlannedMotion MotionPlanner::plan(const Joints& from, const Pose& target, Motion
     const double step = std::max(length / n / limits_.step_mm, 1e-9);
     if (jump > limits_.max_joint_jump_rad * std::max(step, 1.0))
       fail("the straight line passes a singularity or changes branch at " + std::to_string(int(100 * s)) +
-           "% of the way (a joint jumps " + std::to_string(jump * 180.0 / kPi) + " deg)");
+           "% of the way (a joint jumps " + std::to_string(jump * 180.0 / std::numbers::pi) + " deg)");
     if (!clear_of_table(*next, &why)) fail(why + " along the line");
     double step_time = 0;
     for (int i = 0; i < 6; ++i) step_time = std::max(step_time, std::abs((*next)[i] - q[i]) / (f * limits_.max_velocity[i]));

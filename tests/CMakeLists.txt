@@ -28,6 +28,7 @@ add_executable(beamgrasp_tests
   robot/motion_test.cpp
 )
 target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_robot beamgrasp_io beamgrasp_engine GTest::gtest_main)
+target_include_directories(beamgrasp_tests PRIVATE ${PROJECT_SOURCE_DIR})  # tests/ helpers
 target_compile_definitions(beamgrasp_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(beamgrasp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
@@ -46,6 +47,7 @@ if(BEAMGRASP_SANITIZE)
     sanitize/model_and_plan_test.cpp
   )
   target_link_libraries(beamgrasp_sanitize_tests PRIVATE beamgrasp_robot_link beamgrasp_io beamgrasp_engine GTest::gtest_main)
+  target_include_directories(beamgrasp_sanitize_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(beamgrasp_sanitize_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
@@ -76,6 +78,16 @@ set_tests_properties(run_cli_whole_cycle PROPERTIES TIMEOUT 900)
 add_test(NAME eval_cli_small_grid
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/eval_cli_test.sh $<TARGET_FILE:beamgrasp> ${CMAKE_CURRENT_BINARY_DIR}/cli-eval)
 set_tests_properties(eval_cli_small_grid PROPERTIES TIMEOUT 900)
+# The installable package: cmake --install, find_package(beamgrasp) from another project, and the
+# installed program moved away from the trees.
+add_test(NAME package_install_and_consume
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/package_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/package)
+set_tests_properties(package_install_and_consume PROPERTIES TIMEOUT 900)
+# beamgrasp bench names the paper's time for the object it times, and none for other objects.
+add_test(NAME bench_cli_paper_times
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/bench_cli_test.sh $<TARGET_FILE:beamgrasp> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli-bench)
 # Hostile but fair input: NaN options, limits, bad paths and files, output folders, random kills.
 add_test(NAME hostile_input_cli
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/hostile_input_test.sh $<TARGET_FILE:beamgrasp> ${PROJECT_SOURCE_DIR}

@@ -1,10 +1,15 @@
 #include "robot/arm/kinematics.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+#include <vector>
 
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
+#include <spdlog/spdlog.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "engine/errors.hpp"
@@ -37,7 +42,25 @@ Pose to_pose(const KDL::Frame& f) {
 }
 }  // namespace
 
-std::string default_arm_urdf() { return std::string(BEAMGRASP_SOURCE_DIR) + "/robot/arm/crs_f3_like.urdf"; }
+std::string default_arm_urdf() {
+  // An installed program finds its data beside it (PREFIX/bin/beamgrasp -> PREFIX/share/beamgrasp),
+  // so it runs with the source and build trees gone; a build-tree program falls back to the source.
+  const std::string name = "crs_f3_like.urdf";
+  std::vector<std::filesystem::path> tried;
+  if (const char* dir = std::getenv("BEAMGRASP_DATA_DIR"); dir && *dir) tried.push_back(std::filesystem::path(dir) / name);
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) tried.push_back(exe.parent_path().parent_path() / "share" / "beamgrasp" / name);
+  tried.push_back(std::filesystem::path(BEAMGRASP_SOURCE_DIR) / "robot" / "arm" / name);
+  for (const auto& p : tried)
+    if (std::filesystem::is_regular_file(p, ec)) {
+      spdlog::debug("arm URDF: {}", p.string());
+      return p.string();
+    }
+  std::string list;
+  for (const auto& p : tried) list += (list.empty() ? "" : ", ") + p.string();
+  throw InputError(name, "the arm's URDF was not found (looked at " + list + "; BEAMGRASP_DATA_DIR names its folder)");
+}
 
 ArmKinematics::ArmKinematics(const std::string& file, const std::string& base, const std::string& tip)
     : impl_(std::make_unique<Impl>()) {
@@ -64,8 +87,8 @@ ArmKinematics::ArmKinematics(const std::string& file, const std::string& base, c
       const KDL::Vector axis(j->axis.x, j->axis.y, j->axis.z);
       impl_->chain.addSegment(
           KDL::Segment(j->child_link_name, KDL::Joint(j->name, origin.p, origin.M * axis, KDL::Joint::RotAxis), origin));
-      lower_[revolute] = j->limits ? j->limits->lower : -M_PI;
-      upper_[revolute] = j->limits ? j->limits->upper : M_PI;
+      lower_[revolute] = j->limits ? j->limits->lower : -std::numbers::pi;
+      upper_[revolute] = j->limits ? j->limits->upper : std::numbers::pi;
       ++revolute;
     } else if (j->type == urdf::Joint::FIXED) {
       impl_->chain.addSegment(KDL::Segment(j->child_link_name, KDL::Joint(KDL::Joint::None), origin));
@@ -138,7 +161,7 @@ std::optional<Joints> ArmKinematics::inverse(const Pose& target, const Joints& s
   const int rc = ik.CartToJnt(q0, goal, q);
   if (rc < 0) return std::nullopt;
   Joints out;
-  for (int i = 0; i < 6; ++i) out[i] = std::remainder(q(i), 2 * M_PI);  // wrap to (-pi, pi]
+  for (int i = 0; i < 6; ++i) out[i] = std::remainder(q(i), 2 * std::numbers::pi);  // wrap to (-pi, pi]
   if (!within_limits(out)) return std::nullopt;
   const Pose reached = forward(out);
   const double err = (reached.topRightCorner<3, 1>() - target.topRightCorner<3, 1>()).norm();

@@ -43,7 +43,9 @@ class ArmKinematics {
   Joints lower_{}, upper_{};
 };
 
-// The default arm shipped with the project (robot/arm/crs_f3_like.urdf).
+// The default arm shipped with the project (robot/arm/crs_f3_like.urdf): the file in
+// $BEAMGRASP_DATA_DIR, else PREFIX/share/beamgrasp beside an installed program, else the source
+// tree. Throws InputError listing where it looked.
 std::string default_arm_urdf();
 
 }  // namespace beamgrasp::robot

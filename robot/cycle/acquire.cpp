@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <optional>
 
 #include <Eigen/Geometry>
@@ -26,7 +27,7 @@ double ms_since(Clock::time_point t0) {
 Pose rolled(const Pose& camera_from_world, double deg) {
   Pose r = Pose::Identity();
   r.topLeftCorner<3, 3>() =
-      Eigen::AngleAxisd(deg * 3.14159265358979323846 / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return r * camera_from_world;  // rotates the camera frame about its own z
 }
 
@@ -67,6 +68,33 @@ double check_moves(const Rig& rig, const Joints& start, const std::vector<Waypoi
   return seconds;
 }
 
+namespace {
+
+// The sweep's two waypoints over x_lo .. x_hi at the centre's y: along +x, else along -x (the other
+// start puts the wrist elsewhere, and a line that meets a joint limit one way may clear it the
+// other; the frames carry their own poses either way). Throws MotionError when neither plans.
+std::vector<Waypoint6> plan_sweep(const Rig& rig, const AcquisitionPlan& plan, const Eigen::Vector3d& centre,
+                                  double x_lo, double x_hi, double speed, CycleLog* log) {
+  std::vector<Waypoint6> sweep;
+  for (int dir = 0; dir < 2; ++dir) {
+    const double from = dir == 0 ? x_lo : x_hi, to = dir == 0 ? x_hi : x_lo;
+    sweep = {{"laser sweep start", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, from, centre.y()))),
+              MotionKind::Joint},
+             {"laser sweep", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, to, centre.y()))),
+              MotionKind::Straight, speed}};
+    try {
+      check_moves(rig, rig.robot.state().joints, sweep);
+      break;
+    } catch (const MotionError& e) {
+      if (dir == 1) throw;
+      if (log) log->event(std::string("laser sweep along +x refused (") + e.what() + "); sweeping along -x");
+    }
+  }
+  return sweep;
+}
+
+}  // namespace
+
 void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out,
              const std::function<cv::Mat()>& true_mask) {
   out = Acquisition{};
@@ -99,6 +127,19 @@ void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out
     c.overview = std::move(v);
     log.event("centred over (" + std::to_string(int(std::lround(centre.x()))) + ", " +
               std::to_string(int(std::lround(centre.y()))) + ") mm");
+  }
+
+  const double speed = s.sweep_speed_mm_s > 0 ? s.sweep_speed_mm_s : plan.laser_spacing / rig.camera.frame_period_s();
+  auto sweep_span = [&](const Eigen::Vector3d& at, double& lo, double& hi) {
+    const Workspace ws = workspace_around(plan, at);
+    lo = std::max(x_lo, ws.min.x());
+    hi = std::min(x_hi, ws.max.x());
+  };
+  {
+    // The sweep for this centre must plan before the views move (checked again if re-centred).
+    double lo, hi;
+    sweep_span(centre, lo, hi);
+    plan_sweep(rig, plan, centre, lo, hi, speed, nullptr);
   }
 
   // II.D: the nine views, each at the planned roll or the nearest reachable one.
@@ -149,8 +190,7 @@ void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out
   }
   out.centre = centre;
   c.workspace = workspace_around(plan, centre);
-  x_lo = std::max(x_lo, c.workspace.min.x());
-  x_hi = std::min(x_hi, c.workspace.max.x());
+  sweep_span(centre, x_lo, x_hi);
 
   // II.F: one straight-line sweep with the laser on, frames grabbed as the arm moves.
   {
@@ -159,24 +199,7 @@ void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out
     beamgrasp::Laser& laser = *c.laser;
     laser.plane_in_camera = cal.laser_plane_in_camera;
     laser.origin_in_camera = cal.laser_origin_in_camera;
-    const double speed = s.sweep_speed_mm_s > 0 ? s.sweep_speed_mm_s : plan.laser_spacing / rig.camera.frame_period_s();
-    // Along +x, else along -x: the other start puts the wrist elsewhere, and a line that meets a
-    // joint limit one way may clear it the other (the frames carry their own poses either way).
-    std::vector<Waypoint6> sweep;
-    for (int dir = 0; dir < 2; ++dir) {
-      const double from = dir == 0 ? x_lo : x_hi, to = dir == 0 ? x_hi : x_lo;
-      sweep = {{"laser sweep start", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, from, centre.y()))),
-                MotionKind::Joint},
-               {"laser sweep", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, to, centre.y()))),
-                MotionKind::Straight, speed}};
-      try {
-        check_moves(rig, rig.robot.state().joints, sweep);
-        break;
-      } catch (const MotionError& e) {
-        if (dir == 1) throw;
-        log.event(std::string("laser sweep along +x refused (") + e.what() + "); sweeping along -x");
-      }
-    }
+    const std::vector<Waypoint6> sweep = plan_sweep(rig, plan, centre, x_lo, x_hi, speed, &log);
     rig.robot.move(sweep[0].base_from_flange, sweep[0].kind, sweep[0].name);
     rig.laser.set(true);
     rig.robot.move(sweep[1].base_from_flange, sweep[1].kind, sweep[1].name, speed, false);

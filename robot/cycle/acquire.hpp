@@ -1,7 +1,9 @@
 // The acquisition sequence of II.C, II.D and II.F, written once against the Rig interfaces:
 // overview and centering, the nine silhouette views (re-centred when the top view's silhouette
 // touches the image border), and the laser sweep as one straight-line move with frames grabbed
-// while the arm moves. Every waypoint is planned and checked before the first motion.
+// while the arm moves. Each stage's waypoints are planned and checked before its first motion, and
+// the laser sweep (for the centre the overview found) is checked before the views move too, so an
+// unreachable sweep stops the cycle after the overview alone.
 #pragma once
 
 #include "engine/capture.hpp"

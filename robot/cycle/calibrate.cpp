@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -21,7 +22,7 @@ namespace beamgrasp::robot {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 Pose from_cv(const cv::Mat& rvec, const cv::Mat& tvec) {
   cv::Mat r;

@@ -2,15 +2,17 @@
 // the last state the controller reported.
 #pragma once
 
-#include <stdexcept>
 #include <string>
+
+#include "kernels/error.hpp"
 
 namespace beamgrasp::robot {
 
-class RobotError : public std::runtime_error {
+// Exit status 5: the robot refused a motion, faulted, or could not be reached.
+class RobotError : public Error {
  public:
   RobotError(const std::string& kind, std::string command, std::string last_state, const std::string& what)
-      : std::runtime_error(kind + " error in '" + command + "': " + what + " (last state: " + last_state + ")"),
+      : Error(ExitStatus::Robot, kind + " error in '" + command + "': " + what + " (last state: " + last_state + ")"),
         command_(std::move(command)),
         last_state_(std::move(last_state)),
         detail_(what) {}

@@ -1,13 +1,14 @@
 #include "robot/serial/pose6.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Geometry>
 
 namespace beamgrasp::robot {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
 Pose6 pose6_of(const Pose& p) {

@@ -102,7 +102,6 @@ void RaplDriver::move_straight(const Pose6& p) {
 void RaplDriver::set_speed(int pct) { transact("SPEED " + std::to_string(pct), false); }
 void RaplDriver::grip(double w) { transact("GRIP " + std::to_string(w), true); }
 void RaplDriver::open_gripper() { transact("OPEN", true); }
-void RaplDriver::ping() { transact("PING", false); }
 void RaplDriver::set_laser(bool on) { transact(on ? "LASER 1" : "LASER 0", false); }
 
 bool RaplDriver::stop_confirmed() {

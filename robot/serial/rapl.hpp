@@ -59,7 +59,6 @@ class RaplDriver {
   // The confirmed stop (Options::stop_deadline). Never throws: true when the controller confirmed
   // that the arm stopped, false when it did not in time (dead, frozen or babbling).
   bool stop_confirmed();
-  void ping();
   void set_laser(bool on);
   const std::string& last_state() const { return last_state_; }
 

@@ -5,14 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numbers>
 
 #include <opencv2/imgproc.hpp>
 
 namespace beamgrasp::sim {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 using Ring = std::vector<Eigen::Vector3d>;
 
@@ -69,7 +68,7 @@ TriangleMesh loft_solid(const std::vector<Ring>& outer, const Ring* hole_bottom,
 
 // Radius of a regular hexagon (apothem `a`, a corner at angle 0) at polar angle theta.
 double hex_radius(double apothem, double theta) {
-  const double sector = std::fmod(theta + 2 * kPi, kPi / 3.0) - kPi / 6.0;  // angle from the flat's normal
+  const double sector = std::fmod(theta + 2 * std::numbers::pi, std::numbers::pi / 3.0) - std::numbers::pi / 6.0;  // angle from the flat's normal
   return apothem / std::cos(sector);
 }
 
@@ -81,7 +80,7 @@ Ring circle_ring(double r, double z, const std::vector<double>& angles) {
 
 std::vector<double> uniform_angles(int n) {
   std::vector<double> a(n);
-  for (int i = 0; i < n; ++i) a[i] = 2 * kPi * i / n;
+  for (int i = 0; i < n; ++i) a[i] = 2 * std::numbers::pi * i / n;
   return a;
 }
 
@@ -90,7 +89,7 @@ std::vector<double> uniform_angles(int n) {
 TriangleMesh plate_with_hole(double hx, double hy, double t, double hole_r) {
   std::vector<double> angles = uniform_angles(128);
   const double c = std::atan2(hy, hx);
-  for (double corner : {c, kPi - c, kPi + c, 2 * kPi - c}) angles.push_back(corner);
+  for (double corner : {c, std::numbers::pi - c, std::numbers::pi + c, 2 * std::numbers::pi - c}) angles.push_back(corner);
   std::sort(angles.begin(), angles.end());
   angles.erase(std::unique(angles.begin(), angles.end(),
                            [](double a, double b) { return std::abs(a - b) < 1e-9; }),
@@ -112,14 +111,14 @@ TriangleMesh plate_with_hole(double hx, double hy, double t, double hole_r) {
 
 TriangleMesh make_hex_nut(double across_flats, double thickness, double hole_diameter) {
   const double apothem = across_flats / 2.0;
-  const double corner = apothem / std::cos(kPi / 6.0);
+  const double corner = apothem / std::cos(std::numbers::pi / 6.0);
   // 30-degree chamfer starting on the face at the inscribed circle: the cone reaches the corners
   // after this height.
-  const double chamfer_h = (corner - apothem) * std::tan(kPi / 6.0);
+  const double chamfer_h = (corner - apothem) * std::tan(std::numbers::pi / 6.0);
   const auto angles = uniform_angles(6 * 24);  // corners fall on samples
   auto ring_at = [&](double z) {
     const double from_face = std::min(z, thickness - z);
-    const double cone = apothem + from_face / std::tan(kPi / 6.0);
+    const double cone = apothem + from_face / std::tan(std::numbers::pi / 6.0);
     Ring r;
     for (double a : angles) {
       const double rad = std::min(hex_radius(apothem, a), cone);
@@ -145,7 +144,7 @@ TriangleMesh make_bracket() {
   // stood up by a rotation about x that keeps outward normals outward.
   TriangleMesh vertical = plate_with_hole(w / 2, d / 2, t, hole_r);
   Eigen::Matrix3d r;
-  r = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX());  // (x, y, z) -> (x, -z, y)
+  r = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX());  // (x, y, z) -> (x, -z, y)
   append_mesh(bracket, transformed(vertical, make_pose(r, Eigen::Vector3d(0, -d / 2 + t, t - 0.1 + d / 2))));
   return bracket;
 }
@@ -260,8 +259,8 @@ Pose object_pose(const TriangleMesh& mesh, PoseKind kind, unsigned seed) {
     case PoseKind::Tilted: {
       // Propped 18 degrees about an axis 30 degrees from x, then turned 25 degrees in yaw.
       Eigen::Matrix3d r;
-      r = Eigen::AngleAxisd(25 * kPi / 180, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(18 * kPi / 180, Eigen::Vector3d(std::cos(kPi / 6), std::sin(kPi / 6), 0));
+      r = Eigen::AngleAxisd(25 * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(18 * std::numbers::pi / 180, Eigen::Vector3d(std::cos(std::numbers::pi / 6), std::sin(std::numbers::pi / 6), 0));
       return centred(r, Eigen::Vector2d::Zero());
     }
     case PoseKind::Random: {
@@ -278,7 +277,7 @@ Pose object_pose(const TriangleMesh& mesh, PoseKind kind, unsigned seed) {
       }
       if (stable.empty()) stable.push_back(Eigen::Matrix3d::Identity());
       const size_t pick = std::min(stable.size() - 1, size_t(u01(rng) * stable.size()));
-      const double yaw = 2 * kPi * u01(rng);
+      const double yaw = 2 * std::numbers::pi * u01(rng);
       const Eigen::Vector2d xy(-20 + 40 * u01(rng), -20 + 40 * u01(rng));
       const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * stable[pick];
       return centred(r, xy);

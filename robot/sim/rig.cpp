@@ -1,6 +1,7 @@
 #include "robot/sim/rig.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -12,7 +13,7 @@
 namespace beamgrasp::sim {
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Geometry>
 
@@ -49,7 +50,7 @@ RigAsBuilt rig_as_built(const robot::ArmKinematics& arm, bool lens_distortion, u
 
 Pose random_pose_error(std::mt19937& rng, double mm, double deg) {
   std::normal_distribution<double> n(0.0, 1.0);
-  const double rad = deg * 3.14159265358979323846 / 180.0;
+  const double rad = deg * std::numbers::pi / 180.0;
   const Eigen::Vector3d t(mm * n(rng), mm * n(rng), mm * n(rng));
   const Eigen::Vector3d w(rad * n(rng), rad * n(rng), rad * n(rng));
   Pose p = Pose::Identity();

@@ -115,8 +115,15 @@ PY
 grep -q "1 of 58 laser frames show no laser line" "$W/err.log" || fail "no warning for a dark laser frame: $(cat "$W/err.log")"
 [ "$(json "$W/m/model.json" 'any("show no laser line" in w for w in d["warnings"])')" = True ] || fail "model.json lacks the warning"
 
-# 7. Usage: an unknown subcommand is named.
+# 7. Usage: an unknown subcommand is named; an unknown kernel variant is an error, not a quiet
+# fallback (like simdjson's unsupported implementation), and `--kernels` says so too.
 expect 2 "unknown subcommand 'frobnicate'" "$BG" frobnicate
+expect 1 "^error: BEAMGRASP_KERNELS: 'avx1024' is not a kernel variant this CPU supports \(supported: .*reference\)" \
+  env BEAMGRASP_KERNELS=avx1024 "$BG" model "$CAP" --out "$W/never"
+[ ! -e "$W/never" ] || fail "a refused kernel variant left its --out"
+expect 1 "BEAMGRASP_KERNELS: 'avx1024'" env BEAMGRASP_KERNELS=avx1024 "$BG" --kernels
+env BEAMGRASP_KERNELS=reference "$BG" --kernels | grep -q "^active: reference forced by BEAMGRASP_KERNELS" ||
+  fail "BEAMGRASP_KERNELS=reference was not taken"
 
 # 8. Output folders: refused before any work unless they are ours, replaced whole.
 expect 1 "^error: --out: empty path" "$BG" model "$CAP" --out ""

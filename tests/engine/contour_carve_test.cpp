@@ -3,6 +3,7 @@
 // the feature, the pencil's hard cases (vanishing point in the image, beams through the camera
 // centre, outside_image keep), and the boundary's contract.
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <cmath>
 #include <map>
@@ -147,7 +148,7 @@ TEST(ContourCarve, AgreesWithTheLatticeOnRandomDistortedScenes) {
     std::vector<std::pair<CameraModel, Pose>> views;
     std::vector<cv::Mat> masks;
     for (int v = 0; v < 4; ++v) {
-      const double az = M_PI * u(rng), el = 0.2 + 1.3 * std::abs(u(rng)), r = 250 + 100 * std::abs(u(rng));
+      const double az = std::numbers::pi * u(rng), el = 0.2 + 1.3 * std::abs(u(rng)), r = 250 + 100 * std::abs(u(rng));
       const Eigen::Vector3d eye(r * std::cos(el) * std::cos(az), r * std::cos(el) * std::sin(az), r * std::sin(el));
       views.emplace_back(cam, look_at(eye, Eigen::Vector3d(5 * u(rng), 5 * u(rng), 30)));
       masks.push_back(mask);

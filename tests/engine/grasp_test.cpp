@@ -5,6 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <numbers>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -22,8 +25,6 @@ using namespace beamgrasp;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Exact meshes need no smoothing (it is for the beam grid's staircase).
 PlanSettings exact_mesh_settings() {
   PlanSettings s;
@@ -32,7 +33,7 @@ PlanSettings exact_mesh_settings() {
 }
 
 TriangleMesh rotated(const TriangleMesh& m, double deg, const Eigen::Vector3d& axis) {
-  const Eigen::Matrix3d r(Eigen::AngleAxisd(deg * kPi / 180, axis.normalized()));
+  const Eigen::Matrix3d r(Eigen::AngleAxisd(deg * std::numbers::pi / 180, axis.normalized()));
   TriangleMesh out = transformed(m, make_pose(r, Eigen::Vector3d::Zero()));
   Eigen::Vector3d lo, hi;
   mesh_bounds(out, lo, hi);
@@ -69,8 +70,8 @@ TEST(Grasp, TiltedBoxGivesJawsParallelToItsTiltedFaces) {
   ASSERT_FALSE(r.grasps.empty()) << r.reason;
   const Grasp& g = r.grasps.front();
   const Eigen::Vector3d y = g.world_from_tool.block<3, 1>(0, 1);
-  const Eigen::Vector3d face = Eigen::AngleAxisd(20 * kPi / 180, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitY();
-  EXPECT_GT(std::abs(y.dot(face)), std::cos(0.5 * kPi / 180));
+  const Eigen::Vector3d face = Eigen::AngleAxisd(20 * std::numbers::pi / 180, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitY();
+  EXPECT_GT(std::abs(y.dot(face)), std::cos(0.5 * std::numbers::pi / 180));
   EXPECT_NEAR(g.width, 30.0, 1e-6);
 }
 
@@ -91,9 +92,7 @@ TEST(Grasp, ThinPlateLyingFlatIsNotGraspedThroughTheTable) {
   for (const Grasp& g : r.grasps)
     for (const Box& b : finger_boxes(Gripper{}, Gripper{}.max_opening))
       for (int k = 0; k < 8; ++k) {
-        const Eigen::Vector3d c = b.centre + Eigen::Vector3d(k & 1 ? b.half.x() : -b.half.x(),
-                                                             k & 2 ? b.half.y() : -b.half.y(),
-                                                             k & 4 ? b.half.z() : -b.half.z());
+        const Eigen::Vector3d c = corner(b, k);
         EXPECT_GE(transform_point(g.world_from_tool, c).z(), 0.0);
       }
   EXPECT_TRUE(r.grasps.empty()) << "a 2 mm plate leaves too little under the pads";
@@ -113,9 +112,7 @@ TEST(Grasp, PlateLyingFlatIsGraspedAcrossItsEdgesWithTheTipLowered) {
   EXPECT_NEAR(g.world_from_tool(2, 3), 5.0 - s.min_pad_overlap, 1e-6);
   for (const Box& b : finger_boxes(Gripper{}, Gripper{}.max_opening))
     for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3d c = b.centre + Eigen::Vector3d(k & 1 ? b.half.x() : -b.half.x(),
-                                                           k & 2 ? b.half.y() : -b.half.y(),
-                                                           k & 4 ? b.half.z() : -b.half.z());
+      const Eigen::Vector3d c = corner(b, k);
       EXPECT_GE(transform_point(g.world_from_tool, c).z(), s.table_clearance - 1e-9);
     }
 }
@@ -140,11 +137,31 @@ TEST(Grasp, ConnectivityNeverJoinsSeparateCoplanarFaces) {
   }
 }
 
+// The truth check's "within the opening": an object wider than the open jaws is not, whatever the
+// width the jaws would report (they start inside it); one that fits is.
+TEST(GraspTruth, AnObjectWiderThanTheOpenJawsIsNotWithinTheOpening) {
+  Grasp g;
+  g.world_from_tool = make_pose(Eigen::Matrix3d(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX())),
+                                Eigen::Vector3d(0, 0, 15));  // approach straight down, tip 15 mm up
+  // 80 mm across the closing (the open jaws, 60 mm apart, start inside it), with a 10 mm core the
+  // jaws' rays meet: they would report a 10 mm width, which the old check took as within.
+  TriangleMesh wide = sim::make_box(30, 80, 20);
+  append_mesh(wide, sim::make_box(20, 10, 20));
+  const GraspTruthCheck w = check_grasp_on_truth(g, Gripper{}, wide, 0.5);
+  EXPECT_TRUE(w.both_touch);
+  EXPECT_NEAR(w.true_width, 10.0, 1e-6);
+  EXPECT_FALSE(w.within_opening) << "the open jaws start inside the object";
+  const GraspTruthCheck fits = check_grasp_on_truth(g, Gripper{}, sim::make_box(30, 40, 20), 0.5);
+  EXPECT_TRUE(fits.both_touch);
+  EXPECT_TRUE(fits.within_opening) << fits.true_width;
+  EXPECT_NEAR(fits.true_width, 40.0, 1e-6);
+}
+
 TEST(Grasp, ForceClosureCanFail) {
   const Eigen::Vector3d p0(0, -10, 0), p1(0, 10, 0);
   EXPECT_TRUE(two_contact_force_closure(p0, {0, -1, 0}, p1, {0, 1, 0}, 0.5));
   // Normals 40 degrees off the contact line: outside a mu = 0.5 cone (26.6 degrees).
-  const Eigen::Vector3d n0 = Eigen::AngleAxisd(40 * kPi / 180, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, -1, 0);
+  const Eigen::Vector3d n0 = Eigen::AngleAxisd(40 * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, -1, 0);
   EXPECT_FALSE(two_contact_force_closure(p0, n0, p1, {0, 1, 0}, 0.5));
   EXPECT_TRUE(two_contact_force_closure(p0, n0, p1, {0, 1, 0}, 1.0));
 }
@@ -180,8 +197,32 @@ TEST_P(BundledGrasp, PlannedGraspHoldsTheTrueObject) {
   EXPECT_TRUE(t.force_closure);
   EXPECT_TRUE(t.within_opening) << t.true_width;
   EXPECT_TRUE(t.clears_table);
-  // The chosen pair's patches are each one connected piece of the surface (connectivity mode).
-  EXPECT_TRUE(s.patches.connected);
+  // The chosen pair's patches are each one connected piece of the surface (connectivity mode):
+  // every facet of the patch is reached from its first through edges shared within the patch.
+  for (const Contact& c : r.grasps.front().contacts) {
+    const Contact* contact = &c;
+    if (contact->patch < 0) continue;  // a grasp found by closing the pads has no patch
+    const Patch& p = r.patches.at(size_t(contact->patch));
+    ASSERT_FALSE(p.facets.empty());
+    std::map<std::pair<int, int>, std::vector<int>> by_edge;
+    for (int f : p.facets)
+      for (int k = 0; k < 3; ++k) {
+        const int u = r.surface.triangles[f][k], v = r.surface.triangles[f][(k + 1) % 3];
+        by_edge[{std::min(u, v), std::max(u, v)}].push_back(f);
+      }
+    std::set<int> seen{p.facets.front()};
+    std::vector<int> todo{p.facets.front()};
+    while (!todo.empty()) {
+      const int f = todo.back();
+      todo.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const int u = r.surface.triangles[f][k], v = r.surface.triangles[f][(k + 1) % 3];
+        for (int g : by_edge[{std::min(u, v), std::max(u, v)}])
+          if (seen.insert(g).second) todo.push_back(g);
+      }
+    }
+    EXPECT_EQ(seen.size(), p.facets.size()) << "patch " << contact->patch << " is in pieces";
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Datasets, BundledGrasp,

@@ -62,7 +62,7 @@ TEST(LaserCarve, KeepsWhatNoFrameProvesEmptyWithEveryVariant) {
     LaserCarveSettings s;
     s.kernels = &sets[k];
     BeamData d = m.silhouette_only;
-    laser_carve(m.beams, ev, s, false, d);
+    laser_carve(m.beams, ev, s, d);
     carved.push_back(d);
   }
   const BeamData& d = carved.back();  // the reference is listed last

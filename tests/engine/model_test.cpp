@@ -241,6 +241,20 @@ TEST(ModelStream, AMissingViewIsNamed) {
   }
 }
 
+TEST(ModelStream, AMissingLaserFrameIsNamed) {
+  const Capture c = io::read_capture(dataset("hexnut-flat"));
+  ModelStream stream(c, {});
+  for (size_t i = 0; i < c.views.size(); ++i) stream.add_view(i, c.views[i]);
+  for (size_t i = 0; i < c.laser->frames.size(); ++i)
+    if (i != 7) stream.add_laser_frame(i, c.laser->frames[i]);
+  try {
+    stream.finish();
+    FAIL() << "expected a PipelineError: the silhouette model alone is not what was asked for";
+  } catch (const PipelineError& e) {
+    EXPECT_NE(std::string(e.what()).find("laser.frames[7]"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Model, SurfaceSitsOnTheSilhouettesItWasCarvedFrom) {
   // The silhouette model's mesh, seen again from each view, against that view's silhouette: its
   // signed mean offset ((model area - silhouette area) / silhouette perimeter, px). With the surface

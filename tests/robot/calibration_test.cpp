@@ -1,6 +1,7 @@
 // Calibration on the simulated rig: the checkerboard rendered on the table, shown to the camera by
 // the arm, recovers the rig as built (which differs from its drawings), to the tolerances.
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -13,7 +14,7 @@ namespace beamgrasp {
 namespace {
 
 double angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / M_PI;
+  return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / std::numbers::pi;
 }
 
 struct Calibrated {
@@ -113,7 +114,7 @@ TEST(Calibration, RecoversTheRigAsBuiltWithinTheTolerances) {
     const auto& c = calibrated();
     const Eigen::Vector3d got = c.outcome.calibration.laser_plane_in_camera.head<3>();
     const Eigen::Vector3d truth = c.truth.laser_plane_in_camera.head<3>();
-    const double deg = std::acos(std::min(1.0, std::abs(got.dot(truth)))) * 180.0 / M_PI;
+    const double deg = std::acos(std::min(1.0, std::abs(got.dot(truth)))) * 180.0 / std::numbers::pi;
     EXPECT_LT(deg, 0.1);
     // The plane's offset: the point where it crosses the optical axis agrees within 0.5 mm.
     const double z_got = -c.outcome.calibration.laser_plane_in_camera[3] / got.z();

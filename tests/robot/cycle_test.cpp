@@ -201,6 +201,25 @@ TEST(Cycle, AnUnreachableWaypointStopsTheRunBeforeAnyMotion) {
   }
 }
 
+// acquire.hpp promises that an unreachable laser sweep stops the cycle before the views move.
+TEST(Cycle, AnUnreachableLaserSweepStopsTheRunBeforeTheViews) {
+  sim::WorkcellSettings ws;
+  const TriangleMesh nut = sim::make_hex_nut();
+  sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
+  robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+  robot::CycleLog log;
+  robot::Acquisition acq;
+  robot::AcquireSettings s{robot::arm_acquisition_plan()};
+  s.plan.scan_height = 1500;  // the sweep is beyond reach; the overview and the views are not
+  try {
+    robot::acquire(rig, s, log, acq);
+    FAIL() << "the laser sweep is out of reach";
+  } catch (const robot::MotionError& e) {
+    EXPECT_NE(e.command().find("laser sweep"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(cell.robot.moves(), 1) << "only the overview may have moved";
+  EXPECT_TRUE(acq.capture.views.empty());
+}
+
 }  // namespace
 }  // namespace beamgrasp
-

@@ -1,6 +1,7 @@
 // The arm's URDF through urdfdom and KDL agrees with the modified-DH table it was written from;
 // inverse kinematics returns to the same pose within the joint limits.
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <cmath>
 #include <random>
@@ -18,7 +19,7 @@ Pose dh_forward(const Joints& q) {
   const double rows[6][4] = {{0, 0, 330, 0}, {-90, 0, 0, -90}, {0, 305, 0, -90}, {-90, 0, 330, 0}, {90, 0, 0, 0}, {-90, 0, 76, 180}};
   Pose t = Pose::Identity();
   for (int i = 0; i < 6; ++i) {
-    const double alpha = rows[i][0] * M_PI / 180, a = rows[i][1], d = rows[i][2], theta = q[i] + rows[i][3] * M_PI / 180;
+    const double alpha = rows[i][0] * std::numbers::pi / 180, a = rows[i][1], d = rows[i][2], theta = q[i] + rows[i][3] * std::numbers::pi / 180;
     Pose rx = Pose::Identity(), tx = Pose::Identity(), rz = Pose::Identity(), tz = Pose::Identity();
     rx.topLeftCorner<3, 3>() = Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitX()).toRotationMatrix();
     tx(0, 3) = a;
@@ -42,7 +43,7 @@ TEST(ArmKinematics, UrdfChainMatchesTheDhTable) {
     const Pose a = arm.forward(q), b = dh_forward(q);
     EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-6) << n;
   }
-  EXPECT_NEAR(arm.upper()[1], 90 * M_PI / 180, 1e-9);
+  EXPECT_NEAR(arm.upper()[1], 90 * std::numbers::pi / 180, 1e-9);
 }
 
 TEST(ArmKinematics, InverseReturnsToThePoseWithinTheLimits) {

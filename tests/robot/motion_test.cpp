@@ -1,6 +1,7 @@
 // Motions that can be trusted: reachability before any motion, dense straight-line checks, table
 // clearance, the IK branch nearest the current joints, the jaws' symmetry, and motion timing.
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -24,8 +25,8 @@ struct Arm {
   robot::Joints home = sim::home_joints(arm, built.robot_from_world);
   // The flange pose putting the tool straight down at world point p, jaws closing along yaw.
   Pose tool_down(const Eigen::Vector3d& p, double yaw_deg) const {
-    const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))
+    const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw_deg * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()))
                                   .toRotationMatrix();
     return built.robot_from_world * make_pose(r, p) * rigid_inverse(built.flange_from_tool);
   }
@@ -85,7 +86,7 @@ TEST(Motion, AStraightLineWhoseEndsAreFineButWhoseMiddleIsNotIsRefused) {
   const Arm& a = arm();
   Pose left = Pose::Identity(), right = Pose::Identity();
   left.topLeftCorner<3, 3>() = right.topLeftCorner<3, 3>() =
-      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
   left.topRightCorner<3, 1>() = Eigen::Vector3d(-350, 100, 350);
   right.topRightCorner<3, 1>() = Eigen::Vector3d(350, 100, 350);
   const auto ql = a.planner.solve(left, a.home);
@@ -113,8 +114,8 @@ TEST(Motion, MovesIntoTheTableAreRefused) {
   }
   // The wrist's camera would hit the table long before the tool: a tool pose 10 mm up but tilted
   // 80 degrees puts the camera housing below the table.
-  const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) *
-                                Eigen::AngleAxisd(80 * M_PI / 180, Eigen::Vector3d::UnitY()))
+  const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()) *
+                                Eigen::AngleAxisd(80 * std::numbers::pi / 180, Eigen::Vector3d::UnitY()))
                                    .toRotationMatrix();
   const Pose tilted = a.built.robot_from_world * make_pose(tilt, Eigen::Vector3d(0, 0, 10)) * rigid_inverse(a.built.flange_from_tool);
   std::string why;
@@ -147,8 +148,8 @@ TEST(Motion, TheJawsTwinKeepsTheLastJointInRange) {
   const Arm& a = arm();
   int flipped_only = 0;
   for (double yaw = -180; yaw < 180; yaw += 15) {
-    const Pose w = make_pose((Eigen::AngleAxisd(yaw * M_PI / 180, Eigen::Vector3d::UnitZ()) *
-                              Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())).toRotationMatrix(),
+    const Pose w = make_pose((Eigen::AngleAxisd(yaw * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX())).toRotationMatrix(),
                              Eigen::Vector3d(0, 0, 30));
     const auto direct = a.planner.solve(a.built.robot_from_world * w * rigid_inverse(a.built.flange_from_tool), a.home);
     const auto twin = a.planner.solve(a.built.robot_from_world * robot::jaw_flipped(w) * rigid_inverse(a.built.flange_from_tool), a.home);

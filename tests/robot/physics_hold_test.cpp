@@ -1,6 +1,7 @@
 // The physics judge of a pick (MuJoCo): a known-good grasp holds, known-bad ones drop; the convex
 // parts of every object add up to its solid.
 #include <cstdio>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -34,7 +35,7 @@ TEST(PhysicsHold, TheHexNutGraspedAcrossItsFlatsIsHeld) {
   const sim::SimObject nut = sim::sim_object("hexnut");
   const Pose flat = sim::object_pose(nut.mesh, sim::PoseKind::Flat, 1);
   // Across two flats (30 mm): the flats' normals are at 30 + 60k degrees (a corner on +x).
-  const Eigen::Vector3d across(std::cos(M_PI / 6), std::sin(M_PI / 6), 0);
+  const Eigen::Vector3d across(std::cos(std::numbers::pi / 6), std::sin(std::numbers::pi / 6), 0);
   const sim::PhysicsHold h =
       sim::judge_hold_with_physics(nut, flat, jaws_down({0, 0, 12}, across), Gripper{}, sim::PhysicsHoldSettings{});
   EXPECT_TRUE(h.held) << h.detail;

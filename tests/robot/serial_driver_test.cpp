@@ -239,10 +239,10 @@ TEST(RaplLine, BytesThatAreNotUtf8AreAProtocolErrorWithTheBytesEscaped) {
     c.send("1 OK \x1b]0;owned\x07\xc3\x28\n");
   });
   try {
-    c.driver->ping();
+    c.driver->set_speed(50);
     FAIL() << "expected a ProtocolError";
   } catch (const ProtocolError& e) {
-    EXPECT_EQ(e.command(), "PING");
+    EXPECT_EQ(e.command(), "SPEED 50");
     EXPECT_TRUE(only_printable(e.what())) << e.what();
     EXPECT_NE(std::string(e.what()).find("\\x1b"), std::string::npos) << e.what();
   }
@@ -256,7 +256,7 @@ TEST(RaplLine, AnOverLongLineIsAProtocolError) {
     c.send("1 OK " + std::string(4000, 'x'));
   });
   try {
-    c.driver->ping();
+    c.driver->set_speed(50);
     FAIL() << "expected a ProtocolError";
   } catch (const ProtocolError& e) {
     EXPECT_NE(std::string(e.what()).find("over the limit"), std::string::npos) << e.what();
@@ -289,7 +289,7 @@ TEST(RaplLine, OpeningASerialDeviceDiscardsStaleBytes) {
   auto link = open_serial(name, 115200);
   RaplEmulator controller(std::make_unique<FdTransport>(master, true, "pty master"), {});
   RaplDriver driver(std::move(link), RaplDriver::Options{});
-  EXPECT_NO_THROW(driver.ping()) << "a stale reply was read as the answer";
+  EXPECT_NO_THROW(driver.set_speed(50)) << "a stale reply was read as the answer";
   ::close(slave);
 }
 

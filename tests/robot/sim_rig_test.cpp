@@ -1,6 +1,7 @@
 // The simulated rig must not lie: known solids render known areas, the truth projects inside its
 // silhouettes, laser points lie on the true surface, and the objects are what the issue says.
 #include <gtest/gtest.h>
+#include <numbers>
 
 #include <cmath>
 #include <filesystem>
@@ -20,14 +21,13 @@ using namespace beamgrasp;
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 }
 
 TEST(SimObjects, HexNutIsClosedWithTheRightVolume) {
   const TriangleMesh nut = sim::make_hex_nut();
   EXPECT_TRUE(is_closed_manifold(nut));
   // Hex prism minus hole, less the chamfers' few percent.
-  const double hex = 2 * std::sqrt(3.0) * 15 * 15 * 16, hole = kPi * 10 * 10 * 16;
+  const double hex = 2 * std::sqrt(3.0) * 15 * 15 * 16, hole = std::numbers::pi * 10 * 10 * 16;
   const double v = mesh_volume(nut);
   EXPECT_LT(v, hex - hole);
   EXPECT_GT(v, 0.95 * (hex - hole));
@@ -41,7 +41,7 @@ TEST(SimObjects, BracketIsTwoClosedPlatesWithHoles) {
   const TriangleMesh b = sim::make_bracket();
   const auto parts = connected_components(b);
   ASSERT_EQ(parts.size(), 2u);
-  const double plate = 40 * 30 * 3 - kPi * 16 * 3;
+  const double plate = 40 * 30 * 3 - std::numbers::pi * 16 * 3;
   for (const auto& p : parts) {
     EXPECT_TRUE(is_closed_manifold(p));
     EXPECT_NEAR(mesh_volume(p), plate, 0.01 * plate);
@@ -104,7 +104,7 @@ TEST(SimRenderer, SphereRendersItsExpectedArea) {
   const Pose pose = look_at(Eigen::Vector3d(0, 0, r + range), Eigen::Vector3d(0, 0, r));
   const cv::Mat mask = scene.render_mask(cam, pose);
   const double rho = cam.fx() * std::tan(std::asin(r / range));
-  const double expected = kPi * rho * rho;
+  const double expected = std::numbers::pi * rho * rho;
   EXPECT_NEAR(cv::countNonZero(mask), expected, 0.01 * expected);
 }
 
@@ -193,7 +193,7 @@ TEST(SimRig, MeshFileTheProjectHasNeverSeen) {
     const double R = 18, r = 6;
     for (int i = 0; i < nu; ++i)
       for (int j = 0; j < nv; ++j) {
-        const double u = 2 * kPi * i / nu, v = 2 * kPi * j / nv;
+        const double u = 2 * std::numbers::pi * i / nu, v = 2 * std::numbers::pi * j / nv;
         out << "v " << (R + r * std::cos(v)) * std::cos(u) << " " << (R + r * std::cos(v)) * std::sin(u) << " "
             << r + r * std::sin(v) << "\n";
       }
