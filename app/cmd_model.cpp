@@ -37,6 +37,7 @@ std::function<int()> add_model_command(CLI::App& app) {
                   "with its points");
   return [opt]() {
     io::OutputFolder out(opt->out, {"model.json"});  // refused before any work when it is not ours
+    if (!opt->debug.empty()) io::OutputFolder::check_target(opt->debug, {"pictures.txt"});
     Capture capture;
     ModelSettings s;
     s.beam_size = opt->beam_size;

@@ -9,7 +9,9 @@
 #include "engine/reprojection.hpp"
 #include "engine/silhouette.hpp"
 #include "io/capture_io.hpp"
+#include "io/json_fields.hpp"
 #include "io/multiview_import.hpp"
+#include "io/output_folder.hpp"
 
 namespace beamgrasp::app {
 
@@ -39,12 +41,12 @@ void write(const fs::path& file, const cv::Mat& img) {
 
 void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, const Capture& capture,
                           const ModelResult& r) {
-  const fs::path target = fs::absolute(dir).lexically_normal();
-  const fs::path tmp = target.parent_path() / (target.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
+  // Replaced as a whole, and only when it holds pictures of ours (pictures.txt) or is empty: a
+  // mistyped --debug must not remove a capture or anything else.
+  io::OutputFolder folder(dir, {"pictures.txt"});
+  const fs::path tmp = folder.path();
   fs::create_directories(tmp / "views");
-  try {
+  {
     for (size_t i = 0; i < capture.views.size() && i < r.silhouettes.size(); ++i) {
       const Silhouette& sil = r.silhouettes[i];
       cv::Mat img = colour_copy(capture.views[i].image);
@@ -94,12 +96,13 @@ void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, c
         write(tmp / "laser" / name, img);
       }
     }
-    if (fs::exists(target)) fs::remove_all(target);
-    fs::rename(tmp, target);
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
+    io::write_text_atomically((tmp / "pictures.txt").string(),
+                              "beamgrasp model --debug: views/NN.png, the silhouette boundary (green), the model "
+                              "reprojected (blue), candidate holes kept (yellow) and carved (red); views/held_out_*.png "
+                              "the same for views held out under truth/; laser/NNN.png, each frame's points on the "
+                              "object (cyan) and on the table (magenta).\n");
   }
+  folder.commit();
 }
 
 }  // namespace beamgrasp::app

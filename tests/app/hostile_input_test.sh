@@ -137,6 +137,10 @@ expect 1 "precious: exists and is not an output folder of this command \(it hold
 expect 1 "precious: exists and is not an output folder" "$BG" model "$CAP" --out "$W/precious"
 (cd "$W/precious" && expect 1 "exists and is not an output folder" "$BG" capture --sim --object hexnut --out .) || exit 1
 expect 1 "precious: is a folder: an output file was expected here" "$BG" calibrate --robot sim --out "$W/precious"
+expect 1 "precious: exists and is not an output folder of this command \(it holds no pictures.txt\)" \
+  "$BG" model "$CAP" --out "$W/m2" --debug "$W/precious"
+[ ! -e "$W/m2" ] || fail "a refused --debug left the model written"
+[ "$(cat "$W/precious/notes.txt")" = keep ] || fail "model --debug touched a folder that is not its pictures"
 [ $(( $(date +%s) - start )) -lt 15 ] || fail "the output checks came after the long work"
 ls -a "$W" | grep -q "tmp-" && fail "temporaries left beside the outputs: $(ls -a "$W")"
 
