@@ -95,59 +95,62 @@ std::vector<Waypoint6> plan_sweep(const Rig& rig, const AcquisitionPlan& plan, c
 
 }  // namespace
 
-void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out,
-             const std::function<cv::Mat()>& true_mask) {
-  out = Acquisition{};
-  Capture& c = out.capture;
-  const Calibration& cal = rig.calibration;
-  const AcquisitionPlan& plan = s.plan;
-  c.camera = cal.camera;
-  c.robot_from_world = cal.robot_from_world;
+namespace {
 
-  // II.C: overview and centering.
+// Where the object is, and the laser sweep's extent along x, as the stages find them.
+struct Aim {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   double x_lo = 0, x_hi = 0;
-  {
-    StageTimer timer{rig, log, "overview"};
-    Joints q = rig.robot.state().joints;
-    std::string why;
-    const auto target = reachable_roll(rig, q, overview_pose(plan), "overview", &why);
-    if (!target) throw MotionError("overview", "before any motion", "unreachable at every roll: " + why);
-    rig.robot.move(target->base_from_flange, MotionKind::Joint, "overview");
-    const Frame f = rig.camera.grab();
-    View v;
-    v.image_file = "overview.png";
-    v.image = f.image;
-    v.camera_from_world = rig.camera_from_world(rig.robot.flange_at(f.time_s));
-    const auto est = find_object_centre(v.image, c.camera, v.camera_from_world);
-    if (!est) throw PipelineError("overview: no object edges found on the table (is the object under the camera?)");
-    centre = est->centre;
-    x_lo = est->min_xy.x() - plan.laser_margin;
-    x_hi = est->max_xy.x() + plan.laser_margin;
-    c.overview = std::move(v);
-    log.event("centred over (" + std::to_string(int(std::lround(centre.x()))) + ", " +
-              std::to_string(int(std::lround(centre.y()))) + ") mm");
-  }
+};
 
-  const double speed = s.sweep_speed_mm_s > 0 ? s.sweep_speed_mm_s : plan.laser_spacing / rig.camera.frame_period_s();
-  auto sweep_span = [&](const Eigen::Vector3d& at, double& lo, double& hi) {
-    const Workspace ws = workspace_around(plan, at);
-    lo = std::max(x_lo, ws.min.x());
-    hi = std::min(x_hi, ws.max.x());
-  };
-  {
-    // The sweep for this centre must plan before the views move (checked again if re-centred).
-    double lo, hi;
-    sweep_span(centre, lo, hi);
-    plan_sweep(rig, plan, centre, lo, hi, speed, nullptr);
-  }
+// The sweep's extent for this centre: the edges the images found, within the workspace.
+void sweep_span(const AcquisitionPlan& plan, const Aim& aim, double& lo, double& hi) {
+  const Workspace ws = workspace_around(plan, aim.centre);
+  lo = std::max(aim.x_lo, ws.min.x());
+  hi = std::min(aim.x_hi, ws.max.x());
+}
 
-  // II.D: the nine views, each at the planned roll or the nearest reachable one.
+double sweep_speed(const Rig& rig, const AcquireSettings& s) {
+  return s.sweep_speed_mm_s > 0 ? s.sweep_speed_mm_s : s.plan.laser_spacing / rig.camera.frame_period_s();
+}
+
+// II.C: the overview from above and the object's centre (mean of the edge points).
+Aim overview_and_centre(Rig& rig, const AcquisitionPlan& plan, CycleLog& log, Capture& c) {
+  StageTimer timer{rig, log, "overview"};
+  Joints q = rig.robot.state().joints;
+  std::string why;
+  const auto target = reachable_roll(rig, q, overview_pose(plan), "overview", &why);
+  if (!target) throw MotionError("overview", "before any motion", "unreachable at every roll: " + why);
+  rig.robot.move(target->base_from_flange, MotionKind::Joint, "overview");
+  const Frame f = rig.camera.grab();
+  View v;
+  v.image_file = "overview.png";
+  v.image = f.image;
+  v.camera_from_world = rig.camera_from_world(rig.robot.flange_at(f.time_s));
+  const auto est = find_object_centre(v.image, c.camera, v.camera_from_world);
+  if (!est) throw PipelineError("overview: no object edges found on the table (is the object under the camera?)");
+  Aim aim;
+  aim.centre = est->centre;
+  aim.x_lo = est->min_xy.x() - plan.laser_margin;
+  aim.x_hi = est->max_xy.x() + plan.laser_margin;
+  c.overview = std::move(v);
+  log.event("centred over (" + std::to_string(int(std::lround(aim.centre.x()))) + ", " +
+            std::to_string(int(std::lround(aim.centre.y()))) + ") mm");
+  return aim;
+}
+
+// II.D: the nine views, each at the planned roll or the nearest reachable one, all planned before
+// the first moves; re-centred (and started again) when the top view's silhouette touches the
+// image border.
+void silhouette_views(Rig& rig, const AcquireSettings& s, CycleLog& log, Aim& aim, Acquisition& out,
+                      const std::function<cv::Mat()>& true_mask) {
+  const AcquisitionPlan& plan = s.plan;
+  Capture& c = out.capture;
   for (;;) {
     StageTimer timer{rig, log, out.recentred ? "views (re-centred)" : "views"};
     c.views.clear();
     out.true_masks.clear();
-    const std::vector<Pose> cameras = view_poses(plan, centre);
+    const std::vector<Pose> cameras = view_poses(plan, aim.centre);
     Joints q = rig.robot.state().joints;
     std::vector<Waypoint6> moves;
     for (size_t i = 0; i < cameras.size(); ++i) {
@@ -171,13 +174,13 @@ void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out
         const Silhouette sil = extract_silhouette(v.image, SilhouetteSettings{}, "view 0");
         if (sil.touches_border && out.recentred < s.max_recentre) {
           if (const auto est = find_object_centre(v.image, c.camera, v.camera_from_world)) {
-            centre = est->centre;
-            x_lo = std::min(x_lo, est->min_xy.x() - plan.laser_margin);
-            x_hi = std::max(x_hi, est->max_xy.x() + plan.laser_margin);
+            aim.centre = est->centre;
+            aim.x_lo = std::min(aim.x_lo, est->min_xy.x() - plan.laser_margin);
+            aim.x_hi = std::max(aim.x_hi, est->max_xy.x() + plan.laser_margin);
             ++out.recentred;
             log.event("the top view's silhouette touches the image border: re-centring over (" +
-                      std::to_string(int(std::lround(centre.x()))) + ", " + std::to_string(int(std::lround(centre.y()))) +
-                      ") mm");
+                      std::to_string(int(std::lround(aim.centre.x()))) + ", " +
+                      std::to_string(int(std::lround(aim.centre.y()))) + ") mm");
             recentre = true;
             break;
           }
@@ -186,40 +189,63 @@ void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out
       c.views.push_back(std::move(v));
       log.event("view " + std::to_string(i + 1) + "/" + std::to_string(moves.size()));
     }
-    if (!recentre) break;
+    if (!recentre) return;
   }
-  out.centre = centre;
-  c.workspace = workspace_around(plan, centre);
-  sweep_span(centre, x_lo, x_hi);
+}
 
-  // II.F: one straight-line sweep with the laser on, frames grabbed as the arm moves.
-  {
-    StageTimer timer{rig, log, "laser sweep"};
-    c.laser.emplace();  // the capture's laser block (robot::Laser is the device)
-    beamgrasp::Laser& laser = *c.laser;
-    laser.plane_in_camera = cal.laser_plane_in_camera;
-    laser.origin_in_camera = cal.laser_origin_in_camera;
-    const std::vector<Waypoint6> sweep = plan_sweep(rig, plan, centre, x_lo, x_hi, speed, &log);
-    rig.robot.move(sweep[0].base_from_flange, sweep[0].kind, sweep[0].name);
-    rig.laser.set(true);
-    rig.robot.move(sweep[1].base_from_flange, sweep[1].kind, sweep[1].name, speed, false);
-    try {
-      do {
-        const Frame f = rig.camera.grab();
-        View v;
-        v.image = f.image;
-        v.camera_from_world = rig.camera_from_world(rig.robot.flange_at(f.time_s));
-        laser.frames.push_back(std::move(v));
-      } while (rig.robot.state().moving);
-    } catch (...) {
-      rig.laser.set(false);
-      throw;
-    }
+// II.F: one straight-line sweep with the laser on, frames grabbed as the arm moves.
+void laser_sweep(Rig& rig, const AcquireSettings& s, CycleLog& log, const Aim& aim, Capture& c) {
+  StageTimer timer{rig, log, "laser sweep"};
+  const AcquisitionPlan& plan = s.plan;
+  const Calibration& cal = rig.calibration;
+  c.laser.emplace();  // the capture's laser block (robot::Laser is the device)
+  beamgrasp::Laser& laser = *c.laser;
+  laser.plane_in_camera = cal.laser_plane_in_camera;
+  laser.origin_in_camera = cal.laser_origin_in_camera;
+  const double speed = sweep_speed(rig, s);
+  double x_lo, x_hi;
+  sweep_span(plan, aim, x_lo, x_hi);
+  const std::vector<Waypoint6> sweep = plan_sweep(rig, plan, aim.centre, x_lo, x_hi, speed, &log);
+  rig.robot.move(sweep[0].base_from_flange, sweep[0].kind, sweep[0].name);
+  rig.laser.set(true);
+  rig.robot.move(sweep[1].base_from_flange, sweep[1].kind, sweep[1].name, speed, false);
+  try {
+    do {
+      const Frame f = rig.camera.grab();
+      View v;
+      v.image = f.image;
+      v.camera_from_world = rig.camera_from_world(rig.robot.flange_at(f.time_s));
+      laser.frames.push_back(std::move(v));
+    } while (rig.robot.state().moving);
+  } catch (...) {
     rig.laser.set(false);
-    log.event("laser sweep: " + std::to_string(laser.frames.size()) + " frames over " +
-              std::to_string(int(std::lround(x_hi - x_lo))) + " mm at " + std::to_string(int(std::lround(speed))) +
-              " mm/s");
+    throw;
   }
+  rig.laser.set(false);
+  log.event("laser sweep: " + std::to_string(laser.frames.size()) + " frames over " +
+            std::to_string(int(std::lround(x_hi - x_lo))) + " mm at " + std::to_string(int(std::lround(speed))) +
+            " mm/s");
+}
+
+}  // namespace
+
+void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out,
+             const std::function<cv::Mat()>& true_mask) {
+  out = Acquisition{};
+  Capture& c = out.capture;
+  c.camera = rig.calibration.camera;
+  c.robot_from_world = rig.calibration.robot_from_world;
+  Aim aim = overview_and_centre(rig, s.plan, log, c);
+  {
+    // The sweep for this centre must plan before the views move (checked again if re-centred).
+    double lo, hi;
+    sweep_span(s.plan, aim, lo, hi);
+    plan_sweep(rig, s.plan, aim.centre, lo, hi, sweep_speed(rig, s), nullptr);
+  }
+  silhouette_views(rig, s, log, aim, out, true_mask);
+  out.centre = aim.centre;
+  c.workspace = workspace_around(s.plan, aim.centre);
+  laser_sweep(rig, s, log, aim, c);
 }
 
 }  // namespace beamgrasp::robot
