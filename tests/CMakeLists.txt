@@ -1,4 +1,15 @@
 include(GoogleTest)
+# The tests that need no simulator: in the whole suite, and the sanitizer subset below.
+set(simulator_free_tests
+  kernels/carve_test.cpp
+  kernels/carve_variants_test.cpp
+  kernels/carve_skip_test.cpp
+  kernels/stripe_variants_test.cpp
+  kernels/project_variants_test.cpp
+  io/capture_io_test.cpp
+  io/multiview_import_test.cpp
+  robot/serial_driver_test.cpp
+)
 add_executable(beamgrasp_tests
   engine/pose_test.cpp
   engine/laser_test.cpp
@@ -11,15 +22,8 @@ add_executable(beamgrasp_tests
   engine/real_set_test.cpp
   engine/grasp_test.cpp
   engine/pad_grasps_test.cpp
-  kernels/carve_test.cpp
-  kernels/carve_variants_test.cpp
-  kernels/carve_skip_test.cpp
-  kernels/stripe_variants_test.cpp
-  kernels/project_variants_test.cpp
-  io/capture_io_test.cpp
-  io/multiview_import_test.cpp
+  ${simulator_free_tests}
   robot/sim_rig_test.cpp
-  robot/serial_driver_test.cpp
   robot/kinematics_test.cpp
   robot/calibration_test.cpp
   robot/cycle_test.cpp
@@ -35,17 +39,7 @@ gtest_discover_tests(beamgrasp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
 # The sanitizer subset (scripts/sanitize.sh): the kernels, the readers, the serial driver, one
 # model and plan, without the simulator, so that an ASan + UBSan build of it fits in CI.
 if(BEAMGRASP_SANITIZE)
-  add_executable(beamgrasp_sanitize_tests
-    kernels/carve_test.cpp
-    kernels/carve_variants_test.cpp
-    kernels/carve_skip_test.cpp
-    kernels/stripe_variants_test.cpp
-    kernels/project_variants_test.cpp
-    io/capture_io_test.cpp
-    io/multiview_import_test.cpp
-    robot/serial_driver_test.cpp
-    sanitize/model_and_plan_test.cpp
-  )
+  add_executable(beamgrasp_sanitize_tests ${simulator_free_tests} sanitize/model_and_plan_test.cpp)
   target_link_libraries(beamgrasp_sanitize_tests PRIVATE beamgrasp_robot_link beamgrasp_io beamgrasp_engine GTest::gtest_main)
   target_include_directories(beamgrasp_sanitize_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(beamgrasp_sanitize_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

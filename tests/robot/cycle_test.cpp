@@ -175,14 +175,20 @@ TEST(Cycle, AModelTwoMillimetresOffStillReadsAsHeld) {
   }
 }
 
-TEST(Cycle, AnUnreachableWaypointStopsTheRunBeforeAnyMotion) {
+// The flat nut on the arm's workcell, calibrated as built, ready to acquire with the arm's plan.
+struct NutOnTheArm {
   sim::WorkcellSettings ws;
   const TriangleMesh nut = sim::make_hex_nut();
-  sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
+  sim::SimWorkcell cell{arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws};
   robot::Rig rig = cell.rig(cell.as_built.as_calibration());
   robot::CycleLog log;
   robot::Acquisition acq;
   robot::AcquireSettings s{robot::arm_acquisition_plan()};
+};
+
+TEST(Cycle, AnUnreachableWaypointStopsTheRunBeforeAnyMotion) {
+  NutOnTheArm w;
+  auto& [ws, nut, cell, rig, log, acq, s] = w;
   s.plan.overview_height = 1500;  // beyond the arm's reach at every roll
   try {
     robot::acquire(rig, s, log, acq);
@@ -203,13 +209,8 @@ TEST(Cycle, AnUnreachableWaypointStopsTheRunBeforeAnyMotion) {
 
 // acquire.hpp promises that an unreachable laser sweep stops the cycle before the views move.
 TEST(Cycle, AnUnreachableLaserSweepStopsTheRunBeforeTheViews) {
-  sim::WorkcellSettings ws;
-  const TriangleMesh nut = sim::make_hex_nut();
-  sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
-  robot::Rig rig = cell.rig(cell.as_built.as_calibration());
-  robot::CycleLog log;
-  robot::Acquisition acq;
-  robot::AcquireSettings s{robot::arm_acquisition_plan()};
+  NutOnTheArm w;
+  auto& [ws, nut, cell, rig, log, acq, s] = w;
   s.plan.scan_height = 1500;  // the sweep is beyond reach; the overview and the views are not
   try {
     robot::acquire(rig, s, log, acq);
