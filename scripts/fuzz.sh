@@ -2,6 +2,7 @@
 # Builds the libFuzzer targets (clang, ASan + UBSan) in build-fuzz/ and runs each for SECONDS
 # (default 60) from its seed corpus in fuzz/corpus/. Exits non-zero on any finding; the reproducer
 # is kept under fuzz/findings/ (replay it: build-fuzz/fuzz/fuzz_TARGET fuzz/findings/FILE).
+# BEAMGRASP_FUZZ_SEED (default 1) seeds libFuzzer's mutations, so a run can be repeated.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -19,7 +20,8 @@ for t in "${targets[@]}"; do
   # Leaks are findings too; a single input may take at most 10 s and 2 GB.
   if LSAN_OPTIONS=suppressions=fuzz/lsan.supp ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
      build-fuzz/fuzz/fuzz_$t -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
-       -artifact_prefix="fuzz/findings/$t-" -print_final_stats=1 "$work" "fuzz/corpus/$t" > "$log" 2>&1; then
+       -seed="${BEAMGRASP_FUZZ_SEED:-1}" -artifact_prefix="fuzz/findings/$t-" -print_final_stats=1 \
+       "$work" "fuzz/corpus/$t" > "$log" 2>&1; then
     runs=$(grep -Eo 'stat::number_of_executed_units: *[0-9]+' "$log" | grep -Eo '[0-9]+$' || echo "?")
     echo "fuzz_$t: clean for ${seconds} s, $runs inputs"
   else
