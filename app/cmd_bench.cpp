@@ -25,9 +25,9 @@ double median(std::vector<double> v) {
 // The paper's Table 1 time for the object a capture holds, judged by the folder's name (the bundled
 // captures and make-datasets.sh name their object); none for any other object.
 std::optional<double> paper_seconds_for(const std::string& capture) {
-  const std::string name = std::filesystem::path(capture).lexically_normal().filename().string().empty()
-                               ? std::filesystem::path(capture).lexically_normal().parent_path().filename().string()
-                               : std::filesystem::path(capture).lexically_normal().filename().string();
+  std::filesystem::path folder = std::filesystem::path(capture).lexically_normal();
+  if (!folder.has_filename()) folder = folder.parent_path();  // "datasets/bracket-tilted/"
+  const std::string name = folder.filename().string();
   if (name.find("hexnut") != std::string::npos) return 2.18;
   if (name.find("bracket") != std::string::npos) return 3.74;
   return std::nullopt;

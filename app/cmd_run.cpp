@@ -83,6 +83,9 @@ struct RunRecord {
   std::optional<bool> stop_confirmed;  // after an error: did the robot confirm that it stopped?
 };
 
+// What run.json, the log and the exit message say after an error.
+std::string stop_words(bool confirmed) { return confirmed ? "stop confirmed" : "stop NOT confirmed: power the arm down"; }
+
 // The cycle over a serial line: the controller (or its emulator) drives the arm; the camera is
 // rendered at the pose the controller reports, or a real one.
 void run_serial(const RunOptions& opt, const sim::SimObject& object, const Pose& world_from_object,
@@ -156,7 +159,7 @@ void run_serial(const RunOptions& opt, const sim::SimObject& object, const Pose&
       rec.stop_confirmed = false;
       log.event(std::string("the stop command failed: ") + e.what());
     }
-    log.event(*rec.stop_confirmed ? "stop confirmed" : "stop NOT confirmed: power the arm down");
+    log.event(stop_words(*rec.stop_confirmed));
   }
   rec.motion_s = robot.motion_seconds();
   if (rec.result.model)
@@ -201,7 +204,7 @@ void write_run_outputs(const RunOptions& opt, const fs::path& out, const sim::Si
   const bool unconfirmed = rec.stop_confirmed && !*rec.stop_confirmed;
   run["status"] = unconfirmed ? "stop not confirmed" : !rec.error.empty() ? "stopped" : held ? "held" : "not held";
   if (!rec.error.empty()) run["error"] = rec.error;
-  if (rec.stop_confirmed) run["stop"] = *rec.stop_confirmed ? "confirmed" : "NOT confirmed: power the arm down";
+  if (rec.stop_confirmed) run["stop"] = stop_words(*rec.stop_confirmed).substr(5);  // "confirmed" / "NOT confirmed: ..."
   if (!rec.failure_stage.empty()) run["failure"] = {{"stage", rec.failure_stage}, {"reason", rec.failure_reason}};
   json pick = {{"held", held}, {"rank", rec.result.pick.rank}, {"reason", rec.result.pick.reason}};
   json attempts = json::array();
@@ -263,7 +266,7 @@ void print_summary(const RunRecord& rec, const robot::CycleLog& log) {
     std::printf("pick: not made (stopped)\n");
     std::fprintf(stderr, "error: %s\n", rec.error.c_str());
     if (rec.stop_confirmed)
-      std::fprintf(stderr, "%s\n", *rec.stop_confirmed ? "stop confirmed" : "stop NOT confirmed: power the arm down");
+      std::fprintf(stderr, "%s\n", stop_words(*rec.stop_confirmed).c_str());
   } else if (rec.result.pick.held) {
     std::printf("pick: held\n");
   } else {
