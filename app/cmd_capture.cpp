@@ -7,6 +7,7 @@
 #include "engine/errors.hpp"
 #include "io/mesh_io.hpp"
 #include "io/output_folder.hpp"
+#include "robot/sim/object_set.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/rig.hpp"
 
@@ -30,7 +31,7 @@ std::function<int()> add_capture_command(CLI::App& app) {
   auto opt = std::make_shared<CaptureOptions>();
   CLI::App* sub = app.add_subcommand("capture", "Acquire a capture folder (capture-format.md)");
   sub->add_flag("--sim", opt->sim, "Use the simulated rig (the only rig so far)")->required();
-  sub->add_option("--object", opt->object, "hexnut, bracket, or a mesh file (PLY, STL, OBJ; mm)");
+  sub->add_option("--object", opt->object, "hexnut, bracket, a name of the object set (as for run), or a mesh file (PLY, STL, OBJ; mm)");
   sub->add_option("--pose", opt->pose, "flat, tilted or random")->check(CLI::IsMember({"flat", "tilted", "random"}));
   sub->add_option("--seed", opt->seed, "Seed of the random pose and the sensor noise");
   sub->add_option("--out", opt->out, "Capture folder to write (replaced atomically)")->required();
@@ -40,7 +41,7 @@ std::function<int()> add_capture_command(CLI::App& app) {
   sub->add_flag("--no-distortion", opt->no_distortion, "Render without lens distortion");
   return [opt]() {
     io::OutputFolder::check_target(opt->out, {"capture.json"});  // before the rendering
-    const TriangleMesh mesh = sim::named_object(opt->object);
+    const TriangleMesh mesh = sim::sim_object(opt->object).mesh;
     const sim::PoseKind kind = sim::pose_kind(opt->pose);
     const Pose world_from_object = sim::object_pose(mesh, kind, opt->seed);
     sim::SimRigSettings s;

@@ -9,6 +9,7 @@
 #include "app/commands.hpp"
 #include "app/model_outputs.hpp"
 #include "engine/grasp.hpp"
+#include "engine/face_coverage.hpp"
 #include "engine/grasp_eval.hpp"
 #include "io/capture_io.hpp"
 #include "io/grasp_io.hpp"
@@ -18,6 +19,19 @@
 namespace beamgrasp::app {
 
 namespace {
+
+// How well the patches follow the true object's faces: one line, the faces a pad can rest on.
+void print_face_coverage(const Capture& capture, const PlanResult& plan, const TriangleMesh& truth) {
+  std::vector<Eigen::Vector3d> viewpoints;
+  for (const View& v : capture.views) viewpoints.push_back(rigid_inverse(v.camera_from_world).topRightCorner<3, 1>());
+  const std::vector<FaceCoverage> faces = face_coverage(truth, plan.surface, plan.labels, viewpoints);
+  std::printf("patches: %zu; faces a pad can rest on, seen: %zu; covered by one patch:", plan.patches.size(),
+              faces.size());
+  for (const FaceCoverage& f : faces)
+    std::printf(" %.0f%% (n %+.2f %+.2f %+.2f, %d patches)", 100 * f.covered, f.normal.x(), f.normal.y(), f.normal.z(),
+                f.patches);
+  std::printf("\n");
+}
 
 struct PlanOptions {
   std::string capture, out, gripper;
@@ -126,6 +140,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
     io::write_grasp_file(out / "grasp.json", gi);
     if (opt->render) render_grasp(out / "grasp.png", capture, plan, gripper);
     folder.commit();
+    if (opt->eval) print_face_coverage(capture, plan, load_truth(opt->capture, capture));
     const double total = model.ms.silhouettes + model.ms.carve + model.ms.laser + model.ms.combine + model.ms.mesh + plan_ms;
     if (plan.grasps.empty()) {
       std::printf("no grasp: %s (%d pairs examined; %.0f ms)\n", plan.reason.c_str(), plan.pairs, total);

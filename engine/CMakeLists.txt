@@ -24,6 +24,7 @@ add_library(beamgrasp_engine
   pad_grasps.cpp
   triangle_overlap.cpp
   grasp_eval.cpp
+  face_coverage.cpp
 )
 beamgrasp_expose_headers(beamgrasp_engine engine)
 target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb

@@ -1,6 +1,8 @@
 #include "engine/laser_carve.hpp"
 
 #include <algorithm>
+#include <limits>
+#include <numbers>
 #include <cmath>
 
 #include <tbb/blocked_range.h>
@@ -137,6 +139,15 @@ LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& 
     }
   for (auto& fr : ev.frames)
     std::sort(fr.profile.begin(), fr.profile.end(), [](const auto& a, const auto& b) { return a.x() < b.x(); });
+  // The sweep's neighbouring sheets: consecutive frames with light whose planes are parallel (to
+  // 0.5 degree) and that both lit something.
+  for (size_t f = 0; f + 1 < ev.frames.size(); ++f) {
+    LaserEvidence::Frame &a = ev.frames[f], &b = ev.frames[f + 1];
+    if (!a.has_light || !b.has_light || a.profile.size() < 2 || b.profile.size() < 2) continue;
+    if (a.plane_normal.dot(b.plane_normal) < std::cos(0.5 * std::numbers::pi / 180.0)) continue;
+    a.next_sheet = int(f + 1);
+    b.previous_sheet = int(f);
+  }
   // Culling grid over x and z: every segment from a camera centre (or the light's origin) to a lit
   // point marks the cells it passes through.
   double xmin = 1e30, xmax = -1e30, zmax = -1e30;
@@ -198,30 +209,55 @@ bool sight_proves_empty(const LaserEvidence::Frame& f, const LaserCarveSettings&
   return false;
 }
 
+// The lit profile's range at the angle of q (a point of the sheet less the light's origin),
+// interpolated between two lit neighbours; NaN where the profile has no such neighbours.
+double lit_range(const LaserEvidence::Frame& f, const LaserCarveSettings& s, const Eigen::Vector3d& q) {
+  const double angle = std::atan2(q.dot(f.e1), q.dot(f.e2));
+  const auto it = std::lower_bound(f.profile.begin(), f.profile.end(), angle,
+                                   [](const Eigen::Vector2d& a, double x) { return a.x() < x; });
+  if (it == f.profile.begin() || it == f.profile.end()) return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Vector2d& b = *it;
+  const Eigen::Vector2d& a = *(it - 1);
+  if (b.x() - a.x() > s.max_angle_gap || std::abs(b.y() - a.y()) > s.max_range_jump)
+    return std::numeric_limits<double>::quiet_NaN();
+  const double w = b.x() > a.x() ? (angle - a.x()) / (b.x() - a.x()) : 0.0;
+  return a.y() + w * (b.y() - a.y());
+}
+
 // The light-path proof.
 bool light_proves_empty(const LaserEvidence::Frame& f, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
   if (!f.has_light || f.profile.size() < 2) return false;
   if (std::abs(f.plane_normal.dot(p) + f.plane_d) > s.sheet_half_width) return false;
   const Eigen::Vector3d q = p - f.light_origin;
-  const double angle = std::atan2(q.dot(f.e1), q.dot(f.e2));
-  const auto it = std::lower_bound(f.profile.begin(), f.profile.end(), angle,
-                                   [](const Eigen::Vector2d& a, double x) { return a.x() < x; });
-  if (it == f.profile.begin() || it == f.profile.end()) return false;
-  const Eigen::Vector2d& b = *it;
-  const Eigen::Vector2d& a = *(it - 1);
-  if (b.x() - a.x() > s.max_angle_gap || std::abs(b.y() - a.y()) > s.max_range_jump) return false;
-  const double w = b.x() > a.x() ? (angle - a.x()) / (b.x() - a.x()) : 0.0;
-  const double range = a.y() + w * (b.y() - a.y());
-  return q.norm() < range - s.margin;
+  return q.norm() < lit_range(f, s, q) - s.margin;  // false for NaN
 }
 
-// Both proofs of one frame, the point projected by the scalar reference.
-bool frame_proves_empty(const LaserEvidence::Frame& f, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
+// The proof between sheets a and b = a's next (see the header).
+bool between_sheets_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, int a, const Eigen::Vector3d& p) {
+  if (a < 0 || e.frames[size_t(a)].next_sheet < 0) return false;
+  const LaserEvidence::Frame &fa = e.frames[size_t(a)], &fb = e.frames[size_t(fa.next_sheet)];
+  const double da = fa.plane_normal.dot(p) + fa.plane_d, db = fb.plane_normal.dot(p) + fb.plane_d;
+  if ((da > 0) == (db > 0) || std::abs(da) + std::abs(db) > s.max_sheet_gap) return false;
+  const Eigen::Vector3d qa = p - da * fa.plane_normal - fa.light_origin, qb = p - db * fb.plane_normal - fb.light_origin;
+  const double ra = lit_range(fa, s, qa), rb = lit_range(fb, s, qb);
+  return std::abs(ra - rb) <= s.max_range_jump && qa.norm() < ra - s.margin && qb.norm() < rb - s.margin;
+}
+
+// Frame f's share of the between-sheets proof: the gaps on both sides of its sheet (so that a point
+// is found through either sheet, whichever its culling cell lists).
+bool sheets_around_prove_empty(const LaserEvidence& e, const LaserCarveSettings& s, int f, const Eigen::Vector3d& p) {
+  return between_sheets_proves_empty(e, s, f, p) || between_sheets_proves_empty(e, s, e.frames[size_t(f)].previous_sheet, p);
+}
+
+// Every proof of frame f, the point projected by the scalar reference.
+bool frame_proves_empty(const LaserEvidence& e, int fi, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
+  const LaserEvidence::Frame& f = e.frames[size_t(fi)];
   const double origin[3] = {p.x(), p.y(), p.z()};
   double u = 0, v = 0, range = 0;
   unsigned char front = 0;
   kernels::project_along_axis_ref(f.camera, origin, 0, origin, 1, 1.0, &u, &v, &range, &front);
-  return (front && sight_proves_empty(f, s, u, v, range)) || light_proves_empty(f, s, p);
+  return (front && sight_proves_empty(f, s, u, v, range)) || light_proves_empty(f, s, p) ||
+         sheets_around_prove_empty(e, s, fi, p);
 }
 
 // Which of the points `origin` + (axis coordinate sc[k]), k < n, some frame proves empty, for
@@ -250,6 +286,7 @@ void cell_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, cons
         p[axis] = sc[k];
         // light_proves_empty's first test, here: most points are off the sheet.
         if (std::abs(fr.plane_normal.dot(p) + fr.plane_d) <= s.sheet_half_width) empty = light_proves_empty(fr, s, p);
+        if (!empty) empty = sheets_around_prove_empty(e, s, f, p);
       }
       if (empty) {
         proven[k] = 1;
@@ -275,8 +312,8 @@ double refine(const LaserEvidence& e, const LaserCarveSettings& s, const kernels
 }  // namespace
 
 bool laser_proves_empty_ref(const LaserEvidence& e, const LaserCarveSettings& s, const Eigen::Vector3d& p) {
-  for (const LaserEvidence::Frame& f : e.frames)
-    if (frame_proves_empty(f, s, p)) return true;
+  for (size_t f = 0; f < e.frames.size(); ++f)
+    if (frame_proves_empty(e, int(f), s, p)) return true;
   return false;
 }
 
@@ -290,7 +327,7 @@ bool laser_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, con
   const long cell = e.cell_of(p);
   if (cell < 0) return false;  // no segment passes here
   for (int f : e.cell_frames[size_t(cell)])
-    if (frame_proves_empty(e.frames[size_t(f)], s, p)) return true;
+    if (frame_proves_empty(e, f, s, p)) return true;
   return false;
 }
 

@@ -12,6 +12,14 @@
 //    `sheet_half_width` of the light plane and more than `margin` closer to the origin than the lit
 //    profile at its angle, interpolated between two lit points that are neighbours (angle gap at
 //    most `max_angle_gap`, range jump at most `max_range_jump`).
+//  - Between two sheets (neighbouring frames of the sweep, their light planes parallel and at most
+//    `max_sheet_gap` apart): X lies between the planes, and its foot on each plane is proven empty
+//    by that plane's light path, where the two lit profiles there agree within `max_range_jump`.
+//    The sheets are 1 mm apart and the beams 2 mm: without this the space just above a lit top
+//    between two sheets stays unproven, and every flat top stood a beam too high. What it assumes
+//    is what the range jump assumes within one sheet: nothing thinner than the gap stands between
+//    two sheets that lit the same surface (a wall between them lights the next sheet higher, and
+//    the profiles disagree).
 // Beams are then carved as the silhouettes carve them: the beam's fixed lattice, bisection to
 // refine_tol on the proof, intervals split where a proof holds. Table points count: the space above
 // a lit table is empty too. Where the laser saw nothing, nothing is carved.
@@ -35,7 +43,8 @@ struct LaserCarveSettings {
                                   // be closer by up to this (a surface seen at 13 degrees grazing)
   double sheet_half_width = 0.1;  // mm: a point off the sheet's middle may be beside a wall the middle missed
   double max_angle_gap = 0.004;   // rad between neighbouring lit points of one frame
-  double max_range_jump = 1.5;    // mm between neighbouring lit points of one frame
+  double max_range_jump = 1.5;    // mm between neighbouring lit points of one frame (or of two sheets)
+  double max_sheet_gap = 1.5;     // mm between two sheets whose light paths prove the space between
   double refine_tol = 0.02;       // mm
   // The projection kernel's variant (BEAMGRASP_KERNELS forces one); all give identical beams.
   const kernels::KernelSet* kernels = &kernels::active_kernels();
@@ -59,6 +68,7 @@ struct LaserEvidence {
     Eigen::Vector3d light_origin, plane_normal, e1, e2;  // world; e1, e2 span the light plane
     double plane_d = 0;
     std::vector<Eigen::Vector2d> profile;         // (angle rad, range mm) from the origin, sorted
+    int next_sheet = -1, previous_sheet = -1;     // the neighbouring frames whose light planes are parallel
   };
   std::vector<Frame> frames;
   // Culling: a grid over world x (cells of `cell_mm`) and z (bands of `cell_mm`) listing the frames

@@ -88,6 +88,191 @@ Adjacency facet_neighbours(const TriangleMesh& mesh) {
     }
   return Adjacency(size_t(n), links);
 }
+
+// Bilateral filtering of the facet normals (Zheng, Fu, Au and Tai, "Bilateral Normal Filtering for
+// Mesh Denoising", 2011), the similarity term only: each normal becomes the mean of its own and its
+// edge neighbours' normals, weighted by area and by exp(-|n_i - n_j|^2 / 2 sigma^2). The beam
+// grid's staircase tilts neighbouring facets by 20-45 degrees either way and averages out; across
+// a real edge the normals stay apart, so the grouping below still stops there. Each pass reads
+// only the last one: any core, the same sums in the same order.
+std::vector<Eigen::Vector3d> filtered_normals(const Facets& f, const Adjacency& adj, int iterations,
+                                              double sigma_deg) {
+  std::vector<Eigen::Vector3d> cur = f.normal, next(cur.size());
+  const double chord = 2.0 * std::sin(sigma_deg * std::numbers::pi / 360.0);  // |n_i - n_j| at sigma
+  const double inv_two_sigma2 = 1.0 / (2.0 * chord * chord);
+  for (int it = 0; it < iterations; ++it) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, int(cur.size()), 2048), [&](const tbb::blocked_range<int>& r) {
+      for (int i = r.begin(); i < r.end(); ++i) {
+        Eigen::Vector3d sum = f.area[size_t(i)] * cur[size_t(i)];
+        for (const int* j = adj.begin(i); j != adj.end(i); ++j)
+          sum += f.area[size_t(*j)] * std::exp(-(cur[size_t(i)] - cur[size_t(*j)]).squaredNorm() * inv_two_sigma2) *
+                 cur[size_t(*j)];
+        const double len = sum.norm();
+        next[size_t(i)] = len > 0 ? Eigen::Vector3d(sum / len) : cur[size_t(i)];
+      }
+    });
+    cur.swap(next);
+  }
+  return cur;
+}
+
+// A patch's plane as running sums: area, area-weighted normal and centroid.
+struct PlaneSums {
+  double area = 0;
+  Eigen::Vector3d normal_sum{0, 0, 0}, centroid_sum{0, 0, 0};
+  void add(double a, const Eigen::Vector3d& n, const Eigen::Vector3d& c) {
+    area += a;
+    normal_sum += a * n;
+    centroid_sum += a * c;
+  }
+  void add(const PlaneSums& o) {
+    area += o.area;
+    normal_sum += o.normal_sum;
+    centroid_sum += o.centroid_sum;
+  }
+  Eigen::Vector3d normal() const { return normal_sum.normalized(); }
+  Eigen::Vector3d centroid() const { return centroid_sum / area; }
+};
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(size_t(n)) {
+    for (int i = 0; i < n; ++i) parent[size_t(i)] = i;
+  }
+  int find(int i) {
+    while (parent[size_t(i)] != i) i = parent[size_t(i)] = parent[size_t(parent[size_t(i)])];
+    return i;
+  }
+};
+
+// Grown breadth-first across neighbours only, from each seed in turn. Departures from the paper's
+// seed test, for the beam grid's surface whose small facets' normals scatter: a facet's filtered
+// normal is compared with the patch's running mean, and its centroid with the plane through the
+// patch's running centroid (rather than with the seed alone). Returns the number of patches.
+int grow_patches(const Facets& f, const std::vector<Eigen::Vector3d>& normal, const Adjacency& adj,
+                 const std::vector<int>& seeds, double cos_tol, double distance_tol, std::vector<int>& labels) {
+  int patches = 0;
+  std::vector<int> queue;
+  for (int seed : seeds) {
+    if (labels[size_t(seed)] >= 0) continue;
+    labels[size_t(seed)] = patches;
+    queue.assign(1, seed);
+    PlaneSums plane;
+    plane.add(f.area[size_t(seed)], normal[size_t(seed)], f.centroid[size_t(seed)]);
+    // The running plane changes only when a facet joins: formed then, not per test.
+    Eigen::Vector3d mean_n = normal[size_t(seed)], mean_c = f.centroid[size_t(seed)];
+    for (size_t q = 0; q < queue.size(); ++q)
+      for (const int* it = adj.begin(queue[q]); it != adj.end(queue[q]); ++it) {
+        const int g = *it;
+        if (labels[size_t(g)] >= 0) continue;
+        if (mean_n.dot(normal[size_t(g)]) >= cos_tol && std::abs(mean_n.dot(f.centroid[size_t(g)] - mean_c)) < distance_tol) {
+          labels[size_t(g)] = patches;
+          queue.push_back(g);
+          plane.add(f.area[size_t(g)], normal[size_t(g)], f.centroid[size_t(g)]);
+          mean_n = plane.normal();
+          mean_c = plane.centroid();
+        }
+      }
+    ++patches;
+  }
+  return patches;
+}
+
+// Per patch (after the unions so far): its plane sums, and its neighbouring patches as sorted
+// (patch, patch) pairs.
+void patch_planes(const Facets& f, const std::vector<Eigen::Vector3d>& normal, const Adjacency& adj,
+                  const std::vector<int>& grown, UnionFind& joined, std::vector<PlaneSums>& planes,
+                  std::vector<std::pair<int, int>>& touching) {
+  planes.assign(joined.parent.size(), PlaneSums{});
+  touching.clear();
+  for (size_t i = 0; i < grown.size(); ++i) {
+    const int a = joined.find(grown[i]);
+    planes[size_t(a)].add(f.area[i], normal[i], f.centroid[i]);
+    for (const int* j = adj.begin(int(i)); j != adj.end(int(i)); ++j) {
+      const int b = joined.find(grown[size_t(*j)]);
+      if (a < b) touching.emplace_back(a, b);
+    }
+  }
+  std::sort(touching.begin(), touching.end());
+  touching.erase(std::unique(touching.begin(), touching.end()), touching.end());
+}
+
+// Region growing stops wherever the running plane has drifted from the next facet's, so one face
+// of the object can end as several patches side by side (a staircase band across it, a hole's rim).
+// Neighbouring patches are united while their mean normals are within the flatness tolerance and
+// each one's centroid lies within the distance tolerance of the other's plane: largest pair first,
+// the union's plane formed anew, until no pair qualifies.
+void merge_coplanar(const Facets& f, const std::vector<Eigen::Vector3d>& normal, const Adjacency& adj,
+                    const std::vector<int>& grown, double cos_tol, double distance_tol, UnionFind& joined) {
+  std::vector<PlaneSums> planes;
+  std::vector<std::pair<int, int>> touching;
+  patch_planes(f, normal, adj, grown, joined, planes, touching);
+  auto coplanar = [&](const PlaneSums& a, const PlaneSums& b) {
+    const Eigen::Vector3d na = a.normal(), nb = b.normal(), ca = a.centroid(), cb = b.centroid();
+    return na.dot(nb) >= cos_tol && std::abs(na.dot(cb - ca)) < distance_tol && std::abs(nb.dot(ca - cb)) < distance_tol;
+  };
+  // Pairs by their joint area, largest first (ties by the pair): the big faces form before their fringes.
+  std::vector<std::pair<double, std::pair<int, int>>> order;
+  order.reserve(touching.size());
+  for (const auto& pr : touching) order.push_back({-(planes[size_t(pr.first)].area + planes[size_t(pr.second)].area), pr});
+  std::sort(order.begin(), order.end());
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const auto& [key, pr] : order) {
+      const int a = joined.find(pr.first), b = joined.find(pr.second);
+      if (a == b || !coplanar(planes[size_t(a)], planes[size_t(b)])) continue;
+      const int root = std::min(a, b), other = std::max(a, b);
+      joined.parent[size_t(other)] = root;
+      planes[size_t(root)].add(planes[size_t(other)]);
+      changed = true;
+    }
+  }
+}
+
+// What is left beside a face's patch after merging is a fringe: the rounded rim along an edge
+// (the beam grid bends the surface there by 15-25 degrees over a cell), a few staircase facets. A
+// patch is a fringe when a neighbour whose plane it fits (normals within absorb_deg, centroid within
+// distance_tol of that plane) is at least absorb_ratio times its area and at least absorb_area, or
+// when it is under absorb_area itself and such a neighbour is not. Each fringe joins the best
+// fitting of those neighbours that are not fringes themselves, so a face's patch reaches its edges.
+// Decided on the planes before any fringe joins: any order, the same result.
+void absorb_fringes(const Facets& f, const std::vector<Eigen::Vector3d>& normal, const Adjacency& adj,
+                    const std::vector<int>& grown, double absorb_area, double absorb_ratio, double cos_absorb,
+                    double distance_tol, UnionFind& joined) {
+  std::vector<PlaneSums> planes;
+  std::vector<std::pair<int, int>> touching;
+  patch_planes(f, normal, adj, grown, joined, planes, touching);
+  auto fits = [&](int p, int q) {  // p's plane fits q's closely enough to join it
+    const Eigen::Vector3d nq = planes[size_t(q)].normal();
+    return nq.dot(planes[size_t(p)].normal()) >= cos_absorb &&
+           std::abs(nq.dot(planes[size_t(p)].centroid() - planes[size_t(q)].centroid())) < distance_tol;
+  };
+  auto host_for = [&](int p, int q) {  // q could take p in
+    const double ap = planes[size_t(p)].area, aq = planes[size_t(q)].area;
+    return aq >= absorb_area && (aq >= absorb_ratio * ap || ap < absorb_area) && fits(p, q);
+  };
+  std::vector<char> fringe(planes.size(), 0);
+  for (const auto& [a, b] : touching) {
+    if (host_for(a, b)) fringe[size_t(a)] = 1;
+    if (host_for(b, a)) fringe[size_t(b)] = 1;
+  }
+  std::vector<int> best(planes.size(), -1);
+  std::vector<double> best_cos(planes.size(), -2.0);
+  auto consider = [&](int p, int q) {
+    if (!fringe[size_t(p)] || fringe[size_t(q)] || !host_for(p, q)) return;
+    const double c = planes[size_t(q)].normal().dot(planes[size_t(p)].normal());
+    if (c > best_cos[size_t(p)] || (c == best_cos[size_t(p)] && q < best[size_t(p)])) {
+      best_cos[size_t(p)] = c;
+      best[size_t(p)] = q;
+    }
+  };
+  for (const auto& [a, b] : touching) {
+    consider(a, b);
+    consider(b, a);
+  }
+  for (size_t p = 0; p < best.size(); ++p)
+    if (best[p] >= 0) joined.parent[p] = best[p];  // best[p] is a root that joins nothing
+}
 }  // namespace
 
 TriangleMesh smooth_surface(const TriangleMesh& mesh, int iterations) {
@@ -151,43 +336,29 @@ int group_facets(const TriangleMesh& mesh, const Facets& f, const PatchSettings&
   // Neighbours in ascending facet order: the growth order, so the patches, depend on the mesh
   // alone (not on a hash table's layout).
   const Adjacency adj = facet_neighbours(mesh);
-  // Grown breadth-first across neighbours only. Departures from the paper's seed test, for the
-  // beam grid's surface whose small facets' normals scatter: seeds are taken largest facet first
-  // (ties by index), and a facet is compared with the patch's running area-weighted plane (normal
-  // and offset) rather than with the seed alone.
-  std::vector<std::pair<double, int>> by_area(static_cast<size_t>(n));  // (-area, index): largest first, ties by index
+  const std::vector<Eigen::Vector3d> normal =
+      filtered_normals(f, adj, s.normal_filter_iterations, s.normal_filter_sigma_deg);
+  // Seeds largest facet first (ties by index).
+  std::vector<std::pair<double, int>> by_area(static_cast<size_t>(n));  // (-area, index)
   for (int i = 0; i < n; ++i) by_area[size_t(i)] = {-f.area[i], i};
   std::sort(by_area.begin(), by_area.end());
   std::vector<int> seeds(n);
   for (int i = 0; i < n; ++i) seeds[size_t(i)] = by_area[size_t(i)].second;
+  std::vector<int> grown(size_t(n), -1);
+  const int count = grow_patches(f, normal, adj, seeds, cos_tol, s.distance_tol, grown);
+  UnionFind joined(count);
+  if (s.merge) merge_coplanar(f, normal, adj, grown, cos_tol, s.distance_tol, joined);
+  if (s.absorb_area > 0)
+    absorb_fringes(f, normal, adj, grown, s.absorb_area, s.absorb_ratio,
+                   std::cos(s.absorb_deg * std::numbers::pi / 180.0), s.distance_tol, joined);
+  // Labels 0, 1, ... in the order the seeds first reach each patch.
+  std::vector<int> relabel(size_t(count), -1);
   int patches = 0;
-  std::vector<int> queue;
   for (int seed : seeds) {
-    if (labels[seed] >= 0) continue;
-    labels[seed] = patches;
-    queue.assign(1, seed);
-    Eigen::Vector3d sum_n = f.area[seed] * f.normal[seed];
-    double sum_d = f.area[seed] * f.offset[seed], sum_a = f.area[seed];
-    // The running plane changes only when a facet joins: formed then, not per test (the same values).
-    Eigen::Vector3d mean_n = sum_n.normalized();
-    double mean_d = sum_d / sum_a;
-    for (size_t q = 0; q < queue.size(); ++q)
-      for (const int* it = adj.begin(queue[q]); it != adj.end(queue[q]); ++it) {
-        const int g = *it;
-        if (labels[g] >= 0) continue;
-        const double plane_d = mean_n.dot(f.centroid[g]);
-        if (mean_n.dot(f.normal[g]) >= cos_tol && std::abs(plane_d - mean_d) < s.distance_tol) {
-          labels[g] = patches;
-          queue.push_back(g);
-          sum_n += f.area[g] * f.normal[g];
-          sum_d += f.area[g] * f.offset[g];
-          sum_a += f.area[g];
-          mean_n = sum_n.normalized();
-          mean_d = sum_d / sum_a;
-        }
-      }
-    ++patches;
+    const int root = joined.find(grown[size_t(seed)]);
+    if (relabel[size_t(root)] < 0) relabel[size_t(root)] = patches++;
   }
+  for (int i = 0; i < n; ++i) labels[size_t(i)] = relabel[size_t(joined.find(grown[size_t(i)]))];
   return patches;
 }
 

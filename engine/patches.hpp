@@ -14,6 +14,15 @@ struct PatchSettings {
   double distance_tol = 2.0;    // mm: and its plane within this of the seed's plane
   bool connected = true;        // grow across neighbouring facets only (false: the paper's grouping)
   int smoothing_iterations = 10; // Taubin smoothing of the beam-grid surface before grouping
+  // Connected grouping only (the paper's grouping uses none of these):
+  int normal_filter_iterations = 8;   // bilateral filtering of the facet normals the joins compare
+  double normal_filter_sigma_deg = 20; // normals further apart than this barely average (edges stay)
+  bool merge = true;            // adjacent patches whose planes agree become one
+  // A fringe (a patch beside one absorb_ratio times its area, or under absorb_area itself) joins
+  // the neighbour whose plane it fits best: within absorb_deg of it and distance_tol of its plane.
+  double absorb_area = 25.0;    // mm^2
+  double absorb_ratio = 4.0;
+  double absorb_deg = 25.0;
 };
 
 struct Facets {

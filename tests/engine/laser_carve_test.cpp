@@ -5,13 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "engine/evaluate.hpp"
 #include "engine/laser.hpp"
 #include "engine/laser_carve.hpp"
 #include "engine/model_pipeline.hpp"
+#include "engine/raycast.hpp"
+#include "io/mesh_io.hpp"
 #include "io/capture_io.hpp"
 #include "kernels/dispatch.hpp"
 
@@ -93,4 +97,37 @@ TEST(LaserCarve, KeepsWhatNoFrameProvesEmptyWithEveryVariant) {
   }
   EXPECT_GT(kept, 1000);
   EXPECT_GT(proven, 1000);
+}
+
+// Between two sheets the laser proves empty only what both sheets' light proves on either side:
+// the space just above a lit flat top goes (the nut's top stood a beam, 2 mm, too high before), and
+// no point inside the true object, 0.6 mm or more from its surface, is ever proven empty.
+TEST(LaserCarve, BetweenSheetsCarvesAboveALitTopAndNeverInsideTheObject) {
+  for (const char* name : {"hexnut-flat", "bracket-tilted"}) {
+    const auto dir = std::filesystem::path(BEAMGRASP_SOURCE_DIR) / "datasets" / name;
+    const Capture c = io::read_capture(dir);
+    const ModelResult m = build_model(c, {});
+    const TriangleMesh truth = transformed(io::read_mesh(dir / c.truth->mesh_file), c.truth->world_from_object);
+    const ModelAccuracy acc = evaluate_model(m.beams, m.combined, m.mesh, truth);
+    EXPECT_LT(acc.top_rms, std::string(name) == "hexnut-flat" ? 0.6 : 2.0) << name;
+    const LaserEvidence ev = gather_laser_evidence(c, m.laser);
+    const LaserCarveSettings s;
+    RayScene scene;
+    scene.add_mesh(truth, 0);
+    scene.commit();
+    Eigen::Vector3d lo, hi;
+    mesh_bounds(truth, lo, hi);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    int deep = 0;
+    for (int i = 0; i < 20000 && deep < 3000; ++i) {
+      const Eigen::Vector3d p = lo + (hi - lo).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+      bool inside = scene.inside(p);
+      for (int k = 0; k < 6 && inside; ++k) inside = scene.inside(p + 0.6 * (k % 2 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(k / 2));
+      if (!inside) continue;
+      ++deep;
+      ASSERT_FALSE(laser_proves_empty_ref(ev, s, p)) << name << " at " << p.transpose();
+    }
+    EXPECT_GT(deep, 500) << name;
+  }
 }
