@@ -92,7 +92,9 @@ expect 1 "views\[1\]\.image: path 'views/01.png' leads out of the capture folder
 rm "$W/cap/views/01.png" && mkdir "$W/cap/views/01.png"
 expect 1 "views/01.png: is a folder, not an image file" "$BG" model "$W/cap" --out "$W/m"
 expect 1 "is a folder, not a JSON file" "$BG" plan "$CAP" --out "$W/p" --gripper "$W"
-expect 1 "is a folder, not a mesh file" "$BG" capture --sim --object "$W" --out "$W/c"
+mkdir -p "$W/folder.ply"
+expect 1 "is a folder, not a mesh file" "$BG" capture --sim --object "$W/folder.ply" --out "$W/c"
+expect 1 "object '$W': not a known object .hexnut, bracket, cylinder" "$BG" capture --sim --object "$W" --out "$W/c"
 
 # 5. Meshes: a face naming a vertex that does not exist.
 printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n10 0 0\n0 10 0\n3 0 1 7\n' > "$W/bad.ply"

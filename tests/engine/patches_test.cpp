@@ -133,10 +133,10 @@ TEST(Patches, FollowTheFacesOnFreshRenders) {
     }
     std::printf("%s: %zu patches;%s\n", k.object, p.plan.patches.size(), describe(p.faces).c_str());
   }
-  // Measured: 16 of 21 faces, the lowest at 61%. What keeps the rest under 80% is the model, not
-  // the grouping: a flat top the laser leaves 2 mm high (the samples near its edges find no
-  // surface within 3 mm), and sides the silhouettes bend by 10-20 degrees over a third of their
-  // height. The grouping this replaced covered the nut's faces 62-79%.
+  // Measured: 16 of 21 faces, the lowest at 58%. What keeps the rest under 80% is the model, not
+  // the grouping: sides that the silhouettes bend by 10-20 degrees over a third of their height
+  // (a box's long side seen only obliquely splits into three such pieces). The grouping this
+  // replaced covered the bundled nut's faces 62-79%.
   EXPECT_GE(covered, int(0.75 * faces)) << covered << " of " << faces << " faces";
   EXPECT_GE(lowest, 0.55);
 }
