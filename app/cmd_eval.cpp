@@ -31,7 +31,7 @@ struct EvalOptions {
   int jobs = 0;
   double beam_size = 2.0;
   int silhouette_margin_px = -1;  // -1: the cycle's default
-  std::string carve = "contour";
+  std::string carve = "lattice";
   bool no_physics = false;
   double min_success = -1;
 };
@@ -172,7 +172,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--silhouette-margin", opt->silhouette_margin_px,
                   "Pixels the cycle's silhouettes are grown by (default: the cycle's, 2)")
       ->check(CLI::Range(0, 10));
-  sub->add_option("--carve", opt->carve, "How the views carve: contour (default) or lattice")
+  sub->add_option("--carve", opt->carve, "How the views carve: lattice (default) or contour")
       ->check(CLI::IsMember({"lattice", "contour"}));
   sub->add_flag("--no-physics", opt->no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
   sub->add_option("--min-success", opt->min_success, "Exit 3 when the overall success rate is under this (0-1)")
@@ -272,7 +272,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
     cmd << "beamgrasp eval --objects " << opt->objects << " --poses " << opt->poses << " --seeds " << opt->seeds
         << " --error-levels " << opt->levels << (opt->no_physics ? " --no-physics" : "") << " --beam-size "
         << opt->beam_size << (opt->silhouette_margin_px >= 0 ? " --silhouette-margin " + std::to_string(opt->silhouette_margin_px) : "")
-        << (opt->carve != "contour" ? " --carve " + opt->carve : "");
+        << (opt->carve != "lattice" ? " --carve " + opt->carve : "");
     const std::string md = summary_markdown(records, cmd.str());
     io::write_text_atomically((tmp / "results.jsonl").string(), results);
     io::write_text_atomically((tmp / "summary.md").string(), md);

@@ -62,18 +62,18 @@ struct BeamData {
   int non_empty() const;
 };
 
-// How a view carves: crossing each beam with the silhouette's boundary segments (the default:
-// kernels/contour_carve.hpp, exact for the mask, 5-6x faster), or testing the beam's lattice of
-// points against the mask (the paper's way, refined by bisection; what --paper uses). The two
-// agree at every lattice point of the bundled captures. The contour carve waited on the planner:
-// the models differ by slivers, and while the surface broke into confetti the patches formed
-// differently from them (the propped bracket of tests/robot/cycle_test.cpp held 0 of 3 times
-// against 3 of 3). With patches that follow faces it is held 3 of 3 both ways, and the evaluation
-// grid holds as many (99 of 108 at three times a real arm's errors, seeds 1-3, both carves).
+// How a view carves: testing the beam's lattice of points against the mask (the paper's way,
+// refined by bisection: the default) or crossing each beam with the silhouette's boundary segments
+// (kernels/contour_carve.hpp: exact for the mask, 5-6x faster). The contour carve agrees with the
+// lattice at every lattice point of the bundled captures and holds as many picks on the evaluation
+// grid, but the robot cycle's propped bracket (tests/robot/cycle_test.cpp) is held 0 of 3 times with
+// it against 3 of 3 with the lattice: the models differ by slivers, yet the planner's patches form
+// differently and the lattice model's best pair never forms (seed 1, traced). The planner's patch
+// confetti decides, so the contour carve stays opt-in until the plan is stable to such differences.
 enum class CarveMethod { Lattice, Contour };
 
 struct CarveSettings {
-  CarveMethod method = CarveMethod::Contour;
+  CarveMethod method = CarveMethod::Lattice;
   double refine_tol = 0.02;     // mm, bisection bracket (lattice)
   bool single_interval = false; // paper mode
   double min_depth = 1.0;       // mm in front of the camera

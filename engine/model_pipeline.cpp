@@ -27,7 +27,6 @@ ModelSettings effective(const ModelSettings& settings) {
   if (s.paper) {
     s.silhouettes.paper_fill = true;
     s.carve.single_interval = true;
-    s.carve.method = CarveMethod::Lattice;  // the paper's lattice and binary search
     s.combine.single_interval = true;
   }
   return s;

@@ -24,7 +24,7 @@ struct SimRunSpec {
   Gripper gripper;
   double beam_size = 2.0;
   std::optional<int> silhouette_margin_px;     // else the cycle's default
-  CarveMethod carve = CarveMethod::Contour;    // how the views carve (engine/beam_volume.hpp)
+  CarveMethod carve = CarveMethod::Lattice;    // how the views carve (engine/beam_volume.hpp)
   bool physics = true;                         // judge the hold with the physics simulation (if built)
 };
 

@@ -42,12 +42,12 @@ match = [r for r in a if r["object"] == "hexnut" and r["pose"] == "tilted"]
 assert match == b, (match, b)
 PY
 
-# The lattice carve (the contour carve is the default) and a silhouette margin, as options: the run
-# holds, and the summary's command line names them.
+# The contour carve and a silhouette margin, as options: the run holds, and the summary's command
+# line names them.
 "$BG" eval --objects hexnut --poses flat --seeds 1 --error-levels 1 --calibration "$W/ev/calibration.json" \
-  --carve lattice --silhouette-margin 1 --min-success 1.0 --out "$W/contour" > "$W/contour.log" 2>&1 \
-  || fail "--carve lattice: $(tail -5 "$W/contour.log")"
-grep -q -- "--silhouette-margin 1 --carve lattice" "$W/contour/summary.md" || fail "summary does not name --carve"
+  --carve contour --silhouette-margin 1 --min-success 1.0 --out "$W/contour" > "$W/contour.log" 2>&1 \
+  || fail "--carve contour: $(tail -5 "$W/contour.log")"
+grep -q -- "--silhouette-margin 1 --carve contour" "$W/contour/summary.md" || fail "summary does not name --carve"
 
 # Bad usage (exit 2) and bad input (exit 1), each named.
 "$BG" eval --carve voxels --out "$W/bad" > "$W/b0.log" 2>&1; rc=$?
