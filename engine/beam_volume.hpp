@@ -65,11 +65,14 @@ struct BeamData {
 // How a view carves: testing the beam's lattice of points against the mask (the paper's way,
 // refined by bisection: the default) or crossing each beam with the silhouette's boundary segments
 // (kernels/contour_carve.hpp: exact for the mask, 5-6x faster). The contour carve agrees with the
-// lattice at every lattice point of the bundled captures and holds as many picks on the evaluation
-// grid, but the robot cycle's propped bracket (tests/robot/cycle_test.cpp) is held 0 of 3 times with
-// it against 3 of 3 with the lattice: the models differ by slivers, yet the planner's patches form
-// differently and the lattice model's best pair never forms (seed 1, traced). The planner's patch
-// confetti decides, so the contour carve stays opt-in until the plan is stable to such differences.
+// lattice at every lattice point of the bundled captures, and with patches that follow faces the
+// evaluation grid holds as many picks with it (99 of 108 either way at three times a real arm's
+// errors, seeds 1-3). It stays opt-in because of one case: the robot cycle's propped bracket
+// (tests/robot/cycle_test.cpp, exact calibration, judged by rays from the pads) is held 0 of 3
+// times with it against 3 of 3 with the lattice. Its first grasp there closes across the plate's
+// 3 mm ends with the tip 1 mm above the table (the lattice model's first is 8.6 mm up, on a tilted
+// axis); the physics judge holds both. Ranking candidates by more than their common area (pad
+// depth on the part, robustness) is what would settle it.
 enum class CarveMethod { Lattice, Contour };
 
 struct CarveSettings {
