@@ -12,6 +12,7 @@
 #include "bench/bench_data.hpp"
 #include "engine/grasp.hpp"
 #include "engine/laser.hpp"
+#include "engine/laser_carve.hpp"
 #include "engine/model_pipeline.hpp"
 #include "io/grasp_io.hpp"
 
@@ -95,8 +96,26 @@ void BM_Plan(benchmark::State& state, const char* name) {
   state.counters["facets"] = double(m.mesh.triangles.size());
 }
 
+// II.G, full mode: the laser's carving of the silhouette model (the evidence gathered once), with
+// the proof between neighbouring sheets and without it (max_sheet_gap 0), in the same run.
+void BM_LaserCarve(benchmark::State& state, const char* name, bool between_sheets) {
+  const Capture& c = bench::bundled(name);
+  const ModelResult m = build_model(c, {});
+  const LaserEvidence ev = gather_laser_evidence(c, m.laser);
+  LaserCarveSettings s;
+  if (!between_sheets) s.max_sheet_gap = 0;
+  int carved = 0;
+  for (auto _ : state) {
+    BeamData d = m.silhouette_only;
+    carved += laser_carve(m.beams, ev, s, d);
+  }
+  benchmark::DoNotOptimize(carved);
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(BM_LaserCarve, bracket_tilted, "bracket-tilted", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_LaserCarve, bracket_tilted_sheets_only, "bracket-tilted", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, bracket_tilted, "bracket-tilted")->Arg(200)->Arg(50)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, hexnut_flat, "hexnut-flat")->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_StripePeaks, bracket_tilted_reference, "bracket-tilted", true)->Unit(benchmark::kMillisecond);
