@@ -5,11 +5,11 @@
 #include <cstdint>
 #include <map>
 #include <numbers>
-#include <numeric>
 #include <tuple>
 #include <unordered_map>
 
 #include "engine/raycast.hpp"
+#include "engine/union_find.hpp"
 
 namespace beamgrasp {
 
@@ -22,16 +22,6 @@ using Key = std::tuple<std::int64_t, std::int64_t, std::int64_t>;
 Key key_of(const Eigen::Vector3d& p) {
   return {std::llround(p.x() * 1e3), std::llround(p.y() * 1e3), std::llround(p.z() * 1e3)};
 }
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(size_t(n)) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int i) {
-    while (parent[size_t(i)] != i) i = parent[size_t(i)] = parent[size_t(parent[size_t(i)])];
-    return i;
-  }
-  void join(int a, int b) { parent[size_t(find(a))] = find(b); }
-};
 
 struct TrueFace {
   std::vector<int> triangles;

@@ -9,6 +9,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "engine/union_find.hpp"
 #include "kernels/dispatch.hpp"
 #include "kernels/facet_group.hpp"
 
@@ -132,17 +133,6 @@ struct PlaneSums {
   }
   Eigen::Vector3d normal() const { return normal_sum.normalized(); }
   Eigen::Vector3d centroid() const { return centroid_sum / area; }
-};
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(size_t(n)) {
-    for (int i = 0; i < n; ++i) parent[size_t(i)] = i;
-  }
-  int find(int i) {
-    while (parent[size_t(i)] != i) i = parent[size_t(i)] = parent[size_t(parent[size_t(i)])];
-    return i;
-  }
 };
 
 // Grown breadth-first across neighbours only, from each seed in turn. Departures from the paper's
