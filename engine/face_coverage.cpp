@@ -8,6 +8,7 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "engine/patches.hpp"
 #include "engine/raycast.hpp"
 #include "engine/union_find.hpp"
 
@@ -32,15 +33,10 @@ struct TrueFace {
 // Edge-connected, coplanar triangles of the true mesh.
 std::vector<TrueFace> true_faces(const TriangleMesh& m, const FaceCoverageSettings& s) {
   const int n = int(m.triangles.size());
-  std::vector<Eigen::Vector3d> normal(static_cast<size_t>(n));
-  std::vector<double> area(static_cast<size_t>(n)), offset(static_cast<size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    const auto& t = m.triangles[size_t(i)];
-    const Eigen::Vector3d cr = (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]);
-    area[size_t(i)] = 0.5 * cr.norm();
-    normal[size_t(i)] = cr.norm() > 0 ? Eigen::Vector3d(cr.normalized()) : Eigen::Vector3d::Zero();
-    offset[size_t(i)] = normal[size_t(i)].dot(m.vertices[t[0]]);
-  }
+  const Facets g = facet_geometry(m);
+  const std::vector<Eigen::Vector3d>& normal = g.normal;
+  const std::vector<double>& area = g.area;
+  const std::vector<double>& offset = g.offset;
   std::map<std::pair<Key, Key>, std::vector<int>> edges;
   for (int i = 0; i < n; ++i)
     for (int k = 0; k < 3; ++k) {
@@ -70,8 +66,7 @@ std::vector<TrueFace> true_faces(const TriangleMesh& m, const FaceCoverageSettin
     f.triangles.push_back(i);
     f.area += area[size_t(i)];
     f.normal += area[size_t(i)] * normal[size_t(i)];
-    const auto& t = m.triangles[size_t(i)];
-    f.centroid += area[size_t(i)] * (m.vertices[t[0]] + m.vertices[t[1]] + m.vertices[t[2]]) / 3.0;
+    f.centroid += area[size_t(i)] * g.centroid[size_t(i)];
   }
   for (auto& f : faces) {
     f.normal.normalize();
@@ -128,6 +123,7 @@ std::vector<FaceCoverage> face_coverage(const TriangleMesh& truth, const Triangl
   scene.add_mesh(truth, 0);
   scene.commit();
   const double cos_tilt = std::cos(s.max_tilt_deg * std::numbers::pi / 180.0);
+  const Facets model = facet_geometry(surface);  // once, for every face
   std::vector<FaceCoverage> out;
   for (const TrueFace& f : true_faces(truth, s)) {
     // The face's plane coordinates and its boundary (edges used once within the face).
@@ -168,9 +164,8 @@ std::vector<FaceCoverage> face_coverage(const TriangleMesh& truth, const Triangl
     for (size_t t = 0; t < surface.triangles.size(); ++t) {
       const auto& tri = surface.triangles[t];
       const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]], &c = surface.vertices[tri[2]];
-      const Eigen::Vector3d cr = (b - a).cross(c - a);
-      if (cr.norm() == 0 || cr.normalized().dot(f.normal) < cos_tilt) continue;
-      const double off = f.normal.dot((a + b + c) / 3.0 - f.centroid);
+      if (model.area[t] == 0 || model.normal[t].dot(f.normal) < cos_tilt) continue;
+      const double off = f.normal.dot(model.centroid[t] - f.centroid);
       if (std::abs(off) > s.max_offset + 2.0) continue;
       const Eigen::Vector2d pa = flat(a), pb = flat(b), pc = flat(c);
       const Eigen::Vector2d tlo = pa.cwiseMin(pb).cwiseMin(pc), thi = pa.cwiseMax(pb).cwiseMax(pc);
@@ -206,7 +201,7 @@ std::vector<FaceCoverage> face_coverage(const TriangleMesh& truth, const Triangl
         const auto& tri = surface.triangles[size_t(t)];
         const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]], &c = surface.vertices[tri[2]];
         if (!inside_triangle(q, flat(a), flat(b), flat(c))) continue;
-        const Eigen::Vector3d nf = (b - a).cross(c - a).normalized();
+        const Eigen::Vector3d& nf = model.normal[size_t(t)];
         const double along = nf.dot(a - sm.p) / nf.dot(f.normal);  // sm.p + along * normal lies on the facet
         if (std::abs(along) <= best_t) {
           best_t = std::abs(along);
