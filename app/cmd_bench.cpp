@@ -2,7 +2,6 @@
 // run several times; the median of each stage, and the ratio to the paper's Table 1 and 4 s budget.
 // (The full suite, per kernel variant and with JSON output, is build/bench/beamgrasp_bench.)
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -13,6 +12,7 @@
 #include "engine/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 #include "kernels/dispatch.hpp"
+#include "kernels/stopwatch.hpp"
 
 namespace beamgrasp::app {
 
@@ -56,17 +56,16 @@ std::function<int()> add_bench_command(CLI::App& app) {
     ms.beam_size = opt->beam_size;
     std::vector<double> sil, carve, laser, combine, plan, total;
     for (int i = 0; i < opt->runs; ++i) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const Stopwatch whole;
       const ModelResult m = build_model(capture, ms);
-      const auto t1 = std::chrono::steady_clock::now();
+      const Stopwatch planning;
       const PlanResult p = plan_grasp(m.mesh, Gripper{}, PlanSettings{});
-      const auto t2 = std::chrono::steady_clock::now();
+      plan.push_back(planning.ms());
+      total.push_back(whole.ms());
       sil.push_back(m.ms.silhouettes);
       carve.push_back(m.ms.carve);
       laser.push_back(m.ms.laser);
       combine.push_back(m.ms.combine + m.ms.mesh);
-      plan.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
-      total.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
       (void)p;
     }
     const double t = median(total);

@@ -1,5 +1,4 @@
 // `beamgrasp capture --sim`: render a complete capture with the simulated rig.
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -7,6 +6,7 @@
 #include "engine/errors.hpp"
 #include "io/mesh_io.hpp"
 #include "io/output_folder.hpp"
+#include "kernels/stopwatch.hpp"
 #include "robot/sim/object_set.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/rig.hpp"
@@ -55,10 +55,10 @@ std::function<int()> add_capture_command(CLI::App& app) {
       std::fprintf(stderr, "\rrendering %-8s %3d/%-3d", stage.c_str(), done, total);
       if (done == total) std::fprintf(stderr, "\n");
     };
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch watch;
     const sim::SimCapture capture = sim::simulate_capture(mesh, world_from_object, s);
     sim::write_sim_capture(capture, opt->out);
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double secs = watch.seconds();
     std::printf("wrote %s: %zu views, %zu laser frames (%.1f s)\n", opt->out.c_str(), capture.capture.views.size(),
                 capture.capture.laser ? capture.capture.laser->frames.size() : size_t(0), secs);
     return int(kOk);

@@ -1,10 +1,6 @@
 // `beamgrasp plan CAPTURE --out DIR`: model, then plan a grasp (III), write grasp.json.
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
-
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "app/commands.hpp"
 #include "app/model_outputs.hpp"
@@ -13,8 +9,10 @@
 #include "engine/grasp_eval.hpp"
 #include "io/capture_io.hpp"
 #include "io/grasp_io.hpp"
+#include "io/grasp_picture.hpp"
 #include "io/output_folder.hpp"
 #include "io/json_fields.hpp"
+#include "kernels/stopwatch.hpp"
 
 namespace beamgrasp::app {
 
@@ -22,9 +20,7 @@ namespace {
 
 // How well the patches follow the true object's faces: one line, the faces a pad can rest on.
 void print_face_coverage(const Capture& capture, const PlanResult& plan, const TriangleMesh& truth) {
-  std::vector<Eigen::Vector3d> viewpoints;
-  for (const View& v : capture.views) viewpoints.push_back(rigid_inverse(v.camera_from_world).topRightCorner<3, 1>());
-  const std::vector<FaceCoverage> faces = face_coverage(truth, plan.surface, plan.labels, viewpoints);
+  const std::vector<FaceCoverage> faces = face_coverage(truth, plan.surface, plan.labels, view_centres(capture));
   std::printf("patches: %zu; faces a pad can rest on, seen: %zu; covered by one patch:", plan.patches.size(),
               faces.size());
   for (const FaceCoverage& f : faces)
@@ -40,59 +36,6 @@ struct PlanOptions {
   int top = 1;
   unsigned seed = 1;
 };
-
-// grasp.png: the first view with the surface's patches coloured, the chosen pair bright and the
-// open jaws drawn at the grasp (like the paper's Figs. 7 and 10).
-void render_grasp(const std::filesystem::path& file, const Capture& capture, const PlanResult& plan,
-                  const Gripper& gripper) {
-  const View& view = capture.views.front();
-  const CameraModel& cam = capture.camera_of(view);
-  cv::Mat img;
-  if (view.image.channels() == 1) cv::cvtColor(view.image, img, cv::COLOR_GRAY2BGR);
-  else img = view.image.clone();
-  cv::Mat overlay = img.clone();
-  const Grasp* best = plan.grasps.empty() ? nullptr : &plan.grasps.front();
-  // Far facets first, so the near ones paint over them.
-  std::vector<std::pair<double, int>> order;
-  const Eigen::Vector3d eye = camera_centre(view.camera_from_world);
-  for (size_t f = 0; f < plan.surface.triangles.size(); ++f)
-    order.emplace_back(-(plan.surface.vertices[plan.surface.triangles[f][0]] - eye).norm(), int(f));
-  std::sort(order.begin(), order.end());
-  for (const auto& [d, f] : order) {
-    const int label = plan.labels[f];
-    cv::Scalar colour((label * 67) % 200 + 30, (label * 131) % 200 + 30, (label * 197) % 200 + 30);
-    if (best && (label == best->contacts[0].patch || label == best->contacts[1].patch)) colour = {0, 255, 255};
-    std::vector<cv::Point> pts;
-    for (int k = 0; k < 3; ++k) {
-      const auto uv = project(cam, view.camera_from_world, plan.surface.vertices[plan.surface.triangles[f][k]]);
-      if (!uv) break;
-      pts.emplace_back(int(std::lround(uv->x())), int(std::lround(uv->y())));
-    }
-    if (pts.size() == 3) cv::fillConvexPoly(overlay, pts, colour);
-  }
-  cv::addWeighted(overlay, 0.6, img, 0.4, 0, img);
-  if (best) {
-    for (const Box& b : finger_boxes(gripper, gripper.max_opening)) {
-      cv::Point c[8];
-      bool ok = true;
-      for (int k = 0; k < 8; ++k) {
-        const auto uv = project(cam, view.camera_from_world, transform_point(best->world_from_tool, corner(b, k)));
-        if (!uv) ok = false;
-        else c[k] = cv::Point(int(std::lround(uv->x())), int(std::lround(uv->y())));
-      }
-      if (!ok) continue;
-      for (int a = 0; a < 8; ++a)
-        for (int bit : {1, 2, 4})
-          if (!(a & bit)) cv::line(img, c[a], c[a | bit], cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
-    }
-    for (const Contact& ct : best->contacts)
-      if (const auto uv = project(cam, view.camera_from_world, ct.point))
-        cv::circle(img, cv::Point(int(uv->x()), int(uv->y())), 3, cv::Scalar(255, 0, 255), -1);
-  }
-  std::vector<uchar> png;
-  cv::imencode(".png", img, png);
-  io::write_text_atomically(file.string(), std::string(png.begin(), png.end()));
-}
 
 }  // namespace
 
@@ -125,9 +68,9 @@ std::function<int()> add_plan_command(CLI::App& app) {
     ps.top_k = opt->top;
     ps.seed = opt->seed;
     ps.patches.connected = !opt->paper;
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch planning;
     const PlanResult plan = plan_grasp(model.mesh, gripper, ps);
-    const double plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double plan_ms = planning.ms();
     const std::filesystem::path out = folder.path();
     nlohmann::json mj = write_model_outputs(out, opt->capture, capture, model, opt->paper, opt->eval);
     io::GraspFileInputs gi;
@@ -138,7 +81,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
     gi.timings_ms = {{"silhouettes", model.ms.silhouettes}, {"carve", model.ms.carve}, {"laser", model.ms.laser},
                      {"combine", model.ms.combine + model.ms.mesh}, {"plan", plan_ms}};
     io::write_grasp_file(out / "grasp.json", gi);
-    if (opt->render) render_grasp(out / "grasp.png", capture, plan, gripper);
+    if (opt->render) io::write_grasp_picture(out / "grasp.png", capture, plan, gripper);
     folder.commit();
     if (opt->eval) print_face_coverage(capture, plan, load_truth(opt->capture, capture));
     const double total = model.ms.silhouettes + model.ms.carve + model.ms.laser + model.ms.combine + model.ms.mesh + plan_ms;

@@ -5,7 +5,6 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -21,6 +20,7 @@
 #include "engine/silhouette.hpp"
 #include "engine/skip_field.hpp"
 #include "kernels/dispatch.hpp"
+#include "kernels/stopwatch.hpp"
 
 using namespace beamgrasp;
 
@@ -86,9 +86,9 @@ template <class Run>
 double best_seconds(Run run) {
   double best = 1e30;
   for (int i = 0; i < 5; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch watch;
     run();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    best = std::min(best, watch.seconds());
   }
   return best;
 }

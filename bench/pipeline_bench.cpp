@@ -3,7 +3,6 @@
 // a sweep over beam sizes; peak resident memory.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
 #include <filesystem>
 #include <sys/resource.h>
 
@@ -15,6 +14,7 @@
 #include "engine/laser_carve.hpp"
 #include "engine/model_pipeline.hpp"
 #include "io/grasp_io.hpp"
+#include "kernels/stopwatch.hpp"
 
 using namespace beamgrasp;
 
@@ -47,16 +47,13 @@ void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s,
   const auto out = std::filesystem::temp_directory_path() / "beamgrasp-bench-grasp.json";
   ModelTimings last;
   double plan_ms = 0, model_ms = 0;
-  auto since = [](std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-  };
   for (auto _ : state) {
-    const auto tm = std::chrono::steady_clock::now();
+    const Stopwatch modelling;
     const ModelResult m = build_model(c, ms);
-    model_ms = since(tm);
-    const auto t0 = std::chrono::steady_clock::now();
+    model_ms = modelling.ms();
+    const Stopwatch planning;
     const PlanResult p = plan_grasp(m.mesh, Gripper{}, PlanSettings{});
-    plan_ms = since(t0);
+    plan_ms = planning.ms();
     io::GraspFileInputs in;
     in.plan = &p;
     io::write_grasp_file(out, in);

@@ -104,12 +104,10 @@ void carve_view(const BeamModel& m, const kernels::SilhouetteView& view_in, cons
   const bool skipping = s.skip && field != nullptr;
   kernels::SilhouetteView view = view_in;
   view.min_depth = s.min_depth;
-  carve_every_beam(m, d, [&](const kernels::BeamLine& line, const double* in, int n_in, double* out, int max_out,
-                             int* n) {
-    return skipping ? kernels::carve_beam_skipping(view, *field, line, in, n_in, s.refine_tol, s.single_interval ? 1 : 0,
-                                                   out, max_out, n, s.kernels->lattice_test)
-                    : kernels::carve_beam_with(s.kernels->lattice_test, view, line, in, n_in, s.refine_tol,
-                                               s.single_interval ? 1 : 0, out, max_out, n);
+  const kernels::CarveRefine refine{s.refine_tol, s.single_interval};
+  carve_every_beam(m, d, [&](const kernels::BeamLine& line, kernels::IntervalList in, kernels::IntervalBuffer& out) {
+    return skipping ? kernels::carve_beam_skipping(view, *field, line, in, refine, out, s.kernels->lattice_test)
+                    : kernels::carve_beam_with(s.kernels->lattice_test, view, line, in, refine, out);
   });
 }
 

@@ -89,8 +89,8 @@ struct CarveSettings {
   bool skip = false;
 };
 
-// Carves every beam that still holds material: carve(line, in, n_in, out, max_out, &n) returns a
-// kernel status. Fixed blocks of beams on every core; each beam is carved alone, so threads cannot
+// Carves every beam that still holds material: carve(line, IntervalList in, IntervalBuffer& out)
+// returns a kernel status (kernels/carve.hpp). Fixed blocks of beams on every core; each beam is carved alone, so threads cannot
 // change the result. A beam the kernel cannot hold (too many pieces) is left as it was (material
 // kept) and counted in d.overflowed.
 template <class CarveBeam>
@@ -100,13 +100,13 @@ void carve_every_beam(const BeamModel& m, BeamData& d, CarveBeam carve) {
     int overflow = 0;
     for (int b = r.begin(); b < r.end(); ++b) {
       if (d.count[b] == 0) continue;
-      int n = 0;
-      if (carve(m.line(b), d.of(b), d.count[b], out, BeamData::kMaxIntervals, &n) != kernels::kCarveOk) {
+      kernels::IntervalBuffer carved{out, BeamData::kMaxIntervals};
+      if (carve(m.line(b), kernels::IntervalList{d.of(b), d.count[b]}, carved) != kernels::kCarveOk) {
         ++overflow;
         continue;
       }
-      std::copy(out, out + 2 * n, d.of(b));
-      d.count[b] = n;
+      std::copy(out, out + 2 * carved.count, d.of(b));
+      d.count[b] = carved.count;
     }
     if (overflow) __atomic_add_fetch(&d.overflowed, overflow, __ATOMIC_RELAXED);
   });

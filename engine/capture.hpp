@@ -55,4 +55,12 @@ struct Capture {
   const CameraModel& camera_of(const View& v) const { return v.camera ? *v.camera : camera; }
 };
 
+// Where each silhouette view's camera was (world mm), in view order.
+inline std::vector<Eigen::Vector3d> view_centres(const Capture& c) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(c.views.size());
+  for (const View& v : c.views) out.push_back(camera_centre(v.camera_from_world));
+  return out;
+}
+
 }  // namespace beamgrasp

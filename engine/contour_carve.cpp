@@ -177,10 +177,9 @@ ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, 
 
 void carve_view_contour(const BeamModel& m, const ViewContour& view, const CarveSettings& s, BeamData& d) {
   const kernels::SegmentSideTest test = s.kernels->segment_side_test;
-  carve_every_beam(m, d, [&](const kernels::BeamLine& line, const double* in, int n_in, double* out, int max_out,
-                             int* n) {
-    return kernels::carve_beam_contour_with(test, view.pencil(line.axis), line, in, n_in, s.single_interval ? 1 : 0,
-                                            out, max_out, n);
+  carve_every_beam(m, d, [&](const kernels::BeamLine& line, kernels::IntervalList in, kernels::IntervalBuffer& out) {
+    return kernels::carve_beam_contour_with(test, view.pencil(line.axis), line, in.ends, in.count,
+                                            s.single_interval ? 1 : 0, out.ends, out.capacity, &out.count);
   });
 }
 

@@ -8,6 +8,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "kernels/lattice_runs.hpp"
+
 namespace beamgrasp {
 
 namespace {
@@ -260,30 +262,49 @@ bool frame_proves_empty(const LaserEvidence& e, int fi, const LaserCarveSettings
          sheets_around_prove_empty(e, s, fi, p);
 }
 
-// Which of the points `origin` + (axis coordinate sc[k]), k < n, some frame proves empty, for
-// points sharing one culling cell (so one frame list): each frame's projections of all of them by
-// the active SIMD variant (the reference's values), then the proofs point by point. skip[k] marks
-// points that need no test. The same answers as laser_proves_empty point by point.
+// Points of one beam that share a culling cell (so one frame list): the beam's origin with its
+// axis coordinate replaced by at[k], k < count. skip[k] marks points that need no test.
+struct CellPoints {
+  const double* origin = nullptr;
+  int axis = 0;
+  const double* at = nullptr;
+  int count = 0;
+  const unsigned char* skip = nullptr;
+};
+// Room for one frame's projections of the points (count each), reused frame after frame.
+struct ProjectionScratch {
+  double *u, *v, *range;
+  unsigned char* front;
+};
+
+// Which of the points some frame proves empty.
+// Inputs:  e, s     the laser's evidence and the proofs' settings
+//          frames   the frames whose segments pass the points' culling cell
+//          project  the active variant's projection (the reference's values)
+//          points   the points
+// Outputs: proven   proven[k] = 1 where a frame proves point k empty
+// Each frame projects all the points at once, then the proofs run point by point: the same
+// answers as laser_proves_empty point by point.
 void cell_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, const std::vector<int>& frames,
-                       kernels::ProjectAlongAxis project, const double origin[3], int axis, const double* sc, int n,
-                       const unsigned char* skip, unsigned char* proven, double* u, double* v, double* range,
-                       unsigned char* front) {
+                       kernels::ProjectAlongAxis project, const CellPoints& points, const ProjectionScratch& scratch,
+                       unsigned char* proven) {
+  const int n = points.count;
   int open = 0;
   for (int k = 0; k < n; ++k) {
     proven[k] = 0;
-    open += !skip[k];
+    open += !points.skip[k];
   }
   for (int f : frames) {
     if (open == 0) return;
     const LaserEvidence::Frame& fr = e.frames[size_t(f)];
-    project(fr.camera, origin, axis, sc, n, 1.0, u, v, range, front);
+    project(fr.camera, points.origin, points.axis, points.at, n, 1.0, scratch.u, scratch.v, scratch.range, scratch.front);
     const bool light = fr.has_light && fr.profile.size() >= 2;
     for (int k = 0; k < n; ++k) {
-      if (skip[k] || proven[k]) continue;
-      bool empty = front[k] && sight_proves_empty(fr, s, u[k], v[k], range[k]);
+      if (points.skip[k] || proven[k]) continue;
+      bool empty = scratch.front[k] && sight_proves_empty(fr, s, scratch.u[k], scratch.v[k], scratch.range[k]);
       if (!empty && light) {
-        Eigen::Vector3d p(origin[0], origin[1], origin[2]);
-        p[axis] = sc[k];
+        Eigen::Vector3d p(points.origin[0], points.origin[1], points.origin[2]);
+        p[points.axis] = points.at[k];
         // light_proves_empty's first test, here: most points are off the sheet.
         if (std::abs(fr.plane_normal.dot(p) + fr.plane_d) <= s.sheet_half_width) empty = light_proves_empty(fr, s, p);
         if (!empty) empty = sheets_around_prove_empty(e, s, f, p);
@@ -296,16 +317,15 @@ void cell_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, cons
   }
 }
 
-// Refines a boundary between a kept coordinate and an empty one; returns the kept side's bound.
+// Refines a boundary between a kept coordinate and an empty one; returns the kept side's bound
+// (the laser proves space empty, so an end stays where no proof reached).
 double refine(const LaserEvidence& e, const LaserCarveSettings& s, const kernels::BeamLine& l, double kept,
               double empty) {
-  while (std::abs(empty - kept) > s.refine_tol) {
-    const double mid = 0.5 * (kept + empty);
+  kernels::bisect_boundary(kept, empty, s.refine_tol, [&](double mid) {
     Eigen::Vector3d p(l.origin[0], l.origin[1], l.origin[2]);
     p[l.axis] = mid;
-    if (laser_proves_empty(e, s, p)) empty = mid;
-    else kept = mid;
-  }
+    return !laser_proves_empty(e, s, p);
+  });
   return kept;
 }
 
@@ -365,41 +385,29 @@ int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSett
       for (size_t a = 0, z; a < np; a = z) {
         for (z = a + 1; z < np && cell[z] == cell[a];) ++z;
         if (cell[a] < 0) continue;  // no segment passes here
-        cell_proves_empty(e, s, e.cell_frames[size_t(cell[a])], project, l.origin, l.axis, &sc[a], int(z - a), &skip[a],
-                          &proven[a], &u[a], &v[a], &range[a], &front[a]);
+        cell_proves_empty(e, s, e.cell_frames[size_t(cell[a])], project,
+                          CellPoints{l.origin, l.axis, &sc[a], int(z - a), &skip[a]},
+                          ProjectionScratch{&u[a], &v[a], &range[a], &front[a]}, &proven[a]);
       }
-      int n = 0;
-      bool prev_kept = false, overflow = false;
-      double start = 0, first = 0, last = 0;
-      bool any = false;
+      // The kept runs, each end refined where it meets a proven point inside the span; the span's
+      // own ends stay (the intervals are intersected with the beam's below).
+      kernels::RunList runs(kept, 64);
+      bool prev_kept = false;
+      double start = 0;
       for (long i = i_lo; i <= i_hi + 1; ++i) {
         const double sc = l.lattice_origin + double(i) * l.lattice_step;
         const bool is_kept = i <= i_hi && (skip[size_t(i - i_lo)] || !proven[size_t(i - i_lo)]);
         if (is_kept && !prev_kept) {
           start = i == i_lo ? sc : refine(e, s, l, sc, sc - l.lattice_step);
-          if (!any) first = start;
-          any = true;
         } else if (!is_kept && prev_kept) {
           const double prev = sc - l.lattice_step;
-          const double end = i > i_hi ? prev : refine(e, s, l, prev, sc);
-          last = end;
-          if (n < 64) {
-            kept[2 * n] = start;
-            kept[2 * n + 1] = end;
-            ++n;
-          } else {
-            overflow = true;
-          }
+          runs.add(start, i > i_hi ? prev : refine(e, s, l, prev, sc));
         }
         prev_kept = is_kept;
       }
-      if (overflow) {
-        // Too fragmented to keep every piece: keep the whole span rather than lose material.
-        n = 1;
-        kept[0] = first;
-        kept[1] = last;
-      }
-      const int nr = kernels::intersect_intervals(in, d.count[b], kept, n, out, BeamData::kMaxIntervals);
+      // Too fragmented to keep every piece: keep the whole span rather than lose material.
+      if (runs.overflowed()) runs.span_all();
+      const int nr = kernels::intersect_intervals(in, d.count[b], kept, runs.count(), out, BeamData::kMaxIntervals);
       if (nr < 0) continue;  // too many pieces to hold: keep the beam as it was (never lose material)
       const int count = nr;
       if (count != d.count[b] || !std::equal(out, out + 2 * count, in)) changed[b] = 1;

@@ -1,6 +1,5 @@
 #include "engine/model_pipeline.hpp"
 
-#include <chrono>
 #include <exception>
 #include <memory>
 
@@ -12,14 +11,9 @@
 #include "engine/errors.hpp"
 #include "engine/model_mesh.hpp"
 #include "engine/skip_field.hpp"
+#include "kernels/stopwatch.hpp"
 
 namespace beamgrasp {
-
-namespace {
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-}  // namespace
 
 namespace {
 ModelSettings effective(const ModelSettings& settings) {
@@ -46,11 +40,11 @@ ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
 
 void ModelStream::add_view(size_t i, const View& v) {
   // II.D the silhouette, then II.E carving by it.
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch t0;
   silhouettes_[i] = view_silhouette(v, i, s_.silhouettes);
   have_view_[i] = 1;
   view_poses_[i] = {capture_.camera_of(v), v.camera_from_world};
-  ms_.silhouettes += ms_since(t0);
+  ms_.silhouettes += t0.ms();
   carve_by(i, data_);
 }
 
@@ -60,11 +54,11 @@ ViewContour ModelStream::contour_of(size_t i) const {
 }
 
 void ModelStream::carve_by(size_t i, BeamData& data, const ViewContour* ready) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch t0;
   if (s_.carve.method == CarveMethod::Contour) {
     if (ready) carve_view_contour(beams_, *ready, s_.carve, data);
     else carve_view_contour(beams_, contour_of(i), s_.carve, data);
-    ms_.carve += ms_since(t0);
+    ms_.carve += t0.ms();
     return;
   }
   const kernels::SilhouetteView sv =
@@ -76,7 +70,7 @@ void ModelStream::carve_by(size_t i, BeamData& data, const ViewContour* ready) {
   } else {
     carve_view(beams_, sv, s_.carve, data);
   }
-  ms_.carve += ms_since(t0);
+  ms_.carve += t0.ms();
 }
 
 namespace {
@@ -103,9 +97,9 @@ void ModelStream::add_views(const std::vector<View>& views) {
   if (views.size() != silhouettes_.size())
     throw PipelineError("add_views: " + std::to_string(views.size()) + " views given, the capture has " +
                         std::to_string(silhouettes_.size()));
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch t0;
   for_each_index_in_parallel(views.size(), [&](size_t i) { silhouettes_[i] = view_silhouette(views[i], i, s_.silhouettes); });
-  ms_.silhouettes += ms_since(t0);
+  ms_.silhouettes += t0.ms();
   for (size_t i = 0; i < views.size(); ++i) {
     have_view_[i] = 1;
     view_poses_[i] = {capture_.camera_of(views[i]), views[i].camera_from_world};
@@ -114,18 +108,18 @@ void ModelStream::add_views(const std::vector<View>& views) {
   // then carved view by view, each view on every core.
   std::vector<std::unique_ptr<ViewContour>> contours(views.size());
   if (s_.carve.method == CarveMethod::Contour) {
-    const auto t1 = std::chrono::steady_clock::now();
+    const Stopwatch t1;
     for_each_index_in_parallel(views.size(), [&](size_t i) { contours[i] = std::make_unique<ViewContour>(contour_of(i)); });
-    ms_.carve += ms_since(t1);
+    ms_.carve += t1.ms();
   }
   for (size_t i = 0; i < views.size(); ++i) carve_by(i, data_, contours[i].get());
 }
 
 void ModelStream::add_laser_frame(size_t i, const View& f) {
   // II.F the stripe of this frame, triangulated.
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch t0;
   triangulate(i, f);
-  ms_.laser += ms_since(t0);
+  ms_.laser += t0.ms();
 }
 
 void ModelStream::add_laser_frames(const std::vector<View>& frames) {
@@ -133,9 +127,9 @@ void ModelStream::add_laser_frames(const std::vector<View>& frames) {
   if (frames.size() != frame_points_.size())
     throw PipelineError("add_laser_frames: " + std::to_string(frames.size()) + " frames given, the capture has " +
                         std::to_string(frame_points_.size()));
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch t0;
   for_each_index_in_parallel(frames.size(), [&](size_t i) { triangulate(i, frames[i]); });
-  ms_.laser += ms_since(t0);
+  ms_.laser += t0.ms();
 }
 
 void ModelStream::triangulate(size_t i, const View& f) {
@@ -222,7 +216,7 @@ ModelResult ModelStream::finish() {
                          " laser frames show no laser line in the workspace (is the laser on, the plane right?)");
 
   // II.G Combination.
-  auto t0 = std::chrono::steady_clock::now();
+  Stopwatch t0;
   if (!r.laser.surface.empty() || !r.laser.table.empty()) {
     if (s_.paper) cookie_cut(beams_, laser_height_map(beams_, r.laser, s_.combine.dilate), s_.combine, data);
     else laser_carve(beams_, gather_laser_evidence(capture_, r.laser), s_.laser_carve, data);
@@ -230,15 +224,15 @@ ModelResult ModelStream::finish() {
   carve_confirmed_holes(r.laser, data);
   if (data.non_empty() == 0)
     throw PipelineError("the laser surface cut the model to nothing: check the laser plane calibration");
-  r.ms.combine = ms_since(t0);
+  r.ms.combine = t0.ms();
   r.silhouettes = silhouettes_;  // with the confirmed holes cleared
 
   // The surface.
-  t0 = std::chrono::steady_clock::now();
+  t0 = Stopwatch();
   r.mesh = extract_model_mesh(beams_, r.combined);
   r.surface_points = beam_surface_points(beams_, r.combined);
   for (const auto& p : r.laser.surface) r.surface_points.push_back(p.world);
-  r.ms.mesh = ms_since(t0);
+  r.ms.mesh = t0.ms();
   for (const auto& w : r.warnings) spdlog::warn("{}", w);
   return r;
 }

@@ -7,6 +7,8 @@ add_library(beamgrasp_io
   mesh_io.cpp
   grasp_io.cpp
   multiview_import.cpp
+  run_report.cpp
+  grasp_picture.cpp
 )
 beamgrasp_expose_headers(beamgrasp_io io)
 target_link_libraries(beamgrasp_io PUBLIC beamgrasp_engine nlohmann_json::nlohmann_json PRIVATE assimp::assimp)

@@ -67,11 +67,33 @@ inline void beam_point_in_camera(const BeamInCamera& b, double s, double c[3]) {
 // beam_in_camera) is inside the view: the point test of step 2.
 bool point_inside_view_at(const SilhouetteView& view, const BeamInCamera& line, double s);
 
-// Carves one beam against one view. in: n_in intervals (a0, b0, a1, b1, ...), sorted and disjoint.
-// out: up to max_out intervals; *n_out receives the count. Returns kCarveOk or
-// kCarveTooManyIntervals (then out holds the first max_out intervals).
-int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in,
-                   double refine_tol, int single_interval, double* out, int max_out, int* n_out);
+// One beam's occupied part: `count` intervals (a0, b0, a1, b1, ...) of its axis coordinate, sorted
+// and disjoint.
+struct IntervalList {
+  const double* ends = nullptr;
+  int count = 0;
+};
+// Where a carve writes its intervals: room for `capacity`; `count` receives how many it wrote.
+struct IntervalBuffer {
+  double* ends = nullptr;
+  int capacity = 0;
+  int count = 0;
+};
+// How one view's runs become intervals (steps 3 and the paper mode above).
+struct CarveRefine {
+  double tol = 0.02;            // refine_tol: the bisection's final bracket, mm
+  bool single_interval = false; // the paper's one interval per beam
+};
+
+// Carves one beam against one view.
+// Inputs:  view    the silhouette and its camera
+//          beam    the beam's line and lattice
+//          in      its current intervals
+//          refine  how runs become intervals
+// Outputs: out     the carved intervals
+// Returns kCarveOk, or kCarveTooManyIntervals (out then holds its first `capacity` intervals).
+int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, IntervalList in, const CarveRefine& refine,
+                   IntervalBuffer& out);
 
 // Evaluates the point test of step 2 at lattice points first .. first + count - 1 of the beam:
 // inside[k] = point_inside_view_at(view, beam_in_camera(view.camera, beam),
@@ -82,8 +104,8 @@ using LatticeTest = void (*)(const SilhouetteView& view, const BeamLine& beam, l
 void lattice_test_ref(const SilhouetteView& view, const BeamLine& beam, long first, int count, unsigned char* inside);
 
 // carve_beam_ref with the lattice evaluated by `test` (a SIMD variant); identical results.
-int carve_beam_with(LatticeTest test, const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in,
-                    double refine_tol, int single_interval, double* out, int max_out, int* n_out);
+int carve_beam_with(LatticeTest test, const SilhouetteView& view, const BeamLine& beam, IntervalList in,
+                    const CarveRefine& refine, IntervalBuffer& out);
 
 // Intersects two sorted disjoint interval lists; returns the count written to out (at most max_out)
 // or -1 when out would overflow.

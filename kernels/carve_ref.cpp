@@ -3,21 +3,9 @@
 #include <cmath>
 #include <cstring>
 
+#include "kernels/lattice_runs.hpp"
+
 namespace beamgrasp::kernels {
-
-namespace {
-
-// Bisection between an inside coordinate and an outside one; returns the final outside bound.
-double refine(const SilhouetteView& view, const BeamInCamera& line, double inside_s, double outside_s, double tol) {
-  while (std::fabs(outside_s - inside_s) > tol) {
-    const double mid = 0.5 * (inside_s + outside_s);
-    if (point_inside_view_at(view, line, mid)) inside_s = mid;
-    else outside_s = mid;
-  }
-  return outside_s;
-}
-
-}  // namespace
 
 BeamInCamera beam_in_camera(const ProjectionCamera& cam, const BeamLine& beam) {
   double o[3] = {beam.origin[0], beam.origin[1], beam.origin[2]};
@@ -64,49 +52,39 @@ void lattice_test_ref(const SilhouetteView& view, const BeamLine& beam, long fir
     inside[k] = point_inside_view_at(view, line, beam.lattice_origin + static_cast<double>(first + k) * beam.lattice_step);
 }
 
-int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in, double tol,
-                   int single_interval, double* out, int max_out, int* n_out) {
-  return carve_beam_with(lattice_test_ref, view, beam, in, n_in, tol, single_interval, out, max_out, n_out);
+int carve_beam_ref(const SilhouetteView& view, const BeamLine& beam, IntervalList in, const CarveRefine& refine,
+                   IntervalBuffer& out) {
+  return carve_beam_with(lattice_test_ref, view, beam, in, refine, out);
 }
 
-int carve_beam_with(LatticeTest test, const SilhouetteView& view, const BeamLine& beam, const double* in, int n_in,
-                    double tol, int single_interval, double* out, int max_out, int* n_out) {
-  *n_out = 0;
-  if (n_in == 0) return kCarveOk;
+int carve_beam_with(LatticeTest test, const SilhouetteView& view, const BeamLine& beam, IntervalList in,
+                    const CarveRefine& refine, IntervalBuffer& out) {
+  out.count = 0;
+  if (in.count == 0) return kCarveOk;
   // The view's own intervals over the span of the current ones, on the beam's lattice.
   constexpr int kMaxView = 64;
   double view_iv[2 * kMaxView];
-  int nv = 0;
-  int status = kCarveOk;
+  RunList runs(view_iv, kMaxView);
   const double step = beam.lattice_step;
   // 1. The lattice indices bracketing the current span.
-  const long i_lo = static_cast<long>(std::floor((in[0] - beam.lattice_origin) / step));
-  const long i_hi = static_cast<long>(std::ceil((in[2 * n_in - 1] - beam.lattice_origin) / step));
+  const long i_lo = static_cast<long>(std::floor((in.ends[0] - beam.lattice_origin) / step));
+  const long i_hi = static_cast<long>(std::ceil((in.ends[2 * in.count - 1] - beam.lattice_origin) / step));
   const BeamInCamera line = beam_in_camera(view.camera, beam);
+  const auto inside = [&](double s) { return point_inside_view_at(view, line, s); };
   bool prev_in = false;
   double run_start = 0.0;
-  double first_in = 0.0, last_in = 0.0;
-  bool any_in = false;
   // A run opens at inside lattice point i (refined against i - 1) or closes at outside point i
-  // (refined between i - 1 and i).
+  // (refined between i - 1 and i); each end goes on the bracket's outside bound (step 3).
   auto transition = [&](long i) {
     const double s = beam.lattice_origin + static_cast<double>(i) * step;
     if (!prev_in) {
-      run_start = refine(view, line, s, s - step, tol);
-      if (!any_in) first_in = run_start;
-      any_in = true;
+      double kept = s, carved = s - step;
+      bisect_boundary(kept, carved, refine.tol, inside);
+      run_start = carved;
     } else {
-      const double s_prev = beam.lattice_origin + static_cast<double>(i - 1) * step;
-      const double run_end = refine(view, line, s_prev, s, tol);
-      last_in = run_end;
-      if (!single_interval) {
-        if (nv == kMaxView) status = kCarveTooManyIntervals;
-        else {
-          view_iv[2 * nv] = run_start;
-          view_iv[2 * nv + 1] = run_end;
-          ++nv;
-        }
-      }
+      double kept = beam.lattice_origin + static_cast<double>(i - 1) * step, carved = s;
+      bisect_boundary(kept, carved, refine.tol, inside);
+      runs.add(run_start, carved);
     }
     prev_in = !prev_in;
   };
@@ -127,18 +105,15 @@ int carve_beam_with(LatticeTest test, const SilhouetteView& view, const BeamLine
   }
   // One lattice point beyond the span closes the last run.
   if (prev_in) transition(i_hi + 1);
-  if (single_interval && any_in) {
-    view_iv[0] = first_in;
-    view_iv[1] = last_in;
-    nv = 1;
-  }
+  if (refine.single_interval) runs.span_all();
+  const int status = !refine.single_interval && runs.overflowed() ? kCarveTooManyIntervals : kCarveOk;
   // 4. Intersect with the current intervals.
-  const int n = intersect_intervals(in, n_in, view_iv, nv, out, max_out);
+  const int n = intersect_intervals(in.ends, in.count, view_iv, runs.count(), out.ends, out.capacity);
   if (n < 0) {
-    *n_out = max_out;
+    out.count = out.capacity;
     return kCarveTooManyIntervals;
   }
-  *n_out = n;
+  out.count = n;
   return status;
 }
 

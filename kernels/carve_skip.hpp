@@ -43,8 +43,7 @@ void lattice_test_skipping(const SilhouetteView& view, const SkipField& field, c
                            int count, unsigned char* inside, int* probes, LatticeTest dense = nullptr);
 
 // carve_beam_with driven by lattice_test_skipping; identical results to carve_beam_ref.
-int carve_beam_skipping(const SilhouetteView& view, const SkipField& field, const BeamLine& beam, const double* in,
-                        int n_in, double refine_tol, int single_interval, double* out, int max_out, int* n_out,
-                        LatticeTest dense = nullptr);
+int carve_beam_skipping(const SilhouetteView& view, const SkipField& field, const BeamLine& beam, IntervalList in,
+                        const CarveRefine& refine, IntervalBuffer& out, LatticeTest dense = nullptr);
 
 }  // namespace beamgrasp::kernels

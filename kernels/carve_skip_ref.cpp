@@ -115,9 +115,8 @@ void lattice_test_skipping(const SilhouetteView& view, const SkipField& f, const
   if (probes) *probes += n_probes;
 }
 
-int carve_beam_skipping(const SilhouetteView& view, const SkipField& field, const BeamLine& beam, const double* in,
-                        int n_in, double tol, int single_interval, double* out, int max_out, int* n_out,
-                        LatticeTest dense) {
+int carve_beam_skipping(const SilhouetteView& view, const SkipField& field, const BeamLine& beam, IntervalList in,
+                        const CarveRefine& refine, IntervalBuffer& out, LatticeTest dense) {
   // carve_beam_with takes a plain function pointer: carry the field through a thread-local.
   static thread_local const SkipField* current = nullptr;
   static thread_local LatticeTest current_dense = nullptr;
@@ -126,7 +125,7 @@ int carve_beam_skipping(const SilhouetteView& view, const SkipField& field, cons
   const LatticeTest test = [](const SilhouetteView& v, const BeamLine& b, long first, int count, unsigned char* flags) {
     lattice_test_skipping(v, *current, b, first, count, flags, nullptr, current_dense);
   };
-  return carve_beam_with(test, view, beam, in, n_in, tol, single_interval, out, max_out, n_out);
+  return carve_beam_with(test, view, beam, in, refine, out);
 }
 
 }  // namespace beamgrasp::kernels

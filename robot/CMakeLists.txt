@@ -25,6 +25,8 @@ add_library(beamgrasp_robot
   cycle/pick.cpp
   cycle/calibrate.cpp
   cycle/run_cycle.cpp
+  cycle/serial_run.cpp
+  cycle/run_folder.cpp
   sim/object_set.cpp
   sim/physics_hold.cpp
   sim/sim_run.cpp

@@ -1,6 +1,5 @@
 #include "robot/cycle/acquire.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -16,11 +15,6 @@
 namespace beamgrasp::robot {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 // A silhouette view does not care about the camera's roll about its optical axis: when the arm
 // cannot reach the planned roll, another one will do.
@@ -45,15 +39,6 @@ std::optional<Waypoint6> reachable_roll(const Rig& rig, Joints& q, const Pose& c
   }
   return std::nullopt;
 }
-
-struct StageTimer {
-  Rig& rig;
-  CycleLog& log;
-  std::string name;
-  Clock::time_point t0 = Clock::now();
-  double m0 = rig.robot.motion_seconds();
-  ~StageTimer() { log.stages.push_back({name, ms_since(t0), rig.robot.motion_seconds() - m0}); }
-};
 
 }  // namespace
 
@@ -116,7 +101,7 @@ double sweep_speed(const Rig& rig, const AcquireSettings& s) {
 
 // II.C: the overview from above and the object's centre (mean of the edge points).
 Aim overview_and_centre(Rig& rig, const AcquisitionPlan& plan, CycleLog& log, Capture& c) {
-  StageTimer timer{rig, log, "overview"};
+  StageTimer timer(log, "overview", &rig.robot);
   Joints q = rig.robot.state().joints;
   std::string why;
   const auto target = reachable_roll(rig, q, overview_pose(plan), "overview", &why);
@@ -147,7 +132,7 @@ void silhouette_views(Rig& rig, const AcquireSettings& s, CycleLog& log, Aim& ai
   const AcquisitionPlan& plan = s.plan;
   Capture& c = out.capture;
   for (;;) {
-    StageTimer timer{rig, log, out.recentred ? "views (re-centred)" : "views"};
+    StageTimer timer(log, out.recentred ? "views (re-centred)" : "views", &rig.robot);
     c.views.clear();
     out.true_masks.clear();
     const std::vector<Pose> cameras = view_poses(plan, aim.centre);
@@ -195,7 +180,7 @@ void silhouette_views(Rig& rig, const AcquireSettings& s, CycleLog& log, Aim& ai
 
 // II.F: one straight-line sweep with the laser on, frames grabbed as the arm moves.
 void laser_sweep(Rig& rig, const AcquireSettings& s, CycleLog& log, const Aim& aim, Capture& c) {
-  StageTimer timer{rig, log, "laser sweep"};
+  StageTimer timer(log, "laser sweep", &rig.robot);
   const AcquisitionPlan& plan = s.plan;
   const Calibration& cal = rig.calibration;
   c.laser.emplace();  // the capture's laser block (robot::Laser is the device)

@@ -1,6 +1,5 @@
 #include "robot/cycle/calibrate.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -493,8 +492,8 @@ void fit_light_plane(const BoardViews& v, const Solution& sol, const Calibration
 CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const CalibrationPlan& plan,
                              const Pose& flange_from_laser, CycleLog& log) {
   CalibrationOutcome out;
-  const auto t0 = std::chrono::steady_clock::now();
-  const double m0 = rig.robot.motion_seconds();
+  // Reported only for a calibration that is kept.
+  StageTimer stage(log, "calibrate", &rig.robot);
   const cv::Size image_size(rig.calibration.camera.width, rig.calibration.camera.height);
   std::string failure;
   for (int attempt = 0; attempt <= plan.retries; ++attempt) {
@@ -526,8 +525,7 @@ CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const Calibration
       for (const auto& p : c) kept.emplace_back(p.x, p.y);
     }
     fit_light_plane(views, sol, plan, flange_from_laser, cal, out);
-    log.stages.push_back({"calibrate", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(),
-                          rig.robot.motion_seconds() - m0});
+    stage.done();
     char line[240];
     std::snprintf(line, sizeof line,
                   "calibrated from %d board images: reprojection %.3f px, hand-eye residual %.2f mm %.3f deg, "
@@ -536,6 +534,7 @@ CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const Calibration
     log.event(line);
     return out;
   }
+  stage.drop();
   throw CalibrationError("calibration failed after " + std::to_string(plan.retries + 1) + " attempts: " + failure +
                          "; check the board, its lighting and the poses (nothing was written)");
 }

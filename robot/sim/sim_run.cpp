@@ -1,8 +1,7 @@
 #include "robot/sim/sim_run.hpp"
 
-#include <chrono>
-
 #include "engine/errors.hpp"
+#include "kernels/stopwatch.hpp"
 #include "robot/cycle/calibrate.hpp"
 #include "robot/serial/errors.hpp"
 #include "robot/sim/physics_hold.hpp"
@@ -50,8 +49,7 @@ robot::Calibration calibrate_sim_rig(unsigned seed, robot::CycleLog& log) {
 }
 
 SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
+  const Stopwatch host;
   SimRunOutcome out;
   out.world_from_object = object_pose(spec.object.mesh, spec.pose, spec.seed);
   SimErrors errors = spec.errors;
@@ -61,7 +59,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   ws.errors = errors;
   ws.render.seed = spec.seed;
   auto finish = [&] {
-    out.host_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    out.host_ms = host.ms();
     return out;
   };
 
@@ -80,6 +78,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
       out.failure_stage = "calibrate";
       out.failure_reason = out.error = e.what();
       out.exit_status = 5;
+      out.stop_confirmed = true;  // the simulated arm stops when told
       return finish();
     }
     out.calibrated = true;
@@ -107,7 +106,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
     out.failure_stage = stage_of_command(e.command());
     out.failure_reason = e.what();
     log.event("stopped: " + out.error);
-    cell.robot.stop();
+    out.stop_confirmed = cell.robot.stop();
   } catch (const PipelineError& e) {
     out.error = e.what();
     out.exit_status = 3;
@@ -139,7 +138,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   out.planned_width = out.result.plan.grasps[size_t(pick.rank)].width;
   out.true_width = cell.robot.last_closing().width;
   out.truth_geometric = cell.robot.last_hold().pass();
-  const auto judge0 = Clock::now();
+  const Stopwatch judge;
   if (spec.physics) {
     const PhysicsHold ph = judge_hold_with_physics(spec.object, out.world_from_object,
                                                    cell.robot.last_close_world_from_tool(), spec.gripper,
@@ -147,7 +146,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
     out.truth_physics = ph.held;
     out.physics_detail = ph.detail;
   }
-  out.judge_ms = std::chrono::duration<double, std::milli>(Clock::now() - judge0).count();
+  out.judge_ms = judge.ms();
   const bool truth = out.truth_physics ? *out.truth_physics : *out.truth_geometric;
   if (truth) {
     out.success = true;

@@ -9,6 +9,7 @@
 
 #include "engine/evaluate.hpp"
 #include "robot/cycle/run_cycle.hpp"
+#include "robot/cycle/run_outcome.hpp"
 #include "robot/sim/object_set.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/workcell.hpp"
@@ -28,26 +29,8 @@ struct SimRunSpec {
   bool physics = true;                         // judge the hold with the physics simulation (if built)
 };
 
-struct SimRunOutcome {
-  robot::CycleResult result;
-  robot::Calibration calibration;              // as calibrated or given (before the hand-eye error)
-  Pose world_from_object = Pose::Identity();
-  bool calibrated = false;                     // calibrated in this run
-  // The run's verdict: "held" (the cycle says held and the truth agrees), or the stage that failed
-  // first (calibrate, acquire, model, plan, pick, truth) with its reason.
-  bool success = false;
-  std::string failure_stage, failure_reason;
-  std::string error;                           // a robot or pipeline error that stopped the cycle
-  int exit_status = 0;                         // 0 held, 3 not held / no grasp / calibration, 5 robot
-  // What the truth says about the grasp that the cycle reported held (empty without one).
-  std::optional<bool> truth_geometric;         // rays from the pads: both touch, force closure
-  std::optional<bool> truth_physics;           // the physics simulation: lifted, held, shaken
-  std::string physics_detail;
-  std::optional<ModelAccuracy> accuracy;
-  double planned_width = 0, true_width = 0;    // of the grasp picked (true: along its closing line)
-  double motion_s = 0, host_ms = 0;
-  double judge_ms = 0;                         // host time of the truth checks (the physics mostly)
-};
+// The outcome of a simulated run (robot/cycle/run_outcome.hpp): the truth's fields are set.
+using SimRunOutcome = robot::RunOutcome;
 
 // Never throws for what a cycle can do wrong (calibration refused, motion refused, no grasp): see
 // failure_stage. Throws InputError for a bad specification.

@@ -48,8 +48,10 @@ Carved carve_both(const BeamModel& m, const std::vector<std::pair<CameraModel, P
       double out[2 * BeamData::kMaxIntervals];
       int n = 0;
       if (c.lattice.count[b] > 0) {
-        if (kernels::carve_beam_with(k.lattice_test, sv, line, c.lattice.of(b), c.lattice.count[b], 0.02, single, out,
-                                     BeamData::kMaxIntervals, &n) == kernels::kCarveOk) {
+        kernels::IntervalBuffer carved{out, BeamData::kMaxIntervals};
+        if (kernels::carve_beam_with(k.lattice_test, sv, line, {c.lattice.of(b), c.lattice.count[b]},
+                                     {0.02, single != 0}, carved) == kernels::kCarveOk) {
+          n = carved.count;
           std::copy(out, out + 2 * n, c.lattice.of(b));
           c.lattice.count[b] = n;
         } else {
@@ -191,9 +193,9 @@ TEST(ContourCarve, KeepsASliverTheLatticeStepsOver) {
   // The lattice, stepping 0.2 mm, finds at most one point of it, and none where it falls between.
   const kernels::SilhouetteView sv = silhouette_view(cam, pose, mask, OutsideImage::Carve);
   double lat[32];
-  int nl = 0;
-  kernels::carve_beam_ref(sv, beam, in, 1, 0.02, 0, lat, 16, &nl);
-  EXPECT_LE(nl, 1);
+  kernels::IntervalBuffer lattice{lat, 16};
+  kernels::carve_beam_ref(sv, beam, {in, 1}, {}, lattice);
+  EXPECT_LE(lattice.count, 1);
 }
 
 TEST(ContourCarve, VanishingPointInsideTheImage) {
@@ -214,7 +216,9 @@ TEST(ContourCarve, VanishingPointInsideTheImage) {
     double a[32], b[32];
     int na = 0, nb = 0;
     ASSERT_EQ(kernels::carve_beam_contour_ref(contour.pencil(0), beam, in, 1, 0, a, 16, &nb), kernels::kCarveOk);
-    kernels::carve_beam_ref(sv, beam, in, 1, 0.02, 0, b, 16, &na);
+    kernels::IntervalBuffer lattice{b, 16};
+    kernels::carve_beam_ref(sv, beam, {in, 1}, {}, lattice);
+    na = lattice.count;
     ASSERT_EQ(na, nb) << "offset " << off;
     for (int i = 0; i < 2 * na; ++i) EXPECT_NEAR(a[i], b[i], 0.021) << "offset " << off;
   }

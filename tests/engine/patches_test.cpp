@@ -21,12 +21,6 @@ using namespace beamgrasp;
 
 namespace {
 
-std::vector<Eigen::Vector3d> viewpoints_of(const Capture& c) {
-  std::vector<Eigen::Vector3d> out;
-  for (const View& v : c.views) out.push_back(rigid_inverse(v.camera_from_world).topRightCorner<3, 1>());
-  return out;
-}
-
 struct Planned {
   PlanResult plan;
   std::vector<FaceCoverage> faces;
@@ -35,7 +29,7 @@ struct Planned {
 Planned plan_and_cover(const Capture& c, const TriangleMesh& truth_in_world) {
   const ModelResult m = build_model(c, {});
   Planned out{plan_grasp(m.mesh, Gripper{}, PlanSettings{}), {}};
-  out.faces = face_coverage(truth_in_world, out.plan.surface, out.plan.labels, viewpoints_of(c));
+  out.faces = face_coverage(truth_in_world, out.plan.surface, out.plan.labels, view_centres(c));
   return out;
 }
 

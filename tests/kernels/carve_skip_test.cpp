@@ -73,9 +73,11 @@ TEST(CarveSkip, BeamsEqualTheReference) {
       const double in[] = {-60, -20, -15, 60};
       for (int single : {0, 1}) {
         double a[64], b[64];
-        int na = 0, nb = 0;
-        const int sa = carve_beam_ref(scene.view, beam, in, 2, 0.02, single, a, 32, &na);
-        const int sb = carve_beam_skipping(scene.view, f, beam, in, 2, 0.02, single, b, 32, &nb);
+        IntervalBuffer ra{a, 32}, rb{b, 32};
+        const CarveRefine refine{0.02, single != 0};
+        const int sa = carve_beam_ref(scene.view, beam, {in, 2}, refine, ra);
+        const int sb = carve_beam_skipping(scene.view, f, beam, {in, 2}, refine, rb);
+        const int na = ra.count, nb = rb.count;
         ASSERT_EQ(sa, sb);
         ASSERT_EQ(na, nb);
         for (int i = 0; i < 2 * na; ++i) ASSERT_EQ(a[i], b[i]) << "seed " << seed << " j " << j;

@@ -32,9 +32,9 @@ BeamLine x_beam(double y, double z) { return BeamLine{{0, y, z}, 0, -60.0, 0.2};
 
 std::vector<double> carve(const SilhouetteView& v, const BeamLine& b, std::vector<double> in, int single = 0) {
   double out[32];
-  int n = 0;
-  carve_beam_ref(v, b, in.data(), int(in.size() / 2), 0.02, single, out, 16, &n);
-  return std::vector<double>(out, out + 2 * n);
+  IntervalBuffer carved{out, 16};
+  carve_beam_ref(v, b, {in.data(), int(in.size() / 2)}, {0.02, single != 0}, carved);
+  return std::vector<double>(out, out + 2 * carved.count);
 }
 
 }  // namespace

@@ -64,9 +64,10 @@ TEST_P(CarveVariant, IntervalsEqualTheReference) {
       const BeamLine beam{{0, double(j), 5.0 + seed}, seed % 2 ? 0 : 1, -60.0, 0.2};
       const double in[] = {-60, -20, -15, 60};
       double a[32], b[32];
-      int na = 0, nb = 0;
-      const int sa = carve_beam_ref(scene.view, beam, in, 2, 0.02, 0, a, 16, &na);
-      const int sb = carve_beam_with(k.lattice_test, scene.view, beam, in, 2, 0.02, 0, b, 16, &nb);
+      IntervalBuffer ra{a, 16}, rb{b, 16};
+      const int sa = carve_beam_ref(scene.view, beam, {in, 2}, {}, ra);
+      const int sb = carve_beam_with(k.lattice_test, scene.view, beam, {in, 2}, {}, rb);
+      const int na = ra.count, nb = rb.count;
       ASSERT_EQ(sa, sb);
       ASSERT_EQ(na, nb) << k.name;
       for (int i = 0; i < 2 * na; ++i) ASSERT_EQ(a[i], b[i]) << k.name << " seed " << seed;
@@ -85,10 +86,9 @@ TEST_P(CarveVariant, HandMadeCases) {
     EXPECT_EQ(ref, var) << k.name;
   }
   double out[4];
-  int n = 5;
-  EXPECT_EQ(carve_beam_with(k.lattice_test, scene.view, BeamLine{{0, 0, 10}, 0, -60, 0.2}, nullptr, 0, 0.02, 0, out, 2, &n),
-            kCarveOk);
-  EXPECT_EQ(n, 0);
+  IntervalBuffer none{out, 2, 5};
+  EXPECT_EQ(carve_beam_with(k.lattice_test, scene.view, BeamLine{{0, 0, 10}, 0, -60, 0.2}, {}, {}, none), kCarveOk);
+  EXPECT_EQ(none.count, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Supported, CarveVariant, ::testing::ValuesIn(beamgrasp::test::supported_variants()),

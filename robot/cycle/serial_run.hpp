@@ -1,0 +1,54 @@
+// One whole cycle on a controller over a serial line: the devices assembled (the RAPL driver, the
+// robot and laser it drives, and a camera: rendered at the pose the controller reports, or a real
+// one), the cycle run, and on an error the stop sent and its confirmation recorded. Used by
+// `beamgrasp run --robot serial:DEVICE`.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "robot/cycle/log.hpp"
+#include "robot/cycle/run_outcome.hpp"
+#include "robot/sim/object_set.hpp"
+
+namespace beamgrasp::robot {
+
+struct SerialRunSpec {
+  std::string device;                 // the serial device (a controller, or the emulator's pty)
+  int baud = 115200;
+  // "sim": the scene is rendered at the flange pose the controller reports; else an OpenCV
+  // VideoCapture source (a device index or a path).
+  std::string camera = "sim";
+  sim::SimObject object;              // the scene a rendered camera sees
+  Pose world_from_object = Pose::Identity();
+  Calibration calibration;            // a serial run is never calibrated on the fly
+  Gripper gripper;
+  double beam_size = 2.0;
+  unsigned seed = 1;                  // the rendered camera's noise
+};
+
+// The devices of a serial run, owned together, joined into a Rig with the run's calibration.
+class SerialWorkcell {
+ public:
+  explicit SerialWorkcell(const SerialRunSpec& spec);
+  ~SerialWorkcell();
+  SerialWorkcell(const SerialWorkcell&) = delete;
+  SerialWorkcell& operator=(const SerialWorkcell&) = delete;
+
+  Rig rig();
+  Robot& robot();
+  bool simulated_camera() const;
+  // The rendered camera's true mask of its last frame (empty function for a real camera).
+  std::function<cv::Mat()> true_mask() const;
+
+ private:
+  struct Devices;
+  std::unique_ptr<Devices> d_;
+};
+
+// Never throws for what the cycle can do wrong (motion refused, a fault, no grasp): see the
+// outcome's failure_stage and exit_status. Throws InputError when the device cannot be opened.
+RunOutcome run_serial_cycle(const SerialRunSpec& spec, CycleLog& log);
+
+}  // namespace beamgrasp::robot
