@@ -8,6 +8,7 @@ set(simulator_free_tests
   kernels/project_variants_test.cpp
   io/capture_io_test.cpp
   io/multiview_import_test.cpp
+  io/run_report_test.cpp
   robot/serial_driver_test.cpp
 )
 add_executable(beamgrasp_tests

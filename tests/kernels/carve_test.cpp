@@ -7,6 +7,7 @@
 
 #include "engine/beam_volume.hpp"
 #include "kernels/carve.hpp"
+#include "kernels/lattice_runs.hpp"
 
 using namespace beamgrasp;
 using namespace beamgrasp::kernels;
@@ -114,4 +115,39 @@ TEST(NearestInt, EqualsLround) {
   EXPECT_EQ(kernels::nearest_int(0.49999999999999994), 0);
   EXPECT_EQ(kernels::nearest_int(-0.49999999999999994), 0);
   EXPECT_EQ(kernels::nearest_int(999999.5), 1000000);
+}
+
+// The runs-to-intervals bookkeeping both carvers share (kernels/lattice_runs.hpp).
+TEST(LatticeRuns, BisectionEndsWithABracketAtMostTolWide) {
+  double kept = 0.0, carved = 1.0;
+  bisect_boundary(kept, carved, 0.02, [](double s) { return s < 0.3; });
+  EXPECT_LE(carved - kept, 0.02);
+  EXPECT_LT(kept, 0.3);
+  EXPECT_GE(carved, 0.3);
+  // Either orientation: the kept side above the carved one.
+  double k2 = 1.0, c2 = 0.0;
+  bisect_boundary(k2, c2, 0.02, [](double s) { return s > 0.7; });
+  EXPECT_LE(k2 - c2, 0.02);
+  EXPECT_GT(k2, 0.7);
+  EXPECT_LE(c2, 0.7);
+}
+
+TEST(LatticeRuns, RunListKeepsRunsInOrderAndSpansThemWhenFull) {
+  double ends[4];
+  RunList runs(ends, 2);
+  runs.add(1, 2);
+  runs.add(3, 4);
+  EXPECT_FALSE(runs.overflowed());
+  EXPECT_EQ(runs.count(), 2);
+  EXPECT_EQ(ends[2], 3);
+  runs.add(5, 6);  // no room: flagged, and the span still reaches it
+  EXPECT_TRUE(runs.overflowed());
+  EXPECT_EQ(runs.count(), 2);
+  runs.span_all();
+  EXPECT_EQ(runs.count(), 1);
+  EXPECT_EQ(ends[0], 1);
+  EXPECT_EQ(ends[1], 6);
+  RunList none(ends, 2);
+  none.span_all();
+  EXPECT_EQ(none.count(), 0);
 }

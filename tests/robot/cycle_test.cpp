@@ -224,3 +224,32 @@ TEST(Cycle, AnUnreachableLaserSweepStopsTheRunBeforeTheViews) {
 
 }  // namespace
 }  // namespace beamgrasp
+
+namespace beamgrasp {
+
+// A stage's time is reported once, also when an error leaves the stage early; a dropped stage
+// (a calibration that is refused) is not reported.
+TEST(StageTimer, ReportsAStageOnceAlsoWhenAnErrorLeavesItAndNotWhenDropped) {
+  robot::CycleLog log;
+  try {
+    robot::StageTimer stage(log, "views");
+    throw std::runtime_error("motion refused");
+  } catch (const std::runtime_error&) {
+  }
+  ASSERT_EQ(log.stages.size(), 1u);
+  EXPECT_EQ(log.stages[0].name, "views");
+  EXPECT_GE(log.stages[0].wall_ms, 0.0);
+  {
+    robot::StageTimer stage(log, "model");
+    stage.done();
+    stage.done();
+  }
+  EXPECT_EQ(log.stages.size(), 2u);
+  {
+    robot::StageTimer stage(log, "calibrate");
+    stage.drop();
+  }
+  EXPECT_EQ(log.stages.size(), 2u);
+}
+
+}  // namespace beamgrasp
