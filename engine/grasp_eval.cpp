@@ -17,26 +17,22 @@ GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, con
   const double half = gripper.max_opening / 2;
   // Each jaw closes from fully open until its pad first meets the object: rays from a grid on the
   // pad's face, the nearest hit wins.
-  // Each jaw closes from fully open until some point of its pad first meets the object.
   double travel[2];
-  bool nearest_exits[2];  // the pad's first hit leaves the object: the open jaw is already inside it
-  bool pad_inside[2];     // some point of the open pad lies inside the object
+  // Some point of the open pad lies inside the object: looking outward from it, the first surface
+  // is left, not entered. (A closing ray whose first hit is an exit implies it too, so that is not
+  // tested apart; the outward ray also catches a pad inside material around an inner solid.)
+  bool pad_inside[2];
   for (int side = 0; side < 2; ++side) {
     const double sign = side == 0 ? -1.0 : 1.0;  // jaw 0 sits at -y and closes along +y
     const Eigen::Vector3d dir = -sign * y;
     travel[side] = 1e30;
-    nearest_exits[side] = false;
     pad_inside[side] = false;
     for (int i = 0; i <= 6; ++i)
       for (int k = 0; k <= 6; ++k) {
         const Eigen::Vector3d pad(-gripper.jaw_width / 2 + gripper.jaw_width * i / 6.0, sign * half,
                                   -gripper.jaw_length * k / 6.0);
         const RayHit h = scene.intersect(transform_point(T, pad), dir, 0.0, gripper.max_opening);
-        if (h.hit && h.t < travel[side]) {
-          travel[side] = h.t;
-          nearest_exits[side] = h.normal.dot(dir) > 0;
-        }
-        // Looking outward from the open pad: leaving the object first means the pad is inside it.
+        if (h.hit && h.t < travel[side]) travel[side] = h.t;
         const RayHit out = scene.intersect(transform_point(T, pad), -dir, 0.0, 1e4);
         if (out.hit && out.normal.dot(-dir) > 0) pad_inside[side] = true;
       }
@@ -48,9 +44,8 @@ GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, con
     // Within the opening: the object fits between the open jaws (neither open pad starts inside
     // it, which the width alone cannot show: travel >= 0 keeps it under max_opening) and the
     // jaws meet it before they meet each other.
-    c.within_opening = c.true_width > 0 && !nearest_exits[0] && !nearest_exits[1];
+    c.within_opening = c.true_width > 0 && !pad_inside[0] && !pad_inside[1];
   }
-  if (pad_inside[0] || pad_inside[1]) c.within_opening = false;
   if (c.both_touch) {
     // Force closure on the closing line through the pads' middle column: the first height, from
     // the tip back, where both jaws' rays meet the object (the pads squeeze there).

@@ -93,8 +93,7 @@ cv::Mat read_image(const fs::path& folder, const std::string& rel, const std::st
                    const CameraModel& cam, int flags, bool decode) {
   const fs::path file = resolve_in_capture(folder, rel, key);
   if (!decode) {
-    if (fs::is_directory(file)) throw InputError(file.string(), "is a folder, not an image file (" + key + ")");
-    if (!fs::is_regular_file(file)) throw InputError(file.string(), "file does not exist (" + key + ")");
+    check_image_path(file, key);
     return {};
   }
   cv::Mat img = read_image_file(file, flags, key);

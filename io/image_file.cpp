@@ -126,12 +126,17 @@ std::optional<cv::Size> image_header_size(const fs::path& file) {
   return std::nullopt;
 }
 
-cv::Mat read_image_file(const fs::path& file, int flags, const std::string& key) {
+void check_image_path(const fs::path& file, const std::string& key) {
   std::error_code ec;
   const auto status = fs::status(file, ec);
   if (fs::is_directory(status)) throw InputError(file.string(), "is a folder, not an image file (" + key + ")");
   if (!fs::exists(status)) throw InputError(file.string(), "file does not exist (" + key + ")");
   if (!fs::is_regular_file(status)) throw InputError(file.string(), "is not a regular file (" + key + ")");
+}
+
+cv::Mat read_image_file(const fs::path& file, int flags, const std::string& key) {
+  check_image_path(file, key);
+  std::error_code ec;
   const auto bytes = fs::file_size(file, ec);
   if (!ec && std::int64_t(bytes) > limits::kMaxImageFileBytes)
     throw InputError(file.string(), "image file is " + std::to_string(bytes >> 20) + " MiB, over the limit of " +

@@ -16,6 +16,11 @@ namespace beamgrasp::io {
 // nullopt for another format or a header too short to say.
 std::optional<cv::Size> image_header_size(const std::filesystem::path& file);
 
+// That `file` is there to read: a regular file, not a folder or missing. `key` names where it was
+// referenced. Throws InputError. (read_image_file checks this first; a reader that only needs the
+// file to be present calls it alone.)
+void check_image_path(const std::filesystem::path& file, const std::string& key);
+
 // Decodes `file` with cv::imread `flags` after the checks above. `key` names where the file was
 // referenced (e.g. "views[2].image") and appears in every message. Throws InputError.
 cv::Mat read_image_file(const std::filesystem::path& file, int flags, const std::string& key);

@@ -9,6 +9,7 @@
 #include "engine/centering.hpp"
 #include "engine/errors.hpp"
 #include "engine/silhouette.hpp"
+#include "robot/cycle/camera_roll.hpp"
 #include "robot/motion.hpp"
 #include "robot/serial/errors.hpp"
 
@@ -16,28 +17,19 @@ namespace beamgrasp::robot {
 
 namespace {
 
-// A silhouette view does not care about the camera's roll about its optical axis: when the arm
-// cannot reach the planned roll, another one will do.
-Pose rolled(const Pose& camera_from_world, double deg) {
-  Pose r = Pose::Identity();
-  r.topLeftCorner<3, 3>() =
-      Eigen::AngleAxisd(deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return r * camera_from_world;  // rotates the camera frame about its own z
-}
-
-// The first roll of `camera` about its optical axis whose move from q plans; updates q.
+// The first roll of `camera` about its optical axis whose move from q plans (a silhouette view
+// does not care about the roll); updates q.
 std::optional<Waypoint6> reachable_roll(const Rig& rig, Joints& q, const Pose& camera_from_world,
                                         const std::string& name, std::string* why) {
-  for (double roll : {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0}) {
-    const Waypoint6 w{name, rig.flange_for_camera(rigid_inverse(rolled(camera_from_world, roll))), MotionKind::Joint};
-    try {
-      q = rig.planner.plan(q, w.base_from_flange, w.kind, w.name).path.back();
-      return w;
-    } catch (const MotionError& e) {
-      *why = e.what();
-    }
-  }
-  return std::nullopt;
+  std::optional<Waypoint6> reached;
+  first_reachable_roll(camera_from_world, 0.0, {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0},
+                       [&](const Pose& camera) {
+                         const Waypoint6 w{name, rig.flange_for_camera(rigid_inverse(camera)), MotionKind::Joint};
+                         q = rig.planner.plan(q, w.base_from_flange, w.kind, w.name).path.back();
+                         reached = w;
+                       },
+                       why);
+  return reached;
 }
 
 }  // namespace

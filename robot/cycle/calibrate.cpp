@@ -14,6 +14,7 @@
 #include "engine/camera.hpp"
 #include "engine/errors.hpp"
 #include "engine/laser.hpp"
+#include "robot/cycle/camera_roll.hpp"
 #include "robot/motion.hpp"
 #include "robot/serial/errors.hpp"
 
@@ -283,19 +284,11 @@ BoardViews collect_board_views(Rig& rig, const BoardSpec& board, const Calibrati
     const std::string name = "calibration pose " + std::to_string(k);
     ++v.tried;
     // The planned roll, else the nearest one the wrist reaches (the board looks the same rolled).
-    bool reached = false;
     std::string why;
-    for (double extra : {0.0, 90.0, -90.0, 180.0}) {
-      Pose r = Pose::Identity();
-      r.topLeftCorner<3, 3>() = Eigen::AngleAxisd((roll + extra) * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      try {
-        rig.robot.move(rig.flange_for_camera(rigid_inverse(r * cam0)), MotionKind::Joint, name);
-        reached = true;
-        break;
-      } catch (const MotionError& e) {
-        why = e.what();
-      }
-    }
+    const auto reached = first_reachable_roll(
+        cam0, roll, {0.0, 90.0, -90.0, 180.0},
+        [&](const Pose& camera) { rig.robot.move(rig.flange_for_camera(rigid_inverse(camera)), MotionKind::Joint, name); },
+        &why);
     if (!reached) {
       log.event(name + " skipped: " + why);
       continue;
