@@ -327,18 +327,19 @@ struct Solution {
   double hand_eye_mm = 0, hand_eye_deg = 0;  // RMS spread of the board's pose in the base over images
 };
 
-Solution solve(const BoardViews& v, const BoardSpec& board, cv::Size image_size) {
-  Solution sol;
-  // Intrinsics. k3 stays 0 (an 8.5 mm lens needs no sixth-order term) and so do the tangential
-  // terms: on a good lens they are under a tenth of a pixel, and fitting them lets the principal
-  // point wander by pixels along with them (a 2.8 px drift measured here turned into 0.14 degrees
-  // of hand-eye error).
+// Stage 2: the intrinsics (calibrateCamera), with each image's board pose as it finds it. k3 stays
+// 0 (an 8.5 mm lens needs no sixth-order term) and so do the tangential terms: on a good lens they
+// are under a tenth of a pixel, and fitting them lets the principal point wander by pixels along
+// with them (a 2.8 px drift measured here turned into 0.14 degrees of hand-eye error).
+struct BoardPoses {
+  std::vector<cv::Mat> rvecs, tvecs;  // camera_from_board per image
+};
+BoardPoses fit_intrinsics(const BoardViews& v, cv::Size image_size, Calibration& cal) {
   cv::Mat k, dist;
-  std::vector<cv::Mat> rvecs, tvecs;
-  const double rms = cv::calibrateCamera(v.object_points, v.image_points, image_size, k, dist, rvecs, tvecs,
+  BoardPoses poses;
+  const double rms = cv::calibrateCamera(v.object_points, v.image_points, image_size, k, dist, poses.rvecs, poses.tvecs,
                                          cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST,
                                          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
-  Calibration& cal = sol.calibration;
   cal.camera.width = image_size.width;
   cal.camera.height = image_size.height;
   for (int i = 0; i < 3; ++i)
@@ -346,21 +347,25 @@ Solution solve(const BoardViews& v, const BoardSpec& board, cv::Size image_size)
   for (int i = 0; i < 5; ++i) cal.camera.dist[i] = dist.at<double>(i);
   cal.reprojection_px = rms;
   cal.images = int(v.size());
+  return poses;
+}
 
-  // Hand-eye (Tsai): gripper = flange, target = board.
+// Stage 3: the hand-eye (Tsai: gripper = flange, target = board), then the world (the board's
+// frame on the table) in the robot base, averaged over the images.
+void fit_hand_eye(const BoardViews& v, const BoardSpec& board, const BoardPoses& poses, Calibration& cal) {
   std::vector<cv::Mat> r_g2b, t_g2b, r_t2c, t_t2c;
   std::vector<Pose> camera_from_board;
-  for (size_t i = 0; i < rvecs.size(); ++i) {
+  for (size_t i = 0; i < poses.rvecs.size(); ++i) {
     cv::Mat r, t;
     cv::eigen2cv(Eigen::Matrix3d(v.base_from_flange[i].topLeftCorner<3, 3>()), r);
     cv::eigen2cv(Eigen::Vector3d(v.base_from_flange[i].topRightCorner<3, 1>()), t);
     r_g2b.push_back(r);
     t_g2b.push_back(t);
     cv::Mat rm;
-    cv::Rodrigues(rvecs[i], rm);
+    cv::Rodrigues(poses.rvecs[i], rm);
     r_t2c.push_back(rm);
-    t_t2c.push_back(tvecs[i]);
-    camera_from_board.push_back(from_cv(rvecs[i], tvecs[i]));
+    t_t2c.push_back(poses.tvecs[i]);
+    camera_from_board.push_back(from_cv(poses.rvecs[i], poses.tvecs[i]));
   }
   cv::Mat r_c2g, t_c2g;
   cv::calibrateHandEye(r_g2b, t_g2b, r_t2c, t_t2c, r_c2g, t_c2g, cv::CALIB_HAND_EYE_TSAI);
@@ -374,10 +379,14 @@ Solution solve(const BoardViews& v, const BoardSpec& board, cv::Size image_size)
   for (size_t i = 0; i < camera_from_board.size(); ++i)
     robot_from_world.push_back(v.base_from_flange[i] * cal.flange_from_camera * camera_from_board[i] * board_from_world);
   cal.robot_from_world = average_pose(robot_from_world);
+}
 
-  // Tsai's closed form and calibrateCamera's per-image poses leave the principal point and the
-  // distortion loosely pinned (they trade against each image's free pose). Refine everything
-  // together, with the camera poses tied to the arm's: twenty unknowns for all the corners.
+// Stage 4: Tsai's closed form and calibrateCamera's per-image poses leave the principal point and
+// the distortion loosely pinned (they trade against each image's free pose). Refine everything
+// together, with the camera poses tied to the arm's: twenty unknowns for all the corners.
+JointModel refine_all_together(const BoardViews& v, const BoardSpec& board, Solution& sol) {
+  Calibration& cal = sol.calibration;
+  const Pose board_from_world = rigid_inverse(board.world_from_board());
   JointModel joint{cal.camera, cal.flange_from_camera, cal.robot_from_world * rigid_inverse(board_from_world)};
   double refined_rms = 0;
   joint = refine_jointly(joint, v.base_from_flange, v.object_points, v.image_points, &refined_rms);
@@ -388,9 +397,14 @@ Solution solve(const BoardViews& v, const BoardSpec& board, cv::Size image_size)
   sol.image_rms = per_image_rms(joint, v.base_from_flange, v.object_points, v.image_points);
   for (size_t i = 0; i < v.size(); ++i)
     sol.camera_from_board.push_back(rigid_inverse(v.base_from_flange[i] * cal.flange_from_camera) * joint.robot_from_board);
+  return joint;
+}
 
-  // The hand-eye residual: each image's own board pose (PnP with the refined intrinsics), carried
-  // into the base through the arm and the hand-eye, against the one board pose of the joint model.
+// What the gate judges the hand-eye by: each image's own board pose (PnP with the refined
+// intrinsics), carried into the base through the arm and the hand-eye, against the one board pose
+// of the joint model.
+void measure_hand_eye_residual(const BoardViews& v, const JointModel& joint, Solution& sol) {
+  const Calibration& cal = sol.calibration;
   cv::Mat kk, dd;
   cv::eigen2cv(cal.camera.K, kk);
   dd = cv::Mat(1, 5, CV_64F);
@@ -407,6 +421,15 @@ Solution solve(const BoardViews& v, const BoardSpec& board, cv::Size image_size)
   }
   sol.hand_eye_mm = std::sqrt(ss_mm / double(std::max<size_t>(1, v.size())));
   sol.hand_eye_deg = std::sqrt(ss_deg / double(std::max<size_t>(1, v.size())));
+}
+
+// Stages 2-4 on one set of board views.
+Solution solve(const BoardViews& v, const BoardSpec& board, cv::Size image_size) {
+  Solution sol;
+  const BoardPoses poses = fit_intrinsics(v, image_size, sol.calibration);
+  fit_hand_eye(v, board, poses, sol.calibration);
+  const JointModel joint = refine_all_together(v, board, sol);
+  measure_hand_eye_residual(v, joint, sol);
   return sol;
 }
 
