@@ -12,6 +12,7 @@
 #include "app/commands.hpp"
 #include "app/eval_report.hpp"
 #include "engine/errors.hpp"
+#include "engine/face_coverage.hpp"
 #include "io/grasp_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/output_folder.hpp"
@@ -115,6 +116,19 @@ struct GridRun {
   unsigned seed;
   double level;
 };
+
+// How the run's patches follow the true object's faces (engine/face_coverage.hpp).
+void record_face_coverage(const sim::SimRunOutcome& o, const TriangleMesh& object_mesh, EvalRecord& r) {
+  const PlanResult& plan = o.result.plan;
+  if (!o.result.model || plan.surface.triangles.empty()) return;
+  const std::vector<FaceCoverage> faces = face_coverage(transformed(object_mesh, o.world_from_object), plan.surface,
+                                                        plan.labels, view_centres(o.result.acquisition.capture));
+  r.faces = int(faces.size());
+  for (const FaceCoverage& f : faces) {
+    r.faces_covered += f.covered >= 0.8;
+    if (r.lowest_face_coverage < 0 || f.covered < r.lowest_face_coverage) r.lowest_face_coverage = f.covered;
+  }
+}
 
 EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot::CycleLog& log, double beam_size) {
   EvalRecord r;
@@ -238,6 +252,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
         try {
           const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
           records[i] = record_of(g, o, log, opt->beam_size);
+          record_face_coverage(o, spec.object.mesh, records[i]);
         } catch (...) {
           std::lock_guard<std::mutex> lock(print);
           if (!failure) failure = std::current_exception();

@@ -48,6 +48,9 @@ nlohmann::json EvalRecord::to_json() const {
   j["true_width_mm"] = true_width;
   j["stated_width_error_mm"] = width_error_mm;
   j["attempts"] = attempts;
+  if (faces >= 0)
+    j["faces"] = {{"restable_seen", faces}, {"covered_by_one_patch", faces_covered},
+                  {"lowest_coverage", lowest_face_coverage < 0 ? nlohmann::json() : nlohmann::json(lowest_face_coverage)}};
   j["truth"] = {{"pad_rays", truth_geometric < 0 ? nlohmann::json() : nlohmann::json(truth_geometric == 1)},
                 {"physics", truth_physics < 0 ? nlohmann::json() : nlohmann::json(truth_physics == 1)}};
   j["cycle_s"] = motion_s;
@@ -147,8 +150,15 @@ std::string summary_markdown(const std::vector<EvalRecord>& records, const std::
   // Model accuracy and width.
   std::vector<double> iou, width_err;
   int under = 0;  // planned narrower than the part by more than the stated error
+  int faces = 0, faces_covered = 0;
+  std::vector<double> lowest_face;
   for (const auto& r : records) {
     if (r.iou >= 0) iou.push_back(r.iou);
+    if (r.faces > 0) {
+      faces += r.faces;
+      faces_covered += r.faces_covered;
+      lowest_face.push_back(r.lowest_face_coverage);
+    }
     if (r.success && r.true_width > 0) {
       width_err.push_back(r.planned_width - r.true_width);
       under += r.planned_width < r.true_width - r.width_error_mm;
@@ -160,6 +170,10 @@ std::string summary_markdown(const std::vector<EvalRecord>& records, const std::
      << "; narrower than the part by more than the model's stated error (the pick's tolerance, "
      << fmt("%.1f mm", records.empty() ? 3.0 : records.front().width_error_mm) << "): " << under << " of "
      << width_err.size() << ".\n";
+  md << "\nPatches follow faces: of the true faces a 20 mm pad can rest on that a view saw, " << faces_covered
+     << " of " << faces << " (" << fmt("%.1f%%", faces ? 100.0 * faces_covered / faces : 0.0)
+     << ") are covered for at least 80% of their seen area by one patch; the lowest face per run: median "
+     << fmt("%.2f", quantile(lowest_face, 0.5)) << ", p5 " << fmt("%.2f", quantile(lowest_face, 0.05)) << ".\n";
   return md.str();
 }
 

@@ -25,8 +25,12 @@ for r in rows:
     assert r["planned_width_mm"] >= r["true_width_mm"] - r["stated_width_error_mm"], r
     assert r["planned_width_mm"] <= r["true_width_mm"] + r["stated_width_error_mm"], r
     assert r["cycle_s"] > 5, r
+    # The patches follow the faces: every run has restable faces, and most are covered by one patch.
+    f = r["faces"]
+    assert f["restable_seen"] >= 1 and 2 * f["covered_by_one_patch"] >= f["restable_seen"], r
 PY
 grep -q "Wilson 95%" "$W/ev/summary.md" || fail "summary has no Wilson interval"
+grep -q "Patches follow faces: " "$W/ev/summary.md" || fail "summary has no face coverage"
 grep -q "| all | 6/6 | 100.0%" "$W/ev/summary.md" || fail "summary total: $(grep '| all' "$W/ev/summary.md")"
 python3 -c "import sys; d=open(sys.argv[1],'rb').read(8); sys.exit(d != b'\x89PNG\r\n\x1a\n')" "$W/ev/success.png" || fail "success.png is no PNG"
 
