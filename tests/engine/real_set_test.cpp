@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <opencv2/imgproc.hpp>
+
 #include "engine/leave_one_out.hpp"
 #include "io/capture_io.hpp"
 #include "io/multiview_import.hpp"
@@ -74,4 +76,37 @@ TEST(RealSet, DinoPaperModeLeaveOneOut) {
   const LeaveOneOut loo = leave_one_out(*dino(), paper);
   std::printf("paper: median %.3f lowest %.3f\n", loo.median_iou, loo.min_iou);
   EXPECT_GE(loo.median_iou, 0.90);
+}
+
+// What bounds the lowest leave-one-out view: the other views, not the segmentation. The same
+// comparison with the authors' own silhouette recipe (threshold at 0.19, dilate 10 px, erode 7 px)
+// as every view's ready-made mask gives the same low view, and under 0.85 too: the hull of the
+// other views is that much larger than this view's silhouette whichever way the silhouettes are
+// made. Ours stays within 0.03 of theirs.
+TEST(RealSet, DinoLowestLeaveOneOutViewIsBoundByTheOtherViews) {
+  if (!fs::exists(dino_folder())) GTEST_SKIP() << "no ../shared/data/middlebury-dinoSparseRing: the real set is not here";
+  const LeaveOneOut ours = leave_one_out(*dino(), {});
+  size_t lowest = 0;
+  for (const auto& v : ours.views)
+    if (v.agreement.iou < ours.views[lowest].agreement.iou) lowest = v.index;
+  Capture recipe = *dino();
+  for (View& v : recipe.views) {
+    cv::Mat grey;
+    cv::cvtColor(v.image, grey, cv::COLOR_BGR2GRAY);
+    cv::Mat mask = grey > 0.19 * 255;
+    cv::dilate(mask, mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(21, 21)));
+    cv::erode(mask, mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(15, 15)));
+    v.mask = mask;
+  }
+  const LeaveOneOut theirs = leave_one_out(recipe, {});
+  size_t their_lowest = 0;
+  for (const auto& v : theirs.views)
+    if (v.agreement.iou < theirs.views[their_lowest].agreement.iou) their_lowest = v.index;
+  std::printf("lowest view: ours %zu IoU %.3f (extra %.3f); with the authors' recipe %zu IoU %.3f (extra %.3f), "
+              "median %.3f\n",
+              lowest, ours.views[lowest].agreement.iou, ours.views[lowest].agreement.extra, their_lowest,
+              theirs.views[their_lowest].agreement.iou, theirs.views[their_lowest].agreement.extra, theirs.median_iou);
+  // Measured: ours 0.821 (extra 0.188), theirs 0.846 (extra 0.178).
+  EXPECT_EQ(their_lowest, lowest);
+  EXPECT_GE(ours.views[lowest].agreement.iou, theirs.views[lowest].agreement.iou - 0.03);
 }
