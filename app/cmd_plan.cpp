@@ -80,6 +80,11 @@ std::function<int()> add_plan_command(CLI::App& app) {
     gi.robot_from_world = capture.robot_from_world;
     gi.timings_ms = {{"silhouettes", model.ms.silhouettes}, {"carve", model.ms.carve}, {"laser", model.ms.laser},
                      {"combine", model.ms.combine + model.ms.mesh}, {"plan", plan_ms}};
+    EvidenceSettings es;
+    es.beam_size = model.beams.beam_size;
+    gi.contact_evidence = grasp_evidence(plan.surface, surface_evidence(plan.surface, capture, model.silhouettes,
+                                                                        model.laser, es),
+                                         plan.grasps, gripper);
     io::write_grasp_file(out / "grasp.json", gi);
     if (opt->render) io::write_grasp_picture(out / "grasp.png", capture, plan, gripper);
     folder.commit();

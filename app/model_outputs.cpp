@@ -3,6 +3,7 @@
 #include "engine/errors.hpp"
 #include "engine/evaluate.hpp"
 #include "engine/model_mesh.hpp"
+#include "engine/surface_evidence.hpp"
 #include "io/capture_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/mesh_io.hpp"
@@ -46,6 +47,12 @@ nlohmann::json write_model_outputs(const std::filesystem::path& out, const std::
                      {"combine", r.ms.combine}, {"mesh", r.ms.mesh}};
   j["warnings"] = r.warnings;
   j["kernels"] = kernels::active_kernels().name;
+  // What the surface rests on (engine/surface_evidence.hpp): area shares of the mesh.
+  EvidenceSettings es;
+  es.beam_size = r.beams.beam_size;
+  const SurfaceEvidence ev = surface_evidence(r.mesh, capture, r.silhouettes, r.laser, es);
+  j["evidence"] = {{"laser", ev.whole.laser}, {"silhouette", ev.whole.silhouette}, {"none", ev.whole.none},
+                   {"area_mm2", ev.whole.area}};
   if (eval) {
     const TriangleMesh truth = load_truth(capture_dir, capture);
     const ModelAccuracy sil = evaluate_model(r.beams, r.silhouette_only, extract_model_mesh(r.beams, r.silhouette_only), truth);

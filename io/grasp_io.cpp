@@ -9,15 +9,22 @@ namespace beamgrasp::io {
 
 namespace {
 
-json contact_json(const Contact& c) {
-  return {{"centroid", vector_json(c.centroid)}, {"normal", vector_json(c.patch_normal)}, {"area", c.area},
-          {"point", vector_json(c.point)},      {"point_normal", vector_json(c.normal)}};
+json contact_json(const Contact& c, const EvidenceShares* evidence) {
+  json j = {{"centroid", vector_json(c.centroid)}, {"normal", vector_json(c.patch_normal)}, {"area", c.area},
+            {"point", vector_json(c.point)},      {"point_normal", vector_json(c.normal)}};
+  // The surface under the pad: shares of its area observed by the laser, bounded by a silhouette,
+  // or neither (engine/surface_evidence.hpp).
+  if (evidence)
+    j["evidence"] = {{"laser", evidence->laser}, {"silhouette", evidence->silhouette}, {"none", evidence->none},
+                     {"area", evidence->area}};
+  return j;
 }
 
-json grasp_json(const Grasp& g) {
+json grasp_json(const Grasp& g, const std::array<EvidenceShares, 2>* evidence = nullptr) {
   return {{"world_from_tool", pose_json(g.world_from_tool)},
           {"width", g.width},
-          {"contacts", {contact_json(g.contacts[0]), contact_json(g.contacts[1])}},
+          {"contacts", {contact_json(g.contacts[0], evidence ? &(*evidence)[0] : nullptr),
+                        contact_json(g.contacts[1], evidence ? &(*evidence)[1] : nullptr)}},
           {"common_projected_area", g.common_area},
           // force_closure: two soft-finger contacts (Nguyen) at `point` with `point_normal`, engine/grasp.cpp;
           // robustness: fraction of seeded pose perturbations still in force closure.
@@ -36,7 +43,10 @@ void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& 
   j["gripper"] = {{"max_opening", gr.max_opening}, {"jaw_width", gr.jaw_width}, {"jaw_length", gr.jaw_length},
                   {"finger_length", gr.finger_length}, {"finger_thickness", gr.finger_thickness}};
   if (!p.grasps.empty()) {
-    j["grasp"] = grasp_json(p.grasps.front());
+    const auto evidence_of = [&](size_t k) {
+      return k < in.contact_evidence.size() ? &in.contact_evidence[k] : nullptr;
+    };
+    j["grasp"] = grasp_json(p.grasps.front(), evidence_of(0));
     json wps = json::array();
     for (const Waypoint& w : grasp_waypoints(p.grasps.front(), gr, in.settings)) {
       json wj = {{"name", w.name}, {"world_from_tool", pose_json(w.world_from_tool)}, {"opening", w.opening}};
@@ -45,7 +55,7 @@ void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& 
     }
     j["waypoints"] = wps;
     json ranked = json::array();
-    for (const Grasp& g : p.grasps) ranked.push_back(grasp_json(g));
+    for (size_t k = 0; k < p.grasps.size(); ++k) ranked.push_back(grasp_json(p.grasps[k], evidence_of(k)));
     j["ranked"] = ranked;
   }
   json rejected = json::object();

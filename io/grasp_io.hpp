@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/grasp.hpp"
+#include "engine/surface_evidence.hpp"
 
 namespace beamgrasp::io {
 
@@ -18,6 +19,9 @@ struct GraspFileInputs {
   PlanSettings settings;
   std::optional<Pose> robot_from_world;
   std::map<std::string, double> timings_ms;  // silhouettes, carve, laser, combine, plan
+  // Optional, one per plan->grasps entry: the evidence under each pad (engine/surface_evidence.hpp),
+  // written as each contact's "evidence".
+  std::vector<std::array<EvidenceShares, 2>> contact_evidence;
 };
 
 // Writes atomically. found is plan->grasps non-empty; the best grasp is `grasp`, all of them

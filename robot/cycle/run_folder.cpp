@@ -3,6 +3,7 @@
 #include "io/capture_io.hpp"
 #include "io/grasp_io.hpp"
 #include "io/mesh_io.hpp"
+#include "engine/surface_evidence.hpp"
 #include "robot/sim/rig.hpp"
 
 namespace beamgrasp::robot {
@@ -61,6 +62,12 @@ void write_run_folder(const std::filesystem::path& folder, const io::RunReport& 
     gi.robot_from_world = o.calibration.robot_from_world;
     const ModelTimings& ms = o.result.model->ms;
     gi.timings_ms = {{"silhouettes", ms.silhouettes}, {"carve", ms.carve}, {"laser", ms.laser}, {"combine", ms.combine + ms.mesh}};
+    const ModelResult& m = *o.result.model;
+    EvidenceSettings es;
+    es.beam_size = m.beams.beam_size;
+    gi.contact_evidence = grasp_evidence(o.result.plan.surface,
+                                         surface_evidence(o.result.plan.surface, c, m.silhouettes, m.laser, es),
+                                         o.result.plan.grasps, gripper);
     io::write_grasp_file(folder / "grasp.json", gi);
     io::write_ply(folder / "model.ply", o.result.model->mesh);
   }

@@ -1,0 +1,145 @@
+#include "engine/surface_evidence.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include <opencv2/imgproc.hpp>
+#include <tbb/parallel_for.h>
+
+#include "engine/camera.hpp"
+#include "engine/patches.hpp"
+
+namespace beamgrasp {
+
+namespace {
+
+// Laser points hashed by cell, for "is one within r of p, seen from p's side".
+class LaserIndex {
+ public:
+  LaserIndex(const LaserSurface& laser, double cell) : cell_(cell), points_(&laser.surface) {
+    for (size_t i = 0; i < laser.surface.size(); ++i) cells_[key(laser.surface[i].world)].push_back(int(i));
+  }
+  bool observes(const Eigen::Vector3d& p, const Eigen::Vector3d& normal) const {
+    const long x = cell_of(p.x()), y = cell_of(p.y()), z = cell_of(p.z());
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(pack(x + dx, y + dy, z + dz));
+          if (it == cells_.end()) continue;
+          for (int i : it->second) {
+            const LaserPoint& l = (*points_)[size_t(i)];
+            if ((l.world - p).squaredNorm() <= cell_ * cell_ && normal.dot(l.camera_centre - l.world) > 0) return true;
+          }
+        }
+    return false;
+  }
+
+ private:
+  long cell_of(double v) const { return long(std::floor(v / cell_)); }
+  static long pack(long x, long y, long z) { return ((x & 0x1fffff) << 42) | ((y & 0x1fffff) << 21) | (z & 0x1fffff); }
+  long key(const Eigen::Vector3d& p) const { return pack(cell_of(p.x()), cell_of(p.y()), cell_of(p.z())); }
+
+  double cell_;
+  const std::vector<LaserPoint>* points_;
+  std::unordered_map<long, std::vector<int>> cells_;
+};
+
+// Per view: each pixel's distance to the silhouette's boundary (px).
+cv::Mat boundary_distance(const cv::Mat& mask) {
+  cv::Mat inner, boundary;
+  cv::erode(mask, inner, cv::Mat());
+  cv::bitwise_xor(mask, inner, boundary);  // the mask's own boundary pixels
+  cv::Mat not_boundary = boundary == 0, dist;
+  cv::distanceTransform(not_boundary, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  return dist;
+}
+
+void add_share(EvidenceShares& s, Evidence e, double area) {
+  s.area += area;
+  (e == Evidence::Laser ? s.laser : e == Evidence::Silhouette ? s.silhouette : s.none) += area;
+}
+
+void normalise(EvidenceShares& s) {
+  if (s.area <= 0) return;
+  s.laser /= s.area;
+  s.silhouette /= s.area;
+  s.none /= s.area;
+}
+
+}  // namespace
+
+SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& capture,
+                                 const std::vector<Silhouette>& silhouettes, const LaserSurface& laser,
+                                 const EvidenceSettings& s) {
+  const Facets facets = facet_geometry(surface);
+  const size_t nt = surface.triangles.size();
+  SurfaceEvidence out;
+  out.facets.assign(nt, Evidence::None);
+  const LaserIndex index(laser, s.laser_mm > 0 ? s.laser_mm : s.beam_size);
+  std::vector<cv::Mat> distance(capture.views.size());
+  tbb::parallel_for(size_t(0), std::min(capture.views.size(), silhouettes.size()), [&](size_t i) {
+    if (!silhouettes[i].mask.empty()) distance[i] = boundary_distance(silhouettes[i].mask);
+  });
+  tbb::parallel_for(size_t(0), nt, [&](size_t f) {
+    const Eigen::Vector3d& c = facets.centroid[f];
+    const Eigen::Vector3d& n = facets.normal[f];
+    if (index.observes(c, n)) {
+      out.facets[f] = Evidence::Laser;
+      return;
+    }
+    for (size_t i = 0; i < distance.size(); ++i) {
+      if (distance[i].empty()) continue;
+      const View& v = capture.views[i];
+      const Eigen::Vector3d eye = camera_centre(v.camera_from_world);
+      const Eigen::Vector3d sight = (c - eye).normalized();
+      if (std::abs(n.dot(sight)) > s.across_cos) continue;
+      const CameraModel& cam = capture.camera_of(v);
+      const auto uv = project(cam, v.camera_from_world, c);
+      if (!uv) continue;
+      const int u = int(std::lround(uv->x())), w = int(std::lround(uv->y()));
+      if (u < 0 || w < 0 || u >= distance[i].cols || w >= distance[i].rows) continue;
+      // A beam's width at this depth, in pixels: how far the meshed surface may sit off its cone.
+      const double depth = (c - eye).norm();
+      const double tolerance = s.boundary_px + cam.fx() * s.beam_size / depth;
+      if (distance[i].at<float>(w, u) <= tolerance) {
+        out.facets[f] = Evidence::Silhouette;
+        return;
+      }
+    }
+  });
+  for (size_t f = 0; f < nt; ++f) add_share(out.whole, out.facets[f], facets.area[f]);
+  normalise(out.whole);
+  return out;
+}
+
+EvidenceShares pad_evidence(const TriangleMesh& surface, const SurfaceEvidence& evidence, const Grasp& g,
+                            const Gripper& gripper, int side, double depth_mm) {
+  const Pose& T = g.world_from_tool;
+  const Pose tool_from_world = rigid_inverse(T);
+  const Eigen::Vector3d y = rotate_vector(T, Eigen::Vector3d::UnitY());
+  const Eigen::Vector3d& contact = g.contacts[side].point;
+  // Jaw 0 touches contacts[0] and closes along +y: its surface faces -y.
+  const Eigen::Vector3d facing = side == 0 ? -y : y;
+  const Facets facets = facet_geometry(surface);
+  EvidenceShares shares;
+  for (size_t f = 0; f < surface.triangles.size(); ++f) {
+    if (facets.normal[f].dot(facing) <= 0) continue;
+    const Eigen::Vector3d p = transform_point(tool_from_world, facets.centroid[f]);
+    if (std::abs(p.x()) > gripper.jaw_width / 2 || p.z() > 0 || p.z() < -gripper.jaw_length) continue;
+    if (std::abs((facets.centroid[f] - contact).dot(y)) > depth_mm) continue;
+    add_share(shares, evidence.facets[f], facets.area[f]);
+  }
+  normalise(shares);
+  return shares;
+}
+
+std::vector<std::array<EvidenceShares, 2>> grasp_evidence(const TriangleMesh& surface, const SurfaceEvidence& evidence,
+                                                          const std::vector<Grasp>& grasps, const Gripper& gripper) {
+  std::vector<std::array<EvidenceShares, 2>> out;
+  for (const Grasp& g : grasps)
+    out.push_back({pad_evidence(surface, evidence, g, gripper, 0), pad_evidence(surface, evidence, g, gripper, 1)});
+  return out;
+}
+
+}  // namespace beamgrasp

@@ -1,0 +1,58 @@
+// What each part of the model's surface rests on (issue 14's first step). A facet is
+//   laser:      within a tolerance of a laser point and facing the camera that saw it: observed;
+//   silhouette: on some view's silhouette cone (it projects onto that view's silhouette boundary,
+//               within a beam's width in pixels, and its normal is across that view's line of
+//               sight): an upper bound, the true surface at it or inside;
+//   none:       neither (the hull between cones, the bottom on the table): never tested.
+// A grasp's pads are judged by the evidence of the surface under them.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "engine/capture.hpp"
+#include "engine/grasp.hpp"
+#include "engine/laser.hpp"
+#include "engine/mesh.hpp"
+#include "engine/silhouette.hpp"
+
+namespace beamgrasp {
+
+enum class Evidence : std::uint8_t { None = 0, Silhouette = 1, Laser = 2 };
+
+struct EvidenceSettings {
+  double laser_mm = 0;          // a laser point this near a facet's centroid observes it; 0: the beam size
+  double beam_size = 2.0;       // mm: how far the meshed surface may lie from what carved it
+  double boundary_px = 1.0;     // px beyond a beam's width that a cone facet may project off the boundary
+  double across_cos = 0.7;      // |n . line of sight| at most this for a facet on a view's cone
+};
+
+// Area shares (sum 1 where there is any area).
+struct EvidenceShares {
+  double laser = 0, silhouette = 0, none = 0;
+  double area = 0;  // mm^2 judged
+};
+
+struct SurfaceEvidence {
+  std::vector<Evidence> facets;  // (nt) of the surface
+  EvidenceShares whole;
+};
+
+// surface: the model's surface (the mesh, or the planner's smoothed copy: the same triangles).
+// silhouettes: one per capture view, as the model used them.
+SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& capture,
+                                 const std::vector<Silhouette>& silhouettes, const LaserSurface& laser,
+                                 const EvidenceSettings& settings);
+
+// The evidence of the surface under one pad of a grasp: facets whose centroid lies in the pad's
+// rectangle (jaw_width across, jaw_length back from the tip), within `depth_mm` of the contact
+// along the closing axis, facing that jaw. side 0 or 1, as the grasp's contacts.
+EvidenceShares pad_evidence(const TriangleMesh& surface, const SurfaceEvidence& evidence, const Grasp& grasp,
+                            const Gripper& gripper, int side, double depth_mm = 3.0);
+
+// Both pads of every grasp, in order (what grasp.json's contacts carry).
+std::vector<std::array<EvidenceShares, 2>> grasp_evidence(const TriangleMesh& surface, const SurfaceEvidence& evidence,
+                                                          const std::vector<Grasp>& grasps, const Gripper& gripper);
+
+}  // namespace beamgrasp

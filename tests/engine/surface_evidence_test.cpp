@@ -1,0 +1,94 @@
+// What the model's surface rests on (engine/surface_evidence.hpp), on the bundled captures: the
+// top the laser swept is observed, the sides are bounded by the silhouettes, the bottom on the
+// table is neither; and the evidence reaches grasp.json through each pad.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "engine/grasp.hpp"
+#include "engine/model_pipeline.hpp"
+#include "engine/patches.hpp"
+#include "engine/surface_evidence.hpp"
+#include "io/capture_io.hpp"
+
+using namespace beamgrasp;
+
+namespace {
+
+struct Judged {
+  explicit Judged(const std::string& name)
+      : capture(io::read_capture(std::filesystem::path(BEAMGRASP_SOURCE_DIR) / "datasets" / name)),
+        model(build_model(capture, {})) {
+    EvidenceSettings s;
+    s.beam_size = model.beams.beam_size;
+    evidence = surface_evidence(model.mesh, capture, model.silhouettes, model.laser, s);
+  }
+  Capture capture;
+  ModelResult model;
+  SurfaceEvidence evidence;
+};
+
+// Area shares of the facets `keep` selects.
+template <class Keep>
+EvidenceShares shares_where(const Judged& j, Keep keep) {
+  const Facets f = facet_geometry(j.model.mesh);
+  EvidenceShares s;
+  for (size_t t = 0; t < f.area.size(); ++t) {
+    if (!keep(f.normal[t], f.centroid[t])) continue;
+    s.area += f.area[t];
+    const Evidence e = j.evidence.facets[t];
+    (e == Evidence::Laser ? s.laser : e == Evidence::Silhouette ? s.silhouette : s.none) += f.area[t];
+  }
+  s.laser /= s.area;
+  s.silhouette /= s.area;
+  s.none /= s.area;
+  return s;
+}
+
+}  // namespace
+
+TEST(SurfaceEvidence, TheNutsTopIsObservedItsSidesBoundedItsBottomNeither) {
+  const Judged j("hexnut-flat");
+  const EvidenceShares top = shares_where(j, [](const Eigen::Vector3d& n, const Eigen::Vector3d& c) {
+    return n.z() > 0.9 && c.z() > 5;
+  });
+  const EvidenceShares sides = shares_where(j, [](const Eigen::Vector3d& n, const Eigen::Vector3d&) {
+    return std::abs(n.z()) < 0.3;
+  });
+  const EvidenceShares bottom = shares_where(j, [](const Eigen::Vector3d& n, const Eigen::Vector3d& c) {
+    return n.z() < -0.9 && c.z() < 1;
+  });
+  std::printf("top laser %.2f sil %.2f none %.2f; sides laser %.2f sil %.2f none %.2f; bottom laser %.2f sil %.2f "
+              "none %.2f\n",
+              top.laser, top.silhouette, top.none, sides.laser, sides.silhouette, sides.none, bottom.laser,
+              bottom.silhouette, bottom.none);
+  EXPECT_GT(top.laser, 0.7);
+  EXPECT_GT(sides.laser + sides.silhouette, 0.9);
+  EXPECT_GT(sides.silhouette, sides.laser);
+  EXPECT_EQ(bottom.laser, 0.0);
+  EXPECT_GT(bottom.none, 0.8);
+  const double sum = j.evidence.whole.laser + j.evidence.whole.silhouette + j.evidence.whole.none;
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+}
+
+TEST(SurfaceEvidence, EachPadOfThePlannedGraspSaysWhatItRestsOn) {
+  const Judged j("bracket-flat");
+  const PlanResult plan = plan_grasp(j.model.mesh, Gripper{}, PlanSettings{});
+  ASSERT_FALSE(plan.grasps.empty());
+  EvidenceSettings s;
+  s.beam_size = j.model.beams.beam_size;
+  const SurfaceEvidence on_plan = surface_evidence(plan.surface, j.capture, j.model.silhouettes, j.model.laser, s);
+  const auto pads = grasp_evidence(plan.surface, on_plan, plan.grasps, Gripper{});
+  ASSERT_EQ(pads.size(), plan.grasps.size());
+  for (const auto& pair : pads)
+    for (const EvidenceShares& pad : pair) {
+      // A pad covers surface (a 20 x 20 mm pad: some hundreds of mm^2), and the shares are of it.
+      EXPECT_GT(pad.area, 50.0);
+      EXPECT_NEAR(pad.laser + pad.silhouette + pad.none, 1.0, 1e-9);
+    }
+  // Without laser points nothing is observed.
+  const SurfaceEvidence no_laser = surface_evidence(plan.surface, j.capture, j.model.silhouettes, LaserSurface{}, s);
+  EXPECT_EQ(no_laser.whole.laser, 0.0);
+  EXPECT_GT(no_laser.whole.silhouette, on_plan.whole.silhouette);
+}
