@@ -13,6 +13,7 @@
 #include "app/eval_report.hpp"
 #include "engine/errors.hpp"
 #include "engine/face_coverage.hpp"
+#include "engine/surface_evidence.hpp"
 #include "io/grasp_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/output_folder.hpp"
@@ -128,6 +129,20 @@ void record_face_coverage(const sim::SimRunOutcome& o, const TriangleMesh& objec
     r.faces_covered += f.covered >= 0.8;
     if (r.lowest_face_coverage < 0 || f.covered < r.lowest_face_coverage) r.lowest_face_coverage = f.covered;
   }
+}
+
+// The laser share under the pads of the grasp the pick used (the one that held, else the best).
+void record_pad_evidence(const sim::SimRunOutcome& o, const Gripper& gripper, EvalRecord& r) {
+  const PlanResult& plan = o.result.plan;
+  if (!o.result.model || plan.grasps.empty()) return;
+  const ModelResult& m = *o.result.model;
+  EvidenceSettings es;
+  es.beam_size = m.beams.beam_size;
+  const SurfaceEvidence ev = surface_evidence(plan.surface, o.result.acquisition.capture, m.silhouettes, m.laser, es);
+  const int rank = o.result.pick.held && o.result.pick.rank >= 0 ? o.result.pick.rank : 0;
+  const Grasp& g = plan.grasps[size_t(rank)];
+  r.pad_laser_min = std::min(pad_evidence(plan.surface, ev, g, gripper, 0).laser,
+                             pad_evidence(plan.surface, ev, g, gripper, 1).laser);
 }
 
 EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot::CycleLog& log, double beam_size) {
@@ -253,6 +268,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
           const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
           records[i] = record_of(g, o, log, opt->beam_size);
           record_face_coverage(o, spec.object.mesh, records[i]);
+          record_pad_evidence(o, spec.gripper, records[i]);
         } catch (...) {
           std::lock_guard<std::mutex> lock(print);
           if (!failure) failure = std::current_exception();

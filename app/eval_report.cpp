@@ -48,6 +48,7 @@ nlohmann::json EvalRecord::to_json() const {
   j["true_width_mm"] = true_width;
   j["stated_width_error_mm"] = width_error_mm;
   j["attempts"] = attempts;
+  if (pad_laser_min >= 0) j["pad_laser_share_min"] = pad_laser_min;
   if (faces >= 0)
     j["faces"] = {{"restable_seen", faces}, {"covered_by_one_patch", faces_covered},
                   {"lowest_coverage", lowest_face_coverage < 0 ? nlohmann::json() : nlohmann::json(lowest_face_coverage)}};
@@ -150,10 +151,15 @@ std::string summary_markdown(const std::vector<EvalRecord>& records, const std::
   // Model accuracy and width.
   std::vector<double> iou, width_err;
   int under = 0;  // planned narrower than the part by more than the stated error
-  int faces = 0, faces_covered = 0;
-  std::vector<double> lowest_face;
+  int faces = 0, faces_covered = 0, with_pads = 0, pads_observed = 0;
+  std::vector<double> lowest_face, pad_laser;
   for (const auto& r : records) {
     if (r.iou >= 0) iou.push_back(r.iou);
+    if (r.pad_laser_min >= 0) {
+      ++with_pads;
+      pads_observed += r.pad_laser_min >= 0.5;
+      pad_laser.push_back(r.pad_laser_min);
+    }
     if (r.faces > 0) {
       faces += r.faces;
       faces_covered += r.faces_covered;
@@ -174,6 +180,10 @@ std::string summary_markdown(const std::vector<EvalRecord>& records, const std::
      << " of " << faces << " (" << fmt("%.1f%%", faces ? 100.0 * faces_covered / faces : 0.0)
      << ") are covered for at least 80% of their seen area by one patch; the lowest face per run: median "
      << fmt("%.2f", quantile(lowest_face, 0.5)) << ", p5 " << fmt("%.2f", quantile(lowest_face, 0.05)) << ".\n";
+  md << "\nPads on observed surface: in " << pads_observed << " of " << with_pads
+     << " runs with a grasp both pads rest at least 50% on laser-observed surface; the smaller pad's laser share: "
+        "median "
+     << fmt("%.2f", quantile(pad_laser, 0.5)) << ", p5 " << fmt("%.2f", quantile(pad_laser, 0.05)) << ".\n";
   return md.str();
 }
 

@@ -29,6 +29,9 @@ struct EvalRecord {
   // and the lowest share. faces = -1: no plan.
   int faces = -1, faces_covered = 0;
   double lowest_face_coverage = -1;
+  // The laser-observed share of the surface under each pad of the grasp the pick used (or the best
+  // planned), the smaller of the two (engine/surface_evidence.hpp); -1: no grasp.
+  double pad_laser_min = -1;
   std::map<std::string, double> stage_ms;         // host time per stage
   nlohmann::json to_json() const;
 };

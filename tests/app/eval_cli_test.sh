@@ -28,9 +28,13 @@ for r in rows:
     # The patches follow the faces: every run has restable faces, and most are covered by one patch.
     f = r["faces"]
     assert f["restable_seen"] >= 1 and 2 * f["covered_by_one_patch"] >= f["restable_seen"], r
+    # What the pads rest on: a share, and somewhere in the grid the laser saw some of them.
+    assert 0 <= r["pad_laser_share_min"] <= 1, r
+assert max(r["pad_laser_share_min"] for r in rows) > 0, rows
 PY
 grep -q "Wilson 95%" "$W/ev/summary.md" || fail "summary has no Wilson interval"
 grep -q "Patches follow faces: " "$W/ev/summary.md" || fail "summary has no face coverage"
+grep -q "Pads on observed surface: " "$W/ev/summary.md" || fail "summary has no pad evidence"
 grep -q "| all | 6/6 | 100.0%" "$W/ev/summary.md" || fail "summary total: $(grep '| all' "$W/ev/summary.md")"
 python3 -c "import sys; d=open(sys.argv[1],'rb').read(8); sys.exit(d != b'\x89PNG\r\n\x1a\n')" "$W/ev/success.png" || fail "success.png is no PNG"
 
