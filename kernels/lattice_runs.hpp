@@ -4,6 +4,8 @@
 // bisection with that same test; what differs between them is only the test and which side of
 // the final bracket an end is put on (the silhouette carve keeps the outside bound, so that a hull
 // contains the object; the laser carve, which proves space empty, keeps the kept side).
+// Included only from files built with the baseline flags (not the ISA variants): its inline
+// functions must not be compiled with wider instructions than every caller's machine has.
 #pragma once
 
 #include <cmath>
