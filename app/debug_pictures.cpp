@@ -2,12 +2,17 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "engine/errors.hpp"
 #include "engine/reprojection.hpp"
 #include "engine/silhouette.hpp"
+#include "engine/surface_evidence.hpp"
 #include "io/capture_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/multiview_import.hpp"
@@ -31,6 +36,31 @@ void draw_outline(cv::Mat& img, const cv::Mat& mask, const cv::Scalar& colour) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask.clone(), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
   cv::drawContours(img, contours, -1, colour, 1, cv::LINE_8);
+}
+
+// The view with the model's facets painted by their evidence (far ones first, so near ones paint
+// over them): laser green, silhouette yellow, none red.
+cv::Mat evidence_picture(const View& view, const CameraModel& cam, const TriangleMesh& mesh, const SurfaceEvidence& ev) {
+  cv::Mat img = colour_copy(view.image), overlay = img.clone();
+  const Eigen::Vector3d eye = camera_centre(view.camera_from_world);
+  std::vector<std::pair<double, size_t>> order;
+  for (size_t f = 0; f < mesh.triangles.size(); ++f)
+    order.emplace_back(-(mesh.vertices[size_t(mesh.triangles[f][0])] - eye).norm(), f);
+  std::sort(order.begin(), order.end());
+  for (const auto& [d, f] : order) {
+    const Evidence e = ev.facets[f];
+    const cv::Scalar colour = e == Evidence::Laser ? cv::Scalar(0, 200, 0)
+                              : e == Evidence::Silhouette ? cv::Scalar(0, 220, 255) : cv::Scalar(0, 0, 255);
+    std::vector<cv::Point> pts;
+    for (int k = 0; k < 3; ++k) {
+      const auto uv = project(cam, view.camera_from_world, mesh.vertices[size_t(mesh.triangles[f][k])]);
+      if (!uv) break;
+      pts.emplace_back(int(std::lround(uv->x())), int(std::lround(uv->y())));
+    }
+    if (pts.size() == 3) cv::fillConvexPoly(overlay, pts, colour);
+  }
+  cv::addWeighted(overlay, 0.6, img, 0.4, 0, img);
+  return img;
 }
 
 void write(const fs::path& file, const cv::Mat& img) {
@@ -76,6 +106,16 @@ void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, c
       draw_outline(img, reproject_mesh(r.mesh, *held[i].camera, held[i].camera_from_world), {255, 128, 0});
       write(tmp / "views" / ("held_out_" + fs::path(names[i]).stem().string() + ".png"), img);
     }
+    // What each part of the model rests on (engine/surface_evidence.hpp), over every view.
+    fs::create_directories(tmp / "evidence");
+    EvidenceSettings es;
+    es.beam_size = r.beams.beam_size;
+    const SurfaceEvidence ev = surface_evidence(r.mesh, capture, r.silhouettes, r.laser, es);
+    for (size_t i = 0; i < capture.views.size(); ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "%02zu.png", i);
+      write(tmp / "evidence" / name, evidence_picture(capture.views[i], capture.camera_of(capture.views[i]), r.mesh, ev));
+    }
     if (capture.laser && !capture.laser->frames.empty()) {
       fs::create_directories(tmp / "laser");
       std::vector<std::vector<const LaserPoint*>> by_frame(capture.laser->frames.size());
@@ -99,7 +139,8 @@ void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, c
     io::write_text_atomically((tmp / "pictures.txt").string(),
                               "beamgrasp model --debug: views/NN.png, the silhouette boundary (green), the model "
                               "reprojected (blue), candidate holes kept (yellow) and carved (red); views/held_out_*.png "
-                              "the same for views held out under truth/; laser/NNN.png, each frame's points on the "
+                              "the same for views held out under truth/; evidence/NN.png, the model's facets by what they rest on: "
+                              "laser-observed (green), on a silhouette cone (yellow), neither (red); laser/NNN.png, each frame's points on the "
                               "object (cyan) and on the table (magenta).\n");
   }
   folder.commit();

@@ -1,6 +1,7 @@
 # beamgrasp model on a bundled capture writes its three files; bad input exits 1 naming the file.
 file(REMOVE_RECURSE ${WORK})
 execute_process(COMMAND ${BEAMGRASP} model ${SOURCE}/datasets/bracket-flat --out ${WORK}/out --eval
+                        --debug ${WORK}/pictures
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "model failed: ${rc}")
@@ -16,6 +17,18 @@ string(JSON beams GET "${j}" beams)
 if(NOT missed EQUAL 0 OR NOT beams EQUAL 7200)
   message(FATAL_ERROR "model.json: missed ${missed}, beams ${beams}")
 endif()
+# What the surface rests on: the laser saw part of it, silhouettes bound part of it; and the
+# pictures of it, one per view.
+string(JSON laser GET "${j}" evidence laser)
+string(JSON silhouette GET "${j}" evidence silhouette)
+if(NOT laser GREATER 0.1 OR NOT silhouette GREATER 0.1)
+  message(FATAL_ERROR "model.json evidence: laser ${laser}, silhouette ${silhouette}")
+endif()
+foreach(f views/00.png evidence/00.png evidence/08.png pictures.txt)
+  if(NOT EXISTS ${WORK}/pictures/${f})
+    message(FATAL_ERROR "model --debug: missing ${f}")
+  endif()
+endforeach()
 # A capture whose view image does not decode.
 file(COPY ${SOURCE}/datasets/hexnut-flat/ DESTINATION ${WORK}/broken)
 file(WRITE ${WORK}/broken/views/04.png "garbage")
