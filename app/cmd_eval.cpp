@@ -140,9 +140,8 @@ void record_pad_evidence(const sim::SimRunOutcome& o, const Gripper& gripper, Ev
   es.beam_size = m.beams.beam_size;
   const SurfaceEvidence ev = surface_evidence(plan.surface, o.result.acquisition.capture, m.silhouettes, m.laser, es);
   const int rank = o.result.pick.held && o.result.pick.rank >= 0 ? o.result.pick.rank : 0;
-  const Grasp& g = plan.grasps[size_t(rank)];
-  r.pad_laser_min = std::min(pad_evidence(plan.surface, ev, g, gripper, 0).laser,
-                             pad_evidence(plan.surface, ev, g, gripper, 1).laser);
+  const auto pads = grasp_evidence(plan.surface, ev, {plan.grasps[size_t(rank)]}, gripper).front();
+  r.pad_laser_min = std::min(pads[0].laser, pads[1].laser);
 }
 
 EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot::CycleLog& log, double beam_size) {

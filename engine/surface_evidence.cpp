@@ -113,7 +113,7 @@ SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& cap
   return out;
 }
 
-EvidenceShares pad_evidence(const TriangleMesh& surface, const SurfaceEvidence& evidence, const Grasp& g,
+EvidenceShares pad_evidence(const Facets& facets, const SurfaceEvidence& evidence, const Grasp& g,
                             const Gripper& gripper, int side, double depth_mm) {
   const Pose& T = g.world_from_tool;
   const Pose tool_from_world = rigid_inverse(T);
@@ -121,9 +121,8 @@ EvidenceShares pad_evidence(const TriangleMesh& surface, const SurfaceEvidence& 
   const Eigen::Vector3d& contact = g.contacts[side].point;
   // Jaw 0 touches contacts[0] and closes along +y: its surface faces -y.
   const Eigen::Vector3d facing = side == 0 ? -y : y;
-  const Facets facets = facet_geometry(surface);
   EvidenceShares shares;
-  for (size_t f = 0; f < surface.triangles.size(); ++f) {
+  for (size_t f = 0; f < facets.area.size(); ++f) {
     if (facets.normal[f].dot(facing) <= 0) continue;
     const Eigen::Vector3d p = transform_point(tool_from_world, facets.centroid[f]);
     if (std::abs(p.x()) > gripper.jaw_width / 2 || p.z() > 0 || p.z() < -gripper.jaw_length) continue;
@@ -136,9 +135,10 @@ EvidenceShares pad_evidence(const TriangleMesh& surface, const SurfaceEvidence& 
 
 std::vector<std::array<EvidenceShares, 2>> grasp_evidence(const TriangleMesh& surface, const SurfaceEvidence& evidence,
                                                           const std::vector<Grasp>& grasps, const Gripper& gripper) {
+  const Facets facets = facet_geometry(surface);
   std::vector<std::array<EvidenceShares, 2>> out;
   for (const Grasp& g : grasps)
-    out.push_back({pad_evidence(surface, evidence, g, gripper, 0), pad_evidence(surface, evidence, g, gripper, 1)});
+    out.push_back({pad_evidence(facets, evidence, g, gripper, 0), pad_evidence(facets, evidence, g, gripper, 1)});
   return out;
 }
 

@@ -15,6 +15,7 @@
 #include "engine/grasp.hpp"
 #include "engine/laser.hpp"
 #include "engine/mesh.hpp"
+#include "engine/patches.hpp"
 #include "engine/silhouette.hpp"
 
 namespace beamgrasp {
@@ -47,8 +48,9 @@ SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& cap
 
 // The evidence of the surface under one pad of a grasp: facets whose centroid lies in the pad's
 // rectangle (jaw_width across, jaw_length back from the tip), within `depth_mm` of the contact
-// along the closing axis, facing that jaw. side 0 or 1, as the grasp's contacts.
-EvidenceShares pad_evidence(const TriangleMesh& surface, const SurfaceEvidence& evidence, const Grasp& grasp,
+// along the closing axis, facing that jaw. side 0 or 1, as the grasp's contacts. `facets`: the
+// surface's facet_geometry (engine/patches.hpp), computed once for all pads.
+EvidenceShares pad_evidence(const Facets& facets, const SurfaceEvidence& evidence, const Grasp& grasp,
                             const Gripper& gripper, int side, double depth_mm = 3.0);
 
 // Both pads of every grasp, in order (what grasp.json's contacts carry).
