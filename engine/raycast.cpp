@@ -12,9 +12,12 @@ namespace beamgrasp {
 namespace {
 
 RTCDevice shared_device() {
-  // One device for the process; Embree devices are thread-safe and costly to create.
+  // One device for the process; Embree devices are thread-safe and costly to create. No thread
+  // count in the configuration: Embree's TBB tasking keeps a static tbb::global_control at the
+  // count it is given (RenderKit/embree#507), and "threads=1" held every parallel loop of the
+  // whole process (the pipeline's, the planner's, the evaluation's) to one thread.
   static RTCDevice device = [] {
-    RTCDevice d = rtcNewDevice("threads=1");
+    RTCDevice d = rtcNewDevice(nullptr);
     if (!d) throw std::runtime_error("Embree: rtcNewDevice failed");
     return d;
   }();
