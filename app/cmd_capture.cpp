@@ -7,6 +7,7 @@
 #include "io/mesh_io.hpp"
 #include "io/output_folder.hpp"
 #include "kernels/stopwatch.hpp"
+#include "robot/sim/auto_views.hpp"
 #include "robot/sim/object_set.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/rig.hpp"
@@ -24,6 +25,8 @@ struct CaptureOptions {
   double laser_spacing = 1.0;
   double noise = 2.0;
   bool no_distortion = false;
+  std::string views = "fixed";
+  int max_extra_views = 6;
 };
 }  // namespace
 
@@ -39,6 +42,12 @@ std::function<int()> add_capture_command(CLI::App& app) {
   sub->add_option("--laser-spacing", opt->laser_spacing, "Laser sweep step along X, mm")->check(CLI::Range(0.05, 20.0));
   sub->add_option("--noise", opt->noise, "Sensor noise in the silhouette views, grey levels")->check(CLI::Range(0.0, 50.0));
   sub->add_flag("--no-distortion", opt->no_distortion, "Render without lens distortion");
+  sub->add_option("--views", opt->views,
+                  "fixed: the paper's plan; auto: then the next-best views and laser sweeps the arm can reach "
+                  "(chosen on the fixed plan's model, written as ordinary views and frames)")
+      ->check(CLI::IsMember({"fixed", "auto"}));
+  sub->add_option("--max-extra-views", opt->max_extra_views, "With --views auto: extra views and sweeps at most")
+      ->check(CLI::Range(0, 30));
   return [opt]() {
     io::OutputFolder::check_target(opt->out, {"capture.json"});  // before the rendering
     const TriangleMesh mesh = sim::sim_object(opt->object).mesh;
@@ -56,8 +65,21 @@ std::function<int()> add_capture_command(CLI::App& app) {
       if (done == total) std::fprintf(stderr, "\n");
     };
     const Stopwatch watch;
-    const sim::SimCapture capture = sim::simulate_capture(mesh, world_from_object, s);
-    sim::write_sim_capture(capture, opt->out);
+    sim::SimCapture capture = sim::simulate_capture(mesh, world_from_object, s);
+    std::string auto_report;
+    if (opt->views == "auto") {
+      sim::AutoViewSettings a;
+      a.choice.max_extra = opt->max_extra_views;
+      const sim::AutoViewReport r = sim::add_next_best_views(capture, mesh, world_from_object, s, a);
+      auto_report = sim::auto_view_report_json(r);
+      std::printf("next-best views: %zu of %zu candidates reachable; took %zu (%zu views, %zu laser frames), "
+                  "%.1f s of arm motion; stopped: %s\n",
+                  r.reachable.size(), r.candidates, r.chosen.size(), r.views_added, r.frames_added, r.motion_s,
+                  r.plan.stopped.c_str());
+      for (const ChosenView& c : r.plan.chosen)
+        std::printf("  %s: expected to settle %.0f mm^2\n", r.reachable[c.candidate].name.c_str(), c.area);
+    }
+    sim::write_sim_capture(capture, opt->out, auto_report);
     const double secs = watch.seconds();
     std::printf("wrote %s: %zu views, %zu laser frames (%.1f s)\n", opt->out.c_str(), capture.capture.views.size(),
                 capture.capture.laser ? capture.capture.laser->frames.size() : size_t(0), secs);

@@ -26,6 +26,7 @@ add_library(beamgrasp_engine
   grasp_eval.cpp
   face_coverage.cpp
   surface_evidence.cpp
+  next_views.cpp
 )
 beamgrasp_expose_headers(beamgrasp_engine engine)
 target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb

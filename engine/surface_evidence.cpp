@@ -69,6 +69,33 @@ void normalise(EvidenceShares& s) {
 
 }  // namespace
 
+ViewCones::ViewCones(const Capture& capture, const std::vector<Silhouette>& silhouettes, const EvidenceSettings& s)
+    : capture_(&capture), settings_(s), distance_(capture.views.size()) {
+  tbb::parallel_for(size_t(0), std::min(capture.views.size(), silhouettes.size()), [&](size_t i) {
+    if (!silhouettes[i].mask.empty()) distance_[i] = boundary_distance(silhouettes[i].mask);
+  });
+}
+
+bool ViewCones::on_cone(size_t i, const Eigen::Vector3d& c, const Eigen::Vector3d& n, double across_cos,
+                        Eigen::Vector3d* sight_out) const {
+  if (i >= distance_.size() || distance_[i].empty()) return false;
+  const View& v = capture_->views[i];
+  const Eigen::Vector3d eye = camera_centre(v.camera_from_world);
+  const Eigen::Vector3d sight = (c - eye).normalized();
+  if (std::abs(n.dot(sight)) > across_cos) return false;
+  const CameraModel& cam = capture_->camera_of(v);
+  const auto uv = project(cam, v.camera_from_world, c);
+  if (!uv) return false;
+  const int u = int(std::lround(uv->x())), w = int(std::lround(uv->y()));
+  if (u < 0 || w < 0 || u >= distance_[i].cols || w >= distance_[i].rows) return false;
+  // A beam's width at this depth, in pixels: how far the meshed surface may sit off its cone.
+  const double depth = (c - eye).norm();
+  const double tolerance = settings_.boundary_px + cam.fx() * settings_.beam_size / depth;
+  if (distance_[i].at<float>(w, u) > tolerance) return false;
+  if (sight_out) *sight_out = sight;
+  return true;
+}
+
 SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& capture,
                                  const std::vector<Silhouette>& silhouettes, const LaserSurface& laser,
                                  const EvidenceSettings& s) {
@@ -77,10 +104,7 @@ SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& cap
   SurfaceEvidence out;
   out.facets.assign(nt, Evidence::None);
   const LaserIndex index(laser, s.laser_mm > 0 ? s.laser_mm : s.beam_size);
-  std::vector<cv::Mat> distance(capture.views.size());
-  tbb::parallel_for(size_t(0), std::min(capture.views.size(), silhouettes.size()), [&](size_t i) {
-    if (!silhouettes[i].mask.empty()) distance[i] = boundary_distance(silhouettes[i].mask);
-  });
+  const ViewCones cones(capture, silhouettes, s);
   tbb::parallel_for(size_t(0), nt, [&](size_t f) {
     const Eigen::Vector3d& c = facets.centroid[f];
     const Eigen::Vector3d& n = facets.normal[f];
@@ -88,25 +112,11 @@ SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& cap
       out.facets[f] = Evidence::Laser;
       return;
     }
-    for (size_t i = 0; i < distance.size(); ++i) {
-      if (distance[i].empty()) continue;
-      const View& v = capture.views[i];
-      const Eigen::Vector3d eye = camera_centre(v.camera_from_world);
-      const Eigen::Vector3d sight = (c - eye).normalized();
-      if (std::abs(n.dot(sight)) > s.across_cos) continue;
-      const CameraModel& cam = capture.camera_of(v);
-      const auto uv = project(cam, v.camera_from_world, c);
-      if (!uv) continue;
-      const int u = int(std::lround(uv->x())), w = int(std::lround(uv->y()));
-      if (u < 0 || w < 0 || u >= distance[i].cols || w >= distance[i].rows) continue;
-      // A beam's width at this depth, in pixels: how far the meshed surface may sit off its cone.
-      const double depth = (c - eye).norm();
-      const double tolerance = s.boundary_px + cam.fx() * s.beam_size / depth;
-      if (distance[i].at<float>(w, u) <= tolerance) {
+    for (size_t i = 0; i < cones.views(); ++i)
+      if (cones.on_cone(i, c, n, s.across_cos)) {
         out.facets[f] = Evidence::Silhouette;
         return;
       }
-    }
   });
   for (size_t f = 0; f < nt; ++f) add_share(out.whole, out.facets[f], facets.area[f]);
   normalise(out.whole);

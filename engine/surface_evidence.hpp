@@ -29,6 +29,24 @@ struct EvidenceSettings {
   double across_cos = 0.7;      // |n . line of sight| at most this for a facet on a view's cone
 };
 
+// Which views' silhouette cones a surface point lies on: each view's distance to its silhouette
+// boundary, prepared once. A point c with outward normal n is on view i's cone when its line of
+// sight from that view is across n (|n . sight| <= across_cos) and it projects within a beam's
+// width in pixels (plus settings.boundary_px) of the boundary.
+class ViewCones {
+ public:
+  ViewCones(const Capture& capture, const std::vector<Silhouette>& silhouettes, const EvidenceSettings& settings);
+  size_t views() const { return distance_.size(); }
+  // sight_out, when given, receives the unit line of sight from view i's camera to c.
+  bool on_cone(size_t i, const Eigen::Vector3d& c, const Eigen::Vector3d& n, double across_cos,
+               Eigen::Vector3d* sight_out = nullptr) const;
+
+ private:
+  const Capture* capture_;
+  EvidenceSettings settings_;
+  std::vector<cv::Mat> distance_;  // (views) px to the boundary, empty for a view without silhouette
+};
+
 // Area shares (sum 1 where there is any area).
 struct EvidenceShares {
   double laser = 0, silhouette = 0, none = 0;

@@ -17,6 +17,7 @@ add_library(beamgrasp_robot
   serial/serial_robot.cpp
   arm/kinematics.cpp
   acquisition_plan.cpp
+  view_candidates.cpp
   motion.cpp
   sim/world.cpp
   sim/devices.cpp
@@ -27,9 +28,11 @@ add_library(beamgrasp_robot
   cycle/run_cycle.cpp
   cycle/serial_run.cpp
   cycle/run_folder.cpp
+  cycle/extra_views.cpp
   sim/object_set.cpp
   sim/physics_hold.cpp
   sim/sim_run.cpp
+  sim/auto_views.cpp
   video_camera.cpp
 )
 beamgrasp_expose_headers(beamgrasp_robot robot)

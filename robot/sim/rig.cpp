@@ -1,12 +1,14 @@
 #include "robot/sim/rig.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "engine/centering.hpp"
+#include "engine/errors.hpp"
 #include "io/capture_io.hpp"
 #include "io/mesh_io.hpp"
 
@@ -101,9 +103,14 @@ SimCapture simulate_capture(const TriangleMesh& object, const Pose& world_from_o
   return out;
 }
 
-void write_sim_capture(const SimCapture& sim, const std::filesystem::path& folder) {
+void write_sim_capture(const SimCapture& sim, const std::filesystem::path& folder, const std::string& next_views_json) {
   io::write_capture(sim.capture, folder, [&](const std::filesystem::path& tmp) {
     io::write_ply(tmp / "truth" / "object.ply", sim.object_mesh);
+    if (!next_views_json.empty()) {
+      std::ofstream f(tmp / "truth" / "next_views.json");
+      f << next_views_json;
+      if (!f) throw InputError((folder / "truth" / "next_views.json").string(), "write failed");
+    }
     for (size_t i = 0; i < sim.true_masks.size(); ++i) {
       char name[32];
       std::snprintf(name, sizeof name, "%02zu.png", i);

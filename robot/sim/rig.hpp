@@ -40,8 +40,10 @@ struct SimCapture {
 SimCapture simulate_capture(const TriangleMesh& object, const Pose& world_from_object,
                             const SimRigSettings& settings);
 
-// Writes the capture (atomically) with truth/object.ply and truth/masks/NN.png.
-void write_sim_capture(const SimCapture& sim, const std::filesystem::path& folder);
+// Writes the capture (atomically) with truth/object.ply and truth/masks/NN.png, and, when given,
+// truth/next_views.json (what --views auto chose: for evaluation, never read by the engine).
+void write_sim_capture(const SimCapture& sim, const std::filesystem::path& folder,
+                       const std::string& next_views_json = {});
 
 
 }  // namespace beamgrasp::sim

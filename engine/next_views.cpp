@@ -1,0 +1,267 @@
+#include "engine/next_views.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <tbb/parallel_for.h>
+
+#include "engine/camera.hpp"
+#include "engine/patches.hpp"
+#include "engine/raycast.hpp"
+
+namespace beamgrasp {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// A line of sight's direction within the facet's tangent plane (unit), or zero when the line
+// runs along the normal. Two lines test the same thing when these are parallel either way.
+Eigen::Vector3d in_plane(const Eigen::Vector3d& sight, const Eigen::Vector3d& n) {
+  const Eigen::Vector3d t = sight - sight.dot(n) * n;
+  const double len = t.norm();
+  return len > 1e-9 ? Eigen::Vector3d(t / len) : Eigen::Vector3d::Zero();
+}
+
+bool inside_image(const CameraModel& cam, const Pose& camera_from_world, const Eigen::Vector3d& p, double margin) {
+  const auto uv = project(cam, camera_from_world, p);
+  return uv && uv->x() >= margin && uv->y() >= margin && uv->x() <= cam.width - 1 - margin &&
+         uv->y() <= cam.height - 1 - margin;
+}
+
+TriangleMesh facets_of(const TriangleMesh& surface, const std::vector<char>& keep) {
+  TriangleMesh out;
+  out.vertices = surface.vertices;
+  for (size_t f = 0; f < surface.triangles.size(); ++f)
+    if (keep[f]) out.triangles.push_back(surface.triangles[f]);
+  return out;
+}
+
+struct FacetState {
+  bool unobserved = false;
+  double area = 0, weight = 0;
+  std::vector<Eigen::Vector3d> lines;  // in-plane directions of the lines of sight that tested it
+};
+
+bool line_is_new(const FacetState& f, const Eigen::Vector3d& line, double cos_new) {
+  for (const Eigen::Vector3d& l : f.lines)
+    if (std::abs(l.dot(line)) > cos_new) return false;
+  return true;
+}
+
+// What one candidate would test: (facet, in-plane line) for a view, (facet, zero) for a sweep.
+struct Reach {
+  std::vector<std::pair<int, Eigen::Vector3d>> facets;
+};
+
+Reach view_reach(const Pose& camera_from_world, const CameraModel& cam, const Facets& facets,
+                 const std::vector<FacetState>& state, const RayScene& observed, bool any_observed,
+                 const NextViewSettings& s) {
+  const Eigen::Vector3d eye = camera_centre(camera_from_world);
+  const size_t nt = facets.area.size();
+  std::vector<char> hit(nt, 0);
+  std::vector<Eigen::Vector3d> line(nt, Eigen::Vector3d::Zero());
+  tbb::parallel_for(size_t(0), nt, [&](size_t f) {
+    if (!state[f].unobserved) return;
+    const Eigen::Vector3d& c = facets.centroid[f];
+    const Eigen::Vector3d& n = facets.normal[f];
+    const Eigen::Vector3d sight = (c - eye).normalized();
+    if (std::abs(n.dot(sight)) > s.rim_cos) return;
+    if (!inside_image(cam, camera_from_world, c, s.image_margin_px)) return;
+    // Just outside the facet: where the rim would be, if the facet is the true surface.
+    const Eigen::Vector3d p = c + 0.5 * s.evidence.beam_size * n;
+    const Eigen::Vector3d dir = (p - eye).normalized();
+    if (any_observed && observed.occluded(eye, dir, 0.0, 1e30)) return;
+    const Eigen::Vector3d l = in_plane(sight, n);
+    if (l.isZero()) return;
+    hit[f] = 1;
+    line[f] = l;
+  });
+  Reach r;
+  for (size_t f = 0; f < nt; ++f)
+    if (hit[f]) r.facets.emplace_back(int(f), line[f]);
+  return r;
+}
+
+Reach sweep_reach(const std::vector<Pose>& frames, const Capture& capture, const Facets& facets,
+                  const std::vector<FacetState>& state, const RayScene& model, const NextViewSettings& s) {
+  Reach r;
+  if (!capture.laser || frames.empty()) return r;
+  const Laser& laser = *capture.laser;
+  const Eigen::Vector3d origin_c = laser.origin_in_camera.value_or(Eigen::Vector3d::Zero());
+  struct Sheet {
+    Eigen::Vector3d eye, origin, normal;
+    double d;
+  };
+  std::vector<Sheet> sheets;
+  for (const Pose& P : frames) {
+    const Pose world_from_camera = rigid_inverse(P);
+    Sheet sh;
+    sh.eye = camera_centre(P);
+    sh.origin = laser.origin_in_camera ? transform_point(world_from_camera, origin_c) : sh.eye;
+    sh.normal = rotate_vector(world_from_camera, laser.plane_in_camera.head<3>()).normalized();
+    const Eigen::Vector3d on_plane = transform_point(world_from_camera, -laser.plane_in_camera[3] *
+                                                                            laser.plane_in_camera.head<3>());
+    sh.d = -sh.normal.dot(on_plane);
+    sheets.push_back(sh);
+  }
+  // Half the largest step between neighbouring sheets: a facet farther from every sheet is off the sweep.
+  double step = 0.5;
+  for (size_t j = 1; j < sheets.size(); ++j)
+    step = std::max(step, std::abs(sheets[j].normal.dot(sheets[j - 1].origin) + sheets[j].d));
+  const CameraModel& cam = capture.camera;
+  const size_t nt = facets.area.size();
+  std::vector<char> hit(nt, 0);
+  tbb::parallel_for(size_t(0), nt, [&](size_t f) {
+    if (!state[f].unobserved) return;
+    const Eigen::Vector3d& c = facets.centroid[f];
+    const Eigen::Vector3d& n = facets.normal[f];
+    size_t best = 0;
+    double best_d = 1e30;
+    for (size_t j = 0; j < sheets.size(); ++j) {
+      const double d = std::abs(sheets[j].normal.dot(c) + sheets[j].d);
+      if (d < best_d) best_d = d, best = j;
+    }
+    if (best_d > step) return;
+    const Sheet& sh = sheets[best];
+    const Eigen::Vector3d to_eye = (sh.eye - c).normalized(), to_light = (sh.origin - c).normalized();
+    if (n.dot(to_eye) < s.facing_cos || n.dot(to_light) < s.facing_cos) return;
+    if (!inside_image(cam, frames[best], c, s.image_margin_px)) return;
+    const Eigen::Vector3d p = c + 0.3 * n;
+    if (model.occluded(p, (sh.eye - p).normalized(), 0.0, (sh.eye - p).norm())) return;
+    if (model.occluded(p, (sh.origin - p).normalized(), 0.0, (sh.origin - p).norm())) return;
+    hit[f] = 1;
+  });
+  for (size_t f = 0; f < nt; ++f)
+    if (hit[f]) r.facets.emplace_back(int(f), Eigen::Vector3d::Zero());
+  return r;
+}
+
+}  // namespace
+
+NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidence& evidence, const Capture& capture,
+                               const std::vector<Silhouette>& silhouettes,
+                               const std::vector<Eigen::Vector3d>& grasp_contacts,
+                               const std::vector<ViewCandidate>& candidates, const NextViewSettings& s,
+                               const MotionSeconds& motion_seconds) {
+  NextViewPlan plan;
+  const Facets facets = facet_geometry(surface);
+  const size_t nt = surface.triangles.size();
+  std::vector<FacetState> state(nt);
+  const ViewCones cones(capture, silhouettes, s.evidence);
+  std::vector<char> observed(nt, 0);
+  tbb::parallel_for(size_t(0), nt, [&](size_t f) {
+    FacetState& st = state[f];
+    const Eigen::Vector3d& c = facets.centroid[f];
+    const Eigen::Vector3d& n = facets.normal[f];
+    st.area = facets.area[f];
+    observed[f] = f < evidence.facets.size() && evidence.facets[f] == Evidence::Laser;
+    const bool on_table = c.z() < s.table_mm && n.z() < -0.7;
+    st.unobserved = !observed[f] && !on_table;
+    if (!st.unobserved) return;
+    double w = 1.0;
+    for (const Eigen::Vector3d& g : grasp_contacts)
+      if ((g - c).norm() <= s.near_grasp_mm) {
+        w = s.near_grasp_weight;
+        break;
+      }
+    st.weight = w * st.area;
+    for (size_t i = 0; i < cones.views(); ++i) {
+      Eigen::Vector3d sight;
+      if (!cones.on_cone(i, c, n, s.rim_cos, &sight)) continue;
+      const Eigen::Vector3d l = in_plane(sight, n);
+      if (!l.isZero()) st.lines.push_back(l);
+    }
+  });
+  for (const FacetState& st : state) {
+    if (!st.unobserved) continue;
+    plan.unobserved_area += st.area;
+    plan.unobserved_weight += st.weight;
+  }
+  if (candidates.empty()) {
+    plan.stopped = "no candidates";
+    return plan;
+  }
+  RayScene model_scene, observed_scene;
+  model_scene.add_mesh(surface, 0);
+  model_scene.commit();
+  const bool any_observed = std::any_of(observed.begin(), observed.end(), [](char c) { return c != 0; });
+  if (any_observed) observed_scene.add_mesh(facets_of(surface, observed), 0);
+  observed_scene.commit();
+
+  std::vector<Reach> reach(candidates.size());
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    const ViewCandidate& v = candidates[k];
+    if (v.poses.empty()) continue;
+    reach[k] = v.kind == ViewCandidate::Kind::Silhouette
+                   ? view_reach(v.poses.front(), capture.camera, facets, state, observed_scene, any_observed, s)
+                   : sweep_reach(v.poses, capture, facets, state, model_scene, s);
+  }
+
+  const double cos_new = std::cos(s.new_line_deg * kDeg);
+  std::vector<char> lit(nt, 0), taken(candidates.size(), 0);
+  auto counts = [&](const ViewCandidate& v, const std::pair<int, Eigen::Vector3d>& e) {
+    const FacetState& st = state[size_t(e.first)];
+    if (lit[size_t(e.first)]) return false;
+    return v.kind == ViewCandidate::Kind::LaserSweep || line_is_new(st, e.second, cos_new);
+  };
+  auto expected = [&](size_t k) {
+    ChosenView c{k, 0, 0};
+    for (const auto& e : reach[k].facets)
+      if (counts(candidates[k], e)) {
+        c.gain += state[size_t(e.first)].weight;
+        c.area += state[size_t(e.first)].area;
+      }
+    return c;
+  };
+  for (size_t k = 0; k < candidates.size(); ++k) plan.first_gains.push_back(expected(k).gain);
+  plan.stopped = "budget";
+  while (int(plan.chosen.size()) < s.max_extra) {
+    ChosenView best;
+    bool any = false;
+    for (size_t k = 0; k < candidates.size(); ++k) {
+      if (taken[k]) continue;
+      const ChosenView c = expected(k);
+      if (!any || c.gain > best.gain) best = c, any = true;
+    }
+    if (!any) {
+      plan.stopped = plan.passed_over ? "motion budget" : "no candidates";
+      break;
+    }
+    if (best.gain <= 0 || best.gain < s.min_gain * plan.unobserved_weight) {
+      plan.stopped = "gain under threshold";
+      break;
+    }
+    if (motion_seconds) {
+      std::vector<size_t> order;
+      for (const ChosenView& c : plan.chosen) order.push_back(c.candidate);
+      order.push_back(best.candidate);
+      double seconds = 1e30;
+      try {
+        seconds = motion_seconds(order);
+      } catch (...) {
+      }
+      if (seconds > s.max_motion_s) {
+        taken[best.candidate] = 1;  // passed over: too far, or not reachable from the others
+        ++plan.passed_over;
+        continue;
+      }
+      plan.motion_s = seconds;
+    }
+    const ViewCandidate& v = candidates[best.candidate];
+    for (const auto& e : reach[best.candidate].facets) {
+      if (!counts(v, e)) continue;
+      if (v.kind == ViewCandidate::Kind::LaserSweep)
+        lit[size_t(e.first)] = 1;
+      else
+        state[size_t(e.first)].lines.push_back(e.second);
+    }
+    taken[best.candidate] = 1;
+    plan.settled_weight += best.gain;
+    plan.chosen.push_back(best);
+  }
+  return plan;
+}
+
+}  // namespace beamgrasp

@@ -1,0 +1,94 @@
+// Next-best views (issue 14): which extra silhouette views and laser sweeps would settle most of
+// what the model has not observed, chosen greedily from candidates the arm can reach.
+//
+// What counts as unobserved: every facet of the model's surface that no laser point observes
+// (engine/surface_evidence.hpp), except the bottom on the table, which no camera above it sees.
+// Such a facet is a guess bounded by silhouette cones (or not even that): the true surface lies at
+// it or inside.
+//
+// What a candidate is expected to settle:
+//  - A silhouette view can carve at a facet only where the facet lies on the view's rim: its line
+//    of sight runs along the facet (|n . sight| <= rim_cos), and nothing the laser observed stands
+//    on that line (observed material would keep the pixel inside the silhouette). And only if the
+//    line is new for that facet: a silhouette tests the facet's tangent plane along its line of
+//    sight, and a line within new_line_deg of one a view already tested it along (it lies on that
+//    view's cone) repeats that test. Under the T-profile's flange the top view has tested the
+//    hull's walls straight down, the 45-degree views at 45 degrees; a view from 10 degrees along
+//    the flange tests them along a new line, and carves.
+//  - A laser sweep observes a facet that faces its camera and its light at the frame whose light
+//    plane passes through the facet, with neither line blocked by the model (a superset of the
+//    true object, so this errs towards "blocked").
+// Each facet counts its area, times near_grasp_weight within near_grasp_mm of a candidate grasp's
+// contact (the surface a pad would rest on matters most). Greedy: the candidate with the largest
+// expected gain is taken; what it settles (lines it adds, facets it lights) counts no more; repeat
+// until max_extra are taken or the best gain falls under min_gain of the whole unobserved weight.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/capture.hpp"
+#include "engine/mesh.hpp"
+#include "engine/silhouette.hpp"
+#include "engine/surface_evidence.hpp"
+
+namespace beamgrasp {
+
+struct ViewCandidate {
+  enum class Kind { Silhouette, LaserSweep };
+  Kind kind = Kind::Silhouette;
+  std::string name;
+  // camera_from_world: one pose for a view; a sweep's frames in order, with the capture's laser
+  // plane (fixed in the camera frame) at each.
+  std::vector<Pose> poses;
+};
+
+struct NextViewSettings {
+  int max_extra = 6;               // views and sweeps taken at most
+  double max_motion_s = 10.0;      // the arm's seconds for all of them at most (with motion_seconds)
+  double min_gain = 0.03;          // stop when the best gain is under this share of the unobserved weight
+  double rim_cos = 0.3;            // |n . sight| at most this: the facet lies on the view's rim
+  double new_line_deg = 30.0;      // a line of sight this far from every line that tested a facet is new
+  double facing_cos = 0.2;         // a lit facet faces the sweep's camera and light at least this much
+  double table_mm = 1.5;           // facets this low, facing down, rest on the table
+  double near_grasp_mm = 12.0;
+  double near_grasp_weight = 3.0;
+  double image_margin_px = 3.0;    // a facet projects at least this far inside the candidate's image
+  EvidenceSettings evidence;       // the cone test's tolerances (beam size)
+};
+
+struct ChosenView {
+  size_t candidate = 0;            // index into the candidates
+  double gain = 0;                 // weighted mm^2 it is expected to settle
+  double area = 0;                 // mm^2 of surface it is expected to settle (unweighted)
+};
+
+struct NextViewPlan {
+  std::vector<ChosenView> chosen;  // in the order taken
+  double unobserved_area = 0;      // mm^2 of surface neither laser-observed nor on the table
+  double unobserved_weight = 0;    // the same, weighted near the grasps
+  std::vector<double> first_gains; // (candidates) each one's expected gain before any was taken
+  double settled_weight = 0;       // what the chosen candidates are expected to settle, weighted
+  double motion_s = 0;             // motion_seconds of the chosen (0 without it)
+  int passed_over = 0;             // candidates passed over for their motion
+  std::string stopped;             // why the choice ended: "budget", "gain under threshold", "no candidates"
+};
+
+// The arm's seconds to take these candidates (indices), in the order it would take them; throws
+// (anything) when it cannot.
+using MotionSeconds = std::function<double(const std::vector<size_t>&)>;
+
+// surface: the model's surface and its evidence; silhouettes: one per capture view, as the model
+// used them; grasp_contacts: the contact points of the best candidate grasps (may be empty).
+// motion_seconds, when given, prices each choice: a candidate that would take the total past
+// max_motion_s (or that the arm cannot add) is passed over for the next best.
+NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidence& evidence, const Capture& capture,
+                               const std::vector<Silhouette>& silhouettes,
+                               const std::vector<Eigen::Vector3d>& grasp_contacts,
+                               const std::vector<ViewCandidate>& candidates, const NextViewSettings& settings,
+                               const MotionSeconds& motion_seconds = {});
+
+}  // namespace beamgrasp

@@ -1,0 +1,103 @@
+// Next-best views (engine/next_views.hpp, robot/view_candidates.hpp, robot/sim/auto_views.hpp): the
+// candidate sweeps are the plan's sweep turned and rolled; on an upright T-profile, whose flange
+// hides the space under it from the fixed plan, the views chosen carve under the flange, within
+// the budget of views and arm seconds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "engine/camera.hpp"
+#include "engine/evaluate.hpp"
+#include "engine/model_pipeline.hpp"
+#include "engine/raycast.hpp"
+#include "robot/sim/auto_views.hpp"
+#include "robot/sim/object_set.hpp"
+#include "robot/sim/objects.hpp"
+#include "robot/view_candidates.hpp"
+
+using namespace beamgrasp;
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// The plane a sweep frame's light lies in (world), from the capture's laser fixed in the camera.
+Eigen::Vector3d light_normal(const Pose& camera_from_world, const Eigen::Vector3d& normal_in_camera) {
+  return rotate_vector(rigid_inverse(camera_from_world), normal_in_camera);
+}
+
+// Fraction of a grid of points in the box [lo, hi] that the closed mesh holds.
+double filled_share(const TriangleMesh& mesh, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  RayScene scene;
+  scene.add_mesh(mesh, 0);
+  scene.commit();
+  int in = 0, all = 0;
+  for (double x = lo.x(); x <= hi.x(); x += 1.0)
+    for (double y = lo.y(); y <= hi.y(); y += 1.0)
+      for (double z = lo.z(); z <= hi.z(); z += 1.0, ++all) in += scene.inside(Eigen::Vector3d(x, y, z));
+  return double(in) / all;
+}
+
+}  // namespace
+
+TEST(ViewCandidates, TheUnturnedSweepIsThePlansOwnAndRollingTiltsTheLightNotTheSheet) {
+  const robot::AcquisitionPlan plan;
+  const Eigen::Vector3d centre(3, -2, 0);
+  const std::vector<Pose> own = robot::turned_sweep(plan, centre, 20, 0, 0);
+  ASSERT_EQ(own.size(), 41u);
+  for (size_t i = 0; i < own.size(); ++i)
+    EXPECT_LT((own[i] - robot::laser_scan_pose(plan, centre.x() - 20 + double(i), centre.y())).norm(), 1e-9);
+  // The simulated rig's light plane is world Y-Z at the stripe: its normal in the camera frame.
+  const Eigen::Vector3d n_c = rotate_vector(own[0], Eigen::Vector3d::UnitX());
+  // Turned by 90 degrees: the sheet is world X-Z and the frames advance along +y.
+  const std::vector<Pose> turned = robot::turned_sweep(plan, centre, 20, 90, 0);
+  EXPECT_NEAR(std::abs(light_normal(turned[0], n_c).y()), 1.0, 1e-9);
+  EXPECT_NEAR(camera_centre(turned.back()).y() - camera_centre(turned.front()).y(), 40.0, 1e-9);
+  // Rolled by 40 degrees about the sweep's line: the sheet keeps its normal (along x), and the
+  // camera leaves the vertical plane of the stripe's line by the roll.
+  const std::vector<Pose> rolled = robot::turned_sweep(plan, centre, 20, 0, 40);
+  EXPECT_NEAR(std::abs(light_normal(rolled[0], n_c).x()), 1.0, 1e-9);
+  const Eigen::Vector3d eye = camera_centre(rolled[0]) - Eigen::Vector3d(0, centre.y(), 0);
+  EXPECT_NEAR(std::atan2(-eye.y(), eye.z()), 40 * kDeg, 1e-9);
+}
+
+TEST(NextViews, AutoCarvesUnderTheTProfilesFlangeWithinTheBudget) {
+  const sim::SimObject object = sim::sim_object("t-profile");
+  const Pose world_from_object = sim::object_pose(object.mesh, sim::PoseKind::Flat, 1);
+  sim::SimRigSettings rig;
+  rig.render.seed = 1;
+  rig.robot_from_world = sim::default_robot_from_world();
+  sim::SimCapture capture = sim::simulate_capture(object.mesh, world_from_object, rig);
+  const TriangleMesh truth = transformed(object.mesh, world_from_object);
+
+  const ModelResult fixed = build_model(capture.capture, {});
+  const sim::AutoViewReport report = sim::add_next_best_views(capture, object.mesh, world_from_object, rig);
+  const ModelResult with_auto = build_model(capture.capture, {});
+
+  // The budget: at most 6 extra views or sweeps and 10 s of arm motion, and what was added is in
+  // the capture as ordinary views (with their true masks) and laser frames.
+  ASSERT_FALSE(report.chosen.empty());
+  EXPECT_LE(report.chosen.size(), 6u);
+  EXPECT_LE(report.motion_s, 10.0);
+  EXPECT_GT(report.motion_s, 0.0);
+  EXPECT_EQ(capture.capture.views.size(), 9 + report.views_added);
+  EXPECT_EQ(capture.true_masks.size(), capture.capture.views.size());
+
+  // Under the flange, beside the web (the flange spans |x| <= 20 over 24 < z < 30, the web |x| <= 3,
+  // both |y| <= 20 in object coordinates; flat, object and world axes agree).
+  const Eigen::Vector3d shift = world_from_object.topRightCorner<3, 1>();
+  const Eigen::Vector3d lo = shift + Eigen::Vector3d(6, -17, 2), hi = shift + Eigen::Vector3d(17, 17, 20);
+  const Eigen::Vector3d lo2 = shift + Eigen::Vector3d(-17, -17, 2), hi2 = shift + Eigen::Vector3d(-6, 17, 20);
+  const double under_fixed = 0.5 * (filled_share(fixed.mesh, lo, hi) + filled_share(fixed.mesh, lo2, hi2));
+  const double under_auto = 0.5 * (filled_share(with_auto.mesh, lo, hi) + filled_share(with_auto.mesh, lo2, hi2));
+  EXPECT_GT(under_fixed, 0.25) << "the fixed plan should leave much of the space under the flange";
+  std::printf("under the flange: fixed %.3f, auto %.3f\n", under_fixed, under_auto);
+  EXPECT_LT(under_auto, 0.6 * under_fixed) << "fixed " << under_fixed << ", auto " << under_auto;
+
+  const double iou_fixed = evaluate_model(fixed.beams, fixed.combined, fixed.mesh, truth).iou;
+  const double iou_auto = evaluate_model(with_auto.beams, with_auto.combined, with_auto.mesh, truth).iou;
+  EXPECT_GT(iou_auto, iou_fixed + 0.1) << "fixed " << iou_fixed << ", auto " << iou_auto;
+  // Nothing true is carved by the extra views.
+  EXPECT_LT(evaluate_model(with_auto.beams, with_auto.combined, with_auto.mesh, truth).missed_fraction, 0.03);
+}
