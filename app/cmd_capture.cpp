@@ -69,15 +69,16 @@ std::function<int()> add_capture_command(CLI::App& app) {
     std::string auto_report;
     if (opt->views == "auto") {
       sim::AutoViewSettings a;
-      a.choice.max_extra = opt->max_extra_views;
+      a.extra.choice.max_extra = opt->max_extra_views;
       const sim::AutoViewReport r = sim::add_next_best_views(capture, mesh, world_from_object, s, a);
-      auto_report = sim::auto_view_report_json(r);
+      const robot::ExtraViewChoice& x = r.choice;
+      auto_report = sim::extra_view_json(x);
       std::printf("next-best views: %zu of %zu candidates reachable; took %zu (%zu views, %zu laser frames), "
                   "%.1f s of arm motion; stopped: %s\n",
-                  r.reachable.size(), r.candidates, r.chosen.size(), r.views_added, r.frames_added, r.motion_s,
-                  r.plan.stopped.c_str());
-      for (const ChosenView& c : r.plan.chosen)
-        std::printf("  %s: expected to settle %.0f mm^2\n", r.reachable[c.candidate].name.c_str(), c.area);
+                  x.reachable.size(), x.candidates, x.chosen.size(), r.views_added, r.frames_added, x.plan.motion_s,
+                  x.plan.stopped.c_str());
+      for (const ChosenView& c : x.plan.chosen)
+        std::printf("  %s: expected to settle %.0f mm^2\n", x.reachable[c.candidate].name.c_str(), c.area);
     }
     sim::write_sim_capture(capture, opt->out, auto_report);
     const double secs = watch.seconds();

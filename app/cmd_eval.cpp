@@ -34,6 +34,7 @@ struct EvalOptions {
   double beam_size = 2.0;
   int silhouette_margin_px = -1;  // -1: the cycle's default
   std::string carve = "lattice";
+  std::string views = "fixed";
   bool no_physics = false;
   double min_success = -1;
 };
@@ -202,6 +203,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
       ->check(CLI::Range(0, 10));
   sub->add_option("--carve", opt->carve, "How the views carve: lattice (default) or contour")
       ->check(CLI::IsMember({"lattice", "contour"}));
+  sub->add_option("--views", opt->views, "fixed (the paper's plan) or auto (then the next-best views; see run --help)")
+      ->check(CLI::IsMember({"fixed", "auto"}));
   sub->add_flag("--no-physics", opt->no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
   sub->add_option("--min-success", opt->min_success, "Exit 3 when the overall success rate is under this (0-1)")
       ->check(CLI::Range(0.0, 1.0));
@@ -262,6 +265,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
         if (opt->silhouette_margin_px >= 0) spec.silhouette_margin_px = opt->silhouette_margin_px;
         spec.carve = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
         spec.physics = !opt->no_physics;
+        spec.extra_views = opt->views == "auto";
         robot::CycleLog log;
         try {
           const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
@@ -302,7 +306,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
     cmd << "beamgrasp eval --objects " << opt->objects << " --poses " << opt->poses << " --seeds " << opt->seeds
         << " --error-levels " << opt->levels << (opt->no_physics ? " --no-physics" : "") << " --beam-size "
         << opt->beam_size << (opt->silhouette_margin_px >= 0 ? " --silhouette-margin " + std::to_string(opt->silhouette_margin_px) : "")
-        << (opt->carve != "lattice" ? " --carve " + opt->carve : "");
+        << (opt->carve != "lattice" ? " --carve " + opt->carve : "") << (opt->views != "fixed" ? " --views " + opt->views : "");
     const std::string md = summary_markdown(records, cmd.str());
     io::write_text_atomically((tmp / "results.jsonl").string(), results);
     io::write_text_atomically((tmp / "summary.md").string(), md);

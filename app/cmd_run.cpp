@@ -29,6 +29,8 @@ struct RunOptions {
   sim::SimErrors errors;
   int baud = 115200;
   bool no_physics = false;
+  std::string views = "fixed";
+  int max_extra_views = 6;
 };
 
 // One wording for the outcome: what the cycle itself knows (held or not), and apart from it what
@@ -94,6 +96,12 @@ std::function<int()> add_run_command(CLI::App& app) {
                                                  "simulation (MuJoCo: close with 30 N, lift 100 mm, hold 1 s, shake)");
   sub->add_option("--laser-timing-ms", opt->errors.laser_timing_ms, "sim: laser frames exposed this late after their stamp")
       ->check(CLI::Range(-200.0, 200.0));
+  sub->add_option("--views", opt->views,
+                  "fixed: the paper's plan; auto: after its model, take the next-best views and laser sweeps the arm "
+                  "reaches (at most --max-extra-views, 10 s of motion), then model and plan again")
+      ->check(CLI::IsMember({"fixed", "auto"}));
+  sub->add_option("--max-extra-views", opt->max_extra_views, "With --views auto: extra views and sweeps at most")
+      ->check(CLI::Range(0, 30));
   return [opt, out_option]() {
     const Stopwatch since_start;
     robot::CycleLog log;
@@ -129,6 +137,8 @@ std::function<int()> add_run_command(CLI::App& app) {
       spec.gripper = gripper;
       spec.beam_size = opt->beam_size;
       spec.physics = !opt->no_physics;
+      spec.extra_views = opt->views == "auto";
+      spec.max_extra_views = opt->max_extra_views;
       outcome = sim::run_sim_cycle(spec, log);
     } else {
       robot::SerialRunSpec spec;
@@ -141,6 +151,8 @@ std::function<int()> add_run_command(CLI::App& app) {
       spec.gripper = gripper;
       spec.beam_size = opt->beam_size;
       spec.seed = opt->seed;
+      spec.extra_views = opt->views == "auto";
+      spec.max_extra_views = opt->max_extra_views;
       outcome = robot::run_serial_cycle(spec, log);
     }
     const robot::RunRequest request{opt->robot, opt->object, opt->pose, opt->seed, opt->errors, opt->calibration};

@@ -83,7 +83,7 @@ MotionPlanner::MotionPlanner(const ArmKinematics& arm, const Pose& robot_from_wo
                              MotionLimits limits)
     : arm_(arm), world_from_robot_(rigid_inverse(robot_from_world)), body_(std::move(body)), limits_(limits) {}
 
-std::optional<Joints> MotionPlanner::solve(const Pose& target, const Joints& current) const {
+std::optional<Joints> MotionPlanner::solve(const Pose& target, const Joints& current, int random_seeds) const {
   // The LMA solver converges to the branch nearest its seed: seed with the current joints first,
   // then with the wrist flipped and the elbow and shoulder variants, and keep the nearest.
   std::vector<Joints> seeds{current};
@@ -100,7 +100,7 @@ std::optional<Joints> MotionPlanner::solve(const Pose& target, const Joints& cur
         seeds.push_back(Joints{j1, j2, j3, j4, j5, current[5]});
   // Last, a fixed pseudo-random spread over the joint ranges (deterministic: a fixed generator).
   std::mt19937 rng(12345);
-  for (int k = 0; k < 40; ++k) {
+  for (int k = 0; k < random_seeds; ++k) {
     Joints q;
     for (int i = 0; i < 6; ++i)
       q[i] = std::uniform_real_distribution<double>(arm_.lower()[i], arm_.upper()[i])(rng);

@@ -52,8 +52,9 @@ class MotionPlanner {
   MotionPlanner(const ArmKinematics& arm, const Pose& robot_from_world, FlangeBody body, MotionLimits limits = {});
 
   // Joints for base_from_flange on the IK branch nearest `current`; nullopt when unreachable
-  // within the joint limits.
-  std::optional<Joints> solve(const Pose& base_from_flange, const Joints& current) const;
+  // within the joint limits. random_seeds: how many of the fixed pseudo-random seeds to try after
+  // the structured ones (fewer answers "unreachable" sooner, and may miss an odd branch).
+  std::optional<Joints> solve(const Pose& base_from_flange, const Joints& current, int random_seeds = 40) const;
   // Plans and checks a move; throws MotionError naming `name` and what failed.
   PlannedMotion plan(const Joints& from, const Pose& base_from_flange, MotionKind kind, const std::string& name,
                      double speed_mm_s = 0) const;

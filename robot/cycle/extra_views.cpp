@@ -6,6 +6,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "engine/surface_evidence.hpp"
 #include "robot/cycle/camera_roll.hpp"
 #include "robot/serial/errors.hpp"
 
@@ -23,9 +24,11 @@ std::vector<Waypoint6> sweep_moves(const Rig& rig, const ViewCandidate& v, doubl
 namespace {
 
 // Whether the arm holds the flange at base_from_flange within its joint limits, on the branch
-// nearest `from`, with everything on it clear of the table there.
+// nearest `from`, with everything on it clear of the table there. Only the structured seeds of the
+// inverse kinematics: a candidate is one of many, and the random seeds cost most when the pose is
+// out of reach.
 bool holds(const Rig& rig, const Joints& from, const Pose& base_from_flange) {
-  const auto q = rig.planner.solve(base_from_flange, from);
+  const auto q = rig.planner.solve(base_from_flange, from, 0);
   return q && rig.planner.clear_of_table(*q);
 }
 
@@ -113,6 +116,104 @@ double extra_views_motion_s(const Rig& rig, const Joints& from, const std::vecto
   for (const Waypoint6& w : extra_view_moves(rig, chosen, speed)) go(w);
   go({"back to rest", home, MotionKind::Joint});
   return seconds;
+}
+
+namespace {
+
+// The model's footprint radius about `centre`, plus the plan's laser margin: how far either side
+// of the centre a turned sweep must run to cross everything the views kept.
+double sweep_half_span(const TriangleMesh& model, const Eigen::Vector3d& centre, const AcquisitionPlan& plan) {
+  double r = 0;
+  for (const Eigen::Vector3d& v : model.vertices) r = std::max(r, (v - centre).head<2>().norm());
+  return std::min(r + plan.laser_margin, plan.workspace_size / 2);
+}
+
+}  // namespace
+
+ExtraViewChoice choose_extra_views(const Rig& rig, const Joints& from, const AcquisitionPlan& plan,
+                                   const Capture& capture, const ModelResult& model, const PlanResult& grasps,
+                                   double speed, const ExtraViewSettings& s) {
+  ExtraViewChoice out;
+  std::vector<Eigen::Vector3d> contacts;
+  for (size_t i = 0; i < grasps.grasps.size() && int(i) < s.weighted_grasps; ++i)
+    for (const Contact& k : grasps.grasps[i].contacts) contacts.push_back(k.point);
+  EvidenceSettings es;
+  es.beam_size = model.beams.beam_size;
+  const SurfaceEvidence evidence = surface_evidence(model.mesh, capture, model.silhouettes, model.laser, es);
+
+  const Eigen::Vector3d centre = 0.5 * (capture.workspace.min + capture.workspace.max);
+  const std::vector<ViewCandidate> all =
+      candidate_views(plan, centre, sweep_half_span(model.mesh, centre, plan), s.space);
+  out.candidates = all.size();
+  out.reachable = reachable_candidates(rig, from, all, speed);
+  auto ordered = [&](const std::vector<size_t>& picks) {
+    std::vector<ViewCandidate> views;
+    for (size_t k : picks) views.push_back(out.reachable[k]);
+    return in_motion_order(std::move(views), centre);
+  };
+  const MotionSeconds seconds = [&](const std::vector<size_t>& picks) {
+    return extra_views_motion_s(rig, from, ordered(picks), speed);
+  };
+  NextViewSettings choice = s.choice;
+  choice.evidence = es;
+  out.plan = choose_next_views(model.mesh, evidence, capture, model.silhouettes, contacts, out.reachable, choice, seconds);
+  std::vector<size_t> picks;
+  for (const ChosenView& v : out.plan.chosen) picks.push_back(v.candidate);
+  out.chosen = ordered(picks);
+  return out;
+}
+
+void take_extra_views(Rig& rig, const std::vector<ViewCandidate>& chosen, double speed, CycleLog& log,
+                      Acquisition& out, const std::function<cv::Mat()>& true_mask) {
+  StageTimer timer(log, "extra views", &rig.robot);
+  const Joints rest = rig.robot.state().joints;
+  const Pose rest_flange = rig.planner.arm().forward(rest);
+  Capture& c = out.capture;
+  // A move, or, when it is refused from here, the same move from the rest pose.
+  auto go = [&](const Waypoint6& w, bool wait = true) {
+    try {
+      check_moves(rig, rig.robot.state().joints, {w});
+    } catch (const MotionError&) {
+      rig.robot.move(rest_flange, MotionKind::Joint, "back to where the extra views began");
+    }
+    rig.robot.move(w.base_from_flange, w.kind, w.name, w.speed_mm_s, wait);
+  };
+  for (const ViewCandidate& v : chosen) {
+    if (v.poses.empty()) continue;
+    if (v.kind == ViewCandidate::Kind::Silhouette) {
+      go({v.name, rig.flange_for_camera(rigid_inverse(v.poses.front())), MotionKind::Joint});
+      const Frame f = rig.camera.grab();
+      View view;
+      view.image = f.image;
+      view.camera_from_world = rig.camera_from_world(rig.robot.flange_at(f.time_s));
+      if (true_mask) out.true_masks.push_back(true_mask());
+      c.views.push_back(std::move(view));
+      log.event("extra " + v.name);
+      continue;
+    }
+    if (!c.laser) continue;
+    const std::vector<Waypoint6> sweep = sweep_moves(rig, v, speed);
+    go(sweep[0]);
+    rig.laser.set(true);
+    size_t frames = 0;
+    try {
+      go(sweep[1], false);
+      do {
+        const Frame f = rig.camera.grab();
+        View frame;
+        frame.image = f.image;
+        frame.camera_from_world = rig.camera_from_world(rig.robot.flange_at(f.time_s));
+        c.laser->frames.push_back(std::move(frame));
+        ++frames;
+      } while (rig.robot.state().moving);
+    } catch (...) {
+      rig.laser.set(false);
+      throw;
+    }
+    rig.laser.set(false);
+    log.event("extra " + v.name + ": " + std::to_string(frames) + " frames");
+  }
+  timer.done();
 }
 
 }  // namespace beamgrasp::robot

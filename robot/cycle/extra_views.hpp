@@ -4,8 +4,11 @@
 
 #include <vector>
 
+#include "engine/grasp.hpp"
+#include "engine/model_pipeline.hpp"
 #include "engine/next_views.hpp"
 #include "robot/cycle/acquire.hpp"
+#include "robot/view_candidates.hpp"
 
 namespace beamgrasp::robot {
 
@@ -32,5 +35,33 @@ std::vector<ViewCandidate> in_motion_order(std::vector<ViewCandidate> chosen, co
 // through `from` again.
 double extra_views_motion_s(const Rig& rig, const Joints& from, const std::vector<ViewCandidate>& chosen,
                             double sweep_speed_mm_s);
+
+struct ExtraViewSettings {
+  NextViewSettings choice;
+  CandidateSpace space;
+  int weighted_grasps = 3;         // the best this many grasps' contacts weigh more
+};
+
+struct ExtraViewChoice {
+  size_t candidates = 0;                 // in the candidate space
+  std::vector<ViewCandidate> reachable;  // as reached (a view's roll, a sweep's direction); the
+                                         // plan's indices are into these
+  NextViewPlan plan;
+  std::vector<ViewCandidate> chosen;     // the plan's choice in the order the arm takes them
+};
+
+// After the fixed plan: the candidates around the capture's workspace centre that the arm reaches
+// from `from`, and the next-best of them (engine/next_views.hpp) for the model built from
+// `capture` and its grasps, priced by extra_views_motion_s.
+ExtraViewChoice choose_extra_views(const Rig& rig, const Joints& from, const AcquisitionPlan& plan,
+                                   const Capture& capture, const ModelResult& model, const PlanResult& grasps,
+                                   double sweep_speed_mm_s, const ExtraViewSettings& settings);
+
+// Flies `chosen` (in order) and adds what it sees to out.capture: each view as an ordinary view
+// (and its true mask when true_mask is given), each sweep's frames (laser on, grabbed while the
+// arm moves) to the capture's laser frames. A move refused from where the last ended is made
+// through `rest` (the joints the stage began at). Throws MotionError as the robot does.
+void take_extra_views(Rig& rig, const std::vector<ViewCandidate>& chosen, double sweep_speed_mm_s, CycleLog& log,
+                      Acquisition& out, const std::function<cv::Mat()>& true_mask = {});
 
 }  // namespace beamgrasp::robot

@@ -2,6 +2,35 @@
 
 namespace beamgrasp::robot {
 
+namespace {
+
+// What the fixed plan left unobserved, looked at: choose the extra views, take them, and model
+// and plan again with everything seen.
+void look_again(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
+                const std::function<cv::Mat()>& true_mask) {
+  const double speed = s.acquire.sweep_speed_mm_s > 0 ? s.acquire.sweep_speed_mm_s
+                                                      : s.acquire.plan.laser_spacing / rig.camera.frame_period_s();
+  StageTimer choose(log, "choose extra views");
+  r.extra_views = choose_extra_views(rig, rig.robot.state().joints, s.acquire.plan, r.acquisition.capture, *r.model,
+                                     r.plan, speed, s.extra);
+  choose.done();
+  const ExtraViewChoice& x = *r.extra_views;
+  log.event("extra views: " + std::to_string(x.chosen.size()) + " of " + std::to_string(x.reachable.size()) +
+            " reachable candidates, " + std::to_string(x.plan.motion_s).substr(0, 4) + " s of motion (" +
+            x.plan.stopped + ")");
+  if (x.chosen.empty()) return;
+  take_extra_views(rig, x.chosen, speed, log, r.acquisition, true_mask);
+
+  StageTimer model_stage(log, "model (with extra views)");
+  r.model = build_model(r.acquisition.capture, s.model);
+  model_stage.done();
+  StageTimer plan_stage(log, "plan (with extra views)");
+  r.plan = plan_grasp(r.model->mesh, s.gripper, s.plan);
+  plan_stage.done();
+}
+
+}  // namespace
+
 void run_cycle(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
                const std::function<cv::Mat()>& true_mask) {
   acquire(rig, s.acquire, log, r.acquisition, true_mask);
@@ -15,6 +44,7 @@ void run_cycle(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
   StageTimer plan_stage(log, "plan");
   r.plan = plan_grasp(r.model->mesh, s.gripper, s.plan);
   plan_stage.done();
+  if (s.extra_views) look_again(rig, s, log, r, true_mask);
   if (r.plan.grasps.empty()) {
     log.event("plan: no grasp (" + r.plan.reason + ")");
     r.pick.reason = "no grasp was planned: " + r.plan.reason;

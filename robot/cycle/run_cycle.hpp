@@ -7,6 +7,7 @@
 #include "engine/grasp.hpp"
 #include "engine/model_pipeline.hpp"
 #include "robot/cycle/acquire.hpp"
+#include "robot/cycle/extra_views.hpp"
 #include "robot/cycle/log.hpp"
 #include "robot/cycle/pick.hpp"
 
@@ -31,11 +32,16 @@ struct CycleSettings {
   }();
   Gripper gripper;
   PickSettings pick;
+  // --views auto: after the fixed plan's model and grasps, take the next-best views and sweeps
+  // (robot/cycle/extra_views.hpp), then model and plan again with them.
+  bool extra_views = false;
+  ExtraViewSettings extra;
 };
 
 struct CycleResult {
   Acquisition acquisition;
-  std::optional<ModelResult> model;  // set once the model is built
+  std::optional<ModelResult> model;  // set once the model is built (again after extra views)
+  std::optional<ExtraViewChoice> extra_views;  // set when extra views were chosen
   PlanResult plan;
   PickResult pick;
 };

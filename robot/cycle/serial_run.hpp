@@ -26,6 +26,8 @@ struct SerialRunSpec {
   Gripper gripper;
   double beam_size = 2.0;
   unsigned seed = 1;                  // the rendered camera's noise
+  bool extra_views = false;           // --views auto (robot/cycle/run_cycle.hpp)
+  int max_extra_views = 6;
 };
 
 // The devices of a serial run, owned together, joined into a Rig with the run's calibration.

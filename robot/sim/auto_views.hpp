@@ -7,27 +7,19 @@
 #include <vector>
 
 #include "engine/model_pipeline.hpp"
-#include "engine/next_views.hpp"
+#include "robot/cycle/extra_views.hpp"
 #include "robot/sim/rig.hpp"
-#include "robot/view_candidates.hpp"
 
 namespace beamgrasp::sim {
 
 struct AutoViewSettings {
-  NextViewSettings choice;
-  robot::CandidateSpace space;
+  robot::ExtraViewSettings extra;
   ModelSettings model;             // the model the choice is made on
   Gripper gripper;                 // the grasps whose surroundings weigh more
-  int weighted_grasps = 3;         // the best this many grasps' contacts
 };
 
 struct AutoViewReport {
-  NextViewPlan plan;
-  std::vector<ViewCandidate> reachable;  // as reached (the view's roll, the sweep's direction);
-                                        // plan's indices are into these
-  std::vector<ViewCandidate> chosen;   // the plan's choice in the order the arm takes them
-  size_t candidates = 0;
-  double motion_s = 0;             // the arm's time to take them in order from its rest pose
+  robot::ExtraViewChoice choice;   // motion priced from the arm's rest pose
   size_t views_added = 0, frames_added = 0;
 };
 
@@ -36,7 +28,8 @@ struct AutoViewReport {
 AutoViewReport add_next_best_views(SimCapture& capture, const TriangleMesh& object, const Pose& world_from_object,
                                    const SimRigSettings& settings, const AutoViewSettings& auto_settings = {});
 
-// The report as JSON text (what `capture --views auto` writes under truth/next_views.json).
-std::string auto_view_report_json(const AutoViewReport& report);
+// The choice as JSON text (what `capture --views auto` writes under truth/next_views.json, and
+// run.json's extra_views).
+std::string extra_view_json(const robot::ExtraViewChoice& choice);
 
 }  // namespace beamgrasp::sim

@@ -27,6 +27,8 @@ struct SimRunSpec {
   std::optional<int> silhouette_margin_px;     // else the cycle's default
   CarveMethod carve = CarveMethod::Lattice;    // how the views carve (engine/beam_volume.hpp)
   bool physics = true;                         // judge the hold with the physics simulation (if built)
+  bool extra_views = false;                    // --views auto (robot/cycle/run_cycle.hpp)
+  int max_extra_views = 6;
 };
 
 // The outcome of a simulated run (robot/cycle/run_outcome.hpp): the truth's fields are set.

@@ -77,10 +77,10 @@ TEST(NextViews, AutoCarvesUnderTheTProfilesFlangeWithinTheBudget) {
 
   // The budget: at most 6 extra views or sweeps and 10 s of arm motion, and what was added is in
   // the capture as ordinary views (with their true masks) and laser frames.
-  ASSERT_FALSE(report.chosen.empty());
-  EXPECT_LE(report.chosen.size(), 6u);
-  EXPECT_LE(report.motion_s, 10.0);
-  EXPECT_GT(report.motion_s, 0.0);
+  ASSERT_FALSE(report.choice.chosen.empty());
+  EXPECT_LE(report.choice.chosen.size(), 6u);
+  EXPECT_LE(report.choice.plan.motion_s, 10.0);
+  EXPECT_GT(report.choice.plan.motion_s, 0.0);
   EXPECT_EQ(capture.capture.views.size(), 9 + report.views_added);
   EXPECT_EQ(capture.true_masks.size(), capture.capture.views.size());
 

@@ -46,5 +46,33 @@ TEST(SimRun, TwoCyclesOnTwoThreadsGiveWhatEachGivesAlone) {
   EXPECT_TRUE(alone_a.success) << alone_a.failure_stage << ": " << alone_a.failure_reason << "\n" << events(la);
 }
 
+// --views auto in the cycle: after the fixed plan's model the arm takes the next-best views and
+// sweeps (each a stage of its own, within the budget), the model is built again with them (more
+// views and laser frames in the capture), and the pick still holds.
+TEST(SimRun, TheCycleLooksAgainUnderTheTProfilesFlangeAndStillPicks) {
+  sim::SimRunSpec spec = spec_for("t-profile", sim::PoseKind::Flat, 2, 1.0);
+  spec.extra_views = true;
+  robot::CycleLog log;
+  const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
+  ASSERT_TRUE(o.result.extra_views.has_value()) << events(log);
+  const robot::ExtraViewChoice& x = *o.result.extra_views;
+  ASSERT_FALSE(x.chosen.empty()) << events(log);
+  EXPECT_LE(x.chosen.size(), 6u);
+  EXPECT_LE(x.plan.motion_s, 10.0);
+  size_t views = 0, sweeps = 0;
+  for (const ViewCandidate& v : x.chosen) (v.kind == ViewCandidate::Kind::Silhouette ? views : sweeps)++;
+  const Capture& c = o.result.acquisition.capture;
+  EXPECT_EQ(c.views.size(), 9 + views);
+  EXPECT_EQ(o.result.acquisition.true_masks.size(), c.views.size());
+  bool took = false, remodelled = false;
+  for (const auto& st : log.stages) {
+    took |= st.name == "extra views";
+    remodelled |= st.name == "model (with extra views)";
+  }
+  EXPECT_TRUE(took && remodelled) << events(log);
+  if (sweeps > 0) EXPECT_GT(c.laser->frames.size(), 70u);
+  EXPECT_TRUE(o.success) << o.failure_stage << ": " << o.failure_reason << "\n" << events(log);
+}
+
 }  // namespace
 }  // namespace beamgrasp
