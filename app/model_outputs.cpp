@@ -51,8 +51,11 @@ nlohmann::json write_model_outputs(const std::filesystem::path& out, const std::
   EvidenceSettings es;
   es.beam_size = r.beams.beam_size;
   const SurfaceEvidence ev = surface_evidence(r.mesh, capture, r.silhouettes, r.laser, es);
-  j["evidence"] = {{"laser", ev.whole.laser}, {"silhouette", ev.whole.silhouette}, {"none", ev.whole.none},
-                   {"area_mm2", ev.whole.area}};
+  const UnobservedVolume unseen = unobserved_volume(r.mesh, ev, r.beams.beam_size / 2);
+  j["evidence"] = {{"laser", ev.whole.laser},        {"silhouette", ev.whole.silhouette},
+                   {"none", ev.whole.none},          {"area_mm2", ev.whole.area},
+                   {"volume_mm3", unseen.volume_mm3}, {"unobserved_mm3", unseen.unobserved_mm3},
+                   {"unobserved_share", unseen.volume_mm3 > 0 ? unseen.unobserved_mm3 / unseen.volume_mm3 : 0.0}};
   if (eval) {
     const TriangleMesh truth = load_truth(capture_dir, capture);
     const ModelAccuracy sil = evaluate_model(r.beams, r.silhouette_only, extract_model_mesh(r.beams, r.silhouette_only), truth);

@@ -9,6 +9,7 @@
 
 #include "engine/camera.hpp"
 #include "engine/patches.hpp"
+#include "engine/raycast.hpp"
 
 namespace beamgrasp {
 
@@ -120,6 +121,70 @@ SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& cap
   });
   for (size_t f = 0; f < nt; ++f) add_share(out.whole, out.facets[f], facets.area[f]);
   normalise(out.whole);
+  return out;
+}
+
+UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvidence& evidence, double spacing,
+                                   double table_mm) {
+  UnobservedVolume out;
+  if (surface.triangles.empty() || spacing <= 0) return out;
+  const Facets facets = facet_geometry(surface);
+  const size_t nt = facets.area.size();
+  std::vector<char> unobserved(nt);
+  for (size_t f = 0; f < nt; ++f) {
+    const bool on_table = facets.centroid[f].z() < table_mm && facets.normal[f].z() < -0.7;
+    unobserved[f] = !(f < evidence.facets.size() && evidence.facets[f] == Evidence::Laser) && !on_table;
+  }
+  Eigen::Vector3d lo = surface.vertices.front(), hi = lo;
+  for (const Eigen::Vector3d& v : surface.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  // Facet centroids hashed by cell for the nearest-facet search.
+  const double cell = std::max(2.0 * spacing, 4.0);
+  const Eigen::Array3i dims = (((hi - lo) / cell).array().floor().cast<int>() + 1);
+  std::vector<std::vector<int>> cells(size_t(dims.prod()));
+  auto cell_of = [&](const Eigen::Vector3d& p) {
+    Eigen::Array3i c = ((p - lo) / cell).array().floor().cast<int>();
+    return c.max(0).min(dims - 1).eval();
+  };
+  auto index = [&](const Eigen::Array3i& c) { return (size_t(c.z()) * dims.y() + c.y()) * dims.x() + c.x(); };
+  for (size_t f = 0; f < nt; ++f) cells[index(cell_of(facets.centroid[f]))].push_back(int(f));
+  RayScene scene;
+  scene.add_mesh(surface, 0);
+  scene.commit();
+  const int nx = int((hi.x() - lo.x()) / spacing) + 1, ny = int((hi.y() - lo.y()) / spacing) + 1,
+            nz = int((hi.z() - lo.z()) / spacing) + 1;
+  std::vector<long> inside(size_t(nz), 0), unseen(size_t(nz), 0);
+  tbb::parallel_for(0, nz, [&](int k) {
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const Eigen::Vector3d p = lo + spacing * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+        if (!scene.inside(p)) continue;
+        ++inside[size_t(k)];
+        // Nearest centroid: rings of cells outward until the ring's near side is beyond the best.
+        const Eigen::Array3i c = cell_of(p);
+        double best = 1e30;
+        int nearest = -1;
+        for (int r = 0; r <= dims.maxCoeff(); ++r) {
+          if (nearest >= 0 && (r - 1) * cell > std::sqrt(best)) break;
+          for (int dz = -r; dz <= r; ++dz)
+            for (int dy = -r; dy <= r; ++dy)
+              for (int dx = -r; dx <= r; ++dx) {
+                if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != r) continue;
+                const Eigen::Array3i q = c + Eigen::Array3i(dx, dy, dz);
+                if ((q < 0).any() || (q >= dims).any()) continue;
+                for (int f : cells[index(q)]) {
+                  const double d = (facets.centroid[size_t(f)] - p).squaredNorm();
+                  if (d < best) best = d, nearest = f;
+                }
+              }
+        }
+        if (nearest >= 0 && unobserved[size_t(nearest)]) ++unseen[size_t(k)];
+      }
+  });
+  const double voxel = spacing * spacing * spacing;
+  for (int k = 0; k < nz; ++k) {
+    out.volume_mm3 += double(inside[size_t(k)]) * voxel;
+    out.unobserved_mm3 += double(unseen[size_t(k)]) * voxel;
+  }
   return out;
 }
 

@@ -64,6 +64,19 @@ SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& cap
                                  const std::vector<Silhouette>& silhouettes, const LaserSurface& laser,
                                  const EvidenceSettings& settings);
 
+// The model's unobserved volume: the part of its volume nearer to unobserved surface than to
+// observed. Each point of the model's inside (a lattice at `spacing` mm) goes to its nearest facet
+// (the surface's Voronoi partition of the volume, so a solid's inside is shared among its faces and
+// none of it counts twice); it is unobserved when that facet is not laser-observed and is not the
+// bottom resting on the table (lower than table_mm, facing down: the table stands there). A
+// silhouette facet's share is where the true surface may lie further in: hull that nothing tested.
+struct UnobservedVolume {
+  double volume_mm3 = 0;        // the model's volume, as the lattice counts it
+  double unobserved_mm3 = 0;
+};
+UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvidence& evidence, double spacing,
+                                   double table_mm = 1.5);
+
 // The evidence of the surface under one pad of a grasp: facets whose centroid lies in the pad's
 // rectangle (jaw_width across, jaw_length back from the tip), within `depth_mm` of the contact
 // along the closing axis, facing that jaw. side 0 or 1, as the grasp's contacts. `facets`: the

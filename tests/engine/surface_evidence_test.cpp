@@ -92,3 +92,21 @@ TEST(SurfaceEvidence, EachPadOfThePlannedGraspSaysWhatItRestsOn) {
   EXPECT_EQ(no_laser.whole.laser, 0.0);
   EXPECT_GT(no_laser.whole.silhouette, on_plan.whole.silhouette);
 }
+
+// The unobserved volume: the lattice counts the model's volume; the part nearest the nut's top
+// (laser-observed) and its bottom (on the table) is not unobserved, the part nearest its sides
+// (only bounded by silhouettes) is; without the laser, everything off the table is.
+TEST(SurfaceEvidence, TheUnobservedVolumeIsTheInsideNearestUnobservedSurface) {
+  const Judged j("hexnut-flat");
+  const UnobservedVolume v = unobserved_volume(j.model.mesh, j.evidence, 1.0);
+  const double mesh_mm3 = mesh_volume(j.model.mesh);
+  EXPECT_NEAR(v.volume_mm3, mesh_mm3, 0.05 * mesh_mm3);
+  EXPECT_GT(v.unobserved_mm3, 0.3 * v.volume_mm3);
+  EXPECT_LT(v.unobserved_mm3, 0.9 * v.volume_mm3);
+  EvidenceSettings s;
+  s.beam_size = j.model.beams.beam_size;
+  const SurfaceEvidence no_laser = surface_evidence(j.model.mesh, j.capture, j.model.silhouettes, LaserSurface{}, s);
+  const UnobservedVolume blind = unobserved_volume(j.model.mesh, no_laser, 1.0);
+  EXPECT_GT(blind.unobserved_mm3, v.unobserved_mm3 + 0.1 * v.volume_mm3);
+  EXPECT_EQ(blind.volume_mm3, v.volume_mm3);
+}
