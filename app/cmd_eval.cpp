@@ -35,6 +35,7 @@ struct EvalOptions {
   int silhouette_margin_px = -1;  // -1: the cycle's default
   std::string carve = "lattice";
   std::string views = "fixed";
+  double observed_weight = 2.0;
   bool no_physics = false;
   double min_success = -1;
 };
@@ -205,6 +206,9 @@ std::function<int()> add_eval_command(CLI::App& app) {
       ->check(CLI::IsMember({"lattice", "contour"}));
   sub->add_option("--views", opt->views, "fixed (the paper's plan) or auto (then the next-best views; see run --help)")
       ->check(CLI::IsMember({"fixed", "auto"}));
+  sub->add_option("--observed-weight", opt->observed_weight,
+                  "With --views auto: the re-plan ranks pairs by area x (1 + W x smaller laser share); default 2")
+      ->check(CLI::Range(0.0, 10.0));
   sub->add_flag("--no-physics", opt->no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
   sub->add_option("--min-success", opt->min_success, "Exit 3 when the overall success rate is under this (0-1)")
       ->check(CLI::Range(0.0, 1.0));
@@ -266,6 +270,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
         spec.carve = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
         spec.physics = !opt->no_physics;
         spec.extra_views = opt->views == "auto";
+        spec.observed_weight = opt->observed_weight;
         robot::CycleLog log;
         try {
           const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
@@ -306,7 +311,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
     cmd << "beamgrasp eval --objects " << opt->objects << " --poses " << opt->poses << " --seeds " << opt->seeds
         << " --error-levels " << opt->levels << (opt->no_physics ? " --no-physics" : "") << " --beam-size "
         << opt->beam_size << (opt->silhouette_margin_px >= 0 ? " --silhouette-margin " + std::to_string(opt->silhouette_margin_px) : "")
-        << (opt->carve != "lattice" ? " --carve " + opt->carve : "") << (opt->views != "fixed" ? " --views " + opt->views : "");
+        << (opt->carve != "lattice" ? " --carve " + opt->carve : "") << (opt->views != "fixed" ? " --views " + opt->views : "")
+        << (opt->views != "fixed" && opt->observed_weight != 2.0 ? " --observed-weight " + std::to_string(opt->observed_weight) : "");
     const std::string md = summary_markdown(records, cmd.str());
     io::write_text_atomically((tmp / "results.jsonl").string(), results);
     io::write_text_atomically((tmp / "summary.md").string(), md);

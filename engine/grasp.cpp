@@ -220,7 +220,11 @@ std::vector<Pair> anti_parallel_pairs(const PlanResult& r, const PlanSettings& s
   no_pairs = pairs.empty() ? (big.size() < 2 ? "fewer than two flat patches above the area threshold"
                                              : "no anti-parallel patch pair")
                            : "";
-  std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& p, const Pair& q) { return p.area > q.area; });
+  auto key = [&](const Pair& p) {
+    if (s.observed_weight <= 0) return p.area;
+    return p.area * (1.0 + s.observed_weight * std::min(r.patches[p.a].laser_share, r.patches[p.b].laser_share));
+  };
+  std::stable_sort(pairs.begin(), pairs.end(), [&](const Pair& p, const Pair& q) { return key(p) > key(q); });
   return pairs;
 }
 
@@ -413,7 +417,14 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
   const Facets facets = facet_geometry(r.surface);
   const int count = group_facets(r.surface, facets, s.patches, r.labels);
   r.patches = make_patches(facets, r.labels, count);
-  // III.B: the pairs, largest common projected area first.
+  if (s.facet_observed.size() == r.surface.triangles.size())
+    for (Patch& p : r.patches) {
+      double seen = 0;
+      for (int f : p.facets)
+        if (s.facet_observed[size_t(f)]) seen += facets.area[size_t(f)];
+      p.laser_share = p.area > 0 ? seen / p.area : 0.0;
+    }
+  // III.B: the pairs, largest common projected area first (weighted by what was observed).
   std::string no_pairs;
   const std::vector<Pair> pairs = anti_parallel_pairs(r, s, no_pairs);
   r.pairs = int(pairs.size());

@@ -37,6 +37,7 @@ struct Patch {
   double area = 0;              // mm^2
   Eigen::Vector3d normal{0, 0, 0};    // area-weighted mean of the facets' normals, unit
   Eigen::Vector3d centroid{0, 0, 0};  // area-weighted, mm
+  double laser_share = 0;       // share of the area the laser observed (when the planner was told)
 };
 
 // Taubin (lambda | mu) smoothing: removes the beam grid's staircase without shrinking the surface.

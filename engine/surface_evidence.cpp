@@ -124,6 +124,12 @@ SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& cap
   return out;
 }
 
+std::vector<char> laser_observed(const SurfaceEvidence& evidence) {
+  std::vector<char> out(evidence.facets.size());
+  for (size_t f = 0; f < out.size(); ++f) out[f] = evidence.facets[f] == Evidence::Laser;
+  return out;
+}
+
 UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvidence& evidence, double spacing,
                                    double table_mm) {
   UnobservedVolume out;

@@ -77,6 +77,9 @@ struct UnobservedVolume {
 UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvidence& evidence, double spacing,
                                    double table_mm = 1.5);
 
+// Per facet, whether the laser observed it: what PlanSettings::facet_observed takes.
+std::vector<char> laser_observed(const SurfaceEvidence& evidence);
+
 // The evidence of the surface under one pad of a grasp: facets whose centroid lies in the pad's
 // rectangle (jaw_width across, jaw_length back from the tip), within `depth_mm` of the contact
 // along the closing axis, facing that jaw. side 0 or 1, as the grasp's contacts. `facets`: the

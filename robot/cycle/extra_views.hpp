@@ -40,6 +40,10 @@ struct ExtraViewSettings {
   NextViewSettings choice;
   CandidateSpace space;
   int weighted_grasps = 3;         // the best this many grasps' contacts weigh more
+  // The plan after the extra views ranks by PlanSettings::observed_weight: 2 (a pair both of whose
+  // patches the laser observed counts 3 times its area). On 10 cycles (5 objects, flat and tilted,
+  // level 1) it held as many as 0 did, and put both pads on observed surface in 2 runs instead of 1.
+  double observed_weight = 2.0;
 };
 
 struct ExtraViewChoice {

@@ -1,5 +1,7 @@
 #include "robot/cycle/run_cycle.hpp"
 
+#include "engine/surface_evidence.hpp"
+
 namespace beamgrasp::robot {
 
 namespace {
@@ -25,7 +27,15 @@ void look_again(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
   r.model = build_model(r.acquisition.capture, s.model);
   model_stage.done();
   StageTimer plan_stage(log, "plan (with extra views)");
-  r.plan = plan_grasp(r.model->mesh, s.gripper, s.plan);
+  PlanSettings ps = s.plan;
+  if (s.extra.observed_weight > 0) {
+    EvidenceSettings es;
+    es.beam_size = r.model->beams.beam_size;
+    ps.facet_observed = laser_observed(
+        surface_evidence(r.model->mesh, r.acquisition.capture, r.model->silhouettes, r.model->laser, es));
+    ps.observed_weight = s.extra.observed_weight;
+  }
+  r.plan = plan_grasp(r.model->mesh, s.gripper, ps);
   plan_stage.done();
 }
 

@@ -29,6 +29,7 @@ struct SimRunSpec {
   bool physics = true;                         // judge the hold with the physics simulation (if built)
   bool extra_views = false;                    // --views auto (robot/cycle/run_cycle.hpp)
   int max_extra_views = 6;
+  double observed_weight = 2.0;                // the re-plan's ranking (robot/cycle/extra_views.hpp)
 };
 
 // The outcome of a simulated run (robot/cycle/run_outcome.hpp): the truth's fields are set.

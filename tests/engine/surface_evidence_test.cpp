@@ -110,3 +110,32 @@ TEST(SurfaceEvidence, TheUnobservedVolumeIsTheInsideNearestUnobservedSurface) {
   EXPECT_GT(blind.unobserved_mm3, v.unobserved_mm3 + 0.1 * v.volume_mm3);
   EXPECT_EQ(blind.volume_mm3, v.volume_mm3);
 }
+
+// Ranking by observed surface (PlanSettings::observed_weight): every facet observed scales every
+// pair alike, so the plan is the paper's; only the second grasp's patches observed puts it first.
+TEST(SurfaceEvidence, PairsOnObservedSurfaceRankFirst) {
+  const Judged j("hexnut-flat");
+  PlanSettings plain;
+  plain.top_k = 3;
+  const PlanResult base = plan_grasp(j.model.mesh, Gripper{}, plain);
+  ASSERT_GE(base.grasps.size(), 2u);
+  PlanSettings all = plain;
+  all.observed_weight = 2.0;
+  all.facet_observed.assign(j.model.mesh.triangles.size(), 1);
+  const PlanResult same = plan_grasp(j.model.mesh, Gripper{}, all);
+  ASSERT_EQ(same.grasps.size(), base.grasps.size());
+  for (size_t i = 0; i < base.grasps.size(); ++i)
+    EXPECT_EQ(same.grasps[i].world_from_tool, base.grasps[i].world_from_tool);
+  for (const Patch& p : same.patches) EXPECT_DOUBLE_EQ(p.laser_share, 1.0);
+
+  PlanSettings second = plain;
+  second.observed_weight = 2.0;
+  second.facet_observed.assign(j.model.mesh.triangles.size(), 0);
+  const Grasp& g1 = base.grasps[1];
+  for (const Contact& c : g1.contacts)
+    for (int f : base.patches[size_t(c.patch)].facets) second.facet_observed[size_t(f)] = 1;
+  const PlanResult moved = plan_grasp(j.model.mesh, Gripper{}, second);
+  ASSERT_FALSE(moved.grasps.empty());
+  EXPECT_EQ(moved.grasps[0].contacts[0].patch, g1.contacts[0].patch);
+  EXPECT_EQ(moved.grasps[0].contacts[1].patch, g1.contacts[1].patch);
+}
