@@ -58,7 +58,9 @@ std::vector<ViewCandidate> candidate_views(const AcquisitionPlan& plan, const Ei
       ViewCandidate v;
       v.kind = ViewCandidate::Kind::LaserSweep;
       v.name = label("laser sweep heading %.0f roll %.0f", heading, roll);
-      v.poses = turned_sweep(plan, centre, half_span, heading, roll);
+      AcquisitionPlan spaced = plan;
+      spaced.laser_spacing = space.sweep_spacing_mm;
+      v.poses = turned_sweep(spaced, centre, half_span, heading, roll);
       out.push_back(std::move(v));
     }
   return out;

@@ -22,6 +22,10 @@ struct CandidateSpace {
   // the laser above the stripe, so its light meets vertical faces at grazing incidence and lights
   // none of them; rolled, the light comes from the side and lights the faces turned towards it.
   std::vector<double> sweep_rolls_deg{-40, 0, 40};
+  // mm between an extra sweep's frames (the arm sweeps at this per camera frame): twice the plan's.
+  // An extra sweep is there to observe faces (a laser point within a beam of a facet observes it),
+  // not to prove the space between sheets empty; at 2 mm two of them fit the 10 s budget.
+  double sweep_spacing_mm = 2.0;
 };
 
 // The plan's sweep (laser_scan_pose) rolled by roll_deg about the sweep's line through `centre` on

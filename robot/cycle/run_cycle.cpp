@@ -10,8 +10,9 @@ namespace {
 // and plan again with everything seen.
 void look_again(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
                 const std::function<cv::Mat()>& true_mask) {
+  // The extra sweeps' frames at their own spacing (a slow rendered camera's override as the plan's).
   const double speed = s.acquire.sweep_speed_mm_s > 0 ? s.acquire.sweep_speed_mm_s
-                                                      : s.acquire.plan.laser_spacing / rig.camera.frame_period_s();
+                                                      : s.extra.space.sweep_spacing_mm / rig.camera.frame_period_s();
   StageTimer choose(log, "choose extra views");
   r.extra_views = choose_extra_views(rig, rig.robot.state().joints, s.acquire.plan, r.acquisition.capture, *r.model,
                                      r.plan, speed, s.extra);

@@ -25,7 +25,7 @@ AutoViewReport add_next_best_views(SimCapture& sim, const TriangleMesh& object, 
   ws.lens_distortion = s.lens_distortion;
   SimWorkcell cell(default_arm(), object, world_from_object, ws);
   const robot::Rig rig = cell.rig(cell.as_built.as_calibration());
-  const double speed = s.plan.laser_spacing / cell.camera.frame_period_s();
+  const double speed = a.extra.space.sweep_spacing_mm / cell.camera.frame_period_s();
   report.choice = robot::choose_extra_views(rig, cell.robot.state().joints, s.plan, c, model, grasps, speed, a.extra);
   if (report.choice.chosen.empty()) return report;
 
