@@ -14,14 +14,11 @@ namespace beamgrasp::robot {
 
 namespace {
 
+// A sweep's two moves: a joint move to its first frame, the straight line to its last.
 std::vector<Waypoint6> sweep_moves(const Rig& rig, const ViewCandidate& v, double speed) {
   return {{v.name + " start", rig.flange_for_camera(rigid_inverse(v.poses.front())), MotionKind::Joint},
           {v.name, rig.flange_for_camera(rigid_inverse(v.poses.back())), MotionKind::Straight, speed}};
 }
-
-}  // namespace
-
-namespace {
 
 // Whether the arm holds the flange at base_from_flange within its joint limits, on the branch
 // nearest `from`, with everything on it clear of the table there. Only the structured seeds of the
@@ -36,7 +33,7 @@ bool holds(const Rig& rig, const Joints& from, const Pose& base_from_flange) {
 
 std::vector<ViewCandidate> reachable_candidates(const Rig& rig, const Joints& from,
                                                 const std::vector<ViewCandidate>& candidates, double speed) {
-  // Each candidate on its own (inverse kinematics from many seeds is the cost), kept in order.
+  // Each candidate on its own thread of work (the inverse kinematics is the cost), kept in order.
   std::vector<std::optional<ViewCandidate>> reached(candidates.size());
   tbb::parallel_for(size_t(0), candidates.size(), [&](size_t k) {
     const ViewCandidate& c = candidates[k];
