@@ -150,15 +150,15 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
   const size_t nt = surface.triangles.size();
   std::vector<FacetState> state(nt);
   const ViewCones cones(capture, silhouettes, s.evidence);
-  std::vector<char> observed(nt, 0);
+  std::vector<char> observed = laser_observed(evidence);
+  observed.resize(nt, 0);
+  const std::vector<char> unobserved = unobserved_facets(facets, evidence, s.table_mm);
   tbb::parallel_for(size_t(0), nt, [&](size_t f) {
     FacetState& st = state[f];
     const Eigen::Vector3d& c = facets.centroid[f];
     const Eigen::Vector3d& n = facets.normal[f];
     st.area = facets.area[f];
-    observed[f] = f < evidence.facets.size() && evidence.facets[f] == Evidence::Laser;
-    const bool on_table = c.z() < s.table_mm && n.z() < -0.7;
-    st.unobserved = !observed[f] && !on_table;
+    st.unobserved = unobserved[f] != 0;
     if (!st.unobserved) return;
     double w = 1.0;
     for (const Eigen::Vector3d& g : grasp_contacts)

@@ -130,17 +130,23 @@ std::vector<char> laser_observed(const SurfaceEvidence& evidence) {
   return out;
 }
 
+std::vector<char> unobserved_facets(const Facets& facets, const SurfaceEvidence& evidence, double table_mm) {
+  std::vector<char> out(facets.area.size());
+  for (size_t f = 0; f < out.size(); ++f) {
+    const bool observed = f < evidence.facets.size() && evidence.facets[f] == Evidence::Laser;
+    const bool on_table = facets.centroid[f].z() < table_mm && facets.normal[f].z() < -0.7;
+    out[f] = !observed && !on_table;
+  }
+  return out;
+}
+
 UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvidence& evidence, double spacing,
                                    double table_mm) {
   UnobservedVolume out;
   if (surface.triangles.empty() || spacing <= 0) return out;
   const Facets facets = facet_geometry(surface);
   const size_t nt = facets.area.size();
-  std::vector<char> unobserved(nt);
-  for (size_t f = 0; f < nt; ++f) {
-    const bool on_table = facets.centroid[f].z() < table_mm && facets.normal[f].z() < -0.7;
-    unobserved[f] = !(f < evidence.facets.size() && evidence.facets[f] == Evidence::Laser) && !on_table;
-  }
+  const std::vector<char> unobserved = unobserved_facets(facets, evidence, table_mm);
   Eigen::Vector3d lo = surface.vertices.front(), hi = lo;
   for (const Eigen::Vector3d& v : surface.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   // Facet centroids hashed by cell for the nearest-facet search.

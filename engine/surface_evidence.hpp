@@ -79,6 +79,11 @@ UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvi
 
 // Per facet, whether the laser observed it: what PlanSettings::facet_observed takes.
 std::vector<char> laser_observed(const SurfaceEvidence& evidence);
+// Per facet of `facets` (the surface's facet_geometry), whether it is unobserved surface: not
+// laser-observed, and not the bottom resting on the table (lower than table_mm, facing down: no
+// camera above the table sees it, and the table stands there). The one definition that the
+// unobserved volume and the next-best views (engine/next_views.hpp) share.
+std::vector<char> unobserved_facets(const Facets& facets, const SurfaceEvidence& evidence, double table_mm);
 
 // The evidence of the surface under one pad of a grasp: facets whose centroid lies in the pad's
 // rectangle (jaw_width across, jaw_length back from the tip), within `depth_mm` of the contact

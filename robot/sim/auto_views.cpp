@@ -1,11 +1,8 @@
 #include "robot/sim/auto_views.hpp"
 
-#include <algorithm>
-
 #include <nlohmann/json.hpp>
 
 #include "engine/grasp.hpp"
-#include "engine/surface_evidence.hpp"
 #include "robot/cycle/extra_views.hpp"
 #include "robot/sim/renderer.hpp"
 #include "robot/sim/sim_run.hpp"

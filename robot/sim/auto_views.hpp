@@ -28,8 +28,7 @@ struct AutoViewReport {
 AutoViewReport add_next_best_views(SimCapture& capture, const TriangleMesh& object, const Pose& world_from_object,
                                    const SimRigSettings& settings, const AutoViewSettings& auto_settings = {});
 
-// The choice as JSON text (what `capture --views auto` writes under truth/next_views.json, and
-// run.json's extra_views).
+// The choice as JSON text (what `capture --views auto` writes under truth/next_views.json).
 std::string extra_view_json(const robot::ExtraViewChoice& choice);
 
 }  // namespace beamgrasp::sim
