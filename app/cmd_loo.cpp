@@ -21,6 +21,7 @@ struct LooOptions {
   int view = -1;
   double beam_size = 2.0;
   bool paper = false, json = false;
+  std::string carve = "lattice";
   double min_median = 0;
 };
 
@@ -39,6 +40,10 @@ std::function<int()> add_loo_command(CLI::App& app) {
   sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
   sub->add_flag("--paper", opt->paper, "The paper's method: one interval per beam, outer-contour fill");
   sub->add_flag("--json", opt->json, "Print JSON instead of the table");
+  sub->add_option("--carve", opt->carve,
+                  "How the views carve: lattice (default: the beam's points against the mask) or contour "
+                  "(the beams crossed with the boundary between pixel centres, where the grey levels put it)")
+      ->check(CLI::IsMember({"lattice", "contour"}));
   sub->add_option("--min-median", opt->min_median, "Exit status 3 when the median IoU is below this")
       ->check(CLI::Range(0.0, 1.0));
   return [opt]() {
@@ -48,6 +53,7 @@ std::function<int()> add_loo_command(CLI::App& app) {
     ModelSettings s;
     s.beam_size = opt->beam_size;
     s.paper = opt->paper;
+    s.carve.method = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
     std::optional<size_t> only;
     if (opt->view >= 0) only = size_t(opt->view);
     const LeaveOneOut loo = leave_one_out(capture, s, only);

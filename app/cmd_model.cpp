@@ -21,6 +21,7 @@ struct ModelOptions {
   bool paper = false;
   bool eval = false;
   std::string debug;
+  std::string carve = "lattice";
 };
 }  // namespace
 
@@ -32,6 +33,10 @@ std::function<int()> add_model_command(CLI::App& app) {
   sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
   sub->add_flag("--paper", opt->paper, "The paper's method: one interval per beam, outer-contour fill");
   sub->add_flag("--eval", opt->eval, "Compare with the capture's truth/ (synthetic captures)");
+  sub->add_option("--carve", opt->carve,
+                  "How the views carve: lattice (default: the beam's points against the mask) or contour "
+                  "(the beams crossed with the boundary between pixel centres, where the grey levels put it)")
+      ->check(CLI::IsMember({"lattice", "contour"}));
   sub->add_option("--debug", opt->debug,
                   "Also write pictures here: each view with its silhouette boundary and holes, each laser frame "
                   "with its points");
@@ -42,6 +47,7 @@ std::function<int()> add_model_command(CLI::App& app) {
     ModelSettings s;
     s.beam_size = opt->beam_size;
     s.paper = opt->paper;
+    s.carve.method = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
     const ModelResult r = stream_model_from_folder(opt->capture, capture, s);
     const nlohmann::json j = write_model_outputs(out.path(), opt->capture, capture, r, opt->paper, opt->eval);
     out.commit();

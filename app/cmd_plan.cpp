@@ -33,6 +33,7 @@ struct PlanOptions {
   std::string capture, out, gripper;
   double beam_size = 2.0;
   bool paper = false, eval = false, render = false;
+  std::string carve = "lattice";
   int top = 1;
   unsigned seed = 1;
 };
@@ -54,6 +55,10 @@ std::function<int()> add_plan_command(CLI::App& app) {
   sub->add_flag("--paper", opt->paper, "The paper's modelling and its global facet grouping");
   sub->add_flag("--render", opt->render, "Write grasp.png: patches and the open jaws over the first view");
   sub->add_flag("--eval", opt->eval, "Check the model and the grasp against the capture's truth/");
+  sub->add_option("--carve", opt->carve,
+                  "How the views carve: lattice (default: the beam's points against the mask) or contour "
+                  "(the beams crossed with the boundary between pixel centres, where the grey levels put it)")
+      ->check(CLI::IsMember({"lattice", "contour"}));
   return [opt]() {
     // Model and grasp land together or not at all; an existing folder is replaced only when it is
     // a plan's or a model's output.
@@ -63,6 +68,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
     ModelSettings ms;
     ms.beam_size = opt->beam_size;
     ms.paper = opt->paper;
+    ms.carve.method = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
     const ModelResult model = stream_model_from_folder(opt->capture, capture, ms);
     PlanSettings ps;
     ps.top_k = opt->top;

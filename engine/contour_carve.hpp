@@ -40,10 +40,11 @@ class ViewContour {
   kernels::ContourPencil pencil_[2];
 };
 
-// The boundary of `mask` as the contour carve needs it: pixel_boundary with runs short enough for
-// the lens, undistorted and binned.
+// The boundary of `mask` as the contour carve needs it, undistorted and binned: placed between
+// pixel centres by `coverage` (Silhouette::coverage) when given (subpixel_boundary), else the sides
+// of the mask's pixels (pixel_boundary, with runs short enough for the lens).
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
-                         OutsideImage outside, const BeamModel& m, double min_depth);
+                         OutsideImage outside, const BeamModel& m, double min_depth, const cv::Mat& coverage = {});
 
 // Carves every beam against one view's boundary (threads over beams; the result does not depend on
 // them).

@@ -50,7 +50,7 @@ void ModelStream::add_view(size_t i, const View& v) {
 
 ViewContour ModelStream::contour_of(size_t i) const {
   return view_contour(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image,
-                      beams_, s_.carve.min_depth);
+                      beams_, s_.carve.min_depth, silhouettes_[i].coverage);
 }
 
 void ModelStream::carve_by(size_t i, BeamData& data, const ViewContour* ready) {

@@ -164,11 +164,81 @@ cv::Mat without_small_components(const cv::Mat& regions, double min_area, int& k
   return mask_of_labels(labels, keep);
 }
 
+// The object's grey beside boundary pixel (x, y) of region `set` (`inner`: its pixels whose
+// 4-neighbours are all set): the median of its 8 neighbours inside (the surface the boundary pixel
+// mixes with the pad: a dark rim's own level, not the bright face beyond it, nor a highlight; a
+// median, so that noise does not bias it), or, on a part too thin to have an inside, its brightest
+// set neighbour (itself included).
+double object_level_beside(const cv::Mat& g, const cv::Mat& set, const cv::Mat& inner, int y, int x) {
+  int inside[8], n_inside = 0, brightest = g.at<uint8_t>(y, x);
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int yy = y + dy, xx = x + dx;
+      if ((dy == 0 && dx == 0) || yy < 0 || xx < 0 || yy >= g.rows || xx >= g.cols || !set.at<uint8_t>(yy, xx)) continue;
+      const int v = g.at<uint8_t>(yy, xx);
+      if (inner.at<uint8_t>(yy, xx) && n_inside < 8) inside[n_inside++] = v;
+      brightest = std::max(brightest, v);
+    }
+  if (n_inside == 0) return brightest;
+  for (int i = 1; i < n_inside; ++i)  // insertion sort: at most 8 (std::sort here trips GCC 12's -Warray-bounds)
+    for (int j = i; j > 0 && inside[j - 1] > inside[j]; --j) std::swap(inside[j - 1], inside[j]);
+  return n_inside % 2 ? inside[n_inside / 2] : 0.5 * (inside[n_inside / 2 - 1] + inside[n_inside / 2]);
+}
+
+// The object's share of each pixel on either side of the refined boundary `o` (within the band
+// `b`, or beside it): a = (grey - pad) / (object - pad), clamped to [0, 1], with the pad level the
+// local one and the object level that of the surface beside the boundary (the median of an outer
+// pixel's inner neighbours, as the mid-level rule takes it; a pad-side pixel takes the mean of its
+// object neighbours'). On a box-filtered edge that is the pixel's coverage. Left at -1 where the
+// contrast is under the floor (no estimate).
+template <class PadLevel>
+void estimate_coverage(const cv::Mat& g, const cv::Mat& o, const cv::Mat& b, PadLevel pad_level_at, double half_floor,
+                       cv::Mat cov) {
+  cv::Mat inner;
+  cv::erode(o, inner, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)), {-1, -1}, 1, cv::BORDER_REPLICATE);
+  cv::Mat object_level(o.size(), CV_32F, cv::Scalar(-1.0f));
+  auto set_at = [&](int y, int x) { return y >= 0 && x >= 0 && y < o.rows && x < o.cols && o.at<uint8_t>(y, x); };
+  auto near_band = [&](int y, int x) {
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int yy = y + dy, xx = x + dx;
+        if (yy >= 0 && xx >= 0 && yy < o.rows && xx < o.cols && b.at<uint8_t>(yy, xx)) return true;
+      }
+    return false;
+  };
+  // The outer layer's object levels.
+  for (int y = 0; y < o.rows; ++y)
+    for (int x = 0; x < o.cols; ++x) {
+      if (!o.at<uint8_t>(y, x) || inner.at<uint8_t>(y, x) || !near_band(y, x)) continue;
+      object_level.at<float>(y, x) = float(object_level_beside(g, o, inner, y, x));
+    }
+  const int dx4[4] = {1, -1, 0, 0}, dy4[4] = {0, 0, 1, -1};
+  for (int y = 0; y < o.rows; ++y)
+    for (int x = 0; x < o.cols; ++x) {
+      double level = object_level.at<float>(y, x);
+      if (level < 0 && !o.at<uint8_t>(y, x)) {
+        // A pad-side pixel: the mean level of its outer-layer 4-neighbours.
+        double sum = 0;
+        int n = 0;
+        for (int k = 0; k < 4; ++k) {
+          const int yy = y + dy4[k], xx = x + dx4[k];
+          if (set_at(yy, xx) && object_level.at<float>(yy, xx) >= 0) sum += object_level.at<float>(yy, xx), ++n;
+        }
+        if (n) level = sum / n;
+      }
+      if (level < 0) continue;
+      const double pad = pad_level_at(y, x);
+      if (!(level - pad >= 2.0 * half_floor)) continue;
+      cov.at<float>(y, x) = float(std::clamp((g.at<uint8_t>(y, x) - pad) / (level - pad), 0.0, 1.0));
+    }
+}
+
 }  // namespace
 
-cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const SilhouetteSettings& s) {
+cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const SilhouetteSettings& s, cv::Mat* coverage) {
   CV_Assert(grey.type() == CV_8U && coarse.type() == CV_8U && grey.size() == coarse.size());
   cv::Mat out = coarse.clone();
+  if (coverage) coverage->create(grey.size(), CV_32F), coverage->setTo(-1.0f);
   if (cv::countNonZero(coarse) == 0) return out;
   // The pixels to decide: inside the coarse region, within band_px of its boundary (holes included).
   const int band = std::max(1, s.band_px);
@@ -226,34 +296,18 @@ cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const Silhou
       if (bv[x]) ov[x] = gv[x] > pad_level_at(y, x) + half_floor ? 255 : 0;
   }
   // 2. Its outer layer (a 4-neighbour is not object) holds the pixels the boundary crosses. Each
-  // keeps its place when it is at least half way from the pad to the object beside it: the median
-  // of its 8 neighbours inside the layer (the surface the boundary pixel mixes with the pad: a
-  // dark rim's own level, not the bright face beyond it, nor a highlight; a median, so that noise
-  // does not bias it), or, on a part too thin to have an inside, its brightest object neighbour.
+  // keeps its place when it is at least half way from the pad to the object beside it
+  // (object_level_beside).
   cv::Mat low = o.clone(), inner;
   cv::erode(low, inner, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)), {-1, -1}, 1, cv::BORDER_REPLICATE);
   for (int y = 0; y < g.rows; ++y)
     for (int x = 0; x < g.cols; ++x) {
       if (!b.at<uint8_t>(y, x) || !low.at<uint8_t>(y, x) || inner.at<uint8_t>(y, x)) continue;
-      int inside[8], n_inside = 0, brightest = -1;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int yy = y + dy, xx = x + dx;
-          if ((dy == 0 && dx == 0) || yy < 0 || xx < 0 || yy >= g.rows || xx >= g.cols || !low.at<uint8_t>(yy, xx)) continue;
-          const int v = g.at<uint8_t>(yy, xx);
-          if (inner.at<uint8_t>(yy, xx)) inside[n_inside++] = v;
-          brightest = std::max(brightest, v);
-        }
-      double object_level;
-      if (n_inside > 0) {
-        std::sort(inside, inside + n_inside);
-        object_level = n_inside % 2 ? inside[n_inside / 2] : 0.5 * (inside[n_inside / 2 - 1] + inside[n_inside / 2]);
-      } else {
-        object_level = std::max<int>(brightest, g.at<uint8_t>(y, x));
-      }
+      const double object_level = object_level_beside(g, low, inner, y, x);
       const double pad_level = pad_level_at(y, x);
       if (g.at<uint8_t>(y, x) - pad_level < 0.5 * (object_level - pad_level)) o.at<uint8_t>(y, x) = 0;
     }
+  if (coverage) estimate_coverage(g, o, b, pad_level_at, half_floor, (*coverage)(roi));
   return out;
 }
 
@@ -276,7 +330,7 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
     // photographs' creases (the dino's) would eat the model from fifteen sides; a true gap that
     // narrow is lost, which errs towards keeping material.
     int kept = 0;
-    cv::Mat refined = without_small_components(refine_boundary(grey, coarse, s), s.min_region_area, kept);
+    cv::Mat refined = without_small_components(refine_boundary(grey, coarse, s, &out.coverage), s.min_region_area, kept);
     if (kept == 0) throw PipelineError(view_name + ": empty silhouette (the object is not seen in this view)");
     if (s.close_px > 0) {
       const cv::Mat disc =
@@ -284,6 +338,8 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
       cv::morphologyEx(refined, refined, cv::MORPH_CLOSE, disc, {-1, -1}, 1, cv::BORDER_REPLICATE);
     }
     out.mask = fill_enclosed(refined);
+    // A margin moves the boundary off the grey levels' crossing: no sub-pixel estimate then.
+    if (s.margin_px > 0) out.coverage.release();
     if (s.margin_px > 0)
       cv::dilate(out.mask, out.mask,
                  cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * s.margin_px + 1, 2 * s.margin_px + 1)));

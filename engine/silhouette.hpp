@@ -50,14 +50,22 @@ struct Silhouette {
   int holes_kept = 0;            // holes cleared from mask (confirmed candidates)
   int hole_candidate_count = 0;  // enclosed pad-like regions found
   bool from_capture = false;     // a ready-made mask from the capture was used
+  // CV_32F: the object's share of each pixel on either side of the refined boundary, as the
+  // grey levels give it ((grey - pad) / (object - pad), clamped to [0, 1]); -1 elsewhere and where
+  // the contrast is too low to tell. Empty without a sub-pixel estimate (a ready-made mask, the
+  // paper's fill, margin_px > 0). subpixel_boundary (engine/silhouette_boundary.hpp) places the
+  // boundary between pixel centres by it.
+  cv::Mat coverage;
 };
 
 // Segments one view image. Throws PipelineError naming `view_name` when no object is found.
 Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s, const std::string& view_name);
 
 // The sub-pixel step alone: `coarse` (a filled edge region, at or outside the true boundary)
-// refined within s.band_px of its boundary to the mid-level crossing. Never grows `coarse`.
-cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const SilhouetteSettings& s);
+// refined within s.band_px of its boundary to the mid-level crossing. Never grows `coarse`. With
+// `coverage`, also the object's share of each pixel beside the refined boundary (Silhouette::coverage).
+cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const SilhouetteSettings& s,
+                        cv::Mat* coverage = nullptr);
 
 // One view's silhouette: its ready-made mask when the capture has one, else segmented from its
 // image. Throws PipelineError naming views[index] when it is empty or the image is missing.

@@ -1,11 +1,13 @@
 // A silhouette's boundary as straight segments in pixel coordinates: what the contour carve
 // (kernels/contour_carve.hpp) crosses beams with.
 //
-// This is the interface between segmentation and carving. Today the segments come from the mask
-// (pixel_boundary): the edges of its pixel squares, so the carve sees exactly the region the lattice
-// kernel samples (a point is inside when its nearest pixel is set), without the lattice. A sub-pixel
-// boundary (a contour traced on the grey levels) can replace it without any change to the carve,
-// provided it keeps the contract below.
+// This is the interface between segmentation and carving, and there are two producers:
+// - pixel_boundary: the sides of the mask's pixel squares, so the carve sees exactly the region the
+//   lattice kernel samples (a point is inside when its nearest pixel is set), without the lattice.
+// - subpixel_boundary: the boundary between pixel centres, where the grey levels put it
+//   (Silhouette::coverage). The mask's pixel squares put every boundary point up to half a pixel
+//   off, and the carve copies that error onto every beam end; the grey levels know better.
+// Both keep the contract below, which is all the carve relies on.
 #pragma once
 
 #include <vector>
@@ -36,5 +38,19 @@ struct BoundarySegments {
 // Collinear sides are joined into runs of at most max_run px, broken where a run meets another
 // boundary side (so that segments meet only at their ends).
 BoundarySegments pixel_boundary(const cv::Mat& mask, OutsideImage outside, int max_run = 1 << 30);
+
+// The boundary of the same region traced between pixel centres (marching squares: a centre is
+// inside when its mask pixel is set, off the image when outside = Keep), each crossing of two
+// neighbouring centres, A inside and B outside, placed at t from A towards B with
+//   t = a[-1] + a[A] + a[B] + a[2] - 3/2,
+// the object's share summed over the line of four pixels A - 1, A, B, B + 1 (`coverage`, taken as
+// 1 inside and 0 outside where it has no estimate, and held to the mask's side of one half). Along
+// a row of pixels, the summed share of a straight edge is its exact position on the row's centre
+// line, whatever the blur, as long as its mixed pixels lie within the four: edges steeper than
+// 1 in 2 on rows, and by symmetry on columns. t is kept within [0.01, 0.99] of the way, so the
+// centres keep their sides. Where a cell has its inside corners on one diagonal, they are cut off
+// from each other. `coverage` empty: every crossing half way (the mask alone). Segments are at
+// most a pixel and a half long: straight enough under any lens the rig has.
+BoundarySegments subpixel_boundary(const cv::Mat& mask, const cv::Mat& coverage, OutsideImage outside);
 
 }  // namespace beamgrasp

@@ -20,6 +20,7 @@ add_executable(beamgrasp_tests
   engine/model_test.cpp
   engine/silhouette_test.cpp
   engine/contour_carve_test.cpp
+  engine/subpixel_boundary_test.cpp
   engine/real_set_test.cpp
   engine/grasp_test.cpp
   engine/pad_grasps_test.cpp
