@@ -233,6 +233,20 @@ void estimate_coverage(const cv::Mat& g, const cv::Mat& o, const cv::Mat& b, Pad
     }
 }
 
+// `coverage` made whole and consistent with `mask`: every pixel's share, 1 inside and 0 outside
+// where there is no estimate, and each held to its side of one half.
+cv::Mat complete_coverage(const cv::Mat& mask, const cv::Mat& coverage) {
+  cv::Mat out(mask.size(), CV_32F);
+  for (int y = 0; y < mask.rows; ++y) {
+    const uint8_t* m = mask.ptr<uint8_t>(y);
+    const float* c = coverage.ptr<float>(y);
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < mask.cols; ++x)
+      o[x] = m[x] ? (c[x] < 0 ? 1.0f : std::max(c[x], 0.5f)) : (c[x] < 0 ? 0.0f : std::min(c[x], 0.4999f));
+  }
+  return out;
+}
+
 }  // namespace
 
 cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const SilhouetteSettings& s, cv::Mat* coverage) {
@@ -329,33 +343,54 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
     // wide in one view's silhouette carves a slab through every beam it crosses, and the real
     // photographs' creases (the dino's) would eat the model from fifteen sides; a true gap that
     // narrow is lost, which errs towards keeping material.
+    cv::Mat refined_full = refine_boundary(grey, coarse, s, &out.coverage);
+    // What follows works on the refined region's box, widened by what the closing and the margin
+    // can reach and a pixel more: everything beyond it stays empty, so the results are those of
+    // the whole image, for a fraction of the pixels.
+    const int reach = std::max(0, s.close_px) + std::max(0, s.margin_px) + 2;
+    const cv::Rect box = (cv::boundingRect(refined_full) + cv::Size(2 * reach, 2 * reach) - cv::Point(reach, reach)) &
+                         cv::Rect(0, 0, grey.cols, grey.rows);
     int kept = 0;
-    cv::Mat refined = without_small_components(refine_boundary(grey, coarse, s, &out.coverage), s.min_region_area, kept);
+    cv::Mat refined = without_small_components(refined_full(box), s.min_region_area, kept);
     if (kept == 0) throw PipelineError(view_name + ": empty silhouette (the object is not seen in this view)");
     if (s.close_px > 0) {
       const cv::Mat disc =
           cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * s.close_px + 1, 2 * s.close_px + 1));
       cv::morphologyEx(refined, refined, cv::MORPH_CLOSE, disc, {-1, -1}, 1, cv::BORDER_REPLICATE);
     }
-    out.mask = fill_enclosed(refined);
-    // A margin moves the boundary off the grey levels' crossing: no sub-pixel estimate then.
-    if (s.margin_px > 0) out.coverage.release();
-    if (s.margin_px > 0)
-      cv::dilate(out.mask, out.mask,
-                 cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * s.margin_px + 1, 2 * s.margin_px + 1)));
+    cv::Mat mask = fill_enclosed(refined);
+    if (s.margin_px > 0) {
+      // The margin grows the mask, and the shares with it: a max filter over the same disc moves a
+      // straight edge's share profile out by the margin, and thresholding commutes with it, so
+      // "share >= 1/2" stays the grown mask exactly.
+      const cv::Mat disc =
+          cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * s.margin_px + 1, 2 * s.margin_px + 1));
+      cv::Mat shares = complete_coverage(mask, out.coverage(box));
+      cv::dilate(shares, out.coverage(box), disc);
+      cv::dilate(mask, mask, disc);
+    }
+    out.mask = cv::Mat::zeros(grey.size(), CV_8U);
+    mask.copyTo(out.mask(box));
     if (pad_like > 0) {
-      // Candidates: the enclosed regions the edge method found pad-like (refined boundaries).
-      cv::Mat enclosed = out.mask & ~refined, labels;
-      const cv::Mat pad_like_regions = fill_enclosed(coarse) & ~coarse;
+      // Candidates: the enclosed regions the edge method found pad-like (refined boundaries). The
+      // coarse region is filled over its own box (it may reach beyond `box`).
+      cv::Mat enclosed = mask & ~refined, labels;
+      const cv::Rect coarse_box = cv::boundingRect(coarse);
+      cv::Mat pad_like_regions = cv::Mat::zeros(grey.size(), CV_8U);
+      cv::Mat(fill_enclosed(coarse(coarse_box)) & ~coarse(coarse_box)).copyTo(pad_like_regions(coarse_box));
+      const cv::Mat pad_like_here = pad_like_regions(box);
       const int n = cv::connectedComponents(enclosed, labels, 8, CV_32S);
       std::vector<uint8_t> keep(size_t(n), 0);
       for (int y = 0; y < labels.rows; ++y)
         for (int x = 0; x < labels.cols; ++x)
-          if (pad_like_regions.at<uint8_t>(y, x)) keep[size_t(labels.at<int>(y, x))] = 255;
+          if (pad_like_here.at<uint8_t>(y, x)) keep[size_t(labels.at<int>(y, x))] = 255;
       keep[0] = 0;
-      out.hole_candidates = without_small_components(mask_of_labels(labels, keep), s.min_region_area,
-                                                     out.hole_candidate_count);
-      if (out.hole_candidate_count == 0) out.hole_candidates.release();
+      const cv::Mat candidates =
+          without_small_components(mask_of_labels(labels, keep), s.min_region_area, out.hole_candidate_count);
+      if (out.hole_candidate_count > 0) {
+        out.hole_candidates = cv::Mat::zeros(grey.size(), CV_8U);
+        candidates.copyTo(out.hole_candidates(box));
+      }
     }
   }
   out.touches_border = touches_border(out.mask);

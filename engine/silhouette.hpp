@@ -52,9 +52,9 @@ struct Silhouette {
   bool from_capture = false;     // a ready-made mask from the capture was used
   // CV_32F: the object's share of each pixel on either side of the refined boundary, as the
   // grey levels give it ((grey - pad) / (object - pad), clamped to [0, 1]); -1 elsewhere and where
-  // the contrast is too low to tell. Empty without a sub-pixel estimate (a ready-made mask, the
-  // paper's fill, margin_px > 0). subpixel_boundary (engine/silhouette_boundary.hpp) places the
-  // boundary between pixel centres by it.
+  // the contrast is too low to tell (with margin_px > 0: every pixel's, grown with the mask). Empty
+  // without a sub-pixel estimate (a ready-made mask, the paper's fill). subpixel_boundary
+  // (engine/silhouette_boundary.hpp) places the boundary between pixel centres by it.
   cv::Mat coverage;
 };
 

@@ -12,6 +12,7 @@
 #include <random>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "engine/beam_volume.hpp"
 #include "engine/contour_carve.hpp"
@@ -103,6 +104,26 @@ TEST(SubpixelBoundary, LiesOnAnAntiAliasedDiscUnderUnevenLight) {
     EXPECT_GE(ep.mean_abs, 5 * es.mean_abs) << "disc " << k;
     EXPECT_GE(eh.mean_abs, 5 * es.mean_abs) << "disc " << k;
   }
+}
+
+TEST(SubpixelBoundary, AMarginGrowsTheSharesWithTheMask) {
+  // The rig's cycle grows its silhouettes by 2 px: the shares grow with them, so the sub-pixel
+  // boundary moves out by the margin and stays consistent with the grown mask.
+  const double cx = 160.37, cy = 120.81, r = 50.3;
+  const cv::Mat img = render_disc(320, 240, cx, cy, r, 2.0, 11u);
+  SilhouetteSettings grown;
+  grown.margin_px = 2;
+  const Silhouette s0 = extract_silhouette(img, {}, "disc"), s2 = extract_silhouette(img, grown, "disc");
+  ASSERT_FALSE(s2.coverage.empty());
+  cv::Mat dilated;
+  cv::dilate(s0.mask, dilated, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+  EXPECT_EQ(cv::countNonZero(dilated != s2.mask), 0);
+  cv::Mat half = s2.coverage >= 0.5f;
+  EXPECT_EQ(cv::countNonZero(half != s2.mask), 0);
+  const RadialError e = radial_error(subpixel_boundary(s2.mask, s2.coverage, OutsideImage::Carve), cx, cy, r);
+  std::printf("margin 2: mean %+.3f |%.3f| worst %.3f px from the true circle\n", e.mean, e.mean_abs, e.worst);
+  EXPECT_GT(e.mean, 1.8);
+  EXPECT_LT(e.mean, 2.3);
 }
 
 TEST(SubpixelBoundary, ClosesIntoCurvesOnRandomMasksAndCoverage) {
