@@ -202,7 +202,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--silhouette-margin", opt->silhouette_margin_px,
                   "Pixels the cycle's silhouettes are grown by (default: the cycle's, 2)")
       ->check(CLI::Range(0, 10));
-  sub->add_option("--carve", opt->carve, "How the views carve: lattice (default) or contour")
+  sub->add_option("--carve", opt->carve, "How the views carve: lattice (default) or contour (see model --help)")
       ->check(CLI::IsMember({"lattice", "contour"}));
   sub->add_option("--views", opt->views, "fixed (the paper's plan) or auto (then the next-best views; see run --help)")
       ->check(CLI::IsMember({"fixed", "auto"}));

@@ -41,8 +41,9 @@ std::function<int()> add_loo_command(CLI::App& app) {
   sub->add_flag("--paper", opt->paper, "The paper's method: one interval per beam, outer-contour fill");
   sub->add_flag("--json", opt->json, "Print JSON instead of the table");
   sub->add_option("--carve", opt->carve,
-                  "How the views carve: lattice (default: the beam's points against the mask) or contour "
-                  "(the beams crossed with the boundary between pixel centres, where the grey levels put it)")
+                  "How the views carve: lattice (default: the beams' points tested against the mask, ends "
+                  "bisected, as the paper did; --paper always uses it) or contour (the beams crossed with the "
+                  "silhouette's boundary, placed between pixel centres where the grey levels put it)")
       ->check(CLI::IsMember({"lattice", "contour"}));
   sub->add_option("--min-median", opt->min_median, "Exit status 3 when the median IoU is below this")
       ->check(CLI::Range(0.0, 1.0));

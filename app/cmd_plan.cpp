@@ -56,8 +56,9 @@ std::function<int()> add_plan_command(CLI::App& app) {
   sub->add_flag("--render", opt->render, "Write grasp.png: patches and the open jaws over the first view");
   sub->add_flag("--eval", opt->eval, "Check the model and the grasp against the capture's truth/");
   sub->add_option("--carve", opt->carve,
-                  "How the views carve: lattice (default: the beam's points against the mask) or contour "
-                  "(the beams crossed with the boundary between pixel centres, where the grey levels put it)")
+                  "How the views carve: lattice (default: the beams' points tested against the mask, ends "
+                  "bisected, as the paper did; --paper always uses it) or contour (the beams crossed with the "
+                  "silhouette's boundary, placed between pixel centres where the grey levels put it)")
       ->check(CLI::IsMember({"lattice", "contour"}));
   return [opt]() {
     // Model and grasp land together or not at all; an existing folder is replaced only when it is

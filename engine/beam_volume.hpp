@@ -62,17 +62,19 @@ struct BeamData {
   int non_empty() const;
 };
 
-// How a view carves: testing the beam's lattice of points against the mask (the paper's way,
-// refined by bisection: the default) or crossing each beam with the silhouette's boundary segments
-// (kernels/contour_carve.hpp: exact for the mask, 5-6x faster). The contour carve agrees with the
-// lattice at every lattice point of the bundled captures, and with patches that follow faces the
-// evaluation grid holds as many picks with it (99 of 108 either way at three times a real arm's
-// errors, seeds 1-3). It stays opt-in because of one case: the robot cycle's propped bracket
-// (tests/robot/cycle_test.cpp, exact calibration, judged by rays from the pads) is held 0 of 3
-// times with it against 3 of 3 with the lattice. Its first grasp there closes across the plate's
-// 3 mm ends with the tip 1 mm above the table (the lattice model's first is 8.6 mm up, on a tilted
-// axis); the physics judge holds both. Ranking candidates by more than their common area (pad
-// depth on the part, robustness) is what would settle it.
+// How a view carves: testing the beam's lattice of points against the mask, refined by bisection
+// (the paper's way: the default, and what --paper uses) or crossing each beam with the silhouette's
+// boundary (kernels/contour_carve.hpp: exact for the boundary given, which lies between pixel
+// centres where the grey levels put it, engine/silhouette_boundary.hpp; 4-6x faster). Fed the
+// mask's pixel squares, the contour carve agrees with the lattice at every lattice point of the
+// bundled captures (tests/engine/contour_carve_test.cpp). On the evaluation grid at three times a
+// real arm's errors (seeds 1-3) it holds 101 of 108 picks against the lattice's 99, and 36 of 36
+// at a real arm's. It stays opt-in because grasps across the tilted bracket's 3 mm plate are
+// marginal on either model: the planner tests force closure with the normals of the facets its
+// closing line meets, which a plate 1.5 beams thick leaves up to 25 degrees off, and the contour
+// model's slightly different facets fail it there, so the bundled tilted bracket's plan
+// (tests/engine/grasp_test.cpp) closes across the plate's ends instead and misses on the truth.
+// Force closure judged on the patches' fitted planes is what would settle it.
 enum class CarveMethod { Lattice, Contour };
 
 struct CarveSettings {

@@ -19,6 +19,7 @@ namespace {
 ModelSettings effective(const ModelSettings& settings) {
   ModelSettings s = settings;
   if (s.paper) {
+    s.carve.method = CarveMethod::Lattice;  // the paper's beam shortening: points tested, ends bisected
     s.silhouettes.paper_fill = true;
     s.carve.single_interval = true;
     s.combine.single_interval = true;

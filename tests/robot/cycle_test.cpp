@@ -31,6 +31,7 @@ struct CycleRun {
 CycleRun run_on(const TriangleMesh& object, sim::PoseKind pose, unsigned seed, const sim::SimErrors& errors = {}) {
   sim::WorkcellSettings ws;
   ws.errors = errors;
+  ws.render.seed = seed;  // the sensor noise: the propped pose is the same for every seed
   sim::SimWorkcell cell(arm(), object, sim::object_pose(object, pose, seed), ws);
   robot::Calibration cal = cell.as_built.as_calibration();  // a perfect calibration (its own test)
   if (errors.hand_eye_mm > 0 || errors.hand_eye_deg > 0) {
@@ -62,8 +63,9 @@ TEST(Cycle, HexNutFlatIsPickedAndHeldOnTheTrueObject) {
 }
 
 TEST(Cycle, TiltedBracketIsPickedAndHeld) {
-  // A rate, not one case: three seeds of the propped bracket, at least two held on the true object
-  // (the evaluation grid measures the rate properly; this keeps CI short).
+  // A rate, not one case: three seeds of the propped bracket (the pose is fixed; the sensor noise
+  // differs), at least two held on the true object (the evaluation grid measures the rate
+  // properly; this keeps CI short).
   int held = 0;
   std::string log;
   for (unsigned seed : {1u, 2u, 3u}) {
