@@ -252,7 +252,10 @@ cv::Mat complete_coverage(const cv::Mat& mask, const cv::Mat& coverage) {
 cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const SilhouetteSettings& s, cv::Mat* coverage) {
   CV_Assert(grey.type() == CV_8U && coarse.type() == CV_8U && grey.size() == coarse.size());
   cv::Mat out = coarse.clone();
-  if (coverage) coverage->create(grey.size(), CV_32F), coverage->setTo(-1.0f);
+  if (coverage) {
+    coverage->create(grey.size(), CV_32F);
+    coverage->setTo(-1.0f);
+  }
   if (cv::countNonZero(coarse) == 0) return out;
   // The pixels to decide: inside the coarse region, within band_px of its boundary (holes included).
   const int band = std::max(1, s.band_px);
