@@ -1,5 +1,9 @@
 #include "engine/centering.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -12,14 +16,32 @@ cv::Mat detect_edges(const cv::Mat& image, const EdgeSettings& s) {
   cv::Mat grey;
   if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
   else grey = image;
-  cv::Mat smooth, gx, gy, mag, edges;
+  cv::Mat smooth, gx, gy;
   cv::blur(grey, smooth, cv::Size(s.mean_kernel, s.mean_kernel));
-  cv::Sobel(smooth, gx, CV_32F, 1, 0, 3);
-  cv::Sobel(smooth, gy, CV_32F, 0, 1, 3);
-  cv::magnitude(gx, gy, mag);
-  // The 3x3 Sobel weighs a unit step by 4: scale back to grey levels per pixel.
-  cv::threshold(mag, edges, 4.0 * s.threshold, 255, cv::THRESH_BINARY);
-  edges.convertTo(edges, CV_8U);
+  cv::Sobel(smooth, gx, CV_16S, 1, 0, 3);
+  cv::Sobel(smooth, gy, CV_16S, 0, 1, 3);
+  // An edge where the gradient's magnitude, in float, exceeds 4 x threshold (the 3x3 Sobel weighs
+  // a unit step by 4: back to grey levels per pixel). The gradients of an 8-bit image are integers
+  // (|g| <= 1020), so the squared magnitude n = gx^2 + gy^2 is an exact integer and sqrtf(n) is
+  // monotonic in it: the test is n >= n0, the least n whose float root exceeds the threshold. The
+  // same edges as the float magnitude and threshold, without either float image or a root.
+  const float limit = float(4.0 * s.threshold);
+  int n0 = 0;
+  if (std::isnan(limit)) {
+    n0 = std::numeric_limits<int>::max();
+  } else if (double(limit) * limit > 4.2e6) {
+    n0 = std::numeric_limits<int>::max();  // beyond any gradient: 2 x 1020^2 < 4.2e6
+  } else if (limit >= 0) {
+    n0 = std::max(0, int(std::floor(double(limit) * limit)) - 2);
+    while (!(std::sqrt(float(n0)) > limit)) ++n0;
+  }
+  cv::Mat edges(grey.size(), CV_8U);
+  for (int y = 0; y < grey.rows; ++y) {
+    const int16_t* a = gx.ptr<int16_t>(y);
+    const int16_t* b = gy.ptr<int16_t>(y);
+    uint8_t* e = edges.ptr<uint8_t>(y);
+    for (int x = 0; x < grey.cols; ++x) e[x] = int(a[x]) * a[x] + int(b[x]) * b[x] >= n0 ? 255 : 0;
+  }
   return edges;
 }
 

@@ -71,7 +71,7 @@ TEST(Silhouette, BoundaryWithinAQuarterPixelOfTheTruthOnEveryBundledView) {
     const Capture c = io::read_capture(dir);
     for (size_t i = 0; i < c.views.size(); ++i) {
       const Silhouette sil = view_silhouette(c.views[i], i, {});
-      char file[16];
+      char file[32];
       std::snprintf(file, sizeof file, "%02zu.png", i);
       const cv::Mat truth = cv::imread((dir / "truth" / "masks" / file).string(), cv::IMREAD_GRAYSCALE);
       ASSERT_FALSE(truth.empty()) << name << " truth mask " << file;
@@ -81,7 +81,9 @@ TEST(Silhouette, BoundaryWithinAQuarterPixelOfTheTruthOnEveryBundledView) {
       // The paper's edge fill, for contrast, sits outside.
       SilhouetteSettings paper;
       paper.paper_fill = true;
-      if (i == 0) EXPECT_GT(boundary_offset_px(view_silhouette(c.views[i], i, paper).mask, truth), 0.5) << name;
+      if (i == 0) {
+        EXPECT_GT(boundary_offset_px(view_silhouette(c.views[i], i, paper).mask, truth), 0.5) << name;
+      }
     }
   }
 }
@@ -123,7 +125,7 @@ TEST(Silhouette, ModelWithinTwoHundredthsIoUOfTheModelFromExactMasks) {
     const ModelResult ours = build_model(c, {});
     Capture same_holes = c;
     for (size_t i = 0; i < c.views.size(); ++i) {
-      char file[16];
+      char file[32];
       std::snprintf(file, sizeof file, "%02zu.png", i);
       c.views[i].mask = cv::imread((dir / "truth" / "masks" / file).string(), cv::IMREAD_GRAYSCALE);
       // The exact masks with the candidate holes our evidence left filled filled there too: the
@@ -173,4 +175,38 @@ TEST(Silhouette, TheNutsBoreIsACandidateHoleAndTheLaserConfirmsIt) {
   const Eigen::Vector3d axis = transform_point(c.truth->world_from_object, Eigen::Vector3d(0, 0, 8));
   EXPECT_TRUE(model_contains(without.beams, without.combined, axis));
   EXPECT_FALSE(model_contains(with_laser.beams, with_laser.combined, axis));
+}
+
+TEST(Silhouette, EdgesEqualTheFloatMagnitudeThreshold) {
+  // detect_edges thresholds the squared integer gradient; the specification is the paper's float
+  // magnitude and threshold (OpenCV's Sobel, magnitude and threshold in 32-bit float), edge for
+  // edge, on every bundled view, overview and laser frame, at several thresholds.
+  auto reference = [](const cv::Mat& image, const EdgeSettings& s) {
+    cv::Mat grey, smooth, gx, gy, mag, edges;
+    if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+    else grey = image;
+    cv::blur(grey, smooth, cv::Size(s.mean_kernel, s.mean_kernel));
+    cv::Sobel(smooth, gx, CV_32F, 1, 0, 3);
+    cv::Sobel(smooth, gy, CV_32F, 0, 1, 3);
+    cv::magnitude(gx, gy, mag);
+    cv::threshold(mag, edges, 4.0 * s.threshold, 255, cv::THRESH_BINARY);
+    edges.convertTo(edges, CV_8U);
+    return edges;
+  };
+  int images = 0;
+  for (const char* name : kBundled) {
+    const Capture c = io::read_capture(dataset(name));
+    std::vector<cv::Mat> all;
+    for (const auto& v : c.views) all.push_back(v.image);
+    if (c.overview) all.push_back(c.overview->image);
+    for (size_t i = 0; i < c.laser->frames.size(); i += 7) all.push_back(c.laser->frames[i].image);
+    for (const cv::Mat& img : all)
+      for (double t : {5.0, 0.0, 3.3, 12.71, 100.0, 1e9}) {
+        EdgeSettings s;
+        s.threshold = t;
+        ASSERT_EQ(cv::countNonZero(detect_edges(img, s) != reference(img, s)), 0) << name << " threshold " << t;
+        ++images;
+      }
+  }
+  EXPECT_GT(images, 200);
 }
