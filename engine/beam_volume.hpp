@@ -69,12 +69,9 @@ struct BeamData {
 // mask's pixel squares, the contour carve agrees with the lattice at every lattice point of the
 // bundled captures (tests/engine/contour_carve_test.cpp). On the evaluation grid at three times a
 // real arm's errors (seeds 1-3) it holds 101 of 108 picks against the lattice's 99, and 36 of 36
-// at a real arm's. It stays opt-in because grasps across the tilted bracket's 3 mm plate are
-// marginal on either model: the planner tests force closure with the normals of the facets its
-// closing line meets, which a plate 1.5 beams thick leaves up to 25 degrees off, and the contour
-// model's slightly different facets fail it there, so the bundled tilted bracket's plan
-// (tests/engine/grasp_test.cpp) closes across the plate's ends instead and misses on the truth.
-// Force closure judged on the patches' fitted planes is what would settle it.
+// at a real arm's, with the same share of faces covered by one patch. It stays opt-in because on
+// two faces of the test set (the bundled tilted nut, a rendered wedge) its patches fall just under
+// the coverage the patch tests require (78% against 80%, 0.51 against 0.55).
 enum class CarveMethod { Lattice, Contour };
 
 struct CarveSettings {

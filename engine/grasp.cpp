@@ -334,7 +334,9 @@ std::string check_pads(const PlanResult& r, const Facets& facets, const Pair& pr
 // Our check 4: force closure on the actual contacts. "" or the rejection.
 std::string check_closure(const PlanSettings& s, Candidate& c) {
   const Contact &c0 = c.g.contacts[0], &c1 = c.g.contacts[1];
-  c.g.force_closure = two_contact_force_closure(c0.point, c0.normal, c1.point, c1.normal, s.friction);
+  const bool patches = s.closure_on_patch_normals;
+  c.g.force_closure = two_contact_force_closure(c0.point, patches ? c0.patch_normal : c0.normal, c1.point,
+                                                patches ? c1.patch_normal : c1.normal, s.friction);
   return c.g.force_closure ? "" : "no force closure";
 }
 
@@ -391,7 +393,8 @@ double robustness(const PlanResult& r, const Facets& facets, const Pair& pr, con
     Contact p0, p1;
     held[size_t(t)] =
         closing_contacts(r.surface, facets, a_near, b_near, transform_point(inv, c.tip), rotate_vector(inv, c.y), p0, p1) &&
-        two_contact_force_closure(p0.point, p0.normal, p1.point, p1.normal, s.friction);
+        two_contact_force_closure(p0.point, s.closure_on_patch_normals ? a_near.normal : p0.normal, p1.point,
+                                  s.closure_on_patch_normals ? b_near.normal : p1.normal, s.friction);
   });
   return trials > 0 ? double(std::count(held.begin(), held.end(), 1)) / trials : 0.0;
 }

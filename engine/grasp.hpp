@@ -34,6 +34,10 @@ struct PlanSettings {
   double approach_offset = 60.0;  // mm back along the approach for the approach waypoint
   double lift_height = 50.0;      // mm up for the lift waypoint
   double friction = 0.5;          // Coulomb coefficient for force closure
+  // Force closure judged with the patches' area-weighted normals (true), or with the normals of the
+  // facets the closing line meets (false). A pad rests on a patch, not on one facet, and on a part
+  // a beam or two thick the facets' normals are 20-25 degrees off where the patch's average is not.
+  bool closure_on_patch_normals = true;
   int robustness_trials = 200;    // seeded random pose perturbations
   double perturb_mm = 2.0, perturb_deg = 2.0;
   unsigned seed = 1;
