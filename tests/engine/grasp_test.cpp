@@ -269,3 +269,34 @@ TEST(GraspFile, FollowsTheSpecFoundAndNotFound) {
   EXPECT_FALSE(j.contains("waypoints"));
   std::filesystem::remove_all(dir);
 }
+
+TEST(PlanClosure, PatchNormalsKeepTheTiltedBracketsPlateGraspOnTheContourModel) {
+  // The tilted bracket's plate is 3 mm thick, 1.5 beams: on the contour carve's model the facets
+  // the closing line meets there are 20-25 degrees off the plate, and closure judged with them
+  // rejects the 888 mm^2 pair across it; the planner then closes across the plate's ends, which
+  // does not hold the true bracket. Judged with the patches' normals the plate pair passes and
+  // holds.
+  const auto dir = std::filesystem::path(BEAMGRASP_SOURCE_DIR) / "datasets" / "bracket-tilted";
+  const Capture c = io::read_capture(dir);
+  ModelSettings ms;
+  ms.carve.method = CarveMethod::Contour;
+  const ModelResult m = build_model(c, ms);
+  const TriangleMesh truth = transformed(io::read_mesh(dir / c.truth->mesh_file), c.truth->world_from_object);
+  for (bool patch_normals : {true, false}) {
+    PlanSettings s;
+    s.closure_on_patch_normals = patch_normals;
+    const PlanResult r = plan_grasp(m.mesh, Gripper{}, s);
+    ASSERT_FALSE(r.grasps.empty()) << r.reason;
+    const Grasp& g = r.grasps.front();
+    const bool holds = check_grasp_on_truth(g, Gripper{}, truth, s.friction).pass();
+    std::printf("closure on %s normals: width %.1f mm, common area %.0f mm^2, holds on the truth: %s\n",
+                patch_normals ? "patch" : "facet", g.width, g.common_area, holds ? "yes" : "no");
+    if (patch_normals) {
+      EXPECT_LT(g.width, 6.0) << "the grasp across the plate";
+      EXPECT_GT(g.common_area, 500.0);
+      EXPECT_TRUE(holds);
+    } else {
+      EXPECT_GT(g.width, 30.0) << "what the facets' normals leave: across the plate's ends";
+    }
+  }
+}
