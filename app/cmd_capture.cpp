@@ -78,7 +78,9 @@ std::function<int()> add_capture_command(CLI::App& app) {
                   x.reachable.size(), x.candidates, x.chosen.size(), r.views_added, r.frames_added, x.plan.motion_s,
                   x.plan.stopped.c_str());
       for (const ChosenView& c : x.plan.chosen)
-        std::printf("  %s: expected to settle %.0f mm^2\n", x.reachable[c.candidate].name.c_str(), c.area);
+        std::printf("  %s: expected to settle %.0f mm^2%s\n", x.reachable[c.candidate].name.c_str(), c.area,
+                    c.for_pad < 0 ? "" : c.for_pad == 0 ? " (to light the best grasp's pad 0)"
+                                                        : " (to light the best grasp's pad 1)");
     }
     sim::write_sim_capture(capture, opt->out, auto_report);
     const double secs = watch.seconds();

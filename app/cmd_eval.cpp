@@ -142,7 +142,7 @@ void record_pad_evidence(const sim::SimRunOutcome& o, const Gripper& gripper, Ev
   es.beam_size = m.beams.beam_size;
   const SurfaceEvidence ev = surface_evidence(plan.surface, o.result.acquisition.capture, m.silhouettes, m.laser, es);
   const int rank = o.result.pick.held && o.result.pick.rank >= 0 ? o.result.pick.rank : 0;
-  const auto pads = grasp_evidence(plan.surface, ev, {plan.grasps[size_t(rank)]}, gripper).front();
+  const auto pads = grasp_evidence(plan.surface, ev, {o.result.grasp_at(rank)}, gripper).front();
   r.pad_laser_min = std::min(pads[0].laser, pads[1].laser);
 }
 

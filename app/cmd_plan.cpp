@@ -6,6 +6,7 @@
 #include "app/model_outputs.hpp"
 #include "engine/grasp.hpp"
 #include "engine/face_coverage.hpp"
+#include "engine/grasp_observation.hpp"
 #include "engine/grasp_eval.hpp"
 #include "io/capture_io.hpp"
 #include "io/grasp_io.hpp"
@@ -92,6 +93,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
     gi.contact_evidence = grasp_evidence(plan.surface, surface_evidence(plan.surface, capture, model.silhouettes,
                                                                         model.laser, es),
                                          plan.grasps, gripper);
+    gi.looked = "plan models the capture's views as they are (beamgrasp run --views auto takes more)";
     io::write_grasp_file(out / "grasp.json", gi);
     if (opt->render) io::write_grasp_picture(out / "grasp.png", capture, plan, gripper);
     folder.commit();
@@ -101,6 +103,11 @@ std::function<int()> add_plan_command(CLI::App& app) {
       std::printf("no grasp: %s (%d pairs examined; %.0f ms)\n", plan.reason.c_str(), plan.pairs, total);
       return int(kPipeline);
     }
+    // What grasp.json's grasp.observation says, when the pads do not both rest on observed surface.
+    const auto print_observation = [&] {
+      const GraspObservation seen = judge_grasp_observation(gi.contact_evidence, gi.looked);
+      if (!seen.pads_observed) std::printf("pads not both laser-observed: %s\n", seen.why_not.c_str());
+    };
     const Grasp& g = plan.grasps.front();
     const Eigen::Vector3d c = g.world_from_tool.topRightCorner<3, 1>();
     std::printf("grasp: width %.1f mm at (%.1f, %.1f, %.1f), common area %.0f mm^2, force closure %s, robustness "
@@ -112,9 +119,11 @@ std::function<int()> add_plan_command(CLI::App& app) {
       std::printf("; on truth: %s (touch %d, closure %d, width %.1f, table %d)", t.pass() ? "PASS" : "FAIL",
                   t.both_touch, t.force_closure, t.true_width, t.clears_table);
       std::printf("\n");
+      print_observation();
       return t.pass() ? int(kOk) : int(kPipeline);
     }
     std::printf("\n");
+    print_observation();
     return int(kOk);
   };
 }

@@ -142,8 +142,8 @@ Reach sweep_reach(const std::vector<Pose>& frames, const Capture& capture, const
 
 NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidence& evidence, const Capture& capture,
                                const std::vector<Silhouette>& silhouettes,
-                               const std::vector<Eigen::Vector3d>& grasp_contacts,
-                               const std::vector<ViewCandidate>& candidates, const NextViewSettings& s,
+                               const GraspFocus& focus, const std::vector<ViewCandidate>& candidates,
+                               const NextViewSettings& s,
                                const MotionSeconds& motion_seconds) {
   NextViewPlan plan;
   const Facets facets = facet_geometry(surface);
@@ -161,7 +161,7 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
     st.unobserved = unobserved[f] != 0;
     if (!st.unobserved) return;
     double w = 1.0;
-    for (const Eigen::Vector3d& g : grasp_contacts)
+    for (const Eigen::Vector3d& g : focus.contacts)
       if ((g - c).norm() <= s.near_grasp_mm) {
         w = s.near_grasp_weight;
         break;
@@ -216,6 +216,67 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
     return c;
   };
   for (size_t k = 0; k < candidates.size(); ++k) plan.first_gains.push_back(expected(k).gain);
+  // Takes a candidate when the arm can add it within the motion budget (false: passed over).
+  auto take = [&](ChosenView c) {
+    if (motion_seconds) {
+      std::vector<size_t> order;
+      for (const ChosenView& v : plan.chosen) order.push_back(v.candidate);
+      order.push_back(c.candidate);
+      double seconds = 1e30;
+      try {
+        seconds = motion_seconds(order);
+      } catch (...) {
+      }
+      if (seconds > s.max_motion_s) return false;
+      plan.motion_s = seconds;
+    }
+    const ViewCandidate& v = candidates[c.candidate];
+    for (const auto& e : reach[c.candidate].facets) {
+      if (!counts(v, e)) continue;
+      if (v.kind == ViewCandidate::Kind::LaserSweep)
+        lit[size_t(e.first)] = 1;
+      else
+        state[size_t(e.first)].lines.push_back(e.second);
+    }
+    taken[c.candidate] = 1;
+    plan.settled_weight += c.gain;
+    plan.chosen.push_back(c);
+    return true;
+  };
+
+  // The best grasp's pads first.
+  for (size_t side = 0; side < focus.pads.size() && int(plan.chosen.size()) < s.max_extra; ++side) {
+    double area = 0, seen = 0;
+    std::vector<char> on_pad(nt, 0);
+    for (int f : focus.pads[side]) {
+      if (f < 0 || size_t(f) >= nt) continue;
+      on_pad[size_t(f)] = 1;
+      area += facets.area[size_t(f)];
+      if (observed[size_t(f)] || lit[size_t(f)]) seen += facets.area[size_t(f)];
+    }
+    if (area <= 0 || seen >= s.pad_laser_share * area) continue;
+    // The sweeps that would bring the pad to the share, shortest first (the arm's time; then the
+    // most of the pad lit); the first the arm can add is taken.
+    std::vector<std::pair<double, size_t>> lights;
+    for (size_t k = 0; k < candidates.size(); ++k) {
+      if (taken[k] || candidates[k].kind != ViewCandidate::Kind::LaserSweep) continue;
+      double a = 0;
+      for (const auto& e : reach[k].facets)
+        if (on_pad[size_t(e.first)] && !lit[size_t(e.first)]) a += facets.area[size_t(e.first)];
+      if (seen + a >= s.pad_laser_share * area) lights.emplace_back(a, k);
+    }
+    std::stable_sort(lights.begin(), lights.end(), [&](const auto& x, const auto& y) {
+      const size_t fx = candidates[x.second].poses.size(), fy = candidates[y.second].poses.size();
+      return fx != fy ? fx < fy : x.first > y.first;
+    });
+    for (const auto& [a, k] : lights) {
+      ChosenView c = expected(k);
+      c.for_pad = int(side);
+      if (take(c)) break;
+      ++plan.passed_over;
+    }
+  }
+
   plan.stopped = "budget";
   while (int(plan.chosen.size()) < s.max_extra) {
     ChosenView best;
@@ -233,33 +294,10 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
       plan.stopped = "gain under threshold";
       break;
     }
-    if (motion_seconds) {
-      std::vector<size_t> order;
-      for (const ChosenView& c : plan.chosen) order.push_back(c.candidate);
-      order.push_back(best.candidate);
-      double seconds = 1e30;
-      try {
-        seconds = motion_seconds(order);
-      } catch (...) {
-      }
-      if (seconds > s.max_motion_s) {
-        taken[best.candidate] = 1;  // passed over: too far, or not reachable from the others
-        ++plan.passed_over;
-        continue;
-      }
-      plan.motion_s = seconds;
+    if (!take(best)) {
+      taken[best.candidate] = 1;  // passed over: too far, or not reachable from the others
+      ++plan.passed_over;
     }
-    const ViewCandidate& v = candidates[best.candidate];
-    for (const auto& e : reach[best.candidate].facets) {
-      if (!counts(v, e)) continue;
-      if (v.kind == ViewCandidate::Kind::LaserSweep)
-        lit[size_t(e.first)] = 1;
-      else
-        state[size_t(e.first)].lines.push_back(e.second);
-    }
-    taken[best.candidate] = 1;
-    plan.settled_weight += best.gain;
-    plan.chosen.push_back(best);
   }
   return plan;
 }

@@ -19,9 +19,15 @@
 //    plane passes through the facet, with neither line blocked by the model (a superset of the
 //    true object, so this errs towards "blocked").
 // Each facet counts its area, times near_grasp_weight within near_grasp_mm of a candidate grasp's
-// contact (the surface a pad would rest on matters most). Greedy: the candidate with the largest
-// expected gain is taken; what it settles (lines it adds, facets it lights) counts no more; repeat
-// until max_extra are taken or the best gain falls under min_gain of the whole unobserved weight.
+// contact (the surface a pad would rest on matters most).
+// The best grasp's pads first: a pad less than pad_laser_share laser-observed is a face the laser
+// must light for the grasp to rest on observed surface, and the weighted gain alone seldom picks
+// the one sweep that lights it (a vertical face is lit only by a sweep rolled towards it, and that
+// sweep's gain elsewhere may be small). So for each such pad a sweep that would bring it to
+// pad_laser_share is taken first, the shortest (fewest frames) that fits the budgets.
+// Then greedy: the candidate with the largest expected gain is taken; what it settles (lines it
+// adds, facets it lights) counts no more; repeat until max_extra are taken or the best gain falls
+// under min_gain of the whole unobserved weight.
 #pragma once
 
 #include <functional>
@@ -57,6 +63,7 @@ struct NextViewSettings {
   double near_grasp_mm = 12.0;
   double near_grasp_weight = 3.0;
   double image_margin_px = 3.0;    // a facet projects at least this far inside the candidate's image
+  double pad_laser_share = 0.5;    // a pad of the best grasp less laser-observed than this gets its sweep first
   EvidenceSettings evidence;       // the cone test's tolerances (beam size)
 };
 
@@ -64,6 +71,15 @@ struct ChosenView {
   size_t candidate = 0;            // index into the candidates
   double gain = 0;                 // weighted mm^2 it is expected to settle
   double area = 0;                 // mm^2 of surface it is expected to settle (unweighted)
+  int for_pad = -1;                // the best grasp's pad (0, 1) it was taken to light; -1: by gain
+};
+
+// What the grasps ask of the views: the contact points of the best candidate grasps (their
+// surroundings weigh more), and the facets under each pad of the best one (pad_facets in
+// engine/surface_evidence.hpp). Either may be empty.
+struct GraspFocus {
+  std::vector<Eigen::Vector3d> contacts;
+  std::vector<std::vector<int>> pads;
 };
 
 struct NextViewPlan {
@@ -82,13 +98,13 @@ struct NextViewPlan {
 using MotionSeconds = std::function<double(const std::vector<size_t>&)>;
 
 // surface: the model's surface and its evidence; silhouettes: one per capture view, as the model
-// used them; grasp_contacts: the contact points of the best candidate grasps (may be empty).
+// used them; focus: what the grasps ask for.
 // motion_seconds, when given, prices each choice: a candidate that would take the total past
 // max_motion_s (or that the arm cannot add) is passed over for the next best.
 NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidence& evidence, const Capture& capture,
                                const std::vector<Silhouette>& silhouettes,
-                               const std::vector<Eigen::Vector3d>& grasp_contacts,
-                               const std::vector<ViewCandidate>& candidates, const NextViewSettings& settings,
+                               const GraspFocus& focus, const std::vector<ViewCandidate>& candidates,
+                               const NextViewSettings& settings,
                                const MotionSeconds& motion_seconds = {});
 
 }  // namespace beamgrasp

@@ -200,22 +200,28 @@ UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvi
   return out;
 }
 
-EvidenceShares pad_evidence(const Facets& facets, const SurfaceEvidence& evidence, const Grasp& g,
-                            const Gripper& gripper, int side, double depth_mm) {
+std::vector<int> pad_facets(const Facets& facets, const Grasp& g, const Gripper& gripper, int side, double depth_mm) {
   const Pose& T = g.world_from_tool;
   const Pose tool_from_world = rigid_inverse(T);
   const Eigen::Vector3d y = rotate_vector(T, Eigen::Vector3d::UnitY());
   const Eigen::Vector3d& contact = g.contacts[side].point;
   // Jaw 0 touches contacts[0] and closes along +y: its surface faces -y.
   const Eigen::Vector3d facing = side == 0 ? -y : y;
-  EvidenceShares shares;
+  std::vector<int> under;
   for (size_t f = 0; f < facets.area.size(); ++f) {
     if (facets.normal[f].dot(facing) <= 0) continue;
     const Eigen::Vector3d p = transform_point(tool_from_world, facets.centroid[f]);
     if (std::abs(p.x()) > gripper.jaw_width / 2 || p.z() > 0 || p.z() < -gripper.jaw_length) continue;
     if (std::abs((facets.centroid[f] - contact).dot(y)) > depth_mm) continue;
-    add_share(shares, evidence.facets[f], facets.area[f]);
+    under.push_back(int(f));
   }
+  return under;
+}
+
+EvidenceShares pad_evidence(const Facets& facets, const SurfaceEvidence& evidence, const Grasp& g,
+                            const Gripper& gripper, int side, double depth_mm) {
+  EvidenceShares shares;
+  for (int f : pad_facets(facets, g, gripper, side, depth_mm)) add_share(shares, evidence.facets[size_t(f)], facets.area[size_t(f)]);
   normalise(shares);
   return shares;
 }

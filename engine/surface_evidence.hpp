@@ -91,6 +91,9 @@ std::vector<char> unobserved_facets(const Facets& facets, const SurfaceEvidence&
 // surface's facet_geometry (engine/patches.hpp), computed once for all pads.
 EvidenceShares pad_evidence(const Facets& facets, const SurfaceEvidence& evidence, const Grasp& grasp,
                             const Gripper& gripper, int side, double depth_mm = 3.0);
+// The facets pad_evidence judges: those under the pad on `side`.
+std::vector<int> pad_facets(const Facets& facets, const Grasp& grasp, const Gripper& gripper, int side,
+                            double depth_mm = 3.0);
 
 // Both pads of every grasp, in order (what grasp.json's contacts carry).
 std::vector<std::array<EvidenceShares, 2>> grasp_evidence(const TriangleMesh& surface, const SurfaceEvidence& evidence,

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "engine/errors.hpp"
+#include "engine/grasp_observation.hpp"
 #include "io/json_fields.hpp"
 
 namespace beamgrasp::io {
@@ -47,6 +48,15 @@ void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& 
       return k < in.contact_evidence.size() ? &in.contact_evidence[k] : nullptr;
     };
     j["grasp"] = grasp_json(p.grasps.front(), evidence_of(0));
+    if (!in.contact_evidence.empty()) {
+      const GraspObservation o = judge_grasp_observation(in.contact_evidence, in.looked);
+      json oj = {{"min_laser_share", o.min_laser_share},
+                 {"pads_observed", o.pads_observed},
+                 {"smaller_laser_share", o.smaller_laser_share},
+                 {"first_observed_rank", o.first_observed_rank}};
+      if (!o.pads_observed) oj["why_not"] = o.why_not;
+      j["grasp"]["observation"] = oj;
+    }
     json wps = json::array();
     for (const Waypoint& w : grasp_waypoints(p.grasps.front(), gr, in.settings)) {
       json wj = {{"name", w.name}, {"world_from_tool", pose_json(w.world_from_tool)}, {"opening", w.opening}};

@@ -22,10 +22,14 @@ struct GraspFileInputs {
   // Optional, one per plan->grasps entry: the evidence under each pad (engine/surface_evidence.hpp),
   // written as each contact's "evidence".
   std::vector<std::array<EvidenceShares, 2>> contact_evidence;
+  // With contact_evidence: how the views were taken, one clause for grasp.observation's why_not
+  // (engine/grasp_observation.hpp), e.g. "no extra views were taken (--views fixed)".
+  std::string looked;
 };
 
 // Writes atomically. found is plan->grasps non-empty; the best grasp is `grasp`, all of them
-// (best first) are under `ranked`, rejections by reason under `candidates`.
+// (best first) are under `ranked`, rejections by reason under `candidates`. With contact_evidence,
+// grasp.observation says whether both pads rest on laser-observed surface, and if not why not.
 void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& in);
 
 // A gripper file: JSON with any of max_opening, jaw_width, jaw_length, finger_length,

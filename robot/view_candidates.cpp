@@ -66,4 +66,29 @@ std::vector<ViewCandidate> candidate_views(const AcquisitionPlan& plan, const Ei
   return out;
 }
 
+std::vector<ViewCandidate> pad_sweeps(const AcquisitionPlan& plan, const Eigen::Vector3d& pad,
+                                      const Eigen::Vector3d& normal, const Eigen::Vector3d& light_in_camera,
+                                      double half_span, const std::string& name, const CandidateSpace& space,
+                                      double facing_cos) {
+  std::vector<ViewCandidate> out;
+  AcquisitionPlan spaced = plan;
+  spaced.laser_spacing = space.sweep_spacing_mm;
+  for (double heading : space.sweep_headings_deg)
+    for (double roll : space.sweep_rolls_deg) {
+      if (std::abs(roll) < 1e-9) continue;  // unrolled, the light grazes every vertical face
+      std::vector<Pose> frames = turned_sweep(spaced, pad, half_span, heading, roll);
+      const Pose& middle = frames[frames.size() / 2];
+      const Pose world_from_camera = rigid_inverse(middle);
+      const Eigen::Vector3d eye = camera_centre(middle), light = transform_point(world_from_camera, light_in_camera);
+      if ((eye - pad).normalized().dot(normal) < facing_cos || (light - pad).normalized().dot(normal) < facing_cos)
+        continue;
+      ViewCandidate v;
+      v.kind = ViewCandidate::Kind::LaserSweep;
+      v.name = name + label(" sweep heading %.0f roll %.0f", heading, roll);
+      v.poses = std::move(frames);
+      out.push_back(std::move(v));
+    }
+  return out;
+}
+
 }  // namespace beamgrasp::robot

@@ -4,6 +4,7 @@
 // question (robot/cycle/extra_views.hpp), which of them pay is the engine's (engine/next_views.hpp).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "engine/next_views.hpp"
@@ -39,5 +40,16 @@ std::vector<Pose> turned_sweep(const AcquisitionPlan& plan, const Eigen::Vector3
 // views looking at the centre, sweeps over half_span either side of it.
 std::vector<ViewCandidate> candidate_views(const AcquisitionPlan& plan, const Eigen::Vector3d& centre,
                                            double half_span, const CandidateSpace& space = {});
+
+// Short sweeps over one pad of a grasp (issue 14: the pads should rest on observed surface): the
+// space's headings with its rolls but 0, each turned_sweep centred on the pad's contact `pad`
+// (world) over [-half_span, half_span], kept when the middle frame's camera and light (at
+// light_in_camera, the laser's origin) both face the pad's outward normal by at least facing_cos.
+// A vertical face is lit only by a sweep rolled towards it; short, two of them (one per pad) fit
+// the arm's budget where two whole-object sweeps do not.
+std::vector<ViewCandidate> pad_sweeps(const AcquisitionPlan& plan, const Eigen::Vector3d& pad,
+                                      const Eigen::Vector3d& normal, const Eigen::Vector3d& light_in_camera,
+                                      double half_span, const std::string& name, const CandidateSpace& space = {},
+                                      double facing_cos = 0.2);
 
 }  // namespace beamgrasp::robot

@@ -93,7 +93,7 @@ std::vector<ViewCandidate> in_motion_order(std::vector<ViewCandidate> chosen, co
 }
 
 double extra_views_motion_s(const Rig& rig, const Joints& from, const std::vector<ViewCandidate>& chosen,
-                            double speed) {
+                            double speed, const std::optional<Pose>& then) {
   const Pose home = rig.planner.arm().forward(from);
   Joints q = from;
   double seconds = 0;
@@ -110,9 +110,20 @@ double extra_views_motion_s(const Rig& rig, const Joints& from, const std::vecto
       seconds += back.duration + m.duration;
     }
   };
+  // The time from `from` straight to `then`, which the extras replace (refused: price them as
+  // ending back at rest).
+  std::optional<double> direct;
+  if (then) try {
+      direct = rig.planner.plan(from, *then, MotionKind::Joint, "straight to the approach").duration;
+    } catch (const MotionError&) {
+    }
   for (const Waypoint6& w : extra_view_moves(rig, chosen, speed)) go(w);
-  go({"back to rest", home, MotionKind::Joint});
-  return seconds;
+  if (!direct) {
+    go({"back to rest", home, MotionKind::Joint});
+    return seconds;
+  }
+  go({"on to the approach", *then, MotionKind::Joint});
+  return seconds - *direct;
 }
 
 namespace {
@@ -129,18 +140,31 @@ double sweep_half_span(const TriangleMesh& model, const Eigen::Vector3d& centre,
 
 ExtraViewChoice choose_extra_views(const Rig& rig, const Joints& from, const AcquisitionPlan& plan,
                                    const Capture& capture, const ModelResult& model, const PlanResult& grasps,
-                                   double speed, const ExtraViewSettings& s) {
+                                   const Gripper& gripper, double speed, const ExtraViewSettings& s) {
   ExtraViewChoice out;
-  std::vector<Eigen::Vector3d> contacts;
+  GraspFocus focus;
   for (size_t i = 0; i < grasps.grasps.size() && int(i) < s.weighted_grasps; ++i)
-    for (const Contact& k : grasps.grasps[i].contacts) contacts.push_back(k.point);
+    for (const Contact& k : grasps.grasps[i].contacts) focus.contacts.push_back(k.point);
+  if (!grasps.grasps.empty()) {
+    const Facets facets = facet_geometry(model.mesh);
+    for (int side = 0; side < 2; ++side)
+      focus.pads.push_back(pad_facets(facets, grasps.grasps.front(), gripper, side));
+  }
   EvidenceSettings es;
   es.beam_size = model.beams.beam_size;
   const SurfaceEvidence evidence = surface_evidence(model.mesh, capture, model.silhouettes, model.laser, es);
 
   const Eigen::Vector3d centre = 0.5 * (capture.workspace.min + capture.workspace.max);
-  const std::vector<ViewCandidate> all =
-      candidate_views(plan, centre, sweep_half_span(model.mesh, centre, plan), s.space);
+  std::vector<ViewCandidate> all = candidate_views(plan, centre, sweep_half_span(model.mesh, centre, plan), s.space);
+  // Short sweeps over each pad of the best grasp, lit from its side.
+  if (!grasps.grasps.empty() && capture.laser && capture.laser->origin_in_camera)
+    for (int side = 0; side < 2; ++side) {
+      const Contact& k = grasps.grasps.front().contacts[size_t(side)];
+      for (ViewCandidate& v : pad_sweeps(plan, k.point, k.patch_normal, *capture.laser->origin_in_camera,
+                                         0.5 * gripper.jaw_width + s.pad_sweep_margin_mm,
+                                         "pad " + std::to_string(side), s.space))
+        all.push_back(std::move(v));
+    }
   out.candidates = all.size();
   out.reachable = reachable_candidates(rig, from, all, speed);
   auto ordered = [&](const std::vector<size_t>& picks) {
@@ -148,12 +172,17 @@ ExtraViewChoice choose_extra_views(const Rig& rig, const Joints& from, const Acq
     for (size_t k : picks) views.push_back(out.reachable[k]);
     return in_motion_order(std::move(views), centre);
   };
+  // Priced as what they add before the pick: the arm goes on to the best grasp's approach (the
+  // cycle's waypoints are the default plan settings'), or back to rest without a grasp.
+  std::optional<Pose> approach;
+  if (!grasps.grasps.empty())
+    approach = rig.flange_for_tool(grasp_waypoints(grasps.grasps.front(), gripper, PlanSettings{}).front().world_from_tool);
   const MotionSeconds seconds = [&](const std::vector<size_t>& picks) {
-    return extra_views_motion_s(rig, from, ordered(picks), speed);
+    return extra_views_motion_s(rig, from, ordered(picks), speed, approach);
   };
   NextViewSettings choice = s.choice;
   choice.evidence = es;
-  out.plan = choose_next_views(model.mesh, evidence, capture, model.silhouettes, contacts, out.reachable, choice, seconds);
+  out.plan = choose_next_views(model.mesh, evidence, capture, model.silhouettes, focus, out.reachable, choice, seconds);
   std::vector<size_t> picks;
   for (const ChosenView& v : out.plan.chosen) picks.push_back(v.candidate);
   out.chosen = ordered(picks);

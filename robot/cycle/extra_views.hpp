@@ -2,6 +2,7 @@
 // that take them.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "engine/grasp.hpp"
@@ -30,16 +31,19 @@ std::vector<Waypoint6> extra_view_moves(const Rig& rig, const std::vector<ViewCa
 // sweep's middle frame) about `centre`, so that the base turns one way once.
 std::vector<ViewCandidate> in_motion_order(std::vector<ViewCandidate> chosen, const Eigen::Vector3d& centre);
 
-// The arm's seconds to take `chosen` in order from `from` and return there: each move planned
-// from where the last ended, or, where that move is refused (the wrist would pass the table),
-// through `from` again.
+// The arm's seconds that taking `chosen` in order from `from` adds: each move planned from where
+// the last ended, or, where that move is refused (the wrist would pass the table), through `from`
+// again. Without `then`, the extras end back at `from`: their whole time. With `then` (the flange
+// pose the arm goes to next: the best grasp's approach), they end there, less the time from `from`
+// straight to `then`: what they add to the cycle.
 double extra_views_motion_s(const Rig& rig, const Joints& from, const std::vector<ViewCandidate>& chosen,
-                            double sweep_speed_mm_s);
+                            double sweep_speed_mm_s, const std::optional<Pose>& then = std::nullopt);
 
 struct ExtraViewSettings {
   NextViewSettings choice;
   CandidateSpace space;
   int weighted_grasps = 3;         // the best this many grasps' contacts weigh more
+  double pad_sweep_margin_mm = 3.0;  // a pad's own sweeps run this far past the jaw's half width
   // The plan after the extra views ranks by PlanSettings::observed_weight: 2 (a pair both of whose
   // patches the laser observed counts 3 times its area). On 10 cycles (5 objects, flat and tilted,
   // level 1) it held as many as 0 did, and put both pads on observed surface in 2 runs instead of 1.
@@ -57,9 +61,10 @@ struct ExtraViewChoice {
 // After the fixed plan: the candidates around the capture's workspace centre that the arm reaches
 // from `from`, and the next-best of them (engine/next_views.hpp) for the model built from
 // `capture` and its grasps, priced by extra_views_motion_s.
+// `gripper` is the one the grasps were planned for (their pads' facets).
 ExtraViewChoice choose_extra_views(const Rig& rig, const Joints& from, const AcquisitionPlan& plan,
                                    const Capture& capture, const ModelResult& model, const PlanResult& grasps,
-                                   double sweep_speed_mm_s, const ExtraViewSettings& settings);
+                                   const Gripper& gripper, double sweep_speed_mm_s, const ExtraViewSettings& settings);
 
 // Flies `chosen` (in order) and adds what it sees to out.capture: each view as an ordinary view
 // (and its true mask when true_mask is given), each sweep's frames (laser on, grabbed while the

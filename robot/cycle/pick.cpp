@@ -23,7 +23,7 @@ double pick_width_tolerance(const PickSettings& s, double beam_size_mm) {
 }
 
 PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripper, const PlanSettings& plan,
-                const PickSettings& s, CycleLog& log) {
+                const PickSettings& s, CycleLog& log, const std::optional<Joints>& rest) {
   PickResult result;
   if (ranked.empty()) {
     result.reason = "no grasp was planned";
@@ -36,6 +36,7 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
     attempt.planned_width = g.width;
     // Both jaw orders give the same grasp; take the one whose path plans, nearest joint 6 first.
     std::vector<Waypoint6> moves;
+    std::optional<Waypoint6> detour;  // back to rest first
     std::string why;
     for (bool flip : {false, true}) {
       Grasp twin = g;
@@ -51,7 +52,16 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
         check_moves(rig, rig.robot.state().joints, candidate);
       } catch (const MotionError& e) {
         why = e.what();
-        continue;
+        if (!rest) continue;
+        // Through the rest pose: back there first, then the same moves.
+        std::vector<Waypoint6> via = candidate;
+        via.insert(via.begin(), {"back to rest before the approach", rig.planner.arm().forward(*rest), MotionKind::Joint});
+        try {
+          check_moves(rig, rig.robot.state().joints, via);
+        } catch (const MotionError&) {
+          continue;
+        }
+        detour = via.front();
       }
       moves = candidate;
       attempt.flipped = flip;
@@ -62,6 +72,10 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
       log.event("grasp " + std::to_string(rank) + " unreachable, trying the next");
       result.attempts.push_back(attempt);
       continue;
+    }
+    if (detour) {
+      log.event("grasp " + std::to_string(rank) + ": the approach is refused from here; going through rest");
+      rig.robot.move(detour->base_from_flange, detour->kind, detour->name);
     }
     rig.robot.open_gripper(gripper.max_opening);
     rig.robot.move(moves[0].base_from_flange, moves[0].kind, "approach");

@@ -5,6 +5,7 @@
 // the plan: not the planned surfaces), falls back to the next in the ranked list.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,10 @@ struct PickResult {
 // settings.width_tolerance_mm and 1.5 beams (a beam's quantisation on each side, plus calibration).
 double pick_width_tolerance(const PickSettings& settings, double beam_size_mm);
 
+// rest, when given, is a pose the arm reached the present one from (where the extra views began):
+// a grasp whose approach is refused from here (a low view leaves the wrist where the joint move to
+// the approach would pass the table) is tried again through rest.
 PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripper, const PlanSettings& plan,
-                const PickSettings& settings, CycleLog& log);
+                const PickSettings& settings, CycleLog& log, const std::optional<Joints>& rest = std::nullopt);
 
 }  // namespace beamgrasp::robot

@@ -1,5 +1,7 @@
 #include "robot/cycle/run_cycle.hpp"
 
+#include <algorithm>
+
 #include "engine/surface_evidence.hpp"
 
 namespace beamgrasp::robot {
@@ -15,18 +17,20 @@ void look_again(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
                                                       : s.extra.space.sweep_spacing_mm / rig.camera.frame_period_s();
   StageTimer choose(log, "choose extra views");
   r.extra_views = choose_extra_views(rig, rig.robot.state().joints, s.acquire.plan, r.acquisition.capture, *r.model,
-                                     r.plan, speed, s.extra);
+                                     r.plan, s.gripper, speed, s.extra);
   choose.done();
   const ExtraViewChoice& x = *r.extra_views;
+  const auto for_pads = std::count_if(x.plan.chosen.begin(), x.plan.chosen.end(), [](const ChosenView& c) { return c.for_pad >= 0; });
   log.event("extra views: " + std::to_string(x.chosen.size()) + " of " + std::to_string(x.reachable.size()) +
-            " reachable candidates, " + std::to_string(x.plan.motion_s).substr(0, 4) + " s of motion (" +
-            x.plan.stopped + ")");
+            " reachable candidates (" + std::to_string(for_pads) + " to light the best grasp's pads), " +
+            std::to_string(x.plan.motion_s).substr(0, 4) + " s of motion (" + x.plan.stopped + ")");
   if (x.chosen.empty()) return;
   take_extra_views(rig, x.chosen, speed, log, r.acquisition, true_mask);
 
   StageTimer model_stage(log, "model (with extra views)");
   r.model = build_model(r.acquisition.capture, s.model);
   model_stage.done();
+  r.fallback_grasps = r.plan.grasps;
   StageTimer plan_stage(log, "plan (with extra views)");
   PlanSettings ps = s.plan;
   if (s.extra.observed_weight > 0) {
@@ -55,17 +59,23 @@ void run_cycle(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
   StageTimer plan_stage(log, "plan");
   r.plan = plan_grasp(r.model->mesh, s.gripper, s.plan);
   plan_stage.done();
+  // Where the extra views begin: the pick may go back through it.
+  const Joints rest = rig.robot.state().joints;
   if (s.extra_views) look_again(rig, s, log, r, true_mask);
-  if (r.plan.grasps.empty()) {
+  if (r.plan.grasps.empty() && r.fallback_grasps.empty()) {
     log.event("plan: no grasp (" + r.plan.reason + ")");
     r.pick.reason = "no grasp was planned: " + r.plan.reason;
     return;
   }
-  log.event("plan: " + std::to_string(r.plan.grasps.size()) + " ranked grasps, best width " +
-            std::to_string(r.plan.grasps.front().width).substr(0, 5) + " mm");
+  const Grasp& best = r.grasp_at(0);
+  log.event("plan: " + std::to_string(r.plan.grasps.size()) + " ranked grasps (" +
+            std::to_string(r.fallback_grasps.size()) + " more from the fixed plan), best width " +
+            std::to_string(best.width).substr(0, 5) + " mm");
 
   StageTimer pick_stage(log, "pick", &rig.robot);
-  r.pick = pick(rig, r.plan.grasps, s.gripper, s.plan, s.pick, log);
+  std::vector<Grasp> ranked = r.plan.grasps;
+  ranked.insert(ranked.end(), r.fallback_grasps.begin(), r.fallback_grasps.end());
+  r.pick = pick(rig, ranked, s.gripper, s.plan, s.pick, log, s.extra_views ? std::optional<Joints>(rest) : std::nullopt);
 }
 
 }  // namespace beamgrasp::robot

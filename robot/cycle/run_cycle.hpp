@@ -43,7 +43,17 @@ struct CycleResult {
   std::optional<ModelResult> model;  // set once the model is built (again after extra views)
   std::optional<ExtraViewChoice> extra_views;  // set when extra views were chosen
   PlanResult plan;
+  // With extra views: the fixed plan's grasps, which the pick tries after plan's. Views registered
+  // only as well as the calibration carve each other's rims, and more views carve more: at 3x a
+  // real arm's errors the re-plan's model was too thin at the pads in 7 of 108 runs where the
+  // fixed plan's grasp held (beamgrasp eval --views auto, level 3).
+  std::vector<Grasp> fallback_grasps;
   PickResult pick;
+  // What the pick tried at `rank`: plan.grasps, then fallback_grasps.
+  const Grasp& grasp_at(int rank) const {
+    return size_t(rank) < plan.grasps.size() ? plan.grasps[size_t(rank)]
+                                             : fallback_grasps.at(size_t(rank) - plan.grasps.size());
+  }
 };
 
 // Throws MotionError (and the driver's typed errors) when the robot refuses or faults: the run

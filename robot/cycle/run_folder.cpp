@@ -8,6 +8,20 @@
 
 namespace beamgrasp::robot {
 
+namespace {
+
+// How the run looked, for grasp.json's observation (engine/grasp_observation.hpp).
+std::string looked_clause(const std::optional<ExtraViewChoice>& extra) {
+  if (!extra) return "the run took no extra views (--views fixed; --views auto looks again)";
+  if (extra->chosen.empty())
+    return "the next-best views found nothing worth taking among " + std::to_string(extra->reachable.size()) +
+           " reachable candidates (" + extra->plan.stopped + ")";
+  return "after " + std::to_string(extra->chosen.size()) + " extra views and sweeps (the choice stopped: " +
+         extra->plan.stopped + ")";
+}
+
+}  // namespace
+
 io::RunReport run_report(const RunRequest& request, const RunOutcome& o, const CycleLog& log) {
   io::RunReport r;
   r.robot = request.robot;
@@ -68,6 +82,7 @@ void write_run_folder(const std::filesystem::path& folder, const io::RunReport& 
     gi.contact_evidence = grasp_evidence(o.result.plan.surface,
                                          surface_evidence(o.result.plan.surface, c, m.silhouettes, m.laser, es),
                                          o.result.plan.grasps, gripper);
+    gi.looked = looked_clause(o.result.extra_views);
     io::write_grasp_file(folder / "grasp.json", gi);
     io::write_ply(folder / "model.ply", o.result.model->mesh);
   }

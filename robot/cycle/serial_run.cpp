@@ -134,9 +134,9 @@ RunOutcome run_serial_cycle(const SerialRunSpec& spec, CycleLog& log) {
     log.event(stop_words(*out.stop_confirmed));
   }
   out.motion_s = cell.robot().motion_seconds();
-  if (!out.result.plan.grasps.empty()) {
+  if (!out.result.plan.grasps.empty() || !out.result.fallback_grasps.empty()) {
     const int rank = out.result.pick.held ? out.result.pick.rank : 0;
-    out.planned_width = out.result.plan.grasps[size_t(rank)].width;
+    out.planned_width = out.result.grasp_at(rank).width;
   }
   if (out.result.model)
     out.accuracy = evaluate_model(out.result.model->beams, out.result.model->combined, out.result.model->mesh,

@@ -23,7 +23,7 @@ AutoViewReport add_next_best_views(SimCapture& sim, const TriangleMesh& object, 
   SimWorkcell cell(default_arm(), object, world_from_object, ws);
   const robot::Rig rig = cell.rig(cell.as_built.as_calibration());
   const double speed = a.extra.space.sweep_spacing_mm / cell.camera.frame_period_s();
-  report.choice = robot::choose_extra_views(rig, cell.robot.state().joints, s.plan, c, model, grasps, speed, a.extra);
+  report.choice = robot::choose_extra_views(rig, cell.robot.state().joints, s.plan, c, model, grasps, a.gripper, speed, a.extra);
   if (report.choice.chosen.empty()) return report;
 
   // Render them as the fixed plan's views and frames are rendered.
@@ -70,6 +70,7 @@ std::string extra_view_json(const robot::ExtraViewChoice& r) {
     chosen.push_back({{"name", v.name},
                       {"kind", v.kind == ViewCandidate::Kind::Silhouette ? "view" : "laser_sweep"},
                       {"expected_gain", c.gain},
+                      {"for_pad", c.for_pad},
                       {"expected_area_mm2", c.area}});
   }
   j["chosen"] = chosen;  // in the order chosen

@@ -121,11 +121,12 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   if (out.result.model)
     out.accuracy = evaluate_model(out.result.model->beams, out.result.model->combined, out.result.model->mesh,
                                   cell.world.object_in_world());
-  if (!out.result.plan.grasps.empty()) out.planned_width = out.result.plan.grasps.front().width;
+  const bool any_grasp = !out.result.plan.grasps.empty() || !out.result.fallback_grasps.empty();
+  if (any_grasp) out.planned_width = out.result.grasp_at(0).width;
   if (!out.error.empty()) return finish();
 
   const robot::PickResult& pick = out.result.pick;
-  if (out.result.plan.grasps.empty()) {
+  if (!any_grasp) {
     out.failure_stage = "plan";
     out.failure_reason = out.result.plan.reason;
     out.exit_status = 3;
@@ -138,7 +139,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
     return finish();
   }
   // The cycle says held: what does the truth say, at the jaws' real pose when they closed?
-  out.planned_width = out.result.plan.grasps[size_t(pick.rank)].width;
+  out.planned_width = out.result.grasp_at(pick.rank).width;
   out.true_width = cell.robot.last_closing().width;
   out.truth_geometric = cell.robot.last_hold().pass();
   const Stopwatch judge;

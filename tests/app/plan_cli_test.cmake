@@ -1,5 +1,5 @@
 # beamgrasp plan: a grasp on a bundled capture that passes the truth check, grasp.json and grasp.png
-# written; a gripper too small for the nut gives found: false and exit 3; a bad gripper file exits 1.
+# written, and why its pads are not on observed surface; a gripper too small for the nut gives found: false and exit 3; a bad gripper file exits 1.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 execute_process(COMMAND ${BEAMGRASP} plan ${SOURCE}/datasets/hexnut-flat --out ${WORK}/ok --eval --render --top 3
@@ -17,6 +17,12 @@ string(JSON found GET "${j}" found)
 string(JSON n LENGTH "${j}" waypoints)
 if(NOT found OR NOT n EQUAL 3)
   message(FATAL_ERROR "grasp.json: found ${found}, ${n} waypoints")
+endif()
+# The nut's pads rest on its sides, which only silhouettes bound: grasp.json and the output say why.
+string(JSON observed GET "${j}" grasp observation pads_observed)
+string(JSON why GET "${j}" grasp observation why_not)
+if(observed OR NOT why MATCHES "contact [01] is [0-9]+% laser-observed" OR NOT out MATCHES "pads not both laser-observed: contact")
+  message(FATAL_ERROR "grasp.json observation: pads_observed ${observed}, why_not '${why}'; output ${out}")
 endif()
 
 file(WRITE ${WORK}/small.json "{\"max_opening\": 20}")

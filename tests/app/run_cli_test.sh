@@ -1,6 +1,7 @@
 #!/bin/bash
 # beamgrasp calibrate and run, end to end: the simulated workcell; the same cycle over the serial
-# line against the controller emulator (backed by the simulated arm and scene); a disconnect in the
+# line against the controller emulator (backed by the simulated arm and scene), with the fixed plan
+# and with --views auto; a disconnect in the
 # middle of the run; bad usage and bad input. Usage: run_cli_test.sh BEAMGRASP EMULATOR WORKDIR
 set -u
 BG=$1 EMU=$2 W=$3
@@ -29,6 +30,9 @@ grep -q "^truth: the true object is held (physics: held" "$W/sim.log" || fail "n
 ! grep -q "NOT HELD (held" "$W/sim.log" || fail "a contradictory outcome line"
 [ "$(json "$W/sim/run.json" 'len(d["stages"]) >= 5 and d["motion_s"] > 5')" = True ] || fail "sim run.json stages/motion"
 python3 "$(dirname "$0")/../../tools/check_capture.py" "$W/sim/capture" > /dev/null || fail "the run's capture breaks the spec"
+# grasp.json says whether the pads rest on observed surface; when not, that the run took no extra views.
+[ "$(json "$W/sim/grasp.json" 'd["grasp"]["observation"]["pads_observed"] or "--views fixed" in d["grasp"]["observation"]["why_not"]')" = True ] \
+  || fail "sim grasp.json observation: $(json "$W/sim/grasp.json" 'd["grasp"]["observation"]')"
 
 # 3. The same over the serial line, against the emulator on a pseudo-terminal.
 "$EMU" --object hexnut --pose flat --seed 1 > "$W/emu.out" 2> "$W/emu.err" &
@@ -41,6 +45,22 @@ rc=$?
 kill $EMU_PID 2>/dev/null; wait $EMU_PID 2>/dev/null
 [ $rc -eq 0 ] || fail "serial run exited $rc: $(tail -5 "$W/serial.log")"
 [ "$(json "$W/serial/run.json" 'd["status"]')" = held ] || fail "serial run.json status"
+
+# 3b. Over the serial line with the next-best views: the extra views and sweeps are flown by the
+# driver, the capture holds them, and the pick still holds.
+"$EMU" --object hexnut --pose flat --seed 1 > "$W/emu3.out" 2> "$W/emu3.err" &
+EMU_PID=$!
+for _ in $(seq 50); do [ -s "$W/emu3.out" ] && break; sleep 0.1; done
+PTY=$(head -1 "$W/emu3.out")
+timeout 400 "$BG" run --robot "serial:$PTY" --calibration "$W/cal.json" --object hexnut --views auto --out "$W/serial-auto" > "$W/serial-auto.log" 2>&1
+rc=$?
+kill $EMU_PID 2>/dev/null; wait $EMU_PID 2>/dev/null
+[ $rc -eq 0 ] || fail "serial auto run exited $rc: $(tail -5 "$W/serial-auto.log")"
+[ "$(json "$W/serial-auto/run.json" 'd["status"]')" = held ] || fail "serial auto run.json status"
+grep -q "^\[.*\] extra .*sweep" "$W/serial-auto.log" || fail "serial auto run flew no extra sweep: $(grep extra "$W/serial-auto.log")"
+[ "$(json "$W/serial-auto/run.json" '[s["name"] for s in d["stages"]].count("plan (with extra views)")')" = 1 ] \
+  || fail "serial auto run.json has no re-plan stage"
+[ "$(json "$W/serial-auto/capture/capture.json" 'len(d["laser"]["frames"]) > 70')" = True ] || fail "serial auto capture lacks the extra sweep's frames"
 
 # 4. The controller vanishes mid-run: the run stops with a connection or timeout error naming the
 # command, exit 5, and keeps the capture so far and the log.

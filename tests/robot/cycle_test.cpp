@@ -11,6 +11,8 @@
 #include "robot/serial/errors.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/workcell.hpp"
+#include "robot/cycle/extra_views.hpp"
+#include "robot/view_candidates.hpp"
 
 namespace beamgrasp {
 namespace {
@@ -151,6 +153,61 @@ TEST(Cycle, AFailedGraspFallsBackToTheNextInTheRankedList) {
   EXPECT_TRUE(r.held);
   EXPECT_EQ(r.rank, 1);
   EXPECT_TRUE(cell.robot.last_hold().pass());
+}
+
+// After the extra views the arm may stand where the joint move to the approach would take the wrist
+// past the table (a low view). The pick then goes back through where the extra views began, and
+// holds; without that pose it calls the grasp unreachable.
+TEST(Cycle, AnApproachRefusedFromALowViewGoesThroughRest) {
+  static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
+  ASSERT_FALSE(planned.result.plan.grasps.empty());
+  const std::vector<Grasp> ranked{planned.result.plan.grasps.front()};
+  const TriangleMesh nut = sim::make_hex_nut();
+  const Pose world_from_nut = sim::object_pose(nut, sim::PoseKind::Flat, 1);
+  const robot::CycleSettings cs;
+  sim::WorkcellSettings ws;
+  // The views the extra views could take (not the sweeps: rendering their frames is slow), each
+  // flown as the cycle flies it, from the rest pose the acquisition ends at.
+  std::vector<ViewCandidate> views;
+  {
+    sim::SimWorkcell cell(arm(), nut, world_from_nut, ws);
+    const robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+    for (ViewCandidate& v : robot::reachable_candidates(
+             rig, rig.robot.state().joints,
+             robot::candidate_views(robot::arm_acquisition_plan(), Eigen::Vector3d::Zero(), 40.0), 20.0))
+      if (v.kind == ViewCandidate::Kind::Silhouette) views.push_back(std::move(v));
+  }
+  int refused = 0;
+  for (const ViewCandidate& v : views) {
+    auto fly = [&](robot::Rig& rig) {
+      robot::CycleLog flight;
+      robot::Acquisition acq;
+      acq.capture = planned.result.acquisition.capture;
+      robot::take_extra_views(rig, {v}, 20.0, flight, acq);
+    };
+    sim::SimWorkcell cell(arm(), nut, world_from_nut, ws);
+    robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+    fly(rig);
+    robot::CycleLog log;
+    const robot::PickResult direct = robot::pick(rig, ranked, cs.gripper, cs.plan, cs.pick, log);
+    if (direct.held || direct.attempts.empty() || direct.attempts[0].outcome.rfind("unreachable", 0) != 0) continue;
+    ++refused;
+    // The same flight and grasp, with the rest pose given.
+    sim::SimWorkcell again(arm(), nut, world_from_nut, ws);
+    robot::Rig rig2 = again.rig(again.as_built.as_calibration());
+    const robot::Joints rest = rig2.robot.state().joints;
+    fly(rig2);
+    robot::CycleLog log2;
+    const robot::PickResult through = robot::pick(rig2, ranked, cs.gripper, cs.plan, cs.pick, log2, rest);
+    EXPECT_TRUE(through.held) << v.name << ": " << (through.attempts.empty() ? "" : through.attempts[0].outcome);
+    EXPECT_TRUE(again.robot.last_hold().pass()) << v.name;
+    bool said = false;
+    for (const std::string& e : log2.events) said |= e.find("going through rest") != std::string::npos;
+    EXPECT_TRUE(said) << v.name;
+    if (refused >= 2) break;
+  }
+  std::printf("%zu reachable views, %d of those flown refused the direct approach\n", views.size(), refused);
+  EXPECT_GE(refused, 1) << "no view refuses the direct approach: the case this test is for is gone";
 }
 
 // The jaws close, force-limited, toward well under the plan: a model 2 mm too wide (or narrow) still

@@ -4,6 +4,7 @@
 // the budget of views and arm seconds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -11,6 +12,7 @@
 #include "engine/evaluate.hpp"
 #include "engine/model_pipeline.hpp"
 #include "engine/raycast.hpp"
+#include "engine/surface_evidence.hpp"
 #include "robot/sim/auto_views.hpp"
 #include "robot/sim/object_set.hpp"
 #include "robot/sim/objects.hpp"
@@ -100,4 +102,45 @@ TEST(NextViews, AutoCarvesUnderTheTProfilesFlangeWithinTheBudget) {
   EXPECT_GT(iou_auto, iou_fixed + 0.1) << "fixed " << iou_fixed << ", auto " << iou_auto;
   // Nothing true is carved by the extra views.
   EXPECT_LT(evaluate_model(with_auto.beams, with_auto.combined, with_auto.mesh, truth).missed_fraction, 0.03);
+}
+
+// The flat nut's grasp closes on two opposite vertical faces, which the fixed plan's sweep lights at
+// grazing incidence only. The choice gives each pad a short sweep rolled towards it, first and
+// within the budget, and the grasp planned with them rests on laser-observed surface.
+TEST(NextViews, EachPadOfTheBestGraspGetsASweepThatLightsIt) {
+  const TriangleMesh nut = sim::make_hex_nut();
+  const Pose world_from_object = sim::object_pose(nut, sim::PoseKind::Flat, 1);
+  sim::SimRigSettings rig;
+  rig.render.seed = 1;
+  rig.robot_from_world = sim::default_robot_from_world();
+  sim::SimCapture capture = sim::simulate_capture(nut, world_from_object, rig);
+  auto smaller_pad_share = [](const Capture& c) {
+    const ModelResult m = build_model(c, {});
+    PlanSettings ps;
+    EvidenceSettings es;
+    es.beam_size = m.beams.beam_size;
+    const SurfaceEvidence ev = surface_evidence(m.mesh, c, m.silhouettes, m.laser, es);
+    ps.facet_observed = laser_observed(ev);
+    ps.observed_weight = robot::ExtraViewSettings{}.observed_weight;  // as the cycle re-plans
+    const PlanResult plan = plan_grasp(m.mesh, Gripper{}, ps);
+    if (plan.grasps.empty()) return -1.0;
+    const auto pads = grasp_evidence(plan.surface, surface_evidence(plan.surface, c, m.silhouettes, m.laser, es),
+                                     {plan.grasps.front()}, Gripper{}).front();
+    return std::min(pads[0].laser, pads[1].laser);
+  };
+  const double fixed = smaller_pad_share(capture.capture);
+  const sim::AutoViewReport report = sim::add_next_best_views(capture, nut, world_from_object, rig);
+  const double with_auto = smaller_pad_share(capture.capture);
+  std::printf("smaller pad laser share: fixed %.2f, auto %.2f (%zu extras, %.1f s)\n", fixed, with_auto,
+              report.choice.chosen.size(), report.choice.plan.motion_s);
+  EXPECT_LT(fixed, 0.5) << "the fixed plan should leave a pad on silhouette-bounded surface";
+  ASSERT_GE(report.choice.plan.chosen.size(), 2u);
+  for (int side = 0; side < 2; ++side) {
+    const ChosenView& c = report.choice.plan.chosen[size_t(side)];
+    EXPECT_EQ(c.for_pad, side);
+    EXPECT_EQ(report.choice.reachable[c.candidate].kind, ViewCandidate::Kind::LaserSweep);
+  }
+  EXPECT_LE(report.choice.plan.chosen.size(), 6u);
+  EXPECT_LE(report.choice.plan.motion_s, 10.0);
+  EXPECT_GE(with_auto, 0.5);
 }
