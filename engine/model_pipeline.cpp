@@ -24,6 +24,7 @@ ModelSettings effective(const ModelSettings& settings) {
     s.carve.single_interval = true;
     s.combine.single_interval = true;
   }
+  s.silhouettes.coverage = s.carve.method == CarveMethod::Contour;  // the only reader of the shares
   return s;
 }
 }  // namespace

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/errors.hpp"
+#include "engine/silhouette_boundary.hpp"
 
 namespace beamgrasp {
 
@@ -234,7 +235,8 @@ void estimate_coverage(const cv::Mat& g, const cv::Mat& o, const cv::Mat& b, Pad
 }
 
 // `coverage` made whole and consistent with `mask`: every pixel's share, 1 inside and 0 outside
-// where there is no estimate, and each held to its side of one half.
+// where there is no estimate, and each held to its side of one half (outside under it, so that
+// "share >= 1/2" is exactly the mask).
 cv::Mat complete_coverage(const cv::Mat& mask, const cv::Mat& coverage) {
   cv::Mat out(mask.size(), CV_32F);
   for (int y = 0; y < mask.rows; ++y) {
@@ -242,7 +244,7 @@ cv::Mat complete_coverage(const cv::Mat& mask, const cv::Mat& coverage) {
     const float* c = coverage.ptr<float>(y);
     float* o = out.ptr<float>(y);
     for (int x = 0; x < mask.cols; ++x)
-      o[x] = m[x] ? (c[x] < 0 ? 1.0f : std::max(c[x], 0.5f)) : (c[x] < 0 ? 0.0f : std::min(c[x], 0.4999f));
+      o[x] = share_on_its_side(c[x], m[x] != 0, 0.4999f);
   }
   return out;
 }
@@ -346,7 +348,7 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
     // wide in one view's silhouette carves a slab through every beam it crosses, and the real
     // photographs' creases (the dino's) would eat the model from fifteen sides; a true gap that
     // narrow is lost, which errs towards keeping material.
-    cv::Mat refined_full = refine_boundary(grey, coarse, s, &out.coverage);
+    cv::Mat refined_full = refine_boundary(grey, coarse, s, s.coverage ? &out.coverage : nullptr);
     // What follows works on the refined region's box, widened by what the closing and the margin
     // can reach and a pixel more: everything beyond it stays empty, so the results are those of
     // the whole image, for a fraction of the pixels.
@@ -368,8 +370,10 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
       // "share >= 1/2" stays the grown mask exactly.
       const cv::Mat disc =
           cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * s.margin_px + 1, 2 * s.margin_px + 1));
-      cv::Mat shares = complete_coverage(mask, out.coverage(box));
-      cv::dilate(shares, out.coverage(box), disc);
+      if (!out.coverage.empty()) {
+        cv::Mat shares = complete_coverage(mask, out.coverage(box));
+        cv::dilate(shares, out.coverage(box), disc);
+      }
       cv::dilate(mask, mask, disc);
     }
     out.mask = cv::Mat::zeros(grey.size(), CV_8U);

@@ -41,6 +41,9 @@ struct SilhouetteSettings {
   // only to its calibration's accuracy sets it: views misregistered by a pixel or two carve each
   // other's rims, and a hull must contain the object.
   int margin_px = 0;
+  // Estimate Silhouette::coverage. Only the contour carve reads it; the model pipeline turns it off
+  // for the lattice carve (a float image and a pass over the band per view, for nothing).
+  bool coverage = true;
 };
 
 struct Silhouette {

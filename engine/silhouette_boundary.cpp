@@ -92,8 +92,7 @@ BoundarySegments subpixel_boundary(const cv::Mat& mask, const cv::Mat& coverage,
   // The object's share of pixel (x, y), held to its side of one half; without an estimate, its side.
   auto share = [&](int x, int y, bool in) {
     const float a = (coverage.empty() || x < 0 || y < 0 || x >= w || y >= h) ? -1.0f : coverage.at<float>(y, x);
-    if (a < 0) return in ? 1.0 : 0.0;
-    return in ? std::clamp(double(a), 0.5, 1.0) : std::clamp(double(a), 0.0, 0.5);
+    return double(share_on_its_side(a, in));
   };
   // Where the boundary crosses from centre (x, y) to its neighbour (x + dx, y + dy), one of them
   // inside: computed from the pair alone, so both cells beside it get the same bits.

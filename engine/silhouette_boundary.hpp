@@ -10,6 +10,7 @@
 // Both keep the contract below, which is all the carve relies on.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -52,5 +53,14 @@ BoundarySegments pixel_boundary(const cv::Mat& mask, OutsideImage outside, int m
 // from each other. `coverage` empty: every crossing half way (the mask alone). Segments are at
 // most a pixel and a half long: straight enough under any lens the rig has.
 BoundarySegments subpixel_boundary(const cv::Mat& mask, const cv::Mat& coverage, OutsideImage outside);
+
+// The object's share a of one pixel (Silhouette::coverage), held to the pixel's own side of one
+// half so that the shares never contradict the mask: at least 1/2 inside, at most `outside_cap`
+// outside; without an estimate (a < 0), its side: 1 inside, 0 outside. subpixel_boundary and the
+// silhouette's margin both judge shares by it.
+inline float share_on_its_side(float a, bool inside, float outside_cap = 0.5f) {
+  if (a < 0) return inside ? 1.0f : 0.0f;
+  return inside ? std::clamp(a, 0.5f, 1.0f) : std::clamp(a, 0.0f, outside_cap);
+}
 
 }  // namespace beamgrasp

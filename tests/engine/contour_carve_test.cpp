@@ -6,7 +6,6 @@
 #include <numbers>
 
 #include <cmath>
-#include <map>
 #include <random>
 
 #include <opencv2/imgproc.hpp>
@@ -15,6 +14,7 @@
 #include "engine/contour_carve.hpp"
 #include "engine/silhouette.hpp"
 #include "io/capture_io.hpp"
+#include "tests/engine/boundary_checks.hpp"
 #include "tests/kernels/random_scene.hpp"
 #include "tests/kernels/variants.hpp"
 
@@ -273,14 +273,8 @@ TEST(ContourCarve, BoundarySegmentsCloseIntoCurves) {
   for (OutsideImage outside : {OutsideImage::Carve, OutsideImage::Keep}) {
     for (int run : {1, 3, 1 << 30}) {
       const BoundarySegments s = pixel_boundary(mask, outside, run);
-      std::map<std::pair<double, double>, int> degree;
-      for (size_t k = 0; k < s.size(); ++k) {
-        ++degree[{s.x0[k], s.y0[k]}];
-        ++degree[{s.x1[k], s.y1[k]}];
-        const double len = std::abs(s.x1[k] - s.x0[k]) + std::abs(s.y1[k] - s.y0[k]);
-        EXPECT_LE(len, run);
-      }
-      for (const auto& [p, n] : degree) EXPECT_EQ(n % 2, 0) << p.first << "," << p.second;
+      // The segments run along the pixel grid: their length is their run.
+      testing_checks::expect_closed_curves(s, run, "run " + std::to_string(run));
       EXPECT_GT(s.size(), 100u);
     }
   }

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <random>
 
 #include <opencv2/imgcodecs.hpp>
@@ -21,6 +20,7 @@
 #include "engine/silhouette.hpp"
 #include "engine/silhouette_boundary.hpp"
 #include "io/capture_io.hpp"
+#include "tests/engine/boundary_checks.hpp"
 
 using namespace beamgrasp;
 
@@ -69,16 +69,6 @@ RadialError radial_error(const BoundarySegments& s, double cx, double cy, double
   return e;
 }
 
-void expect_closed_curves(const BoundarySegments& s, const std::string& what) {
-  std::map<std::pair<double, double>, int> degree;
-  for (size_t k = 0; k < s.size(); ++k) {
-    ++degree[{s.x0[k], s.y0[k]}];
-    ++degree[{s.x1[k], s.y1[k]}];
-    EXPECT_LE(std::hypot(s.x1[k] - s.x0[k], s.y1[k] - s.y0[k]), 1.5) << what;
-  }
-  for (const auto& [p, n] : degree) EXPECT_EQ(n % 2, 0) << what << " at " << p.first << "," << p.second;
-}
-
 }  // namespace
 
 TEST(SubpixelBoundary, LiesOnAnAntiAliasedDiscUnderUnevenLight) {
@@ -92,7 +82,7 @@ TEST(SubpixelBoundary, LiesOnAnAntiAliasedDiscUnderUnevenLight) {
     const BoundarySegments sub = subpixel_boundary(sil.mask, sil.coverage, OutsideImage::Carve);
     const BoundarySegments squares = pixel_boundary(sil.mask, OutsideImage::Carve);
     const BoundarySegments halfway = subpixel_boundary(sil.mask, cv::Mat(), OutsideImage::Carve);
-    expect_closed_curves(sub, "disc " + std::to_string(k));
+    testing_checks::expect_closed_curves(sub, 1.5, "disc " + std::to_string(k));
     const RadialError es = radial_error(sub, cx, cy, r), ep = radial_error(squares, cx, cy, r),
                       eh = radial_error(halfway, cx, cy, r);
     std::printf("disc %d: sub-pixel mean %+.3f |%.3f| worst %.3f; pixel squares %+.3f |%.3f|; half way %+.3f |%.3f|\n",
@@ -140,7 +130,7 @@ TEST(SubpixelBoundary, ClosesIntoCurvesOnRandomMasksAndCoverage) {
       const BoundarySegments s = subpixel_boundary(mask, c, outside);
       EXPECT_GT(s.size(), 100u);
       EXPECT_EQ(s.infinity_inside, outside == OutsideImage::Keep);
-      expect_closed_curves(s, outside == OutsideImage::Keep ? "keep" : "carve");
+      testing_checks::expect_closed_curves(s, 1.5, outside == OutsideImage::Keep ? "keep" : "carve");
     }
 }
 
