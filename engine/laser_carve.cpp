@@ -241,8 +241,12 @@ bool between_sheets_proves_empty(const LaserEvidence& e, const LaserCarveSetting
   const double da = fa.plane_normal.dot(p) + fa.plane_d, db = fb.plane_normal.dot(p) + fb.plane_d;
   if ((da > 0) == (db > 0) || std::abs(da) + std::abs(db) > s.max_sheet_gap) return false;
   const Eigen::Vector3d qa = p - da * fa.plane_normal - fa.light_origin, qb = p - db * fb.plane_normal - fb.light_origin;
-  const double ra = lit_range(fa, s, qa), rb = lit_range(fb, s, qb);
-  return std::abs(ra - rb) <= s.max_range_jump && qa.norm() < ra - s.margin && qb.norm() < rb - s.margin;
+  // Each test as soon as it can fail (a NaN range fails its own): the same answer, one lit_range
+  // fewer for most points.
+  const double ra = lit_range(fa, s, qa);
+  if (!(qa.norm() < ra - s.margin)) return false;
+  const double rb = lit_range(fb, s, qb);
+  return std::abs(ra - rb) <= s.max_range_jump && qb.norm() < rb - s.margin;
 }
 
 // Frame f's share of the between-sheets proof: the gaps on both sides of its sheet (so that a point
@@ -299,6 +303,10 @@ void cell_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, cons
     const LaserEvidence::Frame& fr = e.frames[size_t(f)];
     project(fr.camera, points.origin, points.axis, points.at, n, 1.0, scratch.u, scratch.v, scratch.range, scratch.front);
     const bool light = fr.has_light && fr.profile.size() >= 2;
+    // The gap before this sheet is the previous frame's gap after it: when the cell lists that
+    // frame too (the list is sorted), it was tested there with the same answer.
+    const int before = fr.previous_sheet;
+    const bool before_tested = before >= 0 && std::binary_search(frames.begin(), frames.end(), before);
     for (int k = 0; k < n; ++k) {
       if (points.skip[k] || proven[k]) continue;
       bool empty = scratch.front[k] && sight_proves_empty(fr, s, scratch.u[k], scratch.v[k], scratch.range[k]);
@@ -307,7 +315,8 @@ void cell_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, cons
         p[points.axis] = points.at[k];
         // light_proves_empty's first test, here: most points are off the sheet.
         if (std::abs(fr.plane_normal.dot(p) + fr.plane_d) <= s.sheet_half_width) empty = light_proves_empty(fr, s, p);
-        if (!empty) empty = sheets_around_prove_empty(e, s, f, p);
+        if (!empty)
+          empty = between_sheets_proves_empty(e, s, f, p) || (!before_tested && between_sheets_proves_empty(e, s, before, p));
       }
       if (empty) {
         proven[k] = 1;
