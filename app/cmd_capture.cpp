@@ -74,7 +74,7 @@ std::function<int()> add_capture_command(CLI::App& app) {
       const robot::ExtraViewChoice& x = r.choice;
       auto_report = sim::extra_view_json(x);
       std::printf("next-best views: %zu of %zu candidates reachable; took %zu (%zu views, %zu laser frames), "
-                  "%.1f s of arm motion; stopped: %s\n",
+                  "adding %.1f s of arm time; stopped: %s\n",
                   x.reachable.size(), x.candidates, x.chosen.size(), r.views_added, r.frames_added, x.plan.motion_s,
                   x.plan.stopped.c_str());
       for (const ChosenView& c : x.plan.chosen)

@@ -54,7 +54,7 @@ struct ViewCandidate {
 
 struct NextViewSettings {
   int max_extra = 6;               // views and sweeps taken at most
-  double max_motion_s = 10.0;      // the arm's seconds for all of them at most (with motion_seconds)
+  double max_motion_s = 10.0;      // the arm's seconds they may add to the cycle (with motion_seconds)
   double min_gain = 0.03;          // stop when the best gain is under this share of the unobserved weight
   double rim_cos = 0.3;            // |n . sight| at most this: the facet lies on the view's rim
   double new_line_deg = 30.0;      // a line of sight this far from every line that tested a facet is new
@@ -88,7 +88,7 @@ struct NextViewPlan {
   double unobserved_weight = 0;    // the same, weighted near the grasps
   std::vector<double> first_gains; // (candidates) each one's expected gain before any was taken
   double settled_weight = 0;       // what the chosen candidates are expected to settle, weighted
-  double motion_s = 0;             // motion_seconds of the chosen (0 without it)
+  double motion_s = 0;             // motion_seconds of the chosen: what they add (0 without it)
   int passed_over = 0;             // candidates passed over for their motion
   std::string stopped;             // why the choice ended: "budget", "gain under threshold", "no candidates"
 };

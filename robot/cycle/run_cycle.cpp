@@ -23,7 +23,7 @@ void look_again(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
   const auto for_pads = std::count_if(x.plan.chosen.begin(), x.plan.chosen.end(), [](const ChosenView& c) { return c.for_pad >= 0; });
   log.event("extra views: " + std::to_string(x.chosen.size()) + " of " + std::to_string(x.reachable.size()) +
             " reachable candidates (" + std::to_string(for_pads) + " to light the best grasp's pads), " +
-            std::to_string(x.plan.motion_s).substr(0, 4) + " s of motion (" + x.plan.stopped + ")");
+            std::to_string(x.plan.motion_s).substr(0, 4) + " s added to the arm's time (" + x.plan.stopped + ")");
   if (x.chosen.empty()) return;
   take_extra_views(rig, x.chosen, speed, log, r.acquisition, true_mask);
 
