@@ -1,6 +1,7 @@
 #include "robot/cycle/run_cycle.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "engine/surface_evidence.hpp"
 
@@ -30,7 +31,7 @@ void look_again(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
   StageTimer model_stage(log, "model (with extra views)");
   r.model = build_model(r.acquisition.capture, s.model);
   model_stage.done();
-  r.fallback_grasps = r.plan.grasps;
+  const std::vector<Grasp> fixed_plan = r.plan.grasps;
   StageTimer plan_stage(log, "plan (with extra views)");
   PlanSettings ps = s.plan;
   if (s.extra.observed_weight > 0) {
@@ -42,9 +43,26 @@ void look_again(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
   }
   r.plan = plan_grasp(r.model->mesh, s.gripper, ps);
   plan_stage.done();
+  r.fallback_grasps = grasps_not_in(fixed_plan, r.plan.grasps);
 }
 
 }  // namespace
+
+std::vector<Grasp> grasps_not_in(const std::vector<Grasp>& grasps, const std::vector<Grasp>& already) {
+  // The same grasp: tips within 1 mm, approach and closing axes within 3 degrees (the closing axis
+  // either way: the pick tries both jaw orders), widths within 1 mm.
+  const double cos_same = std::cos(3.0 * 3.14159265358979323846 / 180.0);
+  auto same = [&](const Grasp& a, const Grasp& b) {
+    const Pose &A = a.world_from_tool, &B = b.world_from_tool;
+    return (A.topRightCorner<3, 1>() - B.topRightCorner<3, 1>()).norm() <= 1.0 &&
+           A.block<3, 1>(0, 2).dot(B.block<3, 1>(0, 2)) >= cos_same &&
+           std::abs(A.block<3, 1>(0, 1).dot(B.block<3, 1>(0, 1))) >= cos_same && std::abs(a.width - b.width) <= 1.0;
+  };
+  std::vector<Grasp> out;
+  for (const Grasp& g : grasps)
+    if (std::none_of(already.begin(), already.end(), [&](const Grasp& k) { return same(g, k); })) out.push_back(g);
+  return out;
+}
 
 void run_cycle(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
                const std::function<cv::Mat()>& true_mask) {

@@ -43,10 +43,10 @@ struct CycleResult {
   std::optional<ModelResult> model;  // set once the model is built (again after extra views)
   std::optional<ExtraViewChoice> extra_views;  // set when extra views were chosen
   PlanResult plan;
-  // With extra views: the fixed plan's grasps, which the pick tries after plan's. Views registered
-  // only as well as the calibration carve each other's rims, and more views carve more: at 3x a
-  // real arm's errors the re-plan's model was too thin at the pads in 7 of 108 runs where the
-  // fixed plan's grasp held (beamgrasp eval --views auto, level 3).
+  // With extra views: the fixed plan's grasps that plan's do not repeat, which the pick tries after
+  // plan's. Views registered only as well as the calibration carve each other's rims, and more
+  // views carve more: at 3x a real arm's errors the re-plan's model was too thin at the pads in 7
+  // of 108 runs where the fixed plan's grasp held (beamgrasp eval --views auto, level 3).
   std::vector<Grasp> fallback_grasps;
   PickResult pick;
   // What the pick tried at `rank`: plan.grasps, then fallback_grasps.
@@ -55,6 +55,11 @@ struct CycleResult {
                                              : fallback_grasps.at(size_t(rank) - plan.grasps.size());
   }
 };
+
+// The grasps of `grasps` that are not one of `already` (tips within 1 mm, axes within 3 degrees,
+// the closing axis either way, widths within 1 mm): the fixed plan's fallbacks that the re-plan
+// does not already try.
+std::vector<Grasp> grasps_not_in(const std::vector<Grasp>& grasps, const std::vector<Grasp>& already);
 
 // Throws MotionError (and the driver's typed errors) when the robot refuses or faults: the run
 // stops there, and `out` keeps what was acquired, modelled and planned so far.

@@ -210,6 +210,26 @@ TEST(Cycle, AnApproachRefusedFromALowViewGoesThroughRest) {
   EXPECT_GE(refused, 1) << "no view refuses the direct approach: the case this test is for is gone";
 }
 
+// The fixed plan's grasps the pick falls back on after a re-plan: a grasp the re-plan already holds
+// (the same tip, axes and width, or its jaw-flipped twin) is not tried twice; a moved one is.
+TEST(Cycle, FallbackGraspsSkipWhatTheReplanAlreadyTries) {
+  static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
+  ASSERT_GE(planned.result.plan.grasps.size(), 2u);
+  const Grasp& a = planned.result.plan.grasps[0];
+  Grasp twin = a;
+  twin.world_from_tool = robot::jaw_flipped(a.world_from_tool);
+  twin.world_from_tool(0, 3) += 0.5;
+  Grasp moved = a;
+  moved.world_from_tool(1, 3) += 3.0;
+  Grasp wider = a;
+  wider.width += 2.0;
+  const std::vector<Grasp> left = robot::grasps_not_in({a, twin, moved, wider}, {a});
+  ASSERT_EQ(left.size(), 2u);
+  EXPECT_DOUBLE_EQ(left[0].world_from_tool(1, 3), moved.world_from_tool(1, 3));
+  EXPECT_DOUBLE_EQ(left[1].width, wider.width);
+  EXPECT_EQ(robot::grasps_not_in(planned.result.plan.grasps, planned.result.plan.grasps).size(), 0u);
+}
+
 // The jaws close, force-limited, toward well under the plan: a model 2 mm too wide (or narrow) still
 // closes on the part and reads as held, where closing only 2 mm under the plan read as empty.
 TEST(Cycle, AModelTwoMillimetresOffStillReadsAsHeld) {
