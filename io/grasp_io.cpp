@@ -27,7 +27,8 @@ json grasp_json(const Grasp& g, const std::array<EvidenceShares, 2>* evidence = 
           {"contacts", {contact_json(g.contacts[0], evidence ? &(*evidence)[0] : nullptr),
                         contact_json(g.contacts[1], evidence ? &(*evidence)[1] : nullptr)}},
           {"common_projected_area", g.common_area},
-          // force_closure: two soft-finger contacts (Nguyen) at `point` with `point_normal`, engine/grasp.cpp;
+          // force_closure: two soft-finger contacts (Nguyen) at `point`, with the patches' normals (`normal`;
+          // PlanSettings::closure_on_patch_normals), engine/grasp.cpp;
           // robustness: fraction of seeded pose perturbations still in force closure.
           {"quality", {{"force_closure", g.force_closure}, {"robustness", g.robustness}}}};
 }

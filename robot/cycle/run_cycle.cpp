@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "engine/surface_evidence.hpp"
 
@@ -51,7 +52,7 @@ void look_again(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
 std::vector<Grasp> grasps_not_in(const std::vector<Grasp>& grasps, const std::vector<Grasp>& already) {
   // The same grasp: tips within 1 mm, approach and closing axes within 3 degrees (the closing axis
   // either way: the pick tries both jaw orders), widths within 1 mm.
-  const double cos_same = std::cos(3.0 * 3.14159265358979323846 / 180.0);
+  const double cos_same = std::cos(3.0 * std::numbers::pi / 180.0);
   auto same = [&](const Grasp& a, const Grasp& b) {
     const Pose &A = a.world_from_tool, &B = b.world_from_tool;
     return (A.topRightCorner<3, 1>() - B.topRightCorner<3, 1>()).norm() <= 1.0 &&
