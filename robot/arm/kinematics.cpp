@@ -3,9 +3,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <numbers>
+#include <random>
 #include <vector>
 
+#include <Eigen/QR>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_lma.hpp>
@@ -25,10 +28,24 @@ KDL::Frame to_kdl(const urdf::Pose& p) {
 
 }  // namespace
 
+// An exact test that a pose is out of reach, so that inverse() need not let the solver iterate to
+// its limit to find that out: in a choice of next-best views, failed solves from far poses were
+// 80% of the inverse kinematics' time. It exists for arms whose first two axes meet (the shoulder)
+// and whose last three meet (a spherical wrist, whose centre is fixed in the tip frame). Joints 1
+// and 2 turn about the shoulder; joint 3 turns the wrist centre about a point on its own axis,
+// which joint 2 carries at a fixed distance: so the wrist centre lies within `radius` of the
+// shoulder whatever the joints.
+struct ReachBound {
+  Eigen::Vector3d wrist_in_tip;  // mm
+  Eigen::Vector3d shoulder;      // mm, base frame
+  double radius = 0;             // mm
+};
+
 struct ArmKinematics::Impl {
   KDL::Chain chain;
   urdf::ModelInterfaceSharedPtr model;
   std::string file;
+  std::optional<ReachBound> reach;
 };
 
 namespace {
@@ -39,6 +56,74 @@ Pose to_pose(const KDL::Frame& f) {
     p(r, 3) = 1000.0 * f.p[r];  // URDF metres -> mm
   }
   return p;
+}
+
+struct Axis {
+  Eigen::Vector3d point, direction;  // base frame, mm; unit direction
+};
+
+// Each revolute joint's axis in the base frame at q.
+std::vector<Axis> joint_axes(const KDL::Chain& chain, const Joints& q) {
+  std::vector<Axis> out;
+  KDL::Frame f = KDL::Frame::Identity();
+  int j = 0;
+  for (unsigned s = 0; s < chain.getNrOfSegments(); ++s) {
+    const KDL::Segment& seg = chain.getSegment(s);
+    const bool moves = seg.getJoint().getType() != KDL::Joint::None;
+    if (moves) {
+      const KDL::Vector p = f * seg.getJoint().JointOrigin(), d = f.M * seg.getJoint().JointAxis();
+      out.push_back({1000.0 * Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Vector3d(d[0], d[1], d[2]).normalized()});
+    }
+    f = f * seg.pose(moves ? q[size_t(j++)] : 0.0);
+  }
+  return out;
+}
+
+// The point nearest all the axes (least squares), and its largest distance to any of them.
+std::pair<Eigen::Vector3d, double> nearest_point(const std::vector<Axis>& axes) {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (const Axis& x : axes) {
+    const Eigen::Matrix3d off = Eigen::Matrix3d::Identity() - x.direction * x.direction.transpose();
+    a += off;
+    b += off * x.point;
+  }
+  const Eigen::Vector3d c = a.colPivHouseholderQr().solve(b);
+  double worst = 0;
+  for (const Axis& x : axes)
+    worst = std::max(worst, ((c - x.point) - (c - x.point).dot(x.direction) * x.direction).norm());
+  return {c, worst};
+}
+
+// The arm's reach bound, or none when its first two or last three axes do not meet. Checked on
+// fixed pseudo-random joints before it is trusted.
+std::optional<ReachBound> reach_bound(const KDL::Chain& chain, const Joints& lower, const Joints& upper,
+                                      const std::function<Pose(const Joints&)>& forward) {
+  constexpr double kMeet = 1e-6;  // mm
+  const Joints zero{};
+  const std::vector<Axis> axes = joint_axes(chain, zero);
+  const auto [shoulder, shoulder_gap] = nearest_point({axes[0], axes[1]});
+  const auto [wrist, wrist_gap] = nearest_point({axes[3], axes[4], axes[5]});
+  if (shoulder_gap > kMeet || wrist_gap > kMeet) return std::nullopt;
+  // Two lines that meet in more than a point (parallel): any point of them will do, and the
+  // least-squares solve has picked one.
+  const Axis& elbow = axes[2];
+  const Eigen::Vector3d on_elbow = elbow.point + (shoulder - elbow.point).dot(elbow.direction) * elbow.direction;
+  ReachBound b;
+  b.shoulder = shoulder;
+  b.wrist_in_tip = transform_point(rigid_inverse(forward(zero)), wrist);
+  b.radius = (on_elbow - shoulder).norm() + (wrist - on_elbow).norm();
+  std::mt19937 rng(20261217);
+  for (int k = 0; k < 200; ++k) {
+    Joints q;
+    for (size_t i = 0; i < 6; ++i) q[i] = std::uniform_real_distribution<double>(lower[i], upper[i])(rng);
+    const Eigen::Vector3d w = transform_point(forward(q), b.wrist_in_tip);
+    const std::vector<Axis> at = joint_axes(chain, q);
+    for (size_t i = 3; i < 6; ++i)
+      if (((w - at[i].point) - (w - at[i].point).dot(at[i].direction) * at[i].direction).norm() > 1e-4) return std::nullopt;
+    if ((w - b.shoulder).norm() > b.radius + 1e-6) return std::nullopt;
+  }
+  return b;
 }
 }  // namespace
 
@@ -97,6 +182,7 @@ ArmKinematics::ArmKinematics(const std::string& file, const std::string& base, c
     }
   }
   if (revolute != 6) throw InputError(file, "expected six revolute joints, found " + std::to_string(revolute));
+  impl_->reach = reach_bound(impl_->chain, lower_, upper_, [this](const Joints& q) { return forward(q); });
 }
 
 ArmKinematics::~ArmKinematics() = default;
@@ -148,7 +234,26 @@ bool ArmKinematics::within_limits(const Joints& q) const {
   return true;
 }
 
+bool ArmKinematics::out_of_reach(const Pose& target, double tol_mm) const {
+  if (!impl_->reach) return false;
+  const ReachBound& b = *impl_->reach;
+  // A solution within tol_mm and 1e-4 of rotation (inverse()'s acceptance) puts the wrist centre
+  // within this much of where the target puts it.
+  const double slack = tol_mm + 1e-4 * b.wrist_in_tip.norm() + 1e-6;
+  return (transform_point(target, b.wrist_in_tip) - b.shoulder).norm() > b.radius + slack;
+}
+
+std::optional<double> ArmKinematics::reach_radius() const {
+  if (!impl_->reach) return std::nullopt;
+  return impl_->reach->radius;
+}
+
 std::optional<Joints> ArmKinematics::inverse(const Pose& target, const Joints& seed, double tol_mm) const {
+  if (out_of_reach(target, tol_mm)) return std::nullopt;
+  return solve_numerically(target, seed, tol_mm);
+}
+
+std::optional<Joints> ArmKinematics::solve_numerically(const Pose& target, const Joints& seed, double tol_mm) const {
   const KDL::Chain chain = impl_->chain;  // see forward()
   KDL::ChainIkSolverPos_LMA ik(chain, 1e-10, 2000);
   KDL::Frame goal;

@@ -26,7 +26,16 @@ class ArmKinematics {
   Pose forward(const Joints& q) const;
   // Joints reaching base_from_tip (mm) within the limits, starting from `seed` (the IK branch
   // nearest the current joints); nullopt when no solution within tol_mm is found.
+  // A pose the arm cannot reach is answered at once when out_of_reach() says so.
   std::optional<Joints> inverse(const Pose& base_from_tip, const Joints& seed, double tol_mm = 0.01) const;
+  // KDL's Levenberg-Marquardt solve alone (up to 2000 iterations, which a pose out of reach uses up).
+  std::optional<Joints> solve_numerically(const Pose& base_from_tip, const Joints& seed, double tol_mm = 0.01) const;
+  // Whether no joints put the tip within tol_mm of base_from_tip: the wrist centre would lie
+  // beyond the shoulder's reach. Exact on that side (never true for a pose inverse() could
+  // solve); false for arms without a shoulder and a spherical wrist (no bound then).
+  bool out_of_reach(const Pose& base_from_tip, double tol_mm = 0.01) const;
+  // The shoulder-to-wrist-centre reach that out_of_reach() tests against (mm), where there is one.
+  std::optional<double> reach_radius() const;
   bool within_limits(const Joints& q) const;
   // Each segment's frame origin in the base frame (mm), base first: the arm's links run between
   // them, so clearance checks test points along these.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <optional>
 
 #include <tbb/parallel_for.h>
@@ -92,38 +94,92 @@ std::vector<ViewCandidate> in_motion_order(std::vector<ViewCandidate> chosen, co
   return chosen;
 }
 
-double extra_views_motion_s(const Rig& rig, const Joints& from, const std::vector<ViewCandidate>& chosen,
-                            double speed, const std::optional<Pose>& then) {
-  const Pose home = rig.planner.arm().forward(from);
-  Joints q = from;
-  double seconds = 0;
-  auto go = [&](const Waypoint6& w) {
+namespace {
+
+// The moves a choice of extra views prices, planned once each: the greedy choice prices every
+// candidate after those it has taken, so the same move from the same joints comes up again and
+// again. A move is keyed by its start joints, target, kind and speed, exactly, so a remembered
+// answer is the one the planner would give.
+class PlannedMoves {
+ public:
+  explicit PlannedMoves(const MotionPlanner& planner) : planner_(planner) {}
+  // The move's end joints and duration; throws the planner's MotionError for a refused move.
+  std::pair<Joints, double> plan(const Joints& from, const Pose& target, MotionKind kind, const std::string& name,
+                                 double speed) {
+    Key key;
+    std::copy(from.begin(), from.end(), key.begin());
+    std::copy(target.data(), target.data() + 16, key.begin() + 6);
+    key[22] = double(int(kind));
+    key[23] = speed;
+    if (auto it = known_.find(key); it != known_.end()) {
+      if (!it->second) throw MotionError(name, "", "refused (planned before)");
+      return *it->second;
+    }
     try {
-      const PlannedMotion m = rig.planner.plan(q, w.base_from_flange, w.kind, w.name, w.speed_mm_s);
-      q = m.path.back();
-      seconds += m.duration;
+      const PlannedMotion m = planner_.plan(from, target, kind, name, speed);
+      return *(known_[key] = std::pair{m.path.back(), m.duration});
     } catch (const MotionError&) {
-      // Through the rest pose instead (throws when even that move is refused).
-      const PlannedMotion back = rig.planner.plan(q, home, MotionKind::Joint, "back to rest");
-      const PlannedMotion m = rig.planner.plan(from, w.base_from_flange, w.kind, w.name, w.speed_mm_s);
-      q = m.path.back();
-      seconds += back.duration + m.duration;
+      known_[key] = std::nullopt;
+      throw;
+    }
+  }
+
+ private:
+  using Key = std::array<double, 24>;
+  const MotionPlanner& planner_;
+  std::map<Key, std::optional<std::pair<Joints, double>>> known_;
+};
+
+double added_motion_s(const Rig& rig, const Joints& from, const std::vector<ViewCandidate>& chosen, double speed,
+                      const std::vector<std::vector<Pose>>& then, PlannedMoves& moves) {
+  const Pose home = rig.planner.arm().forward(from);
+  // The seconds of the move from q to w, or, where that move is refused (the wrist would pass the
+  // table), through the rest pose instead (throws when even that move is refused); q ends at w.
+  auto go = [&](Joints& q, const Waypoint6& w) {
+    try {
+      const auto [end, seconds] = moves.plan(q, w.base_from_flange, w.kind, w.name, w.speed_mm_s);
+      q = end;
+      return seconds;
+    } catch (const MotionError&) {
+      const double back = moves.plan(q, home, MotionKind::Joint, "back to rest", 0).second;
+      const auto [end, seconds] = moves.plan(from, w.base_from_flange, w.kind, w.name, w.speed_mm_s);
+      q = end;
+      return back + seconds;
     }
   };
-  // The time from `from` straight to `then`, which the extras replace (refused: price them as
-  // ending back at rest).
-  std::optional<double> direct;
-  if (then) try {
-      direct = rig.planner.plan(from, *then, MotionKind::Joint, "straight to the approach").duration;
-    } catch (const MotionError&) {
-    }
-  for (const Waypoint6& w : extra_view_moves(rig, chosen, speed)) go(w);
-  if (!direct) {
-    go({"back to rest", home, MotionKind::Joint});
-    return seconds;
-  }
-  go({"on to the approach", *then, MotionKind::Joint});
-  return seconds - *direct;
+  // The quickest of the moves from q to one grasp's approaches (the pick takes the quicker jaw order).
+  auto quickest = [&](const Joints& q, const std::vector<Pose>& approaches, bool through_rest) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Pose& p : approaches) try {
+        Joints at = q;
+        const Waypoint6 w{"on to the approach", p, MotionKind::Joint};
+        best = std::min(best, through_rest ? go(at, w) : moves.plan(q, p, MotionKind::Joint, w.name, 0).second);
+      } catch (const MotionError&) {
+      }
+    return best;
+  };
+  // The time from `from` straight to the best grasp's approach, which the extras replace (none, or
+  // refused: price them as ending back at rest).
+  const double direct = then.empty() ? std::numeric_limits<double>::infinity() : quickest(from, then.front(), false);
+  Joints q = from;
+  double seconds = 0;
+  for (const Waypoint6& w : extra_view_moves(rig, chosen, speed)) seconds += go(q, w);
+  if (!std::isfinite(direct)) return seconds + go(q, {"back to rest", home, MotionKind::Joint});
+  // The re-plan after the extras may rank another grasp first: the slowest onward move of those.
+  double onward = -std::numeric_limits<double>::infinity();
+  for (const std::vector<Pose>& approaches : then)
+    if (const double t = quickest(q, approaches, true); std::isfinite(t)) onward = std::max(onward, t);
+  if (!std::isfinite(onward))
+    throw MotionError("on to the approach", "after the extra views", "no approach plans from there, even through rest");
+  return seconds + onward - direct;
+}
+
+}  // namespace
+
+double extra_views_motion_s(const Rig& rig, const Joints& from, const std::vector<ViewCandidate>& chosen,
+                            double speed, const std::vector<std::vector<Pose>>& then) {
+  PlannedMoves moves(rig.planner);
+  return added_motion_s(rig, from, chosen, speed, then, moves);
 }
 
 namespace {
@@ -172,13 +228,20 @@ ExtraViewChoice choose_extra_views(const Rig& rig, const Joints& from, const Acq
     for (size_t k : picks) views.push_back(out.reachable[k]);
     return in_motion_order(std::move(views), centre);
   };
-  // Priced as what they add before the pick: the arm goes on to the best grasp's approach (the
-  // cycle's waypoints are the default plan settings'), or back to rest without a grasp.
-  std::optional<Pose> approach;
-  if (!grasps.grasps.empty())
-    approach = rig.flange_for_tool(grasp_waypoints(grasps.grasps.front(), gripper, PlanSettings{}).front().world_from_tool);
+  // Priced as what they add before the pick: the arm goes on to the approach of one of the best
+  // grasps (the cycle's waypoints are the default plan settings'), or back to rest without a grasp.
+  std::vector<std::vector<Pose>> approach;
+  for (size_t i = 0; i < grasps.grasps.size() && int(i) < s.weighted_grasps; ++i) {
+    Grasp twin = grasps.grasps[i];
+    approach.emplace_back();
+    for (int order = 0; order < 2; ++order) {
+      approach.back().push_back(rig.flange_for_tool(grasp_waypoints(twin, gripper, PlanSettings{}).front().world_from_tool));
+      twin.world_from_tool = jaw_flipped(twin.world_from_tool);
+    }
+  }
+  PlannedMoves moves(rig.planner);
   const MotionSeconds seconds = [&](const std::vector<size_t>& picks) {
-    return extra_views_motion_s(rig, from, ordered(picks), speed, approach);
+    return added_motion_s(rig, from, ordered(picks), speed, approach, moves);
   };
   NextViewSettings choice = s.choice;
   choice.evidence = es;

@@ -1,6 +1,7 @@
 #include "robot/cycle/pick.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "robot/cycle/acquire.hpp"
 #include "robot/motion.hpp"
@@ -34,10 +35,13 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
     PickAttempt attempt;
     attempt.rank = int(rank);
     attempt.planned_width = g.width;
-    // Both jaw orders give the same grasp; take the one whose path plans, nearest joint 6 first.
+    // Both jaw orders give the same grasp; take the one whose path plans and whose approach is
+    // the quicker (joint 6 may turn half a circle less), the first order on a tie.
     std::vector<Waypoint6> moves;
     std::optional<Waypoint6> detour;  // back to rest first
+    double quickest = std::numeric_limits<double>::infinity();
     std::string why;
+    const Joints here = rig.robot.state().joints;
     for (bool flip : {false, true}) {
       Grasp twin = g;
       if (flip) twin.world_from_tool = jaw_flipped(g.world_from_tool);
@@ -47,9 +51,12 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
         const double speed = w.name == "grasp" ? s.approach_speed_mm_s : s.lift_speed_mm_s;
         candidate.push_back({w.name, rig.flange_for_tool(w.world_from_tool), kind, kind == MotionKind::Joint ? 0 : speed});
       }
+      std::optional<Waypoint6> via_rest;
+      double seconds = 0;
       // Retreat: back up along the approach if the grip is refused (same pose as approach).
       try {
-        check_moves(rig, rig.robot.state().joints, candidate);
+        check_moves(rig, here, candidate);
+        seconds = rig.planner.plan(here, candidate[0].base_from_flange, MotionKind::Joint, "approach").duration;
       } catch (const MotionError& e) {
         why = e.what();
         if (!rest) continue;
@@ -57,15 +64,19 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
         std::vector<Waypoint6> via = candidate;
         via.insert(via.begin(), {"back to rest before the approach", rig.planner.arm().forward(*rest), MotionKind::Joint});
         try {
-          check_moves(rig, rig.robot.state().joints, via);
+          check_moves(rig, here, via);
+          seconds = rig.planner.plan(here, via[0].base_from_flange, MotionKind::Joint, via[0].name).duration +
+                    rig.planner.plan(*rest, candidate[0].base_from_flange, MotionKind::Joint, "approach").duration;
         } catch (const MotionError&) {
           continue;
         }
-        detour = via.front();
+        via_rest = via.front();
       }
+      if (seconds >= quickest) continue;
+      quickest = seconds;
       moves = candidate;
+      detour = via_rest;
       attempt.flipped = flip;
-      break;
     }
     if (moves.empty()) {
       attempt.outcome = "unreachable: " + why;

@@ -29,7 +29,7 @@ struct PickSettings {
 
 struct PickAttempt {
   int rank = 0;                     // in the planner's list, 0 best
-  bool flipped = false;             // the jaws' 180-degree twin was used (joint 6 in range)
+  bool flipped = false;             // the jaws' 180-degree twin was used (it plans, or it approaches sooner)
   std::string outcome;              // "held", or why not
   double planned_width = 0, measured_width = 0;
 };
@@ -46,6 +46,8 @@ struct PickResult {
 // settings.width_tolerance_mm and 1.5 beams (a beam's quantisation on each side, plus calibration).
 double pick_width_tolerance(const PickSettings& settings, double beam_size_mm);
 
+// Each grasp is taken in the jaw order whose moves plan and whose approach is the quicker: the
+// two orders hold the same part, and the one the planner listed may turn joint 6 half a circle.
 // rest, when given, is a pose the arm reached the present one from (where the extra views began):
 // a grasp whose approach is refused from here (a low view leaves the wrist where the joint move to
 // the approach would pass the table) is tried again through rest.

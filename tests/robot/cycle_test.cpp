@@ -1,6 +1,7 @@
 // The whole cycle on the simulated workcell: acquisition through the Rig interfaces, modelling,
 // planning and the pick, judged on the true object; recovery and the errors of a real arm.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -228,6 +229,91 @@ TEST(Cycle, FallbackGraspsSkipWhatTheReplanAlreadyTries) {
   EXPECT_DOUBLE_EQ(left[0].world_from_tool(1, 3), moved.world_from_tool(1, 3));
   EXPECT_DOUBLE_EQ(left[1].width, wider.width);
   EXPECT_EQ(robot::grasps_not_in(planned.result.plan.grasps, planned.result.plan.grasps).size(), 0u);
+}
+
+// The pick takes each grasp in the jaw order whose approach is the quicker (the planner lists one
+// of the two at random with respect to joint 6), and the extra views are priced as that pick flies
+// them: the arm time a view adds, flown and then picked, is what extra_views_motion_s said; priced
+// for more grasps than the one picked, it says no less.
+TEST(Cycle, ThePickTakesTheQuickerJawOrderAndExtraViewsCostWhatWasPriced) {
+  static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
+  ASSERT_FALSE(planned.result.plan.grasps.empty());
+  const Grasp& best = planned.result.plan.grasps.front();
+  const std::vector<Grasp> ranked{best};
+  const TriangleMesh nut = sim::make_hex_nut();
+  const Pose world_from_nut = sim::object_pose(nut, sim::PoseKind::Flat, 1);
+  const robot::CycleSettings cs;
+  const sim::WorkcellSettings ws;
+  // The two jaw orders' approaches, as flange poses.
+  auto approaches = [&](const robot::Rig& rig) {
+    std::vector<Pose> out;
+    Grasp twin = best;
+    for (int order = 0; order < 2; ++order) {
+      out.push_back(rig.flange_for_tool(grasp_waypoints(twin, cs.gripper, cs.plan).front().world_from_tool));
+      twin.world_from_tool = robot::jaw_flipped(twin.world_from_tool);
+    }
+    return out;
+  };
+  // From rest: the pick's approach is the quicker of the two orders.
+  double from_rest_s = 0;
+  {
+    sim::SimWorkcell cell(arm(), nut, world_from_nut, ws);
+    robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+    const robot::Joints rest = rig.robot.state().joints;
+    std::vector<double> order_s;
+    for (const Pose& p : approaches(rig))
+      order_s.push_back(rig.planner.plan(rest, p, robot::MotionKind::Joint, "approach").duration);
+    robot::CycleLog log;
+    const robot::PickResult r = robot::pick(rig, ranked, cs.gripper, cs.plan, cs.pick, log);
+    ASSERT_TRUE(r.held) << r.reason;
+    EXPECT_EQ(r.attempts[0].flipped, order_s[1] < order_s[0]) << order_s[0] << " s against " << order_s[1] << " s";
+    from_rest_s = cell.robot.motion_seconds();
+  }
+  std::vector<ViewCandidate> views;
+  {
+    sim::SimWorkcell cell(arm(), nut, world_from_nut, ws);
+    const robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+    for (ViewCandidate& v : robot::reachable_candidates(
+             rig, rig.robot.state().joints,
+             robot::candidate_views(robot::arm_acquisition_plan(), Eigen::Vector3d::Zero(), 40.0), 20.0))
+      if (v.kind == ViewCandidate::Kind::Silhouette) views.push_back(std::move(v));
+  }
+  ASSERT_GE(views.size(), 6u);
+  int orders_apart = 0;  // views after which the two orders' approaches differ by more than 0.3 s
+  for (size_t k = 0; k < views.size(); k += views.size() / 6) {
+    const ViewCandidate& v = views[k];
+    sim::SimWorkcell cell(arm(), nut, world_from_nut, ws);
+    robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+    const robot::Joints rest = rig.robot.state().joints;
+    const double priced = robot::extra_views_motion_s(rig, rest, {v}, 20.0, {approaches(rig)});
+    // Priced with a second grasp the re-plan might rank first: at most the slower onward move.
+    if (planned.result.plan.grasps.size() > 1) {
+      std::vector<Pose> other;
+      Grasp twin = planned.result.plan.grasps[1];
+      for (int order = 0; order < 2; ++order, twin.world_from_tool = robot::jaw_flipped(twin.world_from_tool))
+        other.push_back(rig.flange_for_tool(grasp_waypoints(twin, cs.gripper, cs.plan).front().world_from_tool));
+      EXPECT_GE(robot::extra_views_motion_s(rig, rest, {v}, 20.0, {approaches(rig), other}), priced - 1e-9) << v.name;
+    }
+    robot::CycleLog flight;
+    robot::Acquisition acq;
+    acq.capture = planned.result.acquisition.capture;
+    robot::take_extra_views(rig, {v}, 20.0, flight, acq);
+    std::vector<double> order_s;
+    for (const Pose& p : approaches(rig)) try {
+        order_s.push_back(rig.planner.plan(rig.robot.state().joints, p, robot::MotionKind::Joint, "approach").duration);
+      } catch (const robot::MotionError&) {
+        order_s.push_back(1e9);
+      }
+    orders_apart += std::abs(order_s[0] - order_s[1]) > 0.3 && std::min(order_s[0], order_s[1]) < 1e9;
+    robot::CycleLog log;
+    const robot::PickResult r = robot::pick(rig, ranked, cs.gripper, cs.plan, cs.pick, log, rest);
+    ASSERT_TRUE(r.held) << v.name << ": " << r.reason;
+    ASSERT_EQ(r.attempts.size(), 1u) << v.name;
+    const double added = cell.robot.motion_seconds() - from_rest_s;
+    EXPECT_NEAR(added, priced, 0.02) << v.name << ": the orders' approaches " << order_s[0] << " and " << order_s[1]
+                                     << " s";
+  }
+  EXPECT_GE(orders_apart, 1) << "no view leaves the orders' approaches apart: the case this test is for is gone";
 }
 
 // The jaws close, force-limited, toward well under the plan: a model 2 mm too wide (or narrow) still

@@ -70,7 +70,9 @@ TEST(SimRun, TheCycleLooksAgainUnderTheTProfilesFlangeAndStillPicks) {
     remodelled |= st.name == "model (with extra views)";
   }
   EXPECT_TRUE(took && remodelled) << events(log);
-  if (sweeps > 0) EXPECT_GT(c.laser->frames.size(), 70u);
+  if (sweeps > 0) {
+    EXPECT_GT(c.laser->frames.size(), 70u);
+  }
   EXPECT_TRUE(o.success) << o.failure_stage << ": " << o.failure_reason << "\n" << events(log);
 }
 
