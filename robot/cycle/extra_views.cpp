@@ -164,6 +164,8 @@ double added_motion_s(const Rig& rig, const Joints& from, const std::vector<View
   Joints q = from;
   double seconds = 0;
   for (const Waypoint6& w : extra_view_moves(rig, chosen, speed)) seconds += go(q, w);
+  // A view's exposure, and a sweep's last frame, which may run past the end of its line.
+  seconds += double(chosen.size()) * rig.camera.frame_period_s();
   if (!std::isfinite(direct)) return seconds + go(q, {"back to rest", home, MotionKind::Joint});
   // The re-plan after the extras may rank another grasp first: the slowest onward move of those.
   double onward = -std::numeric_limits<double>::infinity();

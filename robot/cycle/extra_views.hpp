@@ -33,7 +33,8 @@ std::vector<ViewCandidate> in_motion_order(std::vector<ViewCandidate> chosen, co
 
 // The arm's seconds that taking `chosen` in order from `from` adds: each move planned from where
 // the last ended, or, where that move is refused (the wrist would pass the table), through `from`
-// again. Without `then`, the extras end back at `from`: their whole time. With `then` (for each
+// again, and a camera frame period each (a view's exposure; a sweep's last frame, which may run
+// past the end of its line). Without `then`, the extras end back at `from`: their whole time. With `then` (for each
 // grasp the pick may take next, the best first, its approach's flange pose in either jaw order, of
 // which the pick takes the quicker), they end at the slowest of those grasps' approaches (the
 // re-plan may rank another first), less the move from `from` straight to the best one's: what

@@ -267,7 +267,7 @@ TEST(Cycle, ThePickTakesTheQuickerJawOrderAndExtraViewsCostWhatWasPriced) {
     const robot::PickResult r = robot::pick(rig, ranked, cs.gripper, cs.plan, cs.pick, log);
     ASSERT_TRUE(r.held) << r.reason;
     EXPECT_EQ(r.attempts[0].flipped, order_s[1] < order_s[0]) << order_s[0] << " s against " << order_s[1] << " s";
-    from_rest_s = cell.robot.motion_seconds();
+    from_rest_s = cell.robot.now();  // the arm's clock: motion, gripper and exposures
   }
   std::vector<ViewCandidate> views;
   {
@@ -309,7 +309,7 @@ TEST(Cycle, ThePickTakesTheQuickerJawOrderAndExtraViewsCostWhatWasPriced) {
     const robot::PickResult r = robot::pick(rig, ranked, cs.gripper, cs.plan, cs.pick, log, rest);
     ASSERT_TRUE(r.held) << v.name << ": " << r.reason;
     ASSERT_EQ(r.attempts.size(), 1u) << v.name;
-    const double added = cell.robot.motion_seconds() - from_rest_s;
+    const double added = cell.robot.now() - from_rest_s;
     EXPECT_NEAR(added, priced, 0.02) << v.name << ": the orders' approaches " << order_s[0] << " and " << order_s[1]
                                      << " s";
   }
