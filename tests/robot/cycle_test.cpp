@@ -50,6 +50,19 @@ CycleRun run_on(const TriangleMesh& object, sim::PoseKind pose, unsigned seed, c
   return run;
 }
 
+// The silhouette views the extra views could take (not the sweeps: rendering their frames is
+// slow) that the arm reaches from the rest pose the acquisition ends at.
+std::vector<ViewCandidate> reachable_views(const TriangleMesh& object, const Pose& world_from_object) {
+  sim::SimWorkcell cell(arm(), object, world_from_object, sim::WorkcellSettings{});
+  const robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+  std::vector<ViewCandidate> views;
+  for (ViewCandidate& v : robot::reachable_candidates(
+           rig, rig.robot.state().joints,
+           robot::candidate_views(robot::arm_acquisition_plan(), Eigen::Vector3d::Zero(), 40.0), 20.0))
+    if (v.kind == ViewCandidate::Kind::Silhouette) views.push_back(std::move(v));
+  return views;
+}
+
 TEST(Cycle, HexNutFlatIsPickedAndHeldOnTheTrueObject) {
   const CycleRun run = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
   ASSERT_TRUE(run.result.pick.held) << run.result.pick.reason << "\n" << run.events;
@@ -167,17 +180,8 @@ TEST(Cycle, AnApproachRefusedFromALowViewGoesThroughRest) {
   const Pose world_from_nut = sim::object_pose(nut, sim::PoseKind::Flat, 1);
   const robot::CycleSettings cs;
   sim::WorkcellSettings ws;
-  // The views the extra views could take (not the sweeps: rendering their frames is slow), each
-  // flown as the cycle flies it, from the rest pose the acquisition ends at.
-  std::vector<ViewCandidate> views;
-  {
-    sim::SimWorkcell cell(arm(), nut, world_from_nut, ws);
-    const robot::Rig rig = cell.rig(cell.as_built.as_calibration());
-    for (ViewCandidate& v : robot::reachable_candidates(
-             rig, rig.robot.state().joints,
-             robot::candidate_views(robot::arm_acquisition_plan(), Eigen::Vector3d::Zero(), 40.0), 20.0))
-      if (v.kind == ViewCandidate::Kind::Silhouette) views.push_back(std::move(v));
-  }
+  // Each view the extra views could take, flown as the cycle flies it.
+  const std::vector<ViewCandidate> views = reachable_views(nut, world_from_nut);
   int refused = 0;
   for (const ViewCandidate& v : views) {
     auto fly = [&](robot::Rig& rig) {
@@ -269,15 +273,7 @@ TEST(Cycle, ThePickTakesTheQuickerJawOrderAndExtraViewsCostWhatWasPriced) {
     EXPECT_EQ(r.attempts[0].flipped, order_s[1] < order_s[0]) << order_s[0] << " s against " << order_s[1] << " s";
     from_rest_s = cell.robot.now();  // the arm's clock: motion, gripper and exposures
   }
-  std::vector<ViewCandidate> views;
-  {
-    sim::SimWorkcell cell(arm(), nut, world_from_nut, ws);
-    const robot::Rig rig = cell.rig(cell.as_built.as_calibration());
-    for (ViewCandidate& v : robot::reachable_candidates(
-             rig, rig.robot.state().joints,
-             robot::candidate_views(robot::arm_acquisition_plan(), Eigen::Vector3d::Zero(), 40.0), 20.0))
-      if (v.kind == ViewCandidate::Kind::Silhouette) views.push_back(std::move(v));
-  }
+  const std::vector<ViewCandidate> views = reachable_views(nut, world_from_nut);
   ASSERT_GE(views.size(), 6u);
   int orders_apart = 0;  // views after which the two orders' approaches differ by more than 0.3 s
   for (size_t k = 0; k < views.size(); k += views.size() / 6) {
