@@ -105,8 +105,8 @@ std::optional<ReachBound> reach_bound(const KDL::Chain& chain, const Joints& low
   const auto [shoulder, shoulder_gap] = nearest_point({axes[0], axes[1]});
   const auto [wrist, wrist_gap] = nearest_point({axes[3], axes[4], axes[5]});
   if (shoulder_gap > kMeet || wrist_gap > kMeet) return std::nullopt;
-  // Two lines that meet in more than a point (parallel): any point of them will do, and the
-  // least-squares solve has picked one.
+  // The point of the elbow's axis nearest the shoulder: link 2 carries it, and the wrist centre
+  // turns about it (on this arm, where the upper arm ends).
   const Axis& elbow = axes[2];
   const Eigen::Vector3d on_elbow = elbow.point + (shoulder - elbow.point).dot(elbow.direction) * elbow.direction;
   ReachBound b;

@@ -34,18 +34,19 @@ std::vector<ViewCandidate> in_motion_order(std::vector<ViewCandidate> chosen, co
 // The arm's seconds that taking `chosen` in order from `from` adds: each move planned from where
 // the last ended, or, where that move is refused (the wrist would pass the table), through `from`
 // again, and a camera frame period each (a view's exposure; a sweep's last frame, which may run
-// past the end of its line). Without `then`, the extras end back at `from`: their whole time. With `then` (for each
-// grasp the pick may take next, the best first, its approach's flange pose in either jaw order, of
-// which the pick takes the quicker), they end at the slowest of those grasps' approaches (the
-// re-plan may rank another first), less the move from `from` straight to the best one's: what
-// they add to the cycle at most.
+// past the end of its line). Without `then`, the extras end back at `from`: their whole time.
+// With `then` (for each grasp the pick may take next, the best first, its approach's flange pose
+// in either jaw order, of which the pick takes the quicker), they end at the slowest of those
+// grasps' approaches (the re-plan may rank another first), less the move from `from` straight to
+// the best one's: what they add to the cycle at most.
 double extra_views_motion_s(const Rig& rig, const Joints& from, const std::vector<ViewCandidate>& chosen,
                             double sweep_speed_mm_s, const std::vector<std::vector<Pose>>& then = {});
 
 struct ExtraViewSettings {
   NextViewSettings choice;
   CandidateSpace space;
-  int weighted_grasps = 3;         // the best this many grasps' contacts weigh more, and their approaches price the extras
+  // The best this many grasps' contacts weigh more, and their approaches price the extras.
+  int weighted_grasps = 3;
   double pad_sweep_margin_mm = 3.0;  // a pad's own sweeps run this far past the jaw's half width
   // The plan after the extra views ranks by PlanSettings::observed_weight: 2 (a pair both of whose
   // patches the laser observed counts 3 times its area). On 10 cycles (5 objects, flat and tilted,
