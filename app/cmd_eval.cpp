@@ -168,7 +168,14 @@ EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot:
   r.attempts = int(o.result.pick.attempts.size());
   if (o.truth_geometric) r.truth_geometric = *o.truth_geometric;
   if (o.truth_physics) r.truth_physics = *o.truth_physics;
-  for (const auto& st : log.stages) r.stage_ms[st.name] += st.wall_ms;
+  for (const auto& st : log.stages) {
+    r.stage_ms[st.name] += st.wall_ms;
+    r.stage_robot_s[st.name] += st.motion_s;
+  }
+  if (o.result.extra_views) {
+    r.extra_views = int(o.result.extra_views->chosen.size());
+    r.extra_priced_s = o.result.extra_views->plan.motion_s;
+  }
   if (o.judge_ms > 0) r.stage_ms["judge (physics, not in the cycle)"] = o.judge_ms;
   return r;
 }

@@ -57,6 +57,8 @@ nlohmann::json EvalRecord::to_json() const {
   j["cycle_s"] = motion_s;
   j["host_ms"] = host_ms;
   j["stage_host_ms"] = stage_ms;
+  j["stage_robot_s"] = stage_robot_s;
+  if (extra_views >= 0) j["extra_views"] = {{"taken", extra_views}, {"priced_s", extra_priced_s}};
   return j;
 }
 

@@ -33,6 +33,11 @@ struct EvalRecord {
   // planned), the smaller of the two (engine/surface_evidence.hpp); -1: no grasp.
   double pad_laser_min = -1;
   std::map<std::string, double> stage_ms;         // host time per stage
+  std::map<std::string, double> stage_robot_s;    // the robot's time per stage (motion, gripper, exposures)
+  // With --views auto: the extra views and sweeps taken, and the arm time the choice priced them
+  // at (what they add to the cycle; the stages' robot times say what they took). -1: fixed views.
+  int extra_views = -1;
+  double extra_priced_s = -1;
   nlohmann::json to_json() const;
 };
 

@@ -30,6 +30,9 @@ for r in rows:
     assert f["restable_seen"] >= 1 and 2 * f["covered_by_one_patch"] >= f["restable_seen"], r
     # What the pads rest on: a share, and somewhere in the grid the laser saw some of them.
     assert 0 <= r["pad_laser_share_min"] <= 1, r
+    # The robot's time by stage adds up to the cycle's; fixed views take no extras.
+    assert r["stage_robot_s"]["pick"] > 0 and abs(sum(r["stage_robot_s"].values()) - r["cycle_s"]) < 1e-6, r
+    assert "extra_views" not in r, r
 assert max(r["pad_laser_share_min"] for r in rows) > 0, rows
 PY
 grep -q "Wilson 95%" "$W/ev/summary.md" || fail "summary has no Wilson interval"
@@ -48,6 +51,21 @@ a = [strip(json.loads(l)) for l in open(sys.argv[1])]
 b = [strip(json.loads(l)) for l in open(sys.argv[2])]
 match = [r for r in a if r["object"] == "hexnut" and r["pose"] == "tilted"]
 assert match == b, (match, b)
+PY
+
+# --views auto: the run records the extras it took and their price, and took no more arm time
+# against the same run with fixed views than the price said (within 10 s).
+"$BG" eval --objects hexnut --poses flat --seeds 1 --error-levels 1 --calibration "$W/ev/calibration.json" \
+  --views auto --min-success 1.0 --out "$W/auto" > "$W/auto.log" 2>&1 || fail "--views auto: $(tail -5 "$W/auto.log")"
+python3 - "$W/ev/results.jsonl" "$W/auto/results.jsonl" <<'PY' || fail "--views auto's record"
+import json, sys
+fixed = [r for r in map(json.loads, open(sys.argv[1])) if r["object"] == "hexnut" and r["pose"] == "flat"][0]
+auto = json.loads(open(sys.argv[2]).readline())
+x = auto["extra_views"]
+assert 1 <= x["taken"] <= 6 and 0 < x["priced_s"] <= 10, x
+assert auto["stage_robot_s"]["extra views"] > 0, auto
+added = auto["cycle_s"] - fixed["cycle_s"]
+assert 0 < added <= x["priced_s"] + 0.05, (added, x)
 PY
 
 # The contour carve and a silhouette margin, as options: the run holds, and the summary's command
