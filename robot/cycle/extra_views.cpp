@@ -10,6 +10,7 @@
 
 #include "engine/surface_evidence.hpp"
 #include "robot/cycle/camera_roll.hpp"
+#include "robot/cycle/pick.hpp"
 #include "robot/serial/errors.hpp"
 
 namespace beamgrasp::robot {
@@ -233,14 +234,8 @@ ExtraViewChoice choose_extra_views(const Rig& rig, const Joints& from, const Acq
   // Priced as what they add before the pick: the arm goes on to the approach of one of the best
   // grasps (the cycle's waypoints are the default plan settings'), or back to rest without a grasp.
   std::vector<std::vector<Pose>> approach;
-  for (size_t i = 0; i < grasps.grasps.size() && int(i) < s.weighted_grasps; ++i) {
-    Grasp twin = grasps.grasps[i];
-    approach.emplace_back();
-    for (int order = 0; order < 2; ++order) {
-      approach.back().push_back(rig.flange_for_tool(grasp_waypoints(twin, gripper, PlanSettings{}).front().world_from_tool));
-      twin.world_from_tool = jaw_flipped(twin.world_from_tool);
-    }
-  }
+  for (size_t i = 0; i < grasps.grasps.size() && int(i) < s.weighted_grasps; ++i)
+    approach.push_back(approach_flanges(rig, grasps.grasps[i], gripper, PlanSettings{}));
   PlannedMoves moves(rig.planner);
   const MotionSeconds seconds = [&](const std::vector<size_t>& picks) {
     return added_motion_s(rig, from, ordered(picks), speed, approach, moves);

@@ -19,6 +19,16 @@ std::string mm(double v) {
 
 }  // namespace
 
+std::vector<Pose> approach_flanges(const Rig& rig, const Grasp& g, const Gripper& gripper, const PlanSettings& plan) {
+  std::vector<Pose> out;
+  Grasp twin = g;
+  for (int order = 0; order < 2; ++order) {
+    out.push_back(rig.flange_for_tool(grasp_waypoints(twin, gripper, plan).front().world_from_tool));
+    twin.world_from_tool = jaw_flipped(twin.world_from_tool);
+  }
+  return out;
+}
+
 double pick_width_tolerance(const PickSettings& s, double beam_size_mm) {
   return std::max(s.width_tolerance_mm, 1.5 * beam_size_mm);
 }

@@ -46,6 +46,10 @@ struct PickResult {
 // settings.width_tolerance_mm and 1.5 beams (a beam's quantisation on each side, plus calibration).
 double pick_width_tolerance(const PickSettings& settings, double beam_size_mm);
 
+// The flange pose of g's approach (grasp_waypoints' first) in each jaw order: as planned, then its
+// 180-degree twin. The pick takes the quicker to reach.
+std::vector<Pose> approach_flanges(const Rig& rig, const Grasp& g, const Gripper& gripper, const PlanSettings& plan);
+
 // Each grasp is taken in the jaw order whose moves plan and whose approach is the quicker: the
 // two orders hold the same part, and the one the planner listed may turn joint 6 half a circle.
 // rest, when given, is a pose the arm reached the present one from (where the extra views began):

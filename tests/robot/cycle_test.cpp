@@ -248,16 +248,7 @@ TEST(Cycle, ThePickTakesTheQuickerJawOrderAndExtraViewsCostWhatWasPriced) {
   const Pose world_from_nut = sim::object_pose(nut, sim::PoseKind::Flat, 1);
   const robot::CycleSettings cs;
   const sim::WorkcellSettings ws;
-  // The two jaw orders' approaches, as flange poses.
-  auto approaches = [&](const robot::Rig& rig) {
-    std::vector<Pose> out;
-    Grasp twin = best;
-    for (int order = 0; order < 2; ++order) {
-      out.push_back(rig.flange_for_tool(grasp_waypoints(twin, cs.gripper, cs.plan).front().world_from_tool));
-      twin.world_from_tool = robot::jaw_flipped(twin.world_from_tool);
-    }
-    return out;
-  };
+  auto approaches = [&](const robot::Rig& rig) { return robot::approach_flanges(rig, best, cs.gripper, cs.plan); };
   // From rest: the pick's approach is the quicker of the two orders.
   double from_rest_s = 0;
   {
@@ -284,10 +275,7 @@ TEST(Cycle, ThePickTakesTheQuickerJawOrderAndExtraViewsCostWhatWasPriced) {
     const double priced = robot::extra_views_motion_s(rig, rest, {v}, 20.0, {approaches(rig)});
     // Priced with a second grasp the re-plan might rank first: at most the slower onward move.
     if (planned.result.plan.grasps.size() > 1) {
-      std::vector<Pose> other;
-      Grasp twin = planned.result.plan.grasps[1];
-      for (int order = 0; order < 2; ++order, twin.world_from_tool = robot::jaw_flipped(twin.world_from_tool))
-        other.push_back(rig.flange_for_tool(grasp_waypoints(twin, cs.gripper, cs.plan).front().world_from_tool));
+      const std::vector<Pose> other = robot::approach_flanges(rig, planned.result.plan.grasps[1], cs.gripper, cs.plan);
       EXPECT_GE(robot::extra_views_motion_s(rig, rest, {v}, 20.0, {approaches(rig), other}), priced - 1e-9) << v.name;
     }
     robot::CycleLog flight;
