@@ -5,44 +5,92 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "kernels/camera_project.hpp"
+
 namespace beamgrasp {
 
 std::vector<TableSighting> table_sightings(const Capture& capture, const std::vector<LaserPoint>& table) {
+  // Where each frame's light fanned out from: once per frame, not once per point.
+  std::vector<std::optional<Eigen::Vector3d>> origin;
+  if (capture.laser && capture.laser->origin_in_camera) {
+    origin.reserve(capture.laser->frames.size());
+    for (const auto& f : capture.laser->frames)
+      origin.push_back(transform_point(rigid_inverse(f.camera_from_world), *capture.laser->origin_in_camera));
+  }
   std::vector<TableSighting> out;
   out.reserve(table.size());
   for (const LaserPoint& p : table) {
     TableSighting t{p.world, p.camera_centre, std::nullopt};
-    if (capture.laser && capture.laser->origin_in_camera && p.frame >= 0 && size_t(p.frame) < capture.laser->frames.size())
-      t.light_origin = transform_point(rigid_inverse(capture.laser->frames[size_t(p.frame)].camera_from_world),
-                                       *capture.laser->origin_in_camera);
+    if (p.frame >= 0 && size_t(p.frame) < origin.size()) t.light_origin = origin[size_t(p.frame)];
     out.push_back(t);
   }
   return out;
 }
 
-ConfirmedHoles confirm_holes(const cv::Mat& hole_candidates, const CameraModel& cam, const Pose& camera_from_world,
-                             const std::vector<TableSighting>& table, const std::vector<LaserPoint>& surface,
-                             const LineIsFree& line_is_free, const HoleEvidenceSettings& s) {
-  ConfirmedHoles out;
+namespace {
+
+// Pixel (u, v) of the label image a world point falls in, if any: the nearest pixel to its
+// projection, as std::lround would round it (kernels::nearest_int, inline, on a value already known
+// to lie within the image, so the rounding is exact and the cast in range).
+bool nearest_pixel(const kernels::ProjectionCamera& pc, const Eigen::Vector3d& p, int cols, int rows, int& u, int& v) {
+  double c[3];
+  kernels::world_to_camera(pc, p.x(), p.y(), p.z(), c);
+  if (!(c[2] > 1.0)) return false;  // project()'s default min_depth
+  double x, y;
+  kernels::camera_to_pixel(pc, c, x, y);
+  // lround(x) lies in [0, cols - 1] exactly when -0.5 < x < cols - 0.5 (halves away from zero).
+  if (!(x > -0.5 && x < cols - 0.5 && y > -0.5 && y < rows - 0.5)) return false;
+  u = int(kernels::nearest_int(x));
+  v = int(kernels::nearest_int(y));
+  return true;
+}
+
+}  // namespace
+
+HoleCandidateSight sight_hole_candidates(const cv::Mat& hole_candidates, const CameraModel& cam,
+                                         const Pose& camera_from_world, const std::vector<TableSighting>& table,
+                                         const std::vector<LaserPoint>& surface, const HoleEvidenceSettings& s) {
+  HoleCandidateSight out;
   if (hole_candidates.empty() || table.empty()) return out;
-  cv::Mat labels;
-  const int n = cv::connectedComponents(hole_candidates, labels, 8, CV_32S);
+  const int n = cv::connectedComponents(hole_candidates, out.labels, 8, CV_32S);
   if (n <= 1) return out;
-  out.candidates = n - 1;
-  const Eigen::Vector3d eye = rigid_inverse(camera_from_world).topRightCorner<3, 1>();
-  // The table points each candidate's pixels see (ignoring the object), in table order.
-  std::vector<std::vector<const TableSighting*>> under(static_cast<size_t>(n));
+  out.count = n - 1;
+  out.eye = rigid_inverse(camera_from_world).topRightCorner<3, 1>();
+  const kernels::ProjectionCamera pc = projection_camera(cam, camera_from_world);
+  const cv::Mat& labels = out.labels;
+  out.under.resize(size_t(n));
   for (const TableSighting& p : table) {
-    const auto px = project(cam, camera_from_world, p.point);
-    if (!px) continue;
-    const long u = std::lround(px->x()), v = std::lround(px->y());
-    if (u < 0 || v < 0 || u >= labels.cols || v >= labels.rows) continue;
-    const int l = labels.at<int>(int(v), int(u));
+    int u, v;
+    if (!nearest_pixel(pc, p.point, labels.cols, labels.rows, u, v)) continue;
+    const int l = labels.at<int>(v, u);
     if (l > 0) {
-      under[size_t(l)].push_back(&p);
+      out.under[size_t(l)].push_back(&p);
       ++out.table_points;
     }
   }
+  // The weak class: lit surface points inside each candidate (shrunk).
+  out.refuting.assign(size_t(n), 0);
+  if (s.weak_evidence) {
+    cv::Mat shrunk;
+    const int m = std::max(0, s.refute_margin_px);
+    cv::erode(hole_candidates, shrunk, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * m + 1, 2 * m + 1)));
+    for (const LaserPoint& p : surface) {
+      int u, v;
+      if (!nearest_pixel(pc, p.world, labels.cols, labels.rows, u, v) || !shrunk.at<uint8_t>(v, u)) continue;
+      ++out.refuting[size_t(labels.at<int>(v, u))];
+    }
+  }
+  return out;
+}
+
+ConfirmedHoles confirm_holes(const HoleCandidateSight& sight, const LineIsFree& line_is_free,
+                             const HoleEvidenceSettings& s) {
+  ConfirmedHoles out;
+  if (sight.count == 0) return out;
+  const int n = sight.count + 1;
+  out.candidates = sight.count;
+  out.table_points = sight.table_points;
+  const Eigen::Vector3d& eye = sight.eye;
   const double min_cos = std::cos(s.max_angle_deg * std::numbers::pi / 180.0);
   auto proven_empty = [&](const TableSighting& t) {
     const Eigen::Vector3d mine = (eye - t.point).normalized();
@@ -52,11 +100,10 @@ ConfirmedHoles confirm_holes(const cv::Mat& hole_candidates, const CameraModel& 
   };
   std::vector<int> votes(size_t(n), 0);
   for (int l = 1; l < n; ++l) {
-    const auto& pts = under[size_t(l)];
+    const auto& pts = sight.under[size_t(l)];
     // At most max_tries of them, evenly spread, until min_points confirm.
     const size_t stride = std::max<size_t>(1, pts.size() / size_t(std::max(1, s.max_tries)));
-    for (size_t k = 0; k < pts.size() && votes[size_t(l)] < s.min_points; k += stride)
-    {
+    for (size_t k = 0; k < pts.size() && votes[size_t(l)] < s.min_points; k += stride) {
       ++out.lines_tested;
       if (proven_empty(*pts[k])) {
         ++votes[size_t(l)];
@@ -64,24 +111,11 @@ ConfirmedHoles confirm_holes(const cv::Mat& hole_candidates, const CameraModel& 
       }
     }
   }
-  // The weak class: lit surface points inside each candidate (shrunk).
-  std::vector<int> refuting(size_t(n), 0);
-  if (s.weak_evidence) {
-    cv::Mat shrunk;
-    const int m = std::max(0, s.refute_margin_px);
-    cv::erode(hole_candidates, shrunk, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * m + 1, 2 * m + 1)));
-    for (const LaserPoint& p : surface) {
-      const auto px = project(cam, camera_from_world, p.world);
-      if (!px) continue;
-      const long u = std::lround(px->x()), v = std::lround(px->y());
-      if (u < 0 || v < 0 || u >= labels.cols || v >= labels.rows || !shrunk.at<uint8_t>(int(v), int(u))) continue;
-      ++refuting[size_t(labels.at<int>(int(v), int(u)))];
-    }
-  }
   std::vector<uint8_t> keep(size_t(n), 0);
   for (int l = 1; l < n; ++l) {
     const bool strong = votes[size_t(l)] >= s.min_points;
-    const bool weak = s.weak_evidence && int(under[size_t(l)].size()) >= s.min_points && refuting[size_t(l)] <= s.max_refuting;
+    const bool weak = s.weak_evidence && int(sight.under[size_t(l)].size()) >= s.min_points &&
+                      sight.refuting[size_t(l)] <= s.max_refuting;
     if (strong || weak) {
       keep[size_t(l)] = 255;
       ++out.confirmed;
@@ -89,6 +123,7 @@ ConfirmedHoles confirm_holes(const cv::Mat& hole_candidates, const CameraModel& 
     }
   }
   if (out.confirmed == 0) return out;
+  const cv::Mat& labels = sight.labels;
   out.mask = cv::Mat(labels.size(), CV_8U);
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
@@ -96,6 +131,12 @@ ConfirmedHoles confirm_holes(const cv::Mat& hole_candidates, const CameraModel& 
     for (int x = 0; x < labels.cols; ++x) o[x] = keep[size_t(l[x])];
   }
   return out;
+}
+
+ConfirmedHoles confirm_holes(const cv::Mat& hole_candidates, const CameraModel& cam, const Pose& camera_from_world,
+                             const std::vector<TableSighting>& table, const std::vector<LaserPoint>& surface,
+                             const LineIsFree& line_is_free, const HoleEvidenceSettings& s) {
+  return confirm_holes(sight_hole_candidates(hole_candidates, cam, camera_from_world, table, surface, s), line_is_free, s);
 }
 
 }  // namespace beamgrasp

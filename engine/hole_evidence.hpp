@@ -62,7 +62,28 @@ struct TableSighting {
 // The table sightings of a capture's laser points.
 std::vector<TableSighting> table_sightings(const Capture& capture, const std::vector<LaserPoint>& table);
 
-// The candidates of `hole_candidates` (8-bit, 255 candidate) that the table sightings confirm.
+// What a view sees of its candidates that does not depend on the model: the candidates as labels,
+// the table points each one's pixels see (ignoring the object), and the lit surface points inside
+// each one shrunk. Found once per view; only the lines of sight depend on the model as it is carved.
+struct HoleCandidateSight {
+  cv::Mat labels;                                      // 32-bit, 0 outside, 1..count in a candidate
+  int count = 0;                                       // candidates
+  Eigen::Vector3d eye = Eigen::Vector3d::Zero();       // the view's camera centre (world, mm)
+  std::vector<std::vector<const TableSighting*>> under;  // per label, in table order
+  std::vector<int> refuting;                           // per label: lit surface points in it (weak class)
+  int table_points = 0;                                // table points projecting into a candidate
+};
+
+// `hole_candidates`: 8-bit, 255 candidate. `table` must outlive the result (it points into it).
+HoleCandidateSight sight_hole_candidates(const cv::Mat& hole_candidates, const CameraModel& cam,
+                                         const Pose& camera_from_world, const std::vector<TableSighting>& table,
+                                         const std::vector<LaserPoint>& surface, const HoleEvidenceSettings& s = {});
+
+// The candidates the table sightings confirm, with the model as `line_is_free` sees it now.
+ConfirmedHoles confirm_holes(const HoleCandidateSight& sight, const LineIsFree& line_is_free,
+                             const HoleEvidenceSettings& s = {});
+
+// Both steps at once: the candidates of `hole_candidates` that the table sightings confirm.
 ConfirmedHoles confirm_holes(const cv::Mat& hole_candidates, const CameraModel& cam, const Pose& camera_from_world,
                              const std::vector<TableSighting>& table, const std::vector<LaserPoint>& surface,
                              const LineIsFree& line_is_free, const HoleEvidenceSettings& s = {});

@@ -164,6 +164,15 @@ void ModelStream::carve_confirmed_holes(const LaserSurface& laser, BeamData& dat
     return true;
   };
   const std::vector<TableSighting> sightings = table_sightings(capture_, laser.table);
+  // What each view's candidates see of the laser points does not depend on the model: found once
+  // per view, on every core (tens of thousands of table points projected per view).
+  std::vector<HoleCandidateSight> sights(silhouettes_.size());
+  tbb::parallel_for(size_t(0), silhouettes_.size(), [&](size_t i) {
+    const Silhouette& sil = silhouettes_[i];
+    if (!sil.hole_candidates.empty())
+      sights[i] = sight_hole_candidates(sil.hole_candidates, view_poses_[i].first, view_poses_[i].second, sightings,
+                                        laser.surface, s_.holes);
+  });
   // A hole carved opens lines of sight for the other views: repeat until nothing more is confirmed.
   std::vector<char> done(silhouettes_.size(), 0);
   for (bool more = true; more;) {
@@ -171,8 +180,7 @@ void ModelStream::carve_confirmed_holes(const LaserSurface& laser, BeamData& dat
     for (size_t i = 0; i < silhouettes_.size(); ++i) {
       Silhouette& sil = silhouettes_[i];
       if (done[i] || sil.hole_candidates.empty()) continue;
-      const ConfirmedHoles holes =
-          confirm_holes(sil.hole_candidates, view_poses_[i].first, view_poses_[i].second, sightings, laser.surface, free, s_.holes);
+      const ConfirmedHoles holes = confirm_holes(sights[i], free, s_.holes);
       spdlog::debug("views[{}]: {} candidate holes, {} table points in them, {} of {} lines of sight proven empty: {} "
                     "confirmed ({} weakly)",
                     i, holes.candidates, holes.table_points, holes.lines_free, holes.lines_tested, holes.confirmed,

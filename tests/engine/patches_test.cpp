@@ -85,7 +85,9 @@ TEST_P(BundledPatches, EachFaceAPadCanRestOnIsCoveredByOnePatch) {
   EXPECT_EQ(p.faces.size(), nut ? 6u : 3u) << describe(p.faces);
   for (const FaceCoverage& f : p.faces) {
     const bool flat_bracket_limit = GetParam() == "bracket-flat" && f.normal.y() > 0.9;
-    if (!flat_bracket_limit) EXPECT_GE(f.covered, 0.8) << describe(p.faces);
+    if (!flat_bracket_limit) {
+      EXPECT_GE(f.covered, 0.8) << describe(p.faces);
+    }
   }
   // The beam grid's surface once broke into 778-2,498 patches on these captures.
   EXPECT_LT(p.plan.patches.size(), nut ? 300u : 800u);

@@ -6,11 +6,13 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <random>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "engine/evaluate.hpp"
+#include "engine/hole_evidence.hpp"
 #include "engine/model_pipeline.hpp"
 #include "engine/silhouette.hpp"
 #include "io/capture_io.hpp"
@@ -175,6 +177,48 @@ TEST(Silhouette, TheNutsBoreIsACandidateHoleAndTheLaserConfirmsIt) {
   const Eigen::Vector3d axis = transform_point(c.truth->world_from_object, Eigen::Vector3d(0, 0, 8));
   EXPECT_TRUE(model_contains(without.beams, without.combined, axis));
   EXPECT_FALSE(model_contains(with_laser.beams, with_laser.combined, axis));
+}
+
+TEST(Silhouette, EachCandidateSeesTheTablePointsItsPixelsHold) {
+  // sight_hole_candidates finds the table point under each candidate's pixels once per view (the
+  // lines of sight are the only part that waits for the carved model). Its specification: the
+  // point's projection (engine/camera.hpp), rounded to the nearest pixel by std::lround, falls on a
+  // pixel of that candidate. Checked on every view of the bundled nuts, on the capture's own table
+  // points and on the same points moved by random sub-pixel amounts (roundings at every half).
+  for (const char* name : {"hexnut-flat", "hexnut-tilted"}) {
+    const Capture c = io::read_capture(dataset(name));
+    const ModelResult r = build_model(c, {});
+    std::vector<TableSighting> table = table_sightings(c, r.laser.table);
+    const size_t n0 = table.size();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+    for (size_t k = 0; k < n0; k += 3) {
+      TableSighting t = table[k];
+      t.point += Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng));
+      table.push_back(t);
+    }
+    int views_with_points = 0;
+    for (size_t i = 0; i < c.views.size(); ++i) {
+      const Silhouette& sil = r.silhouettes[i];
+      if (sil.hole_candidates.empty()) continue;
+      const CameraModel& cam = c.camera_of(c.views[i]);
+      const HoleCandidateSight sight =
+          sight_hole_candidates(sil.hole_candidates, cam, c.views[i].camera_from_world, table, r.laser.surface);
+      ASSERT_GT(sight.count, 0) << name << " view " << i;
+      std::vector<std::vector<const TableSighting*>> expected(size_t(sight.count) + 1);
+      for (const TableSighting& t : table) {
+        const auto px = project(cam, c.views[i].camera_from_world, t.point);
+        if (!px) continue;
+        const long u = std::lround(px->x()), v = std::lround(px->y());
+        if (u < 0 || v < 0 || u >= sight.labels.cols || v >= sight.labels.rows) continue;
+        const int l = sight.labels.at<int>(int(v), int(u));
+        if (l > 0) expected[size_t(l)].push_back(&t);
+      }
+      EXPECT_EQ(sight.under, expected) << name << " view " << i;
+      views_with_points += sight.table_points > 0;
+    }
+    EXPECT_GT(views_with_points, 0) << name << ": no view's candidate holds a table point, nothing was checked";
+  }
 }
 
 TEST(Silhouette, EdgesEqualTheFloatMagnitudeThreshold) {
