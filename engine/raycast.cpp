@@ -5,7 +5,6 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace beamgrasp {
 
@@ -42,23 +41,25 @@ std::vector<TriangleMesh> connected_components(const TriangleMesh& mesh) {
       const int a = find_root(parent, t[0]), b = find_root(parent, t[k]);
       if (a != b) parent[b] = a;
     }
-  std::unordered_map<int, int> component_of_root;
+  // Components in the order their first triangle comes, vertices in the order they are first
+  // used. A vertex belongs to one component only, so one index table serves them all.
+  std::vector<int> component_of_root(mesh.vertices.size(), -1), local(mesh.vertices.size(), -1);
   std::vector<TriangleMesh> out;
-  std::vector<std::unordered_map<int, int>> remap;
   for (const auto& t : mesh.triangles) {
-    const int root = find_root(parent, t[0]);
-    auto [it, fresh] = component_of_root.emplace(root, static_cast<int>(out.size()));
-    if (fresh) {
+    int& component = component_of_root[size_t(find_root(parent, t[0]))];
+    if (component < 0) {
+      component = static_cast<int>(out.size());
       out.emplace_back();
-      remap.emplace_back();
     }
-    TriangleMesh& c = out[it->second];
-    auto& m = remap[it->second];
+    TriangleMesh& c = out[size_t(component)];
     Eigen::Vector3i nt;
     for (int k = 0; k < 3; ++k) {
-      auto [vi, added] = m.emplace(t[k], static_cast<int>(c.vertices.size()));
-      if (added) c.vertices.push_back(mesh.vertices[t[k]]);
-      nt[k] = vi->second;
+      int& vi = local[size_t(t[k])];
+      if (vi < 0) {
+        vi = static_cast<int>(c.vertices.size());
+        c.vertices.push_back(mesh.vertices[t[k]]);
+      }
+      nt[k] = vi;
     }
     c.triangles.push_back(nt);
   }
@@ -71,9 +72,9 @@ struct RayScene::Impl {
   bool committed = false;
 };
 
-RayScene::RayScene() : impl_(std::make_unique<Impl>()) {
+RayScene::RayScene(BuildQuality quality) : impl_(std::make_unique<Impl>()) {
   impl_->scene = rtcNewScene(shared_device());
-  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneBuildQuality(impl_->scene, quality == BuildQuality::High ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_MEDIUM);
 }
 
 RayScene::~RayScene() {

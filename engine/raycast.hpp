@@ -22,9 +22,17 @@ struct RayHit {
   int tag = 0;                        // the tag given to add_mesh (a material, say)
 };
 
+// How thoroughly Embree builds the scene's hierarchy: the hits are the same, save which of two
+// triangles a ray through their shared edge reports. Medium (Embree's default) for scenes built
+// for one query batch: the planner's 12,000-facet surface took 15 ms to build at High and 3 at
+// Medium, for a few hundred rays, and no other engine scene ran faster at High either. High for the
+// simulated camera, which casts millions of rays into one scene (and whose images stay those of
+// the captures rendered before).
+enum class BuildQuality { Medium, High };
+
 class RayScene {
  public:
-  RayScene();
+  explicit RayScene(BuildQuality quality = BuildQuality::Medium);
   ~RayScene();
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;

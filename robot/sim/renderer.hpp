@@ -73,7 +73,7 @@ class SimScene {
   // The surface under a hit: the board's paper and ink where the board lies, else the tag's.
   const Surface& surface_at(int tag, const Eigen::Vector3d& p) const;
 
-  RayScene rays_;
+  RayScene rays_{BuildQuality::High};  // millions of rays per capture
   Surface surfaces_[4];
   std::optional<Checkerboard> board_;
   Surface paper_{0.80, 0.80, 0.02, 10.0}, ink_{0.05, 0.25, 0.02, 10.0};
