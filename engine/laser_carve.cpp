@@ -112,35 +112,34 @@ LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& 
     }
     ev.frames.push_back(std::move(fr));
   }
-  // Each column's peaks in the order the points come (surface, then table), by counting sort.
-  auto column_of = [&](const LaserPoint& p) {
-    const int col = int(std::lround(p.u));
-    return col < 0 || col + 1 >= int(ev.frames[size_t(p.frame)].column_first.size()) ? -1 : col;
-  };
+  // Each frame's points, surface then table, each in list order: the order every per-frame step
+  // below takes them in, so the frames are prepared on every core with the same result.
+  std::vector<std::vector<const LaserPoint*>> of_frame(ev.frames.size());
   for (const auto* points : {&lit.surface, &lit.table})
-    for (const LaserPoint& p : *points)
-      if (const int col = column_of(p); col >= 0) ++ev.frames[size_t(p.frame)].column_first[size_t(col) + 1];
-  std::vector<std::vector<int>> fill(ev.frames.size());
-  for (size_t f = 0; f < ev.frames.size(); ++f) {
+    for (const LaserPoint& p : *points) of_frame[size_t(p.frame)].push_back(&p);
+  tbb::parallel_for(size_t(0), ev.frames.size(), [&](size_t f) {
     LaserEvidence::Frame& fr = ev.frames[f];
+    // Each column's peaks in the order the points come, by counting sort.
+    auto column_of = [&](const LaserPoint& p) {
+      const int col = int(std::lround(p.u));
+      return col < 0 || col + 1 >= int(fr.column_first.size()) ? -1 : col;
+    };
+    for (const LaserPoint* p : of_frame[f])
+      if (const int col = column_of(*p); col >= 0) ++fr.column_first[size_t(col) + 1];
     for (size_t x = 1; x < fr.column_first.size(); ++x) fr.column_first[x] += fr.column_first[x - 1];
     fr.peaks.resize(size_t(fr.column_first.back()));
-    fill[f].assign(fr.column_first.begin(), fr.column_first.end() - 1);
-  }
-  for (const auto* points : {&lit.surface, &lit.table})
-    for (const LaserPoint& p : *points) {
-      LaserEvidence::Frame& fr = ev.frames[size_t(p.frame)];
-      const int col = column_of(p);
+    std::vector<int> fill(fr.column_first.begin(), fr.column_first.end() - 1);
+    for (const LaserPoint* p : of_frame[f]) {
+      const int col = column_of(*p);
       if (col < 0) continue;
-      fr.peaks[size_t(fill[size_t(p.frame)][size_t(col)]++)] = {p.v, float((p.world - p.camera_centre).norm()), p.v_first,
-                                                               p.v_last};
+      fr.peaks[size_t(fill[size_t(col)]++)] = {p->v, float((p->world - p->camera_centre).norm()), p->v_first, p->v_last};
       if (fr.has_light) {
-        const Eigen::Vector3d q = p.world - fr.light_origin;
+        const Eigen::Vector3d q = p->world - fr.light_origin;
         fr.profile.emplace_back(std::atan2(q.dot(fr.e1), q.dot(fr.e2)), q.norm());
       }
     }
-  for (auto& fr : ev.frames)
     std::sort(fr.profile.begin(), fr.profile.end(), [](const auto& a, const auto& b) { return a.x() < b.x(); });
+  });
   // The sweep's neighbouring sheets: consecutive frames with light whose planes are parallel (to
   // 0.5 degree) and that both lit something.
   for (size_t f = 0; f + 1 < ev.frames.size(); ++f) {
@@ -171,25 +170,26 @@ LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& 
   ev.cell_frames.assign(size_t(ev.nx) * ev.nz, {});
   // Per frame and band, the x range its segments span (min / max only: cheap, and a superset).
   std::vector<Eigen::Vector2d> range(ev.frames.size() * size_t(ev.nz), Eigen::Vector2d(1e30, -1e30));
-  std::vector<std::vector<Eigen::Vector3d>> frame_points(ev.frames.size());
-  for (const auto* points : {&lit.surface, &lit.table})
-    for (const LaserPoint& p : *points) frame_points[size_t(p.frame)].push_back(p.world);
-  for (size_t f = 0; f < ev.frames.size(); ++f) {
+  tbb::parallel_for(size_t(0), ev.frames.size(), [&](size_t f) {
     const LaserEvidence::Frame& fr = ev.frames[f];
+    std::vector<Eigen::Vector3d> points;
+    points.reserve(of_frame[f].size());
+    for (const LaserPoint* p : of_frame[f]) points.push_back(p->world);
     Eigen::Vector2d* bands = &range[f * size_t(ev.nz)];
-    add_fan_to_bands(frame_points[f], fr.centre, ev.z0, ev.cell_mm, ev.nz, bands);
-    if (fr.has_light) add_fan_to_bands(frame_points[f], fr.light_origin, ev.z0, ev.cell_mm, ev.nz, bands);
-  }
+    add_fan_to_bands(points, fr.centre, ev.z0, ev.cell_mm, ev.nz, bands);
+    if (fr.has_light) add_fan_to_bands(points, fr.light_origin, ev.z0, ev.cell_mm, ev.nz, bands);
+  });
   // Each cell lists the frames whose range (plus 1 mm for the pixels around each ray) covers it.
-  for (size_t f = 0; f < ev.frames.size(); ++f)
-    for (int iz = 0; iz < ev.nz; ++iz) {
+  // A band at a time (on every core), its frames in ascending order: each list comes out sorted.
+  tbb::parallel_for(0, ev.nz, [&](int iz) {
+    for (size_t f = 0; f < ev.frames.size(); ++f) {
       const Eigen::Vector2d& r = range[f * ev.nz + iz];
       if (r[0] > r[1]) continue;
       const int i0 = std::max(0, int(std::floor((r[0] - 1.0 - ev.x0) / ev.cell_mm)));
       const int i1 = std::min(ev.nx - 1, int(std::floor((r[1] + 1.0 - ev.x0) / ev.cell_mm)));
       for (int ix = i0; ix <= i1; ++ix) ev.cell_frames[size_t(iz) * ev.nx + ix].push_back(int(f));
     }
-  for (auto& c : ev.cell_frames) std::sort(c.begin(), c.end());
+  });
   return ev;
 }
 
