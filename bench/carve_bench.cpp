@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <string_view>
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -74,8 +75,11 @@ void carve_all(const CarveScene& s, const CarveSettings& cs, BeamData& d) {
 }
 
 // The named variant, or nullptr after marking the benchmark skipped when this CPU lacks it.
+// "active" is the run-time choice (what the pipeline runs here: BEAMGRASP_KERNELS or the best
+// variant this CPU supports).
 const kernels::KernelSet* supported_or_skip(benchmark::State& state, const char* variant) {
-  const kernels::KernelSet* k = kernels::find_kernel_set(variant);
+  const kernels::KernelSet* k =
+      std::string_view(variant) == "active" ? &kernels::active_kernels() : kernels::find_kernel_set(variant);
   if (!k) state.SkipWithError("variant not supported on this CPU");
   return k;
 }
@@ -149,6 +153,7 @@ BENCHMARK_CAPTURE(BM_Carve, avx2_1thread, "avx2", 1)->Unit(benchmark::kMilliseco
 BENCHMARK_CAPTURE(BM_Carve, avx512_1thread, "avx512", 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Carve, reference_2threads, "reference", 2)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Carve, avx512_2threads, "avx512", 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, active_2threads, "active", 2)->Unit(benchmark::kMillisecond);
 // The exact skipping kernel (kernels/carve_skip.hpp), its dense stretches on the given variant.
 BENCHMARK_CAPTURE(BM_Carve, skip_reference_1thread, "reference", 1, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Carve, skip_avx512_1thread, "avx512", 1, true)->Unit(benchmark::kMillisecond);
@@ -162,6 +167,8 @@ BENCHMARK_CAPTURE(BM_Carve, contour_avx512_1thread, "avx512", 1, false, CarveMet
 BENCHMARK_CAPTURE(BM_Carve, contour_reference_2threads, "reference", 2, false, CarveMethod::Contour)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Carve, contour_avx512_2threads, "avx512", 2, false, CarveMethod::Contour)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Carve, contour_active_2threads, "active", 2, false, CarveMethod::Contour)
     ->Unit(benchmark::kMillisecond);
 
 namespace {

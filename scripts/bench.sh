@@ -27,7 +27,8 @@ bench = json.load(open(sys.argv[1]))
 ours = {b["name"]: b["real_time"] for b in bench["benchmarks"] if b["name"].startswith("BM_Carve/")}
 peers = [json.loads(sys.argv[2]), json.loads(sys.argv[3])]
 print("\ncarve, bracket-tilted, 2 mm, 9 views (ms; ratio = peer / ours)")
-for name in ("BM_Carve/contour_avx512_2threads", "BM_Carve/contour_reference_1thread", "BM_Carve/avx512_2threads"):
+# "active": the variant the run-time dispatch picks on this CPU (AVX-512 is not assumed).
+for name in ("BM_Carve/contour_active_2threads", "BM_Carve/contour_reference_1thread", "BM_Carve/active_2threads"):
     if name not in ours:
         continue
     line = f"  {name:40s} {ours[name]:8.3f}"
