@@ -52,17 +52,26 @@ HoleCandidateSight sight_hole_candidates(const cv::Mat& hole_candidates, const C
                                          const std::vector<LaserPoint>& surface, const HoleEvidenceSettings& s) {
   HoleCandidateSight out;
   if (hole_candidates.empty() || table.empty()) return out;
-  const int n = cv::connectedComponents(hole_candidates, out.labels, 8, CV_32S);
+  const cv::Rect image(0, 0, hole_candidates.cols, hole_candidates.rows);
+  out.image = image.size();
+  const cv::Rect tight = cv::boundingRect(hole_candidates);
+  if (tight.empty()) return out;
+  // The box widened by the shrinking's radius and a pixel: each box pixel's erosion then reads real
+  // pixels only, as over the whole image (the numbering of the labels is the image's raster order
+  // within the box, as over the whole image).
+  const int m = std::max(0, s.refute_margin_px);
+  out.box = (tight + cv::Size(2 * (m + 1), 2 * (m + 1)) - cv::Point(m + 1, m + 1)) & image;
+  const cv::Mat candidates = hole_candidates(out.box);
+  const int n = cv::connectedComponents(candidates, out.labels, 8, CV_32S);
   if (n <= 1) return out;
   out.count = n - 1;
   out.eye = rigid_inverse(camera_from_world).topRightCorner<3, 1>();
   const kernels::ProjectionCamera pc = projection_camera(cam, camera_from_world);
-  const cv::Mat& labels = out.labels;
   out.under.resize(size_t(n));
   for (const TableSighting& p : table) {
     int u, v;
-    if (!nearest_pixel(pc, p.point, labels.cols, labels.rows, u, v)) continue;
-    const int l = labels.at<int>(v, u);
+    if (!nearest_pixel(pc, p.point, image.width, image.height, u, v)) continue;
+    const int l = out.label_at(u, v);
     if (l > 0) {
       out.under[size_t(l)].push_back(&p);
       ++out.table_points;
@@ -72,12 +81,13 @@ HoleCandidateSight sight_hole_candidates(const cv::Mat& hole_candidates, const C
   out.refuting.assign(size_t(n), 0);
   if (s.weak_evidence) {
     cv::Mat shrunk;
-    const int m = std::max(0, s.refute_margin_px);
-    cv::erode(hole_candidates, shrunk, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * m + 1, 2 * m + 1)));
+    cv::erode(candidates, shrunk, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * m + 1, 2 * m + 1)));
     for (const LaserPoint& p : surface) {
       int u, v;
-      if (!nearest_pixel(pc, p.world, labels.cols, labels.rows, u, v) || !shrunk.at<uint8_t>(v, u)) continue;
-      ++out.refuting[size_t(labels.at<int>(v, u))];
+      if (!nearest_pixel(pc, p.world, image.width, image.height, u, v) || !out.box.contains({u, v}) ||
+          !shrunk.at<uint8_t>(v - out.box.y, u - out.box.x))
+        continue;
+      ++out.refuting[size_t(out.label_at(u, v))];
     }
   }
   return out;
@@ -124,10 +134,10 @@ ConfirmedHoles confirm_holes(const HoleCandidateSight& sight, const LineIsFree& 
   }
   if (out.confirmed == 0) return out;
   const cv::Mat& labels = sight.labels;
-  out.mask = cv::Mat(labels.size(), CV_8U);
+  out.mask = cv::Mat::zeros(sight.image, CV_8U);
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
-    auto* o = out.mask.ptr<uint8_t>(y);
+    auto* o = out.mask.ptr<uint8_t>(y + sight.box.y) + sight.box.x;
     for (int x = 0; x < labels.cols; ++x) o[x] = keep[size_t(l[x])];
   }
   return out;

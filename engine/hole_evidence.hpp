@@ -66,8 +66,15 @@ std::vector<TableSighting> table_sightings(const Capture& capture, const std::ve
 // the table points each one's pixels see (ignoring the object), and the lit surface points inside
 // each one shrunk. Found once per view; only the lines of sight depend on the model as it is carved.
 struct HoleCandidateSight {
+  // The candidates labelled over their bounding box (widened by the shrinking's reach): labelling
+  // the whole image cost 1.7 ms a view, for a box a few percent of it.
+  cv::Size image;                                      // the view's image size
+  cv::Rect box;                                        // where `labels` lies in it
   cv::Mat labels;                                      // 32-bit, 0 outside, 1..count in a candidate
   int count = 0;                                       // candidates
+  int label_at(int u, int v) const {                   // image pixel (u, v); 0 outside the box
+    return box.contains({u, v}) ? labels.at<int>(v - box.y, u - box.x) : 0;
+  }
   Eigen::Vector3d eye = Eigen::Vector3d::Zero();       // the view's camera centre (world, mm)
   std::vector<std::vector<const TableSighting*>> under;  // per label, in table order
   std::vector<int> refuting;                           // per label: lit surface points in it (weak class)

@@ -210,8 +210,10 @@ TEST(Silhouette, EachCandidateSeesTheTablePointsItsPixelsHold) {
         const auto px = project(cam, c.views[i].camera_from_world, t.point);
         if (!px) continue;
         const long u = std::lround(px->x()), v = std::lround(px->y());
-        if (u < 0 || v < 0 || u >= sight.labels.cols || v >= sight.labels.rows) continue;
-        const int l = sight.labels.at<int>(int(v), int(u));
+        if (u < 0 || v < 0 || u >= sil.hole_candidates.cols || v >= sil.hole_candidates.rows) continue;
+        const int l = sight.label_at(int(u), int(v));
+        // The labels are the candidates: 0 exactly where there is none.
+        EXPECT_EQ(l > 0, sil.hole_candidates.at<uint8_t>(int(v), int(u)) != 0) << name << " view " << i;
         if (l > 0) expected[size_t(l)].push_back(&t);
       }
       EXPECT_EQ(sight.under, expected) << name << " view " << i;
