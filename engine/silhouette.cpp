@@ -126,20 +126,27 @@ cv::Mat bright_region(const cv::Mat& grey, const cv::Mat& edge_region, const Sil
   const double pad = std::max(0.0, median_of(grey, outside));
   cv::Mat low;
   cv::threshold(grey, low, pad + s.min_contrast, 255, cv::THRESH_BINARY);
+  // Labelled over the box of what passed only (every region lies in it, and labelling the whole
+  // image cost more than the rest of this step); nothing outside it is bright.
+  cv::Mat out = cv::Mat::zeros(grey.size(), CV_8U);
+  const cv::Rect box = cv::boundingRect(low);
+  if (box.empty()) return out;
+  const cv::Mat g_box = grey(box);
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(low, labels, stats, centroids, 8, CV_32S);
+  const int n = cv::connectedComponentsWithStats(low(box), labels, stats, centroids, 8, CV_32S);
   std::vector<uint8_t> strong(size_t(n), 0);
   const double strong_level = pad + 3.0 * s.min_contrast;
-  for (int y = 0; y < grey.rows; ++y) {
-    const auto* g = grey.ptr<uint8_t>(y);
+  for (int y = 0; y < g_box.rows; ++y) {
+    const auto* g = g_box.ptr<uint8_t>(y);
     const int* l = labels.ptr<int>(y);
-    for (int x = 0; x < grey.cols; ++x)
+    for (int x = 0; x < g_box.cols; ++x)
       if (l[x] > 0 && g[x] > strong_level) strong[size_t(l[x])] = 255;
   }
   for (int l = 1; l < n; ++l)
     if (stats.at<int>(l, cv::CC_STAT_AREA) < s.min_region_area) strong[size_t(l)] = 0;
   strong[0] = 0;
-  return mask_of_labels(labels, strong);
+  mask_of_labels(labels, strong).copyTo(out(box));
+  return out;
 }
 
 // `mask` with every region enclosed by it filled (its outer contours, filled).
