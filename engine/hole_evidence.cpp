@@ -143,10 +143,4 @@ ConfirmedHoles confirm_holes(const HoleCandidateSight& sight, const LineIsFree& 
   return out;
 }
 
-ConfirmedHoles confirm_holes(const cv::Mat& hole_candidates, const CameraModel& cam, const Pose& camera_from_world,
-                             const std::vector<TableSighting>& table, const std::vector<LaserPoint>& surface,
-                             const LineIsFree& line_is_free, const HoleEvidenceSettings& s) {
-  return confirm_holes(sight_hole_candidates(hole_candidates, cam, camera_from_world, table, surface, s), line_is_free, s);
-}
-
 }  // namespace beamgrasp

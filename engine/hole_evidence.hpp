@@ -90,9 +90,4 @@ HoleCandidateSight sight_hole_candidates(const cv::Mat& hole_candidates, const C
 ConfirmedHoles confirm_holes(const HoleCandidateSight& sight, const LineIsFree& line_is_free,
                              const HoleEvidenceSettings& s = {});
 
-// Both steps at once: the candidates of `hole_candidates` that the table sightings confirm.
-ConfirmedHoles confirm_holes(const cv::Mat& hole_candidates, const CameraModel& cam, const Pose& camera_from_world,
-                             const std::vector<TableSighting>& table, const std::vector<LaserPoint>& surface,
-                             const LineIsFree& line_is_free, const HoleEvidenceSettings& s = {});
-
 }  // namespace beamgrasp
