@@ -47,11 +47,10 @@ bool nearest_pixel(const kernels::ProjectionCamera& pc, const Eigen::Vector3d& p
 
 }  // namespace
 
-HoleCandidateSight sight_hole_candidates(const cv::Mat& hole_candidates, const CameraModel& cam,
-                                         const Pose& camera_from_world, const std::vector<TableSighting>& table,
-                                         const std::vector<LaserPoint>& surface, const HoleEvidenceSettings& s) {
-  HoleCandidateSight out;
-  if (hole_candidates.empty() || table.empty()) return out;
+HoleCandidates label_hole_candidates(const cv::Mat& hole_candidates, const CameraModel& cam,
+                                     const Pose& camera_from_world, const HoleEvidenceSettings& s) {
+  HoleCandidates out;
+  if (hole_candidates.empty()) return out;
   const cv::Rect image(0, 0, hole_candidates.cols, hole_candidates.rows);
   out.image = image.size();
   const cv::Rect tight = cv::boundingRect(hole_candidates);
@@ -65,42 +64,51 @@ HoleCandidateSight sight_hole_candidates(const cv::Mat& hole_candidates, const C
   const int n = cv::connectedComponents(candidates, out.labels, 8, CV_32S);
   if (n <= 1) return out;
   out.count = n - 1;
+  cv::erode(candidates, out.shrunk, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * m + 1, 2 * m + 1)));
   out.eye = rigid_inverse(camera_from_world).topRightCorner<3, 1>();
-  const kernels::ProjectionCamera pc = projection_camera(cam, camera_from_world);
-  out.under.resize(size_t(n));
-  for (const TableSighting& p : table) {
+  out.camera = projection_camera(cam, camera_from_world);
+  return out;
+}
+
+CandidateHits hits_on_candidates(const HoleCandidates& c, const std::vector<LaserPoint>& table,
+                                 const std::vector<LaserPoint>& surface, const HoleEvidenceSettings& s) {
+  CandidateHits out;
+  if (c.count == 0) return out;
+  for (size_t k = 0; k < table.size(); ++k) {
     int u, v;
-    if (!nearest_pixel(pc, p.point, image.width, image.height, u, v)) continue;
-    const int l = out.label_at(u, v);
-    if (l > 0) {
-      out.under[size_t(l)].push_back(&p);
-      ++out.table_points;
-    }
+    if (!nearest_pixel(c.camera, table[k].world, c.image.width, c.image.height, u, v)) continue;
+    if (const int l = c.label_at(u, v); l > 0) out.under.emplace_back(l, int(k));
   }
-  // The weak class: lit surface points inside each candidate (shrunk).
-  out.refuting.assign(size_t(n), 0);
-  if (s.weak_evidence) {
-    cv::Mat shrunk;
-    cv::erode(candidates, shrunk, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * m + 1, 2 * m + 1)));
+  out.refuting.assign(size_t(c.count) + 1, 0);
+  if (s.weak_evidence)
     for (const LaserPoint& p : surface) {
       int u, v;
-      if (!nearest_pixel(pc, p.world, image.width, image.height, u, v) || !out.box.contains({u, v}) ||
-          !shrunk.at<uint8_t>(v - out.box.y, u - out.box.x))
+      if (!nearest_pixel(c.camera, p.world, c.image.width, c.image.height, u, v) || !c.box.contains({u, v}) ||
+          !c.shrunk.at<uint8_t>(v - c.box.y, u - c.box.x))
         continue;
-      ++out.refuting[size_t(out.label_at(u, v))];
+      ++out.refuting[size_t(c.label_at(u, v))];
     }
-  }
   return out;
+}
+
+void add_hits(HoleCandidateSight& sight, const CandidateHits& hits, const TableSighting* frame_table) {
+  const size_t n = size_t(sight.candidates.count) + 1;
+  sight.under.resize(n);
+  sight.refuting.resize(n, 0);
+  for (const auto& [label, k] : hits.under) sight.under[size_t(label)].push_back(frame_table + k);
+  sight.table_points += int(hits.under.size());
+  for (size_t l = 0; l < hits.refuting.size() && l < n; ++l) sight.refuting[l] += hits.refuting[l];
 }
 
 ConfirmedHoles confirm_holes(const HoleCandidateSight& sight, const LineIsFree& line_is_free,
                              const HoleEvidenceSettings& s) {
   ConfirmedHoles out;
-  if (sight.count == 0) return out;
-  const int n = sight.count + 1;
-  out.candidates = sight.count;
+  const HoleCandidates& c = sight.candidates;
+  if (c.count == 0 || sight.under.size() != size_t(c.count) + 1) return out;  // no candidate, or no laser point
+  const int n = c.count + 1;
+  out.candidates = c.count;
   out.table_points = sight.table_points;
-  const Eigen::Vector3d& eye = sight.eye;
+  const Eigen::Vector3d& eye = c.eye;
   const double min_cos = std::cos(s.max_angle_deg * std::numbers::pi / 180.0);
   auto proven_empty = [&](const TableSighting& t) {
     const Eigen::Vector3d mine = (eye - t.point).normalized();
@@ -133,11 +141,11 @@ ConfirmedHoles confirm_holes(const HoleCandidateSight& sight, const LineIsFree& 
     }
   }
   if (out.confirmed == 0) return out;
-  const cv::Mat& labels = sight.labels;
-  out.mask = cv::Mat::zeros(sight.image, CV_8U);
+  const cv::Mat& labels = c.labels;
+  out.mask = cv::Mat::zeros(c.image, CV_8U);
   for (int y = 0; y < labels.rows; ++y) {
     const int* l = labels.ptr<int>(y);
-    auto* o = out.mask.ptr<uint8_t>(y + sight.box.y) + sight.box.x;
+    auto* o = out.mask.ptr<uint8_t>(y + c.box.y) + c.box.x;
     for (int x = 0; x < labels.cols; ++x) o[x] = keep[size_t(l[x])];
   }
   return out;

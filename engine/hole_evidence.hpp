@@ -28,6 +28,7 @@
 #include "engine/capture.hpp"
 #include "engine/laser.hpp"
 #include "engine/pose.hpp"
+#include "kernels/camera_project.hpp"
 
 namespace beamgrasp {
 
@@ -62,29 +63,48 @@ struct TableSighting {
 // The table sightings of a capture's laser points.
 std::vector<TableSighting> table_sightings(const Capture& capture, const std::vector<LaserPoint>& table);
 
-// What a view sees of its candidates that does not depend on the model: the candidates as labels,
-// the table points each one's pixels see (ignoring the object), and the lit surface points inside
-// each one shrunk. Found once per view; only the lines of sight depend on the model as it is carved.
-struct HoleCandidateSight {
-  // The candidates labelled over their bounding box (widened by the shrinking's reach): labelling
-  // the whole image cost 1.7 ms a view, for a box a few percent of it.
-  cv::Size image;                                      // the view's image size
-  cv::Rect box;                                        // where `labels` lies in it
-  cv::Mat labels;                                      // 32-bit, 0 outside, 1..count in a candidate
-  int count = 0;                                       // candidates
-  int label_at(int u, int v) const {                   // image pixel (u, v); 0 outside the box
+// What a view sees of its candidates does not depend on the model, so it is found as the data
+// arrive: the candidates labelled when the view comes, the laser points under them as each frame
+// comes (ModelStream, engine/model_pipeline.hpp). Only the lines of sight wait for the carved model.
+
+// A view's candidates, labelled over their bounding box (widened by the shrinking's reach; the
+// whole image cost 1.7 ms a view, for a box a few percent of it) and shrunk for the weak class.
+struct HoleCandidates {
+  cv::Size image;                                 // the view's image size
+  cv::Rect box;                                   // where `labels` and `shrunk` lie in it
+  cv::Mat labels;                                 // 32-bit, 0 outside, 1..count in a candidate
+  cv::Mat shrunk;                                 // 8-bit: the candidates eroded by refute_margin_px
+  int count = 0;                                  // candidates
+  Eigen::Vector3d eye = Eigen::Vector3d::Zero();  // the view's camera centre (world, mm)
+  kernels::ProjectionCamera camera{};             // the view's camera, for the kernels' projection
+  int label_at(int u, int v) const {              // image pixel (u, v); 0 outside the box
     return box.contains({u, v}) ? labels.at<int>(v - box.y, u - box.x) : 0;
   }
-  Eigen::Vector3d eye = Eigen::Vector3d::Zero();       // the view's camera centre (world, mm)
-  std::vector<std::vector<const TableSighting*>> under;  // per label, in table order
-  std::vector<int> refuting;                           // per label: lit surface points in it (weak class)
-  int table_points = 0;                                // table points projecting into a candidate
 };
 
-// `hole_candidates`: 8-bit, 255 candidate. `table` must outlive the result (it points into it).
-HoleCandidateSight sight_hole_candidates(const cv::Mat& hole_candidates, const CameraModel& cam,
-                                         const Pose& camera_from_world, const std::vector<TableSighting>& table,
-                                         const std::vector<LaserPoint>& surface, const HoleEvidenceSettings& s = {});
+// `hole_candidates`: 8-bit, 255 candidate (count 0 when empty).
+HoleCandidates label_hole_candidates(const cv::Mat& hole_candidates, const CameraModel& cam,
+                                     const Pose& camera_from_world, const HoleEvidenceSettings& s = {});
+
+// What some laser points (one frame's, say) show of a view's candidates. A point is under the
+// pixel nearest its projection (engine/camera.hpp's project(), rounded as std::lround rounds).
+struct CandidateHits {
+  std::vector<std::pair<int, int>> under;  // (label, index in `table`) of each table point under a candidate, in order
+  std::vector<int> refuting;               // per label: surface points in its shrunk part (the weak class)
+};
+CandidateHits hits_on_candidates(const HoleCandidates& c, const std::vector<LaserPoint>& table,
+                                 const std::vector<LaserPoint>& surface, const HoleEvidenceSettings& s = {});
+
+// A view's candidates with every frame's hits, in frame order: what confirm_holes judges.
+struct HoleCandidateSight {
+  HoleCandidates candidates;
+  std::vector<std::vector<const TableSighting*>> under;  // per label, in table order
+  std::vector<int> refuting;                            // per label
+  int table_points = 0;                                 // table points under a candidate
+};
+// Adds one frame's hits; `frame_table` is that frame's first table sighting (its hits' indices
+// count from it), and must outlive the sight.
+void add_hits(HoleCandidateSight& sight, const CandidateHits& hits, const TableSighting* frame_table);
 
 // The candidates the table sightings confirm, with the model as `line_is_free` sees it now.
 ConfirmedHoles confirm_holes(const HoleCandidateSight& sight, const LineIsFree& line_is_free,

@@ -38,7 +38,9 @@ ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
       have_view_(capture.views.size(), 0),
       view_poses_(capture.views.size(), {capture.camera, Pose::Identity()}),
       frame_points_(capture.laser ? capture.laser->frames.size() : 0),
-      have_frame_(frame_points_.size(), 0) {}
+      have_frame_(frame_points_.size(), 0),
+      hole_candidates_(capture.views.size()),
+      hole_hits_(capture.views.size(), std::vector<CandidateHits>(frame_points_.size())) {}
 
 void ModelStream::add_view(size_t i, const View& v) {
   // II.D the silhouette, then II.E carving by it.
@@ -46,8 +48,18 @@ void ModelStream::add_view(size_t i, const View& v) {
   silhouettes_[i] = view_silhouette(v, i, s_.silhouettes);
   have_view_[i] = 1;
   view_poses_[i] = {capture_.camera_of(v), v.camera_from_world};
+  sight_candidates(i);
   ms_.silhouettes += t0.ms();
   carve_by(i, data_);
+}
+
+void ModelStream::sight_candidates(size_t i) {
+  hole_candidates_[i] = label_hole_candidates(silhouettes_[i].hole_candidates, view_poses_[i].first,
+                                              view_poses_[i].second, s_.holes);
+  for (size_t f = 0; f < frame_points_.size(); ++f)
+    hole_hits_[i][f] = have_frame_[f] && hole_candidates_[i].count > 0
+                           ? hits_on_candidates(hole_candidates_[i], frame_points_[f].table, frame_points_[f].surface, s_.holes)
+                           : CandidateHits{};
 }
 
 ViewContour ModelStream::contour_of(size_t i) const {
@@ -106,6 +118,9 @@ void ModelStream::add_views(const std::vector<View>& views) {
     have_view_[i] = 1;
     view_poses_[i] = {capture_.camera_of(views[i]), views[i].camera_from_world};
   }
+  const Stopwatch t2;
+  tbb::parallel_for(size_t(0), views.size(), [&](size_t i) { sight_candidates(i); });
+  ms_.silhouettes += t2.ms();
   // The contour carve's per-view preparation (boundary, lens, bins) on every core too; the beams are
   // then carved view by view, each view on every core.
   std::vector<std::unique_ptr<ViewContour>> contours(views.size());
@@ -145,6 +160,11 @@ void ModelStream::triangulate(size_t i, const View& f) {
   triangulate_frame(find_stripe_peaks(f.image, s_.laser), capture_.camera_of(f), laser.plane_in_camera,
                     f.camera_from_world, int(i), s_.laser.table_tolerance, points);
   frame_points_[i] = std::move(points);
+  // The views' candidate holes already here see this frame's points now (the rest see them when
+  // they come): this frame's slot of each view only, so frames may arrive on several threads.
+  for (size_t v = 0; v < hole_candidates_.size(); ++v)
+    if (have_view_[v] && hole_candidates_[v].count > 0)
+      hole_hits_[v][i] = hits_on_candidates(hole_candidates_[v], frame_points_[i].table, frame_points_[i].surface, s_.holes);
   have_frame_[i] = 1;
 }
 
@@ -164,15 +184,19 @@ void ModelStream::carve_confirmed_holes(const LaserSurface& laser, BeamData& dat
     return true;
   };
   const std::vector<TableSighting> sightings = table_sightings(capture_, laser.table);
-  // What each view's candidates see of the laser points does not depend on the model: found once
-  // per view, on every core (tens of thousands of table points projected per view).
+  // What each view's candidates see of the laser points was found as views and frames arrived;
+  // here it is joined in frame order, `laser.table`'s order. No table point at all: nothing to judge.
   std::vector<HoleCandidateSight> sights(silhouettes_.size());
-  tbb::parallel_for(size_t(0), silhouettes_.size(), [&](size_t i) {
-    const Silhouette& sil = silhouettes_[i];
-    if (!sil.hole_candidates.empty())
-      sights[i] = sight_hole_candidates(sil.hole_candidates, view_poses_[i].first, view_poses_[i].second, sightings,
-                                        laser.surface, s_.holes);
-  });
+  if (!sightings.empty())
+    for (size_t i = 0; i < silhouettes_.size(); ++i) {
+      if (hole_candidates_[i].count == 0) continue;
+      sights[i].candidates = hole_candidates_[i];
+      size_t first = 0;  // the frame's first table point in `laser.table`
+      for (size_t f = 0; f < frame_points_.size(); ++f) {
+        add_hits(sights[i], hole_hits_[i][f], sightings.data() + first);
+        first += frame_points_[f].table.size();
+      }
+    }
   // A hole carved opens lines of sight for the other views: repeat until nothing more is confirmed.
   std::vector<char> done(silhouettes_.size(), 0);
   for (bool more = true; more;) {

@@ -69,6 +69,9 @@ class ModelStream {
   ViewContour contour_of(size_t index) const;
   void carve_confirmed_holes(const LaserSurface& laser, BeamData& data);
   void triangulate(size_t index, const View& frame);
+  // Labels view `index`'s candidate holes and finds the laser points under them of every frame
+  // already here (each frame that comes later finds its own: see triangulate).
+  void sight_candidates(size_t index);
 
   const Capture& capture_;
   ModelSettings s_;
@@ -79,6 +82,10 @@ class ModelStream {
   std::vector<std::pair<CameraModel, Pose>> view_poses_;  // each view's camera, as it arrived
   std::vector<LaserSurface> frame_points_;
   std::vector<char> have_frame_;
+  // Each view's candidate holes, and per view and frame the laser points under them
+  // (engine/hole_evidence.hpp): found as views and frames arrive, not after the last frame.
+  std::vector<HoleCandidates> hole_candidates_;
+  std::vector<std::vector<CandidateHits>> hole_hits_;  // [view][frame]
   ModelTimings ms_;
 };
 

@@ -224,6 +224,13 @@ TEST_P(ModelStreamCarve, AnyArrivalOrderEqualsTheBatchResult) {
   ASSERT_EQ(streamed.surface_points.size(), batch.surface_points.size());
   for (size_t i = 0; i < batch.surface_points.size(); ++i) ASSERT_EQ(streamed.surface_points[i], batch.surface_points[i]);
   EXPECT_EQ(streamed.mesh.triangles, batch.mesh.triangles);
+  // The candidate holes saw the laser points as views and frames came, in this order too.
+  int kept = 0;
+  for (size_t i = 0; i < c.views.size(); ++i) {
+    EXPECT_EQ(streamed.silhouettes[i].holes_kept, batch.silhouettes[i].holes_kept) << "view " << i;
+    kept += batch.silhouettes[i].holes_kept;
+  }
+  EXPECT_GT(kept, 0) << "no hole confirmed: the test no longer covers the hole evidence";
 }
 
 INSTANTIATE_TEST_SUITE_P(Carves, ModelStreamCarve, ::testing::Values(CarveMethod::Lattice, CarveMethod::Contour),

@@ -180,44 +180,45 @@ TEST(Silhouette, TheNutsBoreIsACandidateHoleAndTheLaserConfirmsIt) {
 }
 
 TEST(Silhouette, EachCandidateSeesTheTablePointsItsPixelsHold) {
-  // sight_hole_candidates finds the table point under each candidate's pixels once per view (the
-  // lines of sight are the only part that waits for the carved model). Its specification: the
-  // point's projection (engine/camera.hpp), rounded to the nearest pixel by std::lround, falls on a
-  // pixel of that candidate. Checked on every view of the bundled nuts, on the capture's own table
-  // points and on the same points moved by random sub-pixel amounts (roundings at every half).
+  // The laser points under a view's candidate holes are found as views and frames arrive
+  // (label_hole_candidates, hits_on_candidates); only the lines of sight wait for the carved
+  // model. The specification: the point's projection (engine/camera.hpp), rounded to the nearest
+  // pixel by std::lround, falls on a pixel of that candidate. Checked on every view of the bundled
+  // nuts, on the capture's own table points and on the same points moved by random sub-pixel
+  // amounts (roundings at every half).
   for (const char* name : {"hexnut-flat", "hexnut-tilted"}) {
     const Capture c = io::read_capture(dataset(name));
     const ModelResult r = build_model(c, {});
-    std::vector<TableSighting> table = table_sightings(c, r.laser.table);
+    std::vector<LaserPoint> table = r.laser.table;
     const size_t n0 = table.size();
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> jitter(-0.3, 0.3);
     for (size_t k = 0; k < n0; k += 3) {
-      TableSighting t = table[k];
-      t.point += Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng));
-      table.push_back(t);
+      LaserPoint p = table[k];
+      p.world += Eigen::Vector3d(jitter(rng), jitter(rng), jitter(rng));
+      table.push_back(p);
     }
     int views_with_points = 0;
     for (size_t i = 0; i < c.views.size(); ++i) {
       const Silhouette& sil = r.silhouettes[i];
       if (sil.hole_candidates.empty()) continue;
       const CameraModel& cam = c.camera_of(c.views[i]);
-      const HoleCandidateSight sight =
-          sight_hole_candidates(sil.hole_candidates, cam, c.views[i].camera_from_world, table, r.laser.surface);
-      ASSERT_GT(sight.count, 0) << name << " view " << i;
-      std::vector<std::vector<const TableSighting*>> expected(size_t(sight.count) + 1);
-      for (const TableSighting& t : table) {
-        const auto px = project(cam, c.views[i].camera_from_world, t.point);
+      const HoleCandidates candidates = label_hole_candidates(sil.hole_candidates, cam, c.views[i].camera_from_world);
+      ASSERT_GT(candidates.count, 0) << name << " view " << i;
+      const CandidateHits hits = hits_on_candidates(candidates, table, {});
+      std::vector<std::pair<int, int>> expected;
+      for (size_t k = 0; k < table.size(); ++k) {
+        const auto px = project(cam, c.views[i].camera_from_world, table[k].world);
         if (!px) continue;
         const long u = std::lround(px->x()), v = std::lround(px->y());
         if (u < 0 || v < 0 || u >= sil.hole_candidates.cols || v >= sil.hole_candidates.rows) continue;
-        const int l = sight.label_at(int(u), int(v));
+        const int l = candidates.label_at(int(u), int(v));
         // The labels are the candidates: 0 exactly where there is none.
         EXPECT_EQ(l > 0, sil.hole_candidates.at<uint8_t>(int(v), int(u)) != 0) << name << " view " << i;
-        if (l > 0) expected[size_t(l)].push_back(&t);
+        if (l > 0) expected.emplace_back(l, int(k));
       }
-      EXPECT_EQ(sight.under, expected) << name << " view " << i;
-      views_with_points += sight.table_points > 0;
+      EXPECT_EQ(hits.under, expected) << name << " view " << i;
+      views_with_points += !expected.empty();
     }
     EXPECT_GT(views_with_points, 0) << name << ": no view's candidate holds a table point, nothing was checked";
   }
