@@ -38,7 +38,11 @@ kernels::ProjectionCamera projection_camera(const CameraModel& cam, const Pose& 
 
 std::optional<Eigen::Vector2d> project(const CameraModel& cam, const Pose& camera_from_world,
                                        const Eigen::Vector3d& p_world, double min_depth) {
-  const auto pc = projection_camera(cam, camera_from_world);
+  return project(projection_camera(cam, camera_from_world), p_world, min_depth);
+}
+
+std::optional<Eigen::Vector2d> project(const kernels::ProjectionCamera& pc, const Eigen::Vector3d& p_world,
+                                       double min_depth) {
   double c[3];
   kernels::world_to_camera(pc, p_world.x(), p_world.y(), p_world.z(), c);
   if (!(c[2] > min_depth)) return std::nullopt;

@@ -36,6 +36,9 @@ kernels::ProjectionCamera projection_camera(const CameraModel& cam, const Pose& 
 // Projects a world point; nullopt when it is not more than min_depth in front of the camera.
 std::optional<Eigen::Vector2d> project(const CameraModel& cam, const Pose& camera_from_world,
                                        const Eigen::Vector3d& p_world, double min_depth = 1.0);
+// The same with the camera prepared once (projection_camera), for many points.
+std::optional<Eigen::Vector2d> project(const kernels::ProjectionCamera& pc, const Eigen::Vector3d& p_world,
+                                       double min_depth = 1.0);
 
 // Normalised image coordinates (x/z, y/z) of distorted pixels: the inverse of the lens model to
 // rounding (Newton's method; cv::undistortPoints iterated to 1e-12 px where Newton fails), or the

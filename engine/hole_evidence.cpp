@@ -29,15 +29,13 @@ std::vector<TableSighting> table_sightings(const Capture& capture, const std::ve
 
 namespace {
 
-// Pixel (u, v) of the label image a world point falls in, if any: the nearest pixel to its
-// projection, as std::lround would round it (kernels::nearest_int, inline, on a value already known
-// to lie within the image, so the rounding is exact and the cast in range).
+// Pixel (u, v) of the image a world point falls in, if any: the nearest pixel to its projection,
+// as std::lround would round it (kernels::nearest_int, inline, on a value already known to lie
+// within the image, so the rounding is exact and the cast in range).
 bool nearest_pixel(const kernels::ProjectionCamera& pc, const Eigen::Vector3d& p, int cols, int rows, int& u, int& v) {
-  double c[3];
-  kernels::world_to_camera(pc, p.x(), p.y(), p.z(), c);
-  if (!(c[2] > 1.0)) return false;  // project()'s default min_depth
-  double x, y;
-  kernels::camera_to_pixel(pc, c, x, y);
+  const auto px = project(pc, p);
+  if (!px) return false;
+  const double x = px->x(), y = px->y();
   // lround(x) lies in [0, cols - 1] exactly when -0.5 < x < cols - 0.5 (halves away from zero).
   if (!(x > -0.5 && x < cols - 0.5 && y > -0.5 && y < rows - 0.5)) return false;
   u = int(kernels::nearest_int(x));
@@ -96,7 +94,6 @@ void add_hits(HoleCandidateSight& sight, const CandidateHits& hits, const TableS
   sight.under.resize(n);
   sight.refuting.resize(n, 0);
   for (const auto& [label, k] : hits.under) sight.under[size_t(label)].push_back(frame_table + k);
-  sight.table_points += int(hits.under.size());
   for (size_t l = 0; l < hits.refuting.size() && l < n; ++l) sight.refuting[l] += hits.refuting[l];
 }
 
@@ -107,7 +104,7 @@ ConfirmedHoles confirm_holes(const HoleCandidateSight& sight, const LineIsFree& 
   if (c.count == 0 || sight.under.size() != size_t(c.count) + 1) return out;  // no candidate, or no laser point
   const int n = c.count + 1;
   out.candidates = c.count;
-  out.table_points = sight.table_points;
+  for (const auto& pts : sight.under) out.table_points += int(pts.size());
   const Eigen::Vector3d& eye = c.eye;
   const double min_cos = std::cos(s.max_angle_deg * std::numbers::pi / 180.0);
   auto proven_empty = [&](const TableSighting& t) {

@@ -100,7 +100,6 @@ struct HoleCandidateSight {
   HoleCandidates candidates;
   std::vector<std::vector<const TableSighting*>> under;  // per label, in table order
   std::vector<int> refuting;                            // per label
-  int table_points = 0;                                 // table points under a candidate
 };
 // Adds one frame's hits; `frame_table` is that frame's first table sighting (its hits' indices
 // count from it), and must outlive the sight.
