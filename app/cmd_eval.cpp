@@ -163,6 +163,7 @@ EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot:
   r.planned_width = o.planned_width;
   r.true_width = o.true_width;
   r.width_error_mm = robot::pick_width_tolerance(robot::PickSettings{}, beam_size);
+  r.wider_allowance_mm = robot::PickSettings{}.wider_allowance_mm;
   r.motion_s = o.motion_s;
   r.host_ms = o.host_ms;
   r.attempts = int(o.result.pick.attempts.size());

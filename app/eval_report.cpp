@@ -47,6 +47,7 @@ nlohmann::json EvalRecord::to_json() const {
   j["planned_width_mm"] = planned_width;
   j["true_width_mm"] = true_width;
   j["stated_width_error_mm"] = width_error_mm;
+  j["wider_allowance_mm"] = wider_allowance_mm;
   j["attempts"] = attempts;
   if (pad_laser_min >= 0) j["pad_laser_share_min"] = pad_laser_min;
   if (faces >= 0)
@@ -176,8 +177,9 @@ std::string summary_markdown(const std::vector<EvalRecord>& records, const std::
      << ". Planned minus true width of the grasps held: median " << fmt("%+.2f mm", quantile(width_err, 0.5)) << ", p5 "
      << fmt("%+.2f", quantile(width_err, 0.05)) << ", p95 " << fmt("%+.2f mm", quantile(width_err, 0.95))
      << "; narrower than the part by more than the model's stated error (the pick's tolerance, "
-     << fmt("%.1f mm", records.empty() ? 3.0 : records.front().width_error_mm) << "): " << under << " of "
-     << width_err.size() << ".\n";
+     << fmt("%.1f mm", records.empty() ? 3.0 : records.front().width_error_mm) << ", with "
+     << fmt("%.1f mm", records.empty() ? 4.5 : records.front().wider_allowance_mm)
+     << " more allowed on that side, where misregistration puts it): " << under << " of " << width_err.size() << ".\n";
   md << "\nPatches follow faces: of the true faces a 20 mm pad can rest on that a view saw, " << faces_covered
      << " of " << faces << " (" << fmt("%.1f%%", faces ? 100.0 * faces_covered / faces : 0.0)
      << ") are covered for at least 80% of their seen area by one patch; the lowest face per run: median "

@@ -21,6 +21,7 @@ struct EvalRecord {
   double iou = -1, top_rms_mm = -1, missed_fraction = -1;  // -1: no model
   double planned_width = 0, true_width = 0;
   double width_error_mm = 3.0;                    // the model's stated width error: the pick's tolerance
+  double wider_allowance_mm = 4.5;                // what the pick allows more on the wide side
   double motion_s = 0, host_ms = 0;
   int attempts = 0;
   int truth_geometric = -1, truth_physics = -1;  // -1 unknown, 0 no, 1 yes

@@ -105,10 +105,12 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
     attempt.measured_width = rig.robot.close_gripper(target);
     const double error = attempt.measured_width - g.width;
     const bool closed_fully = attempt.measured_width <= target + 0.05;
-    if (closed_fully || std::abs(error) > s.width_tolerance_mm) {
+    const double wider = s.width_tolerance_mm + s.wider_allowance_mm;
+    if (closed_fully || error < -s.width_tolerance_mm || error > wider) {
       attempt.outcome = closed_fully ? "nothing between the jaws (closed to " + mm(attempt.measured_width) + ")"
                                      : "jaws stopped at " + mm(attempt.measured_width) + ", planned " + mm(g.width) +
-                                           " +- " + mm(s.width_tolerance_mm) + ": not the planned surfaces";
+                                           " (-" + mm(s.width_tolerance_mm) + ", +" + mm(wider) +
+                                           "): not the planned surfaces";
       log.event("grasp " + std::to_string(rank) + ": " + attempt.outcome + "; backing off");
       rig.robot.open_gripper(gripper.max_opening);
       rig.robot.move(moves[0].base_from_flange, MotionKind::Straight, "retreat", s.lift_speed_mm_s);

@@ -23,6 +23,13 @@ struct PickSettings {
   // A stop width further than this from the plan means the jaws are not on the planned surfaces.
   // The cycle sets it from the model's stated error (beam size, calibration), never under this.
   double width_tolerance_mm = 3.0;
+  // How much further a stop may lie on the wide side. Registration error only ever narrows the
+  // model: each view carves what its silhouette, misplaced, leaves out, and the views' cones
+  // misaligned meet in less than the part, so a stop wider than planned is what a misregistered
+  // model looks like, not a sign of other surfaces. Measured over the evaluation grid: at a real
+  // arm's errors the held grasps' true widths lie within 3 mm of the plan either way; at three
+  // times those they run up to 7.5 mm wider, never more than 1.9 mm narrower.
+  double wider_allowance_mm = 4.5;
   double approach_speed_mm_s = 50;  // the last straight-line move onto the object
   double lift_speed_mm_s = 50;
 };
@@ -44,6 +51,7 @@ struct PickResult {
 
 // The width uncertainty the pick allows a plan: the model's stated width error, at least
 // settings.width_tolerance_mm and 1.5 beams (a beam's quantisation on each side, plus calibration).
+// On the wide side the pick allows settings.wider_allowance_mm more.
 double pick_width_tolerance(const PickSettings& settings, double beam_size_mm);
 
 // The flange pose of g's approach (grasp_waypoints' first) in each jaw order: as planned, then its

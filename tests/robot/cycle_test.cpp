@@ -324,6 +324,37 @@ TEST(Cycle, AModelTwoMillimetresOffStillReadsAsHeld) {
   }
 }
 
+// Misregistered views carve the model narrower than the part, never wider: a stop up to the
+// allowance wider than planned still reads as held, while a stop as far the other way (the jaws on
+// something narrower than the planned surfaces), or wider than the allowance, backs off.
+TEST(Cycle, AStopWiderThanPlannedIsAllowedMoreThanANarrowerOne) {
+  static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
+  ASSERT_FALSE(planned.result.plan.grasps.empty());
+  const robot::CycleSettings cs;
+  const double wider = cs.pick.width_tolerance_mm + cs.pick.wider_allowance_mm;
+  // The planned width against the nut's true 30 mm across the flats: the stop is 30 mm each time.
+  struct Case {
+    double planned;
+    bool held;
+  };
+  for (const Case c : {Case{30.0 - (wider - 0.5), true}, Case{30.0 - 4.0, true}, Case{30.0 + 4.0, false},
+                       Case{30.0 - (wider + 1.5), false}}) {
+    Grasp off = planned.result.plan.grasps.front();
+    off.width = c.planned;
+    sim::WorkcellSettings ws;
+    const TriangleMesh nut = sim::make_hex_nut();
+    sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
+    robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+    robot::CycleLog log;
+    const robot::PickResult r = robot::pick(rig, {off}, cs.gripper, cs.plan, cs.pick, log);
+    ASSERT_EQ(r.attempts.size(), 1u);
+    EXPECT_NEAR(r.attempts[0].measured_width, 30.0, 0.3) << "planned " << c.planned;
+    EXPECT_EQ(r.held, c.held) << "planned " << c.planned << ": " << r.attempts[0].outcome;
+    if (c.held) EXPECT_TRUE(cell.robot.last_hold().pass()) << "planned " << c.planned;
+    else EXPECT_NE(r.attempts[0].outcome.find("not the planned surfaces"), std::string::npos) << r.attempts[0].outcome;
+  }
+}
+
 // The flat nut on the arm's workcell, calibrated as built, ready to acquire with the arm's plan.
 struct NutOnTheArm {
   sim::WorkcellSettings ws;
