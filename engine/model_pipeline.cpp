@@ -56,10 +56,12 @@ void ModelStream::add_view(size_t i, const View& v) {
 void ModelStream::sight_candidates(size_t i) {
   hole_candidates_[i] = label_hole_candidates(silhouettes_[i].hole_candidates, view_poses_[i].first,
                                               view_poses_[i].second, s_.holes);
-  for (size_t f = 0; f < frame_points_.size(); ++f)
-    hole_hits_[i][f] = have_frame_[f] && hole_candidates_[i].count > 0
-                           ? hits_on_candidates(hole_candidates_[i], frame_points_[f].table, frame_points_[f].surface, s_.holes)
-                           : CandidateHits{};
+  for (size_t f = 0; f < frame_points_.size(); ++f) hole_hits_[i][f] = have_frame_[f] ? hits_of(i, f) : CandidateHits{};
+}
+
+CandidateHits ModelStream::hits_of(size_t view, size_t frame) const {
+  if (hole_candidates_[view].count == 0) return {};
+  return hits_on_candidates(hole_candidates_[view], frame_points_[frame].table, frame_points_[frame].surface, s_.holes);
 }
 
 ViewContour ModelStream::contour_of(size_t i) const {
@@ -163,8 +165,7 @@ void ModelStream::triangulate(size_t i, const View& f) {
   // The views' candidate holes already here see this frame's points now (the rest see them when
   // they come): this frame's slot of each view only, so frames may arrive on several threads.
   for (size_t v = 0; v < hole_candidates_.size(); ++v)
-    if (have_view_[v] && hole_candidates_[v].count > 0)
-      hole_hits_[v][i] = hits_on_candidates(hole_candidates_[v], frame_points_[i].table, frame_points_[i].surface, s_.holes);
+    if (have_view_[v]) hole_hits_[v][i] = hits_of(v, i);
   have_frame_[i] = 1;
 }
 

@@ -72,6 +72,8 @@ class ModelStream {
   // Labels view `index`'s candidate holes and finds the laser points under them of every frame
   // already here (each frame that comes later finds its own: see triangulate).
   void sight_candidates(size_t index);
+  // The laser points of frame `frame` under view `view`'s candidate holes (none without candidates).
+  CandidateHits hits_of(size_t view, size_t frame) const;
 
   const Capture& capture_;
   ModelSettings s_;
