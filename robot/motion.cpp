@@ -51,6 +51,22 @@ double trapezoid_distance(double t, double d, double v, double a) {
   return 0.5 * a * ramp * ramp + peak * (t - ramp);
 }
 
+double joint_move_seconds(const MotionLimits& limits, const Joints& from, const Joints& to, double* accel_time) {
+  // All joints share one normalised trapezoid, limited by the joint that needs longest.
+  const double f = limits.speed_fraction;
+  double v = 1e9, a = 1e9;
+  for (int i = 0; i < 6; ++i) {
+    const double d = std::abs(to[i] - from[i]);
+    if (d < 1e-12) continue;
+    v = std::min(v, f * limits.max_velocity[i] / d);
+    a = std::min(a, f * limits.max_acceleration[i] / d);
+  }
+  if (accel_time) *accel_time = 0;
+  if (v >= 1e9) return 0;
+  if (accel_time) *accel_time = std::min(v, std::sqrt(a)) / a;
+  return trapezoid_time(1.0, v, a);
+}
+
 Pose jaw_flipped(const Pose& world_from_tool) {
   Pose flip = Pose::Identity();
   flip.topLeftCorner<3, 3>() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -165,18 +181,7 @@ PlannedMotion MotionPlanner::plan(const Joints& from, const Pose& target, Motion
       m.path.push_back(q);
       m.s.push_back(s);
     }
-    // All joints share one normalised trapezoid, limited by the joint that needs longest.
-    double v = 1e9, a = 1e9;
-    for (int i = 0; i < 6; ++i) {
-      const double d = std::abs((*goal)[i] - from[i]);
-      if (d < 1e-12) continue;
-      v = std::min(v, f * limits_.max_velocity[i] / d);
-      a = std::min(a, f * limits_.max_acceleration[i] / d);
-    }
-    if (v < 1e9) {
-      m.duration = trapezoid_time(1.0, v, a);
-      m.accel_time = std::min(v, std::sqrt(a)) / a;
-    }
+    m.duration = joint_move_seconds(limits_, from, *goal, &m.accel_time);
     return m;
   }
   // Straight line: position linear, orientation slerped, sampled every step_mm and step_deg, each

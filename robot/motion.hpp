@@ -76,6 +76,10 @@ class MotionPlanner {
 double trapezoid_time(double d, double v, double a);
 double trapezoid_distance(double t, double d, double v, double a);
 
+// Seconds of a joint move from `from` to `to` (every joint on one normalised trapezoid, as
+// MotionPlanner::plan moves them), and its ramps' time in accel_time when given.
+double joint_move_seconds(const MotionLimits& limits, const Joints& from, const Joints& to, double* accel_time = nullptr);
+
 // Base_from_flange poses that differ only in a roll about the tool's z axis by 180 degrees (the
 // parallel jaws' symmetry): the same grasp.
 Pose jaw_flipped(const Pose& world_from_tool);

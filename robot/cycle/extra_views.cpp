@@ -27,9 +27,14 @@ std::vector<Waypoint6> sweep_moves(const Rig& rig, const ViewCandidate& v, doubl
 // nearest `from`, with everything on it clear of the table there. Only the structured seeds of the
 // inverse kinematics: a candidate is one of many, and the random seeds cost most when the pose is
 // out of reach.
+std::optional<Joints> held_at(const Rig& rig, const Joints& from, const Pose& base_from_flange) {
+  auto q = rig.planner.solve(base_from_flange, from, 0);
+  if (q && !rig.planner.clear_of_table(*q)) q.reset();
+  return q;
+}
+
 bool holds(const Rig& rig, const Joints& from, const Pose& base_from_flange) {
-  const auto q = rig.planner.solve(base_from_flange, from, 0);
-  return q && rig.planner.clear_of_table(*q);
+  return held_at(rig, from, base_from_flange).has_value();
 }
 
 }  // namespace
@@ -42,13 +47,20 @@ std::vector<ViewCandidate> reachable_candidates(const Rig& rig, const Joints& fr
     const ViewCandidate& c = candidates[k];
     if (c.poses.empty()) return;
     if (c.kind == ViewCandidate::Kind::Silhouette) {
+      // The roll the arm reaches soonest from `from`: the same image turned, and a quarter turn
+      // of the wrist can cost the arm a second or two each way (2.1 against 3.3 s there and back
+      // for a view from 70 degrees).
+      double quickest = 1e30;
       for (double roll : {0.0, 90.0, -90.0, 180.0}) {
         const Pose camera = rolled_about_optical_axis(c.poses.front(), roll);
-        if (!holds(rig, from, rig.flange_for_camera(rigid_inverse(camera)))) continue;
+        const auto q = held_at(rig, from, rig.flange_for_camera(rigid_inverse(camera)));
+        if (!q) continue;
+        const double seconds = joint_move_seconds(rig.planner.limits(), from, *q);
+        if (seconds >= quickest) continue;
+        quickest = seconds;
         ViewCandidate v = c;
         v.poses = {camera};
         reached[k] = std::move(v);
-        return;
       }
       return;
     }

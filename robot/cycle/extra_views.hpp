@@ -13,9 +13,10 @@
 
 namespace beamgrasp::robot {
 
-// The candidates the arm reaches: a view at the first roll about its optical axis at which the arm
-// holds the camera within its joint limits (inverse kinematics on the branch nearest `from`) with
-// everything on the flange clear of the table (its pose takes that roll); a sweep when both ends
+// The candidates the arm reaches: a view at the roll about its optical axis (0, 90, -90, 180) at
+// which the arm holds the camera within its joint limits (inverse kinematics on the branch nearest
+// `from`) with everything on the flange clear of the table, the one it reaches soonest from `from`
+// where several do (its pose takes that roll); a sweep when both ends
 // are held so and its straight line plans in full (robot/motion.hpp) from its first frame, either
 // way along the line (the frames then run in the order flown). The joint moves between them are
 // planned in full by extra_views_motion_s.

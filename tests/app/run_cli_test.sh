@@ -60,7 +60,15 @@ kill $EMU_PID 2>/dev/null; wait $EMU_PID 2>/dev/null
 grep -q "^\[.*\] extra .*sweep" "$W/serial-auto.log" || fail "serial auto run flew no extra sweep: $(grep extra "$W/serial-auto.log")"
 [ "$(json "$W/serial-auto/run.json" '[s["name"] for s in d["stages"]].count("plan (with extra views)")')" = 1 ] \
   || fail "serial auto run.json has no re-plan stage"
-[ "$(json "$W/serial-auto/capture/capture.json" 'len(d["laser"]["frames"]) > 70')" = True ] || fail "serial auto capture lacks the extra sweep's frames"
+# The frames grabbed depend on the host's load (the serial sweep grabs in real time), so the
+# capture is checked against what the log says each sweep grabbed: the plan's sweep and the extra
+# sweeps' frames, all of them in the capture, and the extras more than none.
+PLAN_FRAMES=$(sed -n 's/.*\] laser sweep: \([0-9]*\) frames.*/\1/p' "$W/serial-auto.log" | head -1)
+EXTRA_FRAMES=$(sed -n 's/.*\] extra .*sweep.*: \([0-9]*\) frames$/\1/p' "$W/serial-auto.log" | awk '{s += $1} END {if (NR) print s}')
+[ -n "$PLAN_FRAMES" ] && [ -n "$EXTRA_FRAMES" ] && [ "$EXTRA_FRAMES" -gt 0 ] \
+  || fail "serial auto run logged no frames for its sweeps: $(grep -E 'laser sweep|extra' "$W/serial-auto.log")"
+[ "$(json "$W/serial-auto/capture/capture.json" "len(d['laser']['frames']) == $PLAN_FRAMES + $EXTRA_FRAMES")" = True ] \
+  || fail "serial auto capture does not hold the plan's $PLAN_FRAMES and the extra sweeps' $EXTRA_FRAMES frames"
 
 # 4. The controller vanishes mid-run: the run stops with a connection or timeout error naming the
 # command, exit 5, and keeps the capture so far and the log.

@@ -12,6 +12,7 @@
 #include "robot/serial/errors.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/workcell.hpp"
+#include "robot/cycle/camera_roll.hpp"
 #include "robot/cycle/extra_views.hpp"
 #include "robot/view_candidates.hpp"
 
@@ -213,6 +214,51 @@ TEST(Cycle, AnApproachRefusedFromALowViewGoesThroughRest) {
   }
   std::printf("%zu reachable views, %d of those flown refused the direct approach\n", views.size(), refused);
   EXPECT_GE(refused, 1) << "no view refuses the direct approach: the case this test is for is gone";
+}
+
+// A view is the same image at any roll about its optical axis, and the arm reaches some rolls
+// much sooner than others. Each reachable view is taken at the roll (of 0, 90, -90, 180 degrees)
+// whose joint move from the rest pose is the quickest of those the arm holds clear of the table;
+// flown there and back, that saves time against the unrolled view wherever the two differ.
+TEST(Cycle, AnExtraViewIsTakenAtTheRollTheArmReachesSoonest) {
+  const TriangleMesh nut = sim::make_hex_nut();
+  const Pose world_from_nut = sim::object_pose(nut, sim::PoseKind::Flat, 1);
+  sim::SimWorkcell cell(arm(), nut, world_from_nut, sim::WorkcellSettings{});
+  const robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+  const robot::Joints rest = rig.robot.state().joints;
+  std::vector<ViewCandidate> candidates;
+  for (ViewCandidate& v : robot::candidate_views(robot::arm_acquisition_plan(), Eigen::Vector3d::Zero(), 40.0))
+    if (v.kind == ViewCandidate::Kind::Silhouette) candidates.push_back(std::move(v));
+  const std::vector<ViewCandidate> reached = robot::reachable_candidates(rig, rest, candidates, 20.0);
+  ASSERT_GE(reached.size(), 10u);
+  int rolled = 0;
+  double most_saved_s = 0;
+  for (const ViewCandidate& v : reached) {
+    const auto c = std::find_if(candidates.begin(), candidates.end(), [&](const ViewCandidate& x) { return x.name == v.name; });
+    ASSERT_NE(c, candidates.end()) << v.name;
+    double quickest = 1e30, at_roll_0 = -1;
+    Pose best;
+    for (double roll : {0.0, 90.0, -90.0, 180.0}) {
+      const Pose camera = robot::rolled_about_optical_axis(c->poses.front(), roll);
+      const auto q = rig.planner.solve(rig.flange_for_camera(rigid_inverse(camera)), rest, 0);
+      if (!q || !rig.planner.clear_of_table(*q)) continue;
+      const double s = robot::joint_move_seconds(rig.planner.limits(), rest, *q);
+      if (roll == 0.0) at_roll_0 = s;
+      if (s < quickest) quickest = s, best = camera;
+    }
+    ASSERT_LT(quickest, 1e30) << v.name << " is reached at no roll";
+    EXPECT_LT((v.poses.front() - best).norm(), 1e-9) << v.name << " is not at its quickest roll";
+    if ((v.poses.front() - c->poses.front()).norm() < 1e-9 || at_roll_0 < 0) continue;
+    ++rolled;
+    ViewCandidate unrolled = *c;
+    const double as_taken = robot::extra_views_motion_s(rig, rest, {v}, 20.0);
+    const double unrolled_s = robot::extra_views_motion_s(rig, rest, {unrolled}, 20.0);
+    most_saved_s = std::max(most_saved_s, unrolled_s - as_taken);
+  }
+  std::printf("%zu reachable views, %d taken rolled where the unrolled one is reached too; at most %.2f s saved\n",
+              reached.size(), rolled, most_saved_s);
+  EXPECT_GE(rolled, 3) << "every view is quickest unrolled: the case this test is for is gone";
+  EXPECT_GT(most_saved_s, 0.5);
 }
 
 // The fixed plan's grasps the pick falls back on after a re-plan: a grasp the re-plan already holds
