@@ -49,6 +49,9 @@ ModelResult build_model(const Capture& capture, const ModelSettings& settings);
 // arrives, each laser frame's stripe triangulated when it arrives; finish() combines and meshes.
 // Any arrival order gives exactly build_model's result (carving is order independent; the laser
 // points are kept per frame and joined in frame order).
+// One caller at a time: add_view, add_laser_frame and finish share the stream's state unguarded
+// (each parallelises its own work inside), so a rig that delivers views and frames on two threads
+// queues them to one.
 class ModelStream {
  public:
   // `capture` supplies the camera, workspace, outside_image and laser plane; its images are not

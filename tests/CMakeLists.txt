@@ -36,6 +36,7 @@ add_executable(beamgrasp_tests
   robot/sim_run_test.cpp
   robot/motion_test.cpp
   robot/next_views_test.cpp
+  robot/next_views_bound_test.cpp
 )
 target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_robot beamgrasp_io beamgrasp_engine GTest::gtest_main)
 target_include_directories(beamgrasp_tests PRIVATE ${PROJECT_SOURCE_DIR})  # tests/ helpers

@@ -237,7 +237,7 @@ TEST(Cycle, AnExtraViewIsTakenAtTheRollTheArmReachesSoonest) {
     const auto c = std::find_if(candidates.begin(), candidates.end(), [&](const ViewCandidate& x) { return x.name == v.name; });
     ASSERT_NE(c, candidates.end()) << v.name;
     double quickest = 1e30, at_roll_0 = -1;
-    Pose best;
+    Pose best = Pose::Identity();
     for (double roll : {0.0, 90.0, -90.0, 180.0}) {
       const Pose camera = robot::rolled_about_optical_axis(c->poses.front(), roll);
       const auto q = rig.planner.solve(rig.flange_for_camera(rigid_inverse(camera)), rest, 0);
