@@ -148,6 +148,25 @@ TEST(Cycle, ASilhouetteCutByTheImageBorderTriggersRecentering) {
   EXPECT_FALSE(top.touches_border);
 }
 
+// Grasps picked in rank order on the flat nut (seed 1) in a fresh workcell, calibrated as built:
+// what the pick says, and whether the physics judge agrees the nut is held.
+struct PickOnTheNut {
+  robot::PickResult result;
+  bool truth_holds = false;
+};
+PickOnTheNut pick_on_the_flat_nut(const std::vector<Grasp>& ranked) {
+  sim::WorkcellSettings ws;
+  const TriangleMesh nut = sim::make_hex_nut();
+  sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
+  robot::Rig rig = cell.rig(cell.as_built.as_calibration());
+  robot::CycleLog log;
+  const robot::CycleSettings cs;
+  PickOnTheNut out;
+  out.result = robot::pick(rig, ranked, cs.gripper, cs.plan, cs.pick, log);
+  out.truth_holds = cell.robot.last_hold().pass();
+  return out;
+}
+
 TEST(Cycle, AFailedGraspFallsBackToTheNextInTheRankedList) {
   // The first grasp is the planner's best moved 50 mm off the object: the jaws close on nothing,
   // the width check fails it, the arm backs off and the next one holds.
@@ -155,19 +174,13 @@ TEST(Cycle, AFailedGraspFallsBackToTheNextInTheRankedList) {
   ASSERT_FALSE(planned.result.plan.grasps.empty());
   Grasp empty = planned.result.plan.grasps.front();
   empty.world_from_tool(0, 3) += 50.0;
-  const std::vector<Grasp> ranked{empty, planned.result.plan.grasps.front()};
-  sim::WorkcellSettings ws;
-  const TriangleMesh nut = sim::make_hex_nut();
-  sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
-  robot::Rig rig = cell.rig(cell.as_built.as_calibration());
-  robot::CycleLog log;
-  const robot::CycleSettings cs;
-  const robot::PickResult r = robot::pick(rig, ranked, cs.gripper, cs.plan, cs.pick, log);
+  const PickOnTheNut p = pick_on_the_flat_nut({empty, planned.result.plan.grasps.front()});
+  const robot::PickResult& r = p.result;
   ASSERT_EQ(r.attempts.size(), 2u);
   EXPECT_NE(r.attempts[0].outcome.find("nothing between the jaws"), std::string::npos) << r.attempts[0].outcome;
   EXPECT_TRUE(r.held);
   EXPECT_EQ(r.rank, 1);
-  EXPECT_TRUE(cell.robot.last_hold().pass());
+  EXPECT_TRUE(p.truth_holds);
 }
 
 // After the extra views the arm may stand where the joint move to the approach would take the wrist
@@ -346,25 +359,6 @@ TEST(Cycle, ThePickTakesTheQuickerJawOrderAndExtraViewsCostWhatWasPriced) {
   EXPECT_GE(orders_apart, 1) << "no view leaves the orders' approaches apart: the case this test is for is gone";
 }
 
-// One grasp picked on the flat nut (seed 1) in a fresh workcell, calibrated as built: what the pick
-// says, and whether the physics judge agrees the nut is held.
-struct PickOnTheNut {
-  robot::PickResult result;
-  bool truth_holds = false;
-};
-PickOnTheNut pick_on_the_flat_nut(const Grasp& g) {
-  sim::WorkcellSettings ws;
-  const TriangleMesh nut = sim::make_hex_nut();
-  sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
-  robot::Rig rig = cell.rig(cell.as_built.as_calibration());
-  robot::CycleLog log;
-  const robot::CycleSettings cs;
-  PickOnTheNut out;
-  out.result = robot::pick(rig, {g}, cs.gripper, cs.plan, cs.pick, log);
-  out.truth_holds = cell.robot.last_hold().pass();
-  return out;
-}
-
 // The jaws close, force-limited, toward well under the plan: a model 2 mm too wide (or narrow) still
 // closes on the part and reads as held, where closing only 2 mm under the plan read as empty.
 TEST(Cycle, AModelTwoMillimetresOffStillReadsAsHeld) {
@@ -375,7 +369,7 @@ TEST(Cycle, AModelTwoMillimetresOffStillReadsAsHeld) {
     Grasp off = planned.result.plan.grasps.front();
     EXPECT_NEAR(off.width, 30.0, 1.5);
     off.width = 30.0 + error;
-    const PickOnTheNut p = pick_on_the_flat_nut(off);
+    const PickOnTheNut p = pick_on_the_flat_nut({off});
     ASSERT_EQ(p.result.attempts.size(), 1u);
     EXPECT_TRUE(p.result.held) << "width error " << error << ": " << p.result.attempts[0].outcome;
     EXPECT_NEAR(p.result.attempts[0].measured_width, 30.0, 0.3);
@@ -400,7 +394,7 @@ TEST(Cycle, AStopWiderThanPlannedIsAllowedMoreThanANarrowerOne) {
                        Case{30.0 - (wider + 1.5), false}}) {
     Grasp off = planned.result.plan.grasps.front();
     off.width = c.planned;
-    const PickOnTheNut p = pick_on_the_flat_nut(off);
+    const PickOnTheNut p = pick_on_the_flat_nut({off});
     const robot::PickResult& r = p.result;
     ASSERT_EQ(r.attempts.size(), 1u);
     EXPECT_NEAR(r.attempts[0].measured_width, 30.0, 0.3) << "planned " << c.planned;
