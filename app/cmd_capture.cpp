@@ -27,6 +27,7 @@ struct CaptureOptions {
   bool no_distortion = false;
   std::string views = "fixed";
   int max_extra_views = 6;
+  std::string view_gain = "rim";
 };
 }  // namespace
 
@@ -48,6 +49,8 @@ std::function<int()> add_capture_command(CLI::App& app) {
       ->check(CLI::IsMember({"fixed", "auto"}));
   sub->add_option("--max-extra-views", opt->max_extra_views, "With --views auto: extra views and sweeps at most")
       ->check(CLI::Range(0, 30));
+  sub->add_option("--view-gain", opt->view_gain, "With --views auto: what a candidate's expected gain counts: rim (the unobserved surface on its rim, the default) or volume (the unobserved volume its lines of sight could carve; README, Next-best views)")
+      ->check(CLI::IsMember({"rim", "volume"}));
   return [opt]() {
     io::OutputFolder::check_target(opt->out, {"capture.json"});  // before the rendering
     const TriangleMesh mesh = sim::sim_object(opt->object).mesh;
@@ -70,6 +73,7 @@ std::function<int()> add_capture_command(CLI::App& app) {
     if (opt->views == "auto") {
       sim::AutoViewSettings a;
       a.extra.choice.max_extra = opt->max_extra_views;
+      a.extra.choice.gain = opt->view_gain == "volume" ? NextViewGain::Volume : NextViewGain::RimFacets;
       const sim::AutoViewReport r = sim::add_next_best_views(capture, mesh, world_from_object, s, a);
       const robot::ExtraViewChoice& x = r.choice;
       auto_report = sim::extra_view_json(x);
@@ -78,7 +82,8 @@ std::function<int()> add_capture_command(CLI::App& app) {
                   x.reachable.size(), x.candidates, x.chosen.size(), r.views_added, r.frames_added, x.plan.motion_s,
                   x.plan.stopped.c_str());
       for (const ChosenView& c : x.plan.chosen)
-        std::printf("  %s: expected to settle %.0f mm^2%s\n", x.reachable[c.candidate].name.c_str(), c.area,
+        std::printf("  %s: expected to settle %.0f %s%s\n", x.reachable[c.candidate].name.c_str(), c.area,
+                    x.plan.gain == NextViewGain::Volume ? "mm^3" : "mm^2",
                     c.for_pad < 0 ? "" : c.for_pad == 0 ? " (to light the best grasp's pad 0)"
                                                         : " (to light the best grasp's pad 1)");
     }

@@ -31,6 +31,7 @@ struct RunOptions {
   bool no_physics = false;
   std::string views = "fixed";
   int max_extra_views = 6;
+  std::string view_gain = "rim";
 };
 
 // One wording for the outcome: what the cycle itself knows (held or not), and apart from it what
@@ -102,6 +103,8 @@ std::function<int()> add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"fixed", "auto"}));
   sub->add_option("--max-extra-views", opt->max_extra_views, "With --views auto: extra views and sweeps at most")
       ->check(CLI::Range(0, 30));
+  sub->add_option("--view-gain", opt->view_gain, "With --views auto: what a candidate's expected gain counts: rim (the unobserved surface on its rim, the default) or volume (the unobserved volume its lines of sight could carve; README, Next-best views)")
+      ->check(CLI::IsMember({"rim", "volume"}));
   return [opt, out_option]() {
     const Stopwatch since_start;
     robot::CycleLog log;
@@ -126,6 +129,7 @@ std::function<int()> add_run_command(CLI::App& app) {
     std::optional<robot::Calibration> loaded;
     if (!opt->calibration.empty()) loaded = robot::read_calibration(opt->calibration);
 
+    const NextViewGain gain = opt->view_gain == "volume" ? NextViewGain::Volume : NextViewGain::RimFacets;
     robot::RunOutcome outcome;
     if (!serial) {
       sim::SimRunSpec spec;
@@ -139,6 +143,7 @@ std::function<int()> add_run_command(CLI::App& app) {
       spec.physics = !opt->no_physics;
       spec.extra_views = opt->views == "auto";
       spec.max_extra_views = opt->max_extra_views;
+      spec.view_gain = gain;
       outcome = sim::run_sim_cycle(spec, log);
     } else {
       robot::SerialRunSpec spec;
@@ -153,6 +158,7 @@ std::function<int()> add_run_command(CLI::App& app) {
       spec.seed = opt->seed;
       spec.extra_views = opt->views == "auto";
       spec.max_extra_views = opt->max_extra_views;
+      spec.view_gain = gain;
       outcome = robot::run_serial_cycle(spec, log);
     }
     const robot::RunRequest request{opt->robot, opt->object, opt->pose, opt->seed, opt->errors, opt->calibration};

@@ -84,6 +84,30 @@ Reach view_reach(const Pose& camera_from_world, const CameraModel& cam, const Fa
   return r;
 }
 
+// The volumetric gain's view reach: the unobserved model points (index into `points`) a view could
+// carve, each with its line of sight: the point lies in the image, and nothing the laser observed
+// stands anywhere on its line (observed material, before the point or behind it, keeps its pixel
+// inside the silhouette).
+Reach view_reach_points(const Pose& camera_from_world, const CameraModel& cam, const std::vector<ModelPoint>& points,
+                        const RayScene& observed, bool any_observed, const NextViewSettings& s) {
+  const Eigen::Vector3d eye = camera_centre(camera_from_world);
+  const size_t np = points.size();
+  std::vector<char> hit(np, 0);
+  std::vector<Eigen::Vector3d> line(np, Eigen::Vector3d::Zero());
+  tbb::parallel_for(size_t(0), np, [&](size_t q) {
+    const Eigen::Vector3d& p = points[q].p;
+    if (!inside_image(cam, camera_from_world, p, s.image_margin_px)) return;
+    const Eigen::Vector3d dir = (p - eye).normalized();
+    if (any_observed && observed.occluded(eye, dir, 0.0, 1e30)) return;
+    hit[q] = 1;
+    line[q] = dir;
+  });
+  Reach r;
+  for (size_t q = 0; q < np; ++q)
+    if (hit[q]) r.facets.emplace_back(int(q), line[q]);
+  return r;
+}
+
 Reach sweep_reach(const std::vector<Pose>& frames, const Capture& capture, const Facets& facets,
                   const std::vector<FacetState>& state, const RayScene& model, const NextViewSettings& s) {
   Reach r;
@@ -146,34 +170,66 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
                                const NextViewSettings& s,
                                const MotionSeconds& motion_seconds) {
   NextViewPlan plan;
+  plan.gain = s.gain;
   const Facets facets = facet_geometry(surface);
   const size_t nt = surface.triangles.size();
-  std::vector<FacetState> state(nt);
-  const ViewCones cones(capture, silhouettes, s.evidence);
+  const bool by_volume = s.gain == NextViewGain::Volume;
   std::vector<char> observed = laser_observed(evidence);
   observed.resize(nt, 0);
   const std::vector<char> unobserved = unobserved_facets(facets, evidence, s.table_mm);
-  tbb::parallel_for(size_t(0), nt, [&](size_t f) {
-    FacetState& st = state[f];
-    const Eigen::Vector3d& c = facets.centroid[f];
-    const Eigen::Vector3d& n = facets.normal[f];
-    st.area = facets.area[f];
-    st.unobserved = unobserved[f] != 0;
-    if (!st.unobserved) return;
-    double w = 1.0;
+  auto grasp_weight = [&](const Eigen::Vector3d& c) {
     for (const Eigen::Vector3d& g : focus.contacts)
-      if ((g - c).norm() <= s.near_grasp_mm) {
-        w = s.near_grasp_weight;
-        break;
+      if ((g - c).norm() <= s.near_grasp_mm) return s.near_grasp_weight;
+    return 1.0;
+  };
+  // What the gain counts: each unobserved facet (by its area), or each unobserved model point (by
+  // its volume); `facet` is what a sweep must light to settle it.
+  std::vector<FacetState> state;
+  std::vector<int> unit_facet;
+  std::vector<ModelPoint> points;
+  if (by_volume) {
+    const double spacing = s.volume_spacing_mm > 0 ? s.volume_spacing_mm : s.evidence.beam_size;
+    const double voxel = spacing * spacing * spacing;
+    for (const ModelPoint& p : model_points(surface, spacing))
+      if (p.facet >= 0 && unobserved[size_t(p.facet)]) points.push_back(p);
+    state.resize(points.size());
+    unit_facet.resize(points.size());
+    // The lines each point was tested along: every capture view whose image holds it.
+    tbb::parallel_for(size_t(0), points.size(), [&](size_t q) {
+      FacetState& st = state[q];
+      st.unobserved = true;
+      st.area = voxel;
+      st.weight = grasp_weight(points[q].p) * voxel;
+      unit_facet[q] = points[q].facet;
+      for (size_t i = 0; i < capture.views.size() && i < silhouettes.size(); ++i) {
+        if (silhouettes[i].mask.empty()) continue;
+        const View& v = capture.views[i];
+        const CameraModel& cam = v.camera ? *v.camera : capture.camera;
+        if (!inside_image(cam, v.camera_from_world, points[q].p, 0.0)) continue;
+        st.lines.push_back((points[q].p - camera_centre(v.camera_from_world)).normalized());
       }
-    st.weight = w * st.area;
-    for (size_t i = 0; i < cones.views(); ++i) {
-      Eigen::Vector3d sight;
-      if (!cones.on_cone(i, c, n, s.rim_cos, &sight)) continue;
-      const Eigen::Vector3d l = in_plane(sight, n);
-      if (!l.isZero()) st.lines.push_back(l);
-    }
-  });
+    });
+  } else {
+    state.resize(nt);
+    unit_facet.resize(nt);
+    const ViewCones cones(capture, silhouettes, s.evidence);
+    tbb::parallel_for(size_t(0), nt, [&](size_t f) {
+      FacetState& st = state[f];
+      const Eigen::Vector3d& c = facets.centroid[f];
+      const Eigen::Vector3d& n = facets.normal[f];
+      unit_facet[f] = int(f);
+      st.area = facets.area[f];
+      st.unobserved = unobserved[f] != 0;
+      if (!st.unobserved) return;
+      st.weight = grasp_weight(c) * st.area;
+      for (size_t i = 0; i < cones.views(); ++i) {
+        Eigen::Vector3d sight;
+        if (!cones.on_cone(i, c, n, s.rim_cos, &sight)) continue;
+        const Eigen::Vector3d l = in_plane(sight, n);
+        if (!l.isZero()) st.lines.push_back(l);
+      }
+    });
+  }
   for (const FacetState& st : state) {
     if (!st.unobserved) continue;
     plan.unobserved_area += st.area;
@@ -190,20 +246,41 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
   if (any_observed) observed_scene.add_mesh(facets_of(surface, observed), 0);
   observed_scene.commit();
 
-  std::vector<Reach> reach(candidates.size());
+  // reach: the units each candidate would settle; sweep_facets: the facets each sweep lights.
+  std::vector<Reach> reach(candidates.size()), sweep_facets(candidates.size());
+  std::vector<FacetState> facet_state;
+  if (by_volume) {
+    facet_state.resize(nt);
+    for (size_t f = 0; f < nt; ++f) facet_state[f].unobserved = unobserved[f] != 0;
+  }
+  const std::vector<FacetState>& lit_state = by_volume ? facet_state : state;
+  std::vector<std::vector<int>> points_of_facet;
+  if (by_volume) {
+    points_of_facet.resize(nt);
+    for (size_t q = 0; q < points.size(); ++q) points_of_facet[size_t(points[q].facet)].push_back(int(q));
+  }
   for (size_t k = 0; k < candidates.size(); ++k) {
     const ViewCandidate& v = candidates[k];
     if (v.poses.empty()) continue;
-    reach[k] = v.kind == ViewCandidate::Kind::Silhouette
-                   ? view_reach(v.poses.front(), capture.camera, facets, state, observed_scene, any_observed, s)
-                   : sweep_reach(v.poses, capture, facets, state, model_scene, s);
+    if (v.kind == ViewCandidate::Kind::LaserSweep) {
+      sweep_facets[k] = sweep_reach(v.poses, capture, facets, lit_state, model_scene, s);
+      if (!by_volume) {
+        reach[k] = sweep_facets[k];
+        continue;
+      }
+      for (const auto& e : sweep_facets[k].facets)
+        for (int q : points_of_facet[size_t(e.first)]) reach[k].facets.emplace_back(q, Eigen::Vector3d::Zero());
+    } else {
+      reach[k] = by_volume ? view_reach_points(v.poses.front(), capture.camera, points, observed_scene, any_observed, s)
+                           : view_reach(v.poses.front(), capture.camera, facets, state, observed_scene, any_observed, s);
+    }
   }
 
   const double cos_new = std::cos(s.new_line_deg * kDeg);
   std::vector<char> lit(nt, 0), taken(candidates.size(), 0);
   auto counts = [&](const ViewCandidate& v, const std::pair<int, Eigen::Vector3d>& e) {
     const FacetState& st = state[size_t(e.first)];
-    if (lit[size_t(e.first)]) return false;
+    if (lit[size_t(unit_facet[size_t(e.first)])]) return false;
     return v.kind == ViewCandidate::Kind::LaserSweep || line_is_new(st, e.second, cos_new);
   };
   auto expected = [&](size_t k) {
@@ -231,12 +308,11 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
       plan.motion_s = seconds;
     }
     const ViewCandidate& v = candidates[c.candidate];
-    for (const auto& e : reach[c.candidate].facets) {
-      if (!counts(v, e)) continue;
-      if (v.kind == ViewCandidate::Kind::LaserSweep)
-        lit[size_t(e.first)] = 1;
-      else
-        state[size_t(e.first)].lines.push_back(e.second);
+    if (v.kind == ViewCandidate::Kind::LaserSweep) {
+      for (const auto& e : sweep_facets[c.candidate].facets) lit[size_t(e.first)] = 1;
+    } else {
+      for (const auto& e : reach[c.candidate].facets)
+        if (counts(v, e)) state[size_t(e.first)].lines.push_back(e.second);
     }
     taken[c.candidate] = 1;
     plan.settled_weight += c.gain;
@@ -261,7 +337,7 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
     for (size_t k = 0; k < candidates.size(); ++k) {
       if (taken[k] || candidates[k].kind != ViewCandidate::Kind::LaserSweep) continue;
       double a = 0;
-      for (const auto& e : reach[k].facets)
+      for (const auto& e : sweep_facets[k].facets)
         if (on_pad[size_t(e.first)] && !lit[size_t(e.first)]) a += facets.area[size_t(e.first)];
       if (seen + a >= s.pad_laser_share * area) lights.emplace_back(a, k);
     }

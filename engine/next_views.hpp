@@ -20,6 +20,16 @@
 //    true object, so this errs towards "blocked").
 // Each facet counts its area, times near_grasp_weight within near_grasp_mm of a candidate grasp's
 // contact (the surface a pad would rest on matters most).
+// The volumetric gain (NextViewGain::Volume, what issue 14 names) counts volume instead: the model's
+// unobserved volume as lattice points (model_points at volume_spacing_mm, those whose nearest facet
+// is unobserved: engine/surface_evidence.hpp). Each point was tested along the line of sight of
+// every capture view whose image holds it, and survived. A silhouette view could carve a point when
+// the point lies in its image, nothing the laser observed stands anywhere on its line, and the line
+// is new (more than new_line_deg from every line that tested it). A sweep settles the points whose
+// facet it lights. Each point counts its volume, times near_grasp_weight near a grasp's contact.
+// Measured on 31 simulated captures (12 objects), its choice's IoU is on average 0.3-1 point above
+// the rim gain's, but it loses where the rim gain wins (the README gives both), so the rim gain
+// stays the default.
 // The best grasp's pads first: a pad less than pad_laser_share laser-observed is a face the laser
 // must light for the grasp to rest on observed surface, and the weighted gain alone seldom picks
 // the one sweep that lights it (a vertical face is lit only by a sweep rolled towards it, and that
@@ -52,7 +62,13 @@ struct ViewCandidate {
   std::vector<Pose> poses;
 };
 
+// What a candidate's expected gain counts (see the header's comment): the unobserved surface on
+// its rim (mm^2), or the unobserved volume its lines of sight could carve (mm^3).
+enum class NextViewGain { RimFacets, Volume };
+
 struct NextViewSettings {
+  NextViewGain gain = NextViewGain::RimFacets;
+  double volume_spacing_mm = 0;    // the volumetric gain's lattice of model points; 0: the beam size
   int max_extra = 6;               // views and sweeps taken at most
   double max_motion_s = 10.0;      // the arm's seconds they may add to the cycle (with motion_seconds)
   double min_gain = 0.03;          // stop when the best gain is under this share of the unobserved weight
@@ -70,7 +86,7 @@ struct NextViewSettings {
 struct ChosenView {
   size_t candidate = 0;            // index into the candidates
   double gain = 0;                 // weighted mm^2 it is expected to settle
-  double area = 0;                 // mm^2 of surface it is expected to settle (unweighted)
+  double area = 0;                 // mm^2 of surface (mm^3 of volume) it is expected to settle, unweighted
   int for_pad = -1;                // the best grasp's pad (0, 1) it was taken to light; -1: by gain
 };
 
@@ -83,8 +99,10 @@ struct GraspFocus {
 };
 
 struct NextViewPlan {
+  NextViewGain gain = NextViewGain::RimFacets;  // what the gains below count (the settings')
   std::vector<ChosenView> chosen;  // in the order taken
-  double unobserved_area = 0;      // mm^2 of surface neither laser-observed nor on the table
+  double unobserved_area = 0;      // mm^2 of surface neither laser-observed nor on the table (mm^3 of
+                                   // the unobserved volume with NextViewGain::Volume)
   double unobserved_weight = 0;    // the same, weighted near the grasps
   std::vector<double> first_gains; // (candidates) each one's expected gain before any was taken
   double settled_weight = 0;       // what the chosen candidates are expected to settle, weighted

@@ -140,13 +140,11 @@ std::vector<char> unobserved_facets(const Facets& facets, const SurfaceEvidence&
   return out;
 }
 
-UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvidence& evidence, double spacing,
-                                   double table_mm) {
-  UnobservedVolume out;
+std::vector<ModelPoint> model_points(const TriangleMesh& surface, double spacing) {
+  std::vector<ModelPoint> out;
   if (surface.triangles.empty() || spacing <= 0) return out;
   const Facets facets = facet_geometry(surface);
   const size_t nt = facets.area.size();
-  const std::vector<char> unobserved = unobserved_facets(facets, evidence, table_mm);
   Eigen::Vector3d lo = surface.vertices.front(), hi = lo;
   for (const Eigen::Vector3d& v : surface.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   // Facet centroids hashed by cell for the nearest-facet search.
@@ -164,13 +162,13 @@ UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvi
   scene.commit();
   const int nx = int((hi.x() - lo.x()) / spacing) + 1, ny = int((hi.y() - lo.y()) / spacing) + 1,
             nz = int((hi.z() - lo.z()) / spacing) + 1;
-  std::vector<long> inside(size_t(nz), 0), unseen(size_t(nz), 0);
+  // A slice of z per task, joined in order: the same list on any number of cores.
+  std::vector<std::vector<ModelPoint>> slices(static_cast<size_t>(nz));
   tbb::parallel_for(0, nz, [&](int k) {
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const Eigen::Vector3d p = lo + spacing * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
         if (!scene.inside(p)) continue;
-        ++inside[size_t(k)];
         // Nearest centroid: rings of cells outward until the ring's near side is beyond the best.
         const Eigen::Array3i c = cell_of(p);
         double best = 1e30;
@@ -189,14 +187,25 @@ UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvi
                 }
               }
         }
-        if (nearest >= 0 && unobserved[size_t(nearest)]) ++unseen[size_t(k)];
+        slices[size_t(k)].push_back({p, nearest});
       }
   });
+  for (auto& slice : slices) out.insert(out.end(), slice.begin(), slice.end());
+  return out;
+}
+
+UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvidence& evidence, double spacing,
+                                   double table_mm) {
+  UnobservedVolume out;
+  if (surface.triangles.empty() || spacing <= 0) return out;
+  const std::vector<char> unobserved = unobserved_facets(facet_geometry(surface), evidence, table_mm);
+  const std::vector<ModelPoint> points = model_points(surface, spacing);
+  const long unseen = std::count_if(points.begin(), points.end(), [&](const ModelPoint& p) {
+    return p.facet >= 0 && unobserved[size_t(p.facet)];
+  });
   const double voxel = spacing * spacing * spacing;
-  for (int k = 0; k < nz; ++k) {
-    out.volume_mm3 += double(inside[size_t(k)]) * voxel;
-    out.unobserved_mm3 += double(unseen[size_t(k)]) * voxel;
-  }
+  out.volume_mm3 = double(points.size()) * voxel;
+  out.unobserved_mm3 = double(unseen) * voxel;
   return out;
 }
 

@@ -70,6 +70,13 @@ SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& cap
 // none of it counts twice); it is unobserved when that facet is not laser-observed and is not the
 // bottom resting on the table (lower than table_mm, facing down: the table stands there). A
 // silhouette facet's share is where the true surface may lie further in: hull that nothing tested.
+struct ModelPoint {
+  Eigen::Vector3d p;
+  int facet = -1;               // the nearest facet (by centroid)
+};
+// The lattice points inside the surface (a lattice at `spacing` mm over its box, at cell centres),
+// each with its nearest facet, in lattice order (z slowest).
+std::vector<ModelPoint> model_points(const TriangleMesh& surface, double spacing);
 struct UnobservedVolume {
   double volume_mm3 = 0;        // the model's volume, as the lattice counts it
   double unobserved_mm3 = 0;

@@ -103,6 +103,7 @@ RunOutcome run_serial_cycle(const SerialRunSpec& spec, CycleLog& log) {
   cs.model.beam_size = spec.beam_size;
   cs.extra_views = spec.extra_views;
   cs.extra.choice.max_extra = spec.max_extra_views;
+  cs.extra.choice.gain = spec.view_gain;
   cs.pick.width_tolerance_mm = pick_width_tolerance(cs.pick, spec.beam_size);
   if (out.simulated_camera) cs.acquire.sweep_speed_mm_s = kRenderedSweepSpeedMmS;
   try {

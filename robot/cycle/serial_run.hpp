@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "engine/next_views.hpp"
 #include "robot/cycle/log.hpp"
 #include "robot/cycle/run_outcome.hpp"
 #include "robot/sim/object_set.hpp"
@@ -28,6 +29,7 @@ struct SerialRunSpec {
   unsigned seed = 1;                  // the rendered camera's noise
   bool extra_views = false;           // --views auto (robot/cycle/run_cycle.hpp)
   int max_extra_views = 6;
+  NextViewGain view_gain = NextViewGain::RimFacets;  // engine/next_views.hpp
 };
 
 // The devices of a serial run, owned together, joined into a Rig with the run's calibration.

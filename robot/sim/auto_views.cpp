@@ -59,7 +59,11 @@ std::string extra_view_json(const robot::ExtraViewChoice& r) {
   nlohmann::json j;
   j["candidates"] = r.candidates;
   j["reachable"] = r.reachable.size();
-  j["unobserved_area_mm2"] = r.plan.unobserved_area;
+  // The rim gain counts surface, the volumetric gain volume (engine/next_views.hpp).
+  const bool by_volume = r.plan.gain == NextViewGain::Volume;
+  const char* settled_key = by_volume ? "expected_volume_mm3" : "expected_area_mm2";
+  j["gain"] = by_volume ? "volume" : "rim";
+  j[by_volume ? "unobserved_volume_mm3" : "unobserved_area_mm2"] = r.plan.unobserved_area;
   j["unobserved_weight"] = r.plan.unobserved_weight;
   j["stopped"] = r.plan.stopped;
   j["motion_s"] = r.plan.motion_s;
@@ -71,7 +75,7 @@ std::string extra_view_json(const robot::ExtraViewChoice& r) {
                       {"kind", v.kind == ViewCandidate::Kind::Silhouette ? "view" : "laser_sweep"},
                       {"expected_gain", c.gain},
                       {"for_pad", c.for_pad},
-                      {"expected_area_mm2", c.area}});
+                      {settled_key, c.area}});
   }
   j["chosen"] = chosen;  // in the order chosen
   nlohmann::json flown = nlohmann::json::array();

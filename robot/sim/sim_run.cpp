@@ -98,6 +98,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   if (spec.silhouette_margin_px) cs.model.silhouettes.margin_px = *spec.silhouette_margin_px;
   cs.extra_views = spec.extra_views;
   cs.extra.choice.max_extra = spec.max_extra_views;
+  cs.extra.choice.gain = spec.view_gain;
   cs.extra.observed_weight = spec.observed_weight;
   // The model's stated error: a beam, plus what calibration and the arm add at the grasp.
   cs.pick.width_tolerance_mm = robot::pick_width_tolerance(cs.pick, spec.beam_size);

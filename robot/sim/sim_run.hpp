@@ -8,6 +8,7 @@
 #include <string>
 
 #include "engine/evaluate.hpp"
+#include "engine/next_views.hpp"
 #include "robot/cycle/run_cycle.hpp"
 #include "robot/cycle/run_outcome.hpp"
 #include "robot/sim/object_set.hpp"
@@ -29,6 +30,7 @@ struct SimRunSpec {
   bool physics = true;                         // judge the hold with the physics simulation (if built)
   bool extra_views = false;                    // --views auto (robot/cycle/run_cycle.hpp)
   int max_extra_views = 6;
+  NextViewGain view_gain = NextViewGain::RimFacets;  // engine/next_views.hpp
   double observed_weight = 2.0;                // the re-plan's ranking (robot/cycle/extra_views.hpp)
 };
 

@@ -47,3 +47,23 @@ execute_process(COMMAND ${BEAMGRASP} capture --sim --pose sideways --out ${WORK}
 if(NOT rc EQUAL 2)
   message(FATAL_ERROR "bad usage should exit 2: ${rc}")
 endif()
+
+# --views auto with the volumetric gain: the choice is recorded in volume (mm^3), the extras are in
+# the capture as ordinary views, and the independent reader takes it.
+execute_process(COMMAND ${BEAMGRASP} capture --sim --object ${WORK}/wedge.stl --pose tilted --seed 2
+                        --laser-spacing 3 --views auto --view-gain volume --out ${WORK}/auto
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "expected to settle [0-9]+ mm\\^3")
+  message(FATAL_ERROR "capture --views auto --view-gain volume failed or did not say mm^3: ${rc} ${out}")
+endif()
+file(READ ${WORK}/auto/truth/next_views.json choice)
+string(JSON gain GET "${choice}" gain)
+string(JSON unobserved GET "${choice}" unobserved_volume_mm3)
+string(JSON taken LENGTH "${choice}" chosen)
+if(NOT gain STREQUAL "volume" OR NOT unobserved GREATER 0 OR taken LESS 1)
+  message(FATAL_ERROR "next_views.json: gain '${gain}', unobserved ${unobserved} mm^3, ${taken} chosen")
+endif()
+execute_process(COMMAND ${PYTHON} ${SOURCE}/tools/check_capture.py ${WORK}/auto RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the independent reader rejected the capture with extra views")
+endif()

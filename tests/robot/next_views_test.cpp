@@ -144,3 +144,47 @@ TEST(NextViews, EachPadOfTheBestGraspGetsASweepThatLightsIt) {
   EXPECT_LE(report.choice.plan.motion_s, 10.0);
   EXPECT_GE(with_auto, 0.5);
 }
+
+// The volumetric gain (NextViewGain::Volume) on the upright T-profile: what it counts is the
+// unobserved volume as model.json reports it; a view that repeats a capture view's lines expects
+// nothing; a low view along the flange expects the space under it; and the view from the opposite
+// side looks along the same lines, so once one is taken the other expects little.
+TEST(NextViews, TheVolumetricGainCountsOnlyNewLinesClearOfObservedSurface) {
+  const sim::SimObject object = sim::sim_object("t-profile");
+  const Pose world_from_object = sim::object_pose(object.mesh, sim::PoseKind::Flat, 1);
+  sim::SimRigSettings rig;
+  rig.render.seed = 1;
+  rig.robot_from_world = sim::default_robot_from_world();
+  const sim::SimCapture capture = sim::simulate_capture(object.mesh, world_from_object, rig);
+  const Capture& c = capture.capture;
+  const ModelResult m = build_model(c, {});
+  EvidenceSettings es;
+  es.beam_size = m.beams.beam_size;
+  const SurfaceEvidence ev = surface_evidence(m.mesh, c, m.silhouettes, m.laser, es);
+
+  const Eigen::Vector3d centre = 0.5 * (c.workspace.min + c.workspace.max);
+  std::vector<ViewCandidate> candidates;
+  ViewCandidate own;
+  own.name = "capture view 1";
+  own.poses = {c.views[1].camera_from_world};
+  candidates.push_back(own);
+  for (const ViewCandidate& v : robot::candidate_views(rig.plan, centre, 30.0))
+    if (v.name == "view elevation 10 azimuth 90 range 300" || v.name == "view elevation 10 azimuth -90 range 300")
+      candidates.push_back(v);
+  ASSERT_EQ(candidates.size(), 3u);
+
+  NextViewSettings s;
+  s.gain = NextViewGain::Volume;
+  s.evidence = es;
+  const NextViewPlan plan = choose_next_views(m.mesh, ev, c, m.silhouettes, {}, candidates, s);
+  EXPECT_EQ(plan.gain, NextViewGain::Volume);
+  EXPECT_NEAR(plan.unobserved_area, unobserved_volume(m.mesh, ev, s.evidence.beam_size).unobserved_mm3, 1e-6);
+  ASSERT_EQ(plan.first_gains.size(), 3u);
+  std::printf("unobserved %.0f mm^3; expected: own view %.0f, el 10 az 90 %.0f, az -90 %.0f mm^3\n",
+              plan.unobserved_area, plan.first_gains[0], plan.first_gains[1], plan.first_gains[2]);
+  EXPECT_EQ(plan.first_gains[0], 0.0);
+  for (int k = 1; k <= 2; ++k) EXPECT_GT(plan.first_gains[size_t(k)], 0.3 * plan.unobserved_area);
+  ASSERT_EQ(plan.chosen.size(), 1u) << "the opposite view repeats the first's lines";
+  EXPECT_NE(plan.chosen[0].candidate, 0u);
+  EXPECT_EQ(plan.stopped, "gain under threshold");
+}
