@@ -41,6 +41,22 @@ double filled_share(const TriangleMesh& mesh, const Eigen::Vector3d& lo, const E
   return double(in) / all;
 }
 
+// The T-profile standing on its web (flat pose, seed 1), captured by the fixed plan on the rig at
+// render seed 1.
+struct UprightTProfile {
+  sim::SimObject object = sim::sim_object("t-profile");
+  Pose world_from_object = sim::object_pose(object.mesh, sim::PoseKind::Flat, 1);
+  sim::SimRigSettings rig;
+  sim::SimCapture capture;
+};
+UprightTProfile upright_t_profile() {
+  UprightTProfile t;
+  t.rig.render.seed = 1;
+  t.rig.robot_from_world = sim::default_robot_from_world();
+  t.capture = sim::simulate_capture(t.object.mesh, t.world_from_object, t.rig);
+  return t;
+}
+
 }  // namespace
 
 TEST(ViewCandidates, TheUnturnedSweepIsThePlansOwnAndRollingTiltsTheLightNotTheSheet) {
@@ -65,12 +81,11 @@ TEST(ViewCandidates, TheUnturnedSweepIsThePlansOwnAndRollingTiltsTheLightNotTheS
 }
 
 TEST(NextViews, AutoCarvesUnderTheTProfilesFlangeWithinTheBudget) {
-  const sim::SimObject object = sim::sim_object("t-profile");
-  const Pose world_from_object = sim::object_pose(object.mesh, sim::PoseKind::Flat, 1);
-  sim::SimRigSettings rig;
-  rig.render.seed = 1;
-  rig.robot_from_world = sim::default_robot_from_world();
-  sim::SimCapture capture = sim::simulate_capture(object.mesh, world_from_object, rig);
+  UprightTProfile t = upright_t_profile();
+  const sim::SimObject& object = t.object;
+  const Pose& world_from_object = t.world_from_object;
+  const sim::SimRigSettings& rig = t.rig;
+  sim::SimCapture& capture = t.capture;
   const TriangleMesh truth = transformed(object.mesh, world_from_object);
 
   const ModelResult fixed = build_model(capture.capture, {});
@@ -150,13 +165,9 @@ TEST(NextViews, EachPadOfTheBestGraspGetsASweepThatLightsIt) {
 // nothing; a low view along the flange expects the space under it; and the view from the opposite
 // side looks along the same lines, so once one is taken the other expects little.
 TEST(NextViews, TheVolumetricGainCountsOnlyNewLinesClearOfObservedSurface) {
-  const sim::SimObject object = sim::sim_object("t-profile");
-  const Pose world_from_object = sim::object_pose(object.mesh, sim::PoseKind::Flat, 1);
-  sim::SimRigSettings rig;
-  rig.render.seed = 1;
-  rig.robot_from_world = sim::default_robot_from_world();
-  const sim::SimCapture capture = sim::simulate_capture(object.mesh, world_from_object, rig);
-  const Capture& c = capture.capture;
+  const UprightTProfile t = upright_t_profile();
+  const sim::SimRigSettings& rig = t.rig;
+  const Capture& c = t.capture.capture;
   const ModelResult m = build_model(c, {});
   EvidenceSettings es;
   es.beam_size = m.beams.beam_size;
