@@ -7,6 +7,7 @@ add_library(beamgrasp_engine
   centering.cpp
   laser.cpp
   silhouette.cpp
+  process_memory.cpp
   hole_evidence.cpp
   reprojection.cpp
   leave_one_out.cpp

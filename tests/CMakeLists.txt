@@ -43,6 +43,13 @@ target_include_directories(beamgrasp_tests PRIVATE ${PROJECT_SOURCE_DIR})  # tes
 target_compile_definitions(beamgrasp_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(beamgrasp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The allocator's settings are the process's: their test runs in a process of its own, where glibc's
+# defaults are untouched by any other test's allocations.
+add_executable(beamgrasp_memory_tests engine/process_memory_test.cpp)
+target_link_libraries(beamgrasp_memory_tests PRIVATE beamgrasp_engine GTest::gtest_main)
+target_include_directories(beamgrasp_memory_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(beamgrasp_memory_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
 # The sanitizer subset (scripts/sanitize.sh): the kernels, the readers, the serial driver, one
 # model and plan, without the simulator, so that an ASan + UBSan build of it fits in CI.
 if(BEAMGRASP_SANITIZE)
