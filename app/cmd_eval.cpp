@@ -36,6 +36,7 @@ struct EvalOptions {
   std::string carve = "lattice";
   std::string views = "fixed";
   double observed_weight = 2.0;
+  std::string view_gain = "rim";
   bool no_physics = false;
   double min_success = -1;
 };
@@ -217,6 +218,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--observed-weight", opt->observed_weight,
                   "With --views auto: the re-plan ranks pairs by area x (1 + W x smaller laser share); default 2")
       ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--view-gain", opt->view_gain, "With --views auto: rim (default) or volume (see run --help)")
+      ->check(CLI::IsMember({"rim", "volume"}));
   sub->add_flag("--no-physics", opt->no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
   sub->add_option("--min-success", opt->min_success, "Exit 3 when the overall success rate is under this (0-1)")
       ->check(CLI::Range(0.0, 1.0));
@@ -279,6 +282,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
         spec.physics = !opt->no_physics;
         spec.extra_views = opt->views == "auto";
         spec.observed_weight = opt->observed_weight;
+        spec.view_gain = opt->view_gain == "volume" ? NextViewGain::Volume : NextViewGain::RimFacets;
         robot::CycleLog log;
         try {
           const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
@@ -320,7 +324,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
         << " --error-levels " << opt->levels << (opt->no_physics ? " --no-physics" : "") << " --beam-size "
         << opt->beam_size << (opt->silhouette_margin_px >= 0 ? " --silhouette-margin " + std::to_string(opt->silhouette_margin_px) : "")
         << (opt->carve != "lattice" ? " --carve " + opt->carve : "") << (opt->views != "fixed" ? " --views " + opt->views : "")
-        << (opt->views != "fixed" && opt->observed_weight != 2.0 ? " --observed-weight " + std::to_string(opt->observed_weight) : "");
+        << (opt->views != "fixed" && opt->observed_weight != 2.0 ? " --observed-weight " + std::to_string(opt->observed_weight) : "")
+        << (opt->views != "fixed" && opt->view_gain != "rim" ? " --view-gain " + opt->view_gain : "");
     const std::string md = summary_markdown(records, cmd.str());
     io::write_text_atomically((tmp / "results.jsonl").string(), results);
     io::write_text_atomically((tmp / "summary.md").string(), md);

@@ -50,9 +50,11 @@ bool line_is_new(const FacetState& f, const Eigen::Vector3d& line, double cos_ne
   return true;
 }
 
-// What one candidate would test: (facet, in-plane line) for a view, (facet, zero) for a sweep.
+// What one candidate would test: (unit, line) for a view, (unit, zero) for a sweep. A unit is what
+// the gain counts: a facet (the line within its plane) or, for the volumetric gain, a model point
+// (the line of sight itself).
 struct Reach {
-  std::vector<std::pair<int, Eigen::Vector3d>> facets;
+  std::vector<std::pair<int, Eigen::Vector3d>> units;
 };
 
 Reach view_reach(const Pose& camera_from_world, const CameraModel& cam, const Facets& facets,
@@ -80,7 +82,7 @@ Reach view_reach(const Pose& camera_from_world, const CameraModel& cam, const Fa
   });
   Reach r;
   for (size_t f = 0; f < nt; ++f)
-    if (hit[f]) r.facets.emplace_back(int(f), line[f]);
+    if (hit[f]) r.units.emplace_back(int(f), line[f]);
   return r;
 }
 
@@ -104,7 +106,7 @@ Reach view_reach_points(const Pose& camera_from_world, const CameraModel& cam, c
   });
   Reach r;
   for (size_t q = 0; q < np; ++q)
-    if (hit[q]) r.facets.emplace_back(int(q), line[q]);
+    if (hit[q]) r.units.emplace_back(int(q), line[q]);
   return r;
 }
 
@@ -158,7 +160,7 @@ Reach sweep_reach(const std::vector<Pose>& frames, const Capture& capture, const
     hit[f] = 1;
   });
   for (size_t f = 0; f < nt; ++f)
-    if (hit[f]) r.facets.emplace_back(int(f), Eigen::Vector3d::Zero());
+    if (hit[f]) r.units.emplace_back(int(f), Eigen::Vector3d::Zero());
   return r;
 }
 
@@ -268,8 +270,8 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
         reach[k] = sweep_facets[k];
         continue;
       }
-      for (const auto& e : sweep_facets[k].facets)
-        for (int q : points_of_facet[size_t(e.first)]) reach[k].facets.emplace_back(q, Eigen::Vector3d::Zero());
+      for (const auto& e : sweep_facets[k].units)
+        for (int q : points_of_facet[size_t(e.first)]) reach[k].units.emplace_back(q, Eigen::Vector3d::Zero());
     } else {
       reach[k] = by_volume ? view_reach_points(v.poses.front(), capture.camera, points, observed_scene, any_observed, s)
                            : view_reach(v.poses.front(), capture.camera, facets, state, observed_scene, any_observed, s);
@@ -285,7 +287,7 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
   };
   auto expected = [&](size_t k) {
     ChosenView c{k, 0, 0};
-    for (const auto& e : reach[k].facets)
+    for (const auto& e : reach[k].units)
       if (counts(candidates[k], e)) {
         c.gain += state[size_t(e.first)].weight;
         c.area += state[size_t(e.first)].area;
@@ -309,9 +311,9 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
     }
     const ViewCandidate& v = candidates[c.candidate];
     if (v.kind == ViewCandidate::Kind::LaserSweep) {
-      for (const auto& e : sweep_facets[c.candidate].facets) lit[size_t(e.first)] = 1;
+      for (const auto& e : sweep_facets[c.candidate].units) lit[size_t(e.first)] = 1;
     } else {
-      for (const auto& e : reach[c.candidate].facets)
+      for (const auto& e : reach[c.candidate].units)
         if (counts(v, e)) state[size_t(e.first)].lines.push_back(e.second);
     }
     taken[c.candidate] = 1;
@@ -337,7 +339,7 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
     for (size_t k = 0; k < candidates.size(); ++k) {
       if (taken[k] || candidates[k].kind != ViewCandidate::Kind::LaserSweep) continue;
       double a = 0;
-      for (const auto& e : sweep_facets[k].facets)
+      for (const auto& e : sweep_facets[k].units)
         if (on_pad[size_t(e.first)] && !lit[size_t(e.first)]) a += facets.area[size_t(e.first)];
       if (seen + a >= s.pad_laser_share * area) lights.emplace_back(a, k);
     }

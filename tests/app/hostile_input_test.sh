@@ -47,6 +47,7 @@ grep -q -- "--elevation" <("$BG" capture --help) || fail "the help lost --elevat
 expect 2 "^--pose-error-mm: value nan" "$BG" run --pose-error-mm nan --out "$W/never"
 expect 2 "^--view-gain: bogus not in \{rim,volume\}" "$BG" capture --sim --object hexnut --view-gain bogus --out "$W/never"
 expect 2 "^--view-gain: bogus not in \{rim,volume\}" "$BG" run --view-gain bogus --out "$W/never"
+expect 2 "^--view-gain: bogus not in \{rim,volume\}" "$BG" eval --view-gain bogus --out "$W/never"
 [ ! -e "$W/never" ] || fail "a refused run left its --out"
 
 # 2. JSON numbers: infinities and out-of-range integers, named by key.
