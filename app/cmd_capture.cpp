@@ -49,7 +49,9 @@ std::function<int()> add_capture_command(CLI::App& app) {
       ->check(CLI::IsMember({"fixed", "auto"}));
   sub->add_option("--max-extra-views", opt->max_extra_views, "With --views auto: extra views and sweeps at most")
       ->check(CLI::Range(0, 30));
-  sub->add_option("--view-gain", opt->view_gain, "With --views auto: what a candidate's expected gain counts: rim (the unobserved surface on its rim, the default) or volume (the unobserved volume its lines of sight could carve; README, Next-best views)")
+  sub->add_option("--view-gain", opt->view_gain,
+                  "With --views auto: what a candidate's expected gain counts: rim (the unobserved surface on its "
+                  "rim, the default) or volume (the unobserved volume its lines of sight could carve)")
       ->check(CLI::IsMember({"rim", "volume"}));
   return [opt]() {
     io::OutputFolder::check_target(opt->out, {"capture.json"});  // before the rendering

@@ -64,12 +64,7 @@ SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& cap
                                  const std::vector<Silhouette>& silhouettes, const LaserSurface& laser,
                                  const EvidenceSettings& settings);
 
-// The model's unobserved volume: the part of its volume nearer to unobserved surface than to
-// observed. Each point of the model's inside (a lattice at `spacing` mm) goes to its nearest facet
-// (the surface's Voronoi partition of the volume, so a solid's inside is shared among its faces and
-// none of it counts twice); it is unobserved when that facet is not laser-observed and is not the
-// bottom resting on the table (lower than table_mm, facing down: the table stands there). A
-// silhouette facet's share is where the true surface may lie further in: hull that nothing tested.
+// A point of the model's inside and the facet nearest it.
 struct ModelPoint {
   Eigen::Vector3d p;
   int facet = -1;               // the nearest facet (by centroid)
@@ -77,6 +72,13 @@ struct ModelPoint {
 // The lattice points inside the surface (a lattice at `spacing` mm over its box, at cell centres),
 // each with its nearest facet, in lattice order (z slowest).
 std::vector<ModelPoint> model_points(const TriangleMesh& surface, double spacing);
+
+// The model's unobserved volume: the part of its volume nearer to unobserved surface than to
+// observed. Each point of the model's inside (a lattice at `spacing` mm) goes to its nearest facet
+// (the surface's Voronoi partition of the volume, so a solid's inside is shared among its faces and
+// none of it counts twice); it is unobserved when that facet is not laser-observed and is not the
+// bottom resting on the table (lower than table_mm, facing down: the table stands there). A
+// silhouette facet's share is where the true surface may lie further in: hull that nothing tested.
 struct UnobservedVolume {
   double volume_mm3 = 0;        // the model's volume, as the lattice counts it
   double unobserved_mm3 = 0;
