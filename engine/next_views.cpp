@@ -111,7 +111,7 @@ Reach view_reach_points(const Pose& camera_from_world, const CameraModel& cam, c
 }
 
 Reach sweep_reach(const std::vector<Pose>& frames, const Capture& capture, const Facets& facets,
-                  const std::vector<FacetState>& state, const RayScene& model, const NextViewSettings& s) {
+                  const std::vector<char>& unobserved, const RayScene& model, const NextViewSettings& s) {
   Reach r;
   if (!capture.laser || frames.empty()) return r;
   const Laser& laser = *capture.laser;
@@ -140,7 +140,7 @@ Reach sweep_reach(const std::vector<Pose>& frames, const Capture& capture, const
   const size_t nt = facets.area.size();
   std::vector<char> hit(nt, 0);
   tbb::parallel_for(size_t(0), nt, [&](size_t f) {
-    if (!state[f].unobserved) return;
+    if (!unobserved[f]) return;
     const Eigen::Vector3d& c = facets.centroid[f];
     const Eigen::Vector3d& n = facets.normal[f];
     size_t best = 0;
@@ -250,12 +250,6 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
 
   // reach: the units each candidate would settle; sweep_facets: the facets each sweep lights.
   std::vector<Reach> reach(candidates.size()), sweep_facets(candidates.size());
-  std::vector<FacetState> facet_state;
-  if (by_volume) {
-    facet_state.resize(nt);
-    for (size_t f = 0; f < nt; ++f) facet_state[f].unobserved = unobserved[f] != 0;
-  }
-  const std::vector<FacetState>& lit_state = by_volume ? facet_state : state;
   std::vector<std::vector<int>> points_of_facet;
   if (by_volume) {
     points_of_facet.resize(nt);
@@ -265,7 +259,7 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
     const ViewCandidate& v = candidates[k];
     if (v.poses.empty()) continue;
     if (v.kind == ViewCandidate::Kind::LaserSweep) {
-      sweep_facets[k] = sweep_reach(v.poses, capture, facets, lit_state, model_scene, s);
+      sweep_facets[k] = sweep_reach(v.poses, capture, facets, unobserved, model_scene, s);
       if (!by_volume) {
         reach[k] = sweep_facets[k];
         continue;
