@@ -10,6 +10,17 @@
 // distances instead put the surface 0.5-2 px inside the silhouettes it was carved from.) Each cube
 // is split into six tetrahedra around its main diagonal (the same split everywhere, so faces
 // conform), and no value is exactly zero, which makes the mesh closed and edge-manifold.
+//
+// With `carved_from` (the silhouettes the beams were carved from, in any order) the edges along no
+// beam (z edges, diagonals, edges to a cube's centre) take their vertex from the silhouettes
+// themselves: where the edge leaves them, by bisection, whenever they bound it there (the edge's
+// outside end outside one of them, its inside end inside it); elsewhere (the laser's carving, a
+// confirmed hole) the rule above. Then a face with one corner inside (or one outside) off its Kuhn
+// diagonal is cut along the other diagonal, through that corner, and its cubes are split into
+// twelve tetrahedra around their centre (inside when the silhouettes hold it): the vertex on that
+// diagonal lands on the model's edge instead of bevelling it off. Without them, a top between two
+// beam rows is put half way, and rims are bevelled: the surface sat up to 1.5 px inside its
+// silhouettes in a side view (up to 0.6 px with them, on the bundled captures).
 #pragma once
 
 #include "engine/beam_volume.hpp"
@@ -17,7 +28,8 @@
 
 namespace beamgrasp {
 
-TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d);
+TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
+                                const std::vector<kernels::SilhouetteView>& carved_from = {});
 
 // The beam endpoints that lie on the model's surface: both ends of every interval, on the beam's
 // centre line, kept only where the other stack agrees the point is in the model.

@@ -264,12 +264,24 @@ ModelResult ModelStream::finish() {
 
   // The surface.
   t0 = Stopwatch();
-  r.mesh = extract_model_mesh(beams_, r.combined);
+  std::vector<kernels::SilhouetteView> carved_from;
+  for (size_t i = 0; i < silhouettes_.size() && s_.silhouette_vertices; ++i)
+    carved_from.push_back(silhouette_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask,
+                                          capture_.outside_image));
+  r.mesh = extract_model_mesh(beams_, r.combined, carved_from);
   r.surface_points = beam_surface_points(beams_, r.combined);
   for (const auto& p : r.laser.surface) r.surface_points.push_back(p.world);
   r.ms.mesh = t0.ms();
   for (const auto& w : r.warnings) spdlog::warn("{}", w);
   return r;
+}
+
+std::vector<kernels::SilhouetteView> silhouette_views(const Capture& capture, const std::vector<Silhouette>& silhouettes) {
+  std::vector<kernels::SilhouetteView> views;
+  for (size_t i = 0; i < silhouettes.size() && i < capture.views.size(); ++i)
+    views.push_back(silhouette_view(capture.camera_of(capture.views[i]), capture.views[i].camera_from_world,
+                                    silhouettes[i].mask, capture.outside_image));
+  return views;
 }
 
 ModelResult build_model(const Capture& capture, const ModelSettings& settings) {

@@ -24,6 +24,11 @@ struct ModelSettings {
   LaserExtractSettings laser;
   CombineSettings combine;        // paper mode: the cookie cutter
   LaserCarveSettings laser_carve; // full mode: what the laser proves empty
+  // The mesh's vertices on edges along no beam placed on the silhouettes (engine/model_mesh.hpp).
+  // Off by default: the surface then sits on its silhouettes (within 0.61 px in every bundled
+  // view, against 1.47 px), but in the simulated cycle, whose masks are grown by a 2 px margin,
+  // the flat nut's planned width grows from within 1 mm of its 30 mm to 31.6 mm.
+  bool silhouette_vertices = false;
 };
 
 struct ModelTimings {
@@ -41,6 +46,10 @@ struct ModelResult {
   ModelTimings ms;
   std::vector<std::string> warnings;
 };
+
+// Each view's silhouette as the carving kernels test points against it (the masks are borrowed:
+// they must outlive the result).
+std::vector<kernels::SilhouetteView> silhouette_views(const Capture& capture, const std::vector<Silhouette>& silhouettes);
 
 // Throws PipelineError for an empty silhouette (naming the view) or a model carved to nothing.
 ModelResult build_model(const Capture& capture, const ModelSettings& settings);

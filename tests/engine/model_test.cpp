@@ -264,25 +264,34 @@ TEST(ModelStream, AMissingLaserFrameIsNamed) {
 
 TEST(Model, SurfaceSitsOnTheSilhouettesItWasCarvedFrom) {
   // The silhouette model's mesh, seen again from each view, against that view's silhouette: its
-  // signed mean offset ((model area - silhouette area) / silhouette perimeter, px). With the surface
-  // through the interval ends: -1.47 to +0.44 per view, -0.27 to -0.56 averaged per capture. The
-  // surface between lattice nodes it replaced sat -0.42 to -3.60 px per view (-1.2 to -3.0 per
-  // capture). The target, within 0.5 px in every view, is not met: the six-tetrahedra
-  // surface cuts the rims of flat faces by a fraction of a 2 mm cell, which the side views see.
+  // signed mean offset ((model area - silhouette area) / silhouette perimeter, px). The surface
+  // passes through the interval ends, and where no beam runs along an edge the silhouettes place
+  // its vertex: -0.61 to +0.04 px per view, -0.18 to -0.29 averaged per capture (mean |offset|
+  // 0.18-0.29 against 0.39-0.55 on the interval ends only, which sat -1.47 to +0.45 px per view; a
+  // surface between lattice nodes, before that, -0.42 to -3.60). The 0.5 px in every view
+  // is met but for two side views of the bracket. What is left: the masks' own pixels (the model is
+  // inside every view's, so each outline is the innermost of several rounded ones: -0.2 px on an
+  // axis-aligned box with exact masks) and rims oblique to the grid, still bevelled.
   for (const char* name : {"hexnut-flat", "hexnut-tilted", "bracket-flat", "bracket-tilted"}) {
     const Capture c = io::read_capture(dataset(name));
     const ModelResult r = build_model(c, {});
-    const TriangleMesh mesh = extract_model_mesh(r.beams, r.silhouette_only);
     // The masks it was carved from: candidate holes still filled.
     const std::vector<Silhouette> carved_from = extract_silhouettes(c, {});
-    double sum = 0;
+    const TriangleMesh mesh = extract_model_mesh(r.beams, r.silhouette_only, silhouette_views(c, carved_from));
+    const TriangleMesh ends_only = extract_model_mesh(r.beams, r.silhouette_only);
+    double sum = 0, sum_abs = 0, sum_abs_ends_only = 0;
     for (size_t i = 0; i < c.views.size(); ++i) {
-      const cv::Mat seen = reproject_mesh(mesh, c.camera_of(c.views[i]), c.views[i].camera_from_world);
-      const double offset = boundary_offset_px(seen, carved_from[i].mask);
+      const CameraModel& cam = c.camera_of(c.views[i]);
+      const double offset = boundary_offset_px(reproject_mesh(mesh, cam, c.views[i].camera_from_world), carved_from[i].mask);
       sum += offset;
-      EXPECT_LT(std::abs(offset), 1.6) << name << " view " << i;
+      sum_abs += std::abs(offset);
+      sum_abs_ends_only += std::abs(
+          boundary_offset_px(reproject_mesh(ends_only, cam, c.views[i].camera_from_world), carved_from[i].mask));
+      EXPECT_LT(std::abs(offset), 0.7) << name << " view " << i;
     }
-    EXPECT_LT(std::abs(sum / double(c.views.size())), 0.7) << name;
+    EXPECT_LT(std::abs(sum / double(c.views.size())), 0.35) << name;
+    // The silhouettes' vertices are what brings it there.
+    EXPECT_LT(sum_abs, 0.8 * sum_abs_ends_only) << name;
   }
 }
 
@@ -301,4 +310,21 @@ TEST(Model, AFeatureOneBeamWideSurvives) {
     const SilhouetteAgreement a = compare_masks(seen, cap.true_masks[i]);
     EXPECT_LT(a.missed, 0.15) << "view " << i;
   }
+}
+
+TEST(Model, SilhouetteVerticesAreTheMeshOfTheCombinedModelOnItsOwnSilhouettes) {
+  // ModelSettings::silhouette_vertices meshes the combined model on the silhouettes it was carved
+  // from (confirmed holes cleared); the default keeps the interval ends' surface.
+  const Capture c = io::read_capture(dataset("bracket-tilted"));
+  ModelSettings s;
+  s.silhouette_vertices = true;
+  const ModelResult on = build_model(c, s);
+  const TriangleMesh again = extract_model_mesh(on.beams, on.combined, silhouette_views(c, on.silhouettes));
+  ASSERT_EQ(on.mesh.vertices.size(), again.vertices.size());
+  for (size_t v = 0; v < again.vertices.size(); ++v) ASSERT_EQ(on.mesh.vertices[v], again.vertices[v]) << v;
+  const ModelResult off = build_model(c, {});
+  const TriangleMesh ends_only = extract_model_mesh(off.beams, off.combined);
+  ASSERT_EQ(off.mesh.vertices.size(), ends_only.vertices.size());
+  for (size_t v = 0; v < ends_only.vertices.size(); ++v) ASSERT_EQ(off.mesh.vertices[v], ends_only.vertices[v]) << v;
+  EXPECT_NE(on.mesh.triangles.size(), off.mesh.triangles.size());
 }
