@@ -34,6 +34,7 @@ struct EvalOptions {
   double beam_size = 2.0;
   int silhouette_margin_px = -1;  // -1: the cycle's default
   std::string carve = "lattice";
+  std::string surface = "ends";
   std::string views = "fixed";
   double observed_weight = 2.0;
   std::string view_gain = "rim";
@@ -213,6 +214,10 @@ std::function<int()> add_eval_command(CLI::App& app) {
       ->check(CLI::Range(0, 10));
   sub->add_option("--carve", opt->carve, "How the views carve: lattice (default) or contour (see model --help)")
       ->check(CLI::IsMember({"lattice", "contour"}));
+  sub->add_option("--surface", opt->surface,
+                  "Where the mesh's vertices between beam rows go: ends (default; from the beams' interval ends) "
+                  "or silhouettes (see model --help)")
+      ->check(CLI::IsMember({"ends", "silhouettes"}));
   sub->add_option("--views", opt->views, "fixed (the paper's plan) or auto (then the next-best views; see run --help)")
       ->check(CLI::IsMember({"fixed", "auto"}));
   sub->add_option("--observed-weight", opt->observed_weight,
@@ -279,6 +284,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
         spec.beam_size = opt->beam_size;
         if (opt->silhouette_margin_px >= 0) spec.silhouette_margin_px = opt->silhouette_margin_px;
         spec.carve = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
+        spec.silhouette_vertices = opt->surface == "silhouettes";
         spec.physics = !opt->no_physics;
         spec.extra_views = opt->views == "auto";
         spec.observed_weight = opt->observed_weight;
@@ -323,7 +329,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
     cmd << "beamgrasp eval --objects " << opt->objects << " --poses " << opt->poses << " --seeds " << opt->seeds
         << " --error-levels " << opt->levels << (opt->no_physics ? " --no-physics" : "") << " --beam-size "
         << opt->beam_size << (opt->silhouette_margin_px >= 0 ? " --silhouette-margin " + std::to_string(opt->silhouette_margin_px) : "")
-        << (opt->carve != "lattice" ? " --carve " + opt->carve : "") << (opt->views != "fixed" ? " --views " + opt->views : "")
+        << (opt->carve != "lattice" ? " --carve " + opt->carve : "")
+        << (opt->surface != "ends" ? " --surface " + opt->surface : "") << (opt->views != "fixed" ? " --views " + opt->views : "")
         << (opt->views != "fixed" && opt->observed_weight != 2.0 ? " --observed-weight " + std::to_string(opt->observed_weight) : "")
         << (opt->views != "fixed" && opt->view_gain != "rim" ? " --view-gain " + opt->view_gain : "");
     const std::string md = summary_markdown(records, cmd.str());

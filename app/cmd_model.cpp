@@ -22,6 +22,7 @@ struct ModelOptions {
   bool eval = false;
   std::string debug;
   std::string carve = "lattice";
+  std::string surface = "ends";
 };
 }  // namespace
 
@@ -33,6 +34,11 @@ std::function<int()> add_model_command(CLI::App& app) {
   sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
   sub->add_flag("--paper", opt->paper, "The paper's method: one interval per beam, outer-contour fill");
   sub->add_flag("--eval", opt->eval, "Compare with the capture's truth/ (synthetic captures)");
+  sub->add_option("--surface", opt->surface,
+                  "Where the mesh's vertices between beam rows go: ends (default: from the beams' interval "
+                  "ends; a top between two rows put half way, rims bevelled) or silhouettes (on the silhouettes "
+                  "the beams were carved from, rims cut through their edge; see README)")
+      ->check(CLI::IsMember({"ends", "silhouettes"}));
   sub->add_option("--carve", opt->carve,
                   "How the views carve: lattice (default: the beams' points tested against the mask, ends "
                   "bisected, as the paper did; --paper always uses it) or contour (the beams crossed with the "
@@ -49,6 +55,7 @@ std::function<int()> add_model_command(CLI::App& app) {
     s.beam_size = opt->beam_size;
     s.paper = opt->paper;
     s.carve.method = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
+    s.silhouette_vertices = opt->surface == "silhouettes";
     const ModelResult r = stream_model_from_folder(opt->capture, capture, s);
     const nlohmann::json j = write_model_outputs(out.path(), opt->capture, capture, r, opt->paper, opt->eval);
     out.commit();

@@ -35,6 +35,7 @@ struct PlanOptions {
   double beam_size = 2.0;
   bool paper = false, eval = false, render = false;
   std::string carve = "lattice";
+  std::string surface = "ends";
   int top = 1;
   unsigned seed = 1;
 };
@@ -56,6 +57,9 @@ std::function<int()> add_plan_command(CLI::App& app) {
   sub->add_flag("--paper", opt->paper, "The paper's modelling and its global facet grouping");
   sub->add_flag("--render", opt->render, "Write grasp.png: patches and the open jaws over the first view");
   sub->add_flag("--eval", opt->eval, "Check the model and the grasp against the capture's truth/");
+  sub->add_option("--surface", opt->surface,
+                  "Where the mesh's vertices between beam rows go: ends (default) or silhouettes (see model --help)")
+      ->check(CLI::IsMember({"ends", "silhouettes"}));
   sub->add_option("--carve", opt->carve,
                   "How the views carve: lattice (default: the beams' points tested against the mask, ends "
                   "bisected, as the paper did; --paper always uses it) or contour (the beams crossed with the "
@@ -71,6 +75,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
     ms.beam_size = opt->beam_size;
     ms.paper = opt->paper;
     ms.carve.method = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
+    ms.silhouette_vertices = opt->surface == "silhouettes";
     const ModelResult model = stream_model_from_folder(opt->capture, capture, ms);
     PlanSettings ps;
     ps.top_k = opt->top;

@@ -95,6 +95,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   cs.gripper = spec.gripper;
   cs.model.beam_size = spec.beam_size;
   cs.model.carve.method = spec.carve;
+  cs.model.silhouette_vertices = spec.silhouette_vertices;
   if (spec.silhouette_margin_px) cs.model.silhouettes.margin_px = *spec.silhouette_margin_px;
   cs.extra_views = spec.extra_views;
   cs.extra.choice.max_extra = spec.max_extra_views;

@@ -27,6 +27,7 @@ struct SimRunSpec {
   double beam_size = 2.0;
   std::optional<int> silhouette_margin_px;     // else the cycle's default
   CarveMethod carve = CarveMethod::Lattice;    // how the views carve (engine/beam_volume.hpp)
+  bool silhouette_vertices = false;            // ModelSettings::silhouette_vertices
   bool physics = true;                         // judge the hold with the physics simulation (if built)
   bool extra_views = false;                    // --views auto (robot/cycle/run_cycle.hpp)
   int max_extra_views = 6;

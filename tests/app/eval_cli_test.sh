@@ -68,12 +68,13 @@ added = auto["cycle_s"] - fixed["cycle_s"]
 assert 0 < added <= x["priced_s"] + 0.05, (added, x)
 PY
 
-# The contour carve and a silhouette margin, as options: the run holds, and the summary's command
-# line names them.
+# The contour carve, a silhouette margin and the surface on the silhouettes, as options: the run
+# holds, and the summary's command line names them.
 "$BG" eval --objects hexnut --poses flat --seeds 1 --error-levels 1 --calibration "$W/ev/calibration.json" \
-  --carve contour --silhouette-margin 1 --min-success 1.0 --out "$W/contour" > "$W/contour.log" 2>&1 \
-  || fail "--carve contour: $(tail -5 "$W/contour.log")"
-grep -q -- "--silhouette-margin 1 --carve contour" "$W/contour/summary.md" || fail "summary does not name --carve"
+  --carve contour --silhouette-margin 1 --surface silhouettes --min-success 1.0 --out "$W/contour" \
+  > "$W/contour.log" 2>&1 || fail "--carve contour: $(tail -5 "$W/contour.log")"
+grep -q -- "--silhouette-margin 1 --carve contour --surface silhouettes" "$W/contour/summary.md" \
+  || fail "summary does not name --carve and --surface"
 
 # Bad usage (exit 2) and bad input (exit 1), each named.
 "$BG" eval --carve voxels --out "$W/bad" > "$W/b0.log" 2>&1; rc=$?

@@ -34,6 +34,21 @@ foreach(f views/00.png evidence/00.png evidence/08.png pictures.txt)
     message(FATAL_ERROR "model --debug: missing ${f}")
   endif()
 endforeach()
+# --surface silhouettes: the same beams, the mesh's vertices between beam rows on the silhouettes
+# (a different surface: the rims no longer bevelled add area).
+execute_process(COMMAND ${BEAMGRASP} model ${SOURCE}/datasets/bracket-flat --out ${WORK}/on-silhouettes
+                        --surface silhouettes
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "model --surface silhouettes failed: ${rc}")
+endif()
+file(READ ${WORK}/on-silhouettes/model.json js)
+string(JSON beams_s GET "${js}" beams)
+string(JSON area GET "${j}" evidence area_mm2)
+string(JSON area_s GET "${js}" evidence area_mm2)
+if(NOT beams_s EQUAL beams OR NOT area_s GREATER area)
+  message(FATAL_ERROR "model --surface silhouettes: beams ${beams_s} (${beams}), area ${area_s} (${area})")
+endif()
 # A capture whose view image does not decode.
 file(COPY ${SOURCE}/datasets/hexnut-flat/ DESTINATION ${WORK}/broken)
 file(WRITE ${WORK}/broken/views/04.png "garbage")
