@@ -12,6 +12,7 @@
 #include "engine/grasp.hpp"
 #include "engine/laser.hpp"
 #include "engine/laser_carve.hpp"
+#include "engine/model_mesh.hpp"
 #include "engine/model_pipeline.hpp"
 #include "io/grasp_io.hpp"
 #include "kernels/stopwatch.hpp"
@@ -83,14 +84,27 @@ namespace {
 
 // III.A-B alone: the grasp plan on the model of a bundled capture (modelled once, at the beam
 // size in hundredths of a mm).
-void BM_Plan(benchmark::State& state, const char* name) {
+void BM_Plan(benchmark::State& state, const char* name, bool silhouette_vertices = false) {
   ModelSettings ms;
   ms.beam_size = double(state.range(0)) / 100.0;
+  ms.silhouette_vertices = silhouette_vertices;
   const ModelResult m = build_model(bench::bundled(name), ms);
   size_t found = 0;
   for (auto _ : state) found += plan_grasp(m.mesh, Gripper{}, PlanSettings{}).grasps.size();
   benchmark::DoNotOptimize(found);
   state.counters["facets"] = double(m.mesh.triangles.size());
+}
+
+// The surface of the combined model (modelled once): through the interval ends alone, or with the
+// vertices between beam rows placed on the silhouettes (ModelSettings::silhouette_vertices).
+void BM_Mesh(benchmark::State& state, const char* name, bool silhouette_vertices) {
+  const Capture& c = bench::bundled(name);
+  const ModelResult m = build_model(c, {});
+  const std::vector<kernels::SilhouetteView> views =
+      silhouette_vertices ? silhouette_views(c, m.silhouettes) : std::vector<kernels::SilhouetteView>{};
+  size_t facets = 0;
+  for (auto _ : state) facets = extract_model_mesh(m.beams, m.combined, views).triangles.size();
+  state.counters["facets"] = double(facets);
 }
 
 // II.G, full mode: the laser's carving of the silhouette model (the evidence gathered once), with
@@ -115,6 +129,9 @@ BENCHMARK_CAPTURE(BM_LaserCarve, bracket_tilted, "bracket-tilted", true)->Unit(b
 BENCHMARK_CAPTURE(BM_LaserCarve, bracket_tilted_sheets_only, "bracket-tilted", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, bracket_tilted, "bracket-tilted")->Arg(200)->Arg(50)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, hexnut_flat, "hexnut-flat")->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Plan, bracket_tilted_silhouette_vertices, "bracket-tilted", true)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Mesh, bracket_tilted_ends, "bracket-tilted", false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Mesh, bracket_tilted_silhouette_vertices, "bracket-tilted", true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_StripePeaks, bracket_tilted_reference, "bracket-tilted", true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_StripePeaks, bracket_tilted_fast, "bracket-tilted", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EndToEnd, hexnut_flat, "hexnut-flat", 2.18)->Arg(200)->Unit(benchmark::kMillisecond);

@@ -26,8 +26,9 @@ struct ModelSettings {
   LaserCarveSettings laser_carve; // full mode: what the laser proves empty
   // The mesh's vertices on edges along no beam placed on the silhouettes (engine/model_mesh.hpp).
   // Off by default: the surface then sits on its silhouettes (within 0.61 px in every bundled
-  // view, against 1.47 px), but in the simulated cycle, whose masks are grown by a 2 px margin,
-  // the flat nut's planned width grows from within 1 mm of its 30 mm to 31.6 mm.
+  // view, against 1.47 px), but the mesh and plan take 4.5 and 1.8 times as long (63% more
+  // facets), and in the simulated cycle, whose masks are grown by a 2 px margin, the grasps come
+  // out wider at a real arm's errors (README, "The surface").
   bool silhouette_vertices = false;
 };
 
