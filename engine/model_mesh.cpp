@@ -1,6 +1,7 @@
 #include "engine/model_mesh.hpp"
 #include "engine/huge_pages.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
@@ -157,7 +158,9 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
       const double tc = vo <= -cap + 1e-6 ? 0.5 : vi / (vi - vo);
       t = std::min(t, tc);
     }
-    return t;
+    // A grid node inside has both distances positive, so t is in (0, 1] already; a cube's centre
+    // that the silhouettes put inside may not, and its vertex must stay on the edge.
+    return std::clamp(t, 0.0, 1.0);
   };
   auto node_pos = [&](int i, int j, int k) {
     return Eigen::Vector3d(m.x_centre(i - 1), m.y_centre(j - 1), m.z_centre(k - 1));

@@ -327,4 +327,7 @@ TEST(Model, SilhouetteVerticesAreTheMeshOfTheCombinedModelOnItsOwnSilhouettes) {
   ASSERT_EQ(off.mesh.vertices.size(), ends_only.vertices.size());
   for (size_t v = 0; v < ends_only.vertices.size(); ++v) ASSERT_EQ(off.mesh.vertices[v], ends_only.vertices[v]) << v;
   EXPECT_NE(on.mesh.triangles.size(), off.mesh.triangles.size());
+  // The twelve-tetrahedra cubes cut their faces as their neighbours do: still closed.
+  EXPECT_TRUE(is_closed_manifold(on.mesh));
+  EXPECT_TRUE(is_closed_manifold(off.mesh));
 }
