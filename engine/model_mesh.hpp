@@ -13,9 +13,10 @@
 //
 // With `carved_from` (the silhouettes the beams were carved from, in any order) the edges along no
 // beam (z edges, diagonals, edges to a cube's centre) take their vertex from the silhouettes
-// themselves: where the edge leaves them, by bisection, whenever they bound it there (the edge's
-// outside end outside one of them, its inside end inside it); elsewhere (the laser's carving, a
-// confirmed hole) the rule above. Then a face with one corner inside (or one outside) off its Kuhn
+// themselves: where the edge leaves them, by bisection on the masks read bilinearly (their
+// half-level line, not the carving's pixel staircase, which would tilt flat faces' facets), whenever
+// they bound it there (the edge's outside end outside one of them, its inside end inside it);
+// elsewhere (the laser's carving, a confirmed hole) the rule above. Then a face with one corner inside (or one outside) off its Kuhn
 // diagonal is cut along the other diagonal, through that corner, and its cubes are split into
 // twelve tetrahedra around their centre (inside when the silhouettes hold it): the vertex on that
 // diagonal lands on the model's edge instead of bevelling it off. Without them, a top between two
