@@ -18,6 +18,7 @@ add_executable(beamgrasp_tests
   engine/camera_test.cpp
   engine/triangle_overlap_test.cpp
   engine/model_test.cpp
+  engine/surface_offset_diagnostic_test.cpp
   engine/silhouette_test.cpp
   engine/contour_carve_test.cpp
   engine/subpixel_boundary_test.cpp
