@@ -18,8 +18,9 @@ cv::Mat detect_edges(const cv::Mat& image, const EdgeSettings& s) {
   else grey = image;
   cv::Mat smooth, gx, gy;
   cv::blur(grey, smooth, cv::Size(s.mean_kernel, s.mean_kernel));
-  cv::Sobel(smooth, gx, CV_16S, 1, 0, 3);
-  cv::Sobel(smooth, gy, CV_16S, 0, 1, 3);
+  // Both 3x3 Sobel derivatives in one pass: exactly cv::Sobel(smooth, g, CV_16S, 1, 0, 3) and
+  // (0, 1, 3), with the same default border, for one read of the image.
+  cv::spatialGradient(smooth, gx, gy, 3);
   // An edge where the gradient's magnitude, in float, exceeds 4 x threshold (the 3x3 Sobel weighs
   // a unit step by 4: back to grey levels per pixel). The gradients of an 8-bit image are integers
   // (|g| <= 1020), so the squared magnitude n = gx^2 + gy^2 is an exact integer and sqrtf(n) is
@@ -40,7 +41,8 @@ cv::Mat detect_edges(const cv::Mat& image, const EdgeSettings& s) {
     const int16_t* a = gx.ptr<int16_t>(y);
     const int16_t* b = gy.ptr<int16_t>(y);
     uint8_t* e = edges.ptr<uint8_t>(y);
-    for (int x = 0; x < grey.cols; ++x) e[x] = int(a[x]) * a[x] + int(b[x]) * b[x] >= n0 ? 255 : 0;
+    // All-ones where n >= n0: written as a mask so that the compiler vectorises the row.
+    for (int x = 0; x < grey.cols; ++x) e[x] = uint8_t(-int32_t(int32_t(a[x]) * a[x] + int32_t(b[x]) * b[x] >= n0));
   }
   return edges;
 }

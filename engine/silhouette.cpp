@@ -12,25 +12,57 @@ namespace beamgrasp {
 
 namespace {
 
+// A histogram of grey levels: what every median here is read from.
+struct GreyHistogram {
+  long count[256] = {0};
+  long n = 0;
+  // The least level at or below which half the pixels lie; -1 when empty.
+  double median() const {
+    if (n == 0) return -1;
+    long acc = 0;
+    for (int i = 0; i < 256; ++i) {
+      acc += count[i];
+      if (2 * acc >= n) return i;
+    }
+    return 255;
+  }
+  void add(const cv::Mat& grey, const cv::Mat& region, long sign) {
+    for (int y = 0; y < grey.rows; ++y) {
+      const auto* g = grey.ptr<uint8_t>(y);
+      const auto* r = region.ptr<uint8_t>(y);
+      for (int x = 0; x < grey.cols; ++x)
+        if (r[x]) count[g[x]] += sign;
+    }
+    n += sign * long(cv::countNonZero(region));
+  }
+};
+
+// The histogram of the whole image (OpenCV's, which counts in several sub-histograms at once).
+GreyHistogram image_histogram(const cv::Mat& grey) {
+  cv::Mat h;
+  const int channels[] = {0}, size[] = {256};
+  const float range[] = {0, 256};
+  const float* ranges[] = {range};
+  cv::calcHist(&grey, 1, channels, cv::Mat(), h, 1, size, ranges);
+  GreyHistogram out;
+  for (int i = 0; i < 256; ++i) out.count[i] = long(h.at<float>(i));  // exact: counts under 2^24
+  out.n = long(grey.total());
+  return out;
+}
+
+// The histogram of the pixels outside `region`: the whole image's, less the region's (counted over
+// its bounding box only). The same counts as a pass over every pixel outside it.
+GreyHistogram histogram_outside(const GreyHistogram& whole, const cv::Mat& grey, const cv::Mat& region) {
+  GreyHistogram out = whole;
+  const cv::Rect box = cv::boundingRect(region);
+  if (!box.empty()) out.add(grey(box), region(box), -1);
+  return out;
+}
+
 double median_of(const cv::Mat& grey, const cv::Mat& region) {
-  int hist[256] = {0};
-  int n = 0;
-  for (int y = 0; y < grey.rows; ++y) {
-    const auto* g = grey.ptr<uint8_t>(y);
-    const auto* r = region.ptr<uint8_t>(y);
-    for (int x = 0; x < grey.cols; ++x)
-      if (r[x]) {
-        ++hist[g[x]];
-        ++n;
-      }
-  }
-  if (n == 0) return -1;
-  int acc = 0;
-  for (int i = 0; i < 256; ++i) {
-    acc += hist[i];
-    if (2 * acc >= n) return i;
-  }
-  return 255;
+  GreyHistogram h;
+  h.add(grey, region, 1);
+  return h.median();
 }
 
 bool touches_border(const cv::Mat& mask) {
@@ -70,7 +102,7 @@ cv::Mat mask_of_labels(const cv::Mat& labels, const std::vector<uint8_t>& keep) 
 
 // The edge method (steps 1-3 of II.D, plus the pad-like inner regions cleared when not paper_fill):
 // a region at or outside the true boundary.
-cv::Mat edge_fill(const cv::Mat& grey, const SilhouetteSettings& s, int& holes) {
+cv::Mat edge_fill(const cv::Mat& grey, const GreyHistogram& whole, const SilhouetteSettings& s, int& holes) {
   cv::Mat edges = detect_edges(grey, s.edges);
   if (!s.paper_fill) close_along_the_border(grey, s, edges);
   std::vector<std::vector<cv::Point>> contours;
@@ -91,9 +123,7 @@ cv::Mat edge_fill(const cv::Mat& grey, const SilhouetteSettings& s, int& holes) 
   holes = 0;
   if (s.paper_fill || cv::countNonZero(mask) == 0) return mask;
   // The pad's grey: everything outside the filled outer regions.
-  cv::Mat outside;
-  cv::bitwise_not(mask, outside);
-  const double bg = median_of(grey, outside);
+  const double bg = histogram_outside(whole, grey, mask).median();
   // Inner regions (odd depth) that look like the pad: clear them, innermost last.
   for (size_t i : order) {
     if (depth[i] % 2 == 0) {
@@ -120,10 +150,9 @@ cv::Mat edge_fill(const cv::Mat& grey, const SilhouetteSettings& s, int& holes) 
 // leaks wherever a stretch of the outline has too little contrast to make an edge (a shadowed
 // flank against a black background, or the object running out of the frame): its fill then
 // loses the whole inside. The bright region cannot leak that way.
-cv::Mat bright_region(const cv::Mat& grey, const cv::Mat& edge_region, const SilhouetteSettings& s) {
-  cv::Mat outside;
-  cv::bitwise_not(edge_region, outside);
-  const double pad = std::max(0.0, median_of(grey, outside));
+cv::Mat bright_region(const cv::Mat& grey, const GreyHistogram& whole, const cv::Mat& edge_region,
+                      const SilhouetteSettings& s) {
+  const double pad = std::max(0.0, histogram_outside(whole, grey, edge_region).median());
   cv::Mat low;
   cv::threshold(grey, low, pad + s.min_contrast, 255, cv::THRESH_BINARY);
   // Labelled over the box of what passed only (every region lies in it, and labelling the whole
@@ -132,18 +161,21 @@ cv::Mat bright_region(const cv::Mat& grey, const cv::Mat& edge_region, const Sil
   const cv::Rect box = cv::boundingRect(low);
   if (box.empty()) return out;
   const cv::Mat g_box = grey(box);
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(low(box), labels, stats, centroids, 8, CV_32S);
+  cv::Mat labels;
+  const int n = cv::connectedComponents(low(box), labels, 8, CV_32S);
   std::vector<uint8_t> strong(size_t(n), 0);
+  std::vector<int> area(size_t(n), 0);
   const double strong_level = pad + 3.0 * s.min_contrast;
   for (int y = 0; y < g_box.rows; ++y) {
     const auto* g = g_box.ptr<uint8_t>(y);
     const int* l = labels.ptr<int>(y);
-    for (int x = 0; x < g_box.cols; ++x)
+    for (int x = 0; x < g_box.cols; ++x) {
+      ++area[size_t(l[x])];
       if (l[x] > 0 && g[x] > strong_level) strong[size_t(l[x])] = 255;
+    }
   }
   for (int l = 1; l < n; ++l)
-    if (stats.at<int>(l, cv::CC_STAT_AREA) < s.min_region_area) strong[size_t(l)] = 0;
+    if (area[size_t(l)] < s.min_region_area) strong[size_t(l)] = 0;
   strong[0] = 0;
   mask_of_labels(labels, strong).copyTo(out(box));
   return out;
@@ -160,12 +192,19 @@ cv::Mat fill_enclosed(const cv::Mat& mask) {
 
 // `regions` without its connected components smaller than min_area.
 cv::Mat without_small_components(const cv::Mat& regions, double min_area, int& kept) {
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(regions, labels, stats, centroids, 8, CV_32S);
+  // Labels, then each one's area counted here: connectedComponentsWithStats gives the same areas,
+  // but its statistics took five times the labelling.
+  cv::Mat labels;
+  const int n = cv::connectedComponents(regions, labels, 8, CV_32S);
+  std::vector<int> area(size_t(n), 0);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols; ++x) ++area[size_t(l[x])];
+  }
   std::vector<uint8_t> keep(size_t(n), 0);
   kept = 0;
   for (int l = 1; l < n; ++l)
-    if (stats.at<int>(l, cv::CC_STAT_AREA) >= min_area) {
+    if (area[size_t(l)] >= min_area) {
       keep[size_t(l)] = 255;
       ++kept;
     }
@@ -268,10 +307,16 @@ cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const Silhou
   if (cv::countNonZero(coarse) == 0) return out;
   // The pixels to decide: inside the coarse region, within band_px of its boundary (holes included).
   const int band = std::max(1, s.band_px);
-  cv::Mat deep;
-  cv::erode(coarse, deep, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * band + 1, 2 * band + 1)), {-1, -1},
-            1, cv::BORDER_REPLICATE);
-  cv::Mat in_band = coarse & ~deep;
+  // Eroded over the region's box widened by the disc (the filter reads the pixels beyond a
+  // submatrix from the image itself, and outside the box there is nothing to erode): the whole
+  // image's answer, for the box's pixels.
+  const cv::Rect coarse_box = (cv::boundingRect(coarse) + cv::Size(2 * band + 2, 2 * band + 2) -
+                               cv::Point(band + 1, band + 1)) &
+                              cv::Rect(0, 0, grey.cols, grey.rows);
+  cv::Mat in_band = cv::Mat::zeros(grey.size(), CV_8U), deep;
+  cv::erode(coarse(coarse_box), deep, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * band + 1, 2 * band + 1)),
+            {-1, -1}, 1, cv::BORDER_REPLICATE);
+  cv::Mat(coarse(coarse_box) & ~deep).copyTo(in_band(coarse_box));
   const cv::Rect band_box = cv::boundingRect(in_band);
   if (band_box.empty()) return out;
   // Work within the band's box, widened by the pad window.
@@ -343,8 +388,9 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
   else grey = image;
   Silhouette out;
   int pad_like = 0;
-  cv::Mat coarse = edge_fill(grey, s, pad_like);
-  if (!s.paper_fill) coarse |= bright_region(grey, coarse, s);
+  const GreyHistogram whole = s.paper_fill ? GreyHistogram{} : image_histogram(grey);
+  cv::Mat coarse = edge_fill(grey, whole, s, pad_like);
+  if (!s.paper_fill) coarse |= bright_region(grey, whole, coarse, s);
   if (cv::countNonZero(coarse) == 0)
     throw PipelineError(view_name + ": empty silhouette (the object is not seen in this view)");
   if (s.paper_fill) {
