@@ -1,5 +1,6 @@
 #include "engine/hole_evidence.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -68,17 +69,73 @@ HoleCandidates label_hole_candidates(const cv::Mat& hole_candidates, const Camer
   return out;
 }
 
+bool box_may_project_into(const kernels::ProjectionCamera& camera, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                          const cv::Rect& pixels) {
+  // The corners' pinhole images (normalised), each in front of the camera by a safe depth. A box
+  // in front projects to the convex hull of its corners' images.
+  Eigen::Vector2d q[8];
+  double r2 = 0;  // the largest squared radius over the hull: at a corner of it (r^2 is convex)
+  for (int corner = 0; corner < 8; ++corner) {
+    double pc[3];
+    kernels::world_to_camera(camera, corner & 1 ? hi.x() : lo.x(), corner & 2 ? hi.y() : lo.y(),
+                             corner & 4 ? hi.z() : lo.z(), pc);
+    if (!(pc[2] > 1.0)) return true;
+    q[corner] = Eigen::Vector2d(pc[0] / pc[2], pc[1] / pc[2]);
+    r2 = std::max(r2, q[corner].squaredNorm());
+  }
+  // The lens moves a point of the hull by at most `lens` in each normalised coordinate.
+  const double lens = std::sqrt(r2) * (std::abs(camera.k1) * r2 + std::abs(camera.k2) * r2 * r2 +
+                                       std::abs(camera.k3) * r2 * r2 * r2) +
+                      3.0 * (std::abs(camera.p1) + std::abs(camera.p2)) * r2;
+  // Grown by 1%: far beyond the rounding of the bound and of the projections.
+  const double reach = std::sqrt(2.0) * (1.01 * lens + 1e-9);
+  if (!std::isfinite(reach) || camera.fx == 0 || camera.fy == 0) return true;
+  // The pixels a rounded projection may name, a pixel wider all round, in normalised coordinates.
+  const double ua = (pixels.x - 1.5 - camera.cx) / camera.fx, ub = (pixels.x + pixels.width + 0.5 - camera.cx) / camera.fx;
+  const double va = (pixels.y - 1.5 - camera.cy) / camera.fy, vb = (pixels.y + pixels.height + 0.5 - camera.cy) / camera.fy;
+  const Eigen::Vector2d rect[4] = {{ua, va}, {ub, va}, {ua, vb}, {ub, vb}};
+  // Separated by more than `reach` along some axis (the rectangle's, or a line through two corner
+  // images: every edge of the hull among them): then every point's image is farther than that.
+  auto separated_along = [&](const Eigen::Vector2d& axis) {
+    const double len = axis.norm();
+    if (!(len > 1e-12)) return false;
+    double h0 = 1e300, h1 = -1e300, r0 = 1e300, r1 = -1e300;
+    for (const Eigen::Vector2d& p : q) h0 = std::min(h0, p.dot(axis)), h1 = std::max(h1, p.dot(axis));
+    for (const Eigen::Vector2d& p : rect) r0 = std::min(r0, p.dot(axis)), r1 = std::max(r1, p.dot(axis));
+    return std::max(r0 - h1, h0 - r1) > reach * len;
+  };
+  if (separated_along({1, 0}) || separated_along({0, 1})) return false;
+  for (int a = 0; a < 8; ++a)
+    for (int b = a + 1; b < 8; ++b) {
+      const Eigen::Vector2d d = q[b] - q[a];
+      if (separated_along({-d.y(), d.x()})) return false;
+    }
+  return true;
+}
+
+namespace {
+// Whether some of the points may fall on the candidates' box (box_may_project_into their box).
+bool may_fall_on(const HoleCandidates& c, const std::vector<LaserPoint>& points) {
+  if (points.empty()) return false;
+  Eigen::Vector3d lo = points.front().world, hi = lo;
+  for (const LaserPoint& p : points) lo = lo.cwiseMin(p.world), hi = hi.cwiseMax(p.world);
+  return box_may_project_into(c.camera, lo, hi, c.box);
+}
+}  // namespace
+
 CandidateHits hits_on_candidates(const HoleCandidates& c, const std::vector<LaserPoint>& table,
                                  const std::vector<LaserPoint>& surface, const HoleEvidenceSettings& s) {
   CandidateHits out;
   if (c.count == 0) return out;
-  for (size_t k = 0; k < table.size(); ++k) {
-    int u, v;
-    if (!nearest_pixel(c.camera, table[k].world, c.image.width, c.image.height, u, v)) continue;
-    if (const int l = c.label_at(u, v); l > 0) out.under.emplace_back(l, int(k));
-  }
+  // Every point projected (the specification) unless none of them can reach the box.
+  if (may_fall_on(c, table))
+    for (size_t k = 0; k < table.size(); ++k) {
+      int u, v;
+      if (!nearest_pixel(c.camera, table[k].world, c.image.width, c.image.height, u, v)) continue;
+      if (const int l = c.label_at(u, v); l > 0) out.under.emplace_back(l, int(k));
+    }
   out.refuting.assign(size_t(c.count) + 1, 0);
-  if (s.weak_evidence)
+  if (s.weak_evidence && may_fall_on(c, surface))
     for (const LaserPoint& p : surface) {
       int u, v;
       if (!nearest_pixel(c.camera, p.world, c.image.width, c.image.height, u, v) || !c.box.contains({u, v}) ||

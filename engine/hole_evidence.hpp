@@ -92,6 +92,17 @@ struct CandidateHits {
   std::vector<std::pair<int, int>> under;  // (label, index in `table`) of each table point under a candidate, in order
   std::vector<int> refuting;               // per label: surface points in its shrunk part (the weak class)
 };
+// Whether any world point in the box [lo, hi] can project (engine/camera.hpp's project()) within a
+// pixel of `pixels`: false only when none can. A whole frame's points are ruled out at once this
+// way (a frame's stripe crosses few of a view's candidate holes). How: with every corner in front
+// of the camera, the box's pinhole image is the convex hull of its corners' images; the lens moves
+// a point of it by at most a bound taken term by term from the lens polynomial (|k1| R + |k2| R^2
+// + |k3| R^3 times r, plus 3 (|p1| + |p2|) R in each coordinate, R the largest squared radius
+// there); when the hull and the pixels lie farther apart than that along some axis (the image's,
+// or across a hull edge), no point can land there. A corner behind or near the camera: true.
+bool box_may_project_into(const kernels::ProjectionCamera& camera, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                          const cv::Rect& pixels);
+
 CandidateHits hits_on_candidates(const HoleCandidates& c, const std::vector<LaserPoint>& table,
                                  const std::vector<LaserPoint>& surface, const HoleEvidenceSettings& s = {});
 

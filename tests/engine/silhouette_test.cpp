@@ -224,6 +224,110 @@ TEST(Silhouette, EachCandidateSeesTheTablePointsItsPixelsHold) {
   }
 }
 
+TEST(Silhouette, AFramesPointsAreRuledOutOfACandidateOnlyWhenNoneFallsOnIt) {
+  // As the stream finds them: one frame's table and surface points at a time. Each (view, frame)
+  // gives exactly the specification's hits (every point projected and rounded), and most pairs are
+  // ruled out whole by box_may_project_into (a frame's stripe crosses few candidate holes), which
+  // is what makes the hits cheap.
+  for (const char* name : {"hexnut-flat", "hexnut-tilted", "bracket-tilted"}) {
+    const Capture c = io::read_capture(dataset(name));
+    const ModelResult r = build_model(c, {});
+    const size_t frames = c.laser->frames.size();
+    std::vector<std::vector<LaserPoint>> table(frames), surface(frames);
+    for (const LaserPoint& p : r.laser.table) table[size_t(p.frame)].push_back(p);
+    for (const LaserPoint& p : r.laser.surface) surface[size_t(p.frame)].push_back(p);
+    int pairs = 0, ruled_out = 0, hits = 0;
+    for (size_t i = 0; i < c.views.size(); ++i) {
+      const Silhouette& sil = r.silhouettes[i];
+      if (sil.hole_candidates.empty()) continue;
+      const CameraModel& cam = c.camera_of(c.views[i]);
+      const HoleCandidates cand = label_hole_candidates(sil.hole_candidates, cam, c.views[i].camera_from_world);
+      for (size_t f = 0; f < frames; ++f) {
+        if (table[f].empty()) continue;
+        const CandidateHits got = hits_on_candidates(cand, table[f], surface[f]);
+        std::vector<std::pair<int, int>> expected;
+        std::vector<int> refuting(size_t(cand.count) + 1, 0);
+        auto pixel_of = [&](const LaserPoint& p, int& u, int& v) {
+          const auto px = project(cam, c.views[i].camera_from_world, p.world);
+          if (!px) return false;
+          u = int(std::lround(px->x()));
+          v = int(std::lround(px->y()));
+          return u >= 0 && v >= 0 && u < sil.hole_candidates.cols && v < sil.hole_candidates.rows;
+        };
+        for (size_t k = 0; k < table[f].size(); ++k) {
+          int u, v;
+          if (pixel_of(table[f][k], u, v) && cand.label_at(u, v) > 0) expected.emplace_back(cand.label_at(u, v), int(k));
+        }
+        for (const LaserPoint& p : surface[f]) {
+          int u, v;
+          if (pixel_of(p, u, v) && cand.box.contains({u, v}) && cand.shrunk.at<uint8_t>(v - cand.box.y, u - cand.box.x))
+            ++refuting[size_t(cand.label_at(u, v))];
+        }
+        EXPECT_EQ(got.under, expected) << name << " view " << i << " frame " << f;
+        EXPECT_EQ(got.refuting, refuting) << name << " view " << i << " frame " << f;
+        Eigen::Vector3d lo = table[f].front().world, hi = lo;
+        for (const LaserPoint& p : table[f]) lo = lo.cwiseMin(p.world), hi = hi.cwiseMax(p.world);
+        const bool may = box_may_project_into(cand.camera, lo, hi, cand.box);
+        EXPECT_TRUE(may || expected.empty()) << name << " view " << i << " frame " << f;
+        ++pairs;
+        ruled_out += !may;
+        hits += int(expected.size());
+      }
+    }
+    std::printf("%s: %d of %d (view, frame) pairs ruled out whole\n", name, ruled_out, pairs);
+    EXPECT_GT(hits, 0) << name << ": no frame's table point lies under a candidate, nothing was checked";
+    EXPECT_GT(ruled_out, pairs / 2) << name << ": " << ruled_out << " of " << pairs << " (view, frame) pairs ruled out";
+  }
+}
+
+TEST(Silhouette, TheBoxBoundHoldsUnderStrongLensDistortion) {
+  // Random boxes in front of cameras with strong radial and tangential distortion: wherever a point
+  // of the box projects within a pixel of a random rectangle, the bound says it may.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), pos(0.0, 1.0);
+  int checked = 0, ruled_out = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    kernels::ProjectionCamera cam{};
+    cam.fx = 600 + 200 * pos(rng);
+    cam.fy = cam.fx * (0.9 + 0.2 * pos(rng));
+    cam.cx = 320 + 20 * unit(rng);
+    cam.cy = 240 + 20 * unit(rng);
+    cam.k1 = 0.4 * unit(rng);
+    cam.k2 = 0.3 * unit(rng);
+    cam.k3 = 0.2 * unit(rng);
+    cam.p1 = 0.01 * unit(rng);
+    cam.p2 = 0.01 * unit(rng);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), 1).normalized())
+                                  .toRotationMatrix();
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) cam.R[3 * r + k] = R(r, k);
+    cam.t[0] = 0;
+    cam.t[1] = 0;
+    cam.t[2] = 300;
+    cam.width = 640;
+    cam.height = 480;
+    const Eigen::Vector3d centre(120 * unit(rng), 90 * unit(rng), 60 * unit(rng));
+    // Half the boxes are a laser line's: thin across one axis.
+    Eigen::Vector3d half(30 * pos(rng) + 0.1, 30 * pos(rng) + 0.1, 30 * pos(rng) + 0.1);
+    if (trial % 2) half[trial % 3] = 0.01;
+    const cv::Rect pixels(int(640 * pos(rng)) - 50, int(480 * pos(rng)) - 50, 1 + int(60 * pos(rng)), 1 + int(60 * pos(rng)));
+    const bool may = box_may_project_into(cam, centre - half, centre + half, pixels);
+    ruled_out += !may;
+    if (may) continue;
+    for (int k = 0; k < 2000; ++k) {
+      const Eigen::Vector3d p = centre + half.cwiseProduct(Eigen::Vector3d(unit(rng), unit(rng), unit(rng)));
+      const auto uv = project(cam, p);
+      ASSERT_TRUE(uv.has_value());
+      const bool inside = uv->x() >= pixels.x - 1.0 && uv->x() <= pixels.x + pixels.width &&
+                          uv->y() >= pixels.y - 1.0 && uv->y() <= pixels.y + pixels.height;
+      ASSERT_FALSE(inside) << "trial " << trial << ": a point projects to (" << uv->x() << ", " << uv->y() << ")";
+      ++checked;
+    }
+  }
+  EXPECT_GT(ruled_out, 100) << "the bound rules out too few boxes to test it";
+  EXPECT_GT(checked, 0);
+}
+
 TEST(Silhouette, EdgesEqualTheFloatMagnitudeThreshold) {
   // detect_edges thresholds the squared integer gradient; the specification is the paper's float
   // magnitude and threshold (OpenCV's Sobel, magnitude and threshold in 32-bit float), edge for
