@@ -324,30 +324,31 @@ cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const Silhou
   const cv::Rect roi = (band_box + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) &
                        cv::Rect(0, 0, grey.cols, grey.rows);
   const cv::Mat g = grey(roi), c = coarse(roi), b = in_band(roi);
-  cv::Mat g32;
-  g.convertTo(g32, CV_32F);
   // B: the local pad level, the mean of the pad pixels (outside the coarse region) in the window.
-  cv::Mat pad, pad_sum, pad_count;
-  cv::bitwise_not(c, pad);
-  pad.convertTo(pad, CV_32F, 1.0 / 255.0);
-  const cv::Size win(s.pad_window, s.pad_window);
-  cv::boxFilter(g32.mul(pad), pad_sum, CV_32F, win, {-1, -1}, false, cv::BORDER_REPLICATE);
-  cv::boxFilter(pad, pad_count, CV_32F, win, {-1, -1}, false, cv::BORDER_REPLICATE);
-  cv::Mat pad_u8;
+  // The window sums are integers (at most 441 x 255 < 2^24), so summed in integers they are the
+  // float sums exactly, for a fraction of the time.
+  cv::Mat pad_u8, pad_grey, pad_one, pad_sum, pad_count;
   cv::bitwise_not(c, pad_u8);
+  cv::bitwise_and(g, pad_u8, pad_grey);
+  cv::bitwise_and(pad_u8, cv::Scalar(1), pad_one);
+  const cv::Size win(s.pad_window, s.pad_window);
+  cv::boxFilter(pad_grey, pad_sum, CV_32S, win, {-1, -1}, false, cv::BORDER_REPLICATE);
+  cv::boxFilter(pad_one, pad_count, CV_32S, win, {-1, -1}, false, cv::BORDER_REPLICATE);
+  pad_sum.convertTo(pad_sum, CV_32F);
+  pad_count.convertTo(pad_count, CV_32F);
   const double pad_median = std::max(0.0, median_of(g, pad_u8));
   // The pad's noise (mean absolute deviation from its local level, as a Gaussian sigma) sets the
   // contrast floor: a pad pixel must not pass as object by noise alone.
   double dev = 0;
   long n_dev = 0;
   for (int y = 0; y < g.rows; ++y) {
-    const float* gv = g32.ptr<float>(y);
+    const uint8_t* gv = g.ptr<uint8_t>(y);
     const float* ps = pad_sum.ptr<float>(y);
     const float* pc = pad_count.ptr<float>(y);
     const uint8_t* pm = pad_u8.ptr<uint8_t>(y);
     for (int x = 0; x < g.cols; ++x)
       if (pm[x] && pc[x] > 0.5f) {
-        dev += std::abs(gv[x] - ps[x] / pc[x]);
+        dev += std::abs(float(gv[x]) - ps[x] / pc[x]);
         ++n_dev;
       }
   }
@@ -371,13 +372,15 @@ cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const Silhou
   // (object_level_beside).
   cv::Mat low = o.clone(), inner;
   cv::erode(low, inner, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)), {-1, -1}, 1, cv::BORDER_REPLICATE);
-  for (int y = 0; y < g.rows; ++y)
-    for (int x = 0; x < g.cols; ++x) {
-      if (!b.at<uint8_t>(y, x) || !low.at<uint8_t>(y, x) || inner.at<uint8_t>(y, x)) continue;
-      const double object_level = object_level_beside(g, low, inner, y, x);
-      const double pad_level = pad_level_at(y, x);
-      if (g.at<uint8_t>(y, x) - pad_level < 0.5 * (object_level - pad_level)) o.at<uint8_t>(y, x) = 0;
-    }
+  // The band's outer-layer pixels, found at once (each reads `low`, never `o`: any order is this one).
+  std::vector<cv::Point> outer_layer;
+  cv::findNonZero(b & low & ~inner, outer_layer);
+  for (const cv::Point& at : outer_layer) {
+    const int y = at.y, x = at.x;
+    const double object_level = object_level_beside(g, low, inner, y, x);
+    const double pad_level = pad_level_at(y, x);
+    if (g.at<uint8_t>(y, x) - pad_level < 0.5 * (object_level - pad_level)) o.at<uint8_t>(y, x) = 0;
+  }
   if (coverage) estimate_coverage(g, o, b, pad_level_at, half_floor, (*coverage)(roi));
   return out;
 }
