@@ -120,7 +120,7 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
     rig.robot.move(moves[2].base_from_flange, moves[2].kind, "lift", moves[2].speed_mm_s);
     // The width after the lift says whether the object slipped out.
     const double after = rig.robot.state().gripper_width;
-    if (std::abs(after - attempt.measured_width) > 0.5) {
+    if (std::abs(after - attempt.measured_width) > s.slip_width_mm) {
       attempt.outcome = "the object slipped during the lift";
       result.attempts.push_back(attempt);
       continue;

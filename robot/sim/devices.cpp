@@ -1,5 +1,7 @@
 #include "robot/sim/devices.hpp"
 
+#include <algorithm>
+
 #include <Eigen/Geometry>
 
 #include "robot/serial/errors.hpp"
@@ -23,6 +25,15 @@ void SimRobot::move(const Pose& target, MotionKind kind, const std::string& name
   wait_until_stopped();
   const Joints from = joints_at(now_);
   robot::PlannedMotion m = planner_.plan(from, target, kind, name, speed_mm_s);  // throws before moving
+  if (lift_pending_) {
+    // The jaws hold the object and move away with it: it comes along, or they close on.
+    lift_pending_ = false;
+    if (lift_judge_) {
+      const std::optional<double> closing = lift_judge_(last_close_pose_);
+      gripper_width_ = closing ? std::clamp(gripper_width_ - *closing, commanded_width_, gripper_.max_opening)
+                               : commanded_width_;
+    }
+  }
   motion_ = std::move(m);
   motion_start_ = now_;
   motion_seconds_ += motion_.duration;
@@ -74,6 +85,8 @@ double SimRobot::close_gripper(double width) {
   last_closing_ = world_.has_object() ? world_.close_jaws(last_close_pose_, gripper_, gripper_width_, width)
                                       : JawClosing{width, {false, false}, 0};
   gripper_width_ = last_closing_.width;
+  commanded_width_ = width;
+  lift_pending_ = world_.has_object() && gripper_width_ > width + 1e-9;  // stopped on something
   last_hold_ = {};
   if (world_.has_object()) {
     Grasp g;
@@ -93,6 +106,7 @@ void SimRobot::open_gripper(double width) {
                              "width outside the gripper's range 0.." + std::to_string(gripper_.max_opening) + " mm");
   gripper_width_ = width;
   last_closing_ = {};
+  lift_pending_ = false;
   now_ += kGripperSeconds;
   motion_seconds_ += kGripperSeconds;
 }

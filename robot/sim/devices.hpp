@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <random>
 
 #include "engine/grasp_eval.hpp"
@@ -40,6 +41,14 @@ class SimRobot : public robot::Robot {
   const Pose& last_close_world_from_tool() const { return last_close_pose_; }
   Pose actual_world_from_tool() const;
   int moves() const { return moves_; }
+  // How far the jaws closed at world_from_tool move while they lift the object (mm, + closing), or
+  // nullopt when the object stays behind. Where it is set (the physics judge), the first move
+  // after the jaws stopped on the object asks it: the jaws close on by that much, or, the object
+  // gone, to the width they were sent to, as a force-limited gripper does. The width the cycle
+  // reads after its lift then shows the slip. Unset, the jaws stay where they stopped (the ray
+  // model alone cannot tell a slip).
+  using LiftJudge = std::function<std::optional<double>(const Pose& world_from_tool)>;
+  void set_lift_judge(LiftJudge judge) { lift_judge_ = std::move(judge); }
 
  private:
   robot::Joints joints_at(double t) const;
@@ -57,6 +66,9 @@ class SimRobot : public robot::Robot {
   JawClosing last_closing_;
   GraspTruthCheck last_hold_;
   Pose last_close_pose_ = Pose::Identity();
+  LiftJudge lift_judge_;
+  bool lift_pending_ = false;       // the jaws stopped on the object and have not moved since
+  double commanded_width_ = 0;      // the width the last close was sent to
   static constexpr double kGripperSeconds = 0.5;  // pneumatic jaws, open or close
 };
 

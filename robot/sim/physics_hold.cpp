@@ -251,7 +251,9 @@ PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_f
   out.slip_mm = (in_hand() - rel0).norm();
   // Held: the object rose with the jaws and is still between them. It may have turned in them (a
   // cylinder across its diameter swings about the closing line): that is reported, not a drop.
-  out.held = out.rise_mm > 0.8 * s.lift_mm && touching() && out.slip_mm < s.slip_limit_mm;
+  out.touching_at_end = touching();
+  out.width_at_end_mm = open - (D->qpos[j0] + D->qpos[j1]) / kM;
+  out.held = out.rise_mm > 0.8 * s.lift_mm && out.touching_at_end && out.slip_mm < s.slip_limit_mm;
   char b[240];
   std::snprintf(b, sizeof b,
                 "the object rose %.1f mm of %.0f and moved %.1f mm in the jaws (%.1f lifted, %.1f held, then shaken; "

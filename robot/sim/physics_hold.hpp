@@ -30,6 +30,8 @@ struct PhysicsHold {
   double rise_mm = 0;             // how far the object's centre rose
   double slip_mm = 0;             // how far it moved relative to the jaws after closing
   bool touched = false;           // a jaw touched the object while closing
+  bool touching_at_end = false;   // a jaw touches it at the end (it is still between them)
+  double width_at_end_mm = 0;     // where the jaws are at the end
   std::string detail;             // what happened, in words
 };
 

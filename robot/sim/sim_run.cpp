@@ -90,6 +90,20 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   }
 
   SimWorkcell cell(default_arm(), spec.object.mesh, out.world_from_object, ws);
+  if (spec.physics) {
+    // The lift as the physics sees it (the jaws close and lift, no hold or shake): a part that
+    // stays behind lets the jaws close on, and the cycle's width check after its lift sees that,
+    // as it would on a real gripper. The hold's verdict below is still the whole test.
+    PhysicsHoldSettings lift_only;
+    lift_only.hold_s = 0;
+    lift_only.shake_s = 0;
+    cell.robot.set_lift_judge([&spec, &out, lift_only](const Pose& world_from_tool) -> std::optional<double> {
+      const PhysicsHold ph =
+          judge_hold_with_physics(spec.object, out.world_from_object, world_from_tool, spec.gripper, lift_only);
+      if (!ph.touched || !ph.touching_at_end) return std::nullopt;
+      return ph.width_mm - ph.width_at_end_mm;
+    });
+  }
   robot::Rig rig = cell.rig(used);
   robot::CycleSettings cs;
   cs.gripper = spec.gripper;

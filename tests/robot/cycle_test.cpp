@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -10,7 +11,9 @@
 #include "engine/silhouette.hpp"
 #include "robot/cycle/run_cycle.hpp"
 #include "robot/serial/errors.hpp"
+#include "robot/sim/object_set.hpp"
 #include "robot/sim/objects.hpp"
+#include "robot/sim/physics_hold.hpp"
 #include "robot/sim/workcell.hpp"
 #include "robot/cycle/camera_roll.hpp"
 #include "robot/cycle/extra_views.hpp"
@@ -154,10 +157,11 @@ struct PickOnTheNut {
   robot::PickResult result;
   bool truth_holds = false;
 };
-PickOnTheNut pick_on_the_flat_nut(const std::vector<Grasp>& ranked) {
+PickOnTheNut pick_on_the_flat_nut(const std::vector<Grasp>& ranked, sim::SimRobot::LiftJudge lift_judge = {}) {
   sim::WorkcellSettings ws;
   const TriangleMesh nut = sim::make_hex_nut();
   sim::SimWorkcell cell(arm(), nut, sim::object_pose(nut, sim::PoseKind::Flat, 1), ws);
+  cell.robot.set_lift_judge(std::move(lift_judge));
   robot::Rig rig = cell.rig(cell.as_built.as_calibration());
   robot::CycleLog log;
   const robot::CycleSettings cs;
@@ -181,6 +185,57 @@ TEST(Cycle, AFailedGraspFallsBackToTheNextInTheRankedList) {
   EXPECT_TRUE(r.held);
   EXPECT_EQ(r.rank, 1);
   EXPECT_TRUE(p.truth_holds);
+}
+
+TEST(Cycle, APartLeftBehindAtTheLiftIsSeenByTheWidthAndTheNextGraspIsTried) {
+  // The simulated gripper closes on when the part stays behind as the jaws lift (as a
+  // force-limited one does), so the cycle's width check after its lift sees the slip. Here the
+  // lift judge says the first grasp loses the nut and the second keeps it: the first attempt is
+  // a slip, the arm lets go and backs off, and the second holds. Without the judge the first
+  // grasp reads as held.
+  static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
+  ASSERT_FALSE(planned.result.plan.grasps.empty());
+  const Grasp g = planned.result.plan.grasps.front();
+  int lifts = 0;
+  const PickOnTheNut p = pick_on_the_flat_nut({g, g}, [&lifts](const Pose&) -> std::optional<double> {
+    return lifts++ == 0 ? std::nullopt : std::optional<double>(0.0);
+  });
+  const robot::PickResult& r = p.result;
+  ASSERT_EQ(r.attempts.size(), 2u);
+  EXPECT_NE(r.attempts[0].outcome.find("slipped during the lift"), std::string::npos) << r.attempts[0].outcome;
+  EXPECT_TRUE(r.held);
+  EXPECT_EQ(r.rank, 1);
+  EXPECT_EQ(lifts, 2);
+  const PickOnTheNut unjudged = pick_on_the_flat_nut({g, g});
+  EXPECT_EQ(unjudged.result.attempts.size(), 1u);
+  EXPECT_TRUE(unjudged.result.held);
+  // A part that only settles in the jaws (1 mm, under PickSettings::slip_width_mm) is held.
+  const PickOnTheNut settled = pick_on_the_flat_nut({g, g}, [](const Pose&) -> std::optional<double> { return 1.0; });
+  EXPECT_EQ(settled.result.attempts.size(), 1u);
+  EXPECT_TRUE(settled.result.held);
+}
+
+TEST(Cycle, ThePhysicsLiftKeepsAGoodGraspOnTheNut) {
+  // The physics judge of the lift alone (what run_sim_cycle gives the simulated gripper) on the
+  // planner's best grasp of the flat nut: the nut comes up, the jaws barely move, the pick holds
+  // at the first try.
+  static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
+  ASSERT_FALSE(planned.result.plan.grasps.empty());
+  const sim::SimObject nut = sim::sim_object("hexnut");
+  const Pose world_from_nut = sim::object_pose(nut.mesh, sim::PoseKind::Flat, 1);
+  sim::PhysicsHoldSettings lift_only;
+  lift_only.hold_s = 0;
+  lift_only.shake_s = 0;
+  std::optional<double> closing;
+  const PickOnTheNut p = pick_on_the_flat_nut({planned.result.plan.grasps.front()}, [&](const Pose& world_from_tool) {
+    const sim::PhysicsHold ph = sim::judge_hold_with_physics(nut, world_from_nut, world_from_tool, Gripper{}, lift_only);
+    closing = ph.touched && ph.touching_at_end ? std::optional<double>(ph.width_mm - ph.width_at_end_mm) : std::nullopt;
+    return closing;
+  });
+  ASSERT_TRUE(closing.has_value()) << "the physics lost the nut at the lift";
+  EXPECT_LT(std::abs(*closing), 0.5);
+  ASSERT_EQ(p.result.attempts.size(), 1u) << p.result.attempts[0].outcome;
+  EXPECT_TRUE(p.result.held);
 }
 
 // After the extra views the arm may stand where the joint move to the approach would take the wrist
