@@ -37,15 +37,21 @@ struct GreyHistogram {
   }
 };
 
-// The histogram of the whole image (OpenCV's, which counts in several sub-histograms at once).
+// The histogram of the whole image (OpenCV's, which counts in several sub-histograms at once; it
+// counts in floats, exact under 2^24 pixels, so a larger image is counted here).
 GreyHistogram image_histogram(const cv::Mat& grey) {
+  if (grey.total() >= (size_t(1) << 24)) {
+    GreyHistogram out;
+    out.add(grey, cv::Mat(grey.size(), CV_8U, cv::Scalar(255)), 1);
+    return out;
+  }
   cv::Mat h;
   const int channels[] = {0}, size[] = {256};
   const float range[] = {0, 256};
   const float* ranges[] = {range};
   cv::calcHist(&grey, 1, channels, cv::Mat(), h, 1, size, ranges);
   GreyHistogram out;
-  for (int i = 0; i < 256; ++i) out.count[i] = long(h.at<float>(i));  // exact: counts under 2^24
+  for (int i = 0; i < 256; ++i) out.count[i] = long(h.at<float>(i));
   out.n = long(grey.total());
   return out;
 }
