@@ -98,8 +98,12 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
     lift_only.hold_s = 0;
     lift_only.shake_s = 0;
     cell.robot.set_lift_judge([&spec, &out, lift_only](const Pose& world_from_tool) -> std::optional<double> {
-      const PhysicsHold ph =
-          judge_hold_with_physics(spec.object, out.world_from_object, world_from_tool, spec.gripper, lift_only);
+      PhysicsHold ph;
+      try {
+        ph = judge_hold_with_physics(spec.object, out.world_from_object, world_from_tool, spec.gripper, lift_only);
+      } catch (const PipelineError&) {
+        return 0.0;  // MuJoCo refused the model: the jaws stay, and the hold's verdict below says so
+      }
       if (!ph.touched || !ph.touching_at_end) return std::nullopt;
       return ph.width_mm - ph.width_at_end_mm;
     });
