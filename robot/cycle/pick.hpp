@@ -32,9 +32,10 @@ struct PickSettings {
   double wider_allowance_mm = 4.5;
   // After the lift the jaws may stand this much closer (or wider) than where they stopped before
   // the part counts as slipped. A held part settles or turns a little in the jaws; one sliding out
-  // lets them close on by several millimetres. Measured in the physics judge's lifts (seeds 4-5 at
-  // three times a real arm's errors): held parts moved the jaws 0.0-1.3 mm, parts that slid out
-  // 3.4-13.6 mm (a wedge), 33 mm (a gear's teeth).
+  // lets them close on by several millimetres. Seen in the physics judge's lifts of the six runs
+  // that changed on the level-3 grid, seeds 4-5: held parts moved the jaws 0.0-1.3 mm, parts that
+  // slid out 3.4-13.6 mm (a wedge), 33 mm (a gear's teeth). Over that grid 1.5 mm held 72/72 with
+  // 80 attempts; 0.5 mm held 72/72 with 84.
   double slip_width_mm = 1.5;
   double approach_speed_mm_s = 50;  // the last straight-line move onto the object
   double lift_speed_mm_s = 50;
