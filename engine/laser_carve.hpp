@@ -25,6 +25,7 @@
 // a lit table is empty too. Where the laser saw nothing, nothing is carved.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,7 +51,8 @@ struct LaserCarveSettings {
   const kernels::KernelSet* kernels = &kernels::active_kernels();
 };
 
-// What the laser frames prove, prepared once per capture.
+// What the laser frames prove: each frame prepared when it arrives, the culling grid fixed by the
+// workspace (so that no frame still to come changes it).
 struct LaserEvidence {
   struct ColumnPeak {
     float v;                      // px, the peak's row
@@ -58,6 +60,7 @@ struct LaserEvidence {
     int v_first, v_last;          // px, the lit run: rows that saw the lit surface
   };
   struct Frame {
+    bool prepared = false;                        // its points are in (prepare_laser_frame)
     kernels::ProjectionCamera camera;
     Eigen::Vector3d centre;                       // camera centre, world
     // Peaks per image column as compressed rows: column x's are peaks[column_first[x] ..
@@ -69,18 +72,41 @@ struct LaserEvidence {
     double plane_d = 0;
     std::vector<Eigen::Vector2d> profile;         // (angle rad, range mm) from the origin, sorted
     int next_sheet = -1, previous_sheet = -1;     // the neighbouring frames whose light planes are parallel
+    // Per band of the culling grid, the x range (min, max; empty when min > max) that this frame's
+    // lines of sight and light paths span.
+    std::vector<Eigen::Vector2d> band_x;          // (nz)
   };
   std::vector<Frame> frames;
   // Culling: a grid over world x (cells of `cell_mm`) and z (bands of `cell_mm`) listing the frames
   // whose lines of sight or light paths pass through each cell (with a 1 mm margin). A point is
-  // tested against its cell's frames only; the result is the same as testing every frame.
+  // tested against its cell's frames only; the result is the same as testing every frame. The
+  // grid covers the workspace (2 mm wider in x, from z0 up to 2 mm over its top): points outside
+  // it are never proven empty.
   double cell_mm = 2.0, x0 = 0.0, z0 = -5.0;
   int nx = 0, nz = 0;
-  std::vector<std::vector<int>> cell_frames;     // (nz x nx)
+  std::vector<std::vector<int>> cell_frames;     // (nz x nx), filled by index_laser_cells
   long cell_of(const Eigen::Vector3d& p) const;  // index into cell_frames, -1 off the grid
+  int band_of(double z) const;                   // iz of the band holding z, -1 off the grid
+  int column_of(double x) const;                 // ix of the cell column holding x, -1 off the grid
+  // The cells of band iz that frame f lists, ix in [first, second] (empty when first > second).
+  std::pair<int, int> cells_listing(const Frame& f, int iz) const;
 };
 
-// From the triangulated laser points (surface and table) and the capture's frames and light plane.
+// The evidence of no frame yet: `frames` sized to the capture's laser frames, the grid laid over
+// its workspace.
+LaserEvidence empty_laser_evidence(const Capture& capture);
+// Prepares frame `index` from its triangulated points (`points.surface` then `points.table`, each
+// in its order; every point's `frame` is `index`). Writes e.frames[index] only, so frames may be
+// prepared on several threads.
+void prepare_laser_frame(const Capture& capture, size_t index, const LaserSurface& points, LaserEvidence& e);
+// Links frame `index` with its prepared neighbours when their light planes make a sweep (parallel
+// to 0.5 degree, both lit): the between-sheets proof's pairs. Serial (it writes the neighbours).
+void link_laser_sheets(LaserEvidence& e, size_t index);
+// Fills e.cell_frames from the prepared frames' band ranges (each list in ascending frame order).
+void index_laser_cells(LaserEvidence& e);
+
+// From the triangulated laser points (surface and table) and the capture's frames and light plane:
+// every frame prepared, linked and indexed.
 LaserEvidence gather_laser_evidence(const Capture& capture, const LaserSurface& laser);
 
 // True when some frame proves the world point p empty (testing the frames p's culling cell lists).
@@ -88,7 +114,40 @@ bool laser_proves_empty(const LaserEvidence& e, const LaserCarveSettings& s, con
 // The specification laser_proves_empty must equal: every frame tested.
 bool laser_proves_empty_ref(const LaserEvidence& e, const LaserCarveSettings& s, const Eigen::Vector3d& p);
 
-// Carves every beam where the laser proves it empty; returns the number of beams changed.
+// What the laser frames have proven of a silhouette model's lattice points, frame by frame as they
+// arrive: the lattice points inside the model's intervals (over each beam's span from its first
+// interval to its last), each either still open or proven empty. Proving is the cost of the laser
+// carve; done as the frames come, only the last frame's share and the ends' refinement wait for
+// the sweep to end. Proven in any batches, in any order, the points come out the same: each
+// frame's own proofs are tested when it is proven, and each pair of neighbouring sheets when the
+// second of the two is.
+class LaserProofs {
+ public:
+  // The lattice points of `silhouette_model` (which the laser carve will carve: it must not change
+  // before carve()). m: the beams every call is given.
+  LaserProofs(const BeamModel& m, const BeamData& silhouette_model);
+  // Tests the open points against frames `added` (prepared and linked; none proven before): every
+  // proof of each, and the between-sheets proof of each linked pair one of them completes. Returns
+  // the number of (point, frame) tests.
+  long prove(const BeamModel& m, const LaserEvidence& e, const LaserCarveSettings& s, const std::vector<int>& added);
+  // Carves d (the silhouette model given to the constructor) where the points are proven empty,
+  // each boundary refined by bisection on laser_proves_empty (so e.cell_frames must be indexed);
+  // returns the number of beams changed.
+  int carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSettings& s, BeamData& d) const;
+
+ private:
+  enum : unsigned char { kOpen = 0, kProven = 1, kOutside = 2 };  // kOutside: between two intervals
+  struct Span {
+    long i_lo = 0;       // the first lattice index
+    int count = 0;       // lattice points
+    size_t first = 0;    // into state_
+  };
+  std::vector<Span> spans_;          // per beam (count 0: nothing to carve)
+  std::vector<unsigned char> state_;
+};
+
+// Carves every beam where the laser proves it empty (every frame of e proven at once, then
+// LaserProofs::carve); returns the number of beams changed.
 int laser_carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSettings& s, BeamData& d);
 
 }  // namespace beamgrasp

@@ -40,10 +40,13 @@ ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
       frame_points_(capture.laser ? capture.laser->frames.size() : 0),
       have_frame_(frame_points_.size(), 0),
       hole_candidates_(capture.views.size()),
-      hole_hits_(capture.views.size(), std::vector<CandidateHits>(frame_points_.size())) {}
+      hole_hits_(capture.views.size(), std::vector<CandidateHits>(frame_points_.size())),
+      evidence_(empty_laser_evidence(capture)),
+      frame_proven_(frame_points_.size(), 0) {}
 
 void ModelStream::add_view(size_t i, const View& v) {
   // II.D the silhouette, then II.E carving by it.
+  if (have_view_[i]) proofs_.reset();  // a view again: the silhouette model changes under the proofs
   const Stopwatch t0;
   silhouettes_[i] = view_silhouette(v, i, s_.silhouettes);
   have_view_[i] = 1;
@@ -51,6 +54,7 @@ void ModelStream::add_view(size_t i, const View& v) {
   sight_candidates(i);
   ms_.silhouettes += t0.ms();
   carve_by(i, data_);
+  prove_waiting_frames();
 }
 
 void ModelStream::sight_candidates(size_t i) {
@@ -113,6 +117,7 @@ void ModelStream::add_views(const std::vector<View>& views) {
   if (views.size() != silhouettes_.size())
     throw PipelineError("add_views: " + std::to_string(views.size()) + " views given, the capture has " +
                         std::to_string(silhouettes_.size()));
+  proofs_.reset();
   const Stopwatch t0;
   for_each_index_in_parallel(views.size(), [&](size_t i) { silhouettes_[i] = view_silhouette(views[i], i, s_.silhouettes); });
   ms_.silhouettes += t0.ms();
@@ -132,6 +137,7 @@ void ModelStream::add_views(const std::vector<View>& views) {
     ms_.carve += t1.ms();
   }
   for (size_t i = 0; i < views.size(); ++i) carve_by(i, data_, contours[i].get());
+  prove_waiting_frames();
 }
 
 void ModelStream::add_laser_frame(size_t i, const View& f) {
@@ -139,6 +145,7 @@ void ModelStream::add_laser_frame(size_t i, const View& f) {
   const Stopwatch t0;
   triangulate(i, f);
   ms_.laser += t0.ms();
+  frames_arrived({int(i)});
 }
 
 void ModelStream::add_laser_frames(const std::vector<View>& frames) {
@@ -149,6 +156,46 @@ void ModelStream::add_laser_frames(const std::vector<View>& frames) {
   const Stopwatch t0;
   for_each_index_in_parallel(frames.size(), [&](size_t i) { triangulate(i, frames[i]); });
   ms_.laser += t0.ms();
+  std::vector<int> all(frames.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = int(i);
+  frames_arrived(all);
+}
+
+void ModelStream::frames_arrived(const std::vector<int>& frames) {
+  if (s_.paper) return;  // the cookie cutter reads the points at the end
+  const Stopwatch t0;
+  for (int f : frames) link_laser_sheets(evidence_, size_t(f));
+  // A frame already proven came again: its old proofs cannot be taken back, so every frame here
+  // is proven again.
+  bool again = false;
+  for (int f : frames) again = again || frame_proven_[size_t(f)];
+  if (again) {
+    proofs_.reset();
+    waiting_frames_.clear();
+    for (size_t f = 0; f < have_frame_.size(); ++f)
+      if (have_frame_[f]) waiting_frames_.push_back(int(f));
+  } else {
+    waiting_frames_.insert(waiting_frames_.end(), frames.begin(), frames.end());
+  }
+  ms_.combine += t0.ms();
+  prove_waiting_frames();
+}
+
+void ModelStream::prove_waiting_frames() {
+  if (s_.paper) return;
+  for (char v : have_view_)
+    if (!v) return;  // the silhouette model is not final yet
+  const Stopwatch t0;
+  if (!proofs_) {
+    proofs_ = std::make_unique<LaserProofs>(beams_, data_);
+    waiting_frames_.clear();
+    for (size_t f = 0; f < have_frame_.size(); ++f)
+      if (have_frame_[f]) waiting_frames_.push_back(int(f));
+  }
+  proofs_->prove(beams_, evidence_, s_.laser_carve, waiting_frames_);
+  for (int f : waiting_frames_) frame_proven_[size_t(f)] = 1;
+  waiting_frames_.clear();
+  ms_.combine += t0.ms();
 }
 
 void ModelStream::triangulate(size_t i, const View& f) {
@@ -162,6 +209,7 @@ void ModelStream::triangulate(size_t i, const View& f) {
   triangulate_frame(find_stripe_peaks(f.image, s_.laser), capture_.camera_of(f), laser.plane_in_camera,
                     f.camera_from_world, int(i), s_.laser.table_tolerance, points);
   frame_points_[i] = std::move(points);
+  if (!s_.paper) prepare_laser_frame(capture_, i, frame_points_[i], evidence_);
   // The views' candidate holes already here see this frame's points now (the rest see them when
   // they come): this frame's slot of each view only, so frames may arrive on several threads.
   for (size_t v = 0; v < hole_candidates_.size(); ++v)
@@ -250,16 +298,21 @@ ModelResult ModelStream::finish() {
     r.warnings.push_back(std::to_string(dark_frames) + " of " + std::to_string(frame_points_.size()) +
                          " laser frames show no laser line in the workspace (is the laser on, the plane right?)");
 
-  // II.G Combination.
+  // II.G Combination (in full mode, the frames' proofs were tested as they came).
   Stopwatch t0;
   if (!r.laser.surface.empty() || !r.laser.table.empty()) {
-    if (s_.paper) cookie_cut(beams_, laser_height_map(beams_, r.laser, s_.combine.dilate), s_.combine, data);
-    else laser_carve(beams_, gather_laser_evidence(capture_, r.laser), s_.laser_carve, data);
+    if (s_.paper) {
+      cookie_cut(beams_, laser_height_map(beams_, r.laser, s_.combine.dilate), s_.combine, data);
+    } else {
+      prove_waiting_frames();
+      index_laser_cells(evidence_);
+      proofs_->carve(beams_, evidence_, s_.laser_carve, data);
+    }
   }
   carve_confirmed_holes(r.laser, data);
   if (data.non_empty() == 0)
     throw PipelineError("the laser surface cut the model to nothing: check the laser plane calibration");
-  r.ms.combine = t0.ms();
+  r.ms.combine += t0.ms();
   r.silhouettes = silhouettes_;  // with the confirmed holes cleared
 
   // The surface.

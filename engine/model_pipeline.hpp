@@ -1,6 +1,7 @@
 // Sections II.D-II.G as one list of stage calls: silhouettes, carve, laser, combine, mesh.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -58,7 +59,9 @@ ModelResult build_model(const Capture& capture, const ModelSettings& settings);
 // The same pipeline fed as the rig produces its images: each view is segmented and carved when it
 // arrives, each laser frame's stripe triangulated when it arrives; finish() combines and meshes.
 // Any arrival order gives exactly build_model's result (carving is order independent; the laser
-// points are kept per frame and joined in frame order).
+// points are kept per frame and joined in frame order). In full mode each laser frame's proofs of
+// empty space (engine/laser_carve.hpp) are tested when it arrives, once every view is in, so that
+// finish() is left with the last frame's share, the ends' refinement and the surface.
 // One caller at a time: add_view, add_laser_frame and finish share the stream's state unguarded
 // (each parallelises its own work inside), so a rig that delivers views and frames on two threads
 // queues them to one.
@@ -82,6 +85,9 @@ class ModelStream {
   ViewContour contour_of(size_t index) const;
   void carve_confirmed_holes(const LaserSurface& laser, BeamData& data);
   void triangulate(size_t index, const View& frame);
+  // Frames just triangulated: linked with their neighbours, then proven once every view is in.
+  void frames_arrived(const std::vector<int>& frames);
+  void prove_waiting_frames();
   // Labels view `index`'s candidate holes and finds the laser points under them of every frame
   // already here (each frame that comes later finds its own: see triangulate).
   void sight_candidates(size_t index);
@@ -101,6 +107,13 @@ class ModelStream {
   // (engine/hole_evidence.hpp): found as views and frames arrive, not after the last frame.
   std::vector<HoleCandidates> hole_candidates_;
   std::vector<std::vector<CandidateHits>> hole_hits_;  // [view][frame]
+  // Full mode: what the frames prove empty, found as they arrive (engine/laser_carve.hpp). The
+  // proofs need the silhouette model, so they start when the last view is in; frames before that
+  // wait. A view or frame that arrives again starts them over.
+  LaserEvidence evidence_;
+  std::unique_ptr<LaserProofs> proofs_;
+  std::vector<int> waiting_frames_;
+  std::vector<char> frame_proven_;
   ModelTimings ms_;
 };
 

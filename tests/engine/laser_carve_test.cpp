@@ -99,6 +99,46 @@ TEST(LaserCarve, KeepsWhatNoFrameProvesEmptyWithEveryVariant) {
   EXPECT_GT(proven, 1000);
 }
 
+// The proofs tested as frames arrive: in any batches and any order they carve the beams exactly as
+// every frame proven at once (laser_carve), and a batch of frames costs tests in proportion to its
+// share of the sweep, so the last frame of a sweep leaves little to do.
+TEST(LaserProofs, FramesProvenInAnyBatchesAndOrderCarveAsAllAtOnce) {
+  const Capture c = io::read_capture(std::string(BEAMGRASP_SOURCE_DIR) + "/datasets/bracket-tilted");
+  const ModelResult m = build_model(c, {});
+  const LaserEvidence ev = gather_laser_evidence(c, m.laser);
+  const LaserCarveSettings s;
+  BeamData all = m.silhouette_only;
+  const int changed = laser_carve(m.beams, ev, s, all);
+  EXPECT_GT(changed, 100);
+  std::vector<int> order(ev.frames.size());
+  for (size_t f = 0; f < order.size(); ++f) order[f] = int(f);
+  for (unsigned seed : {1u, 2u, 3u}) {
+    std::mt19937 rng(seed);
+    std::shuffle(order.begin(), order.end(), rng);
+    LaserProofs proofs(m.beams, m.silhouette_only);
+    long tests = 0, last_tests = 0;
+    for (size_t a = 0; a < order.size();) {
+      const size_t z = std::min(order.size(), a + 1 + rng() % 9);
+      last_tests = proofs.prove(m.beams, ev, s, std::vector<int>(order.begin() + long(a), order.begin() + long(z)));
+      tests += last_tests;
+      a = z;
+    }
+    BeamData d = m.silhouette_only;
+    EXPECT_EQ(proofs.carve(m.beams, ev, s, d), changed) << "seed " << seed;
+    ASSERT_EQ(d.count, all.count) << "seed " << seed;
+    for (int b = 0; b < m.beams.beam_count(); ++b)
+      ASSERT_TRUE(std::equal(all.of(b), all.of(b) + 2 * all.count[b], d.of(b))) << "seed " << seed << " beam " << b;
+    EXPECT_GT(tests, 100000);
+  }
+  // One frame of the sweep, proven alone after the rest: a small share of the tests.
+  LaserProofs proofs(m.beams, m.silhouette_only);
+  std::vector<int> rest(ev.frames.size() - 1);
+  for (size_t f = 0; f < rest.size(); ++f) rest[f] = int(f);
+  const long before = proofs.prove(m.beams, ev, s, rest);
+  const long last = proofs.prove(m.beams, ev, s, {int(rest.size())});
+  EXPECT_LT(last * 20, before) << last << " tests for the last frame, " << before << " for the rest";
+}
+
 // Between two sheets the laser proves empty only what both sheets' light proves on either side:
 // the space just above a lit flat top goes (the nut's top stood a beam, 2 mm, too high before), and
 // no point inside the true object, 0.6 mm or more from its surface, is ever proven empty.

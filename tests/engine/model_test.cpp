@@ -236,6 +236,26 @@ TEST_P(ModelStreamCarve, AnyArrivalOrderEqualsTheBatchResult) {
 INSTANTIATE_TEST_SUITE_P(Carves, ModelStreamCarve, ::testing::Values(CarveMethod::Lattice, CarveMethod::Contour),
                          [](const auto& info) { return info.param == CarveMethod::Lattice ? "lattice" : "contour"; });
 
+TEST(ModelStream, AViewOrLaserFrameThatComesAgainGivesTheBatchResult) {
+  // The laser's proofs are tested as frames come; a frame or view sent again must not leave the
+  // proofs of what it replaced behind.
+  const Capture c = io::read_capture(dataset("hexnut-flat"));
+  const ModelResult batch = build_model(c, {});
+  ModelStream stream(c, {});
+  for (size_t i = 0; i < c.views.size(); ++i) stream.add_view(i, c.views[i]);
+  const size_t nf = c.laser->frames.size();
+  for (size_t i = 0; i < nf; ++i) stream.add_laser_frame(i, c.laser->frames[i]);
+  stream.add_laser_frame(nf / 2, c.laser->frames[nf / 2]);
+  stream.add_view(3, c.views[3]);
+  stream.add_laser_frame(nf - 1, c.laser->frames[nf - 1]);
+  const ModelResult streamed = stream.finish();
+  ASSERT_EQ(streamed.combined.count, batch.combined.count);
+  for (int b = 0; b < batch.beams.beam_count(); ++b)
+    ASSERT_TRUE(std::equal(batch.combined.of(b), batch.combined.of(b) + 2 * batch.combined.count[b], streamed.combined.of(b)))
+        << "beam " << b;
+  EXPECT_EQ(streamed.mesh.triangles, batch.mesh.triangles);
+}
+
 TEST(ModelStream, AMissingViewIsNamed) {
   const Capture c = io::read_capture(dataset("hexnut-flat"));
   ModelStream stream(c, {});
