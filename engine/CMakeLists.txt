@@ -21,6 +21,7 @@ add_library(beamgrasp_engine
   model_pipeline.cpp
   evaluate.cpp
   patches.cpp
+  patch_cast.cpp
   grasp.cpp
   pad_grasps.cpp
   triangle_overlap.cpp

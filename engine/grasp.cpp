@@ -11,38 +11,12 @@
 #include <tbb/parallel_for.h>
 
 #include "engine/pad_grasps.hpp"
+#include "engine/patch_cast.hpp"
 #include "engine/triangle_overlap.hpp"
 
 namespace beamgrasp {
 
 namespace {
-
-struct Hit {
-  double t;
-  int facet;
-};
-
-// Moller-Trumbore against the facets of one patch; the nearest hit with t > 0.
-std::optional<Hit> cast_on_patch(const TriangleMesh& mesh, const Patch& patch, const Eigen::Vector3d& o,
-                                 const Eigen::Vector3d& d) {
-  std::optional<Hit> best;
-  for (int f : patch.facets) {
-    const auto& t = mesh.triangles[f];
-    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-    const Eigen::Vector3d e1 = b - a, e2 = c - a, pv = d.cross(e2);
-    const double det = e1.dot(pv);
-    if (std::abs(det) < 1e-12) continue;
-    const Eigen::Vector3d tv = o - a;
-    const double u = tv.dot(pv) / det;
-    if (u < 0 || u > 1) continue;
-    const Eigen::Vector3d qv = tv.cross(e1);
-    const double v = d.dot(qv) / det;
-    if (v < 0 || u + v > 1) continue;
-    const double dist = e2.dot(qv) / det;
-    if (dist > 0 && (!best || dist < best->t)) best = Hit{dist, f};
-  }
-  return best;
-}
 
 // The triangles of a patch projected onto the plane spanned by (u, w), with their bounding boxes;
 // degenerate ones (under 1e-9 mm^2) dropped.
@@ -134,10 +108,12 @@ std::string check_approach(const TriangleMesh& model, const Pose& grasp_pose, co
   return "";
 }
 
-// The closing line through `origin` along `y` meets patch a going -y and patch b going +y.
-bool closing_contacts(const TriangleMesh& mesh, const Facets& f, const Patch& a, const Patch& b,
-                      const Eigen::Vector3d& origin, const Eigen::Vector3d& y, Contact& ca, Contact& cb) {
-  const auto ha = cast_on_patch(mesh, a, origin, -y), hb = cast_on_patch(mesh, b, origin, y);
+// The closing line through `origin` along `y` meets patch a going -y and patch b going +y; cast(p,
+// o, d) is the nearest hit on patch p (0 for a, 1 for b).
+template <class Cast>
+bool closing_contacts_by(const Facets& f, Cast&& cast, const Eigen::Vector3d& origin, const Eigen::Vector3d& y,
+                         Contact& ca, Contact& cb) {
+  const auto ha = cast(0, origin, Eigen::Vector3d(-y)), hb = cast(1, origin, y);
   if (!ha || !hb) return false;
   ca.point = origin - ha->t * y;
   ca.normal = f.normal[ha->facet];
@@ -145,6 +121,31 @@ bool closing_contacts(const TriangleMesh& mesh, const Facets& f, const Patch& a,
   cb.normal = f.normal[hb->facet];
   return true;
 }
+
+bool closing_contacts(const TriangleMesh& mesh, const Facets& f, const Patch& a, const Patch& b,
+                      const Eigen::Vector3d& origin, const Eigen::Vector3d& y, Contact& ca, Contact& cb) {
+  return closing_contacts_by(
+      f, [&](int p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) { return cast_on_patch(mesh, p ? b : a, o, d); },
+      origin, y, ca, cb);
+}
+
+// The same for many closing lines along one y: both patches binned along it once.
+class ClosingLines {
+ public:
+  ClosingLines(const TriangleMesh& mesh, const Facets& f, const Patch& a, const Patch& b, const Eigen::Vector3d& y)
+      : mesh_(mesh), f_(f), y_(y), a_(mesh, a, y), b_(mesh, b, y) {}
+  bool contacts(const Eigen::Vector3d& origin, Contact& ca, Contact& cb) const {
+    return closing_contacts_by(
+        f_, [&](int p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) { return (p ? b_ : a_).cast(mesh_, o, d); },
+        origin, y_, ca, cb);
+  }
+
+ private:
+  const TriangleMesh& mesh_;
+  const Facets& f_;
+  Eigen::Vector3d y_;
+  PatchAlongAxis a_, b_;
+};
 
 }  // namespace
 
@@ -253,11 +254,13 @@ std::string place_jaws(const PlanResult& r, const Facets& facets, const Pair& pr
   c.tip = mid;
   bool met = closing_contacts(r.surface, facets, a, b, mid, c.y, c0, c1);
   const double reach = 0.5 * gripper.jaw_width;
+  std::optional<ClosingLines> lines;  // up to 160 lines more: the patches binned along y
+  if (!met) lines.emplace(r.surface, facets, a, b, c.y);
   for (double rad = 1.0; !met && rad <= reach + 1e-9; rad += 1.0)
     for (int k = 0; k < 16 && !met; ++k) {
       const double phi = 2 * std::numbers::pi * k / 16;
       const Eigen::Vector3d cand = mid + rad * (std::cos(phi) * c.x + std::sin(phi) * c.z);
-      if (closing_contacts(r.surface, facets, a, b, cand, c.y, c0, c1)) {
+      if (lines->contacts(cand, c0, c1)) {
         met = true;
         c.tip = cand;
       }

@@ -24,6 +24,7 @@ add_executable(beamgrasp_tests
   engine/subpixel_boundary_test.cpp
   engine/real_set_test.cpp
   engine/grasp_test.cpp
+  engine/patch_cast_test.cpp
   engine/pad_grasps_test.cpp
   engine/patches_test.cpp
   engine/surface_evidence_test.cpp
