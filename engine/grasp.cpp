@@ -175,11 +175,16 @@ std::vector<Box> finger_boxes(const Gripper& g, double opening) {
   return boxes;
 }
 
+double opening_on_approach(const Grasp& g, const Gripper& gripper) {
+  return g.approach_opening > 0 ? std::min(g.approach_opening, gripper.max_opening) : gripper.max_opening;
+}
+
 std::vector<Waypoint> grasp_waypoints(const Grasp& g, const Gripper& gripper, const PlanSettings& s) {
   const Pose approach = g.world_from_tool * make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -s.approach_offset));
   Pose lift = g.world_from_tool;
   lift(2, 3) += s.lift_height;
-  return {{"approach", approach, gripper.max_opening}, {"grasp", g.world_from_tool, gripper.max_opening},
+  const double open = opening_on_approach(g, gripper);
+  return {{"approach", approach, open}, {"grasp", g.world_from_tool, open},
           {"lift", lift, g.width}};
 }
 
@@ -438,13 +443,13 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
   // Each pair through the stages until top_k grasps are accepted; each stage says why it rejects.
   std::mt19937 rng(s.seed);
   std::optional<RayScene> surface_scene;  // built when the first candidate gets that far
-  auto pad_stop = [&](const Candidate& c) {
+  auto pad_stop = [&](const Candidate& c, const Gripper& open_to) {
     if (!surface_scene) {
       surface_scene.emplace();
       surface_scene->add_mesh(r.surface, 1);
       surface_scene->commit();
     }
-    return check_pad_stop(*surface_scene, gripper, s, c);
+    return check_pad_stop(*surface_scene, open_to, s, c);
   };
   for (const Pair& pr : pairs) {
     if (int(r.grasps.size()) >= s.top_k) break;
@@ -452,8 +457,21 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
     std::string why = place_jaws(r, facets, pr, gripper, s, c);
     if (why.empty()) why = check_pads(r, facets, pr, gripper, s, c);
     if (why.empty()) why = check_closure(s, c);
-    if (why.empty()) why = check_approach(model, c.g.world_from_tool, gripper, s);
-    if (why.empty()) why = pad_stop(c);
+    // The approach fully open; failing that, opened to the width and the clearance only (and the
+    // pads' stop then checked from there, where they start closing).
+    Gripper preshaped = gripper;
+    if (why.empty()) {
+      why = check_approach(model, c.g.world_from_tool, gripper, s);
+      const double narrow = c.g.width + 2.0 * s.preshape_clearance;
+      if (!why.empty() && why.rfind("fingers hit", 0) == 0 && narrow < gripper.max_opening) {
+        preshaped.max_opening = narrow;
+        if (check_approach(model, c.g.world_from_tool, preshaped, s).empty()) {
+          why.clear();
+          c.g.approach_opening = narrow;
+        }
+      }
+    }
+    if (why.empty()) why = pad_stop(c, preshaped);
     if (!why.empty()) {
       ++r.rejected[why];
       r.rejections.push_back({pr.a, pr.b, pr.area, why});

@@ -32,6 +32,11 @@ struct PlanSettings {
   double table_clearance = 1.0;   // mm the open fingers keep above the table
   double min_pad_overlap = 3.0;   // mm of each patch under the pads along the approach
   double approach_offset = 60.0;  // mm back along the approach for the approach waypoint
+  // When the fully open fingers cannot come in (on a low part whose closing axis tilts, the lower
+  // finger of a 60 mm opening reaches under the table), the jaws open only to the planned width
+  // plus this much on each side on the way in (Grasp::approach_opening). The model may be this
+  // much narrower than the part (a real arm's misregistration, three times over, is 3-6 mm).
+  double preshape_clearance = 10.0;  // mm
   double lift_height = 50.0;      // mm up for the lift waypoint
   double friction = 0.5;          // Coulomb coefficient for force closure
   // Force closure judged with the patches' area-weighted normals (true), or with the normals of the
@@ -69,7 +74,12 @@ struct Grasp {
   double common_area = 0;         // mm^2
   bool force_closure = false;
   double robustness = 0;          // fraction of perturbed poses still in force closure
+  // The jaw gap on the way in, mm; 0: the gripper's max_opening (see opening_on_approach).
+  double approach_opening = 0;
 };
+
+// The gap the jaws open to for the approach and the descent to the grasp pose.
+double opening_on_approach(const Grasp& g, const Gripper& gripper);
 
 struct PlanResult {
   TriangleMesh surface;           // the smoothed model surface the patches live on

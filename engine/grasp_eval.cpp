@@ -14,8 +14,10 @@ GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, con
   GraspTruthCheck c;
   const Pose& T = g.world_from_tool;
   const Eigen::Vector3d y = rotate_vector(T, Eigen::Vector3d::UnitY());
-  const double half = gripper.max_opening / 2;
-  // Each jaw closes from fully open until its pad first meets the object: rays from a grid on the
+  // The jaws open as far as they do on the way in (fully, or to a preshaped gap).
+  const double open = opening_on_approach(g, gripper);
+  const double half = open / 2;
+  // Each jaw closes from open until its pad first meets the object: rays from a grid on the
   // pad's face, the nearest hit wins.
   double travel[2];
   // Some point of the open pad lies inside the object: looking outward from it, the first surface
@@ -31,7 +33,7 @@ GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, con
       for (int k = 0; k <= 6; ++k) {
         const Eigen::Vector3d pad(-gripper.jaw_width / 2 + gripper.jaw_width * i / 6.0, sign * half,
                                   -gripper.jaw_length * k / 6.0);
-        const RayHit h = scene.intersect(transform_point(T, pad), dir, 0.0, gripper.max_opening);
+        const RayHit h = scene.intersect(transform_point(T, pad), dir, 0.0, open);
         if (h.hit && h.t < travel[side]) travel[side] = h.t;
         const RayHit out = scene.intersect(transform_point(T, pad), -dir, 0.0, 1e4);
         if (out.hit && out.normal.dot(-dir) > 0) pad_inside[side] = true;
@@ -40,7 +42,7 @@ GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, con
   c.both_touch = travel[0] < 1e29 && travel[1] < 1e29;
   if (c.both_touch) {
     // The jaws stop where they first touch: the true width is what is left of the opening.
-    c.true_width = gripper.max_opening - travel[0] - travel[1];
+    c.true_width = open - travel[0] - travel[1];
     // Within the opening: the object fits between the open jaws (neither open pad starts inside
     // it, which the width alone cannot show: travel >= 0 keeps it under max_opening) and the
     // jaws meet it before they meet each other.
@@ -51,8 +53,8 @@ GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, con
     // the tip back, where both jaws' rays meet the object (the pads squeeze there).
     for (int k = 0; k <= 8 && !c.force_closure; ++k) {
       const Eigen::Vector3d mid = transform_point(T, Eigen::Vector3d(0, 0, -gripper.jaw_length * k / 8.0));
-      const RayHit h0 = scene.intersect(mid - half * y, y, 0.0, gripper.max_opening);
-      const RayHit h1 = scene.intersect(mid + half * y, -y, 0.0, gripper.max_opening);
+      const RayHit h0 = scene.intersect(mid - half * y, y, 0.0, open);
+      const RayHit h1 = scene.intersect(mid + half * y, -y, 0.0, open);
       if (!h0.hit || !h1.hit) continue;
       c.force_closure = two_contact_force_closure(mid - half * y + h0.t * y, h0.normal, mid + half * y - h1.t * y,
                                                   h1.normal, friction);
@@ -60,7 +62,7 @@ GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, con
     }
   }
   c.clears_table = true;
-  for (const Box& b : finger_boxes(gripper, gripper.max_opening))
+  for (const Box& b : finger_boxes(gripper, open))
     for (int k = 0; k < 8; ++k) {
       if (transform_point(T, corner(b, k)).z() < 0) c.clears_table = false;
     }

@@ -89,10 +89,20 @@ FlangeBody default_flange_body(const Pose& flange_from_camera, const Pose& flang
   box(flange_from_laser, {0, 0, -25}, {10, 10, 25}, limits.housing_clearance_mm);
   const double palm_back = 45.0;
   box(flange_from_tool, {0, 0, -palm_back - 20}, {25, 40, 20}, limits.housing_clearance_mm);
-  for (double side : {-1.0, 1.0})
+  body.inward.assign(body.points.size(), Eigen::Vector3d::Zero());
+  body.open_at = max_opening;
+  const Eigen::Vector3d tool_y = flange_from_tool.topLeftCorner<3, 3>().col(1);
+  for (double side : {-1.0, 1.0}) {
     box(flange_from_tool, {0, side * (max_opening / 2 + 2.5), -palm_back / 2}, {10, 2.5, palm_back / 2},
         limits.finger_clearance_mm);
+    body.inward.resize(body.points.size(), -0.5 * side * tool_y);  // each finger moves half the gap
+  }
   return body;
+}
+
+Eigen::Vector3d FlangeBody::point(size_t i, double opening) const {
+  if (opening <= 0 || inward.empty()) return points[i];
+  return points[i] + (open_at - opening) * inward[i];
 }
 
 MotionPlanner::MotionPlanner(const ArmKinematics& arm, const Pose& robot_from_world, FlangeBody body,
@@ -135,7 +145,7 @@ std::optional<Joints> MotionPlanner::solve(const Pose& target, const Joints& cur
   return best;
 }
 
-bool MotionPlanner::clear_of_table(const Joints& q, std::string* why) const {
+bool MotionPlanner::clear_of_table(const Joints& q, std::string* why, double jaw_opening) const {
   const std::vector<Eigen::Vector3d> origins = arm_.segment_origins(q);
   // The link centre lines, from the shoulder on (the base stands on the table).
   for (size_t s = 2; s + 1 < origins.size(); ++s) {
@@ -152,7 +162,7 @@ bool MotionPlanner::clear_of_table(const Joints& q, std::string* why) const {
   }
   const Pose world_from_flange = world_from_robot_ * arm_.forward(q);
   for (size_t i = 0; i < body_.points.size(); ++i) {
-    const double z = transform_point(world_from_flange, body_.points[i]).z();
+    const double z = transform_point(world_from_flange, body_.point(i, jaw_opening)).z();
     if (z < body_.clearance[i]) {
       if (why) *why = "the wrist (camera, laser or gripper) comes " + std::to_string(z) + " mm from the table";
       return false;
@@ -162,7 +172,7 @@ bool MotionPlanner::clear_of_table(const Joints& q, std::string* why) const {
 }
 
 PlannedMotion MotionPlanner::plan(const Joints& from, const Pose& target, MotionKind kind, const std::string& name,
-                                  double speed_mm_s) const {
+                                  double speed_mm_s, double jaw_opening) const {
   auto fail = [&](const std::string& why) { throw MotionError(name, joints_text(from), why); };
   PlannedMotion m;
   m.kind = kind;
@@ -177,7 +187,7 @@ PlannedMotion MotionPlanner::plan(const Joints& from, const Pose& target, Motion
       const double s = double(k) / n;
       Joints q;
       for (int i = 0; i < 6; ++i) q[i] = from[i] + s * ((*goal)[i] - from[i]);
-      if (!clear_of_table(q, &why)) fail(why + " on the way");
+      if (!clear_of_table(q, &why, jaw_opening)) fail(why + " on the way");
       m.path.push_back(q);
       m.s.push_back(s);
     }
@@ -209,7 +219,7 @@ PlannedMotion MotionPlanner::plan(const Joints& from, const Pose& target, Motion
     if (jump > limits_.max_joint_jump_rad * std::max(step, 1.0))
       fail("the straight line passes a singularity or changes branch at " + std::to_string(int(100 * s)) +
            "% of the way (a joint jumps " + std::to_string(jump * 180.0 / std::numbers::pi) + " deg)");
-    if (!clear_of_table(*next, &why)) fail(why + " along the line");
+    if (!clear_of_table(*next, &why, jaw_opening)) fail(why + " along the line");
     double step_time = 0;
     for (int i = 0; i < 6; ++i) step_time = std::max(step_time, std::abs((*next)[i] - q[i]) / (f * limits_.max_velocity[i]));
     joint_limited_time += step_time;

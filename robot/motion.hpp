@@ -28,10 +28,16 @@ struct MotionLimits {
 };
 
 // The parts on the flange that must stay above the table: points in the flange frame, each with
-// the clearance it needs.
+// the clearance it needs. The fingers' points are placed for a jaw gap of `open_at` and move by
+// `inward` (flange frame, per mm the gap closes) at a narrower one: a part low on the table may
+// need the jaws opened only so far on the way in (Grasp::approach_opening).
 struct FlangeBody {
   std::vector<Eigen::Vector3d> points;
   std::vector<double> clearance;
+  std::vector<Eigen::Vector3d> inward;  // (points) zero off the fingers; empty: nothing moves
+  double open_at = 0;                   // mm
+  // The point i with the jaws `opening` apart (opening <= 0: as placed).
+  Eigen::Vector3d point(size_t i, double opening) const;
 };
 // Camera and laser housings and the gripper (palm and open fingers) of the default rig.
 FlangeBody default_flange_body(const Pose& flange_from_camera, const Pose& flange_from_laser,
@@ -55,11 +61,12 @@ class MotionPlanner {
   // within the joint limits. random_seeds: how many of the fixed pseudo-random seeds to try after
   // the structured ones (fewer answers "unreachable" sooner, and may miss an odd branch).
   std::optional<Joints> solve(const Pose& base_from_flange, const Joints& current, int random_seeds = 40) const;
-  // Plans and checks a move; throws MotionError naming `name` and what failed.
+  // Plans and checks a move; throws MotionError naming `name` and what failed. jaw_opening: the
+  // gap the fingers stand at during the move (0: fully open, the body as placed).
   PlannedMotion plan(const Joints& from, const Pose& base_from_flange, MotionKind kind, const std::string& name,
-                     double speed_mm_s = 0) const;
+                     double speed_mm_s = 0, double jaw_opening = 0) const;
   // Whether the arm and everything on its flange clear the table at q; `why` says what does not.
-  bool clear_of_table(const Joints& q, std::string* why = nullptr) const;
+  bool clear_of_table(const Joints& q, std::string* why = nullptr, double jaw_opening = 0) const;
 
   const ArmKinematics& arm() const { return arm_; }
   const MotionLimits& limits() const { return limits_; }

@@ -38,7 +38,7 @@ double check_moves(const Rig& rig, const Joints& start, const std::vector<Waypoi
   Joints q = start;
   double seconds = 0;
   for (const Waypoint6& w : targets) {
-    const PlannedMotion m = rig.planner.plan(q, w.base_from_flange, w.kind, w.name, w.speed_mm_s);
+    const PlannedMotion m = rig.planner.plan(q, w.base_from_flange, w.kind, w.name, w.speed_mm_s, w.jaw_opening);
     q = m.path.back();
     seconds += m.duration;
   }

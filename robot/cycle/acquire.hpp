@@ -39,6 +39,7 @@ struct Waypoint6 {
   Pose base_from_flange;
   MotionKind kind;
   double speed_mm_s = 0;
+  double jaw_opening = 0;  // mm the fingers stand apart during the move (0: fully open)
 };
 double check_moves(const Rig& rig, const Joints& start, const std::vector<Waypoint6>& targets);
 

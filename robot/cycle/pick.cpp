@@ -52,6 +52,7 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
     double quickest = std::numeric_limits<double>::infinity();
     std::string why;
     const Joints here = rig.robot.state().joints;
+    const double opening = opening_on_approach(g, gripper);
     for (bool flip : {false, true}) {
       Grasp twin = g;
       if (flip) twin.world_from_tool = jaw_flipped(g.world_from_tool);
@@ -59,14 +60,16 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
       for (const Waypoint& w : grasp_waypoints(twin, gripper, plan)) {
         const MotionKind kind = w.name == "approach" ? MotionKind::Joint : MotionKind::Straight;
         const double speed = w.name == "grasp" ? s.approach_speed_mm_s : s.lift_speed_mm_s;
-        candidate.push_back({w.name, rig.flange_for_tool(w.world_from_tool), kind, kind == MotionKind::Joint ? 0 : speed});
+        // The fingers as the jaws stand on the way in (the lift checked as if still open so far).
+        candidate.push_back({w.name, rig.flange_for_tool(w.world_from_tool), kind, kind == MotionKind::Joint ? 0 : speed,
+                             opening});
       }
       std::optional<Waypoint6> via_rest;
       double seconds = 0;
       // Retreat: back up along the approach if the grip is refused (same pose as approach).
       try {
         check_moves(rig, here, candidate);
-        seconds = rig.planner.plan(here, candidate[0].base_from_flange, MotionKind::Joint, "approach").duration;
+        seconds = rig.planner.plan(here, candidate[0].base_from_flange, MotionKind::Joint, "approach", 0, opening).duration;
       } catch (const MotionError& e) {
         why = e.what();
         if (!rest) continue;
@@ -76,7 +79,7 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
         try {
           check_moves(rig, here, via);
           seconds = rig.planner.plan(here, via[0].base_from_flange, MotionKind::Joint, via[0].name).duration +
-                    rig.planner.plan(*rest, candidate[0].base_from_flange, MotionKind::Joint, "approach").duration;
+                    rig.planner.plan(*rest, candidate[0].base_from_flange, MotionKind::Joint, "approach", 0, opening).duration;
         } catch (const MotionError&) {
           continue;
         }
@@ -98,7 +101,7 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
       log.event("grasp " + std::to_string(rank) + ": the approach is refused from here; going through rest");
       rig.robot.move(detour->base_from_flange, detour->kind, detour->name);
     }
-    rig.robot.open_gripper(gripper.max_opening);
+    rig.robot.open_gripper(opening);
     rig.robot.move(moves[0].base_from_flange, moves[0].kind, "approach");
     rig.robot.move(moves[1].base_from_flange, moves[1].kind, "grasp", moves[1].speed_mm_s);
     const double target = std::max(0.0, g.width - s.close_beyond_mm);
@@ -112,7 +115,7 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
                                            " (-" + mm(s.width_tolerance_mm) + ", +" + mm(wider) +
                                            "): not the planned surfaces";
       log.event("grasp " + std::to_string(rank) + ": " + attempt.outcome + "; backing off");
-      rig.robot.open_gripper(gripper.max_opening);
+      rig.robot.open_gripper(opening);
       rig.robot.move(moves[0].base_from_flange, MotionKind::Straight, "retreat", s.lift_speed_mm_s);
       result.attempts.push_back(attempt);
       continue;

@@ -26,7 +26,7 @@ void SerialRobot::move(const Pose& target, MotionKind kind, const std::string& n
   wait_until_stopped();
   const RobotState s = state();
   // Checked with the arm model before anything is sent: a refused move leaves the arm where it is.
-  const PlannedMotion plan = planner_.plan(s.joints, target, kind, name, speed_mm_s);
+  const PlannedMotion plan = planner_.plan(s.joints, target, kind, name, speed_mm_s, s.gripper_width);
   const int pct = kind == MotionKind::Straight && speed_mm_s > 0
                       ? std::clamp(int(std::lround(100.0 * speed_mm_s / max_speed_)), 1, 100)
                       : speed_percent_;

@@ -14,7 +14,8 @@ using robot::MotionKind;
 SimRobot::SimRobot(const robot::MotionPlanner& planner, const SimWorld& world, const Gripper& gripper,
                    const SimErrors& errors, const Joints& home)
     : planner_(planner), world_(world), gripper_(gripper), errors_(errors), rng_(errors.seed * 2654435761u + 17u),
-      gripper_width_(gripper.max_opening) {
+      gripper_width_(gripper.max_opening),
+      last_open_width_(gripper.max_opening) {
   motion_.path = {home};
   motion_.s = {0.0};
 }
@@ -24,7 +25,8 @@ Joints SimRobot::joints_at(double t) const { return motion_.at(motion_.fraction_
 void SimRobot::move(const Pose& target, MotionKind kind, const std::string& name, double speed_mm_s, bool wait) {
   wait_until_stopped();
   const Joints from = joints_at(now_);
-  robot::PlannedMotion m = planner_.plan(from, target, kind, name, speed_mm_s);  // throws before moving
+  // Checked with the fingers where they stand (throws before moving).
+  robot::PlannedMotion m = planner_.plan(from, target, kind, name, speed_mm_s, gripper_width_);
   if (lift_pending_) {
     // The jaws hold the object and move away with it: it comes along, or they close on.
     lift_pending_ = false;
@@ -82,6 +84,8 @@ double SimRobot::close_gripper(double width) {
     throw robot::MotionError("GRIP " + std::to_string(width), "gripper at " + std::to_string(gripper_width_) + " mm",
                              "width outside the gripper's range 0.." + std::to_string(gripper_.max_opening) + " mm");
   last_close_pose_ = actual_world_from_tool();
+  const double open_before = gripper_width_;  // the jaws close from where they stand
+  last_open_width_ = open_before;
   last_closing_ = world_.has_object() ? world_.close_jaws(last_close_pose_, gripper_, gripper_width_, width)
                                       : JawClosing{width, {false, false}, 0};
   gripper_width_ = last_closing_.width;
@@ -92,6 +96,7 @@ double SimRobot::close_gripper(double width) {
     Grasp g;
     g.world_from_tool = actual_world_from_tool();
     g.width = gripper_width_;
+    g.approach_opening = open_before;
     last_hold_ = check_grasp_on_truth(g, gripper_, world_.object_in_world(), 0.5);
   }
   now_ += kGripperSeconds;

@@ -39,6 +39,8 @@ class SimRobot : public robot::Robot {
   const GraspTruthCheck& last_hold() const { return last_hold_; }
   // Where the jaws really were (tool frame, world) when they last closed.
   const Pose& last_close_world_from_tool() const { return last_close_pose_; }
+  // The jaw gap they closed from (the approach opening the pick chose).
+  double last_open_width() const { return last_open_width_; }
   Pose actual_world_from_tool() const;
   int moves() const { return moves_; }
   // How far the jaws closed at world_from_tool move while they lift the object (mm, + closing), or
@@ -65,6 +67,7 @@ class SimRobot : public robot::Robot {
   int moves_ = 0;
   JawClosing last_closing_;
   GraspTruthCheck last_hold_;
+  double last_open_width_ = 0;
   Pose last_close_pose_ = Pose::Identity();
   LiftJudge lift_judge_;
   bool lift_pending_ = false;       // the jaws stopped on the object and have not moved since

@@ -97,10 +97,12 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
     PhysicsHoldSettings lift_only;
     lift_only.hold_s = 0;
     lift_only.shake_s = 0;
-    cell.robot.set_lift_judge([&spec, &out, lift_only](const Pose& world_from_tool) -> std::optional<double> {
+    cell.robot.set_lift_judge([&spec, &out, &cell, lift_only](const Pose& world_from_tool) -> std::optional<double> {
       PhysicsHold ph;
+      Gripper from_open = spec.gripper;  // the jaws close from the gap they stood at
+      from_open.max_opening = cell.robot.last_open_width();
       try {
-        ph = judge_hold_with_physics(spec.object, out.world_from_object, world_from_tool, spec.gripper, lift_only);
+        ph = judge_hold_with_physics(spec.object, out.world_from_object, world_from_tool, from_open, lift_only);
       } catch (const PipelineError&) {
         return 0.0;  // MuJoCo refused the model: the jaws stay, and the hold's verdict below says so
       }
@@ -164,8 +166,10 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   out.truth_geometric = cell.robot.last_hold().pass();
   const Stopwatch judge;
   if (spec.physics) {
+    Gripper from_open = spec.gripper;  // the jaws close from the gap they stood at
+    from_open.max_opening = cell.robot.last_open_width();
     const PhysicsHold ph = judge_hold_with_physics(spec.object, out.world_from_object,
-                                                   cell.robot.last_close_world_from_tool(), spec.gripper,
+                                                   cell.robot.last_close_world_from_tool(), from_open,
                                                    PhysicsHoldSettings{});
     out.truth_physics = ph.held;
     out.physics_detail = ph.detail;

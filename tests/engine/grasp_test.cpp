@@ -117,6 +117,39 @@ TEST(Grasp, PlateLyingFlatIsGraspedAcrossItsEdgesWithTheTipLowered) {
     }
 }
 
+// A bar 12 mm wide and 6 mm high propped as the simulated cycle props parts (18 degrees about an axis 30 degrees from
+// x): the side faces' closing axis tilts 15 degrees, so fully open (60 mm) the lower finger would
+// reach under the table. The jaws open to the width and the preshape clearance on each side
+// instead, and the grasp's waypoints say so; with no room to preshape there is no grasp.
+TEST(Grasp, ALowTiltedBarIsApproachedWithTheJawsOpenedOnlySoFar) {
+  const TriangleMesh bar = sim::make_box(70, 12, 6);
+  const TriangleMesh tilted = transformed(bar, sim::object_pose(bar, sim::PoseKind::Tilted, 1));
+  PlanSettings s = exact_mesh_settings();
+  const PlanResult r = plan_grasp(tilted, Gripper{}, s);
+  ASSERT_FALSE(r.grasps.empty()) << r.reason;
+  const Grasp& g = r.grasps.front();
+  EXPECT_NEAR(g.width, 12.0, 1e-6);
+  EXPECT_NEAR(g.approach_opening, g.width + 2 * s.preshape_clearance, 1e-9);
+  const std::vector<Waypoint> w = grasp_waypoints(g, Gripper{}, s);
+  EXPECT_EQ(w[0].opening, g.approach_opening);
+  EXPECT_EQ(w[1].opening, g.approach_opening);
+  // At that gap the fingers clear the table, fully open they would not.
+  auto lowest = [&](double opening) {
+    double z = 1e30;
+    for (const Box& b : finger_boxes(Gripper{}, opening))
+      for (int k = 0; k < 8; ++k) z = std::min(z, transform_point(g.world_from_tool, corner(b, k)).z());
+    return z;
+  };
+  EXPECT_GE(lowest(g.approach_opening), s.table_clearance - 1e-9);
+  EXPECT_LT(lowest(Gripper{}.max_opening), s.table_clearance);
+  EXPECT_TRUE(check_grasp_on_truth(g, Gripper{}, tilted, s.friction).clears_table);
+  s.preshape_clearance = 30.0;  // the width and 60 mm: no narrower than fully open
+  s.pad_fallback = false;
+  const PlanResult open_only = plan_grasp(tilted, Gripper{}, s);
+  EXPECT_TRUE(open_only.grasps.empty());
+  EXPECT_GT(open_only.rejected.count("fingers hit the table"), 0u) << open_only.reason;
+}
+
 TEST(Grasp, ConnectivityNeverJoinsSeparateCoplanarFaces) {
   // Two boxes side by side with a gap: their tops are coplanar but separate.
   TriangleMesh two = sim::make_box(20, 20, 10);
