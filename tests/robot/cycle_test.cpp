@@ -54,6 +54,20 @@ CycleRun run_on(const TriangleMesh& object, sim::PoseKind pose, unsigned seed, c
   return run;
 }
 
+// The levels a real arm and rig have: the F3's repeatability is +-0.05 mm; a good hand-eye
+// calibration is within 0.5 mm and 0.1 degree (this project's calibration test asks that); frame
+// time stamps from a USB camera are off by a few milliseconds.
+sim::SimErrors real_arm_errors(unsigned seed) {
+  sim::SimErrors e;
+  e.pose_mm = 0.1;
+  e.pose_deg = 0.05;
+  e.hand_eye_mm = 0.5;
+  e.hand_eye_deg = 0.1;
+  e.laser_timing_ms = 5.0;
+  e.seed = seed;
+  return e;
+}
+
 // The silhouette views the extra views could take (not the sweeps: rendering their frames is
 // slow) that the arm reaches from the rest pose the acquisition ends at.
 std::vector<ViewCandidate> reachable_views(const TriangleMesh& object, const Pose& world_from_object) {
@@ -101,32 +115,15 @@ TEST(Cycle, TiltedBracketIsPickedAndHeld) {
 // whole cycle at a real arm's errors: the arm's motion checks take the fingers where the jaws
 // stand, so the approach with the jaws opened only so far plans, and the bar is held.
 TEST(Cycle, ALowTiltedBarIsPickedWithTheJawsOpenedOnlySoFar) {
-  sim::SimErrors e;
-  e.pose_mm = 0.1;
-  e.pose_deg = 0.05;
-  e.hand_eye_mm = 0.5;
-  e.hand_eye_deg = 0.1;
-  e.laser_timing_ms = 5.0;
-  e.seed = 1;
-  const CycleRun run = run_on(sim::make_box(70, 12, 12), sim::PoseKind::Tilted, 1, e);
+  const CycleRun run = run_on(sim::make_box(70, 12, 12), sim::PoseKind::Tilted, 1, real_arm_errors(1));
   ASSERT_FALSE(run.result.plan.grasps.empty()) << run.events;
   EXPECT_LT(run.result.plan.grasps.front().approach_opening, Gripper{}.max_opening);
   EXPECT_TRUE(run.result.pick.held) << run.result.pick.reason << "\n" << run.events;
   EXPECT_TRUE(run.truth_hold) << run.events;
 }
 
-// The levels a real arm and rig have: the F3's repeatability is +-0.05 mm; a good hand-eye
-// calibration is within 0.5 mm and 0.1 degree (this project's calibration test asks that); frame
-// time stamps from a USB camera are off by a few milliseconds.
 TEST(Cycle, StillPicksWithTheErrorsOfARealArm) {
-  sim::SimErrors e;
-  e.pose_mm = 0.1;
-  e.pose_deg = 0.05;
-  e.hand_eye_mm = 0.5;
-  e.hand_eye_deg = 0.1;
-  e.laser_timing_ms = 5.0;
-  e.seed = 3;
-  const CycleRun run = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1, e);
+  const CycleRun run = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1, real_arm_errors(3));
   ASSERT_TRUE(run.result.pick.held) << run.result.pick.reason << "\n" << run.events;
   EXPECT_TRUE(run.truth_hold) << run.events;
 }
