@@ -150,17 +150,29 @@ namespace {
 void BM_LatencyAfterLastFrame(benchmark::State& state, const char* name) {
   const Capture& c = bench::bundled(name);
   const size_t nf = c.laser->frames.size();
+  double split[4] = {0, 0, 0, 0};
   for (auto _ : state) {
     state.PauseTiming();
     ModelStream stream(c, {});
     for (size_t i = 0; i < c.views.size(); ++i) stream.add_view(i, c.views[i]);
     for (size_t i = 0; i + 1 < nf; ++i) stream.add_laser_frame(i, c.laser->frames[i]);
     state.ResumeTiming();
+    const Stopwatch t;
     stream.add_laser_frame(nf - 1, c.laser->frames[nf - 1]);
+    const double frame_ms = t.ms();
     const ModelResult m = stream.finish();
+    const double finish_ms = t.ms();
     const PlanResult p = plan_grasp(m.mesh, Gripper{}, PlanSettings{});
     benchmark::DoNotOptimize(p.grasps.data());
+    // Where the latency goes: the last frame (triangulated and proven), finish() (of it, the mesh),
+    // the plan; means over the iterations.
+    split[0] += frame_ms;
+    split[1] += finish_ms - frame_ms;
+    split[2] += m.ms.mesh;
+    split[3] += t.ms() - finish_ms;
   }
+  const char* names[4] = {"last_frame_ms", "finish_ms", "mesh_ms", "plan_ms"};
+  for (int k = 0; k < 4; ++k) state.counters[names[k]] = split[k] / double(state.iterations());
 }
 
 }  // namespace

@@ -365,9 +365,10 @@ long LaserProofs::prove(const BeamModel& m, const LaserEvidence& e, const LaserC
   std::sort(gaps.begin(), gaps.end());
   gaps.erase(std::unique(gaps.begin(), gaps.end()), gaps.end());
   const kernels::ProjectAlongAxis project = s.kernels->project_along_axis;
-  // Per band and frame needed (a band's frames side by side: a beam reads one band): the cells it lists, and the x stack's lattice indices whose points
-  // lie in them (every x beam shares one lattice, lo.x + i * step; columns as cell_of computes
-  // them, and c0 >= 0, c1 < nx, so no point off the grid is listed).
+  // Per band and frame needed (a band's frames side by side: a beam reads one band): the cells
+  // the frame lists, and the x stack's lattice indices whose points lie in them (every x beam
+  // shares one lattice, lo.x + i * step; columns as cell_of computes them, and c0 >= 0, c1 < nx,
+  // so no point off the grid is listed).
   struct Listing {
     int c0 = 0, c1 = -1;  // cells
     long i0 = 0, i1 = 0;  // x lattice indices [i0, i1)
@@ -375,6 +376,8 @@ long LaserProofs::prove(const BeamModel& m, const LaserEvidence& e, const LaserC
   std::vector<Listing> listing(e.frames.size() * size_t(e.nz));
   std::vector<int> needed = added;
   for (int a : gaps) needed.insert(needed.end(), {a, e.frames[size_t(a)].next_sheet});
+  std::sort(needed.begin(), needed.end());  // each frame's rows filled by one task
+  needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
   const kernels::BeamLine x_line = m.line(0);
   const long x_points = long(std::ceil((m.hi.x() - m.lo.x()) / m.lattice_step)) + 2;
   tbb::parallel_for(size_t(0), needed.size(), [&](size_t n) {
