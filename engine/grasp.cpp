@@ -421,6 +421,10 @@ std::string most_common(const std::map<std::string, int>& counts, const std::str
 
 }  // namespace
 
+bool fills_open_jaws(const Grasp& g, const Gripper& gripper, const PlanSettings& s) {
+  return g.width > gripper.max_opening - 2 * s.open_clearance;
+}
+
 PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& s) {
   PlanResult r;
   // III.A: facets, flat patches.
@@ -451,6 +455,7 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
     }
     return check_pad_stop(*surface_scene, open_to, s, c);
   };
+  std::vector<Grasp> tight;  // accepted, but the part would fill the open jaws: ranked last
   for (const Pair& pr : pairs) {
     if (int(r.grasps.size()) >= s.top_k) break;
     Candidate c;
@@ -480,16 +485,26 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
       continue;
     }
     c.g.robustness = robustness(r, facets, pr, s, c, rng);
-    r.grasps.push_back(c.g);
+    (fills_open_jaws(c.g, gripper, s) ? tight : r.grasps).push_back(c.g);
   }
   // Departure from the paper: when the patch pairs give fewer grasps than asked for (a model whose
   // faces broke into small patches), close the pads on the model itself for the rest.
-  if (s.pad_fallback && int(r.grasps.size()) < s.top_k) {
-    const int before = int(r.grasps.size());
-    for (Grasp& g : pad_contact_grasps(r.surface, model, gripper, s, PadGraspSettings{}, s.top_k - before, r.pad_rejected))
-      r.grasps.push_back(g);
-    r.pad_grasps = int(r.grasps.size()) - before;
-  }
+  std::vector<Grasp> tight_pads;
+  if (s.pad_fallback && int(r.grasps.size()) < s.top_k)
+    for (Grasp& g : pad_contact_grasps(r.surface, model, gripper, s, PadGraspSettings{}, s.top_k - int(r.grasps.size()),
+                                       r.pad_rejected)) {
+      (fills_open_jaws(g, gripper, s) ? tight_pads : r.grasps).push_back(g);
+      ++r.pad_grasps;
+    }
+  // Grasps with no room beside the open fingers only when nothing better was found.
+  for (const auto* last : {&tight, &tight_pads})
+    for (const Grasp& g : *last)
+      if (int(r.grasps.size()) < s.top_k) {
+        r.grasps.push_back(g);
+        ++r.tight_grasps;
+      } else if (last == &tight_pads) {
+        --r.pad_grasps;
+      }
   if (r.grasps.empty())
     r.reason = !no_pairs.empty() ? no_pairs
                                  : "no grasp: every anti-parallel pair was rejected (most often: " +

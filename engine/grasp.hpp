@@ -30,6 +30,11 @@ struct PlanSettings {
   double min_common_area = 10.0;  // mm^2: a pair with less has no grip
   double steepest_closing_deg = 75.0;  // closing axis at most this far from horizontal (approach from above)
   double table_clearance = 1.0;   // mm the open fingers keep above the table
+  // The part should pass between the open fingers with room each side: a grasp whose width is
+  // within this much of the opening on each side ranks after every other (patch pairs, then pads),
+  // taken only when nothing else was found. On a 60 mm opening, a 60 mm bar modelled 58 mm wide
+  // (misregistration carves a model narrower than the part) takes its fingers down onto its ends.
+  double open_clearance = 2.0;    // mm each side
   double min_pad_overlap = 3.0;   // mm of each patch under the pads along the approach
   double approach_offset = 60.0;  // mm back along the approach for the approach waypoint
   // When the fully open fingers cannot come in (on a low part whose closing axis tilts, the lower
@@ -96,11 +101,16 @@ struct PlanResult {
   std::vector<Rejection> rejections;    // every rejected candidate, in the order examined
   std::string reason;             // why nothing was found (empty when found)
   std::map<std::string, int> pad_rejected;  // the pads' candidates rejected, by reason
-  int pad_grasps = 0;             // of `grasps`, the last this many came from closing the pads on the model
+  int pad_grasps = 0;             // of `grasps`, how many came from closing the pads on the model
+  int tight_grasps = 0;           // of `grasps`, the last this many leave the open fingers no room (fills_open_jaws)
 };
 
 // Plans on the model's closed surface mesh (world mm). Never throws for "no grasp": see reason.
 PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& settings);
+
+// Whether the grasp's width leaves the open fingers less than settings.open_clearance beside the
+// part on each side (plan_grasp ranks such grasps last).
+bool fills_open_jaws(const Grasp& g, const Gripper& gripper, const PlanSettings& settings);
 
 // Force closure of two soft-finger contacts (Nguyen): the line between the contacts lies inside
 // both friction cones (half-angle atan(mu)) about the inward normals.

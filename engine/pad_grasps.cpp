@@ -138,10 +138,12 @@ std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const Triangl
     if (why.empty()) order.push_back(i);
     else ++rejected[why];
   }
+  // A width that leaves the open fingers no room beside the part goes last (PlanSettings::open_clearance).
+  const double roomy = g.max_opening - 2 * plan.open_clearance;
   std::sort(order.begin(), order.end(), [&](size_t i, size_t j) {
     const Candidate &a = cands[i], &b = cands[j];
-    return std::make_tuple(-a.score_rays, std::abs(a.offset), a.height, a.axis_index) <
-           std::make_tuple(-b.score_rays, std::abs(b.offset), b.height, b.axis_index);
+    return std::make_tuple(a.width > roomy, -a.score_rays, std::abs(a.offset), a.height, a.axis_index) <
+           std::make_tuple(b.width > roomy, -b.score_rays, std::abs(b.offset), b.height, b.axis_index);
   });
 
   // 3. Accept in order: the approach clear, not a near-duplicate of one accepted; robustness as

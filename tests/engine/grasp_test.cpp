@@ -13,6 +13,7 @@
 
 #include "engine/grasp.hpp"
 #include "engine/grasp_eval.hpp"
+#include "engine/pad_grasps.hpp"
 #include "engine/model_pipeline.hpp"
 #include "engine/raycast.hpp"
 #include "io/capture_io.hpp"
@@ -83,6 +84,64 @@ TEST(Grasp, WiderThanTheOpeningEverywhereIsNotFound) {
   int listed = 0;
   for (const auto& x : r.rejections) listed += x.reason == "wider than the gripper opening";
   EXPECT_EQ(listed, r.rejected.at("wider than the gripper opening"));
+}
+
+// A width that leaves the open fingers no room beside the part ranks after every other grasp:
+// on a slab that fills the open jaws with a block on top, the block is taken first though the
+// slab's sides have more common area; the slab alone is still grasped, across its sides, as the
+// only choice; without the clearance the slab comes first.
+TEST(Grasp, APartThatFillsTheOpenJawsIsGraspedThereOnlyWhenNothingElseIs) {
+  const Gripper g;
+  PlanSettings s = exact_mesh_settings();
+  s.pad_fallback = false;
+  const double fill = g.max_opening - 2 * s.open_clearance + 1;  // within the opening, not its clearance
+  TriangleMesh slab = sim::make_box(fill, fill, 12);
+  const PlanResult alone = plan_grasp(slab, g, s);
+  ASSERT_FALSE(alone.grasps.empty()) << alone.reason;
+  EXPECT_NEAR(alone.grasps.front().width, fill, 1e-6);
+  EXPECT_EQ(alone.tight_grasps, 1);
+  EXPECT_TRUE(fills_open_jaws(alone.grasps.front(), g, s));
+
+  TriangleMesh block = sim::make_box(16, 16, 16);
+  for (auto& v : block.vertices) v.z() += 12;
+  append_mesh(slab, block);
+  s.top_k = 3;  // the block's two pairs, then the slab's
+  const PlanResult both = plan_grasp(slab, g, s);
+  ASSERT_EQ(both.grasps.size(), 3u) << both.reason;
+  EXPECT_NEAR(both.grasps[0].width, 16, 1e-6);
+  EXPECT_NEAR(both.grasps[1].width, 16, 1e-6);
+  EXPECT_NEAR(both.grasps[2].width, fill, 1e-6);
+  EXPECT_GT(both.grasps[2].common_area, both.grasps[0].common_area);
+  EXPECT_EQ(both.tight_grasps, 1);
+
+  s.open_clearance = 0;
+  const PlanResult flush = plan_grasp(slab, g, s);
+  ASSERT_EQ(flush.grasps.size(), 3u) << flush.reason;
+  EXPECT_NEAR(flush.grasps[0].width, fill, 1e-6);
+  EXPECT_EQ(flush.tight_grasps, 0);
+}
+
+// The pads' candidates too. On a bar that fills the open jaws end to end and is wider than a pad,
+// both ways give the pads the same contact, and the tie goes to the first axis (x, end to end)
+// unless the clearance puts that way last.
+TEST(PadGrasps, APartThatFillsTheOpenJawsIsClosedOnThereOnlyWhenNothingElseIs) {
+  const Gripper g;
+  PlanSettings s = exact_mesh_settings();
+  s.top_k = 1;
+  const double fill = g.max_opening - 2 * s.open_clearance + 1;
+  const TriangleMesh slab = sim::make_box(fill, fill, 12);
+  std::map<std::string, int> rejected;
+  const auto alone = pad_contact_grasps(slab, slab, g, s, PadGraspSettings{}, 1, rejected);
+  ASSERT_EQ(alone.size(), 1u);
+  EXPECT_TRUE(fills_open_jaws(alone[0], g, s));
+  const TriangleMesh bar = sim::make_box(fill, 24, 12);
+  const auto across = pad_contact_grasps(bar, bar, g, s, PadGraspSettings{}, 1, rejected);
+  ASSERT_EQ(across.size(), 1u);
+  EXPECT_NEAR(across[0].width, 24, 0.1);
+  s.open_clearance = 0;
+  const auto lengthwise = pad_contact_grasps(bar, bar, g, s, PadGraspSettings{}, 1, rejected);
+  ASSERT_EQ(lengthwise.size(), 1u);
+  EXPECT_NEAR(lengthwise[0].width, fill, 0.1);
 }
 
 // 2 mm of plate: with the tip 1 mm over the table the pads would hold a 1 mm strip of its edge
