@@ -75,7 +75,8 @@ void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& 
   for (const auto& x : p.rejections)
     each.push_back({{"patches", {x.patch_a, x.patch_b}}, {"common_projected_area", x.common_area}, {"reason", x.reason}});
   j["candidates"] = {{"pairs", p.pairs}, {"accepted", p.grasps.size()}, {"rejected", rejected},
-                     {"rejections", each}, {"patches", p.patches.size()}};
+                     {"rejections", each}, {"patches", p.patches.size()}, {"pad_grasps", p.pad_grasps},
+                     {"tight", p.tight_grasps}};
   if (in.robot_from_world) j["robot_from_world"] = pose_json(*in.robot_from_world);
   json t = json::object();
   for (const auto& [k, v] : in.timings_ms) t[k] = v;

@@ -1,5 +1,6 @@
 # beamgrasp plan: a grasp on a bundled capture that passes the truth check, grasp.json and grasp.png
-# written, and why its pads are not on observed surface; a gripper too small for the nut gives found: false and exit 3; a bad gripper file exits 1.
+# written, and why its pads are not on observed surface; a gripper too small for the nut gives found: false and exit 3; one
+# that leaves it no room beside the open fingers still grasps it and says so; a bad gripper file exits 1.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 execute_process(COMMAND ${BEAMGRASP} plan ${SOURCE}/datasets/hexnut-flat --out ${WORK}/ok --eval --render --top 3
@@ -34,6 +35,20 @@ string(JSON reason GET "${j}" reason)
 string(JSON wide GET "${j}" candidates rejected "wider than the gripper opening")
 if(NOT rc EQUAL 3 OR found OR reason STREQUAL "" OR wide LESS 1)
   message(FATAL_ERROR "a 20 mm gripper on the 30 mm nut: rc ${rc}, found ${found}, reason ${reason}, wide ${wide}")
+endif()
+
+# A 33 mm opening leaves the 30 mm nut under 2 mm each side: still grasped, and every grasp says so.
+file(WRITE ${WORK}/snug.json "{\"max_opening\": 33}")
+execute_process(COMMAND ${BEAMGRASP} plan ${SOURCE}/datasets/hexnut-flat --out ${WORK}/snug --gripper ${WORK}/snug.json --top 2
+                RESULT_VARIABLE rc OUTPUT_QUIET)
+file(READ ${WORK}/snug/grasp.json j)
+string(JSON found GET "${j}" found)
+string(JSON accepted GET "${j}" candidates accepted)
+string(JSON tight GET "${j}" candidates tight)
+file(READ ${WORK}/ok/grasp.json j)
+string(JSON roomy GET "${j}" candidates tight)
+if(NOT rc EQUAL 0 OR NOT found OR NOT tight EQUAL accepted OR NOT roomy EQUAL 0)
+  message(FATAL_ERROR "a 33 mm gripper on the 30 mm nut: rc ${rc}, found ${found}, ${tight} of ${accepted} tight; 60 mm: ${roomy} tight")
 endif()
 
 file(WRITE ${WORK}/bad.json "{\"jaw_width\": -3}")
