@@ -155,9 +155,13 @@ std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const Triangl
     if (int(out.size()) >= wanted) break;
     const Candidate& c = cands[i];
     bool duplicate = false;
+    // The same axis and tips under 5 mm apart; or the same axis and the same squeeze, both jaws'
+    // contacts within 1 mm (one height step higher on a part the pads already cover whole).
     for (const Candidate* t : taken)
       duplicate = duplicate || (t->axis_index == c.axis_index &&
-                                (t->pose.topRightCorner<3, 1>() - c.pose.topRightCorner<3, 1>()).norm() < 5.0);
+                                ((t->pose.topRightCorner<3, 1>() - c.pose.topRightCorner<3, 1>()).norm() < 5.0 ||
+                                 ((t->jaw[0].point - c.jaw[0].point).norm() < 1.0 &&
+                                  (t->jaw[1].point - c.jaw[1].point).norm() < 1.0)));
     if (duplicate) continue;
     const std::string blocked = approach_blocked(model, c.pose, g, plan);
     if (!blocked.empty()) {

@@ -9,7 +9,8 @@
 // ray hits, and the rays within 0.5 mm of that are its contact. A candidate needs contact on both
 // jaws (at least min_pad_rays each), a width within the opening, force closure of the two mean
 // contacts (point and normal), and an approach clear of the table and the model. It scores by the
-// smaller contact area; near-duplicates (same axis, tips under 5 mm apart) are skipped.
+// smaller contact area; near-duplicates (same axis, and tips under 5 mm apart or both contacts
+// within 1 mm) are skipped.
 #pragma once
 
 #include <map>

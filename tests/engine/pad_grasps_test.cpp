@@ -2,6 +2,8 @@
 // gear's teeth, a cylinder's round side) they find the width the jaws would stop at.
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include "engine/pad_grasps.hpp"
 #include "robot/sim/object_set.hpp"
 #include "robot/sim/objects.hpp"
@@ -24,6 +26,44 @@ TEST(PadGrasps, ABoxIsClosedOnAcrossItsFacesAtTheWidthTheJawsStopAt) {
     EXPECT_TRUE(x.force_closure);
     EXPECT_GE(x.robustness, 0.5);
     EXPECT_NEAR(x.world_from_tool(2, 3), PlanSettings{}.table_clearance, 1e-9);
+  }
+}
+
+// A round bar lying along x, longer than the opening (24-gon, 24 mm across, 70 mm long).
+TriangleMesh round_bar_lying() {
+  TriangleMesh m;
+  const int n = 24;
+  for (int end = 0; end < 2; ++end)
+    for (int i = 0; i < n; ++i) {
+      const double a = std::numbers::pi / n + 2 * std::numbers::pi * i / n;
+      m.vertices.emplace_back(end == 0 ? -35.0 : 35.0, 12 * std::cos(a), 12 * std::cos(std::numbers::pi / n) + 12 * std::sin(a));
+    }
+  for (int i = 0; i < n; ++i) {
+    const int k = (i + 1) % n;
+    m.triangles.emplace_back(i, n + k, n + i);  // outward: the ring runs counter-clockwise about +x
+    m.triangles.emplace_back(i, k, n + k);
+  }
+  for (int i = 1; i + 1 < n; ++i) {
+    m.triangles.emplace_back(0, i + 1, i);          // the -x end
+    m.triangles.emplace_back(n, n + i, n + i + 1);  // the +x end
+  }
+  return m;
+}
+
+// On a round side, a tip one height step higher closes on the same rays (the step is three rows of
+// the pad, and the pads cover the side whole): the same squeeze, not listed again.
+TEST(PadGrasps, TheSameSqueezeOneStepHigherIsNotListedAgain) {
+  std::map<std::string, int> rejected;
+  const auto g = pads_on(round_bar_lying(), 6, rejected);
+  ASSERT_GE(g.size(), 3u);
+  for (size_t i = 0; i < g.size(); ++i) {
+    EXPECT_NEAR(g[i].width, 24.0, 0.5);
+    for (size_t j = 0; j < i; ++j) {
+      const bool same_axis = std::abs(g[i].world_from_tool.block<3, 1>(0, 1).dot(g[j].world_from_tool.block<3, 1>(0, 1))) > 0.999;
+      const bool same_contacts = (g[i].contacts[0].point - g[j].contacts[0].point).norm() < 1.0 &&
+                                 (g[i].contacts[1].point - g[j].contacts[1].point).norm() < 1.0;
+      EXPECT_FALSE(same_axis && same_contacts) << "grasps " << j << " and " << i;
+    }
   }
 }
 
