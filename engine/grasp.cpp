@@ -492,19 +492,15 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
   std::vector<Grasp> tight_pads;
   if (s.pad_fallback && int(r.grasps.size()) < s.top_k)
     for (Grasp& g : pad_contact_grasps(r.surface, model, gripper, s, PadGraspSettings{}, s.top_k - int(r.grasps.size()),
-                                       r.pad_rejected)) {
+                                       r.pad_rejected))
       (fills_open_jaws(g, gripper, s) ? tight_pads : r.grasps).push_back(g);
-      ++r.pad_grasps;
-    }
   // Grasps with no room beside the open fingers only when nothing better was found.
   for (const auto* last : {&tight, &tight_pads})
     for (const Grasp& g : *last)
-      if (int(r.grasps.size()) < s.top_k) {
-        r.grasps.push_back(g);
-        ++r.tight_grasps;
-      } else if (last == &tight_pads) {
-        --r.pad_grasps;
-      }
+      if (int(r.grasps.size()) < s.top_k) r.grasps.push_back(g);
+  // A pad grasp's contacts have no patch.
+  r.pad_grasps = int(std::count_if(r.grasps.begin(), r.grasps.end(), [](const Grasp& g) { return g.contacts[0].patch < 0; }));
+  r.tight_grasps = int(std::count_if(r.grasps.begin(), r.grasps.end(), [&](const Grasp& g) { return fills_open_jaws(g, gripper, s); }));
   if (r.grasps.empty())
     r.reason = !no_pairs.empty() ? no_pairs
                                  : "no grasp: every anti-parallel pair was rejected (most often: " +
