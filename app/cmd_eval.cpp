@@ -38,6 +38,7 @@ struct EvalOptions {
   std::string views = "fixed";
   double observed_weight = 2.0;
   std::string view_gain = "rim";
+  std::string register_views = "off";
   bool no_physics = false;
   double min_success = -1;
 };
@@ -162,6 +163,11 @@ EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot:
     r.top_rms_mm = o.accuracy->top_rms;
     r.missed_fraction = o.accuracy->missed_fraction;
   }
+  if (o.result.model && o.result.model->registration) {
+    r.registered = o.result.model->registration->accepted ? 1 : 0;
+    r.incoherence_before_px = o.result.model->registration->incoherence_before_px;
+    r.incoherence_after_px = o.result.model->registration->incoherence_after_px;
+  }
   r.planned_width = o.planned_width;
   r.true_width = o.true_width;
   r.width_error_mm = robot::pick_width_tolerance(robot::PickSettings{}, beam_size);
@@ -210,7 +216,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--gripper", opt->gripper, "Gripper JSON (see plan --help)");
   sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
   sub->add_option("--silhouette-margin", opt->silhouette_margin_px,
-                  "Pixels the cycle's silhouettes are grown by (default: the cycle's, 2)")
+                  "Pixels the cycle's silhouettes are grown by (default: the cycle's, 2; 0 with --register-views on)")
       ->check(CLI::Range(0, 10));
   sub->add_option("--carve", opt->carve, "How the views carve: lattice (default) or contour (see model --help)")
       ->check(CLI::IsMember({"lattice", "contour"}));
@@ -223,6 +229,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--observed-weight", opt->observed_weight,
                   "With --views auto: the re-plan ranks pairs by area x (1 + W x smaller laser share); default 2")
       ->check(CLI::Range(0.0, 10.0));
+  sub->add_option("--register-views", opt->register_views, "on or off (default): see run --help")
+      ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--view-gain", opt->view_gain, "With --views auto: rim (default) or volume (see run --help)")
       ->check(CLI::IsMember({"rim", "volume"}));
   sub->add_flag("--no-physics", opt->no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
@@ -287,6 +295,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
         spec.silhouette_vertices = opt->surface == "silhouettes";
         spec.physics = !opt->no_physics;
         spec.extra_views = opt->views == "auto";
+        spec.register_views = opt->register_views == "on";
         spec.observed_weight = opt->observed_weight;
         spec.view_gain = opt->view_gain == "volume" ? NextViewGain::Volume : NextViewGain::RimFacets;
         robot::CycleLog log;
@@ -330,7 +339,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
         << " --error-levels " << opt->levels << (opt->no_physics ? " --no-physics" : "") << " --beam-size "
         << opt->beam_size << (opt->silhouette_margin_px >= 0 ? " --silhouette-margin " + std::to_string(opt->silhouette_margin_px) : "")
         << (opt->carve != "lattice" ? " --carve " + opt->carve : "")
-        << (opt->surface != "ends" ? " --surface " + opt->surface : "") << (opt->views != "fixed" ? " --views " + opt->views : "")
+        << (opt->surface != "ends" ? " --surface " + opt->surface : "")
+        << (opt->register_views != "off" ? " --register-views " + opt->register_views : "") << (opt->views != "fixed" ? " --views " + opt->views : "")
         << (opt->views != "fixed" && opt->observed_weight != 2.0 ? " --observed-weight " + std::to_string(opt->observed_weight) : "")
         << (opt->views != "fixed" && opt->view_gain != "rim" ? " --view-gain " + opt->view_gain : "");
     const std::string md = summary_markdown(records, cmd.str());

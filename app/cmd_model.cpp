@@ -23,6 +23,7 @@ struct ModelOptions {
   std::string debug;
   std::string carve = "lattice";
   std::string surface = "ends";
+  bool register_views = false;
 };
 }  // namespace
 
@@ -39,6 +40,9 @@ std::function<int()> add_model_command(CLI::App& app) {
                   "ends; a top between two rows put half way, rims bevelled) or silhouettes (on the silhouettes "
                   "the beams were carved from, rims cut through their edge; see README)")
       ->check(CLI::IsMember({"ends", "silhouettes"}));
+  sub->add_flag("--register-views", opt->register_views,
+                "Before carving, shift the views' poses so that their silhouettes agree (engine/view_registration.hpp); "
+                  "model.json's registration says what was found and whether it was kept");
   sub->add_option("--carve", opt->carve,
                   "How the views carve: lattice (default: the beams' points tested against the mask, ends "
                   "bisected, as the paper did; --paper always uses it) or contour (the beams crossed with the "
@@ -56,6 +60,7 @@ std::function<int()> add_model_command(CLI::App& app) {
     s.paper = opt->paper;
     s.carve.method = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
     s.silhouette_vertices = opt->surface == "silhouettes";
+    s.registration.enabled = opt->register_views;
     const ModelResult r = stream_model_from_folder(opt->capture, capture, s);
     const nlohmann::json j = write_model_outputs(out.path(), opt->capture, capture, r, opt->paper, opt->eval);
     out.commit();

@@ -36,6 +36,7 @@ struct PlanOptions {
   bool paper = false, eval = false, render = false;
   std::string carve = "lattice";
   std::string surface = "ends";
+  bool register_views = false;
   int top = 1;
   unsigned seed = 1;
 };
@@ -60,6 +61,9 @@ std::function<int()> add_plan_command(CLI::App& app) {
   sub->add_option("--surface", opt->surface,
                   "Where the mesh's vertices between beam rows go: ends (default) or silhouettes (see model --help)")
       ->check(CLI::IsMember({"ends", "silhouettes"}));
+  sub->add_flag("--register-views", opt->register_views,
+                "Before carving, shift the views' poses so that their silhouettes agree (engine/view_registration.hpp); "
+                  "model.json's registration says what was found and whether it was kept");
   sub->add_option("--carve", opt->carve,
                   "How the views carve: lattice (default: the beams' points tested against the mask, ends "
                   "bisected, as the paper did; --paper always uses it) or contour (the beams crossed with the "
@@ -76,6 +80,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
     ms.paper = opt->paper;
     ms.carve.method = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
     ms.silhouette_vertices = opt->surface == "silhouettes";
+    ms.registration.enabled = opt->register_views;
     const ModelResult model = stream_model_from_folder(opt->capture, capture, ms);
     PlanSettings ps;
     ps.top_k = opt->top;

@@ -30,6 +30,7 @@ struct RunOptions {
   int baud = 115200;
   bool no_physics = false;
   std::string views = "fixed";
+  std::string register_views = "off";
   int max_extra_views = 6;
   std::string view_gain = "rim";
 };
@@ -103,6 +104,12 @@ std::function<int()> add_run_command(CLI::App& app) {
       ->check(CLI::IsMember({"fixed", "auto"}));
   sub->add_option("--max-extra-views", opt->max_extra_views, "With --views auto: extra views and sweeps at most")
       ->check(CLI::Range(0, 30));
+  sub->add_option("--register-views", opt->register_views,
+                  "on: before carving, shift the views' poses so that their silhouettes agree, and carve the "
+                  "silhouettes as found, not 2 px grown (engine/view_registration.hpp; run.json's registration says "
+                  "what was found and whether it was kept); off (default): carve from the poses as the arm and the "
+                  "calibration give them")
+      ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--view-gain", opt->view_gain,
                   "With --views auto: what a candidate's expected gain counts: rim (the unobserved surface on its "
                   "rim, the default) or volume (the unobserved volume its lines of sight could carve)")
@@ -144,6 +151,7 @@ std::function<int()> add_run_command(CLI::App& app) {
       spec.beam_size = opt->beam_size;
       spec.physics = !opt->no_physics;
       spec.extra_views = opt->views == "auto";
+      spec.register_views = opt->register_views == "on";
       spec.max_extra_views = opt->max_extra_views;
       spec.view_gain = gain;
       outcome = sim::run_sim_cycle(spec, log);
@@ -159,6 +167,7 @@ std::function<int()> add_run_command(CLI::App& app) {
       spec.beam_size = opt->beam_size;
       spec.seed = opt->seed;
       spec.extra_views = opt->views == "auto";
+      spec.register_views = opt->register_views == "on";
       spec.max_extra_views = opt->max_extra_views;
       spec.view_gain = gain;
       outcome = robot::run_serial_cycle(spec, log);

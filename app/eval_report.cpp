@@ -44,6 +44,9 @@ nlohmann::json EvalRecord::to_json() const {
   j["failure_reason"] = failure_reason;
   j["model"] = nlohmann::json::object();
   if (iou >= 0) j["model"] = {{"iou", iou}, {"top_rms_mm", top_rms_mm}, {"missed_fraction", missed_fraction}};
+  if (registered >= 0)
+    j["registration"] = {{"accepted", registered == 1},
+                         {"incoherence_px", {{"before", incoherence_before_px}, {"after", incoherence_after_px}}}};
   j["planned_width_mm"] = planned_width;
   j["true_width_mm"] = true_width;
   j["stated_width_error_mm"] = width_error_mm;

@@ -39,6 +39,10 @@ struct EvalRecord {
   // at (what they add to the cycle; the stages' robot times say what they took). -1: fixed views.
   int extra_views = -1;
   double extra_priced_s = -1;
+  // With --register-views on: whether the views' shifts were kept, and their incoherence (px) as
+  // given and as found (engine/view_registration.hpp). registered = -1: off.
+  int registered = -1;
+  double incoherence_before_px = -1, incoherence_after_px = -1;
   nlohmann::json to_json() const;
 };
 

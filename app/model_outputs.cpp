@@ -15,7 +15,11 @@ ModelResult stream_model_from_folder(const std::string& capture_dir, Capture& ca
   io::ReadOptions options;
   options.decode_laser_frames = false;
   capture = io::read_capture(capture_dir, options);
-  ModelStream stream(capture, s);
+  // The views registered first (their images are decoded; the frames' poses move with them).
+  const std::optional<ViewRegistration> registration = register_capture(capture, s);
+  ModelSettings streamed = s;
+  streamed.registration.enabled = false;
+  ModelStream stream(capture, streamed);
   for (size_t i = 0; i < capture.views.size(); ++i) stream.add_view(i, capture.views[i]);
   if (capture.laser)
     for (size_t i = 0; i < capture.laser->frames.size(); ++i) {
@@ -23,7 +27,9 @@ ModelResult stream_model_from_folder(const std::string& capture_dir, Capture& ca
       frame.image = io::load_laser_frame(capture_dir, capture, i);
       stream.add_laser_frame(i, frame);
     }
-  return stream.finish();
+  ModelResult r = stream.finish();
+  r.registration = registration;
+  return r;
 }
 
 TriangleMesh load_truth(const std::string& capture_dir, const Capture& capture) {
@@ -47,6 +53,17 @@ nlohmann::json write_model_outputs(const std::filesystem::path& out, const std::
                      {"combine", r.ms.combine}, {"mesh", r.ms.mesh}};
   j["warnings"] = r.warnings;
   j["kernels"] = kernels::active_kernels().name;
+  if (r.registration) {
+    const ViewRegistration& g = *r.registration;
+    nlohmann::json views = nlohmann::json::array();
+    for (const Eigen::Vector2d& v : g.view_mm) views.push_back({v.x(), v.y()});
+    j["registration"] = {{"accepted", g.accepted},
+                         {"common_mm", {g.common_mm.x(), g.common_mm.y()}},
+                         {"view_mm", views},
+                         {"incoherence_px", {{"before", g.incoherence_before_px}, {"after", g.incoherence_after_px}}},
+                         {"volume_mm3", {{"before", g.volume_before_mm3}, {"after", g.volume_after_mm3}}},
+                         {"ms", g.ms}};
+  }
   // What the surface rests on (engine/surface_evidence.hpp): area shares of the mesh.
   EvidenceSettings es;
   es.beam_size = r.beams.beam_size;

@@ -30,6 +30,7 @@ add_library(beamgrasp_engine
   surface_evidence.cpp
   next_views.cpp
   grasp_observation.cpp
+  view_registration.cpp
 )
 beamgrasp_expose_headers(beamgrasp_engine engine)
 target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb

@@ -167,14 +167,22 @@ void ViewContour::bin_stack(int axis, const Eigen::Vector3d& aim_c, int bins) {
   p.always_count = int(b.always.size());
 }
 
-ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
-                         OutsideImage outside, const BeamModel& m, double min_depth, const cv::Mat& coverage) {
-  const BoundarySegments boundary = coverage.empty()
-                                        ? pixel_boundary(mask, outside, ViewContour::longest_straight_run(cam))
-                                        : subpixel_boundary(mask, coverage, outside);
+BoundarySegments view_boundary(const CameraModel& cam, const cv::Mat& mask, OutsideImage outside,
+                               const cv::Mat& coverage) {
+  return coverage.empty() ? pixel_boundary(mask, outside, ViewContour::longest_straight_run(cam))
+                          : subpixel_boundary(mask, coverage, outside);
+}
+
+ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const BoundarySegments& boundary,
+                         const BeamModel& m, double min_depth) {
   // About one bin per beam of a stack: a beam then meets the few segments around its own line.
   const int bins = std::clamp(std::max(m.nx_beams(), m.ny_beams()), 256, 1 << 16);
   return ViewContour(cam, camera_from_world, boundary, 0.5 * (m.lo + m.hi), bins, min_depth);
+}
+
+ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
+                         OutsideImage outside, const BeamModel& m, double min_depth, const cv::Mat& coverage) {
+  return view_contour(cam, camera_from_world, view_boundary(cam, mask, outside, coverage), m, min_depth);
 }
 
 void carve_view_contour(const BeamModel& m, const ViewContour& view, const CarveSettings& s, BeamData& d) {

@@ -46,6 +46,15 @@ class ViewContour {
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
                          OutsideImage outside, const BeamModel& m, double min_depth, const cv::Mat& coverage = {});
 
+// The boundary view_contour carves by: subpixel_boundary where `coverage` is given, else
+// pixel_boundary with runs short enough for the lens. It does not depend on the view's pose.
+BoundarySegments view_boundary(const CameraModel& cam, const cv::Mat& mask, OutsideImage outside,
+                               const cv::Mat& coverage = {});
+
+// view_contour from a boundary already extracted (one boundary, carved from several poses).
+ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const BoundarySegments& boundary,
+                         const BeamModel& m, double min_depth);
+
 // Carves every beam against one view's boundary (threads over beams; the result does not depend on
 // them).
 void carve_view_contour(const BeamModel& m, const ViewContour& view, const CarveSettings& s, BeamData& d);

@@ -277,7 +277,7 @@ ModelResult ModelStream::finish() {
     if (!have_frame_[i])
       throw PipelineError("laser.frames[" + std::to_string(i) + "] never arrived (a model without the laser is not "
                           "what the capture describes)");
-  ModelResult r{beams_, data_, data_, {}, {}, {}, {}, ms_, {}};
+  ModelResult r{beams_, data_, data_, {}, {}, {}, {}, ms_, {}, std::nullopt};
   for (size_t i = 0; i < silhouettes_.size(); ++i)
     if (silhouettes_[i].touches_border)
       r.warnings.push_back("views[" + std::to_string(i) + "]: silhouette touches the image border");
@@ -337,7 +337,27 @@ std::vector<kernels::SilhouetteView> silhouette_views(const Capture& capture, co
   return views;
 }
 
+std::optional<ViewRegistration> register_capture(Capture& capture, const ModelSettings& settings) {
+  if (!settings.registration.enabled) return std::nullopt;
+  ModelSettings s = effective(settings);
+  s.silhouettes.coverage = true;  // the registration's carve is the contour carve
+  const std::vector<Silhouette> silhouettes = extract_silhouettes(capture, s.silhouettes);
+  const BeamModel beams = make_beam_model(capture.workspace, s.beam_size);
+  const ViewRegistration r = register_views(capture, silhouettes, beams, s.carve, s.registration);
+  apply_registration(capture, r);
+  return r;
+}
+
 ModelResult build_model(const Capture& capture, const ModelSettings& settings) {
+  if (settings.registration.enabled) {
+    Capture registered = capture;  // the images are shared, not copied
+    const std::optional<ViewRegistration> r = register_capture(registered, settings);
+    ModelSettings s = settings;
+    s.registration.enabled = false;
+    ModelResult out = build_model(registered, s);
+    out.registration = r;
+    return out;
+  }
   // The paper's sections in order: II.D-II.E per view, II.F per frame, then II.G and the surface.
   ModelStream stream(capture, settings);
   stream.add_views(capture.views);

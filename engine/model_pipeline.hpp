@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "engine/mesh.hpp"
 #include "engine/hole_evidence.hpp"
 #include "engine/silhouette.hpp"
+#include "engine/view_registration.hpp"
 
 namespace beamgrasp {
 
@@ -31,6 +33,9 @@ struct ModelSettings {
   // facets), and in the simulated cycle, whose masks are grown by a 2 px margin, the grasps come
   // out wider at a real arm's errors (README, "The surface").
   bool silhouette_vertices = false;
+  // Register the views to each other first (engine/view_registration.hpp): off by default (a
+  // capture's poses are taken as given), the robot cycle turns it on (robot/cycle/run_cycle.hpp).
+  RegistrationSettings registration;
 };
 
 struct ModelTimings {
@@ -47,13 +52,20 @@ struct ModelResult {
   std::vector<Eigen::Vector3d> surface_points;  // beam endpoints on the surface, then laser points
   ModelTimings ms;
   std::vector<std::string> warnings;
+  std::optional<ViewRegistration> registration;  // when settings.registration.enabled
 };
+
+// With s.registration.enabled: the views' corrections (register_views) found on `capture`'s
+// silhouettes and applied to it (apply_registration); build_model then models the capture as it
+// stands. Without: nothing, and nullopt.
+std::optional<ViewRegistration> register_capture(Capture& capture, const ModelSettings& s);
 
 // Each view's silhouette as the carving kernels test points against it (the masks are borrowed:
 // they must outlive the result).
 std::vector<kernels::SilhouetteView> silhouette_views(const Capture& capture, const std::vector<Silhouette>& silhouettes);
 
 // Throws PipelineError for an empty silhouette (naming the view) or a model carved to nothing.
+// With settings.registration.enabled, a copy of the capture is registered first (register_capture).
 ModelResult build_model(const Capture& capture, const ModelSettings& settings);
 
 // The same pipeline fed as the rig produces its images: each view is segmented and carved when it

@@ -1,5 +1,7 @@
 #include "engine/reprojection.hpp"
 
+#include <algorithm>
+
 #include <tbb/parallel_for.h>
 
 #include "engine/raycast.hpp"
@@ -7,22 +9,27 @@
 namespace beamgrasp {
 
 cv::Mat reproject_mesh(const TriangleMesh& mesh, const CameraModel& cam, const Pose& camera_from_world) {
-  cv::Mat out(cam.height, cam.width, CV_8U, cv::Scalar(0));
-  if (mesh.triangles.empty()) return out;
+  return reproject_mesh(mesh, cam, camera_from_world, cv::Rect(0, 0, cam.width, cam.height));
+}
+
+cv::Mat reproject_mesh(const TriangleMesh& mesh, const CameraModel& cam, const Pose& camera_from_world, cv::Rect roi) {
+  roi &= cv::Rect(0, 0, cam.width, cam.height);
+  cv::Mat out(std::max(0, roi.height), std::max(0, roi.width), CV_8U, cv::Scalar(0));
+  if (mesh.triangles.empty() || roi.area() == 0) return out;
   RayScene scene;
   scene.add_mesh(mesh, 0);
   scene.commit();
-  std::vector<Eigen::Vector2d> px(size_t(cam.width) * size_t(cam.height));
-  for (int v = 0; v < cam.height; ++v)
-    for (int u = 0; u < cam.width; ++u) px[size_t(v) * size_t(cam.width) + size_t(u)] = Eigen::Vector2d(u, v);
+  std::vector<Eigen::Vector2d> px(size_t(roi.width) * size_t(roi.height));
+  for (int v = 0; v < roi.height; ++v)
+    for (int u = 0; u < roi.width; ++u) px[size_t(v) * size_t(roi.width) + size_t(u)] = Eigen::Vector2d(roi.x + u, roi.y + v);
   const std::vector<Eigen::Vector2d> norm = undistort_pixels(cam, px);
   const Pose world_from_camera = rigid_inverse(camera_from_world);
   const Eigen::Matrix3d rot = world_from_camera.topLeftCorner<3, 3>();
   const Eigen::Vector3d eye = world_from_camera.topRightCorner<3, 1>();
-  tbb::parallel_for(0, cam.height, [&](int v) {
+  tbb::parallel_for(0, roi.height, [&](int v) {
     auto* row = out.ptr<uint8_t>(v);
-    for (int u = 0; u < cam.width; ++u) {
-      const Eigen::Vector2d& n = norm[size_t(v) * size_t(cam.width) + size_t(u)];
+    for (int u = 0; u < roi.width; ++u) {
+      const Eigen::Vector2d& n = norm[size_t(v) * size_t(roi.width) + size_t(u)];
       const Eigen::Vector3d dir = (rot * Eigen::Vector3d(n.x(), n.y(), 1.0)).normalized();
       if (scene.occluded(eye, dir, 0.0, 1e30)) row[u] = 255;
     }

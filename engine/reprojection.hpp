@@ -13,6 +13,8 @@ namespace beamgrasp {
 // 8-bit mask, 255 where the line of sight through the pixel centre (the lens undone) meets the
 // closed mesh: the model's silhouette in that view (Embree ray casting).
 cv::Mat reproject_mesh(const TriangleMesh& mesh, const CameraModel& cam, const Pose& camera_from_world);
+// The same over the pixels of `roi` only (clipped to the image): a mask of roi's size.
+cv::Mat reproject_mesh(const TriangleMesh& mesh, const CameraModel& cam, const Pose& camera_from_world, cv::Rect roi);
 
 struct SilhouetteAgreement {
   double iou = 0;       // |model and silhouette| / |model or silhouette|

@@ -59,6 +59,15 @@ nlohmann::json run_report_json(const RunReport& r) {
   if (r.model)
     run["model"] = {{"triangles", r.model->triangles}, {"combined_iou", r.model->combined_iou},
                     {"missed_fraction", r.model->missed_fraction}, {"top_rms_mm", r.model->top_rms_mm}};
+  if (r.registration) {
+    const RunReport::Registration& g = *r.registration;
+    run["registration"] = {{"accepted", g.accepted},
+                           {"common_mm", {g.common_x_mm, g.common_y_mm}},
+                           {"largest_own_mm", g.largest_own_mm},
+                           {"incoherence_px", {{"before", g.incoherence_before_px}, {"after", g.incoherence_after_px}}},
+                           {"volume_mm3", {{"before", g.volume_before_mm3}, {"after", g.volume_after_mm3}}},
+                           {"ms", g.ms}};
+  }
   return run;
 }
 

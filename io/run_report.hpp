@@ -56,6 +56,16 @@ struct RunReport {
     double combined_iou = 0, missed_fraction = 0, top_rms_mm = 0;
   };
   std::optional<Model> model;                // where the true object is known
+  // With --register-views on (engine/view_registration.hpp): what the views' agreement gave.
+  struct Registration {
+    bool accepted = false;
+    double common_x_mm = 0, common_y_mm = 0;  // camera frame, every view and laser frame
+    double largest_own_mm = 0;                // the largest view's own shift beyond it
+    double incoherence_before_px = 0, incoherence_after_px = 0;
+    double volume_before_mm3 = 0, volume_after_mm3 = 0;
+    double ms = 0;
+  };
+  std::optional<Registration> registration;
 };
 
 // "held", "not held", "stopped" (after an error, the stop confirmed) or "stop not confirmed".

@@ -17,11 +17,14 @@ struct CycleSettings {
   AcquireSettings acquire{arm_acquisition_plan()};
   ModelSettings model = [] {
     ModelSettings m;
-    // The arm's views are registered only to its calibration (the gate takes hand-eye errors up
-    // to 1 mm and 0.2 degree) and its repeatability, and views that far apart carve each other's
-    // rims: with exact silhouettes, 13 of 36 picks at 3x a real arm's errors closed on a part
-    // wider than planned. 2 px (0.5 mm at 300 mm) brought the worst six objects from 5/18 to 15/18
-    // held; 3 px did no better (beamgrasp eval, level 3).
+    // The arm's views are placed only as well as its calibration (the gate takes hand-eye errors
+    // up to 1 mm and 0.2 degree) and its repeatability allow, and views that far apart carve each
+    // other's rims: with exact silhouettes, 13 of 36 picks at 3x a real arm's errors closed on a
+    // part wider than planned. 2 px (0.5 mm at 300 mm) brought the worst six objects from 5/18 to
+    // 15/18 held; 3 px did no better (beamgrasp eval, level 3). Registering the views to each
+    // other instead (registration.enabled, --register-views on, with margin_px 0; README
+    // "beamgrasp run") holds more at those errors, but at a real arm's its patches follow the
+    // faces less often, so it stays opt-in.
     m.silhouettes.margin_px = 2;
     return m;
   }();

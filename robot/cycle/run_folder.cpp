@@ -51,6 +51,20 @@ io::RunReport run_report(const RunRequest& request, const RunOutcome& o, const C
   if (o.accuracy && o.result.model)
     r.model = io::RunReport::Model{o.result.model->mesh.triangles.size(), o.accuracy->iou, o.accuracy->missed_fraction,
                                    o.accuracy->top_rms};
+  if (o.result.model && o.result.model->registration) {
+    const ViewRegistration& g = *o.result.model->registration;
+    io::RunReport::Registration rr;
+    rr.accepted = g.accepted;
+    rr.common_x_mm = g.common_mm.x();
+    rr.common_y_mm = g.common_mm.y();
+    for (const Eigen::Vector2d& v : g.view_mm) rr.largest_own_mm = std::max(rr.largest_own_mm, v.norm());
+    rr.incoherence_before_px = g.incoherence_before_px;
+    rr.incoherence_after_px = g.incoherence_after_px;
+    rr.volume_before_mm3 = g.volume_before_mm3;
+    rr.volume_after_mm3 = g.volume_after_mm3;
+    rr.ms = g.ms;
+    r.registration = rr;
+  }
   return r;
 }
 

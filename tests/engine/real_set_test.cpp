@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/leave_one_out.hpp"
+#include "engine/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 #include "io/multiview_import.hpp"
 
@@ -109,4 +110,33 @@ TEST(RealSet, DinoLowestLeaveOneOutViewIsBoundByTheOtherViews) {
   // Measured: ours 0.821 (extra 0.188), theirs 0.846 (extra 0.178).
   EXPECT_EQ(their_lowest, lowest);
   EXPECT_GE(ours.views[lowest].agreement.iou, theirs.views[lowest].agreement.iou - 0.03);
+}
+
+// Registering the views (engine/view_registration.hpp) on a gantry's calibration, which needs none:
+// the views' shifts are either refused (their incoherence does not fall) or small, and leave-one-out
+// agreement does not suffer either way.
+TEST(RealSet, DinoViewsOnAGantryNeedNoRegistration) {
+  if (!fs::exists(dino_folder())) GTEST_SKIP() << "no ../shared/data/middlebury-dinoSparseRing: the real set is not here";
+  Capture registered = *dino();
+  ModelSettings s;
+  s.registration.enabled = true;
+  const std::optional<ViewRegistration> r = register_capture(registered, s);
+  ASSERT_TRUE(r);
+  double largest = 0;
+  for (const Eigen::Vector2d& v : r->view_mm) largest = std::max(largest, (r->common_mm + v).norm());
+  std::printf("registration %s: incoherence %.2f -> %.2f px, volume %.0f -> %.0f mm^3, common (%.2f, %.2f) mm, "
+              "largest view shift %.2f mm, %.0f ms\n",
+              r->accepted ? "kept" : "refused", r->incoherence_before_px, r->incoherence_after_px, r->volume_before_mm3,
+              r->volume_after_mm3, r->common_mm.x(), r->common_mm.y(), largest, r->ms);
+  EXPECT_LT(largest, 1.0);
+  if (!r->accepted) {  // refused: the capture is as it was (measured: refused, 3.27 -> 3.34 px)
+    for (size_t i = 0; i < registered.views.size(); ++i)
+      EXPECT_TRUE((registered.views[i].camera_from_world - dino()->views[i].camera_from_world).isZero(0));
+    return;
+  }
+  const LeaveOneOut plain = leave_one_out(*dino(), {}), after = leave_one_out(registered, {});
+  std::printf("leave-one-out median %.3f -> %.3f, lowest %.3f -> %.3f\n", plain.median_iou, after.median_iou,
+              plain.min_iou, after.min_iou);
+  EXPECT_GE(after.median_iou, plain.median_iou - 0.005);
+  EXPECT_GE(after.min_iou, plain.min_iou - 0.01);
 }

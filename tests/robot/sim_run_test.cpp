@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
+#include "robot/sim/objects.hpp"
 #include "robot/sim/sim_run.hpp"
 
 namespace beamgrasp {
@@ -77,4 +80,38 @@ TEST(SimRun, TheCycleLooksAgainUnderTheTProfilesFlangeAndStillPicks) {
 }
 
 }  // namespace
+}  // namespace beamgrasp
+
+namespace beamgrasp {
+
+// A hand-eye error is fixed in the camera frame: at three times a real arm's errors the views'
+// silhouettes stand a few pixels apart and carve a 10 mm cube down to a sliver, on which no grasp is
+// found. Registering the views to each other first (engine/view_registration.hpp) gives it back.
+TEST(SimRun, RegisteringTheViewsGivesASmallCubeBackItsModelAtThreeTimesARealArmsErrors) {
+  sim::SimRunSpec s;
+  s.object.name = "cube10";
+  s.object.mesh = sim::make_box(10, 10, 10);
+  s.object.parts = {s.object.mesh.vertices};  // one convex part: its corners
+  s.pose = sim::PoseKind::Flat;
+  s.seed = 3;
+  s.errors = sim::errors_at_level(3.0);
+  s.calibration = sim::rig_as_built(sim::default_arm(), true, 1).as_calibration();
+  s.physics = false;
+  s.register_views = false;
+  robot::CycleLog off_log, on_log;
+  const sim::SimRunOutcome off = sim::run_sim_cycle(s, off_log);
+  s.register_views = true;
+  const sim::SimRunOutcome on = sim::run_sim_cycle(s, on_log);
+  ASSERT_TRUE(off.accuracy && on.accuracy);
+  ASSERT_TRUE(on.result.model && on.result.model->registration);
+  const ViewRegistration& r = *on.result.model->registration;
+  std::printf("IoU %.3f -> %.3f; held %d -> %d; incoherence %.2f -> %.2f px, common (%.2f, %.2f) mm, %.0f ms\n",
+              off.accuracy->iou, on.accuracy->iou, off.success, on.success, r.incoherence_before_px,
+              r.incoherence_after_px, r.common_mm.x(), r.common_mm.y(), r.ms);
+  EXPECT_LT(off.accuracy->iou, 0.4) << "the errors should carve the cube away";
+  EXPECT_TRUE(r.accepted);
+  EXPECT_GT(on.accuracy->iou, off.accuracy->iou + 0.25);
+  EXPECT_TRUE(on.success) << on.failure_stage << ": " << on.failure_reason;
+}
+
 }  // namespace beamgrasp
