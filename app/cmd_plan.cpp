@@ -86,6 +86,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
     ps.top_k = opt->top;
     ps.seed = opt->seed;
     ps.patches.connected = !opt->paper;
+    if (opt->paper) ps.pad_seat = 0;  // the paper put the jaw tip on the closing line
     const Stopwatch planning;
     const PlanResult plan = plan_grasp(model.mesh, gripper, ps);
     const double plan_ms = planning.ms();

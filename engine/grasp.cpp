@@ -202,7 +202,9 @@ struct Pair {
 struct Candidate {
   Grasp g;
   Eigen::Matrix3d rot;
-  Eigen::Vector3d x, y, z, tip;
+  Eigen::Vector3d x, y, z;
+  Eigen::Vector3d tip;   // the jaw tip centre (the tool origin)
+  Eigen::Vector3d line;  // the closing line's point between the contacts: the tip until the pads are seated
 };
 
 // III.B steps 1-9: the patches big enough, their anti-parallel pairs, the common projected area of
@@ -358,6 +360,19 @@ std::string check_pad_stop(const RayScene& surface, const Gripper& gripper, cons
   return "the pads meet the model elsewhere first";
 }
 
+// How far the tip may go past the closing line along the approach (PlanSettings::pad_seat): the
+// seat asked for, as far as the fingers' lowest corner keeps above the table when they come in
+// opened no wider than the preshape allows (the approach check then decides how wide).
+double seat_room(const Gripper& gripper, const PlanSettings& s, const Candidate& c) {
+  const double wanted = std::max(0.0, s.pad_seat) * gripper.jaw_length;
+  if (!(wanted > 0) || !(c.z.z() < -1e-9)) return 0.0;
+  const double opening = std::min(gripper.max_opening, c.g.width + 2.0 * s.preshape_clearance);
+  double lowest = 1e30;
+  for (const Box& bx : finger_boxes(gripper, opening))
+    for (int k = 0; k < 8; ++k) lowest = std::min(lowest, transform_point(make_pose(c.rot, c.line), corner(bx, k)).z());
+  return std::clamp((lowest - s.table_clearance) / -c.z.z(), 0.0, wanted);
+}
+
 // Robustness: the object moved by a random rigid error; the jaws close along the same line. The
 // perturbations are drawn in order from the one seeded stream; the trials then run on every core,
 // each writing its own flag (an integer count: no thread-dependent rounding).
@@ -388,7 +403,7 @@ double robustness(const PlanResult& r, const Facets& facets, const Pair& pr, con
       const Eigen::Vector3d& cf = facets.centroid[size_t(f)];
       double rho = 0;
       for (int k = 0; k < 3; ++k) rho = std::max(rho, (r.surface.vertices[r.surface.triangles[f][k]] - cf).norm());
-      const Eigen::Vector3d off = cf - c.tip;
+      const Eigen::Vector3d off = cf - c.line;
       const double dist = (off - off.dot(c.y) * c.y).norm();
       if (dist - rho <= s.perturb_mm + max_angle * (cf.norm() + rho) + 1e-6) near.facets.push_back(f);
     }
@@ -400,7 +415,7 @@ double robustness(const PlanResult& r, const Facets& facets, const Pair& pr, con
     const Pose& inv = inverse[size_t(t)];
     Contact p0, p1;
     held[size_t(t)] =
-        closing_contacts(r.surface, facets, a_near, b_near, transform_point(inv, c.tip), rotate_vector(inv, c.y), p0, p1) &&
+        closing_contacts(r.surface, facets, a_near, b_near, transform_point(inv, c.line), rotate_vector(inv, c.y), p0, p1) &&
         two_contact_force_closure(p0.point, s.closure_on_patch_normals ? a_near.normal : p0.normal, p1.point,
                                   s.closure_on_patch_normals ? b_near.normal : p1.normal, s.friction);
   });
@@ -462,21 +477,36 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
     std::string why = place_jaws(r, facets, pr, gripper, s, c);
     if (why.empty()) why = check_pads(r, facets, pr, gripper, s, c);
     if (why.empty()) why = check_closure(s, c);
-    // The approach fully open; failing that, opened to the width and the clearance only (and the
-    // pads' stop then checked from there, where they start closing).
-    Gripper preshaped = gripper;
-    if (why.empty()) {
-      why = check_approach(model, c.g.world_from_tool, gripper, s);
-      const double narrow = c.g.width + 2.0 * s.preshape_clearance;
-      if (!why.empty() && why.rfind("fingers hit", 0) == 0 && narrow < gripper.max_opening) {
-        preshaped.max_opening = narrow;
-        if (check_approach(model, c.g.world_from_tool, preshaped, s).empty()) {
-          why.clear();
-          c.g.approach_opening = narrow;
+    // The pads seated past the closing line: the deepest of the full seat, half and none that
+    // passes the approach and the pads' stop.
+    c.line = c.tip;
+    const double room = why.empty() ? seat_room(gripper, s, c) : 0.0;
+    std::vector<double> depths;
+    if (room > 0.5) depths = {room, 0.5 * room};
+    depths.push_back(0.0);
+    const std::string unplaced = why;
+    for (double depth : depths) {
+      why = unplaced;
+      c.tip = c.line + depth * c.z;
+      c.g.world_from_tool = make_pose(c.rot, c.tip);
+      c.g.approach_opening = 0;
+      // The approach fully open; failing that, opened to the width and the clearance only (and the
+      // pads' stop then checked from there, where they start closing).
+      Gripper preshaped = gripper;
+      if (why.empty()) {
+        why = check_approach(model, c.g.world_from_tool, gripper, s);
+        const double narrow = c.g.width + 2.0 * s.preshape_clearance;
+        if (!why.empty() && why.rfind("fingers hit", 0) == 0 && narrow < gripper.max_opening) {
+          preshaped.max_opening = narrow;
+          if (check_approach(model, c.g.world_from_tool, preshaped, s).empty()) {
+            why.clear();
+            c.g.approach_opening = narrow;
+          }
         }
       }
+      if (why.empty()) why = pad_stop(c, preshaped);
+      if (why.empty() || !unplaced.empty()) break;
     }
-    if (why.empty()) why = pad_stop(c, preshaped);
     if (!why.empty()) {
       ++r.rejected[why];
       r.rejections.push_back({pr.a, pr.b, pr.area, why});

@@ -36,6 +36,14 @@ struct PlanSettings {
   // (misregistration carves a model narrower than the part) takes its fingers down onto its ends.
   double open_clearance = 2.0;    // mm each side
   double min_pad_overlap = 3.0;   // mm of each patch under the pads along the approach
+  // Departure from the paper, which puts the jaw tip on the closing line: the pads' tip edge then
+  // lies on the contacts, and on a curved part (a ball, an egg, a lying cylinder) the pads touch it
+  // where its normal meets the closing axis, which may be past their tips. Squeezed on an edge the
+  // part slips out (measured: a 30 mm ball and an egg dropped in the lift). So the tip goes this
+  // share of the jaw length further along the approach, as far as the table and the model allow
+  // (the deepest of the full seat, half of it, and none that passes the approach and pad checks);
+  // the closing line, the contacts and the width stay where they were. 0: the paper's tip.
+  double pad_seat = 0.5;
   double approach_offset = 60.0;  // mm back along the approach for the approach waypoint
   // When the fully open fingers cannot come in (on a low part whose closing axis tilts, the lower
   // finger of a 60 mm opening reaches under the table), the jaws open only to the planned width

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -49,11 +50,48 @@ TEST(Grasp, BoxGivesItsLargestOppositeFacesCentred) {
   const Grasp& g = r.grasps.front();
   EXPECT_NEAR(g.width, 30.0, 1e-6);  // the 50 x 20 faces, 30 apart
   EXPECT_NEAR(g.common_area, 1000.0, 1e-6);
-  EXPECT_LT((g.world_from_tool.topRightCorner<3, 1>() - Eigen::Vector3d(0, 0, 10)).norm(), 1e-6);
+  // The closing line through the faces' centroids (the paper's jaw tip), the pads seated past it
+  // as far as the fingers keep clear of the table: 9 of the 10 mm asked for.
+  for (const Contact& c : g.contacts) EXPECT_NEAR(c.point.z(), 10.0, 1e-6);
+  const PlanSettings s = exact_mesh_settings();
+  EXPECT_LT((g.world_from_tool.topRightCorner<3, 1>() - Eigen::Vector3d(0, 0, s.table_clearance)).norm(), 1e-6);
   EXPECT_NEAR(std::abs(g.world_from_tool(1, 1)), 1.0, 1e-9);  // closing along world y
   EXPECT_NEAR(g.world_from_tool(2, 2), -1.0, 1e-9);          // approach straight down
   EXPECT_TRUE(g.force_closure);
   EXPECT_DOUBLE_EQ(g.robustness, 1.0);
+  // Unseated, the tip is on the closing line, as the paper put it.
+  PlanSettings paper = s;
+  paper.pad_seat = 0;
+  const PlanResult tip_on_line = plan_grasp(sim::make_box(50, 30, 20), Gripper{}, paper);
+  ASSERT_FALSE(tip_on_line.grasps.empty()) << tip_on_line.reason;
+  EXPECT_LT((tip_on_line.grasps.front().world_from_tool.topRightCorner<3, 1>() - Eigen::Vector3d(0, 0, 10)).norm(), 1e-6);
+  EXPECT_NEAR(tip_on_line.grasps.front().width, g.width, 1e-9);
+}
+
+// A tall box: the pads go the full seat (half their length) past the closing line, and no further
+// than the fingers clear its wider base would allow: on a part standing on a wider tier the seat
+// stops short or is not taken, and the grasp is still found.
+TEST(Grasp, PadsAreSeatedHalfTheirLengthPastTheClosingLineWhereThePartAllows) {
+  const PlanSettings s = exact_mesh_settings();
+  const PlanResult tall = plan_grasp(sim::make_box(50, 30, 60), Gripper{}, s);
+  ASSERT_FALSE(tall.grasps.empty()) << tall.reason;
+  const Grasp& g = tall.grasps.front();
+  EXPECT_NEAR(g.contacts[0].point.z(), 30.0, 1e-6);
+  EXPECT_NEAR(g.world_from_tool(2, 3), 30.0 - s.pad_seat * Gripper{}.jaw_length, 1e-6);
+  // A 30 mm wide block standing 12 mm up on a 56 mm wide base: seated 10 mm, the pads' lower half
+  // would meet the base first; the grasp is taken with a shallower seat.
+  TriangleMesh tiers = sim::make_box(56, 56, 10);
+  TriangleMesh top = transformed(sim::make_box(50, 30, 20), make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 9.9)));
+  const int base = int(tiers.vertices.size());
+  tiers.vertices.insert(tiers.vertices.end(), top.vertices.begin(), top.vertices.end());
+  for (const Eigen::Vector3i& t : top.triangles) tiers.triangles.push_back(t + Eigen::Vector3i::Constant(base));
+  const PlanResult stepped = plan_grasp(tiers, Gripper{}, s);
+  ASSERT_FALSE(stepped.grasps.empty()) << stepped.reason;
+  const Grasp& h = stepped.grasps.front();
+  EXPECT_NEAR(h.width, 30.0, 1e-6);
+  EXPECT_GE(h.world_from_tool(2, 3), 9.9);                       // the pads end above the base
+  EXPECT_LT(h.world_from_tool(2, 3), h.contacts[0].point.z() - 1.0);  // and still past the line
+  std::printf("stepped: closing line at %.2f mm, tip at %.2f mm\n", h.contacts[0].point.z(), h.world_from_tool(2, 3));
 }
 
 TEST(Grasp, HexagonalPrismGivesTwoOppositeFlats) {
@@ -167,8 +205,10 @@ TEST(Grasp, PlateLyingFlatIsGraspedAcrossItsEdgesWithTheTipLowered) {
   ASSERT_FALSE(r.grasps.empty()) << r.reason;
   const Grasp& g = r.grasps.front();
   EXPECT_NEAR(g.width, 36.0, 1e-6);  // across the 36 mm, the longer edges' faces
-  // The least slide that leaves 3 mm of edge under the pads: the tip 2 mm up, the fingers clear.
-  EXPECT_NEAR(g.world_from_tool(2, 3), 5.0 - s.min_pad_overlap, 1e-6);
+  // The least slide that leaves 3 mm of edge under the pads: the closing line 2 mm up; the pads
+  // then seated past it as far as the fingers clear the table.
+  for (const Contact& c : g.contacts) EXPECT_NEAR(c.point.z(), 5.0 - s.min_pad_overlap, 1e-6);
+  EXPECT_NEAR(g.world_from_tool(2, 3), s.table_clearance, 1e-6);
   for (const Box& b : finger_boxes(Gripper{}, Gripper{}.max_opening))
     for (int k = 0; k < 8; ++k) {
       const Eigen::Vector3d c = corner(b, k);
@@ -346,8 +386,10 @@ TEST(GraspFile, FollowsTheSpecFoundAndNotFound) {
   EXPECT_EQ(j["waypoints"][0]["name"], "approach");
   EXPECT_EQ(j["waypoints"][2]["name"], "lift");
   EXPECT_NEAR(j["waypoints"][2]["opening"].get<double>(), 30.0, 1e-6);
-  EXPECT_NEAR(j["waypoints"][2]["world_from_tool"][11].get<double>(), 10.0 + 50.0, 1e-6);
-  EXPECT_NEAR(j["waypoints"][0]["world_from_tool"][11].get<double>(), 10.0 + 60.0, 1e-6);  // backed off up
+  const double tip_z = found.grasps.front().world_from_tool(2, 3);
+  EXPECT_NEAR(j["grasp"]["world_from_tool"][11].get<double>(), tip_z, 1e-9);
+  EXPECT_NEAR(j["waypoints"][2]["world_from_tool"][11].get<double>(), tip_z + 50.0, 1e-6);
+  EXPECT_NEAR(j["waypoints"][0]["world_from_tool"][11].get<double>(), tip_z + 60.0, 1e-6);  // backed off up
   EXPECT_EQ(j["robot_from_world"].size(), 16u);
   for (const char* k : {"silhouettes", "carve", "laser", "combine", "plan"}) EXPECT_TRUE(j["timings_ms"].contains(k));
 

@@ -68,6 +68,26 @@ TEST(PhysicsHold, AWedgeSqueezedOnItsSlopeOnASlipperySurfaceIsDropped) {
   EXPECT_TRUE(ok.held) << ok.detail;
 }
 
+// Why the planner seats the pads past the closing line (PlanSettings::pad_seat): flat pads meet a
+// ball where its normal lies along the closing axis, at its equator. With the jaw tips 3 mm above
+// it (the paper's tip on a closing line above the equator) the tip edges squeeze the ball, and it
+// is pressed out of the jaws; with the tips 7 mm below it the pads' faces hold it.
+TEST(PhysicsHold, ABallSqueezedOnThePadsTipEdgesIsDroppedAndOnTheirFacesHeld) {
+  sim::SimObject ball;
+  ball.name = "ball";
+  ball.mesh = sim::make_sphere(15.0, Eigen::Vector3d(0, 0, 15.0), 3);
+  ball.parts = {ball.mesh.vertices};  // convex: one part
+  const Pose flat = sim::object_pose(ball.mesh, sim::PoseKind::Flat, 1);
+  const double equator = flat(2, 3) + 15.0;
+  const sim::PhysicsHold edges = sim::judge_hold_with_physics(ball, flat, jaws_down({0, 0, equator + 3.0}, {0, 1, 0}),
+                                                              Gripper{}, sim::PhysicsHoldSettings{});
+  EXPECT_FALSE(edges.held) << edges.detail;
+  EXPECT_TRUE(edges.touched) << edges.detail;
+  const sim::PhysicsHold faces = sim::judge_hold_with_physics(ball, flat, jaws_down({0, 0, equator - 7.0}, {0, 1, 0}),
+                                                              Gripper{}, sim::PhysicsHoldSettings{});
+  EXPECT_TRUE(faces.held) << faces.detail;
+}
+
 TEST(PhysicsHold, ABoxGraspedAcrossACornerIsDropped) {
   // Jaws closing along the box's diagonal at one corner: each pad meets an edge at 45 degrees and
   // the box turns out of the jaws (or never sits between them).
