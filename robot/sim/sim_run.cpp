@@ -124,6 +124,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   cs.extra.choice.max_extra = spec.max_extra_views;
   cs.extra.choice.gain = spec.view_gain;
   cs.extra.observed_weight = spec.observed_weight;
+  cs.plan.pad_seat = spec.pad_seat;
   // The model's stated error: a beam, plus what calibration and the arm add at the grasp.
   cs.pick.width_tolerance_mm = robot::pick_width_tolerance(cs.pick, spec.beam_size);
   try {

@@ -34,6 +34,7 @@ struct SimRunSpec {
   int max_extra_views = 6;
   NextViewGain view_gain = NextViewGain::RimFacets;  // engine/next_views.hpp
   double observed_weight = 2.0;                // the re-plan's ranking (robot/cycle/extra_views.hpp)
+  double pad_seat = PlanSettings{}.pad_seat;   // PlanSettings::pad_seat (engine/grasp.hpp)
 };
 
 // The outcome of a simulated run (robot/cycle/run_outcome.hpp): the truth's fields are set.

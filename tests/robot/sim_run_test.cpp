@@ -1,5 +1,6 @@
 // One simulated cycle as `run` and `eval` run it: the verdict and its stages; two cycles on two
 // threads give what each gives alone (eval's results do not depend on --jobs).
+#include <algorithm>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -112,6 +113,36 @@ TEST(SimRun, RegisteringTheViewsGivesASmallCubeBackItsModelAtThreeTimesARealArms
   EXPECT_TRUE(r.accepted);
   EXPECT_GT(on.accuracy->iou, off.accuracy->iou + 0.25);
   EXPECT_TRUE(on.success) << on.failure_stage << ": " << on.failure_reason;
+}
+
+}  // namespace beamgrasp
+
+namespace beamgrasp {
+
+// The pads seated past the closing line (PlanSettings::pad_seat), the whole cycle at a real arm's
+// errors and judged by the physics: a 30 mm ball cut flat 2 mm up. The arm's errors tilt the planned
+// closing axis and lift its line off the equator, where the pads' tip edges, on the paper's tip,
+// squeeze the ball out of the jaws in the lift; seated, their faces hold it.
+TEST(SimRun, ABallIsHeldOnThePadsFacesNotSqueezedOutByTheirTipEdges) {
+  sim::SimRunSpec s;
+  s.object.name = "cut-ball";
+  s.object.mesh = sim::make_sphere(15.0, Eigen::Vector3d(0, 0, 15.0), 3);
+  for (Eigen::Vector3d& v : s.object.mesh.vertices) v.z() = std::max(v.z(), 2.0) - 2.0;
+  s.object.parts = {s.object.mesh.vertices};  // convex: one part
+  s.pose = sim::PoseKind::Flat;
+  s.seed = 6;  // measured: seeds 2 and 6 drop the ball unseated, seed 1 holds it either way
+  s.errors = sim::errors_at_level(1.0);
+  s.calibration = sim::rig_as_built(sim::default_arm(), true, 1).as_calibration();
+  s.physics = true;
+  robot::CycleLog seated_log, edge_log;
+  const sim::SimRunOutcome seated = sim::run_sim_cycle(s, seated_log);
+  s.pad_seat = 0;
+  const sim::SimRunOutcome on_edges = sim::run_sim_cycle(s, edge_log);
+  std::printf("seed %u seated: %s / %s; tip on the line: %s / %s\n", s.seed, seated.success ? "held" : "not held",
+              seated.physics_detail.c_str(), on_edges.success ? "held" : "not held",
+              on_edges.physics_detail.c_str());
+  EXPECT_TRUE(seated.success) << seated.failure_stage << ": " << seated.failure_reason << "\n" << events(seated_log);
+  EXPECT_FALSE(on_edges.success) << events(edge_log);
 }
 
 }  // namespace beamgrasp
