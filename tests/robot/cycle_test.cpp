@@ -442,7 +442,10 @@ TEST(Cycle, AModelTwoMillimetresOffStillReadsAsHeld) {
     const PickOnTheNut p = pick_on_the_flat_nut({off});
     ASSERT_EQ(p.result.attempts.size(), 1u);
     EXPECT_TRUE(p.result.held) << "width error " << error << ": " << p.result.attempts[0].outcome;
-    EXPECT_NEAR(p.result.attempts[0].measured_width, 30.0, 0.3);
+    // The jaws stop on the flats: the planned closing axis tilts 1.4 degrees from the horizontal,
+    // so the pads, seated over 15 mm of the flats' height, stop 15 tan(1.4) = 0.37 mm wide of them
+    // (over the upper 8 mm only, with the tip on the closing line, 0.2 mm).
+    EXPECT_NEAR(p.result.attempts[0].measured_width, 30.0, 0.5);
     EXPECT_TRUE(p.truth_holds);
   }
 }
@@ -467,7 +470,7 @@ TEST(Cycle, AStopWiderThanPlannedIsAllowedMoreThanANarrowerOne) {
     const PickOnTheNut p = pick_on_the_flat_nut({off});
     const robot::PickResult& r = p.result;
     ASSERT_EQ(r.attempts.size(), 1u);
-    EXPECT_NEAR(r.attempts[0].measured_width, 30.0, 0.3) << "planned " << c.planned;
+    EXPECT_NEAR(r.attempts[0].measured_width, 30.0, 0.5) << "planned " << c.planned;  // as above
     EXPECT_EQ(r.held, c.held) << "planned " << c.planned << ": " << r.attempts[0].outcome;
     if (c.held) EXPECT_TRUE(p.truth_holds) << "planned " << c.planned;
     else EXPECT_NE(r.attempts[0].outcome.find("not the planned surfaces"), std::string::npos) << r.attempts[0].outcome;
