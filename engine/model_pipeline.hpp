@@ -34,7 +34,8 @@ struct ModelSettings {
   // out wider at a real arm's errors (README, "The surface").
   bool silhouette_vertices = false;
   // Register the views to each other first (engine/view_registration.hpp): off by default (a
-  // capture's poses are taken as given), the robot cycle turns it on (robot/cycle/run_cycle.hpp).
+  // capture's poses are taken as given); the cycle's --register-views on turns it on
+  // (robot/cycle/run_cycle.hpp: register_views_in).
   RegistrationSettings registration;
 };
 

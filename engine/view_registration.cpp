@@ -162,7 +162,6 @@ ViewRegistration register_views(const Capture& capture, const std::vector<Silhou
   double volume = 0;
   Eigen::Vector2d common = climb(
       [&](const Eigen::Vector2d& t) {
-        ++r.carves;
         return views.volume(views.carve_all_but(poses_with(t, none), n));
       },
       Eigen::Vector2d::Zero(), s.common_range_mm, s.common_step_mm, s.finest_step_mm, s.min_gain, volume);
@@ -175,7 +174,6 @@ ViewRegistration register_views(const Capture& capture, const std::vector<Silhou
       double v = 0;
       const Eigen::Vector2d best = climb(
           [&](const Eigen::Vector2d& t) {
-            ++r.carves;
             BeamData d = rest;
             views.carve_one(i, shifted_in_camera(capture.views[i].camera_from_world, common + t), d);
             return views.volume(d);

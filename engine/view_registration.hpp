@@ -65,7 +65,6 @@ struct ViewRegistration {
   // Mean over the views of the RMS distance (px) their silhouette boundary stands outside the hull
   // the other views carve, seen from them: as given, and with the shifts found.
   double incoherence_before_px = 0, incoherence_after_px = 0;
-  int carves = 0;                                       // evaluations of the volume
   double ms = 0;
 };
 

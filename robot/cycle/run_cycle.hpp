@@ -22,9 +22,11 @@ struct CycleSettings {
     // other's rims: with exact silhouettes, 13 of 36 picks at 3x a real arm's errors closed on a
     // part wider than planned. 2 px (0.5 mm at 300 mm) brought the worst six objects from 5/18 to
     // 15/18 held; 3 px did no better (beamgrasp eval, level 3). Registering the views to each
-    // other instead (registration.enabled, --register-views on, with margin_px 0; README
-    // "beamgrasp run") holds more at those errors, but at a real arm's its patches follow the
-    // faces less often, so it stays opt-in.
+    // other instead (register_views_in; README "beamgrasp run") holds more at those errors, but
+    // at a real arm's its patches follow the faces less often, so it stays opt-in. Measured: what
+    // breaks the faces is the 0 px margin it carves with, not the shifts (the tilted nut at a real
+    // arm's errors, unregistered, seeds 1-3: 0, 2, 1 of 6 faces covered by one patch at 0 px;
+    // 3, 4, 1 at 2 px).
     m.silhouettes.margin_px = 2;
     return m;
   }();
@@ -40,6 +42,13 @@ struct CycleSettings {
   bool extra_views = false;
   ExtraViewSettings extra;
 };
+
+// --register-views on: the views registered to each other before carving, and their silhouettes
+// carved as found, not grown (the margin was there to absorb the misregistration).
+inline void register_views_in(CycleSettings& s) {
+  s.model.registration.enabled = true;
+  s.model.silhouettes.margin_px = 0;
+}
 
 struct CycleResult {
   Acquisition acquisition;

@@ -101,8 +101,7 @@ RunOutcome run_serial_cycle(const SerialRunSpec& spec, CycleLog& log) {
   CycleSettings cs;
   cs.gripper = spec.gripper;
   cs.model.beam_size = spec.beam_size;
-  cs.model.registration.enabled = spec.register_views;
-  if (spec.register_views) cs.model.silhouettes.margin_px = 0;  // registered: no margin (README "beamgrasp run")
+  if (spec.register_views) register_views_in(cs);
   cs.extra_views = spec.extra_views;
   cs.extra.choice.max_extra = spec.max_extra_views;
   cs.extra.choice.gain = spec.view_gain;

@@ -116,9 +116,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   cs.model.beam_size = spec.beam_size;
   cs.model.carve.method = spec.carve;
   cs.model.silhouette_vertices = spec.silhouette_vertices;
-  cs.model.registration.enabled = spec.register_views;
-  // Registered, the silhouettes need no margin (README "beamgrasp run"), unless one is asked for.
-  if (spec.register_views) cs.model.silhouettes.margin_px = 0;
+  if (spec.register_views) robot::register_views_in(cs);
   if (spec.silhouette_margin_px) cs.model.silhouettes.margin_px = *spec.silhouette_margin_px;
   cs.extra_views = spec.extra_views;
   cs.extra.choice.max_extra = spec.max_extra_views;
