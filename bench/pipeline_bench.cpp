@@ -95,11 +95,14 @@ void BM_Plan(benchmark::State& state, const char* name, bool silhouette_vertices
   state.counters["facets"] = double(m.mesh.triangles.size());
 }
 
-// The surface of the combined model (modelled once): through the interval ends alone, or with the
-// vertices between beam rows placed on the silhouettes (ModelSettings::silhouette_vertices).
+// The surface of the combined model (modelled once, at the beam size in hundredths of a mm):
+// through the interval ends alone, or with the vertices between beam rows placed on the
+// silhouettes (ModelSettings::silhouette_vertices).
 void BM_Mesh(benchmark::State& state, const char* name, bool silhouette_vertices) {
   const Capture& c = bench::bundled(name);
-  const ModelResult m = build_model(c, {});
+  ModelSettings ms;
+  ms.beam_size = double(state.range(0)) / 100.0;
+  const ModelResult m = build_model(c, ms);
   const std::vector<kernels::SilhouetteView> views =
       silhouette_vertices ? silhouette_views(c, m.silhouettes) : std::vector<kernels::SilhouetteView>{};
   size_t facets = 0;
@@ -130,8 +133,8 @@ BENCHMARK_CAPTURE(BM_LaserCarve, bracket_tilted_sheets_only, "bracket-tilted", f
 BENCHMARK_CAPTURE(BM_Plan, bracket_tilted, "bracket-tilted")->Arg(200)->Arg(50)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, hexnut_flat, "hexnut-flat")->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, bracket_tilted_silhouette_vertices, "bracket-tilted", true)->Arg(200)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Mesh, bracket_tilted_ends, "bracket-tilted", false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Mesh, bracket_tilted_silhouette_vertices, "bracket-tilted", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Mesh, bracket_tilted_ends, "bracket-tilted", false)->Arg(200)->Arg(50)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Mesh, bracket_tilted_silhouette_vertices, "bracket-tilted", true)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_StripePeaks, bracket_tilted_reference, "bracket-tilted", true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_StripePeaks, bracket_tilted_fast, "bracket-tilted", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EndToEnd, hexnut_flat, "hexnut-flat", 2.18)->Arg(200)->Unit(benchmark::kMillisecond);

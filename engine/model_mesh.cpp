@@ -106,36 +106,72 @@ bool inside_silhouettes(const std::vector<kernels::SilhouetteView>& views, const
 
 TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
                                 const std::vector<kernels::SilhouetteView>& carved_from) {
-  // 1. Node values on the padded grid (nx + 2) x (ny + 2) x (nz + 2).
+  // 1. Node values on the padded grid (nx + 2) x (ny + 2) x (nz + 2), held only over the model's
+  // box: a node is inside only where both its beams hold material, so every cell with surface has
+  // its corners within one node of the box of such nodes. Outside that margin no value is read; on
+  // it the values are real (an outside corner's own stack distance places an edge's vertex). At
+  // 0.5 mm the whole grid is 14 M nodes and a part fills a few percent of it.
   const int gx = m.nx + 2, gy = m.ny + 2, gz = m.nz + 2;
   // A generous clamp keeps the field linear across a nearly horizontal face (its distance along x
   // or y to the interval end is long), so crossings on the z edges are interpolated, not stepped.
   const double cap = 8.0 * m.beam_size;
+  // The box of inside-capable nodes, in padded coordinates: x beams give its j and k, y beams its i and k.
+  int lo[3] = {gx, gy, gz}, hi[3] = {-1, -1, -1};
+  for (int k = 0; k < m.nz; ++k)
+    for (int j = 0; j < m.ny; ++j)
+      if (d.count[k * m.ny + j] > 0) {
+        lo[1] = std::min(lo[1], j + 1), hi[1] = std::max(hi[1], j + 1);
+        lo[2] = std::min(lo[2], k + 1), hi[2] = std::max(hi[2], k + 1);
+      }
+  int klo_y = gz, khi_y = -1;
+  for (int k = 0; k < m.nz; ++k)
+    for (int i = 0; i < m.nx; ++i)
+      if (d.count[m.nx_beams() + k * m.nx + i] > 0) {
+        lo[0] = std::min(lo[0], i + 1), hi[0] = std::max(hi[0], i + 1);
+        klo_y = std::min(klo_y, k + 1), khi_y = std::max(khi_y, k + 1);
+      }
+  lo[2] = std::max(lo[2], klo_y);
+  hi[2] = std::min(hi[2], khi_y);
+  TriangleMesh mesh;
+  for (int a = 0; a < 3; ++a)
+    if (lo[a] > hi[a]) return mesh;  // no node is inside
+  const int dims[3] = {gx, gy, gz};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(0, lo[a] - 1);
+    hi[a] = std::min(dims[a] - 1, hi[a] + 1);
+  }
+  const int bx = hi[0] - lo[0] + 1, by = hi[1] - lo[1] + 1, bz = hi[2] - lo[2] + 1;
   // Each node keeps both beams' distances: the surface is where either one ends (the model is the
   // intersection of the two stacks), so each edge's vertex is found from each constraint on its own.
-  std::vector<float, HugePageAllocator<float>> fx(size_t(gx) * gy * gz, float(-cap)), fy(fx.size(), float(-cap));
+  std::vector<float, HugePageAllocator<float>> fx(size_t(bx) * by * bz, float(-cap)), fy(fx.size(), float(-cap));
   std::vector<float, HugePageAllocator<float>> f(fx.size(), float(-cap));  // min of the two: inside when > 0
-  auto idx = [&](int i, int j, int k) { return (size_t(k) * gy + j) * gx + i; };
-  // A node row along x whose x beam is empty keeps -cap; row_lit marks the node rows holding a
-  // positive value. Slices of z on every core: each node is written once, from its own two beams.
-  std::vector<char> row_lit(size_t(gy) * gz, 0);
-  tbb::parallel_for(0, m.nz, [&](int k) {
-    for (int j = 0; j < m.ny; ++j) {
-      const int bx = k * m.ny + j;
-      bool lit = false;
-      for (int i = 0; i < m.nx; ++i) {
-        const int by = m.nx_beams() + k * m.nx + i;
-        double vx = signed_distance(d.of(bx), d.count[bx], m.x_centre(i), cap);
-        double vy = signed_distance(d.of(by), d.count[by], m.y_centre(j), cap);
+  // Padded grid node (i, j, k) in the box's arrays; its whole-grid index names it (edge keys).
+  auto idx = [&](int i, int j, int k) { return (size_t(k - lo[2]) * by + size_t(j - lo[1])) * bx + size_t(i - lo[0]); };
+  auto grid_index = [&](int i, int j, int k) { return (size_t(k) * gy + j) * gx + i; };
+  // row_lit marks the box's node rows along x holding a positive value. Slices of z on every core:
+  // each node is written once, from its own two beams.
+  std::vector<char> row_lit(size_t(by) * bz, 0);
+  auto lit = [&](int j, int k) { return row_lit[size_t(k - lo[2]) * by + size_t(j - lo[1])] != 0; };
+  tbb::parallel_for(std::max(lo[2], 1), std::min(hi[2], m.nz) + 1, [&](int kk) {
+    const int k = kk - 1;
+    for (int jj = std::max(lo[1], 1); jj <= std::min(hi[1], m.ny); ++jj) {
+      const int j = jj - 1;
+      const int bxb = k * m.ny + j;
+      bool any = false;
+      for (int ii = std::max(lo[0], 1); ii <= std::min(hi[0], m.nx); ++ii) {
+        const int i = ii - 1;
+        const int byb = m.nx_beams() + k * m.nx + i;
+        double vx = signed_distance(d.of(bxb), d.count[bxb], m.x_centre(i), cap);
+        double vy = signed_distance(d.of(byb), d.count[byb], m.y_centre(j), cap);
         if (vx == 0.0) vx = -1e-6;  // no value exactly on the surface
         if (vy == 0.0) vy = -1e-6;
-        const size_t n = idx(i + 1, j + 1, k + 1);
+        const size_t n = idx(ii, jj, kk);
         fx[n] = float(vx);
         fy[n] = float(vy);
         f[n] = std::min(fx[n], fy[n]);
-        lit = lit || f[n] > 0;
+        any = any || f[n] > 0;
       }
-      row_lit[size_t(k + 1) * gy + size_t(j + 1)] = lit;
+      row_lit[size_t(kk - lo[2]) * by + size_t(jj - lo[1])] = any;
     }
   });
   // A corner of the tetrahedra: a grid node, or the centre of a cube split around it.
@@ -166,7 +202,6 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
     return Eigen::Vector3d(m.x_centre(i - 1), m.y_centre(j - 1), m.z_centre(k - 1));
   };
   // 2. Marching tetrahedra, vertices shared through their edge.
-  TriangleMesh mesh;
   std::unordered_map<std::uint64_t, int> edge_vertex;
   auto vertex_on = [&](const Corner& a, const Corner& b) {
     const std::uint64_t key = a.key < b.key ? (std::uint64_t(a.key) << 32) | std::uint64_t(b.key)
@@ -237,24 +272,23 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
     const bool lone_inside = in == 1;
     return (f[id[q[1]]] > 0) == lone_inside || (f[id[q[3]]] > 0) == lone_inside;
   };
-  const size_t node_count = f.size();
-  for (int k = 0; k + 1 < gz; ++k)
-    for (int j = 0; j + 1 < gy; ++j) {
+  const size_t node_count = size_t(gx) * gy * gz;
+  for (int k = lo[2]; k < hi[2]; ++k)
+    for (int j = lo[1]; j < hi[1]; ++j) {
       // A row of cells whose four node rows hold no positive value has no surface.
-      if (!row_lit[size_t(k) * gy + j] && !row_lit[size_t(k) * gy + j + 1] && !row_lit[size_t(k + 1) * gy + j] &&
-          !row_lit[size_t(k + 1) * gy + j + 1])
-        continue;
-      for (int i = 0; i + 1 < gx; ++i) {
-        size_t id[8];
+      if (!lit(j, k) && !lit(j + 1, k) && !lit(j, k + 1) && !lit(j + 1, k + 1)) continue;
+      for (int i = lo[0]; i < hi[0]; ++i) {
+        size_t id[8], key[8];
         int inside = 0;
         for (int c = 0; c < 8; ++c) {
           id[c] = idx(i + corner[c][0], j + corner[c][1], k + corner[c][2]);
+          key[c] = grid_index(i + corner[c][0], j + corner[c][1], k + corner[c][2]);
           inside += f[id[c]] > 0;
         }
         if (inside == 0 || inside == 8) continue;
         Corner cs[9];
         for (int c = 0; c < 8; ++c)
-          cs[c] = {id[c], node_pos(i + corner[c][0], j + corner[c][1], k + corner[c][2]), f[id[c]], fx[id[c]], fy[id[c]]};
+          cs[c] = {key[c], node_pos(i + corner[c][0], j + corner[c][1], k + corner[c][2]), f[id[c]], fx[id[c]], fy[id[c]]};
         bool flip[6], any_flip = false;
         for (int face = 0; face < 6; ++face) any_flip |= flip[face] = !carved_from.empty() && anti_diagonal(id, face);
         if (!any_flip) {
@@ -267,7 +301,7 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
         // The centre: the corners' mean, for each stack (so its sign, and an edge's vertex where
         // no silhouette bounds it, follow the same rule as the nodes').
         Corner& centre = cs[8];
-        centre.key = node_count + id[0];
+        centre.key = node_count + key[0];
         centre.pos = Eigen::Vector3d::Zero();
         double sx = 0, sy = 0;
         for (int c = 0; c < 8; ++c) {

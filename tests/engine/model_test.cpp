@@ -332,6 +332,43 @@ TEST(Model, AFeatureOneBeamWideSurvives) {
   }
 }
 
+TEST(ModelMesh, AModelFillingTheWorkspaceIsItsBoxAndAnEmptyOneHasNoSurface) {
+  // The field is held over the model's box only, one node beyond it: a model reaching every face
+  // of the workspace takes that margin from the grid's padding. Each beam full from end to end (a
+  // new BeamData): the surface spans the workspace box exactly (the ends on the faces, the top and
+  // bottom midway between the last node and the padding), closed, its edges bevelled a little.
+  Workspace ws;
+  ws.min = Eigen::Vector3d(-10, -6, 0);
+  ws.max = Eigen::Vector3d(10, 6, 8);
+  const BeamModel m = make_beam_model(ws, 2.0);
+  const TriangleMesh box = extract_model_mesh(m, BeamData(m));
+  EXPECT_TRUE(is_closed_manifold(box));
+  Eigen::Vector3d lo = box.vertices.front(), hi = lo;
+  for (const Eigen::Vector3d& v : box.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  EXPECT_LT((lo - ws.min).norm(), 1e-9);
+  EXPECT_LT((hi - ws.max).norm(), 1e-9);
+  EXPECT_GT(mesh_volume(box), 0.95 * 20.0 * 12.0 * 8.0);
+  EXPECT_LE(mesh_volume(box), 20.0 * 12.0 * 8.0 + 1e-9);
+  // One beam crossing of each stack left: a 2 mm cube about the node they share, in a corner.
+  BeamData corner(m), empty(m);
+  std::fill(corner.count.begin(), corner.count.end(), 0);
+  std::fill(empty.count.begin(), empty.count.end(), 0);
+  corner.count[0] = 1;                            // along x at j = 0, k = 0
+  corner.of(0)[0] = m.axis_lo(0);
+  corner.of(0)[1] = m.axis_lo(0) + 2.0;
+  corner.count[m.nx_beams()] = 1;                 // along y at i = 0, k = 0
+  corner.of(m.nx_beams())[0] = m.axis_lo(m.nx_beams());
+  corner.of(m.nx_beams())[1] = m.axis_lo(m.nx_beams()) + 2.0;
+  const TriangleMesh cube = extract_model_mesh(m, corner);
+  EXPECT_TRUE(is_closed_manifold(cube));
+  EXPECT_GT(mesh_volume(cube), 0.0);
+  EXPECT_LE(mesh_volume(cube), 8.0 + 1e-9);
+  EXPECT_TRUE(extract_model_mesh(m, empty).triangles.empty());
+}
+
 TEST(Model, SilhouetteVerticesAreTheMeshOfTheCombinedModelOnItsOwnSilhouettes) {
   // ModelSettings::silhouette_vertices meshes the combined model on the silhouettes it was carved
   // from (confirmed holes cleared); the default keeps the interval ends' surface.
