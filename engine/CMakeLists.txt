@@ -25,6 +25,7 @@ add_library(beamgrasp_engine
   grasp.cpp
   pad_grasps.cpp
   triangle_overlap.cpp
+  common_area.cpp
   grasp_eval.cpp
   face_coverage.cpp
   surface_evidence.cpp

@@ -10,62 +10,13 @@
 #include <spdlog/spdlog.h>
 #include <tbb/parallel_for.h>
 
+#include "engine/common_area.hpp"
 #include "engine/pad_grasps.hpp"
 #include "engine/patch_cast.hpp"
-#include "engine/triangle_overlap.hpp"
 
 namespace beamgrasp {
 
 namespace {
-
-// The triangles of a patch projected onto the plane spanned by (u, w), with their bounding boxes;
-// degenerate ones (under 1e-9 mm^2) dropped.
-struct ProjectedPatch {
-  std::vector<std::array<Eigen::Vector2d, 3>> triangles;
-  std::vector<Eigen::Vector4d> boxes;  // (min u, min w, max u, max w)
-};
-
-ProjectedPatch project_patch(const TriangleMesh& mesh, const Patch& patch, const Eigen::Vector3d& u,
-                             const Eigen::Vector3d& w) {
-  ProjectedPatch out;
-  for (int f : patch.facets) {
-    const auto& t = mesh.triangles[f];
-    std::array<Eigen::Vector2d, 3> q;
-    for (int k = 0; k < 3; ++k) q[size_t(k)] = Eigen::Vector2d(mesh.vertices[t[k]].dot(u), mesh.vertices[t[k]].dot(w));
-    if (std::abs(signed_triangle_area(q.data())) <= 1e-9) continue;
-    out.triangles.push_back(q);
-    out.boxes.emplace_back(std::min({q[0].x(), q[1].x(), q[2].x()}), std::min({q[0].y(), q[1].y(), q[2].y()}),
-                           std::max({q[0].x(), q[1].x(), q[2].x()}), std::max({q[0].y(), q[1].y(), q[2].y()}));
-  }
-  return out;
-}
-
-// Common projected area: the facets of a nearly flat patch do not overlap in projection, so the
-// overlap of the two patches is the sum of their facets' pairwise overlaps (exact, by convex
-// clipping), over the pairs whose boxes meet (b's triangles swept in order of min u).
-double common_projected_area(const TriangleMesh& mesh, const Patch& a, const Patch& b, const Eigen::Vector3d& axis) {
-  const Eigen::Vector3d u = axis.unitOrthogonal(), w = axis.cross(u);
-  const ProjectedPatch pa = project_patch(mesh, a, u, w), pb = project_patch(mesh, b, u, w);
-  std::vector<int> by_u(pb.triangles.size());
-  for (size_t j = 0; j < by_u.size(); ++j) by_u[j] = int(j);
-  std::sort(by_u.begin(), by_u.end(), [&](int i, int j) { return pb.boxes[size_t(i)][0] < pb.boxes[size_t(j)][0]; });
-  double widest = 0;  // the widest b triangle in u bounds how far left of a box a meeting one starts
-  for (const auto& bx : pb.boxes) widest = std::max(widest, bx[2] - bx[0]);
-  std::vector<double> starts(by_u.size());
-  for (size_t j = 0; j < by_u.size(); ++j) starts[j] = pb.boxes[size_t(by_u[j])][0];
-  double area = 0;
-  for (size_t i = 0; i < pa.triangles.size(); ++i) {
-    const Eigen::Vector4d& ba = pa.boxes[i];
-    for (auto it = std::lower_bound(starts.begin(), starts.end(), ba[0] - widest);
-         it != starts.end() && *it <= ba[2]; ++it) {
-      const int j = by_u[size_t(it - starts.begin())];
-      const Eigen::Vector4d& bb = pb.boxes[size_t(j)];
-      if (bb[2] < ba[0] || bb[1] > ba[3] || bb[3] < ba[1]) continue;
-      area += triangle_overlap_area(pa.triangles[i].data(), pb.triangles[size_t(j)].data());
-    }
-  }
-  return area;
-}
 
 bool box_contains(const Box& b, const Eigen::Vector3d& p) {
   return ((p - b.centre).cwiseAbs() - b.half).maxCoeff() <= 0;

@@ -17,6 +17,7 @@ add_executable(beamgrasp_tests
   engine/laser_carve_test.cpp
   engine/camera_test.cpp
   engine/triangle_overlap_test.cpp
+  engine/common_area_test.cpp
   engine/model_test.cpp
   engine/surface_offset_diagnostic_test.cpp
   engine/silhouette_test.cpp
