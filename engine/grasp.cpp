@@ -311,6 +311,46 @@ std::string check_pad_stop(const RayScene& surface, const Gripper& gripper, cons
   return "the pads meet the model elsewhere first";
 }
 
+// The facets of `surface` the pads can touch closing from fully open, with the tip anywhere from
+// the closing line to `seat` past it along the approach: those whose box, in the tool frame on the
+// closing line, meets the box the pads sweep (the jaw's width, the full opening, the jaw's length
+// back from the deepest tip). Every pad ray runs inside that box, so its first hit is the whole
+// surface's; and the scene holds a few hundred facets where the surface has 12,000 (200,000 at
+// 0.5 mm beams), which Embree builds at a few million a second.
+RayScene pad_region_scene(const TriangleMesh& surface, const Candidate& c, const Gripper& g, double seat) {
+  constexpr double kMargin = 1e-3;  // mm, for the rounding of the frames
+  const Eigen::Vector3d half(0.5 * g.jaw_width + kMargin, 0.5 * g.max_opening + kMargin, 0);
+  const double z_lo = -g.jaw_length - kMargin, z_hi = std::max(0.0, seat) + kMargin;
+  std::vector<Eigen::Vector3d> local(surface.vertices.size());
+  for (size_t v = 0; v < local.size(); ++v) local[v] = c.rot.transpose() * (surface.vertices[v] - c.line);
+  TriangleMesh near;
+  std::vector<int> index(surface.vertices.size(), -1);
+  for (const Eigen::Vector3i& t : surface.triangles) {
+    Eigen::Vector3d lo = local[size_t(t[0])], hi = lo;
+    for (int k = 1; k < 3; ++k) {
+      lo = lo.cwiseMin(local[size_t(t[k])]);
+      hi = hi.cwiseMax(local[size_t(t[k])]);
+    }
+    if (lo.x() > half.x() || hi.x() < -half.x() || lo.y() > half.y() || hi.y() < -half.y() || lo.z() > z_hi ||
+        hi.z() < z_lo)
+      continue;
+    Eigen::Vector3i nt;
+    for (int k = 0; k < 3; ++k) {
+      int& id = index[size_t(t[k])];
+      if (id < 0) {
+        id = int(near.vertices.size());
+        near.vertices.push_back(surface.vertices[size_t(t[k])]);
+      }
+      nt[k] = id;
+    }
+    near.triangles.push_back(nt);
+  }
+  RayScene scene;
+  scene.add_mesh(near, 1);
+  scene.commit();
+  return scene;
+}
+
 // How far the tip may go past the closing line along the approach (PlanSettings::pad_seat): the
 // seat asked for, as far as the fingers' lowest corner keeps above the table when they come in
 // opened no wider than the preshape allows (the approach check then decides how wide).
@@ -412,14 +452,12 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
 
   // Each pair through the stages until top_k grasps are accepted; each stage says why it rejects.
   std::mt19937 rng(s.seed);
-  std::optional<RayScene> surface_scene;  // built when the first candidate gets that far
-  auto pad_stop = [&](const Candidate& c, const Gripper& open_to) {
-    if (!surface_scene) {
-      surface_scene.emplace();
-      surface_scene->add_mesh(r.surface, 1);
-      surface_scene->commit();
-    }
-    return check_pad_stop(*surface_scene, open_to, s, c);
+  // The pads' stop is cast into the surface the pads can reach from this candidate's closing line
+  // (built when a candidate first gets that far, for every seat depth it tries).
+  std::optional<RayScene> pad_scene;
+  auto pad_stop = [&](const Candidate& c, const Gripper& open_to, double room) {
+    if (!pad_scene) pad_scene.emplace(pad_region_scene(r.surface, c, gripper, room));
+    return check_pad_stop(*pad_scene, open_to, s, c);
   };
   std::vector<Grasp> tight;  // accepted, but the part would fill the open jaws: ranked last
   for (const Pair& pr : pairs) {
@@ -436,6 +474,7 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
     if (room > 0.5) depths = {room, 0.5 * room};
     depths.push_back(0.0);
     const std::string unplaced = why;
+    pad_scene.reset();
     for (double depth : depths) {
       why = unplaced;
       c.tip = c.line + depth * c.z;
@@ -455,7 +494,7 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
           }
         }
       }
-      if (why.empty()) why = pad_stop(c, preshaped);
+      if (why.empty()) why = pad_stop(c, preshaped, room);
       if (why.empty() || !unplaced.empty()) break;
     }
     if (!why.empty()) {
