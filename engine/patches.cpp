@@ -95,19 +95,45 @@ Adjacency facet_neighbours(const TriangleMesh& mesh) {
 // edge neighbours' normals, weighted by area and by exp(-|n_i - n_j|^2 / 2 sigma^2). The beam
 // grid's staircase tilts neighbouring facets by 20-45 degrees either way and averages out; across
 // a real edge the normals stay apart, so the grouping below still stops there. Each pass reads
-// only the last one: any core, the same sums in the same order.
+// only the last one: any core, the same sums in the same order. The similarity is symmetric
+// (|n_i - n_j|^2 and |n_j - n_i|^2 are the same sum of the same squares), so each pass takes it once
+// per edge, half the exponentials, and each facet then reads its neighbours' in its own order.
 std::vector<Eigen::Vector3d> filtered_normals(const Facets& f, const Adjacency& adj, int iterations,
                                               double sigma_deg) {
   std::vector<Eigen::Vector3d> cur = f.normal, next(cur.size());
   const double chord = 2.0 * std::sin(sigma_deg * std::numbers::pi / 360.0);  // |n_i - n_j| at sigma
   const double inv_two_sigma2 = 1.0 / (2.0 * chord * chord);
+  // Each neighbour slot of the adjacency names its edge; an edge's two facets, lower first.
+  const int n = int(cur.size());
+  std::vector<int> edge_of(adj.nbr.size(), -1);
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(adj.nbr.size() / 2);
+  for (int i = 0; i < n; ++i)
+    for (int k = adj.first[size_t(i)]; k < adj.first[size_t(i) + 1]; ++k)
+      if (adj.nbr[size_t(k)] > i) {
+        edge_of[size_t(k)] = int(edges.size());
+        edges.emplace_back(i, adj.nbr[size_t(k)]);
+      }
+  for (int i = 0; i < n; ++i)  // the higher facet's slot: found in the lower one's sorted row
+    for (int k = adj.first[size_t(i)]; k < adj.first[size_t(i) + 1]; ++k) {
+      const int j = adj.nbr[size_t(k)];
+      if (j >= i) continue;
+      const int* at = std::lower_bound(adj.begin(j), adj.end(j), i);
+      edge_of[size_t(k)] = edge_of[size_t(at - adj.nbr.data())];
+    }
+  std::vector<double> similarity(edges.size());
   for (int it = 0; it < iterations; ++it) {
-    tbb::parallel_for(tbb::blocked_range<int>(0, int(cur.size()), 2048), [&](const tbb::blocked_range<int>& r) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t e = r.begin(); e < r.end(); ++e)
+        similarity[e] = std::exp(-(cur[size_t(edges[e].first)] - cur[size_t(edges[e].second)]).squaredNorm() * inv_two_sigma2);
+    });
+    tbb::parallel_for(tbb::blocked_range<int>(0, n, 2048), [&](const tbb::blocked_range<int>& r) {
       for (int i = r.begin(); i < r.end(); ++i) {
         Eigen::Vector3d sum = f.area[size_t(i)] * cur[size_t(i)];
-        for (const int* j = adj.begin(i); j != adj.end(i); ++j)
-          sum += f.area[size_t(*j)] * std::exp(-(cur[size_t(i)] - cur[size_t(*j)]).squaredNorm() * inv_two_sigma2) *
-                 cur[size_t(*j)];
+        for (int k = adj.first[size_t(i)]; k < adj.first[size_t(i) + 1]; ++k) {
+          const int j = adj.nbr[size_t(k)];
+          sum += f.area[size_t(j)] * similarity[size_t(edge_of[size_t(k)])] * cur[size_t(j)];
+        }
         const double len = sum.norm();
         next[size_t(i)] = len > 0 ? Eigen::Vector3d(sum / len) : cur[size_t(i)];
       }
