@@ -48,6 +48,10 @@ Facets facet_geometry(const TriangleMesh& mesh);
 // Labels (nt) of the patches; returns the number of patches.
 int group_facets(const TriangleMesh& mesh, const Facets& facets, const PatchSettings& s, std::vector<int>& labels);
 
+// The growth's seed order: the indices of `area` (each >= 0) largest first, ties in index order,
+// as sorting the pairs (-area, index) gives them (a radix sort on the areas' bits).
+std::vector<int> largest_first(const std::vector<double>& area);
+
 std::vector<Patch> make_patches(const Facets& facets, const std::vector<int>& labels, int count);
 
 }  // namespace beamgrasp

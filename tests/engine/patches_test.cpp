@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <random>
 #include <string>
 
 #include "engine/face_coverage.hpp"
@@ -104,6 +105,24 @@ INSTANTIATE_TEST_SUITE_P(Datasets, BundledPatches,
                          });
 
 // Fresh renders: objects of the evaluation set with flat faces, each in a pose of its own.
+TEST(Patches, SeedsGoLargestFacetFirstTiesByIndexAsSortingThePairsDoes) {
+  // Seeded areas with many ties (a beam grid's facets come in a few sizes), zeros and one huge.
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> size(0, 40);
+  std::vector<double> area(5000);
+  for (double& a : area) a = 0.125 * size(rng) * (size(rng) % 3 == 0 ? 1.0 : 1.0 / 3.0);
+  area[17] = 1e12;
+  std::vector<std::pair<double, int>> pairs;
+  for (int i = 0; i < int(area.size()); ++i) pairs.push_back({-area[size_t(i)], i});
+  std::sort(pairs.begin(), pairs.end());
+  const std::vector<int> order = largest_first(area);
+  ASSERT_EQ(order.size(), pairs.size());
+  for (size_t k = 0; k < order.size(); ++k) ASSERT_EQ(order[k], pairs[k].second) << k;
+  EXPECT_EQ(order.front(), 17);
+  EXPECT_TRUE(largest_first({}).empty());
+  EXPECT_EQ(largest_first({2.0, 2.0, 2.0}), (std::vector<int>{0, 1, 2}));
+}
+
 TEST(Patches, FollowTheFacesOnFreshRenders) {
   struct Case {
     const char* object;
