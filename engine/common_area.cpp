@@ -5,6 +5,10 @@
 #include <cmath>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
 #include "engine/triangle_overlap.hpp"
 
 namespace beamgrasp {
@@ -114,24 +118,36 @@ double common_projected_area(const TriangleMesh& mesh, const Patch& a, const Pat
     for (size_t r = 0; r < n; ++r)
       each_cell(s.pb.boxes[size_t(s.by_u[r])], [&](size_t c) { listed[size_t(fill[c]++)] = int(r); });
   }
-  // Each a triangle: the ranks its cells list (once each), kept by the sweep's test, in rank order.
-  std::vector<int> seen(n, -1), ranks;
+  // Each a triangle on every core: the ranks its cells list (once each), kept by the sweep's test,
+  // in rank order, and their overlaps (the clipping is the cost); then the overlaps summed in a's
+  // order, each triangle's in rank order: the sweep's additions one by one, so its sum exactly.
+  const size_t na = s.pa.triangles.size();
+  std::vector<std::vector<double>> overlaps(na);
+  tbb::enumerable_thread_specific<std::vector<int>> seen_by_thread(n, -1);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, na, 512), [&](const tbb::blocked_range<size_t>& block) {
+    std::vector<int>& seen = seen_by_thread.local();  // stamped with a's index: unique across threads
+    std::vector<int> ranks;
+    for (size_t i = block.begin(); i < block.end(); ++i) {
+      const Eigen::Vector4d& ba = s.pa.boxes[i];
+      if (ba[2] < lo.x() || ba[0] > hi.x() || ba[3] < lo.y() || ba[1] > hi.y()) continue;
+      ranks.clear();
+      each_cell(ba, [&](size_t c) {
+        for (int k = first[c]; k < first[c + 1]; ++k) {
+          const int r = listed[size_t(k)];
+          if (seen[size_t(r)] == int(i)) continue;
+          seen[size_t(r)] = int(i);
+          if (sweep_takes(s, ba, size_t(r))) ranks.push_back(r);
+        }
+      });
+      std::sort(ranks.begin(), ranks.end());
+      overlaps[i].reserve(ranks.size());
+      for (int r : ranks)
+        overlaps[i].push_back(triangle_overlap_area(s.pa.triangles[i].data(), s.pb.triangles[size_t(s.by_u[size_t(r)])].data()));
+    }
+  });
   double area = 0;
-  for (size_t i = 0; i < s.pa.triangles.size(); ++i) {
-    const Eigen::Vector4d& ba = s.pa.boxes[i];
-    if (ba[2] < lo.x() || ba[0] > hi.x() || ba[3] < lo.y() || ba[1] > hi.y()) continue;
-    ranks.clear();
-    each_cell(ba, [&](size_t c) {
-      for (int k = first[c]; k < first[c + 1]; ++k) {
-        const int r = listed[size_t(k)];
-        if (seen[size_t(r)] == int(i)) continue;
-        seen[size_t(r)] = int(i);
-        if (sweep_takes(s, ba, size_t(r))) ranks.push_back(r);
-      }
-    });
-    std::sort(ranks.begin(), ranks.end());
-    for (int r : ranks) area += triangle_overlap_area(s.pa.triangles[i].data(), s.pb.triangles[size_t(s.by_u[size_t(r)])].data());
-  }
+  for (const std::vector<double>& of_triangle : overlaps)
+    for (double o : of_triangle) area += o;
   return area;
 }
 

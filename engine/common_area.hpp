@@ -21,7 +21,8 @@ namespace beamgrasp {
 double common_projected_area_ref(const TriangleMesh& mesh, const Patch& a, const Patch& b, const Eigen::Vector3d& axis);
 
 // The same pairs found through a grid over b's boxes, each a triangle visiting the cells its box
-// covers, then added in the sweep's order: the reference's area bit for bit.
+// covers, their overlaps on every core, then added in the sweep's order: the reference's area bit
+// for bit.
 double common_projected_area(const TriangleMesh& mesh, const Patch& a, const Patch& b, const Eigen::Vector3d& axis);
 
 }  // namespace beamgrasp
