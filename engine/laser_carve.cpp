@@ -286,8 +286,8 @@ bool frame_proves_empty(const LaserEvidence& e, int fi, const LaserCarveSettings
 double refine(const LaserEvidence& e, const LaserCarveSettings& s, const kernels::BeamLine& l, double kept,
               double empty) {
   kernels::bisect_boundary(kept, empty, s.refine_tol, [&](double mid) {
-    Eigen::Vector3d p(l.origin[0], l.origin[1], l.origin[2]);
-    p[l.axis] = mid;
+    const Eigen::Vector3d p = l.axis == 0 ? Eigen::Vector3d(mid, l.origin[1], l.origin[2])
+                                          : Eigen::Vector3d(l.origin[0], mid, l.origin[2]);
     return !laser_proves_empty(e, s, p);
   });
   return kept;
@@ -424,10 +424,11 @@ long LaserProofs::prove(const BeamModel& m, const LaserEvidence& e, const LaserC
         if (l.axis != 0) return column >= li.c0 && column <= li.c1 ? std::pair<int, int>{0, int(n)} : std::pair<int, int>{0, 0};
         return {int(std::clamp(li.i0 - sp.i_lo, 0L, n)), int(std::clamp(li.i1 - sp.i_lo, 0L, n))};
       };
+      // The lattice point k, built in registers: the same three coordinates as writing sc[k] over
+      // the origin's axis coordinate, which stored a double at a run-time index and read the vector
+      // back (a store-forwarding stall: a third of the proofs' time).
       auto point = [&](size_t k) {
-        Eigen::Vector3d p(l.origin[0], l.origin[1], l.origin[2]);
-        p[l.axis] = sc[k];
-        return p;
+        return l.axis == 0 ? Eigen::Vector3d(sc[k], l.origin[1], l.origin[2]) : Eigen::Vector3d(l.origin[0], sc[k], l.origin[2]);
       };
       // Each frame's own proofs: its projection of the listed points at once, then the tests.
       for (int f : added) {
