@@ -22,6 +22,7 @@ namespace {
 // and without repeats.
 struct Adjacency {
   std::vector<int> first, nbr;
+  Adjacency() = default;
   // From (node, neighbour) pairs, in any order: bucketed by node (counting sort), then each short
   // row sorted and its repeats dropped.
   Adjacency(size_t nodes, const std::vector<std::pair<int, int>>& links) : first(nodes + 1, 0) {
@@ -74,10 +75,13 @@ Adjacency facet_neighbours(const TriangleMesh& mesh) {
       for (int k = 0; k < 3; ++k) around[size_t(fill[size_t(mesh.triangles[i][k])]++)] = i;
   }
   // Each vertex's facets were filled in facet order, so they are ascending: an edge's facets are
-  // the merge of its two vertices' lists.
-  std::vector<std::pair<int, int>> links;
-  links.reserve(3 * size_t(n));
-  for (int i = 0; i < n; ++i)
+  // the merge of its two vertices' lists. Facet i's row is complete once its three edges are
+  // merged, and rows come in facet order, so the compressed rows are written as they come.
+  Adjacency adj;
+  adj.first.assign(size_t(n) + 1, 0);
+  adj.nbr.reserve(3 * size_t(n));
+  for (int i = 0; i < n; ++i) {
+    const size_t row = adj.nbr.size();
     for (int k = 0; k < 3; ++k) {
       const int a = mesh.triangles[i][k], b = mesh.triangles[i][(k + 1) % 3];
       int x = first[size_t(a)], y = first[size_t(b)];
@@ -89,13 +93,17 @@ Adjacency facet_neighbours(const TriangleMesh& mesh) {
         } else if (h < g) {
           ++y;
         } else {
-          if (g != i) links.emplace_back(i, g);
+          if (g != i) adj.nbr.push_back(g);
           ++x;
           ++y;
         }
       }
     }
-  return Adjacency(size_t(n), links);
+    std::sort(adj.nbr.begin() + long(row), adj.nbr.end());
+    adj.nbr.erase(std::unique(adj.nbr.begin() + long(row), adj.nbr.end()), adj.nbr.end());
+    adj.first[size_t(i) + 1] = int(adj.nbr.size());
+  }
+  return adj;
 }
 
 // Bilateral filtering of the facet normals (Zheng, Fu, Au and Tai, "Bilateral Normal Filtering for
