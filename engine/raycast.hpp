@@ -25,7 +25,9 @@ struct RayHit {
 // How thoroughly Embree builds the scene's hierarchy: the hits are the same, save which of two
 // triangles a ray through their shared edge reports. Medium (Embree's default) for scenes built
 // for one query batch: the planner's 12,000-facet surface took 15 ms to build at High and 3 at
-// Medium, for a few hundred rays, and no other engine scene ran faster at High either. High for the
+// Medium, for a few hundred rays, and no other engine scene ran faster at High either (Low builds
+// no faster than Medium here, about 5.5 M triangles a second: the planner now casts into the
+// facets its pads can reach). High for the
 // simulated camera, which casts millions of rays into one scene (and whose images stay those of
 // the captures rendered before).
 enum class BuildQuality { Medium, High };
