@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include <opencv2/imgproc.hpp>
+#include <tbb/parallel_for.h>
 
 #include "engine/errors.hpp"
 #include "engine/silhouette_boundary.hpp"
@@ -482,8 +484,20 @@ Silhouette view_silhouette(const View& v, size_t index, const SilhouetteSettings
 }
 
 std::vector<Silhouette> extract_silhouettes(const Capture& capture, const SilhouetteSettings& s) {
-  std::vector<Silhouette> out;
-  for (size_t i = 0; i < capture.views.size(); ++i) out.push_back(view_silhouette(capture.views[i], i, s));
+  // The views on every core, each on its own; the first failure by index is rethrown, so a bad view
+  // is named the same whatever the thread count.
+  const size_t n = capture.views.size();
+  std::vector<Silhouette> out(n);
+  std::vector<std::exception_ptr> failed(n);
+  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    try {
+      out[i] = view_silhouette(capture.views[i], i, s);
+    } catch (...) {
+      failed[i] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
   return out;
 }
 

@@ -74,7 +74,8 @@ cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const Silhou
 // image. Throws PipelineError naming views[index] when it is empty or the image is missing.
 Silhouette view_silhouette(const View& view, size_t index, const SilhouetteSettings& s);
 
-// Every view of the capture (view_silhouette of each).
+// Every view of the capture (view_silhouette of each, the views on every core; a failure names the
+// first bad view by index).
 std::vector<Silhouette> extract_silhouettes(const Capture& capture, const SilhouetteSettings& s);
 
 // Signed mean distance (px) of `mask`'s boundary outside `truth`'s: (area - true area) / true

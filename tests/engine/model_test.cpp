@@ -118,6 +118,27 @@ TEST(Model, EmptySilhouetteNamesTheView) {
   } catch (const PipelineError& e) {
     EXPECT_NE(std::string(e.what()).find("views[3]"), std::string::npos) << e.what();
   }
+  // The same through extract_silhouettes (its views on every core too).
+  try {
+    extract_silhouettes(c, {});
+    FAIL() << "expected a PipelineError";
+  } catch (const PipelineError& e) {
+    EXPECT_NE(std::string(e.what()).find("views[3]"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Silhouette, EveryViewAtOnceIsEachViewOnItsOwn) {
+  // extract_silhouettes segments the views on every core: the masks are view_silhouette's, view by view.
+  const Capture c = io::read_capture(dataset("bracket-tilted"));
+  const std::vector<Silhouette> all = extract_silhouettes(c, {});
+  ASSERT_EQ(all.size(), c.views.size());
+  for (size_t i = 0; i < c.views.size(); ++i) {
+    const Silhouette one = view_silhouette(c.views[i], i, {});
+    EXPECT_EQ(cv::countNonZero(all[i].mask != one.mask), 0) << "view " << i;
+    ASSERT_EQ(all[i].hole_candidates.empty(), one.hole_candidates.empty()) << "view " << i;
+    if (!one.hole_candidates.empty())
+      EXPECT_EQ(cv::countNonZero(all[i].hole_candidates != one.hole_candidates), 0) << "view " << i;
+  }
 }
 
 TEST(Model, ModelCarvedToNothingSaysCheckTheCalibration) {
