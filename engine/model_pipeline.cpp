@@ -1,6 +1,5 @@
 #include "engine/model_pipeline.hpp"
 
-#include <exception>
 #include <memory>
 
 #include <opencv2/core.hpp>
@@ -10,6 +9,7 @@
 #include "engine/contour_carve.hpp"
 #include "engine/errors.hpp"
 #include "engine/model_mesh.hpp"
+#include "engine/parallel_each.hpp"
 #include "engine/skip_field.hpp"
 #include "kernels/stopwatch.hpp"
 
@@ -92,24 +92,6 @@ void ModelStream::carve_by(size_t i, BeamData& data, const ViewContour* ready) {
   }
   ms_.carve += t0.ms();
 }
-
-namespace {
-// Runs work(i) for i in [0, n) on every core; the first failure by index is rethrown, so a bad
-// input names the same view or frame whatever the thread count.
-template <class Work>
-void for_each_index_in_parallel(size_t n, Work work) {
-  std::vector<std::exception_ptr> failed(n);
-  tbb::parallel_for(size_t(0), n, [&](size_t i) {
-    try {
-      work(i);
-    } catch (...) {
-      failed[i] = std::current_exception();
-    }
-  });
-  for (const auto& e : failed)
-    if (e) std::rethrow_exception(e);
-}
-}  // namespace
 
 void ModelStream::add_views(const std::vector<View>& views) {
   // The silhouettes of all views on every core, then the carving in view order (itself parallel

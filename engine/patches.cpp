@@ -162,8 +162,8 @@ std::vector<Eigen::Vector3d> filtered_normals(const Facets& f, const Adjacency& 
 }  // namespace
 
 // A stable radix sort on the areas' bits (the bit patterns of non-negative doubles order as their
-// values do), a byte at a time, skipping the bytes all keys share: 12,000 facets in a fifth of
-// std::sort's time.
+// values do), a byte at a time, skipping the bytes all keys share: for 12,000 facets about a
+// third of std::sort's time (perf of BM_Plan/bracket_tilted/200: 4.3% of the samples -> 1.2%).
 std::vector<int> largest_first(const std::vector<double>& area) {
   const size_t n = area.size();
   std::vector<std::uint64_t> key(n);

@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 
 #include <opencv2/imgproc.hpp>
-#include <tbb/parallel_for.h>
 
 #include "engine/errors.hpp"
+#include "engine/parallel_each.hpp"
 #include "engine/silhouette_boundary.hpp"
 
 namespace beamgrasp {
@@ -484,20 +483,8 @@ Silhouette view_silhouette(const View& v, size_t index, const SilhouetteSettings
 }
 
 std::vector<Silhouette> extract_silhouettes(const Capture& capture, const SilhouetteSettings& s) {
-  // The views on every core, each on its own; the first failure by index is rethrown, so a bad view
-  // is named the same whatever the thread count.
-  const size_t n = capture.views.size();
-  std::vector<Silhouette> out(n);
-  std::vector<std::exception_ptr> failed(n);
-  tbb::parallel_for(size_t(0), n, [&](size_t i) {
-    try {
-      out[i] = view_silhouette(capture.views[i], i, s);
-    } catch (...) {
-      failed[i] = std::current_exception();
-    }
-  });
-  for (const std::exception_ptr& e : failed)
-    if (e) std::rethrow_exception(e);
+  std::vector<Silhouette> out(capture.views.size());
+  for_each_index_in_parallel(out.size(), [&](size_t i) { out[i] = view_silhouette(capture.views[i], i, s); });
   return out;
 }
 

@@ -112,19 +112,16 @@ TEST(Model, EmptySilhouetteNamesTheView) {
   // Two bad views, segmented in parallel: the first by index is named, whichever thread failed first.
   c.views[3].image = cv::Mat(480, 640, CV_8U, cv::Scalar(8));
   c.views[6].image = cv::Mat(480, 640, CV_8U, cv::Scalar(8));
-  try {
-    build_model(c, {});
-    FAIL() << "expected a PipelineError";
-  } catch (const PipelineError& e) {
-    EXPECT_NE(std::string(e.what()).find("views[3]"), std::string::npos) << e.what();
-  }
-  // The same through extract_silhouettes (its views on every core too).
-  try {
-    extract_silhouettes(c, {});
-    FAIL() << "expected a PipelineError";
-  } catch (const PipelineError& e) {
-    EXPECT_NE(std::string(e.what()).find("views[3]"), std::string::npos) << e.what();
-  }
+  auto names_view_3 = [](auto&& run) {
+    try {
+      run();
+      ADD_FAILURE() << "expected a PipelineError";
+    } catch (const PipelineError& e) {
+      EXPECT_NE(std::string(e.what()).find("views[3]"), std::string::npos) << e.what();
+    }
+  };
+  names_view_3([&] { build_model(c, {}); });
+  names_view_3([&] { extract_silhouettes(c, {}); });  // its views on every core too
 }
 
 TEST(Silhouette, EveryViewAtOnceIsEachViewOnItsOwn) {
