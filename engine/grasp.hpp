@@ -33,8 +33,9 @@ struct PlanSettings {
   // The part should pass between the open fingers with room each side: a grasp whose width is
   // within this much of the opening on each side ranks after every other (patch pairs, then pads),
   // taken only when nothing else was found. On a 60 mm opening, a 60 mm bar modelled 58 mm wide
-  // (misregistration carves a model narrower than the part) takes its fingers down onto its ends.
-  double open_clearance = 2.0;    // mm each side
+  // (misregistration carves a model narrower than the part) takes its fingers down onto its ends;
+  // at three times a real arm's errors a 60 mm hexagonal bar came out 55.5 mm long, hence 3 mm.
+  double open_clearance = 3.0;    // mm each side
   double min_pad_overlap = 3.0;   // mm of each patch under the pads along the approach
   // Departure from the paper, which puts the jaw tip on the closing line: the pads' tip edge then
   // lies on the contacts, and on a curved part (a ball, an egg, a lying cylinder) the pads touch it

@@ -182,6 +182,31 @@ TEST(PadGrasps, APartThatFillsTheOpenJawsIsClosedOnThereOnlyWhenNothingElseIs) {
   EXPECT_NEAR(lengthwise[0].width, fill, 0.1);
 }
 
+// A part may be wider than its model by what the views' misregistration carved off (a 60 mm
+// hexagonal bar lying on a flat, at three times a real arm's errors, was modelled 55.5 mm long, and
+// every one of its five grasps closed end to end on nothing). So a width within 3 mm each side of
+// the opening ranks last. Lying on a flat, such a bar has no other anti-parallel pair the jaws reach
+// (each slanted side's partner faces the table): the pads close across its corners instead.
+TEST(Grasp, ABarModelledAlmostAsLongAsTheOpeningIsClosedOnAcrossFirst) {
+  PlanSettings s = exact_mesh_settings();
+  s.top_k = 3;
+  const TriangleMesh bar = rotated(sim::make_hex_prism(17.3, 55.5), 90, Eigen::Vector3d::UnitX());
+  bool flat_down = false;
+  const Facets f = facet_geometry(bar);
+  for (size_t t = 0; t < f.normal.size(); ++t) flat_down |= f.normal[t].z() < -0.999;
+  ASSERT_TRUE(flat_down) << "the bar lies on a flat";
+  const PlanResult r = plan_grasp(bar, Gripper{}, s);
+  ASSERT_FALSE(r.grasps.empty()) << r.reason;
+  EXPECT_LT(r.grasps.front().width, 25.0) << "closed across, not end to end";
+  int end_to_end = 0;
+  for (const Grasp& g : r.grasps)
+    if (g.width > 50) {
+      ++end_to_end;
+      EXPECT_TRUE(fills_open_jaws(g, Gripper{}, s));
+    }
+  EXPECT_EQ(r.tight_grasps, end_to_end);
+}
+
 // 2 mm of plate: with the tip 1 mm over the table the pads would hold a 1 mm strip of its edge
 // (one row of the pads' rays); the patch pairs need 3 mm under the pads.
 TEST(Grasp, ThinPlateLyingFlatIsNotGraspedThroughTheTable) {
