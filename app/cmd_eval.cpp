@@ -38,7 +38,7 @@ struct EvalOptions {
   std::string views = "fixed";
   double observed_weight = 2.0;
   std::string view_gain = "rim";
-  std::string register_views = "off";
+  std::string register_views = "auto";
   bool no_physics = false;
   double min_success = -1;
 };
@@ -216,7 +216,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--gripper", opt->gripper, "Gripper JSON (see plan --help)");
   sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
   sub->add_option("--silhouette-margin", opt->silhouette_margin_px,
-                  "Pixels the cycle's silhouettes are grown by (default: the cycle's, 2; 0 with --register-views on)")
+                  "Pixels the cycle's silhouettes are grown by (default: the cycle's, 2; 0 with --register-views on, and for "
+                  "the views --register-views auto registers)")
       ->check(CLI::Range(0, 10));
   sub->add_option("--carve", opt->carve, "How the views carve: lattice (default) or contour (see model --help)")
       ->check(CLI::IsMember({"lattice", "contour"}));
@@ -229,8 +230,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
   sub->add_option("--observed-weight", opt->observed_weight,
                   "With --views auto: the re-plan ranks pairs by area x (1 + W x smaller laser share); default 2")
       ->check(CLI::Range(0.0, 10.0));
-  sub->add_option("--register-views", opt->register_views, "on or off (default): see run --help")
-      ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--register-views", opt->register_views, "auto (default), on or off: see run --help")
+      ->check(CLI::IsMember({"off", "on", "auto"}));
   sub->add_option("--view-gain", opt->view_gain, "With --views auto: rim (default) or volume (see run --help)")
       ->check(CLI::IsMember({"rim", "volume"}));
   sub->add_flag("--no-physics", opt->no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
@@ -295,7 +296,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
         spec.silhouette_vertices = opt->surface == "silhouettes";
         spec.physics = !opt->no_physics;
         spec.extra_views = opt->views == "auto";
-        spec.register_views = opt->register_views == "on";
+        spec.register_views = robot::register_views_mode(opt->register_views);
         spec.observed_weight = opt->observed_weight;
         spec.view_gain = opt->view_gain == "volume" ? NextViewGain::Volume : NextViewGain::RimFacets;
         robot::CycleLog log;
@@ -340,7 +341,7 @@ std::function<int()> add_eval_command(CLI::App& app) {
         << opt->beam_size << (opt->silhouette_margin_px >= 0 ? " --silhouette-margin " + std::to_string(opt->silhouette_margin_px) : "")
         << (opt->carve != "lattice" ? " --carve " + opt->carve : "")
         << (opt->surface != "ends" ? " --surface " + opt->surface : "")
-        << (opt->register_views != "off" ? " --register-views " + opt->register_views : "") << (opt->views != "fixed" ? " --views " + opt->views : "")
+        << (opt->register_views != "auto" ? " --register-views " + opt->register_views : "") << (opt->views != "fixed" ? " --views " + opt->views : "")
         << (opt->views != "fixed" && opt->observed_weight != 2.0 ? " --observed-weight " + std::to_string(opt->observed_weight) : "")
         << (opt->views != "fixed" && opt->view_gain != "rim" ? " --view-gain " + opt->view_gain : "");
     const std::string md = summary_markdown(records, cmd.str());

@@ -30,7 +30,7 @@ struct RunOptions {
   int baud = 115200;
   bool no_physics = false;
   std::string views = "fixed";
-  std::string register_views = "off";
+  std::string register_views = "auto";
   int max_extra_views = 6;
   std::string view_gain = "rim";
 };
@@ -107,9 +107,10 @@ std::function<int()> add_run_command(CLI::App& app) {
   sub->add_option("--register-views", opt->register_views,
                   "on: before carving, shift the views' poses so that their silhouettes agree, and carve the "
                   "silhouettes as found, not 2 px grown (engine/view_registration.hpp; run.json's registration says "
-                  "what was found and whether it was kept); off (default): carve from the poses as the arm and the "
-                  "calibration give them")
-      ->check(CLI::IsMember({"on", "off"}));
+                  "what was found and whether it was kept); off: carve from the poses as the arm and the calibration "
+                  "give them; auto (default): register only views whose silhouettes disagree by 6 px or more as "
+                  "given (3 times a real arm's errors; a real arm's stay under 4), else as off")
+      ->check(CLI::IsMember({"off", "on", "auto"}));
   sub->add_option("--view-gain", opt->view_gain,
                   "With --views auto: what a candidate's expected gain counts: rim (the unobserved surface on its "
                   "rim, the default) or volume (the unobserved volume its lines of sight could carve)")
@@ -151,7 +152,7 @@ std::function<int()> add_run_command(CLI::App& app) {
       spec.beam_size = opt->beam_size;
       spec.physics = !opt->no_physics;
       spec.extra_views = opt->views == "auto";
-      spec.register_views = opt->register_views == "on";
+      spec.register_views = robot::register_views_mode(opt->register_views);
       spec.max_extra_views = opt->max_extra_views;
       spec.view_gain = gain;
       outcome = sim::run_sim_cycle(spec, log);
@@ -167,7 +168,7 @@ std::function<int()> add_run_command(CLI::App& app) {
       spec.beam_size = opt->beam_size;
       spec.seed = opt->seed;
       spec.extra_views = opt->views == "auto";
-      spec.register_views = opt->register_views == "on";
+      spec.register_views = robot::register_views_mode(opt->register_views);
       spec.max_extra_views = opt->max_extra_views;
       spec.view_gain = gain;
       outcome = robot::run_serial_cycle(spec, log);

@@ -336,6 +336,8 @@ ModelResult build_model(const Capture& capture, const ModelSettings& settings) {
     const std::optional<ViewRegistration> r = register_capture(registered, settings);
     ModelSettings s = settings;
     s.registration.enabled = false;
+    if (r && !r->accepted && settings.registration.refused_margin_px >= 0)
+      s.silhouettes.margin_px = settings.registration.refused_margin_px;
     ModelResult out = build_model(registered, s);
     out.registration = r;
     return out;

@@ -158,6 +158,12 @@ ViewRegistration register_views(const Capture& capture, const std::vector<Silhou
   const std::vector<Eigen::Vector2d> none(n, Eigen::Vector2d::Zero());
   r.volume_before_mm3 = views.volume(views.carve_all_but(poses_with(Eigen::Vector2d::Zero(), none), n));
   r.incoherence_before_px = incoherence(poses_with(Eigen::Vector2d::Zero(), none));
+  if (r.incoherence_before_px < s.min_incoherence_px) {  // coherent enough as given: no search
+    r.incoherence_after_px = r.incoherence_before_px;
+    r.volume_after_mm3 = r.volume_before_mm3;
+    r.ms = clock.ms();
+    return r;
+  }
   // 1. The common shift, by the volume the views carve together.
   double volume = 0;
   Eigen::Vector2d common = climb(

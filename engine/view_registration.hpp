@@ -54,6 +54,13 @@ struct RegistrationSettings {
   // Middlebury dino's gantry poses 3.27 -> 3.34 px (refused).
   double min_coherence_gain_px = 0.05;
   double max_incoherence_ratio = 0.75;
+  // Views that agree at least this well as given (incoherence, px) are refused without a search:
+  // 0 searches always. The cycle's --register-views auto sets it (robot/cycle/run_cycle.hpp).
+  double min_incoherence_px = 0;
+  // The silhouettes' margin (px) to carve with when the shifts are refused; negative: the model
+  // settings' own. The shifts are found on silhouettes as extracted; views left as the arm placed
+  // them need the margin that absorbs their misregistration.
+  int refused_margin_px = -1;
 };
 
 struct ViewRegistration {

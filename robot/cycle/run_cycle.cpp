@@ -1,5 +1,7 @@
 #include "robot/cycle/run_cycle.hpp"
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -48,6 +50,13 @@ void look_again(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
 }
 
 }  // namespace
+
+RegisterViews register_views_mode(const std::string& name) {
+  if (name == "off") return RegisterViews::Off;
+  if (name == "on") return RegisterViews::On;
+  if (name == "auto") return RegisterViews::Auto;
+  throw std::invalid_argument("--register-views: expected off, on or auto, got '" + name + "'");
+}
 
 std::vector<Grasp> grasps_not_in(const std::vector<Grasp>& grasps, const std::vector<Grasp>& already) {
   // The same grasp: tips within 1 mm, approach and closing axes within 3 degrees (the closing axis

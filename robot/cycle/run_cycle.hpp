@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 #include "engine/grasp.hpp"
 #include "engine/model_pipeline.hpp"
@@ -43,12 +44,30 @@ struct CycleSettings {
   ExtraViewSettings extra;
 };
 
-// --register-views on: the views registered to each other before carving, and their silhouettes
-// carved as found, not grown (the margin was there to absorb the misregistration).
-inline void register_views_in(CycleSettings& s) {
+// --register-views: off (the poses as the arm and the calibration give them, the silhouettes grown
+// by the margin), on (the views registered to each other before carving, and their silhouettes
+// carved as found, not grown: the margin was there to absorb the misregistration), or auto
+// (registered only when the views as given disagree by at least kAutoRegistrationPx; otherwise,
+// or when the shifts are refused, carved as with off).
+enum class RegisterViews { Off, On, Auto };
+// The threshold, measured (beamgrasp eval --objects hexnut,bracket,set --poses flat,tilted,random
+// --seeds 1, results.jsonl's registration.incoherence_px.before): at a real arm's errors the views
+// disagree by 1.9-3.9 px (the small held-out parts, a 16 mm ball, a 10 mm cube, a pen: 3.1-5.5 px),
+// and registering them gains nothing there while its 0 px margin breaks faces up; at 3 times those
+// errors 5.3-7.2 px (small parts 7.0-9.3), where registering holds the small parts (5 -> 15 of 15)
+// and halves the width error.
+inline constexpr double kAutoRegistrationPx = 6.0;
+inline void register_views_in(CycleSettings& s, RegisterViews mode = RegisterViews::On) {
+  if (mode == RegisterViews::Off) return;
   s.model.registration.enabled = true;
+  if (mode == RegisterViews::Auto) {
+    s.model.registration.min_incoherence_px = kAutoRegistrationPx;
+    s.model.registration.refused_margin_px = s.model.silhouettes.margin_px;
+  }
   s.model.silhouettes.margin_px = 0;
 }
+// "off", "on" or "auto" (anything else throws std::invalid_argument).
+RegisterViews register_views_mode(const std::string& name);
 
 struct CycleResult {
   Acquisition acquisition;

@@ -101,7 +101,7 @@ RunOutcome run_serial_cycle(const SerialRunSpec& spec, CycleLog& log) {
   CycleSettings cs;
   cs.gripper = spec.gripper;
   cs.model.beam_size = spec.beam_size;
-  if (spec.register_views) register_views_in(cs);
+  register_views_in(cs, spec.register_views);
   cs.extra_views = spec.extra_views;
   cs.extra.choice.max_extra = spec.max_extra_views;
   cs.extra.choice.gain = spec.view_gain;

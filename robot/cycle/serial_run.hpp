@@ -28,7 +28,7 @@ struct SerialRunSpec {
   double beam_size = 2.0;
   unsigned seed = 1;                  // the rendered camera's noise
   bool extra_views = false;           // --views auto (robot/cycle/run_cycle.hpp)
-  bool register_views = false;        // ModelSettings::registration (engine/view_registration.hpp)
+  RegisterViews register_views = RegisterViews::Off;  // robot/cycle/run_cycle.hpp
   int max_extra_views = 6;
   NextViewGain view_gain = NextViewGain::RimFacets;  // engine/next_views.hpp
 };

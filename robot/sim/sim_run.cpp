@@ -116,8 +116,14 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   cs.model.beam_size = spec.beam_size;
   cs.model.carve.method = spec.carve;
   cs.model.silhouette_vertices = spec.silhouette_vertices;
-  if (spec.register_views) robot::register_views_in(cs);
-  if (spec.silhouette_margin_px) cs.model.silhouettes.margin_px = *spec.silhouette_margin_px;
+  robot::register_views_in(cs, spec.register_views);
+  if (spec.silhouette_margin_px) {
+    // With auto, the margin of the views left as the arm placed them; registered ones carve as found.
+    if (spec.register_views == robot::RegisterViews::Auto)
+      cs.model.registration.refused_margin_px = *spec.silhouette_margin_px;
+    else
+      cs.model.silhouettes.margin_px = *spec.silhouette_margin_px;
+  }
   cs.extra_views = spec.extra_views;
   cs.extra.choice.max_extra = spec.max_extra_views;
   cs.extra.choice.gain = spec.view_gain;

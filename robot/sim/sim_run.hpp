@@ -28,7 +28,7 @@ struct SimRunSpec {
   std::optional<int> silhouette_margin_px;     // else the cycle's default
   CarveMethod carve = CarveMethod::Lattice;    // how the views carve (engine/beam_volume.hpp)
   bool silhouette_vertices = false;            // ModelSettings::silhouette_vertices
-  bool register_views = false;                 // ModelSettings::registration (engine/view_registration.hpp)
+  robot::RegisterViews register_views = robot::RegisterViews::Off;  // robot/cycle/run_cycle.hpp
   bool physics = true;                         // judge the hold with the physics simulation (if built)
   bool extra_views = false;                    // --views auto (robot/cycle/run_cycle.hpp)
   int max_extra_views = 6;

@@ -48,6 +48,8 @@ expect 2 "^--pose-error-mm: value nan" "$BG" run --pose-error-mm nan --out "$W/n
 expect 2 "^--view-gain: bogus not in \{rim,volume\}" "$BG" capture --sim --object hexnut --view-gain bogus --out "$W/never"
 expect 2 "^--view-gain: bogus not in \{rim,volume\}" "$BG" run --view-gain bogus --out "$W/never"
 expect 2 "^--view-gain: bogus not in \{rim,volume\}" "$BG" eval --view-gain bogus --out "$W/never"
+expect 2 "^--register-views: bogus not in \{off,on,auto\}" "$BG" run --register-views bogus --out "$W/never"
+expect 2 "^--register-views: bogus not in \{off,on,auto\}" "$BG" eval --register-views bogus --out "$W/never"
 expect 2 "^--surface: bogus not in \{ends,silhouettes\}" "$BG" model "$CAP" --surface bogus --out "$W/never"
 expect 2 "^--surface: bogus not in \{ends,silhouettes\}" "$BG" plan "$CAP" --surface bogus --out "$W/never"
 expect 2 "^--surface: bogus not in \{ends,silhouettes\}" "$BG" eval --surface bogus --out "$W/never"

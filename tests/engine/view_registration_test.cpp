@@ -111,4 +111,42 @@ TEST(ViewRegistration, OffByDefaultAndTheCaptureIsNotChanged) {
   EXPECT_NEAR((frame_moved - r.registration->laser_mm).norm(), 0.0, 1e-9);
 }
 
+// The cycle's --register-views auto (robot/cycle/run_cycle.hpp): views that agree as given are
+// refused without a search and carved as unregistered views are, grown by the margin; views that
+// disagree by more are registered and carved as found.
+TEST(ViewRegistration, OnlyViewsThatDisagreeAreRegisteredAndTheRestKeepTheirMargin) {
+  const Scene s = rendered(sim::make_box(12, 12, 12), sim::PoseKind::Flat, 1);
+  const Capture bad = disturbed(s.sim.capture, {1.5, -1.0}, 0.3, 7);
+  ModelSettings gated = registering();
+  gated.silhouettes.margin_px = 0;
+  gated.registration.refused_margin_px = 2;
+  const ModelResult always = build_model(bad, gated);
+  ASSERT_TRUE(always.registration && always.registration->accepted);
+  const double disagreement = always.registration->incoherence_before_px;
+
+  gated.registration.min_incoherence_px = disagreement - 0.01;
+  const ModelResult searched = build_model(bad, gated);
+  ASSERT_TRUE(searched.registration);
+  EXPECT_TRUE(searched.registration->accepted);
+  EXPECT_EQ(searched.registration->common_mm, always.registration->common_mm);
+
+  gated.registration.min_incoherence_px = disagreement + 0.01;
+  const ModelResult refused = build_model(bad, gated);
+  ASSERT_TRUE(refused.registration);
+  EXPECT_FALSE(refused.registration->accepted);
+  EXPECT_EQ(refused.registration->incoherence_before_px, disagreement);
+  EXPECT_EQ(refused.registration->incoherence_after_px, disagreement);
+  EXPECT_TRUE(refused.registration->common_mm.isZero(0));
+  ModelSettings grown;
+  grown.silhouettes.margin_px = 2;
+  const ModelResult unregistered = build_model(bad, grown);
+  EXPECT_EQ(refused.mesh.vertices, unregistered.mesh.vertices) << "carved as the unregistered views, 2 px grown";
+  EXPECT_EQ(refused.mesh.triangles, unregistered.mesh.triangles);
+  ModelSettings as_found;
+  const ModelResult bare = build_model(bad, as_found);
+  EXPECT_NE(refused.mesh.vertices, bare.mesh.vertices) << "the margin must make a difference here";
+  std::printf("incoherence as given %.2f px; registered IoU %.3f, refused (2 px margin) %.3f\n", disagreement,
+              iou_of(always, s.truth), iou_of(refused, s.truth));
+}
+
 }  // namespace beamgrasp

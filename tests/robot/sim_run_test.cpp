@@ -98,10 +98,10 @@ TEST(SimRun, RegisteringTheViewsGivesASmallCubeBackItsModelAtThreeTimesARealArms
   s.errors = sim::errors_at_level(3.0);
   s.calibration = sim::rig_as_built(sim::default_arm(), true, 1).as_calibration();
   s.physics = false;
-  s.register_views = false;
+  s.register_views = robot::RegisterViews::Off;
   robot::CycleLog off_log, on_log;
   const sim::SimRunOutcome off = sim::run_sim_cycle(s, off_log);
-  s.register_views = true;
+  s.register_views = robot::RegisterViews::On;
   const sim::SimRunOutcome on = sim::run_sim_cycle(s, on_log);
   ASSERT_TRUE(off.accuracy && on.accuracy);
   ASSERT_TRUE(on.result.model && on.result.model->registration);
