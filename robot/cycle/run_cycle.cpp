@@ -1,10 +1,9 @@
 #include "robot/cycle/run_cycle.hpp"
 
-#include <stdexcept>
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "engine/surface_evidence.hpp"
 
