@@ -54,8 +54,8 @@ enum class RegisterViews { Off, On, Auto };
 // --seeds 1, results.jsonl's registration.incoherence_px.before): at a real arm's errors the views
 // disagree by 1.9-3.9 px (the small held-out parts, a 16 mm ball, a 10 mm cube, a pen: 3.1-5.5 px),
 // and registering them gains nothing there while its 0 px margin breaks faces up; at 3 times those
-// errors 5.3-7.2 px (small parts 7.0-9.3), where registering holds the small parts (5 -> 15 of 15)
-// and halves the width error.
+// errors 5.3-7.2 px (small parts 7.0-9.3 at seed 6), where registering holds the small parts
+// (seeds 6, 8, 9: 34 -> 45 of 45) and halves the width error.
 inline constexpr double kAutoRegistrationPx = 6.0;
 inline void register_views_in(CycleSettings& s, RegisterViews mode = RegisterViews::On) {
   if (mode == RegisterViews::Off) return;
