@@ -54,7 +54,7 @@ std::function<int()> add_capture_command(CLI::App& app) {
                   "rim, the default) or volume (the unobserved volume its lines of sight could carve)")
       ->check(CLI::IsMember({"rim", "volume"}));
   return [opt]() {
-    io::OutputFolder::check_target(opt->out, {"capture.json"});  // before the rendering
+    io::OutputFolder::check_target(opt->out, {"capture.json"}, {opt->object});  // before the rendering
     const TriangleMesh mesh = sim::sim_object(opt->object).mesh;
     const sim::PoseKind kind = sim::pose_kind(opt->pose);
     const Pose world_from_object = sim::object_pose(mesh, kind, opt->seed);

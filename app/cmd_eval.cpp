@@ -51,27 +51,37 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-// "1-50", "3", "1,4,9-12".
+// "1-50", "3", "1,4,9-12". Each seed is a 32-bit unsigned number (a larger one is out of range,
+// not taken modulo 2^32), and the list is counted before it is expanded: at most kMaxEvalSeeds.
+constexpr unsigned long long kMaxEvalSeeds = 100'000;
+constexpr unsigned long long kMaxEvalRuns = 100'000;  // objects x poses x levels x seeds
+
 std::vector<unsigned> parse_seeds(const std::string& text) {
-  std::vector<unsigned> seeds;
+  const auto seed = [](const std::string& digits, const std::string& part) {
+    if (digits.empty() || digits.size() > 12 || digits.find_first_not_of("0123456789") != std::string::npos)
+      throw CLI::ValidationError("--seeds", "expected N, A-B or a comma list of them, got '" + part + "'");
+    const unsigned long long v = std::stoull(digits);
+    if (v > 0xffffffffull)
+      throw CLI::ValidationError("--seeds", "seed " + digits + " is out of range (0 to 4294967295)");
+    return v;
+  };
+  std::vector<std::pair<unsigned long long, unsigned long long>> ranges;
+  unsigned long long count = 0;
   for (const std::string& part : split(text)) {
     const auto dash = part.find('-');
-    try {
-      size_t used = 0;
-      if (dash == std::string::npos) {
-        const unsigned long v = std::stoul(part, &used);
-        if (used != part.size()) throw std::invalid_argument(part);
-        seeds.push_back(unsigned(v));
-      } else {
-        const unsigned long a = std::stoul(part.substr(0, dash)), b = std::stoul(part.substr(dash + 1));
-        if (b < a || b - a > 100000) throw std::invalid_argument(part);
-        for (unsigned long v = a; v <= b; ++v) seeds.push_back(unsigned(v));
-      }
-    } catch (const std::logic_error&) {
-      throw CLI::ValidationError("--seeds", "expected N, A-B or a comma list of them, got '" + part + "'");
-    }
+    const unsigned long long a = seed(part.substr(0, dash), part);
+    const unsigned long long b = dash == std::string::npos ? a : seed(part.substr(dash + 1), part);
+    if (b < a) throw CLI::ValidationError("--seeds", "range '" + part + "' ends before it starts");
+    count += b - a + 1;
+    if (count > kMaxEvalSeeds)
+      throw InputError("--seeds", "over the limit of " + std::to_string(kMaxEvalSeeds) + " seeds");
+    ranges.emplace_back(a, b);
   }
-  if (seeds.empty()) throw CLI::ValidationError("--seeds", "no seed given");
+  if (ranges.empty()) throw CLI::ValidationError("--seeds", "no seed given");
+  std::vector<unsigned> seeds;
+  seeds.reserve(count);
+  for (const auto& [a, b] : ranges)
+    for (unsigned long long v = a; v <= b; ++v) seeds.push_back(unsigned(v));
   return seeds;
 }
 
@@ -247,12 +257,19 @@ std::function<int()> add_eval_command(CLI::App& app) {
     if (poses.empty()) throw CLI::ValidationError("--poses", "no pose given");
     const std::vector<unsigned> seeds = parse_seeds(opt->seeds);
     const std::vector<double> levels = parse_levels(opt->levels);
+    const unsigned long long runs =
+        (unsigned long long)objects.size() * poses.size() * levels.size() * seeds.size();
+    if (runs > kMaxEvalRuns)
+      throw InputError("--objects x --poses x --error-levels x --seeds",
+                       std::to_string(runs) + " runs, over the limit of " + std::to_string(kMaxEvalRuns));
     // Every object is read (and decomposed) once, before any run: a bad file fails at once.
     std::map<std::string, sim::SimObject> loaded;
     for (const auto& o : objects) loaded.emplace(o, sim::sim_object(o));
     Gripper gripper;
     if (!opt->gripper.empty()) gripper = io::read_gripper(opt->gripper);
-    io::OutputFolder folder(opt->out, {"results.jsonl"});
+    std::vector<fs::path> inputs(objects.begin(), objects.end());
+    inputs.insert(inputs.end(), {opt->gripper, opt->calibration});
+    io::OutputFolder folder(opt->out, {"results.jsonl"}, inputs);
     const fs::path out = folder.target();
     const fs::path tmp = folder.path();
 

@@ -45,13 +45,17 @@ std::function<int()> add_import_command(CLI::App& app) {
   sub->add_option("--outside", opt->outside, "outside_image: keep (the object may leave the frame) or carve")
       ->check(CLI::IsMember({"keep", "carve"}));
   return [opt]() {
-    io::OutputFolder::check_target(opt->out, {"capture.json"});  // before decoding the source
+    // Before decoding the source, which it must not replace or hold.
+    io::OutputFolder::check_target(opt->out, {"capture.json"}, {opt->source, opt->images, opt->masks});
     std::vector<io::SourceView> views;
     io::ImportSettings s;
     if (opt->format == "middlebury") {
       views = io::read_middlebury(opt->source);
       s.scale = 1000.0;
-      if (!opt->all_views) s.only = io::middlebury_good_views(opt->source);
+      if (!opt->all_views) {
+        s.only = io::middlebury_good_views(opt->source);
+        s.only_from = io::middlebury_good_views_file(opt->source).string();
+      }
     } else {
       views = io::read_projection_matrices(opt->source, opt->images);
       s.scale = 1.0;

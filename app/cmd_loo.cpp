@@ -49,6 +49,11 @@ std::function<int()> add_loo_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 1.0));
   return [opt]() {
     const Capture capture = io::read_capture(opt->capture);
+    // A view the capture does not have is a value out of its range: bad usage (exit 2).
+    if (opt->view >= int(capture.views.size()))
+      throw CLI::ValidationError("--view", std::to_string(opt->view) + " is out of range: the capture has " +
+                                               std::to_string(capture.views.size()) + " views (0 to " +
+                                               std::to_string(capture.views.size() - 1) + ")");
     // Every fold repeats the same warnings (a silhouette at the border, no laser): only errors.
     if (spdlog::get_level() > spdlog::level::debug) spdlog::set_level(spdlog::level::err);
     ModelSettings s;

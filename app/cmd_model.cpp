@@ -52,8 +52,17 @@ std::function<int()> add_model_command(CLI::App& app) {
                   "Also write pictures here: each view with its silhouette boundary and holes, each laser frame "
                   "with its points");
   return [opt]() {
-    io::OutputFolder out(opt->out, {"model.json"});  // refused before any work when it is not ours
-    if (!opt->debug.empty()) io::OutputFolder::check_target(opt->debug, {"pictures.txt"});
+    // Every output refused before any work when it is not ours, holds the input, or overlaps another.
+    if (!opt->debug.empty()) {
+      const auto within = [](const std::string& a, const std::string& b) {
+        return io::lies_within(std::filesystem::path(a), std::filesystem::path(b));
+      };
+      if (within(opt->debug, opt->out) || within(opt->out, opt->debug))
+        throw CLI::ValidationError("--debug", "'" + opt->debug + "' overlaps --out '" + opt->out +
+                                                  "': the pictures need a folder of their own");
+      io::OutputFolder::check_target(opt->debug, {"pictures.txt"}, {opt->capture});
+    }
+    io::OutputFolder out(opt->out, {"model.json"}, {opt->capture});
     Capture capture;
     ModelSettings s;
     s.beam_size = opt->beam_size;

@@ -72,7 +72,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
   return [opt]() {
     // Model and grasp land together or not at all; an existing folder is replaced only when it is
     // a plan's or a model's output.
-    io::OutputFolder folder(opt->out, {"grasp.json", "model.json"});
+    io::OutputFolder folder(opt->out, {"grasp.json", "model.json"}, {opt->capture, opt->gripper});
     Capture capture;
     const Gripper gripper = opt->gripper.empty() ? Gripper{} : io::read_gripper(opt->gripper);
     ModelSettings ms;

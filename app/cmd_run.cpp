@@ -133,7 +133,10 @@ std::function<int()> add_run_command(CLI::App& app) {
     // The whole run lands as one folder (run.json with everything it names), also when the pick
     // failed or the robot stopped; a crash leaves the old folder as it was.
     std::optional<io::OutputFolder> folder;
-    if (out_option->count() > 0) folder.emplace(opt->out, std::vector<std::string>{"run.json"});
+    if (out_option->count() > 0)
+      folder.emplace(opt->out, std::vector<std::string>{"run.json"},
+                     std::vector<std::filesystem::path>{opt->calibration, opt->gripper, opt->object,
+                                                        serial ? opt->robot.substr(7) : std::string()});
     Gripper gripper;
     if (!opt->gripper.empty()) gripper = io::read_gripper(opt->gripper);
     std::optional<robot::Calibration> loaded;

@@ -14,6 +14,7 @@
 #include "engine/silhouette.hpp"
 #include "engine/surface_evidence.hpp"
 #include "io/capture_io.hpp"
+#include "io/image_file.hpp"
 #include "io/json_fields.hpp"
 #include "io/multiview_import.hpp"
 #include "io/output_folder.hpp"
@@ -64,7 +65,7 @@ cv::Mat evidence_picture(const View& view, const CameraModel& cam, const Triangl
 }
 
 void write(const fs::path& file, const cv::Mat& img) {
-  if (!cv::imwrite(file.string(), img)) throw InputError(file.string(), "cannot write image");
+  io::write_png_file(file, img);
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "io/image_file.hpp"
+
 namespace beamgrasp::app {
 
 namespace {
@@ -245,10 +247,7 @@ void write_success_plot(const std::vector<EvalRecord>& records, const std::files
     cv::putText(img, objects[oi], {W - right + 40, top + 18 * int(oi) + 13}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
                 cv::LINE_AA);
   }
-  // Atomically: a temporary name beside it, then rename.
-  const std::filesystem::path tmp = png.string() + ".tmp-" + std::to_string(::getpid()) + ".png";
-  cv::imwrite(tmp.string(), img);
-  std::filesystem::rename(tmp, png);
+  io::write_png_file(png, img);
 }
 
 }  // namespace beamgrasp::app

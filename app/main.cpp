@@ -6,6 +6,7 @@
 
 #include "app/commands.hpp"
 #include "app/option_checks.hpp"
+#include "engine/printable_text.hpp"
 #include "engine/process_memory.hpp"
 #include "kernels/dispatch.hpp"
 #include "kernels/error.hpp"
@@ -20,7 +21,7 @@ bool unknown_subcommand(CLI::App& app, int argc, char** argv) {
   if (!app.get_subcommands([&](CLI::App* s) { return s->check_name(argv[1]); }).empty()) return false;
   std::string names;
   for (CLI::App* s : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + s->get_name();
-  std::cerr << "error: unknown subcommand '" << argv[1] << "' (one of: " << names << ")\n";
+  std::cerr << "error: unknown subcommand '" << beamgrasp::printable(argv[1], 200) << "' (one of: " << names << ")\n";
   return true;
 }
 
@@ -73,13 +74,14 @@ int main(int argc, char** argv) {
     for (auto& [sub, run] : runners)
       if (sub->parsed()) return run();
   } catch (const beamgrasp::Error& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    // Messages carry input text (paths, keys, parser complaints): escaped and capped, one line.
+    std::cerr << "error: " << beamgrasp::printable(e.what()) << "\n";
     return int(e.exit_status());
   } catch (const CLI::Error& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << beamgrasp::printable(e.what()) << "\n";
     return kUsage;
   } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << "\n";
+    std::cerr << "internal error: " << beamgrasp::printable(e.what()) << "\n";
     return kInternal;
   }
   return kUsage;

@@ -11,14 +11,14 @@
 
 namespace beamgrasp::app {
 
-ModelResult stream_model_from_folder(const std::string& capture_dir, Capture& capture, const ModelSettings& s) {
-  io::ReadOptions options;
-  options.decode_laser_frames = false;
-  capture = io::read_capture(capture_dir, options);
-  // The views registered first (their images are decoded; the frames' poses move with them).
-  const std::optional<ViewRegistration> registration = register_capture(capture, s);
-  ModelSettings streamed = s;
-  streamed.registration.enabled = false;
+namespace {
+constexpr double kUnobservedSpacingMm = 1.0;  // the finest lattice of model.json's unobserved volume
+}  // namespace
+
+namespace {
+
+ModelResult stream_views_and_frames(const std::string& capture_dir, const Capture& capture,
+                                    const ModelSettings& streamed, const std::optional<ViewRegistration>& registration) {
   ModelStream stream(capture, streamed);
   for (size_t i = 0; i < capture.views.size(); ++i) stream.add_view(i, capture.views[i]);
   if (capture.laser)
@@ -30,6 +30,28 @@ ModelResult stream_model_from_folder(const std::string& capture_dir, Capture& ca
   ModelResult r = stream.finish();
   r.registration = registration;
   return r;
+}
+
+}  // namespace
+
+ModelResult stream_model_from_folder(const std::string& capture_dir, Capture& capture, const ModelSettings& s) {
+  io::ReadOptions options;
+  options.decode_laser_frames = false;
+  capture = io::read_capture(capture_dir, options);
+  // The views registered first (their images are decoded; the frames' poses move with them).
+  const std::optional<ViewRegistration> registration = register_capture(capture, s);
+  ModelSettings streamed = s;
+  streamed.registration.enabled = false;
+  // The engine names a frame by its key and file; the user needs the capture too.
+  const auto in_capture = [&](const InputError& e) {
+    return InputError(capture_dir + "/capture.json: " + e.where(), e.detail());
+  };
+  try {
+    return stream_views_and_frames(capture_dir, capture, streamed, registration);
+  } catch (const InputError& e) {
+    if (e.where().rfind("laser.", 0) == 0 || e.where().rfind("views", 0) == 0) throw in_capture(e);
+    throw;
+  }
 }
 
 TriangleMesh load_truth(const std::string& capture_dir, const Capture& capture) {
@@ -68,7 +90,9 @@ nlohmann::json write_model_outputs(const std::filesystem::path& out, const std::
   EvidenceSettings es;
   es.beam_size = r.beams.beam_size;
   const SurfaceEvidence ev = surface_evidence(r.mesh, capture, r.silhouettes, r.laser, es);
-  const UnobservedVolume unseen = unobserved_volume(r.mesh, ev, r.beams.beam_size / 2);
+  // Sampled at half a beam, but never finer than 1 mm: a share of the volume needs no finer
+  // lattice, and at 0.25 mm beams a 0.125 mm one took minutes (the model itself under a second).
+  const UnobservedVolume unseen = unobserved_volume(r.mesh, ev, std::max(r.beams.beam_size / 2, kUnobservedSpacingMm));
   j["evidence"] = {{"laser", ev.whole.laser},        {"silhouette", ev.whole.silhouette},
                    {"none", ev.whole.none},          {"area_mm2", ev.whole.area},
                    {"volume_mm3", unseen.volume_mm3}, {"unobserved_mm3", unseen.unobserved_mm3},

@@ -1,6 +1,7 @@
 # The pipeline stages over plain data. Depends on kernels.
 add_library(beamgrasp_engine
   pose.cpp
+  printable_text.cpp
   camera.cpp
   mesh.cpp
   raycast.cpp

@@ -96,6 +96,14 @@ std::vector<StripePeak> find_stripe_peaks_ref(const cv::Mat& bgr, const LaserExt
   return peaks;
 }
 
+void check_frame_peaks(size_t peaks, int width, size_t frame, const std::string& file) {
+  const std::int64_t most = std::int64_t(kMaxLaserPeaksPerColumn) * width;
+  if (std::int64_t(peaks) > most)
+    throw InputError("laser.frames[" + std::to_string(frame) + "] (" + file + ")",
+                     std::to_string(peaks) + " lit stripe peaks, over the limit of " + std::to_string(most) + " (" +
+                         std::to_string(kMaxLaserPeaksPerColumn) + " a column): not a laser line (stripes or a red scene?)");
+}
+
 void triangulate_frame(const std::vector<StripePeak>& peaks, const CameraModel& cam,
                        const Eigen::Vector4d& plane, const Pose& camera_from_world, int frame,
                        double table_tolerance, LaserSurface& out) {
@@ -116,6 +124,7 @@ void triangulate_frame(const std::vector<StripePeak>& peaks, const CameraModel& 
     const double t = -plane[3] / denom;
     if (t <= 0) continue;  // behind the camera
     const Eigen::Vector3d world = transform_point(world_from_camera, t * ray);
+    if (!world.allFinite()) continue;  // no depth: a NaN would index the laser carve's bands
     LaserPoint lp{world, eye, frame, float(peaks[i].u), float(peaks[i].v), peaks[i].v_first, peaks[i].v_last};
     (world.z() < table_tolerance ? out.table : out.surface).push_back(lp);
   }
@@ -132,8 +141,12 @@ LaserSurface extract_laser_surface(const Capture& capture, const LaserExtractSet
     const View& f = laser.frames[i];
     if (f.image.empty())
       throw PipelineError("laser.frames[" + std::to_string(i) + "] (" + f.image_file + "): image not decoded");
-    triangulate_frame(find_stripe_peaks(f.image, s), capture.camera_of(f), laser.plane_in_camera,
-                      f.camera_from_world, int(i), s.table_tolerance, out);
+    const std::vector<StripePeak> peaks = find_stripe_peaks(f.image, s);
+    check_frame_peaks(peaks.size(), f.image.cols, i, f.image_file);
+    triangulate_frame(peaks, capture.camera_of(f), laser.plane_in_camera, f.camera_from_world, int(i),
+                      s.table_tolerance, out);
+    if (std::int64_t(out.surface.size() + out.table.size()) > kMaxLaserPoints)
+      throw InputError("laser.frames", "over " + std::to_string(kMaxLaserPoints) + " lit points in the capture's frames");
   }
   return out;
 }

@@ -6,6 +6,8 @@
 // as evidence of free space instead of being thrown away.
 #pragma once
 
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,6 +17,17 @@
 #include "kernels/stripe.hpp"
 
 namespace beamgrasp {
+
+// Limits on lit stripe peaks, refused as bad input (InputError) as they are found: a line laser
+// lights a column once (twice or three times at a step or a hole), so a frame with more than 8 a
+// column on average is not a laser line (a red scene, stripes), and a whole capture's points are
+// bounded too (each kept point costs about 250 bytes through the model).
+inline constexpr int kMaxLaserPeaksPerColumn = 8;
+inline constexpr std::int64_t kMaxLaserPoints = 2'000'000;
+
+// InputError naming laser frame `frame` (`file`) when its `peaks` are over the per-frame limit for
+// an image `width` columns wide.
+void check_frame_peaks(size_t peaks, int width, size_t frame, const std::string& file);
 
 struct LaserExtractSettings {
   int red_threshold = 20;          // grey levels of R - max(G, B) for a pixel to be lit

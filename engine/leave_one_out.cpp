@@ -9,8 +9,7 @@ namespace beamgrasp {
 LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings, std::optional<size_t> only) {
   if (capture.views.size() < 2) throw PipelineError("leave-one-out needs at least two views");
   if (only && *only >= capture.views.size())
-    throw PipelineError("--view " + std::to_string(*only) + ": the capture has " + std::to_string(capture.views.size()) +
-                        " views");
+    throw InputError("view " + std::to_string(*only), "the capture has " + std::to_string(capture.views.size()) + " views");
   // Each view's own silhouette, as the model from all views segments it.
   const ModelResult all = build_model(capture, settings);
   LeaveOneOut out;

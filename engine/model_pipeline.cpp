@@ -10,6 +10,7 @@
 #include "engine/errors.hpp"
 #include "engine/model_mesh.hpp"
 #include "engine/parallel_each.hpp"
+#include "engine/printable_text.hpp"
 #include "engine/skip_field.hpp"
 #include "kernels/stopwatch.hpp"
 
@@ -188,8 +189,15 @@ void ModelStream::triangulate(size_t i, const View& f) {
   if (f.image.empty())
     throw PipelineError("laser.frames[" + std::to_string(i) + "] (" + f.image_file + "): image not decoded");
   LaserSurface points;
-  triangulate_frame(find_stripe_peaks(f.image, s_.laser), capture_.camera_of(f), laser.plane_in_camera,
-                    f.camera_from_world, int(i), s_.laser.table_tolerance, points);
+  const std::vector<StripePeak> peaks = find_stripe_peaks(f.image, s_.laser);
+  check_frame_peaks(peaks.size(), f.image.cols, i, f.image_file);
+  // The capture's whole, counted across threads (frames may arrive on several); a frame that comes
+  // again counts again, which only errs towards refusing.
+  if (laser_peaks_.fetch_add(std::int64_t(peaks.size())) + std::int64_t(peaks.size()) > kMaxLaserPoints)
+    throw InputError("laser.frames[" + std::to_string(i) + "] (" + f.image_file + ")",
+                     "the capture's frames light over " + std::to_string(kMaxLaserPoints) + " stripe peaks, the limit");
+  triangulate_frame(peaks, capture_.camera_of(f), laser.plane_in_camera, f.camera_from_world, int(i),
+                    s_.laser.table_tolerance, points);
   frame_points_[i] = std::move(points);
   if (!s_.paper) prepare_laser_frame(capture_, i, frame_points_[i], evidence_);
   // The views' candidate holes already here see this frame's points now (the rest see them when
@@ -307,7 +315,7 @@ ModelResult ModelStream::finish() {
   r.surface_points = beam_surface_points(beams_, r.combined);
   for (const auto& p : r.laser.surface) r.surface_points.push_back(p.world);
   r.ms.mesh = t0.ms();
-  for (const auto& w : r.warnings) spdlog::warn("{}", w);
+  for (const auto& w : r.warnings) spdlog::warn("{}", printable(w));
   return r;
 }
 

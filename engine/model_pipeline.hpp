@@ -1,6 +1,8 @@
 // Sections II.D-II.G as one list of stage calls: silhouettes, carve, laser, combine, mesh.
 #pragma once
 
+#include <atomic>
+
 #include <memory>
 #include <optional>
 #include <string>
@@ -115,6 +117,7 @@ class ModelStream {
   std::vector<char> have_view_;
   std::vector<std::pair<CameraModel, Pose>> view_poses_;  // each view's camera, as it arrived
   std::vector<LaserSurface> frame_points_;
+  std::atomic<std::int64_t> laser_peaks_{0};  // against kMaxLaserPoints (engine/laser.hpp)
   std::vector<char> have_frame_;
   // Each view's candidate holes, and per view and frame the laser points under them
   // (engine/hole_evidence.hpp): found as views and frames arrive, not after the last frame.

@@ -4,6 +4,7 @@ add_library(beamgrasp_io
   capture_io.cpp
   image_file.cpp
   output_folder.cpp
+  input_file.cpp
   mesh_io.cpp
   grasp_io.cpp
   multiview_import.cpp

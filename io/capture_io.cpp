@@ -9,7 +9,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/errors.hpp"
+#include "engine/printable_text.hpp"
 #include "io/image_file.hpp"
+#include "io/input_file.hpp"
 #include "io/json_fields.hpp"
 #include "io/limits.hpp"
 #include "io/output_folder.hpp"
@@ -17,6 +19,33 @@
 namespace beamgrasp::io {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kMaxDistortionCoefficient = 1000.0;
+
+}  // namespace
+
+void check_intrinsics(const CameraModel& cam, const std::string& path) {
+  const Eigen::Matrix3d& K = cam.K;
+  const std::string where = path + ".K";
+  // A pinhole's K: focal lengths of a real lens in pixels, the principal point near the image, the
+  // last row 0 0 1. A focal length of 1e-300 or a centre at 1e300 makes every projection NaN.
+  for (const auto& [f, name] : {std::pair{K(0, 0), "fx (K[0])"}, std::pair{K(1, 1), "fy (K[4])"}})
+    if (!(f >= limits::kMinFocalPx && f <= limits::kMaxFocalPx))
+      throw InputError(where, std::string(name) + " = " + number_text(f) + " px: focal lengths must lie between " +
+                                  std::to_string(int(limits::kMinFocalPx)) + " and " +
+                                  std::to_string(int(limits::kMaxFocalPx)) + " px");
+  const double reach = limits::kMaxPrincipalPointOffset;
+  if (!(std::abs(K(0, 2) - cam.width / 2.0) <= reach * cam.width) ||
+      !(std::abs(K(1, 2) - cam.height / 2.0) <= reach * cam.height))
+    throw InputError(where, "principal point (" + number_text(K(0, 2)) + ", " + number_text(K(1, 2)) +
+                                ") lies more than " + std::to_string(int(reach)) + " image sizes from the image centre");
+  if (!(std::abs(K(0, 1)) <= K(0, 0)))
+    throw InputError(where, "skew K[1] = " + number_text(K(0, 1)) + " is larger than the focal length");
+  if (std::abs(K(1, 0)) > 1e-9 || std::abs(K(2, 0)) > 1e-9 || std::abs(K(2, 1)) > 1e-9 || std::abs(K(2, 2) - 1) > 1e-9)
+    throw InputError(where, "must be upper triangular with K[8] = 1 (rows fx s cx, 0 fy cy, 0 0 1)");
+}
 
 CameraModel read_camera(const json& j, const std::string& path) {
   CameraModel cam;
@@ -31,11 +60,16 @@ CameraModel read_camera(const json& j, const std::string& path) {
   const auto k = numbers(require(j, "K", path), path + ".K", 9);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) cam.K(r, c) = k[3 * r + c];
-  if (!(cam.K(0, 0) > 0) || !(cam.K(1, 1) > 0))
-    throw InputError(path + ".K", "focal lengths must be positive");
+  check_intrinsics(cam, path);
   if (j.contains("dist")) {
     const auto d = numbers(j["dist"], path + ".dist", 5);
-    for (int i = 0; i < 5; ++i) cam.dist[i] = d[i];
+    for (int i = 0; i < 5; ++i) {
+      // Beyond this no lens is described, and the undistortion's polynomial overflows.
+      if (std::abs(d[i]) > kMaxDistortionCoefficient)
+        throw InputError(path + ".dist[" + std::to_string(i) + "]",
+                         "coefficient " + number_text(d[i]) + " is beyond +-" + std::to_string(int(kMaxDistortionCoefficient)));
+      cam.dist[i] = d[i];
+    }
   }
   return cam;
 }
@@ -56,8 +90,7 @@ json camera_json(const CameraModel& cam) {
 namespace {
 
 // True when `p` names something inside `folder` once every symlink is followed.
-bool stays_inside(const fs::path& folder, const fs::path& p) {
-  std::error_code ec;
+bool stays_inside(const fs::path& folder, const fs::path& p, std::error_code& ec) {
   const fs::path root = fs::weakly_canonical(folder, ec);
   if (ec) return false;
   const fs::path real = fs::weakly_canonical(p, ec);
@@ -75,19 +108,59 @@ bool stays_inside(const fs::path& folder, const fs::path& p) {
 
 fs::path resolve_in_capture(const fs::path& folder, const std::string& rel, const std::string& key) {
   if (rel.empty()) throw InputError(key, "empty path");
+  if (rel.find('\0') != std::string::npos) throw InputError(key, "path contains a NUL character");
+  if (rel.size() > limits::kMaxPathBytes)
+    throw InputError(key, "path is " + std::to_string(rel.size()) + " bytes, longer than the file system allows (" +
+                              std::to_string(limits::kMaxPathBytes) + ")");
+  for (const auto& part : fs::path(rel))
+    if (part.string().size() > limits::kMaxNameBytes)
+      throw InputError(key, "a name in path '" + rel + "' is " + std::to_string(part.string().size()) +
+                                " bytes, longer than the file system allows (" + std::to_string(limits::kMaxNameBytes) + ")");
   const fs::path p(rel);
   if (p.is_absolute()) throw InputError(key, "absolute path '" + rel + "' is not allowed");
   const fs::path norm = p.lexically_normal();
   if (norm.empty() || *norm.begin() == "..")
     throw InputError(key, "path '" + rel + "' leaves the capture folder");
   const fs::path full = folder / norm;
-  if (!stays_inside(folder, full))
+  std::error_code ec;
+  if (!stays_inside(folder, full, ec)) {
+    if (ec) throw InputError(key, "path '" + rel + "' cannot be resolved: " + ec.message());
     throw InputError(key, "path '" + rel + "' leads out of the capture folder through a symbolic link");
+  }
   return full;
 }
 
 namespace {
 
+// The pixels a capture's images decode to, from capture.json alone (every image has its camera's
+// size), against the limits that add up: the views, their masks and the overview are held in memory
+// together; the laser frames are decoded one at a time, so only their time adds up.
+void check_capture_pixels(const json& j, const CameraModel& capture_camera) {
+  const auto pixels_of = [&](const json& view, const std::string& path) {
+    const CameraModel cam =
+        view.is_object() && view.contains("camera") ? read_camera(view["camera"], path + ".camera") : capture_camera;
+    return std::int64_t(cam.width) * cam.height;
+  };
+  std::int64_t held = 0, laser = 0;
+  if (j.contains("overview")) held += pixels_of(j["overview"], "overview");
+  const json& views = j["views"];
+  for (size_t i = 0; i < views.size(); ++i) {
+    const bool mask = views[i].is_object() && views[i].contains("mask");
+    held += pixels_of(views[i], "views[" + std::to_string(i) + "]") * (mask ? 2 : 1);
+  }
+  if (j.contains("laser") && j["laser"].is_object() && j["laser"].contains("frames") && j["laser"]["frames"].is_array()) {
+    const json& frames = j["laser"]["frames"];
+    if (frames.size() <= size_t(limits::kMaxLaserFrames))
+      for (size_t i = 0; i < frames.size(); ++i) laser += pixels_of(frames[i], "laser.frames[" + std::to_string(i) + "]");
+  }
+  const auto mpx = [](std::int64_t p) { return std::to_string(p / 1'000'000) + " Mpx"; };
+  if (held > limits::kMaxCaptureViewPixels)
+    throw InputError("views", "the views, masks and overview decode to " + mpx(held) + ", over the limit of " +
+                                  mpx(limits::kMaxCaptureViewPixels) + " a capture (scale the images down)");
+  if (laser > limits::kMaxCaptureLaserPixels)
+    throw InputError("laser.frames", "the laser frames decode to " + mpx(laser) + ", over the limit of " +
+                                         mpx(limits::kMaxCaptureLaserPixels) + " a capture");
+}
 
 cv::Mat read_image(const fs::path& folder, const std::string& rel, const std::string& key,
                    const CameraModel& cam, int flags, bool decode) {
@@ -153,6 +226,10 @@ Capture capture_from_json(const json& j, const fs::path& folder, const ReadOptio
     c.workspace.max = Eigen::Vector3d(hi[0], hi[1], hi[2]);
     if ((c.workspace.max - c.workspace.min).minCoeff() <= 0)
       throw InputError("workspace", "max must exceed min on every axis");
+    if (const double far = std::max(c.workspace.min.cwiseAbs().maxCoeff(), c.workspace.max.cwiseAbs().maxCoeff());
+        far > limits::kMaxCoordinateMm)
+      throw InputError("workspace", "a corner lies " + number_text(far) + " mm from the world origin, over the limit of " +
+                                        number_text(limits::kMaxCoordinateMm) + " mm");
 
     if (j.contains("outside_image")) {
       const std::string o = text(j["outside_image"], "outside_image");
@@ -169,6 +246,7 @@ Capture capture_from_json(const json& j, const fs::path& folder, const ReadOptio
     if (views.size() > size_t(limits::kMaxViews))
       throw InputError("views", std::to_string(views.size()) + " views, over the limit of " +
                                     std::to_string(limits::kMaxViews));
+    check_capture_pixels(j, c.camera);
     for (size_t i = 0; i < views.size(); ++i)
       c.views.push_back(read_view(views[i], "views[" + std::to_string(i) + "]", folder, c.camera, true,
                                   options.decode_images));
@@ -184,7 +262,7 @@ Capture capture_from_json(const json& j, const fs::path& folder, const ReadOptio
       // d is the plane's distance from the camera centre: a plane through it triangulates nothing.
       if (std::abs(pl[3]) < 1.0)
         throw InputError("laser.plane_in_camera", "the light plane passes within 1 mm of the camera centre (d = " +
-                                                      std::to_string(pl[3]) + "), so no depth can be triangulated");
+                                                      number_text(pl[3]) + "), so no depth can be triangulated");
       if (l.contains("origin_in_camera")) {
         const auto o = numbers(l["origin_in_camera"], "laser.origin_in_camera", 3);
         laser.origin_in_camera = Eigen::Vector3d(o[0], o[1], o[2]);
@@ -210,7 +288,7 @@ Capture capture_from_json(const json& j, const fs::path& folder, const ReadOptio
       Truth truth;
       truth.mesh_file = text(require(t, "mesh", "truth"), "truth.mesh");
       const fs::path mesh = resolve_in_capture(folder, truth.mesh_file, "truth.mesh");
-      if (!fs::is_regular_file(mesh)) throw InputError(mesh.string(), "file does not exist (truth.mesh)");
+      require_regular_file(mesh, "mesh file", "truth.mesh");
       if (t.contains("world_from_object"))
         truth.world_from_object = rigid_pose(t["world_from_object"], "truth.world_from_object");
       c.truth = truth;
@@ -218,7 +296,8 @@ Capture capture_from_json(const json& j, const fs::path& folder, const ReadOptio
     return c;
   } catch (const InputError& e) {
     // Keys are named relative to capture.json: say which capture.json.
-    if (e.where().find(folder.string()) == 0) throw;
+    const std::string inside = (folder / "").string();  // "c/": a file of the capture is named already
+    if (e.where().rfind(inside, 0) == 0) throw;
     throw InputError(file.string() + ": " + e.where(), e.detail());
   }
 }
@@ -234,12 +313,7 @@ cv::Mat load_laser_frame(const fs::path& folder, const Capture& c, size_t i) {
 namespace {
 
 
-void write_png(const fs::path& file, const cv::Mat& img) {
-  fs::create_directories(file.parent_path());
-  if (img.empty()) throw InputError(file.string(), "no image data to write");
-  if (!cv::imwrite(file.string(), img, {cv::IMWRITE_PNG_COMPRESSION, 9}))
-    throw InputError(file.string(), "cannot write image");
-}
+void write_png(const fs::path& file, const cv::Mat& img) { write_png_file(file, img, {cv::IMWRITE_PNG_COMPRESSION, 9}); }
 
 std::string numbered(const char* dir, int i, int digits, const char* ext = ".png") {
   char buf[64];
@@ -299,11 +373,7 @@ void write_capture(const Capture& c, const fs::path& folder,
       j["truth"] = {{"mesh", c.truth->mesh_file}, {"world_from_object", pose_json(c.truth->world_from_object)}};
     }
     if (extra_files) extra_files(tmp);
-    {
-      std::ofstream out(tmp / "capture.json");
-      out << j.dump(2) << "\n";
-      if (!out) throw InputError((tmp / "capture.json").string(), "write failed");
-    }
+    write_file_atomically(tmp / "capture.json", j.dump(2) + "\n");
   }
   folder_out.commit();
 }

@@ -18,6 +18,9 @@ struct ReadOptions {
 
 // The capture's `camera` block (also the calibration file's); errors name `path`.
 CameraModel read_camera(const nlohmann::json& j, const std::string& path);
+// That a camera's K describes a pinhole (focal lengths and principal point within io/limits.hpp,
+// upper triangular): InputError naming `path`.K otherwise.
+void check_intrinsics(const CameraModel& cam, const std::string& path);
 nlohmann::json camera_json(const CameraModel& cam);
 
 // `rel` as a path inside the capture `folder`; refuses (InputError naming `key`) an absolute path,

@@ -3,12 +3,15 @@
 #include <fstream>
 
 #include "engine/errors.hpp"
+#include "engine/printable_text.hpp"
 #include "engine/grasp_observation.hpp"
 #include "io/json_fields.hpp"
 
 namespace beamgrasp::io {
 
 namespace {
+
+constexpr double kMaxGripperMm = 1000.0;
 
 json contact_json(const Contact& c, const EvidenceShares* evidence) {
   json j = {{"centroid", vector_json(c.centroid)}, {"normal", vector_json(c.patch_normal)}, {"area", c.area},
@@ -95,6 +98,10 @@ Gripper gripper_from_json(const json& j, const std::filesystem::path& file) {
     if (!j.contains(key)) return;
     value = number(j[key], file.string() + ": " + key);
     if (!(value > 0)) throw InputError(file.string() + ": " + key, "must be positive");
+    // No parallel-jaw gripper is a metre across; past that the planner's casts leave Embree's range.
+    if (value > kMaxGripperMm)
+      throw InputError(file.string() + ": " + key, number_text(value) + " mm is over the limit of " +
+                                                      std::to_string(int(kMaxGripperMm)) + " mm");
   };
   field("max_opening", g.max_opening);
   field("jaw_width", g.jaw_width);

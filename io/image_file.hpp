@@ -7,13 +7,15 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
 namespace beamgrasp::io {
 
-// Width and height as the file's header declares them, for PNG, JPEG, PNM (P1-P6) and BMP;
-// nullopt for another format or a header too short to say.
+// Width and height as the file's header declares them, for PNG, JPEG (its first frame marker,
+// wherever it is), PNM (P1-P6), BMP, TIFF (the first directory) and WebP; nullopt for another format
+// or a header too short to say (read_image_file refuses those).
 std::optional<cv::Size> image_header_size(const std::filesystem::path& file);
 
 // That `file` is there to read: a regular file, not a folder or missing. `key` names where it was
@@ -24,5 +26,9 @@ void check_image_path(const std::filesystem::path& file, const std::string& key)
 // Decodes `file` with cv::imread `flags` after the checks above. `key` names where the file was
 // referenced (e.g. "views[2].image") and appears in every message. Throws InputError.
 cv::Mat read_image_file(const std::filesystem::path& file, int flags, const std::string& key);
+
+// Encodes `img` as PNG (cv::imencode with `params`: the bytes cv::imwrite would write) and writes
+// it through io::write_file_atomically, so a full disk is an InputError naming the file and why.
+void write_png_file(const std::filesystem::path& file, const cv::Mat& img, const std::vector<int>& params = {});
 
 }  // namespace beamgrasp::io

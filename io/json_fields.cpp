@@ -8,6 +8,10 @@
 #include <unistd.h>
 
 #include "engine/errors.hpp"
+#include "engine/printable_text.hpp"
+#include "io/input_file.hpp"
+#include "io/limits.hpp"
+#include "io/output_folder.hpp"
 
 namespace beamgrasp::io {
 
@@ -63,6 +67,9 @@ Pose rigid_pose(const json& value, const std::string& path) {
   if (!is_rigid(p))
     throw InputError(path, "pose is not rigid (rotation must be orthonormal within 1e-6 with "
                            "determinant +1, last row 0 0 0 1)");
+  if (const double far = p.topRightCorner<3, 1>().cwiseAbs().maxCoeff(); far > limits::kMaxCoordinateMm)
+    throw InputError(path, "translation of " + number_text(far) + " mm from the origin, over the limit of " +
+                               number_text(limits::kMaxCoordinateMm) + " mm");
   return p;
 }
 
@@ -75,39 +82,17 @@ json pose_json(const Pose& p) {
 
 json read_json_file(const std::string& file, const std::string& what_if_missing) {
   std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throw InputError(file, "is a folder, not a JSON file");
-  std::ifstream in(file);
-  if (!in) throw InputError(file, "cannot open " + what_if_missing);
+  if (!std::filesystem::exists(file, ec) && !what_if_missing.empty())
+    throw InputError(file, "cannot open " + what_if_missing + ": file does not exist");
+  const std::string bytes = read_regular_file(file, "JSON file", limits::kMaxJsonFileBytes);
   try {
-    return json::parse(in);
+    return json::parse(bytes);
   } catch (const json::exception& e) {
-    throw InputError(file, std::string("not valid JSON: ") + e.what());
+    // The parser quotes the token it stopped at, which may be megabytes of the input: capped here.
+    throw InputError(file, "not valid JSON: " + printable(e.what(), 300));
   }
 }
 
-void write_text_atomically(const std::string& file, const std::string& body) {
-  const std::filesystem::path target(file);
-  std::error_code ec;
-  if (target.empty()) throw InputError("--out", "empty path");
-  if (std::filesystem::is_directory(target, ec))
-    throw InputError(file, "is a folder: an output file was expected here");
-  const std::filesystem::path tmp =
-      target.parent_path() / (target.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(file, "cannot open for writing");
-    out << body;
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(tmp, ec);
-      throw InputError(file, "write failed");
-    }
-  }
-  std::filesystem::rename(tmp, target, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError(file, "cannot write (rename into place failed)");
-  }
-}
+void write_text_atomically(const std::string& file, const std::string& body) { write_file_atomically(file, body); }
 
 }  // namespace beamgrasp::io

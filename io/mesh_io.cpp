@@ -10,18 +10,86 @@
 #include <assimp/scene.h>
 
 #include "engine/errors.hpp"
+#include "io/input_file.hpp"
 #include "io/limits.hpp"
+#include "io/output_folder.hpp"
 
 namespace beamgrasp::io {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// What a PLY header declares, checked against the limits and against what the file can hold before
+// Assimp allocates for it (a 188-byte header may claim 100,000,000 vertices).
+void check_ply_header(const fs::path& file, std::uint64_t file_bytes) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) return;  // not a PLY: Assimp's own checks
+  bool ascii = false;
+  std::uint64_t header_bytes = line.size() + 1, least_body = 0;
+  struct Element { std::string name; std::uint64_t count = 0, row_bytes = 0; int properties = 0; };
+  std::vector<Element> elements;
+  const auto type_bytes = [](const std::string& t) -> std::uint64_t {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "double" || t == "float64") return 8;
+    return 4;
+  };
+  for (int lines = 0; std::getline(in, line) && lines < 10000; ++lines) {
+    header_bytes += line.size() + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    std::string word;
+    ls >> word;
+    if (word == "format") {
+      std::string f;
+      ls >> f;
+      ascii = f == "ascii";
+    } else if (word == "element") {
+      Element e;
+      std::string count;
+      ls >> e.name >> count;
+      if (count.empty() || count.find_first_not_of("0123456789") != std::string::npos || count.size() > 18)
+        throw InputError(file.string(), "PLY header: element " + e.name + " has no valid count");
+      e.count = std::stoull(count);
+      const std::int64_t limit = e.name == "face" ? limits::kMaxMeshTriangles : limits::kMaxMeshVertices;
+      if (e.count > std::uint64_t(limit))
+        throw InputError(file.string(), "PLY header declares " + count + " " + e.name + " elements, over the limit of " +
+                                            std::to_string(limit));
+      elements.push_back(e);
+    } else if (word == "property" && !elements.empty()) {
+      std::string type;
+      ls >> type;
+      if (type == "list") {
+        std::string count_type;
+        ls >> count_type;
+        elements.back().row_bytes += type_bytes(count_type);  // a list may be empty: its count alone
+      } else {
+        elements.back().row_bytes += type_bytes(type);
+      }
+      ++elements.back().properties;
+    } else if (word == "end_header") {
+      for (const Element& e : elements)
+        // ASCII: each property at least one digit and one separator.
+        least_body += e.count * (ascii ? 2 * std::uint64_t(std::max(e.properties, 1)) : e.row_bytes);
+      if (header_bytes + least_body > file_bytes)
+        throw InputError(file.string(), "PLY header declares more elements than the file's " +
+                                            std::to_string(file_bytes) + " bytes can hold (at least " +
+                                            std::to_string(header_bytes + least_body) + " bytes needed)");
+      return;
+    }
+  }
+}
+
+}  // namespace
+
 TriangleMesh read_mesh(const fs::path& file) {
-  if (fs::is_directory(file)) throw InputError(file.string(), "is a folder, not a mesh file");
-  if (!fs::is_regular_file(file)) throw InputError(file.string(), "mesh file does not exist");
+  require_regular_file(file, "mesh file");
   if (std::int64_t(fs::file_size(file)) > limits::kMaxMeshFileBytes)
     throw InputError(file.string(), "mesh file is over the limit of " +
                                         std::to_string(limits::kMaxMeshFileBytes >> 20) + " MiB");
+  check_ply_header(file, fs::file_size(file));
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
       file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
@@ -63,21 +131,7 @@ void put(std::ostream& out, T value) {
   out.write(reinterpret_cast<const char*>(&value), sizeof(T));  // x86-64: little-endian
 }
 
-void commit(const fs::path& file, const std::string& body) {
-  if (!file.parent_path().empty()) fs::create_directories(file.parent_path());
-  const fs::path tmp = file.parent_path() / (file.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(file.string(), "cannot open for writing");
-    out << body;
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw InputError(file.string(), "write failed");
-    }
-  }
-  fs::rename(tmp, file);
-}
+void commit(const fs::path& file, const std::string& body) { write_file_atomically(file, body); }
 
 }  // namespace
 

@@ -11,9 +11,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/errors.hpp"
+#include "engine/printable_text.hpp"
+#include "io/limits.hpp"
 #include "io/capture_io.hpp"
 #include "io/image_file.hpp"
+#include "io/input_file.hpp"
 #include "io/json_fields.hpp"
+#include "io/output_folder.hpp"
 
 namespace beamgrasp::io {
 
@@ -56,9 +60,27 @@ fs::path image_beside(const fs::path& dir, const std::string& stem) {
 
 }  // namespace
 
+namespace {
+
+// A source's K as the capture format will need it (io::check_intrinsics says the same of the
+// capture): named by the source's file and line, at import, not when the capture is first modelled.
+void check_source_intrinsics(const Eigen::Matrix3d& K, const std::string& where) {
+  if (!K.allFinite()) throw InputError(where, "K is not finite");
+  if (!(K(0, 0) >= limits::kMinFocalPx && K(0, 0) <= limits::kMaxFocalPx && K(1, 1) >= limits::kMinFocalPx &&
+        K(1, 1) <= limits::kMaxFocalPx))
+    throw InputError(where, "K's focal lengths (" + number_text(K(0, 0)) + ", " + number_text(K(1, 1)) +
+                                ") must lie between 1 and 1e6 px");
+  if (std::abs(K(1, 0)) > 1e-6 * K(0, 0) || std::abs(K(2, 0)) > 1e-9 || std::abs(K(2, 1)) > 1e-9 ||
+      std::abs(K(2, 2) - 1) > 1e-9)
+    throw InputError(where, "K must be upper triangular with K[8] = 1 (rows fx s cx, 0 fy cy, 0 0 1)");
+}
+
+}  // namespace
+
 std::vector<SourceView> read_middlebury(const fs::path& folder_or_par) {
   const fs::path par = par_file_of(folder_or_par, "_par.txt");
   if (par.empty()) throw InputError(folder_or_par.string(), "no *_par.txt file (a Middlebury folder has one)");
+  require_regular_file(par, "text file");
   std::ifstream in(par);
   if (!in) throw InputError(par.string(), "cannot open");
   int n = 0;
@@ -75,24 +97,40 @@ std::vector<SourceView> read_middlebury(const fs::path& folder_or_par) {
     for (double& x : k) ls >> x;
     for (double& x : r) ls >> x;
     for (double& x : t) ls >> x;
-    if (!ls) throw InputError(par.string() + " line " + std::to_string(i + 2), "expected name, 9 K, 9 R and 3 t numbers");
+    const std::string where = par.string() + " line " + std::to_string(i + 2);
+    if (!ls) throw InputError(where, "expected name, 9 K, 9 R and 3 t numbers");
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) {
         v.K(a, b) = k[3 * a + b];
         v.R(a, b) = r[3 * a + b];
       }
-    v.R = nearest_rotation(v.R);  // printed to ~1e-6; the capture format asks for 1e-6
+    check_source_intrinsics(v.K, where);
+    // Printed to ~1e-6, and the capture format asks for 1e-6: the nearest rotation, but only of
+    // what is a rotation to print precision (all zeros would silently become the identity).
+    if (!v.R.allFinite() || (v.R.transpose() * v.R - Eigen::Matrix3d::Identity()).norm() > 1e-3 || v.R.determinant() <= 0)
+      throw InputError(where, "R is not a rotation (R^T R must be the identity and det R = +1, to 1e-3)");
+    if (!std::isfinite(t[0]) || !std::isfinite(t[1]) || !std::isfinite(t[2])) throw InputError(where, "t is not finite");
+    v.R = nearest_rotation(v.R);
     v.t = Eigen::Vector3d(t[0], t[1], t[2]);
     v.image = par.parent_path() / v.name;
     out.push_back(v);
   }
+  for (int extra = n + 2; std::getline(in, line); ++extra)
+    if (line.find_first_not_of(" \t\r") != std::string::npos)
+      throw InputError(par.string() + " line " + std::to_string(extra),
+                       "a view beyond the " + std::to_string(n) + " that the first line counts");
   return out;
+}
+
+fs::path middlebury_good_views_file(const fs::path& folder_or_par) {
+  return par_file_of(folder_or_par, "_good_silhouette_images.txt");
 }
 
 std::vector<std::string> middlebury_good_views(const fs::path& folder_or_par) {
   const fs::path f = par_file_of(folder_or_par, "_good_silhouette_images.txt");
   std::vector<std::string> out;
   if (f.empty() || !fs::exists(f)) return out;
+  require_regular_file(f, "text file");
   std::ifstream in(f);
   for (std::string name; in >> name;) out.push_back(name);
   return out;
@@ -119,6 +157,7 @@ SourceView decompose_projection(const Eigen::Matrix<double, 3, 4>& P, const std:
     }
   if (R.determinant() < 0) R = -R;
   K /= K(2, 2);
+  K(1, 0) = K(2, 0) = K(2, 1) = 0;  // zero by the decomposition, up to rounding
   const Eigen::Vector3d C = C4.head<3>() / C4[3];
   SourceView v;
   v.K = K;
@@ -152,6 +191,7 @@ std::vector<SourceView> read_projection_matrices(const fs::path& source, const f
     std::sort(files.begin(), files.end());
     if (files.empty()) throw InputError(source.string(), "no NAME.P or NAME.txt projection files with images");
     for (const fs::path& f : files) {
+      require_regular_file(f, "text file");
       std::ifstream in(f);
       std::vector<double> p;
       for (std::string w; in >> w;) {
@@ -163,6 +203,7 @@ std::vector<SourceView> read_projection_matrices(const fs::path& source, const f
       add(f.stem().string(), p, f.string(), dir);
     }
   } else {
+    require_regular_file(source, "text file");
     std::ifstream in(source);
     if (!in) throw InputError(source.string(), "cannot open");
     const fs::path dir = image_dir_in.empty() ? source.parent_path() : image_dir_in;
@@ -293,6 +334,11 @@ ImportReport import_multiview(const std::vector<SourceView>& sources, const Impo
   }
   for (const std::string& n : s.leave_out)
     if (!named_in(n, held_names)) throw InputError("--leave-out", "no view named " + n);
+  for (const std::string& n : s.only) {
+    bool found = false;
+    for (const SourceView& src : sources) found = found || named_in(src.name, {n});
+    if (!found) throw InputError(s.only_from, "names view '" + n + "', which the source does not have");
+  }
   if (c.views.empty()) throw InputError("views", "no views to import (check --only and --leave-out)");
   // One camera block when every view shares it.
   c.camera = cams.front();
@@ -325,17 +371,14 @@ ImportReport import_multiview(const std::vector<SourceView>& sources, const Impo
       vj["image"] = "truth/held_out/" + stem + ".png";
       vj["camera"] = camera_json(held_cams[i]);
       vj["camera_from_world"] = pose_json(held[i].camera_from_world);
-      if (!cv::imwrite((tmp / "truth" / "held_out" / (stem + ".png")).string(), held[i].image))
-        throw InputError((tmp / "truth" / "held_out").string(), "cannot write image");
+      write_png_file(tmp / "truth" / "held_out" / (stem + ".png"), held[i].image);
       if (!held[i].mask.empty()) {
         vj["mask"] = "truth/held_out/" + stem + "_mask.png";
-        cv::imwrite((tmp / "truth" / "held_out" / (stem + "_mask.png")).string(), held[i].mask);
+        write_png_file(tmp / "truth" / "held_out" / (stem + "_mask.png"), held[i].mask);
       }
       j["views"].push_back(vj);
     }
-    std::ofstream f(tmp / "truth" / "held_out.json");
-    f << j.dump(2) << "\n";
-    if (!f) throw InputError((tmp / "truth" / "held_out.json").string(), "write failed");
+    write_file_atomically(tmp / "truth" / "held_out.json", j.dump(2) + "\n");
   });
   return report;
 }

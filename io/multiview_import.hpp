@@ -30,6 +30,8 @@ struct SourceView {
 std::vector<SourceView> read_middlebury(const std::filesystem::path& folder_or_par);
 // The names listed in a Middlebury folder's *_good_silhouette_images.txt; empty when it has none.
 std::vector<std::string> middlebury_good_views(const std::filesystem::path& folder_or_par);
+// That list's file (empty when there is none).
+std::filesystem::path middlebury_good_views_file(const std::filesystem::path& folder_or_par);
 
 // Projection matrices: a text file of lines "image p11 p12 ... p34" (row-major), or a folder of
 // one file per view, NAME.P or NAME.txt, holding 12 numbers (a leading word such as CONTOUR is
@@ -50,6 +52,7 @@ struct ImportSettings {
   std::filesystem::path masks;               // optional folder of masks, matched by image stem
   std::vector<std::string> leave_out;        // names or stems: written under truth/, not as views
   std::vector<std::string> only;             // when not empty: the views to take (names or stems)
+  std::string only_from = "--only";  // where `only` came from, for messages
 };
 
 struct ImportReport {

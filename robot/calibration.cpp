@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "engine/errors.hpp"
+#include "engine/printable_text.hpp"
 #include "io/capture_io.hpp"
 #include "io/json_fields.hpp"
 #include "robot/interfaces.hpp"
@@ -30,8 +31,15 @@ Calibration calibration_from_json(const json& j, const std::filesystem::path& fi
     c.laser_plane_in_camera = Eigen::Vector4d(pl[0], pl[1], pl[2], pl[3]);
     if (std::abs(c.laser_plane_in_camera.head<3>().norm() - 1.0) > 1e-6)
       throw InputError("laser.plane_in_camera", "normal (nx, ny, nz) must be a unit vector");
+    // The same check as a capture's laser (io/capture_io.cpp): a plane through the camera centre
+    // triangulates nothing, found here at load and not after the acquisition.
+    if (std::abs(pl[3]) < 1.0)
+      throw InputError("laser.plane_in_camera", "the light plane passes within 1 mm of the camera centre (d = " +
+                                                    number_text(pl[3]) + "), so no depth can be triangulated");
     const auto o = io::numbers(io::require(laser, "origin_in_camera", "laser"), "laser.origin_in_camera", 3);
     c.laser_origin_in_camera = Eigen::Vector3d(o[0], o[1], o[2]);
+    if (c.laser_origin_in_camera.cwiseAbs().maxCoeff() > 1e4)
+      throw InputError("laser.origin_in_camera", "lies more than 10 m from the camera");
     if (j.contains("fit")) {
       const json& fit = j["fit"];
       if (fit.contains("reprojection_px")) c.reprojection_px = io::number(fit["reprojection_px"], "fit.reprojection_px");

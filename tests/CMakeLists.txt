@@ -9,6 +9,7 @@ set(simulator_free_tests
   io/capture_io_test.cpp
   io/multiview_import_test.cpp
   io/run_report_test.cpp
+  io/output_folder_test.cpp
   robot/serial_driver_test.cpp
 )
 add_executable(beamgrasp_tests
@@ -105,6 +106,12 @@ add_test(NAME hostile_input_cli
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/hostile_input_test.sh $<TARGET_FILE:beamgrasp> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/cli-hostile)
 set_tests_properties(hostile_input_cli PROPERTIES TIMEOUT 600)
+# The second hostile round: one probe per defect, each checking the exit status, the message, the
+# time, the peak memory and that the folder around --out is unchanged (tests/app/probe.py).
+add_test(NAME hostile_round2_cli
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/hostile_round2_test.sh $<TARGET_FILE:beamgrasp> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli-hostile2)
+set_tests_properties(hostile_round2_cli PROPERTIES TIMEOUT 900)
 # Real multi-view sets in (the Middlebury dino when ../shared is here): import, loo, model --debug.
 add_test(NAME import_loo_cli_real_set
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/import_loo_cli_test.sh $<TARGET_FILE:beamgrasp> ${PROJECT_SOURCE_DIR}

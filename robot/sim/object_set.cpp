@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "engine/errors.hpp"
+#include "engine/printable_text.hpp"
 #include "engine/raycast.hpp"
 #include "io/mesh_io.hpp"
 #include "robot/sim/objects.hpp"
@@ -207,9 +208,28 @@ SimObject sim_object(const std::string& name) {
     throw InputError("object '" + name + "'", "not a known object (" + known + ") nor a mesh file (.ply, .stl, .obj)");
   }
   SimObject o{name, io::read_mesh(name), {}, false};
+  check_simulated_object(o.mesh, name);
   o.parts = decompose_convex(o.mesh);
   o.exact_parts = o.parts.size() == 1;
   return o;
+}
+
+void check_simulated_object(const TriangleMesh& mesh, const std::string& name) {
+  Eigen::Vector3d lo = mesh.vertices.front(), hi = lo;
+  for (const Eigen::Vector3d& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Eigen::Vector3d size = hi - lo;
+  constexpr double kLargest = 1000.0;  // mm: past a metre the mesh is not in mm
+  const auto mm = [](double x) { return number_text(x) + " mm"; };
+  if (size.maxCoeff() < 1.0)
+    throw InputError(name, "the object is " + mm(size.maxCoeff()) + " across: under 1 mm, too small for the rig to see");
+  if (size.maxCoeff() > kLargest)
+    throw InputError(name, "the object is " + mm(size.maxCoeff()) + " across: over " + mm(kLargest) +
+                               " (the mesh's unit must be mm)");
+  // A closed mesh encloses its volume; a flat square or a lone triangle encloses none.
+  const double volume = std::abs(mesh_volume(mesh));
+  if (size.minCoeff() < 0.1 || volume < 0.5)
+    throw InputError(name, "the mesh encloses " + number_text(volume) + " mm^3 in a box of " + mm(size.x()) + " x " +
+                               mm(size.y()) + " x " + mm(size.z()) + ": not a closed solid (flat, open or degenerate)");
 }
 
 std::vector<ConvexPart> decompose_convex(const TriangleMesh& mesh, double voxel_mm) {

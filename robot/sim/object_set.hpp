@@ -26,6 +26,10 @@ std::vector<std::string> object_set_names();
 // "hexnut", "bracket", a name of the object set, or a mesh file (PLY, STL, OBJ; mm; throws
 // InputError naming it, and for an unknown name).
 SimObject sim_object(const std::string& name);
+// That a mesh from a file can stand on the simulated table: a closed solid (it encloses a volume;
+// a flat square or one open triangle does not) between 1 mm and 1 m across.
+// InputError naming `name` and what is wrong.
+void check_simulated_object(const TriangleMesh& mesh, const std::string& name);
 
 // A sound convex decomposition of a closed mesh: each connected component that is convex is one
 // part; any other is cut into boxes of voxels (`voxel_mm`) whose centres lie inside it, merged

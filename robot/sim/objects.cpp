@@ -1,6 +1,7 @@
 #include "robot/sim/objects.hpp"
 
 #include "io/mesh_io.hpp"
+#include "robot/sim/object_set.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -289,7 +290,9 @@ Pose object_pose(const TriangleMesh& mesh, PoseKind kind, unsigned seed) {
 TriangleMesh named_object(const std::string& name) {
   if (name == "hexnut") return make_hex_nut();
   if (name == "bracket") return make_bracket();
-  return io::read_mesh(name);
+  TriangleMesh mesh = io::read_mesh(name);
+  check_simulated_object(mesh, name);
+  return mesh;
 }
 
 PoseKind pose_kind(const std::string& name) {

@@ -10,6 +10,8 @@
 #include "engine/centering.hpp"
 #include "engine/errors.hpp"
 #include "io/capture_io.hpp"
+#include "io/image_file.hpp"
+#include "io/output_folder.hpp"
 #include "io/mesh_io.hpp"
 
 namespace beamgrasp::sim {
@@ -107,15 +109,12 @@ void write_sim_capture(const SimCapture& sim, const std::filesystem::path& folde
   io::write_capture(sim.capture, folder, [&](const std::filesystem::path& tmp) {
     io::write_ply(tmp / "truth" / "object.ply", sim.object_mesh);
     if (!next_views_json.empty()) {
-      std::ofstream f(tmp / "truth" / "next_views.json");
-      f << next_views_json;
-      if (!f) throw InputError((folder / "truth" / "next_views.json").string(), "write failed");
+      io::write_file_atomically(tmp / "truth" / "next_views.json", next_views_json);
     }
     for (size_t i = 0; i < sim.true_masks.size(); ++i) {
       char name[32];
       std::snprintf(name, sizeof name, "%02zu.png", i);
-      std::filesystem::create_directories(tmp / "truth" / "masks");
-      cv::imwrite((tmp / "truth" / "masks" / name).string(), sim.true_masks[i]);
+      io::write_png_file(tmp / "truth" / "masks" / name, sim.true_masks[i]);
     }
   });
 }
