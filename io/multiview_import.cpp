@@ -80,8 +80,7 @@ void check_source_intrinsics(const Eigen::Matrix3d& K, const std::string& where)
 std::vector<SourceView> read_middlebury(const fs::path& folder_or_par) {
   const fs::path par = par_file_of(folder_or_par, "_par.txt");
   if (par.empty()) throw InputError(folder_or_par.string(), "no *_par.txt file (a Middlebury folder has one)");
-  require_regular_file(par, "text file");
-  std::ifstream in(par);
+  std::istringstream in(read_regular_file(par, "text file", limits::kMaxJsonFileBytes));
   if (!in) throw InputError(par.string(), "cannot open");
   int n = 0;
   if (!(in >> n) || n <= 0) throw InputError(par.string(), "the first line must be the view count");
@@ -130,8 +129,7 @@ std::vector<std::string> middlebury_good_views(const fs::path& folder_or_par) {
   const fs::path f = par_file_of(folder_or_par, "_good_silhouette_images.txt");
   std::vector<std::string> out;
   if (f.empty() || !fs::exists(f)) return out;
-  require_regular_file(f, "text file");
-  std::ifstream in(f);
+  std::istringstream in(read_regular_file(f, "text file", limits::kMaxJsonFileBytes));
   for (std::string name; in >> name;) out.push_back(name);
   return out;
 }
@@ -191,8 +189,7 @@ std::vector<SourceView> read_projection_matrices(const fs::path& source, const f
     std::sort(files.begin(), files.end());
     if (files.empty()) throw InputError(source.string(), "no NAME.P or NAME.txt projection files with images");
     for (const fs::path& f : files) {
-      require_regular_file(f, "text file");
-      std::ifstream in(f);
+      std::istringstream in(read_regular_file(f, "text file", limits::kMaxJsonFileBytes));
       std::vector<double> p;
       for (std::string w; in >> w;) {
         char* end = nullptr;
@@ -203,8 +200,7 @@ std::vector<SourceView> read_projection_matrices(const fs::path& source, const f
       add(f.stem().string(), p, f.string(), dir);
     }
   } else {
-    require_regular_file(source, "text file");
-    std::ifstream in(source);
+    std::istringstream in(read_regular_file(source, "text file", limits::kMaxJsonFileBytes));
     if (!in) throw InputError(source.string(), "cannot open");
     const fs::path dir = image_dir_in.empty() ? source.parent_path() : image_dir_in;
     int line_no = 0;

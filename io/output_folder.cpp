@@ -273,6 +273,11 @@ void check_output_file(const fs::path& file, const std::vector<fs::path>& inputs
   if (file.empty()) throw InputError("--out", "empty path");
   std::error_code ec;
   if (fs::is_directory(file, ec)) throw InputError(file.string(), "is a folder: an output file was expected here");
+  // Only a regular file is replaced: never a link (/dev/stdout is one), a device or a FIFO.
+  const auto st = fs::symlink_status(file, ec);
+  if (fs::is_symlink(st)) throw InputError(file.string(), "is a symbolic link: refusing to replace it");
+  if (fs::exists(st) && !fs::is_regular_file(st))
+    throw InputError(file.string(), "exists and is not a regular file: refusing to replace it");
   if (!file.has_filename()) throw InputError(file.string(), "names a folder: an output file was expected here");
   const fs::path p = normalised(file);
   for (const fs::path& input : inputs)

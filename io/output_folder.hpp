@@ -50,8 +50,9 @@ bool lies_within(const std::filesystem::path& inner, const std::filesystem::path
 // folders holding our marker, or files of exactly that name) whose process is gone. Nothing else.
 void remove_stale_temporaries(const std::filesystem::path& target);
 
-// Checks that `file` can be written as an output file: not empty, not a folder, not one of
-// `inputs`, in a folder that exists or can be made and is writable. InputError else.
+// Checks that `file` can be written as an output file: not empty, not a folder, not a link or
+// another file that is not a regular one (a device, a FIFO), not one of `inputs`, in a folder that
+// exists or can be made and is writable. InputError else.
 void check_output_file(const std::filesystem::path& file, const std::vector<std::filesystem::path>& inputs = {});
 
 // Writes `bytes` to `file` through a temporary made exclusively in the same folder, then renames it

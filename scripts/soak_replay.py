@@ -73,8 +73,9 @@ def serve_rapl(cmd, lines):
             continue
         try:
             pending += os.read(master, 4096)
-        except OSError:
-            break
+        except OSError:  # EIO while no one holds the terminal's other end (not opened yet, or closed)
+            time.sleep(0.05)
+            continue
         while b"\n" in pending:
             _, pending = pending.split(b"\n", 1)
             if replies:

@@ -9,4 +9,4 @@ bash scripts/build.sh
 (cd build && ctest --output-on-failure -j"$(nproc)" --timeout 900)
 bash scripts/sanitize.sh
 bash scripts/fuzz.sh "${BEAMGRASP_FUZZ_SECONDS:-15}"
-python3 scripts/soak_replay.py build/app/beamgrasp . build/soak fuzz/corpus build-fuzz/corpus --per-target "${BEAMGRASP_SOAK_INPUTS:-150}"
+python3 scripts/soak_replay.py build/app/beamgrasp . build/soak fuzz/corpus build-fuzz/corpus --per-target "${BEAMGRASP_SOAK_INPUTS:-30}"

@@ -152,7 +152,11 @@ for pid in $(seq $$ $(( $$ + 300 ))); do ln -sf "$W/box/victim" "cal.json.tmp-$p
 "$BG" calibrate --robot sim --seed 1 --out cal.json > /dev/null 2>&1 || fail "W2: calibrate"
 [ "$(cat victim)" = precious ] || fail "W2: a planted link's target was overwritten"
 [ -f cal.json ] && [ ! -L cal.json ] || fail "W2: cal.json is not a regular file"
-rm -f cal.json.tmp-* .cal.json.tmp-* cal.json victim
+ln -s victim linked.json
+probe W2-link-target 1 "linked.json: is a symbolic link: refusing to replace it" -- "$BG" calibrate --robot sim --out linked.json
+mkfifo fifo-out.json
+probe W2-fifo-target 1 "fifo-out.json: exists and is not a regular file" -- "$BG" calibrate --robot sim --out fifo-out.json
+rm -f cal.json.tmp-* .cal.json.tmp-* cal.json victim linked.json fifo-out.json
 "$BG" run --robot sim --calibration "$W/cal.json" --object hexnut --seed 1 --no-physics --out R > /dev/null 2>&1 ||
   fail "W3: the run"
 probe W3-plan 1 "R: holds this command's input R/capture: refusing to replace it" -- "$BG" plan R/capture --out R
