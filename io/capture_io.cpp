@@ -263,6 +263,10 @@ Capture capture_from_json(const json& j, const fs::path& folder, const ReadOptio
       if (std::abs(pl[3]) < 1.0)
         throw InputError("laser.plane_in_camera", "the light plane passes within 1 mm of the camera centre (d = " +
                                                       number_text(pl[3]) + "), so no depth can be triangulated");
+      if (std::abs(pl[3]) > limits::kMaxCoordinateMm)
+        throw InputError("laser.plane_in_camera", "the light plane lies " + number_text(std::abs(pl[3])) +
+                                                      " mm from the camera, over the limit of " +
+                                                      number_text(limits::kMaxCoordinateMm) + " mm");
       if (l.contains("origin_in_camera")) {
         const auto o = numbers(l["origin_in_camera"], "laser.origin_in_camera", 3);
         laser.origin_in_camera = Eigen::Vector3d(o[0], o[1], o[2]);

@@ -11,6 +11,7 @@ namespace beamgrasp::io {
 
 namespace {
 
+constexpr double kMinGripperMm = 0.1;
 constexpr double kMaxGripperMm = 1000.0;
 
 json contact_json(const Contact& c, const EvidenceShares* evidence) {
@@ -99,6 +100,9 @@ Gripper gripper_from_json(const json& j, const std::filesystem::path& file) {
     value = number(j[key], file.string() + ": " + key);
     if (!(value > 0)) throw InputError(file.string() + ": " + key, "must be positive");
     // No parallel-jaw gripper is a metre across; past that the planner's casts leave Embree's range.
+    if (value < kMinGripperMm)
+      throw InputError(file.string() + ": " + key, number_text(value) + " mm is under the least of " +
+                                                      number_text(kMinGripperMm) + " mm");
     if (value > kMaxGripperMm)
       throw InputError(file.string() + ": " + key, number_text(value) + " mm is over the limit of " +
                                                       std::to_string(int(kMaxGripperMm)) + " mm");

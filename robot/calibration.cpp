@@ -7,6 +7,7 @@
 #include "engine/printable_text.hpp"
 #include "io/capture_io.hpp"
 #include "io/json_fields.hpp"
+#include "io/limits.hpp"
 #include "robot/interfaces.hpp"
 
 namespace beamgrasp::robot {
@@ -36,6 +37,10 @@ Calibration calibration_from_json(const json& j, const std::filesystem::path& fi
     if (std::abs(pl[3]) < 1.0)
       throw InputError("laser.plane_in_camera", "the light plane passes within 1 mm of the camera centre (d = " +
                                                     number_text(pl[3]) + "), so no depth can be triangulated");
+    if (std::abs(pl[3]) > io::limits::kMaxCoordinateMm)
+      throw InputError("laser.plane_in_camera", "the light plane lies " + number_text(std::abs(pl[3])) +
+                                                    " mm from the camera, over the limit of " +
+                                                    number_text(io::limits::kMaxCoordinateMm) + " mm");
     const auto o = io::numbers(io::require(laser, "origin_in_camera", "laser"), "laser.origin_in_camera", 3);
     c.laser_origin_in_camera = Eigen::Vector3d(o[0], o[1], o[2]);
     if (c.laser_origin_in_camera.cwiseAbs().maxCoeff() > 1e4)

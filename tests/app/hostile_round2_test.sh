@@ -56,6 +56,11 @@ probe C2-jaw-width 1 "g.json: jaw_width: 1e\+20 mm is over the limit of 1000 mm"
 echo '{"finger_length": 1e300, "jaw_length": 1e300}' > g.json
 probe C2-lengths 1 "g.json: (finger|jaw)_length: 1e\+300 mm is over the limit" -- "$BG" plan "$S" --gripper g.json --out p
 
+echo '{"jaw_width": 1e-300}' > g.json
+probe C2-tiny 1 "g.json: jaw_width: 1e-300 mm is under the least of 0.1 mm" -- "$BG" plan "$S" --gripper g.json --out p
+mut "j['laser']['plane_in_camera'][3] = 1e300"
+probe C1-plane-far 1 "laser.plane_in_camera: the light plane lies 1e\+300 mm from the camera, over the limit" -- "$BG" model c --out o
+
 # --- Hangs ---------------------------------------------------------------------------------------
 rm -rf c && cp -r "$S" c && rm c/capture.json && mkfifo c/capture.json
 probe H1-capture 1 "c/capture.json: is a FIFO \(named pipe\), not a regular file" -- "$BG" model c --out o
