@@ -33,7 +33,7 @@ include(CMakePackageConfigHelpers)
 
 # Each library exposes only its own headers' folder: build/include/LAYER/LAYER links to the source
 # folder, so a layer that includes a header of a layer it does not link fails to compile. Installed,
-# the headers live under include/beamgrasp/LAYER with the same spelling ("engine/grasp.hpp").
+# the headers live under include/beamgrasp/LAYER with the same spelling ("engine/grasp/grasp.hpp").
 function(beamgrasp_expose_headers target layer)
   set(stage ${CMAKE_BINARY_DIR}/include/${layer})
   file(MAKE_DIRECTORY ${stage})

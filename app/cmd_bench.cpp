@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "engine/grasp.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 #include "kernels/dispatch.hpp"
 #include "kernels/stopwatch.hpp"

@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "app/commands.hpp"
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 #include "io/output_folder.hpp"
 #include "robot/cycle/calibrate.hpp"
 #include "robot/sim/workcell.hpp"

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 #include "io/mesh_io.hpp"
 #include "io/output_folder.hpp"
 #include "kernels/stopwatch.hpp"

@@ -11,9 +11,9 @@
 
 #include "app/commands.hpp"
 #include "app/eval_report.hpp"
-#include "engine/errors.hpp"
-#include "engine/face_coverage.hpp"
-#include "engine/surface_evidence.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/eval/face_coverage.hpp"
+#include "engine/observe/surface_evidence.hpp"
 #include "io/grasp_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/output_folder.hpp"
@@ -133,7 +133,7 @@ struct GridRun {
   double level;
 };
 
-// How the run's patches follow the true object's faces (engine/face_coverage.hpp).
+// How the run's patches follow the true object's faces (engine/eval/face_coverage.hpp).
 void record_face_coverage(const sim::SimRunOutcome& o, const TriangleMesh& object_mesh, EvalRecord& r) {
   const PlanResult& plan = o.result.plan;
   if (!o.result.model || plan.surface.triangles.empty()) return;

@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "app/commands.hpp"
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 #include "io/output_folder.hpp"
 #include "io/multiview_import.hpp"
 

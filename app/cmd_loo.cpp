@@ -8,8 +8,8 @@
 #include <spdlog/spdlog.h>
 
 #include "app/commands.hpp"
-#include "engine/leave_one_out.hpp"
-#include "engine/silhouette.hpp"
+#include "engine/eval/leave_one_out.hpp"
+#include "engine/silhouette/silhouette.hpp"
 #include "io/capture_io.hpp"
 #include "io/multiview_import.hpp"
 

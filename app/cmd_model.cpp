@@ -7,7 +7,7 @@
 #include "app/commands.hpp"
 #include "app/debug_pictures.hpp"
 #include "app/model_outputs.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 #include "io/output_folder.hpp"
 
@@ -41,7 +41,7 @@ std::function<int()> add_model_command(CLI::App& app) {
                   "the beams were carved from, rims cut through their edge; see README)")
       ->check(CLI::IsMember({"ends", "silhouettes"}));
   sub->add_flag("--register-views", opt->register_views,
-                "Before carving, shift the views' poses so that their silhouettes agree (engine/view_registration.hpp); "
+                "Before carving, shift the views' poses so that their silhouettes agree (engine/model/view_registration.hpp); "
                   "model.json's registration says what was found and whether it was kept");
   sub->add_option("--carve", opt->carve,
                   "How the views carve: lattice (default: the beams' points tested against the mask, ends "

@@ -4,10 +4,10 @@
 
 #include "app/commands.hpp"
 #include "app/model_outputs.hpp"
-#include "engine/grasp.hpp"
-#include "engine/face_coverage.hpp"
-#include "engine/grasp_observation.hpp"
-#include "engine/grasp_eval.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/eval/face_coverage.hpp"
+#include "engine/observe/grasp_observation.hpp"
+#include "engine/eval/grasp_eval.hpp"
 #include "io/capture_io.hpp"
 #include "io/grasp_io.hpp"
 #include "io/grasp_picture.hpp"
@@ -62,7 +62,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
                   "Where the mesh's vertices between beam rows go: ends (default) or silhouettes (see model --help)")
       ->check(CLI::IsMember({"ends", "silhouettes"}));
   sub->add_flag("--register-views", opt->register_views,
-                "Before carving, shift the views' poses so that their silhouettes agree (engine/view_registration.hpp); "
+                "Before carving, shift the views' poses so that their silhouettes agree (engine/model/view_registration.hpp); "
                   "model.json's registration says what was found and whether it was kept");
   sub->add_option("--carve", opt->carve,
                   "How the views carve: lattice (default: the beams' points tested against the mask, ends "

@@ -106,7 +106,7 @@ std::function<int()> add_run_command(CLI::App& app) {
       ->check(CLI::Range(0, 30));
   sub->add_option("--register-views", opt->register_views,
                   "on: before carving, shift the views' poses so that their silhouettes agree, and carve the "
-                  "silhouettes as found, not 2 px grown (engine/view_registration.hpp; run.json's registration says "
+                  "silhouettes as found, not 2 px grown (engine/model/view_registration.hpp; run.json's registration says "
                   "what was found and whether it was kept); off: carve from the poses as the arm and the calibration "
                   "give them; auto (default): register only views whose silhouettes disagree by 6 px or more as "
                   "given (3 times a real arm's errors; a real arm's stay under 4), else as off")

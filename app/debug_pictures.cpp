@@ -9,10 +9,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/errors.hpp"
-#include "engine/reprojection.hpp"
-#include "engine/silhouette.hpp"
-#include "engine/surface_evidence.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/core/reprojection.hpp"
+#include "engine/silhouette/silhouette.hpp"
+#include "engine/observe/surface_evidence.hpp"
 #include "io/capture_io.hpp"
 #include "io/image_file.hpp"
 #include "io/json_fields.hpp"
@@ -107,7 +107,7 @@ void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, c
       draw_outline(img, reproject_mesh(r.mesh, *held[i].camera, held[i].camera_from_world), {255, 128, 0});
       write(tmp / "views" / ("held_out_" + fs::path(names[i]).stem().string() + ".png"), img);
     }
-    // What each part of the model rests on (engine/surface_evidence.hpp), over every view.
+    // What each part of the model rests on (engine/observe/surface_evidence.hpp), over every view.
     fs::create_directories(tmp / "evidence");
     EvidenceSettings es;
     es.beam_size = r.beams.beam_size;

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <string>
 
-#include "engine/capture.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/core/capture.hpp"
+#include "engine/model/model_pipeline.hpp"
 
 namespace beamgrasp::app {
 

@@ -25,13 +25,13 @@ struct EvalRecord {
   double motion_s = 0, host_ms = 0;
   int attempts = 0;
   int truth_geometric = -1, truth_physics = -1;  // -1 unknown, 0 no, 1 yes
-  // Do the patches follow the true faces (engine/face_coverage.hpp)? Of the faces a pad can rest on
+  // Do the patches follow the true faces (engine/eval/face_coverage.hpp)? Of the faces a pad can rest on
   // that some view saw: how many, how many one patch covers for at least 80% of their seen area,
   // and the lowest share. faces = -1: no plan.
   int faces = -1, faces_covered = 0;
   double lowest_face_coverage = -1;
   // The laser-observed share of the surface under each pad of the grasp the pick used (or the best
-  // planned), the smaller of the two (engine/surface_evidence.hpp); -1: no grasp.
+  // planned), the smaller of the two (engine/observe/surface_evidence.hpp); -1: no grasp.
   double pad_laser_min = -1;
   std::map<std::string, double> stage_ms;         // host time per stage
   std::map<std::string, double> stage_robot_s;    // the robot's time per stage (motion, gripper, exposures)
@@ -40,7 +40,7 @@ struct EvalRecord {
   int extra_views = -1;
   double extra_priced_s = -1;
   // With --register-views on: whether the views' shifts were kept, and their incoherence (px) as
-  // given and as found (engine/view_registration.hpp). registered = -1: off.
+  // given and as found (engine/model/view_registration.hpp). registered = -1: off.
   int registered = -1;
   double incoherence_before_px = -1, incoherence_after_px = -1;
   nlohmann::json to_json() const;

@@ -6,8 +6,8 @@
 
 #include "app/commands.hpp"
 #include "app/option_checks.hpp"
-#include "engine/printable_text.hpp"
-#include "engine/process_memory.hpp"
+#include "engine/core/printable_text.hpp"
+#include "engine/core/process_memory.hpp"
 #include "kernels/dispatch.hpp"
 #include "kernels/error.hpp"
 
@@ -28,7 +28,7 @@ bool unknown_subcommand(CLI::App& app, int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  beamgrasp::keep_freed_memory();  // engine/process_memory.hpp: no page faults for buffers freed and taken again
+  beamgrasp::keep_freed_memory();  // engine/core/process_memory.hpp: no page faults for buffers freed and taken again
   CLI::App app{"beamgrasp: model and grasp an unknown object (Bone, Lambert and Edwards)"};
   app.footer(
       "Exit status: 0 success, 1 bad input (the message names the file, key or value), 2 bad usage,\n"

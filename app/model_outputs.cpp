@@ -1,9 +1,9 @@
 #include "app/model_outputs.hpp"
 
-#include "engine/errors.hpp"
-#include "engine/evaluate.hpp"
-#include "engine/model_mesh.hpp"
-#include "engine/surface_evidence.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/eval/evaluate.hpp"
+#include "engine/model/model_mesh.hpp"
+#include "engine/observe/surface_evidence.hpp"
 #include "io/capture_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/mesh_io.hpp"
@@ -86,7 +86,7 @@ nlohmann::json write_model_outputs(const std::filesystem::path& out, const std::
                          {"volume_mm3", {{"before", g.volume_before_mm3}, {"after", g.volume_after_mm3}}},
                          {"ms", g.ms}};
   }
-  // What the surface rests on (engine/surface_evidence.hpp): area shares of the mesh.
+  // What the surface rests on (engine/observe/surface_evidence.hpp): area shares of the mesh.
   EvidenceSettings es;
   es.beam_size = r.beams.beam_size;
   const SurfaceEvidence ev = surface_evidence(r.mesh, capture, r.silhouettes, r.laser, es);

@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/capture.hpp"
-#include "engine/mesh.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/core/capture.hpp"
+#include "engine/core/mesh.hpp"
+#include "engine/model/model_pipeline.hpp"
 
 namespace beamgrasp::app {
 

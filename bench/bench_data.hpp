@@ -4,7 +4,7 @@
 #include <map>
 #include <string>
 
-#include "engine/capture.hpp"
+#include "engine/core/capture.hpp"
 #include "io/capture_io.hpp"
 
 namespace beamgrasp::bench {

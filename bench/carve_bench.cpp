@@ -14,12 +14,12 @@
 #include <tbb/parallel_for.h>
 
 #include "bench/bench_data.hpp"
-#include "engine/beam_volume.hpp"
-#include "engine/contour_carve.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/patches.hpp"
-#include "engine/silhouette.hpp"
-#include "engine/skip_field.hpp"
+#include "engine/carve/beam_volume.hpp"
+#include "engine/carve/view_contour.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/grasp/patches.hpp"
+#include "engine/silhouette/silhouette.hpp"
+#include "engine/carve/skip_field.hpp"
 #include "kernels/dispatch.hpp"
 #include "kernels/stopwatch.hpp"
 

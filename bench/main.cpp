@@ -1,8 +1,8 @@
-// The benchmarks run in the process the program sets up (engine/process_memory.hpp), so they time
+// The benchmarks run in the process the program sets up (engine/core/process_memory.hpp), so they time
 // what `beamgrasp` runs.
 #include <benchmark/benchmark.h>
 
-#include "engine/process_memory.hpp"
+#include "engine/core/process_memory.hpp"
 
 int main(int argc, char** argv) {
   beamgrasp::keep_freed_memory();

@@ -9,11 +9,11 @@
 #include <tbb/global_control.h>
 
 #include "bench/bench_data.hpp"
-#include "engine/grasp.hpp"
-#include "engine/laser.hpp"
-#include "engine/laser_carve.hpp"
-#include "engine/model_mesh.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/laser/laser.hpp"
+#include "engine/laser/laser_carve.hpp"
+#include "engine/model/model_mesh.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "io/grasp_io.hpp"
 #include "kernels/stopwatch.hpp"
 

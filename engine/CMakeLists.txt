@@ -1,38 +1,42 @@
-# The pipeline stages over plain data. Depends on kernels.
+# The pipeline stages over plain data. Depends on kernels. One folder a room, each including only
+# the rooms before it: core (poses, cameras, meshes, errors), silhouette (II.C-D), carve (II.E),
+# laser (II.F-G), model (the stream that runs them), grasp (III), observe (what the sensors saw,
+# next views), eval (what needs the truth).
 add_library(beamgrasp_engine
-  pose.cpp
-  printable_text.cpp
-  camera.cpp
-  mesh.cpp
-  raycast.cpp
-  centering.cpp
-  laser.cpp
-  silhouette.cpp
-  process_memory.cpp
-  hole_evidence.cpp
-  reprojection.cpp
-  leave_one_out.cpp
-  beam_volume.cpp
-  silhouette_boundary.cpp
-  contour_carve.cpp
-  skip_field.cpp
-  combine.cpp
-  laser_carve.cpp
-  model_mesh.cpp
-  model_pipeline.cpp
-  evaluate.cpp
-  patches.cpp
-  patch_cast.cpp
-  grasp.cpp
-  pad_grasps.cpp
-  triangle_overlap.cpp
-  common_area.cpp
-  grasp_eval.cpp
-  face_coverage.cpp
-  surface_evidence.cpp
-  next_views.cpp
-  grasp_observation.cpp
-  view_registration.cpp
+  core/camera.cpp
+  core/mesh.cpp
+  core/pose.cpp
+  core/printable_text.cpp
+  core/process_memory.cpp
+  core/raycast.cpp
+  core/reprojection.cpp
+  silhouette/centering.cpp
+  silhouette/edges.cpp
+  silhouette/silhouette.cpp
+  silhouette/silhouette_boundary.cpp
+  carve/beam_volume.cpp
+  carve/skip_field.cpp
+  carve/view_contour.cpp
+  laser/combine.cpp
+  laser/hole_evidence.cpp
+  laser/laser.cpp
+  laser/laser_carve.cpp
+  model/model_mesh.cpp
+  model/model_pipeline.cpp
+  model/view_registration.cpp
+  grasp/common_area.cpp
+  grasp/grasp.cpp
+  grasp/pad_grasps.cpp
+  grasp/patch_cast.cpp
+  grasp/patches.cpp
+  grasp/triangle_overlap.cpp
+  observe/grasp_observation.cpp
+  observe/next_views.cpp
+  observe/surface_evidence.cpp
+  eval/evaluate.cpp
+  eval/face_coverage.cpp
+  eval/grasp_eval.cpp
+  eval/leave_one_out.cpp
 )
 beamgrasp_expose_headers(beamgrasp_engine engine)
 target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb

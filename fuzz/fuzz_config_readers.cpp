@@ -1,6 +1,6 @@
 // The gripper file and the calibration file as untrusted input: the first byte picks the reader,
 // the rest is the document. Only InputError may come out.
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 #include "fuzz/fuzz_common.hpp"
 #include "io/grasp_io.hpp"
 #include "robot/calibration.hpp"

@@ -4,9 +4,9 @@
 // file name); only InputError and PipelineError may come out.
 #include <opencv2/imgcodecs.hpp>
 
-#include "engine/errors.hpp"
-#include "engine/mesh.hpp"
-#include "engine/silhouette.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/core/mesh.hpp"
+#include "engine/silhouette/silhouette.hpp"
 #include "fuzz/fuzz_common.hpp"
 #include "io/image_file.hpp"
 #include "io/mesh_io.hpp"

@@ -8,8 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/errors.hpp"
-#include "engine/printable_text.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/core/printable_text.hpp"
 #include "io/image_file.hpp"
 #include "io/input_file.hpp"
 #include "io/json_fields.hpp"

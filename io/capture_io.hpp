@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/capture.hpp"
+#include "engine/core/capture.hpp"
 
 namespace beamgrasp::io {
 

@@ -2,9 +2,9 @@
 
 #include <fstream>
 
-#include "engine/errors.hpp"
-#include "engine/printable_text.hpp"
-#include "engine/grasp_observation.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/core/printable_text.hpp"
+#include "engine/observe/grasp_observation.hpp"
 #include "io/json_fields.hpp"
 
 namespace beamgrasp::io {
@@ -18,7 +18,7 @@ json contact_json(const Contact& c, const EvidenceShares* evidence) {
   json j = {{"centroid", vector_json(c.centroid)}, {"normal", vector_json(c.patch_normal)}, {"area", c.area},
             {"point", vector_json(c.point)},      {"point_normal", vector_json(c.normal)}};
   // The surface under the pad: shares of its area observed by the laser, bounded by a silhouette,
-  // or neither (engine/surface_evidence.hpp).
+  // or neither (engine/observe/surface_evidence.hpp).
   if (evidence)
     j["evidence"] = {{"laser", evidence->laser}, {"silhouette", evidence->silhouette}, {"none", evidence->none},
                      {"area", evidence->area}};
@@ -32,7 +32,7 @@ json grasp_json(const Grasp& g, const std::array<EvidenceShares, 2>* evidence = 
                         contact_json(g.contacts[1], evidence ? &(*evidence)[1] : nullptr)}},
           {"common_projected_area", g.common_area},
           // force_closure: two soft-finger contacts (Nguyen) at `point`, with the patches' normals (`normal`;
-          // PlanSettings::closure_on_patch_normals), engine/grasp.cpp;
+          // PlanSettings::closure_on_patch_normals), engine/grasp/grasp.cpp;
           // robustness: fraction of seeded pose perturbations still in force closure.
           {"quality", {{"force_closure", g.force_closure}, {"robustness", g.robustness}}}};
 }

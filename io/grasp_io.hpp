@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/grasp.hpp"
-#include "engine/surface_evidence.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/observe/surface_evidence.hpp"
 
 namespace beamgrasp::io {
 
@@ -19,11 +19,11 @@ struct GraspFileInputs {
   PlanSettings settings;
   std::optional<Pose> robot_from_world;
   std::map<std::string, double> timings_ms;  // silhouettes, carve, laser, combine, plan
-  // Optional, one per plan->grasps entry: the evidence under each pad (engine/surface_evidence.hpp),
+  // Optional, one per plan->grasps entry: the evidence under each pad (engine/observe/surface_evidence.hpp),
   // written as each contact's "evidence".
   std::vector<std::array<EvidenceShares, 2>> contact_evidence;
   // With contact_evidence: how the views were taken, one clause for grasp.observation's why_not
-  // (engine/grasp_observation.hpp), e.g. "no extra views were taken (--views fixed)".
+  // (engine/observe/grasp_observation.hpp), e.g. "no extra views were taken (--views fixed)".
   std::string looked;
 };
 

@@ -6,8 +6,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/capture.hpp"
-#include "engine/grasp.hpp"
+#include "engine/core/capture.hpp"
+#include "engine/grasp/grasp.hpp"
 
 namespace beamgrasp::io {
 

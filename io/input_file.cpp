@@ -6,7 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 
 namespace beamgrasp::io {
 

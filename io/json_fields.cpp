@@ -7,8 +7,8 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "engine/errors.hpp"
-#include "engine/printable_text.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/core/printable_text.hpp"
 #include "io/input_file.hpp"
 #include "io/limits.hpp"
 #include "io/output_folder.hpp"

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/pose.hpp"
+#include "engine/core/pose.hpp"
 
 namespace beamgrasp::io {
 

@@ -17,7 +17,7 @@ inline constexpr int kMaxLaserFrames = 20'000;                   // laser frames
 // masks and overview, held together (about 6 bytes a pixel once segmented), and the laser frames.
 inline constexpr std::int64_t kMaxCaptureViewPixels = 128'000'000;
 inline constexpr std::int64_t kMaxCaptureLaserPixels = 6'400'000'000;  // 20,000 frames of 640 x 480
-// The laser's lit points per frame and per capture: engine/laser.hpp (the engine counts them).
+// The laser's lit points per frame and per capture: engine/laser/laser.hpp (the engine counts them).
 inline constexpr std::int64_t kMaxMeshFileBytes = 512ll << 20;   // a mesh file on disk
 inline constexpr std::int64_t kMaxJsonFileBytes = 64ll << 20;   // capture.json, a calibration, a gripper, an import's text
 inline constexpr std::int64_t kMaxMeshTriangles = 4'000'000;

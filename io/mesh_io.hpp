@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/mesh.hpp"
+#include "engine/core/mesh.hpp"
 
 namespace beamgrasp::io {
 

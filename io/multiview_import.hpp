@@ -12,7 +12,7 @@
 
 #include <Eigen/Core>
 
-#include "engine/capture.hpp"
+#include "engine/core/capture.hpp"
 
 namespace beamgrasp::io {
 

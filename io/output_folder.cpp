@@ -10,7 +10,7 @@
 #include <unistd.h>
 #include <utility>
 
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 
 namespace beamgrasp::io {
 

@@ -56,7 +56,7 @@ struct RunReport {
     double combined_iou = 0, missed_fraction = 0, top_rms_mm = 0;
   };
   std::optional<Model> model;                // where the true object is known
-  // With --register-views on (engine/view_registration.hpp): what the views' agreement gave.
+  // With --register-views on (engine/model/view_registration.hpp): what the views' agreement gave.
   struct Registration {
     bool accepted = false;
     double common_x_mm = 0, common_y_mm = 0;  // camera frame, every view and laser frame

@@ -1,7 +1,7 @@
 // The one error family of beamgrasp: every error the library throws for a user to act on derives
 // from Error and carries the exit status the program maps it to, so the command line catches it
 // once (app/main.cpp). It sits in the bottom layer so that every layer, the kernels' run-time
-// dispatch included, throws the same family. The typed errors are in engine/errors.hpp
+// dispatch included, throws the same family. The typed errors are in engine/core/errors.hpp
 // (InputError, PipelineError) and robot/serial/errors.hpp (RobotError and its kinds).
 #pragma once
 

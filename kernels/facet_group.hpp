@@ -9,7 +9,7 @@
 // Facets are compared with the seed only (not with each other), so the result does not depend on
 // the order facets are tested in, only on the seed order (facet index order).
 // Departure from the paper: none here; the engine's default grows patches across neighbouring
-// facets instead (engine/patches.cpp), because two coplanar but separate faces form one patch here.
+// facets instead (engine/grasp/patches.cpp), because two coplanar but separate faces form one patch here.
 #pragma once
 
 namespace beamgrasp::kernels {

@@ -1,5 +1,5 @@
 // Runs of kept lattice points to intervals: the bookkeeping the silhouette carve
-// (kernels/carve_ref.cpp) and the laser carve (engine/laser_carve.cpp) share. Each walks a beam's
+// (kernels/carve_ref.cpp) and the laser carve (engine/laser/laser_carve.cpp) share. Each walks a beam's
 // lattice with its own test, and each boundary between a kept and a carved point is refined by
 // bisection with that same test; what differs between them is only the test and which side of
 // the final bracket an end is put on (the silhouette carve keeps the outside bound, so that a hull

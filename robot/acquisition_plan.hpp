@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "engine/capture.hpp"
-#include "engine/pose.hpp"
+#include "engine/core/capture.hpp"
+#include "engine/core/pose.hpp"
 
 namespace beamgrasp::robot {
 

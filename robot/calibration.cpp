@@ -3,8 +3,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/errors.hpp"
-#include "engine/printable_text.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/core/printable_text.hpp"
 #include "io/capture_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/limits.hpp"

@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "engine/camera.hpp"
-#include "engine/pose.hpp"
+#include "engine/core/camera.hpp"
+#include "engine/core/pose.hpp"
 
 namespace beamgrasp::robot {
 

@@ -9,7 +9,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/pose.hpp"
+#include "engine/core/pose.hpp"
 #include "robot/arm/kinematics.hpp"
 #include "robot/calibration.hpp"
 

@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/grasp.hpp"
+#include "engine/grasp/grasp.hpp"
 #include "robot/serial/errors.hpp"
 
 namespace beamgrasp::robot {

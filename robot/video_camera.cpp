@@ -2,7 +2,7 @@
 
 #include <cctype>
 
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 
 namespace beamgrasp::robot {
 

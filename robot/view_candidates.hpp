@@ -1,13 +1,13 @@
 // Where extra views could be taken from (issue 14): silhouette views on a sphere of directions
 // around the object, and laser sweeps with the wrist turned about the vertical so that the light
 // plane sweeps along another heading. Poses only; whether the arm reaches them is the cycle's
-// question (robot/cycle/extra_views.hpp), which of them pay is the engine's (engine/next_views.hpp).
+// question (robot/cycle/extra_views.hpp), which of them pay is the engine's (engine/observe/next_views.hpp).
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "engine/next_views.hpp"
+#include "engine/observe/next_views.hpp"
 #include "robot/acquisition_plan.hpp"
 
 namespace beamgrasp::robot {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/pose.hpp"
+#include "engine/core/pose.hpp"
 
 namespace beamgrasp::robot {
 

@@ -6,9 +6,9 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/centering.hpp"
-#include "engine/errors.hpp"
-#include "engine/silhouette.hpp"
+#include "engine/silhouette/centering.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/silhouette/silhouette.hpp"
 #include "robot/cycle/camera_roll.hpp"
 #include "robot/motion.hpp"
 #include "robot/serial/errors.hpp"

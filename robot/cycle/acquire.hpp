@@ -6,7 +6,7 @@
 // unreachable sweep stops the cycle after the overview alone.
 #pragma once
 
-#include "engine/capture.hpp"
+#include "engine/core/capture.hpp"
 #include "robot/acquisition_plan.hpp"
 #include "robot/cycle/log.hpp"
 #include "robot/interfaces.hpp"

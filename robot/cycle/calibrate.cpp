@@ -11,9 +11,9 @@
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/camera.hpp"
-#include "engine/errors.hpp"
-#include "engine/laser.hpp"
+#include "engine/core/camera.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/laser/laser.hpp"
 #include "robot/cycle/camera_roll.hpp"
 #include "robot/motion.hpp"
 #include "robot/serial/errors.hpp"

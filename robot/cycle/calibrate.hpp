@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 #include "robot/calibration.hpp"
 #include "robot/cycle/log.hpp"
 #include "robot/interfaces.hpp"

@@ -10,7 +10,7 @@
 
 #include <Eigen/Geometry>
 
-#include "engine/pose.hpp"
+#include "engine/core/pose.hpp"
 #include "robot/motion.hpp"
 #include "robot/serial/errors.hpp"
 

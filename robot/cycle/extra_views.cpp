@@ -8,7 +8,7 @@
 
 #include <tbb/parallel_for.h>
 
-#include "engine/surface_evidence.hpp"
+#include "engine/observe/surface_evidence.hpp"
 #include "robot/cycle/camera_roll.hpp"
 #include "robot/cycle/pick.hpp"
 #include "robot/serial/errors.hpp"

@@ -5,9 +5,9 @@
 #include <optional>
 #include <vector>
 
-#include "engine/grasp.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/next_views.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/observe/next_views.hpp"
 #include "robot/cycle/acquire.hpp"
 #include "robot/view_candidates.hpp"
 
@@ -64,7 +64,7 @@ struct ExtraViewChoice {
 };
 
 // After the fixed plan: the candidates around the capture's workspace centre that the arm reaches
-// from `from`, and the next-best of them (engine/next_views.hpp) for the model built from
+// from `from`, and the next-best of them (engine/observe/next_views.hpp) for the model built from
 // `capture` and its grasps, priced by extra_views_motion_s.
 // `gripper` is the one the grasps were planned for (their pads' facets).
 ExtraViewChoice choose_extra_views(const Rig& rig, const Joints& from, const AcquisitionPlan& plan,

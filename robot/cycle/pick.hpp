@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/grasp.hpp"
+#include "engine/grasp/grasp.hpp"
 #include "robot/cycle/log.hpp"
 #include "robot/interfaces.hpp"
 

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "engine/surface_evidence.hpp"
+#include "engine/observe/surface_evidence.hpp"
 
 namespace beamgrasp::robot {
 

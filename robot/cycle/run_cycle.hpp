@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "engine/grasp.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "robot/cycle/acquire.hpp"
 #include "robot/cycle/extra_views.hpp"
 #include "robot/cycle/log.hpp"

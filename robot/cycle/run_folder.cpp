@@ -3,14 +3,14 @@
 #include "io/capture_io.hpp"
 #include "io/grasp_io.hpp"
 #include "io/mesh_io.hpp"
-#include "engine/surface_evidence.hpp"
+#include "engine/observe/surface_evidence.hpp"
 #include "robot/sim/rig.hpp"
 
 namespace beamgrasp::robot {
 
 namespace {
 
-// How the run looked, for grasp.json's observation (engine/grasp_observation.hpp).
+// How the run looked, for grasp.json's observation (engine/observe/grasp_observation.hpp).
 std::string looked_clause(const std::optional<ExtraViewChoice>& extra) {
   if (!extra) return "the run took no extra views (--views fixed; --views auto looks again)";
   if (extra->chosen.empty())

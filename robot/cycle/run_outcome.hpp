@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "engine/evaluate.hpp"
+#include "engine/eval/evaluate.hpp"
 #include "robot/calibration.hpp"
 #include "robot/cycle/run_cycle.hpp"
 

@@ -1,6 +1,6 @@
 #include "robot/cycle/serial_run.hpp"
 
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 #include "kernels/stopwatch.hpp"
 #include "robot/motion.hpp"
 #include "robot/serial/errors.hpp"

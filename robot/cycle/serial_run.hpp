@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "engine/next_views.hpp"
+#include "engine/observe/next_views.hpp"
 #include "robot/cycle/log.hpp"
 #include "robot/cycle/run_outcome.hpp"
 #include "robot/sim/object_set.hpp"
@@ -30,7 +30,7 @@ struct SerialRunSpec {
   bool extra_views = false;           // --views auto (robot/cycle/run_cycle.hpp)
   RegisterViews register_views = RegisterViews::Off;  // robot/cycle/run_cycle.hpp
   int max_extra_views = 6;
-  NextViewGain view_gain = NextViewGain::RimFacets;  // engine/next_views.hpp
+  NextViewGain view_gain = NextViewGain::RimFacets;  // engine/observe/next_views.hpp
 };
 
 // The devices of a serial run, owned together, joined into a Rig with the run's calibration.

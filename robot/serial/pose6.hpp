@@ -4,7 +4,7 @@
 
 #include <array>
 
-#include "engine/pose.hpp"
+#include "engine/core/pose.hpp"
 
 namespace beamgrasp::robot {
 

@@ -2,7 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/grasp.hpp"
+#include "engine/grasp/grasp.hpp"
 #include "robot/cycle/extra_views.hpp"
 #include "robot/sim/renderer.hpp"
 #include "robot/sim/sim_run.hpp"
@@ -59,7 +59,7 @@ std::string extra_view_json(const robot::ExtraViewChoice& r) {
   nlohmann::json j;
   j["candidates"] = r.candidates;
   j["reachable"] = r.reachable.size();
-  // The rim gain counts surface, the volumetric gain volume (engine/next_views.hpp).
+  // The rim gain counts surface, the volumetric gain volume (engine/observe/next_views.hpp).
   const bool by_volume = r.plan.gain == NextViewGain::Volume;
   const char* settled_key = by_volume ? "expected_volume_mm3" : "expected_area_mm2";
   j["gain"] = by_volume ? "volume" : "rim";

@@ -1,12 +1,12 @@
 // `--views auto` on the simulated rig (issue 14): after the fixed plan, model what was seen, choose
-// the next-best views and sweeps the arm can reach (engine/next_views.hpp), and render them into
+// the next-best views and sweeps the arm can reach (engine/observe/next_views.hpp), and render them into
 // the capture as ordinary views and laser frames, so any reader of the capture format uses them.
 #pragma once
 
 #include <string>
 #include <vector>
 
-#include "engine/model_pipeline.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "robot/cycle/extra_views.hpp"
 #include "robot/sim/rig.hpp"
 

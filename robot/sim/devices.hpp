@@ -7,7 +7,7 @@
 #include <optional>
 #include <random>
 
-#include "engine/grasp_eval.hpp"
+#include "engine/eval/grasp_eval.hpp"
 
 #include "robot/interfaces.hpp"
 #include "robot/motion.hpp"

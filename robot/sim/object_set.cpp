@@ -5,9 +5,9 @@
 #include <map>
 #include <numbers>
 
-#include "engine/errors.hpp"
-#include "engine/printable_text.hpp"
-#include "engine/raycast.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/core/printable_text.hpp"
+#include "engine/core/raycast.hpp"
 #include "io/mesh_io.hpp"
 #include "robot/sim/objects.hpp"
 

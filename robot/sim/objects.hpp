@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/mesh.hpp"
+#include "engine/core/mesh.hpp"
 
 namespace beamgrasp::sim {
 

@@ -11,7 +11,7 @@
 #include <mujoco/mujoco.h>
 #include <spdlog/spdlog.h>
 
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 
 namespace beamgrasp::sim {
 

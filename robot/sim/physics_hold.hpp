@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "engine/grasp.hpp"
+#include "engine/grasp/grasp.hpp"
 #include "robot/sim/object_set.hpp"
 
 namespace beamgrasp::sim {

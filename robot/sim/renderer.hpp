@@ -8,9 +8,9 @@
 
 #include <opencv2/core.hpp>
 
-#include "engine/camera.hpp"
-#include "engine/mesh.hpp"
-#include "engine/raycast.hpp"
+#include "engine/core/camera.hpp"
+#include "engine/core/mesh.hpp"
+#include "engine/core/raycast.hpp"
 #include "robot/calibration.hpp"
 
 namespace beamgrasp::sim {

@@ -7,8 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/centering.hpp"
-#include "engine/errors.hpp"
+#include "engine/silhouette/centering.hpp"
+#include "engine/core/errors.hpp"
 #include "io/capture_io.hpp"
 #include "io/image_file.hpp"
 #include "io/output_folder.hpp"

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/capture.hpp"
-#include "engine/mesh.hpp"
+#include "engine/core/capture.hpp"
+#include "engine/core/mesh.hpp"
 #include "robot/acquisition_plan.hpp"
 #include "robot/sim/renderer.hpp"
 

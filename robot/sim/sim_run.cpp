@@ -1,6 +1,6 @@
 #include "robot/sim/sim_run.hpp"
 
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 #include "kernels/stopwatch.hpp"
 #include "robot/cycle/calibrate.hpp"
 #include "robot/serial/errors.hpp"

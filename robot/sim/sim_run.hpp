@@ -7,8 +7,8 @@
 #include <optional>
 #include <string>
 
-#include "engine/evaluate.hpp"
-#include "engine/next_views.hpp"
+#include "engine/eval/evaluate.hpp"
+#include "engine/observe/next_views.hpp"
 #include "robot/cycle/run_cycle.hpp"
 #include "robot/cycle/run_outcome.hpp"
 #include "robot/sim/object_set.hpp"
@@ -26,15 +26,15 @@ struct SimRunSpec {
   Gripper gripper;
   double beam_size = 2.0;
   std::optional<int> silhouette_margin_px;     // else the cycle's default
-  CarveMethod carve = CarveMethod::Lattice;    // how the views carve (engine/beam_volume.hpp)
+  CarveMethod carve = CarveMethod::Lattice;    // how the views carve (engine/carve/beam_volume.hpp)
   bool silhouette_vertices = false;            // ModelSettings::silhouette_vertices
   robot::RegisterViews register_views = robot::RegisterViews::Off;  // robot/cycle/run_cycle.hpp
   bool physics = true;                         // judge the hold with the physics simulation (if built)
   bool extra_views = false;                    // --views auto (robot/cycle/run_cycle.hpp)
   int max_extra_views = 6;
-  NextViewGain view_gain = NextViewGain::RimFacets;  // engine/next_views.hpp
+  NextViewGain view_gain = NextViewGain::RimFacets;  // engine/observe/next_views.hpp
   double observed_weight = 2.0;                // the re-plan's ranking (robot/cycle/extra_views.hpp)
-  double pad_seat = PlanSettings{}.pad_seat;   // PlanSettings::pad_seat (engine/grasp.hpp)
+  double pad_seat = PlanSettings{}.pad_seat;   // PlanSettings::pad_seat (engine/grasp/grasp.hpp)
 };
 
 // The outcome of a simulated run (robot/cycle/run_outcome.hpp): the truth's fields are set.

@@ -1,6 +1,6 @@
 #include "robot/sim/workcell.hpp"
 
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 #include "robot/acquisition_plan.hpp"
 
 namespace beamgrasp::sim {

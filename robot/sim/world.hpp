@@ -5,8 +5,8 @@
 #include <optional>
 #include <random>
 
-#include "engine/grasp.hpp"
-#include "engine/mesh.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/core/mesh.hpp"
 #include "robot/arm/kinematics.hpp"
 #include "robot/calibration.hpp"
 #include "robot/sim/renderer.hpp"

@@ -9,7 +9,7 @@ rm -rf "$W" && mkdir -p "$W" && W=$(realpath "$W")
 fail() { echo "FAIL: $*"; exit 1; }
 cmake --install "$BUILD" --prefix "$W/prefix" > "$W/install.log" 2>&1 || fail "cmake --install: $(tail -5 "$W/install.log")"
 for f in bin/beamgrasp bin/beamgrasp-controller-emulator share/beamgrasp/crs_f3_like.urdf \
-         include/beamgrasp/engine/model_pipeline.hpp lib/cmake/beamgrasp/beamgraspConfig.cmake; do
+         include/beamgrasp/engine/model/model_pipeline.hpp lib/cmake/beamgrasp/beamgraspConfig.cmake; do
   [ -e "$W/prefix/$f" ] || fail "not installed: $f"
 done
 cmake -S "$SRC/tests/package" -B "$W/consumer" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$W/prefix" \

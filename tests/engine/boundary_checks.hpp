@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/silhouette_boundary.hpp"
+#include "engine/silhouette/silhouette_boundary.hpp"
 
 namespace beamgrasp::testing_checks {
 

@@ -6,7 +6,7 @@
 
 #include <opencv2/calib3d.hpp>
 
-#include "engine/camera.hpp"
+#include "engine/core/camera.hpp"
 
 using namespace beamgrasp;
 

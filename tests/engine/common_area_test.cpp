@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <numbers>
 
-#include "engine/common_area.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/grasp/common_area.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 
 using namespace beamgrasp;

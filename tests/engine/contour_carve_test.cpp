@@ -10,9 +10,9 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "engine/beam_volume.hpp"
-#include "engine/contour_carve.hpp"
-#include "engine/silhouette.hpp"
+#include "engine/carve/beam_volume.hpp"
+#include "engine/carve/view_contour.hpp"
+#include "engine/silhouette/silhouette.hpp"
 #include "io/capture_io.hpp"
 #include "tests/engine/boundary_checks.hpp"
 #include "tests/kernels/random_scene.hpp"

@@ -1,5 +1,5 @@
 // Whether the chosen grasp's pads rest on laser-observed surface, and why not
-// (engine/grasp_observation.hpp): the verdict's rules, and what grasp.json says on a bundled capture.
+// (engine/observe/grasp_observation.hpp): the verdict's rules, and what grasp.json says on a bundled capture.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,8 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/grasp_observation.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/observe/grasp_observation.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 #include "io/grasp_io.hpp"
 

@@ -12,11 +12,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/grasp.hpp"
-#include "engine/grasp_eval.hpp"
-#include "engine/pad_grasps.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/raycast.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/eval/grasp_eval.hpp"
+#include "engine/grasp/pad_grasps.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/core/raycast.hpp"
 #include "io/capture_io.hpp"
 #include "io/grasp_io.hpp"
 #include "io/mesh_io.hpp"

@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "engine/evaluate.hpp"
-#include "engine/laser.hpp"
-#include "engine/laser_carve.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/raycast.hpp"
+#include "engine/eval/evaluate.hpp"
+#include "engine/laser/laser.hpp"
+#include "engine/laser/laser_carve.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/core/raycast.hpp"
 #include "io/mesh_io.hpp"
 #include "io/capture_io.hpp"
 #include "kernels/dispatch.hpp"

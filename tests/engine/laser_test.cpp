@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <random>
 
-#include "engine/errors.hpp"
-#include "engine/laser.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/laser/laser.hpp"
 #include "io/capture_io.hpp"
 #include "kernels/dispatch.hpp"
 #include "robot/sim/objects.hpp"

@@ -7,13 +7,13 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "engine/centering.hpp"
-#include "engine/errors.hpp"
-#include "engine/evaluate.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/raycast.hpp"
-#include "engine/reprojection.hpp"
-#include "engine/model_mesh.hpp"
+#include "engine/silhouette/centering.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/eval/evaluate.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/core/raycast.hpp"
+#include "engine/core/reprojection.hpp"
+#include "engine/model/model_mesh.hpp"
 #include "io/capture_io.hpp"
 #include "io/mesh_io.hpp"
 #include "robot/sim/objects.hpp"

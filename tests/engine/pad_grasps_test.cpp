@@ -4,7 +4,7 @@
 
 #include <numbers>
 
-#include "engine/pad_grasps.hpp"
+#include "engine/grasp/pad_grasps.hpp"
 #include "robot/sim/object_set.hpp"
 #include "robot/sim/objects.hpp"
 

@@ -6,9 +6,9 @@
 #include <random>
 #include <string>
 
-#include "engine/grasp.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/patch_cast.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/grasp/patch_cast.hpp"
 #include "io/capture_io.hpp"
 
 using namespace beamgrasp;

@@ -9,9 +9,9 @@
 #include <random>
 #include <string>
 
-#include "engine/face_coverage.hpp"
-#include "engine/grasp.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/eval/face_coverage.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 #include "io/mesh_io.hpp"
 #include "robot/sim/object_set.hpp"

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "engine/pose.hpp"
+#include "engine/core/pose.hpp"
 
 using namespace beamgrasp;
 

@@ -1,4 +1,4 @@
-// keep_freed_memory (engine/process_memory.hpp): an image-sized buffer comes from the heap, not a
+// keep_freed_memory (engine/core/process_memory.hpp): an image-sized buffer comes from the heap, not a
 // mapping of its own, and once freed it stays with the process, so the next one faults in no pages.
 // In a process of its own (tests/CMakeLists.txt): glibc adjusts its thresholds as blocks are freed,
 // so another test's allocations would change what the defaults do.
@@ -11,7 +11,7 @@
 #include <malloc.h>
 #endif
 
-#include "engine/process_memory.hpp"
+#include "engine/core/process_memory.hpp"
 
 namespace {
 

@@ -8,8 +8,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "engine/leave_one_out.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/eval/leave_one_out.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 #include "io/multiview_import.hpp"
 
@@ -112,7 +112,7 @@ TEST(RealSet, DinoLowestLeaveOneOutViewIsBoundByTheOtherViews) {
   EXPECT_GE(ours.views[lowest].agreement.iou, theirs.views[lowest].agreement.iou - 0.03);
 }
 
-// Registering the views (engine/view_registration.hpp) on a gantry's calibration, which needs none:
+// Registering the views (engine/model/view_registration.hpp) on a gantry's calibration, which needs none:
 // the views' shifts are either refused (their incoherence does not fall) or small, and leave-one-out
 // agreement does not suffer either way.
 TEST(RealSet, DinoViewsOnAGantryNeedNoRegistration) {

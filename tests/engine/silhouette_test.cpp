@@ -11,10 +11,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/evaluate.hpp"
-#include "engine/hole_evidence.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/silhouette.hpp"
+#include "engine/eval/evaluate.hpp"
+#include "engine/laser/hole_evidence.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/silhouette/silhouette.hpp"
 #include "io/capture_io.hpp"
 #include "io/mesh_io.hpp"
 #include "robot/acquisition_plan.hpp"
@@ -182,7 +182,7 @@ TEST(Silhouette, TheNutsBoreIsACandidateHoleAndTheLaserConfirmsIt) {
 TEST(Silhouette, EachCandidateSeesTheTablePointsItsPixelsHold) {
   // The laser points under a view's candidate holes are found as views and frames arrive
   // (label_hole_candidates, hits_on_candidates); only the lines of sight wait for the carved
-  // model. The specification: the point's projection (engine/camera.hpp), rounded to the nearest
+  // model. The specification: the point's projection (engine/core/camera.hpp), rounded to the nearest
   // pixel by std::lround, falls on a pixel of that candidate. Checked on every view of the bundled
   // nuts, on the capture's own table points and on the same points moved by random sub-pixel
   // amounts (roundings at every half).

@@ -1,4 +1,4 @@
-// The sub-pixel boundary (engine/silhouette_boundary.hpp, subpixel_boundary) against analytic
+// The sub-pixel boundary (engine/silhouette/silhouette_boundary.hpp, subpixel_boundary) against analytic
 // silhouettes: an anti-aliased disc under uneven light, whose boundary points must lie on the true
 // circle to a small fraction of a pixel where the mask's pixel squares are off by up to half a
 // pixel; and a sphere seen from above, whose beams the contour carve must end on the exact cone.
@@ -13,12 +13,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/beam_volume.hpp"
-#include "engine/contour_carve.hpp"
-#include "engine/evaluate.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/silhouette.hpp"
-#include "engine/silhouette_boundary.hpp"
+#include "engine/carve/beam_volume.hpp"
+#include "engine/carve/view_contour.hpp"
+#include "engine/eval/evaluate.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/silhouette/silhouette.hpp"
+#include "engine/silhouette/silhouette_boundary.hpp"
 #include "io/capture_io.hpp"
 #include "tests/engine/boundary_checks.hpp"
 

@@ -1,4 +1,4 @@
-// What the model's surface rests on (engine/surface_evidence.hpp), on the bundled captures: the
+// What the model's surface rests on (engine/observe/surface_evidence.hpp), on the bundled captures: the
 // top the laser swept is observed, the sides are bounded by the silhouettes, the bottom on the
 // table is neither; and the evidence reaches grasp.json through each pad.
 #include <gtest/gtest.h>
@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "engine/grasp.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/patches.hpp"
-#include "engine/surface_evidence.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/grasp/patches.hpp"
+#include "engine/observe/surface_evidence.hpp"
 #include "io/capture_io.hpp"
 
 using namespace beamgrasp;

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/model_mesh.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/reprojection.hpp"
-#include "engine/silhouette.hpp"
+#include "engine/model/model_mesh.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/core/reprojection.hpp"
+#include "engine/silhouette/silhouette.hpp"
 #include "robot/sim/object_set.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/rig.hpp"

@@ -14,7 +14,7 @@
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
 
-#include "engine/triangle_overlap.hpp"
+#include "engine/grasp/triangle_overlap.hpp"
 
 using namespace beamgrasp;
 

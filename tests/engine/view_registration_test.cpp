@@ -1,13 +1,13 @@
-// Registering the views to each other (engine/view_registration.hpp), on rendered scenes whose
+// Registering the views to each other (engine/model/view_registration.hpp), on rendered scenes whose
 // poses are then disturbed the way a hand-eye error and the arm's per-move errors disturb them.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <random>
 
-#include "engine/evaluate.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/view_registration.hpp"
+#include "engine/eval/evaluate.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/model/view_registration.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/rig.hpp"
 

@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 #include "io/capture_io.hpp"
 
 using namespace beamgrasp;

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "engine/camera.hpp"
-#include "engine/errors.hpp"
+#include "engine/core/camera.hpp"
+#include "engine/core/errors.hpp"
 #include "io/capture_io.hpp"
 #include "io/multiview_import.hpp"
 

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "engine/errors.hpp"
-#include "engine/printable_text.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/core/printable_text.hpp"
 #include "io/output_folder.hpp"
 
 using namespace beamgrasp;

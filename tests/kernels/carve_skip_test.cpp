@@ -7,9 +7,9 @@
 #include <random>
 #include <vector>
 
-#include "engine/beam_volume.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/skip_field.hpp"
+#include "engine/carve/beam_volume.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/carve/skip_field.hpp"
 #include "io/capture_io.hpp"
 #include "kernels/carve_skip.hpp"
 #include "tests/kernels/random_scene.hpp"

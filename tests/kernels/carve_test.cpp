@@ -5,7 +5,7 @@
 #include <random>
 #include <vector>
 
-#include "engine/beam_volume.hpp"
+#include "engine/carve/beam_volume.hpp"
 #include "kernels/carve.hpp"
 #include "kernels/lattice_runs.hpp"
 

@@ -9,7 +9,7 @@
 
 #include <tbb/global_control.h>
 
-#include "engine/beam_volume.hpp"
+#include "engine/carve/beam_volume.hpp"
 #include "kernels/carve.hpp"
 #include "kernels/dispatch.hpp"
 #include "kernels/facet_group.hpp"

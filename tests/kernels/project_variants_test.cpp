@@ -7,8 +7,8 @@
 #include <random>
 #include <vector>
 
-#include "engine/camera.hpp"
-#include "engine/pose.hpp"
+#include "engine/core/camera.hpp"
+#include "engine/core/pose.hpp"
 #include "kernels/camera_project.hpp"
 #include "tests/kernels/variants.hpp"
 

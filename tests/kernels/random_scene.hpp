@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "engine/camera.hpp"
+#include "engine/core/camera.hpp"
 
 namespace beamgrasp::test {
 

@@ -2,9 +2,9 @@
 // writes after find_package(beamgrasp).
 #include <cstdio>
 
-#include "engine/errors.hpp"
-#include "engine/grasp.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 
 int main(int argc, char** argv) {

@@ -6,7 +6,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
-#include "engine/camera.hpp"
+#include "engine/core/camera.hpp"
 #include "robot/cycle/calibrate.hpp"
 #include "robot/sim/workcell.hpp"
 

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/silhouette.hpp"
+#include "engine/silhouette/silhouette.hpp"
 #include "robot/cycle/run_cycle.hpp"
 #include "robot/serial/errors.hpp"
 #include "robot/sim/object_set.hpp"

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <random>
 
-#include "engine/errors.hpp"
+#include "engine/core/errors.hpp"
 #include "robot/arm/kinematics.hpp"
 
 using namespace beamgrasp;

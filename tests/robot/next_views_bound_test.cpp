@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/evaluate.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/eval/evaluate.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "robot/cycle/extra_views.hpp"
 #include "robot/sim/object_set.hpp"
 #include "robot/sim/objects.hpp"

@@ -1,4 +1,4 @@
-// Next-best views (engine/next_views.hpp, robot/view_candidates.hpp, robot/sim/auto_views.hpp): the
+// Next-best views (engine/observe/next_views.hpp, robot/view_candidates.hpp, robot/sim/auto_views.hpp): the
 // candidate sweeps are the plan's sweep turned and rolled; on an upright T-profile, whose flange
 // hides the space under it from the fixed plan, the views chosen carve under the flange, within
 // the budget of views and arm seconds.
@@ -8,11 +8,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "engine/camera.hpp"
-#include "engine/evaluate.hpp"
-#include "engine/model_pipeline.hpp"
-#include "engine/raycast.hpp"
-#include "engine/surface_evidence.hpp"
+#include "engine/core/camera.hpp"
+#include "engine/eval/evaluate.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/core/raycast.hpp"
+#include "engine/observe/surface_evidence.hpp"
 #include "robot/sim/auto_views.hpp"
 #include "robot/sim/object_set.hpp"
 #include "robot/sim/objects.hpp"

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/mesh.hpp"
+#include "engine/core/mesh.hpp"
 #include "robot/sim/objects.hpp"
 #include "robot/sim/physics_hold.hpp"
 

@@ -9,8 +9,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "engine/laser.hpp"
-#include "engine/raycast.hpp"
+#include "engine/laser/laser.hpp"
+#include "engine/core/raycast.hpp"
 #include "io/capture_io.hpp"
 #include "io/mesh_io.hpp"
 #include "robot/sim/objects.hpp"

@@ -87,7 +87,7 @@ namespace beamgrasp {
 
 // A hand-eye error is fixed in the camera frame: at three times a real arm's errors the views'
 // silhouettes stand a few pixels apart and carve a 10 mm cube down to a sliver, on which no grasp is
-// found. Registering the views to each other first (engine/view_registration.hpp) gives it back.
+// found. Registering the views to each other first (engine/model/view_registration.hpp) gives it back.
 TEST(SimRun, RegisteringTheViewsGivesASmallCubeBackItsModelAtThreeTimesARealArmsErrors) {
   sim::SimRunSpec s;
   s.object.name = "cube10";

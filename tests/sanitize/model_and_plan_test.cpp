@@ -3,8 +3,8 @@
 // AddressSanitizer and UndefinedBehaviorSanitizer, and the grasp must still be the nut's 30 mm.
 #include <gtest/gtest.h>
 
-#include "engine/grasp.hpp"
-#include "engine/model_pipeline.hpp"
+#include "engine/grasp/grasp.hpp"
+#include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 
 using namespace beamgrasp;

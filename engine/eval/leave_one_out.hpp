@@ -1,0 +1,34 @@
+// Leave-one-out evaluation for data without ground truth: each view in turn is kept out, the model
+// is built from the others (the laser too, when the capture has one), reprojected into the view
+// kept out, and compared with that view's own silhouette. A view the model agrees with tells
+// that the silhouettes and the calibration are consistent, and how much the others carved.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "engine/model/model_pipeline.hpp"
+#include "engine/core/reprojection.hpp"
+
+namespace beamgrasp {
+
+struct LeaveOneOutView {
+  size_t index = 0;                // into capture.views
+  SilhouetteAgreement agreement;
+};
+
+struct LeaveOneOut {
+  std::vector<LeaveOneOutView> views;
+  double median_iou = 0, min_iou = 0;
+};
+
+// Every view in turn, or only `only`. The compared silhouette is the view's own, as the model
+// from every view segments it (confirmed holes cleared). Throws PipelineError as build_model does.
+LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings, std::optional<size_t> only = {});
+
+// The model from every view of `capture`, reprojected into `held_out` (a view the capture does
+// not hold) and compared with `silhouette`.
+SilhouetteAgreement held_out_agreement(const Capture& capture, const ModelSettings& settings, const View& held_out,
+                                       const CameraModel& held_out_camera, const cv::Mat& silhouette);
+
+}  // namespace beamgrasp

@@ -1,0 +1,533 @@
+#include "engine/grasp/grasp.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <random>
+
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include "engine/grasp/common_area.hpp"
+#include "engine/grasp/pad_grasps.hpp"
+#include "engine/grasp/patch_cast.hpp"
+
+namespace beamgrasp {
+
+namespace {
+
+bool box_contains(const Box& b, const Eigen::Vector3d& p) {
+  return ((p - b.centre).cwiseAbs() - b.half).maxCoeff() <= 0;
+}
+
+// The fingers, open, along the approach from the approach waypoint to the grasp: clear of the
+// table and of the model. Returns an empty string or the reason.
+std::string check_approach(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& g, const PlanSettings& s) {
+  const auto boxes = finger_boxes(g, g.max_opening);
+  const int steps = 12;
+  // The approach only slides the boxes along the tool's z (by up to approach_offset), so a vertex
+  // can enter box b only if, in the grasp's tool frame, it lies within b's x and y extents and the
+  // z range the slide sweeps (1e-6 mm slack for the rounding of the per-step transforms). Those
+  // vertices are tested exactly as before, step by step; the others never can be.
+  const Pose tool_from_grasp_world = rigid_inverse(grasp_pose);
+  std::vector<std::vector<size_t>> candidates(boxes.size());
+  for (size_t k = 0; k < model.vertices.size(); ++k) {
+    const Eigen::Vector3d q = transform_point(tool_from_grasp_world, model.vertices[k]);
+    for (size_t bi = 0; bi < boxes.size(); ++bi) {
+      const Box& b = boxes[bi];
+      const Eigen::Vector3d d = q - b.centre;
+      if (std::abs(d.x()) <= b.half.x() + 1e-6 && std::abs(d.y()) <= b.half.y() + 1e-6 &&
+          d.z() <= b.half.z() + 1e-6 && d.z() >= -b.half.z() - std::abs(s.approach_offset) - 1e-6)
+        candidates[bi].push_back(k);
+    }
+  }
+  for (int i = 0; i <= steps; ++i) {
+    const double back = s.approach_offset * double(steps - i) / steps;
+    const Pose pose = grasp_pose * make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -back));
+    const Pose tool_from_world = rigid_inverse(pose);
+    for (size_t bi = 0; bi < boxes.size(); ++bi) {
+      const Box& b = boxes[bi];
+      for (int c = 0; c < 8; ++c) {
+        if (transform_point(pose, corner(b, c)).z() < s.table_clearance) return "fingers hit the table";
+      }
+      for (size_t k : candidates[bi])
+        if (box_contains(b, transform_point(tool_from_world, model.vertices[k]))) return "fingers hit the object";
+    }
+  }
+  return "";
+}
+
+// The closing line through `origin` along `y` meets patch a going -y and patch b going +y; cast(p,
+// o, d) is the nearest hit on patch p (0 for a, 1 for b).
+template <class Cast>
+bool closing_contacts_by(const Facets& f, Cast&& cast, const Eigen::Vector3d& origin, const Eigen::Vector3d& y,
+                         Contact& ca, Contact& cb) {
+  const auto ha = cast(0, origin, Eigen::Vector3d(-y)), hb = cast(1, origin, y);
+  if (!ha || !hb) return false;
+  ca.point = origin - ha->t * y;
+  ca.normal = f.normal[ha->facet];
+  cb.point = origin + hb->t * y;
+  cb.normal = f.normal[hb->facet];
+  return true;
+}
+
+bool closing_contacts(const TriangleMesh& mesh, const Facets& f, const Patch& a, const Patch& b,
+                      const Eigen::Vector3d& origin, const Eigen::Vector3d& y, Contact& ca, Contact& cb) {
+  return closing_contacts_by(
+      f, [&](int p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) { return cast_on_patch(mesh, p ? b : a, o, d); },
+      origin, y, ca, cb);
+}
+
+// The same for many closing lines along one y: both patches binned along it once.
+class ClosingLines {
+ public:
+  ClosingLines(const TriangleMesh& mesh, const Facets& f, const Patch& a, const Patch& b, const Eigen::Vector3d& y)
+      : mesh_(mesh), f_(f), y_(y), a_(mesh, a, y), b_(mesh, b, y) {}
+  bool contacts(const Eigen::Vector3d& origin, Contact& ca, Contact& cb) const {
+    return closing_contacts_by(
+        f_, [&](int p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) { return (p ? b_ : a_).cast(mesh_, o, d); },
+        origin, y_, ca, cb);
+  }
+
+ private:
+  const TriangleMesh& mesh_;
+  const Facets& f_;
+  Eigen::Vector3d y_;
+  PatchAlongAxis a_, b_;
+};
+
+}  // namespace
+
+std::string approach_blocked(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& gripper,
+                             const PlanSettings& settings) {
+  return check_approach(model, grasp_pose, gripper, settings);
+}
+
+bool two_contact_force_closure(const Eigen::Vector3d& p0, const Eigen::Vector3d& n0, const Eigen::Vector3d& p1,
+                               const Eigen::Vector3d& n1, double mu) {
+  const Eigen::Vector3d line = p1 - p0;
+  if (line.norm() < 1e-9) return false;
+  const Eigen::Vector3d l = line.normalized();
+  const double cos_cone = std::cos(std::atan(mu));
+  // The inward normal at p0 is -n0; the line from p0 to p1 must lie in its cone, and vice versa.
+  return (-n0).dot(l) >= cos_cone && (-n1).dot(-l) >= cos_cone;
+}
+
+std::vector<Box> finger_boxes(const Gripper& g, double opening) {
+  std::vector<Box> boxes;
+  for (int side : {-1, 1}) {
+    Box b;
+    b.centre = Eigen::Vector3d(0, side * (opening / 2 + g.finger_thickness / 2), -g.finger_length / 2);
+    b.half = Eigen::Vector3d(g.jaw_width / 2, g.finger_thickness / 2, g.finger_length / 2);
+    boxes.push_back(b);
+  }
+  return boxes;
+}
+
+double opening_on_approach(const Grasp& g, const Gripper& gripper) {
+  return g.approach_opening > 0 ? std::min(g.approach_opening, gripper.max_opening) : gripper.max_opening;
+}
+
+std::vector<Waypoint> grasp_waypoints(const Grasp& g, const Gripper& gripper, const PlanSettings& s) {
+  const Pose approach = g.world_from_tool * make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -s.approach_offset));
+  Pose lift = g.world_from_tool;
+  lift(2, 3) += s.lift_height;
+  const double open = opening_on_approach(g, gripper);
+  return {{"approach", approach, open}, {"grasp", g.world_from_tool, open},
+          {"lift", lift, g.width}};
+}
+
+namespace {
+
+// A patch pair that may hold a grasp: patches a and b, their common projected area along the
+// closing axis y (from a towards b).
+struct Pair {
+  int a, b;
+  double area;
+  Eigen::Vector3d y;
+};
+
+// A grasp being placed on one pair: the tool's axes (y closing, z approach) and the jaw tip.
+struct Candidate {
+  Grasp g;
+  Eigen::Matrix3d rot;
+  Eigen::Vector3d x, y, z;
+  Eigen::Vector3d tip;   // the jaw tip centre (the tool origin)
+  Eigen::Vector3d line;  // the closing line's point between the contacts: the tip until the pads are seated
+};
+
+// III.B steps 1-9: the patches big enough, their anti-parallel pairs, the common projected area of
+// each (every core, same result), largest first. `no_pairs` says why there are none.
+std::vector<Pair> anti_parallel_pairs(const PlanResult& r, const PlanSettings& s, std::string& no_pairs) {
+  std::vector<int> big;
+  for (int i = 0; i < int(r.patches.size()); ++i)
+    if (r.patches[i].area >= s.min_patch_area) big.push_back(i);
+  const double cos_par = std::cos(s.parallel_deg * std::numbers::pi / 180.0);
+  std::vector<Pair> pairs;
+  for (size_t i = 0; i < big.size(); ++i)
+    for (size_t j = i + 1; j < big.size(); ++j) {
+      const Patch &a = r.patches[big[i]], &b = r.patches[big[j]];
+      if (a.normal.dot(b.normal) > -cos_par) continue;
+      pairs.push_back({big[i], big[j], 0.0, (b.normal - a.normal).normalized()});
+    }
+  tbb::parallel_for(size_t(0), pairs.size(), [&](size_t k) {
+    Pair& p = pairs[k];
+    p.area = common_projected_area(r.surface, r.patches[p.a], r.patches[p.b], p.y);
+  });
+  no_pairs = pairs.empty() ? (big.size() < 2 ? "fewer than two flat patches above the area threshold"
+                                             : "no anti-parallel patch pair")
+                           : "";
+  auto key = [&](const Pair& p) {
+    if (s.observed_weight <= 0) return p.area;
+    return p.area * (1.0 + s.observed_weight * std::min(r.patches[p.a].laser_share, r.patches[p.b].laser_share));
+  };
+  std::stable_sort(pairs.begin(), pairs.end(), [&](const Pair& p, const Pair& q) { return key(p) > key(q); });
+  return pairs;
+}
+
+// Steps 10-11: the jaw tip at the centroids' midpoint, the jaws parallel to the patches, approach
+// from above. The closing line through the tip must meet both patches. Departure from the paper:
+// when it does not (the centroid of a face with a hole lies in the hole), the tip moves to the
+// nearest point, within a pad's half width, whose closing line meets both. "" or the rejection.
+std::string place_jaws(const PlanResult& r, const Facets& facets, const Pair& pr, const Gripper& gripper,
+                       const PlanSettings& s, Candidate& c) {
+  if (pr.area < s.min_common_area) return "common projected area too small";
+  const Patch &a = r.patches[pr.a], &b = r.patches[pr.b];
+  const Eigen::Vector3d mid = 0.5 * (a.centroid + b.centroid);
+  c.y = pr.y;
+  if (std::abs(c.y.z()) > std::sin(s.steepest_closing_deg * std::numbers::pi / 180.0))
+    return "closing axis too steep to approach from above";
+  c.z = (-Eigen::Vector3d::UnitZ() - (-Eigen::Vector3d::UnitZ()).dot(c.y) * c.y).normalized();
+  c.x = c.y.cross(c.z);
+  c.rot.col(0) = c.x;
+  c.rot.col(1) = c.y;
+  c.rot.col(2) = c.z;
+  Grasp& g = c.g;
+  g.world_from_tool = make_pose(c.rot, mid);
+  g.common_area = pr.area;
+  Contact& c0 = g.contacts[0];
+  Contact& c1 = g.contacts[1];
+  c.tip = mid;
+  bool met = closing_contacts(r.surface, facets, a, b, mid, c.y, c0, c1);
+  const double reach = 0.5 * gripper.jaw_width;
+  std::optional<ClosingLines> lines;  // up to 160 lines more: the patches binned along y
+  if (!met) lines.emplace(r.surface, facets, a, b, c.y);
+  for (double rad = 1.0; !met && rad <= reach + 1e-9; rad += 1.0)
+    for (int k = 0; k < 16 && !met; ++k) {
+      const double phi = 2 * std::numbers::pi * k / 16;
+      const Eigen::Vector3d cand = mid + rad * (std::cos(phi) * c.x + std::sin(phi) * c.z);
+      if (lines->contacts(cand, c0, c1)) {
+        met = true;
+        c.tip = cand;
+      }
+    }
+  if (!met) return "closing line misses a patch";
+  g.world_from_tool = make_pose(c.rot, c.tip);
+  c0.centroid = a.centroid;
+  c0.patch_normal = a.normal;
+  c0.area = a.area;
+  c0.patch = pr.a;
+  c1.centroid = b.centroid;
+  c1.patch_normal = b.normal;
+  c1.area = b.area;
+  c1.patch = pr.b;
+  g.width = (c1.point - c0.point).dot(c.y);
+  return "";
+}
+
+// The pads reach back from the tips along -z: enough of each patch must lie under them. Departure
+// from the paper: on a thin part (a plate lying flat, 5 mm of edge) the centroids' midpoint leaves
+// the pads mostly above the patches; the tip slides along the approach, in 0.5 mm steps, no
+// further than the shallower patch's deepest point nor than the fingers keep clear of the table,
+// until enough of both lies under the pads, and the closing line is taken there (the least slide
+// that works). Then the width must fit the opening. "" or the rejection.
+std::string check_pads(const PlanResult& r, const Facets& facets, const Pair& pr, const Gripper& gripper,
+                       const PlanSettings& s, Candidate& c) {
+  const Patch &a = r.patches[pr.a], &b = r.patches[pr.b];
+  Grasp& g = c.g;
+  auto pad_overlap = [&](const Eigen::Vector3d& at, double* deepest) {
+    bool ok = true;
+    *deepest = 1e30;
+    for (const Patch* pt : {&a, &b}) {
+      double zmin = 1e30, zmax = -1e30;
+      for (int f : pt->facets)
+        for (int k = 0; k < 3; ++k) {
+          const double zt = (r.surface.vertices[r.surface.triangles[f][k]] - at).dot(c.z);
+          zmin = std::min(zmin, zt);
+          zmax = std::max(zmax, zt);
+        }
+      *deepest = std::min(*deepest, zmax);
+      ok = ok && std::min(0.0, zmax) - std::max(-gripper.jaw_length, zmin) >= s.min_pad_overlap;
+    }
+    return ok;
+  };
+  double deepest = 0;
+  bool overlap = pad_overlap(c.tip, &deepest);
+  if (!overlap) {
+    double lowest = 1e30;  // the open fingers' lowest corner above the table, at this tip
+    for (const Box& bx : finger_boxes(gripper, gripper.max_opening))
+      for (int k = 0; k < 8; ++k) lowest = std::min(lowest, transform_point(make_pose(c.rot, c.tip), corner(bx, k)).z());
+    const double room = c.z.z() < -1e-9 ? (lowest - s.table_clearance) / -c.z.z() : 1e30;  // descent allowed, mm
+    const double limit = std::min(deepest, room);
+    for (int step = 1; !overlap && limit > 0 && 0.5 * (step - 1) < limit; ++step) {
+      const Eigen::Vector3d moved = c.tip + std::min(0.5 * step, limit) * c.z;
+      Contact m0, m1;
+      double unused = 0;
+      if (!pad_overlap(moved, &unused) || !closing_contacts(r.surface, facets, a, b, moved, c.y, m0, m1)) continue;
+      c.tip = moved;
+      g.contacts[0].point = m0.point;
+      g.contacts[0].normal = m0.normal;
+      g.contacts[1].point = m1.point;
+      g.contacts[1].normal = m1.normal;
+      g.world_from_tool = make_pose(c.rot, c.tip);
+      g.width = (g.contacts[1].point - g.contacts[0].point).dot(c.y);
+      overlap = true;
+    }
+  }
+  if (!overlap) return "too little of a patch under the pads";
+  if (g.width > gripper.max_opening) return "wider than the gripper opening";
+  if (g.width <= 0) return "contacts out of order along the closing axis";
+  return "";
+}
+
+// Our check 4: force closure on the actual contacts. "" or the rejection.
+std::string check_closure(const PlanSettings& s, Candidate& c) {
+  const Contact &c0 = c.g.contacts[0], &c1 = c.g.contacts[1];
+  const bool patches = s.closure_on_patch_normals;
+  c.g.force_closure = two_contact_force_closure(c0.point, patches ? c0.patch_normal : c0.normal, c1.point,
+                                                patches ? c1.patch_normal : c1.normal, s.friction);
+  return c.g.force_closure ? "" : "no force closure";
+}
+
+// The jaws close from fully open: the whole pads, not just the closing line, must first meet the
+// planned patches (a star's points in front of its inner faces stop them wider), on the smoothed
+// surface the width was measured on (the beam grid's steps would stop them early).
+std::string check_pad_stop(const RayScene& surface, const Gripper& gripper, const PlanSettings& s, const Candidate& c) {
+  const double stop = pad_stop_width(surface, c.g.world_from_tool, gripper);
+  if (std::abs(stop - c.g.width) <= s.pad_stop_tolerance) return "";
+  spdlog::debug("pads stop at {:.2f} mm, the patches are {:.2f} mm apart", stop, c.g.width);
+  return "the pads meet the model elsewhere first";
+}
+
+// The facets of `surface` the pads can touch closing from fully open, with the tip anywhere from
+// the closing line to `seat` past it along the approach: those whose box, in the tool frame on the
+// closing line, meets the box the pads sweep (the jaw's width, the full opening, the jaw's length
+// back from the deepest tip). Every pad ray runs inside that box, so its first hit is the whole
+// surface's; and the scene holds a few hundred facets where the surface has 12,000 (200,000 at
+// 0.5 mm beams), which Embree builds at a few million a second.
+RayScene pad_region_scene(const TriangleMesh& surface, const Candidate& c, const Gripper& g, double seat) {
+  constexpr double kMargin = 1e-3;  // mm, for the rounding of the frames
+  const Eigen::Vector3d half(0.5 * g.jaw_width + kMargin, 0.5 * g.max_opening + kMargin, 0);
+  const double z_lo = -g.jaw_length - kMargin, z_hi = std::max(0.0, seat) + kMargin;
+  std::vector<Eigen::Vector3d> local(surface.vertices.size());
+  for (size_t v = 0; v < local.size(); ++v) local[v] = c.rot.transpose() * (surface.vertices[v] - c.line);
+  TriangleMesh near;
+  std::vector<int> index(surface.vertices.size(), -1);
+  for (const Eigen::Vector3i& t : surface.triangles) {
+    Eigen::Vector3d lo = local[size_t(t[0])], hi = lo;
+    for (int k = 1; k < 3; ++k) {
+      lo = lo.cwiseMin(local[size_t(t[k])]);
+      hi = hi.cwiseMax(local[size_t(t[k])]);
+    }
+    if (lo.x() > half.x() || hi.x() < -half.x() || lo.y() > half.y() || hi.y() < -half.y() || lo.z() > z_hi ||
+        hi.z() < z_lo)
+      continue;
+    Eigen::Vector3i nt;
+    for (int k = 0; k < 3; ++k) {
+      int& id = index[size_t(t[k])];
+      if (id < 0) {
+        id = int(near.vertices.size());
+        near.vertices.push_back(surface.vertices[size_t(t[k])]);
+      }
+      nt[k] = id;
+    }
+    near.triangles.push_back(nt);
+  }
+  RayScene scene;
+  scene.add_mesh(near, 1);
+  scene.commit();
+  return scene;
+}
+
+// How far the tip may go past the closing line along the approach (PlanSettings::pad_seat): the
+// seat asked for, as far as the fingers' lowest corner keeps above the table when they come in
+// opened no wider than the preshape allows (the approach check then decides how wide).
+double seat_room(const Gripper& gripper, const PlanSettings& s, const Candidate& c) {
+  const double wanted = std::max(0.0, s.pad_seat) * gripper.jaw_length;
+  if (!(wanted > 0) || !(c.z.z() < -1e-9)) return 0.0;
+  const double opening = std::min(gripper.max_opening, c.g.width + 2.0 * s.preshape_clearance);
+  double lowest = 1e30;
+  for (const Box& bx : finger_boxes(gripper, opening))
+    for (int k = 0; k < 8; ++k) lowest = std::min(lowest, transform_point(make_pose(c.rot, c.line), corner(bx, k)).z());
+  return std::clamp((lowest - s.table_clearance) / -c.z.z(), 0.0, wanted);
+}
+
+// Robustness: the object moved by a random rigid error; the jaws close along the same line. The
+// perturbations are drawn in order from the one seeded stream; the trials then run on every core,
+// each writing its own flag (an integer count: no thread-dependent rounding).
+double robustness(const PlanResult& r, const Facets& facets, const Pair& pr, const PlanSettings& s, const Candidate& c,
+                  std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int trials = std::max(0, s.robustness_trials);
+  std::vector<Pose> inverse(static_cast<size_t>(trials));
+  for (int t = 0; t < trials; ++t) {
+    Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+    if (axis.norm() < 1e-9) axis = Eigen::Vector3d::UnitZ();
+    const double angle = u(rng) * s.perturb_deg * std::numbers::pi / 180.0;
+    Eigen::Vector3d shift(u(rng), u(rng), u(rng));
+    if (shift.norm() > 1) shift.normalize();
+    // The closing line in the perturbed object's frame: object_from_world of the perturbation.
+    const Eigen::Matrix3d rp = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+    inverse[size_t(t)] = rigid_inverse(make_pose(rp, s.perturb_mm * shift));
+  }
+  // Only facets a perturbed closing line can reach are cast on (the same hits, far fewer tests):
+  // the perturbation P = (R, t) moves a facet point q onto the nominal line or the line misses it,
+  // and |R q + t - q| <= angle |q| + |t|; a facet (centroid c, vertices within rho of c) is
+  // reachable only if dist(c, line) - rho <= perturb_mm + angle (|c| + rho).
+  const double max_angle = s.perturb_deg * std::numbers::pi / 180.0;
+  auto reachable = [&](const Patch& p) {
+    Patch near = p;
+    near.facets.clear();
+    for (int f : p.facets) {
+      const Eigen::Vector3d& cf = facets.centroid[size_t(f)];
+      double rho = 0;
+      for (int k = 0; k < 3; ++k) rho = std::max(rho, (r.surface.vertices[r.surface.triangles[f][k]] - cf).norm());
+      const Eigen::Vector3d off = cf - c.line;
+      const double dist = (off - off.dot(c.y) * c.y).norm();
+      if (dist - rho <= s.perturb_mm + max_angle * (cf.norm() + rho) + 1e-6) near.facets.push_back(f);
+    }
+    return near;
+  };
+  const Patch a_near = reachable(r.patches[pr.a]), b_near = reachable(r.patches[pr.b]);
+  std::vector<char> held(static_cast<size_t>(trials), 0);
+  tbb::parallel_for(0, trials, [&](int t) {
+    const Pose& inv = inverse[size_t(t)];
+    Contact p0, p1;
+    held[size_t(t)] =
+        closing_contacts(r.surface, facets, a_near, b_near, transform_point(inv, c.line), rotate_vector(inv, c.y), p0, p1) &&
+        two_contact_force_closure(p0.point, s.closure_on_patch_normals ? a_near.normal : p0.normal, p1.point,
+                                  s.closure_on_patch_normals ? b_near.normal : p1.normal, s.friction);
+  });
+  return trials > 0 ? double(std::count(held.begin(), held.end(), 1)) / trials : 0.0;
+}
+
+// The most common key of a rejection count.
+std::string most_common(const std::map<std::string, int>& counts, const std::string& otherwise) {
+  std::string why = otherwise;
+  int most = 0;
+  for (const auto& [k, n] : counts)
+    if (n > most) {
+      most = n;
+      why = k;
+    }
+  return why;
+}
+
+}  // namespace
+
+bool fills_open_jaws(const Grasp& g, const Gripper& gripper, const PlanSettings& s) {
+  return g.width > gripper.max_opening - 2 * s.open_clearance;
+}
+
+PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& s) {
+  PlanResult r;
+  // III.A: facets, flat patches.
+  r.surface = smooth_surface(model, s.patches.smoothing_iterations);
+  const Facets facets = facet_geometry(r.surface);
+  const int count = group_facets(r.surface, facets, s.patches, r.labels);
+  r.patches = make_patches(facets, r.labels, count);
+  if (s.facet_observed.size() == r.surface.triangles.size())
+    for (Patch& p : r.patches) {
+      double seen = 0;
+      for (int f : p.facets)
+        if (s.facet_observed[size_t(f)]) seen += facets.area[size_t(f)];
+      p.laser_share = p.area > 0 ? seen / p.area : 0.0;
+    }
+  // III.B: the pairs, largest common projected area first (weighted by what was observed).
+  std::string no_pairs;
+  const std::vector<Pair> pairs = anti_parallel_pairs(r, s, no_pairs);
+  r.pairs = int(pairs.size());
+
+  // Each pair through the stages until top_k grasps are accepted; each stage says why it rejects.
+  std::mt19937 rng(s.seed);
+  // The pads' stop is cast into the surface the pads can reach from this candidate's closing line
+  // (built when a candidate first gets that far, for every seat depth it tries).
+  std::optional<RayScene> pad_scene;
+  auto pad_stop = [&](const Candidate& c, const Gripper& open_to, double room) {
+    if (!pad_scene) pad_scene.emplace(pad_region_scene(r.surface, c, gripper, room));
+    return check_pad_stop(*pad_scene, open_to, s, c);
+  };
+  std::vector<Grasp> tight;  // accepted, but the part would fill the open jaws: ranked last
+  for (const Pair& pr : pairs) {
+    if (int(r.grasps.size()) >= s.top_k) break;
+    Candidate c;
+    std::string why = place_jaws(r, facets, pr, gripper, s, c);
+    if (why.empty()) why = check_pads(r, facets, pr, gripper, s, c);
+    if (why.empty()) why = check_closure(s, c);
+    // The pads seated past the closing line: the deepest of the full seat, half and none that
+    // passes the approach and the pads' stop.
+    c.line = c.tip;
+    const double room = why.empty() ? seat_room(gripper, s, c) : 0.0;
+    std::vector<double> depths;
+    if (room > 0.5) depths = {room, 0.5 * room};
+    depths.push_back(0.0);
+    const std::string unplaced = why;
+    pad_scene.reset();
+    for (double depth : depths) {
+      why = unplaced;
+      c.tip = c.line + depth * c.z;
+      c.g.world_from_tool = make_pose(c.rot, c.tip);
+      c.g.approach_opening = 0;
+      // The approach fully open; failing that, opened to the width and the clearance only (and the
+      // pads' stop then checked from there, where they start closing).
+      Gripper preshaped = gripper;
+      if (why.empty()) {
+        why = check_approach(model, c.g.world_from_tool, gripper, s);
+        const double narrow = c.g.width + 2.0 * s.preshape_clearance;
+        if (!why.empty() && why.rfind("fingers hit", 0) == 0 && narrow < gripper.max_opening) {
+          preshaped.max_opening = narrow;
+          if (check_approach(model, c.g.world_from_tool, preshaped, s).empty()) {
+            why.clear();
+            c.g.approach_opening = narrow;
+          }
+        }
+      }
+      if (why.empty()) why = pad_stop(c, preshaped, room);
+      if (why.empty() || !unplaced.empty()) break;
+    }
+    if (!why.empty()) {
+      ++r.rejected[why];
+      r.rejections.push_back({pr.a, pr.b, pr.area, why});
+      spdlog::debug("pair {}-{} (areas {:.0f}, {:.0f} mm^2, common {:.1f} mm^2): {}", pr.a, pr.b,
+                    r.patches[pr.a].area, r.patches[pr.b].area, pr.area, why);
+      continue;
+    }
+    c.g.robustness = robustness(r, facets, pr, s, c, rng);
+    (fills_open_jaws(c.g, gripper, s) ? tight : r.grasps).push_back(c.g);
+  }
+  // Departure from the paper: when the patch pairs give fewer grasps than asked for (a model whose
+  // faces broke into small patches), close the pads on the model itself for the rest.
+  std::vector<Grasp> tight_pads;
+  if (s.pad_fallback && int(r.grasps.size()) < s.top_k)
+    for (Grasp& g : pad_contact_grasps(r.surface, model, gripper, s, PadGraspSettings{}, s.top_k - int(r.grasps.size()),
+                                       r.pad_rejected))
+      (fills_open_jaws(g, gripper, s) ? tight_pads : r.grasps).push_back(g);
+  // Grasps with no room beside the open fingers only when nothing better was found.
+  for (const auto* last : {&tight, &tight_pads})
+    for (const Grasp& g : *last)
+      if (int(r.grasps.size()) < s.top_k) r.grasps.push_back(g);
+  // A pad grasp's contacts have no patch.
+  r.pad_grasps = int(std::count_if(r.grasps.begin(), r.grasps.end(), [](const Grasp& g) { return g.contacts[0].patch < 0; }));
+  r.tight_grasps = int(std::count_if(r.grasps.begin(), r.grasps.end(), [&](const Grasp& g) { return fills_open_jaws(g, gripper, s); }));
+  if (r.grasps.empty())
+    r.reason = !no_pairs.empty() ? no_pairs
+                                 : "no grasp: every anti-parallel pair was rejected (most often: " +
+                                       most_common(r.rejected, "no candidate passed") + ")";
+  if (r.grasps.empty() && !r.pad_rejected.empty())
+    r.reason += "; closing the pads on the model found none either (" + most_common(r.pad_rejected, "") + ")";
+  return r;
+}
+
+}  // namespace beamgrasp

@@ -1,0 +1,360 @@
+#include "engine/model/model_pipeline.hpp"
+
+#include <memory>
+
+#include <opencv2/core.hpp>
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include "engine/carve/view_contour.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/model/model_mesh.hpp"
+#include "engine/core/parallel_each.hpp"
+#include "engine/core/printable_text.hpp"
+#include "engine/carve/skip_field.hpp"
+#include "kernels/stopwatch.hpp"
+
+namespace beamgrasp {
+
+namespace {
+ModelSettings effective(const ModelSettings& settings) {
+  ModelSettings s = settings;
+  if (s.paper) {
+    s.carve.method = CarveMethod::Lattice;  // the paper's beam shortening: points tested, ends bisected
+    s.silhouettes.paper_fill = true;
+    s.carve.single_interval = true;
+    s.combine.single_interval = true;
+  }
+  s.silhouettes.coverage = s.carve.method == CarveMethod::Contour;  // the only reader of the shares
+  return s;
+}
+}  // namespace
+
+ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
+    : capture_(capture),
+      s_(effective(settings)),
+      beams_(make_beam_model(capture.workspace, s_.beam_size)),
+      data_(beams_),
+      silhouettes_(capture.views.size()),
+      have_view_(capture.views.size(), 0),
+      view_poses_(capture.views.size(), {capture.camera, Pose::Identity()}),
+      frame_points_(capture.laser ? capture.laser->frames.size() : 0),
+      have_frame_(frame_points_.size(), 0),
+      hole_candidates_(capture.views.size()),
+      hole_hits_(capture.views.size(), std::vector<CandidateHits>(frame_points_.size())),
+      evidence_(empty_laser_evidence(capture)),
+      frame_proven_(frame_points_.size(), 0) {}
+
+void ModelStream::add_view(size_t i, const View& v) {
+  // II.D the silhouette, then II.E carving by it.
+  if (have_view_[i]) proofs_.reset();  // a view again: the silhouette model changes under the proofs
+  const Stopwatch t0;
+  silhouettes_[i] = view_silhouette(v, i, s_.silhouettes);
+  have_view_[i] = 1;
+  view_poses_[i] = {capture_.camera_of(v), v.camera_from_world};
+  sight_candidates(i);
+  ms_.silhouettes += t0.ms();
+  carve_by(i, data_);
+  prove_waiting_frames();
+}
+
+void ModelStream::sight_candidates(size_t i) {
+  hole_candidates_[i] = label_hole_candidates(silhouettes_[i].hole_candidates, view_poses_[i].first,
+                                              view_poses_[i].second, s_.holes);
+  for (size_t f = 0; f < frame_points_.size(); ++f) hole_hits_[i][f] = have_frame_[f] ? hits_of(i, f) : CandidateHits{};
+}
+
+CandidateHits ModelStream::hits_of(size_t view, size_t frame) const {
+  if (hole_candidates_[view].count == 0) return {};
+  return hits_on_candidates(hole_candidates_[view], frame_points_[frame].table, frame_points_[frame].surface, s_.holes);
+}
+
+ViewContour ModelStream::contour_of(size_t i) const {
+  return view_contour(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image,
+                      beams_, s_.carve.min_depth, silhouettes_[i].coverage);
+}
+
+void ModelStream::carve_by(size_t i, BeamData& data, const ViewContour* ready) {
+  const Stopwatch t0;
+  if (s_.carve.method == CarveMethod::Contour) {
+    if (ready) carve_view_contour(beams_, *ready, s_.carve, data);
+    else carve_view_contour(beams_, contour_of(i), s_.carve, data);
+    ms_.carve += t0.ms();
+    return;
+  }
+  const kernels::SilhouetteView sv =
+      silhouette_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image);
+  if (s_.carve.skip) {
+    const SkipFieldImage field = make_skip_field(silhouettes_[i].mask, capture_.outside_image, sv.camera);
+    const kernels::SkipField f = field.field();
+    carve_view(beams_, sv, s_.carve, data, &f);
+  } else {
+    carve_view(beams_, sv, s_.carve, data);
+  }
+  ms_.carve += t0.ms();
+}
+
+void ModelStream::add_views(const std::vector<View>& views) {
+  // The silhouettes of all views on every core, then the carving in view order (itself parallel
+  // over beams): the result is add_view's, view by view.
+  if (views.size() != silhouettes_.size())
+    throw PipelineError("add_views: " + std::to_string(views.size()) + " views given, the capture has " +
+                        std::to_string(silhouettes_.size()));
+  proofs_.reset();
+  const Stopwatch t0;
+  for_each_index_in_parallel(views.size(), [&](size_t i) { silhouettes_[i] = view_silhouette(views[i], i, s_.silhouettes); });
+  ms_.silhouettes += t0.ms();
+  for (size_t i = 0; i < views.size(); ++i) {
+    have_view_[i] = 1;
+    view_poses_[i] = {capture_.camera_of(views[i]), views[i].camera_from_world};
+  }
+  const Stopwatch t2;
+  tbb::parallel_for(size_t(0), views.size(), [&](size_t i) { sight_candidates(i); });
+  ms_.silhouettes += t2.ms();
+  // The contour carve's per-view preparation (boundary, lens, bins) on every core too; the beams are
+  // then carved view by view, each view on every core.
+  std::vector<std::unique_ptr<ViewContour>> contours(views.size());
+  if (s_.carve.method == CarveMethod::Contour) {
+    const Stopwatch t1;
+    for_each_index_in_parallel(views.size(), [&](size_t i) { contours[i] = std::make_unique<ViewContour>(contour_of(i)); });
+    ms_.carve += t1.ms();
+  }
+  for (size_t i = 0; i < views.size(); ++i) carve_by(i, data_, contours[i].get());
+  prove_waiting_frames();
+}
+
+void ModelStream::add_laser_frame(size_t i, const View& f) {
+  // II.F the stripe of this frame, triangulated.
+  const Stopwatch t0;
+  triangulate(i, f);
+  ms_.laser += t0.ms();
+  frames_arrived({int(i)});
+}
+
+void ModelStream::add_laser_frames(const std::vector<View>& frames) {
+  // Every frame's stripe on every core; each frame keeps its own points, joined in frame order.
+  if (frames.size() != frame_points_.size())
+    throw PipelineError("add_laser_frames: " + std::to_string(frames.size()) + " frames given, the capture has " +
+                        std::to_string(frame_points_.size()));
+  const Stopwatch t0;
+  for_each_index_in_parallel(frames.size(), [&](size_t i) { triangulate(i, frames[i]); });
+  ms_.laser += t0.ms();
+  std::vector<int> all(frames.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = int(i);
+  frames_arrived(all);
+}
+
+void ModelStream::frames_arrived(const std::vector<int>& frames) {
+  if (s_.paper) return;  // the cookie cutter reads the points at the end
+  const Stopwatch t0;
+  for (int f : frames) link_laser_sheets(evidence_, size_t(f));
+  // A frame already proven came again: its old proofs cannot be taken back, so every frame here
+  // is proven again.
+  bool again = false;
+  for (int f : frames) again = again || frame_proven_[size_t(f)];
+  if (again) {
+    proofs_.reset();
+    waiting_frames_.clear();
+    for (size_t f = 0; f < have_frame_.size(); ++f)
+      if (have_frame_[f]) waiting_frames_.push_back(int(f));
+  } else {
+    waiting_frames_.insert(waiting_frames_.end(), frames.begin(), frames.end());
+  }
+  ms_.combine += t0.ms();
+  prove_waiting_frames();
+}
+
+void ModelStream::prove_waiting_frames() {
+  if (s_.paper) return;
+  for (char v : have_view_)
+    if (!v) return;  // the silhouette model is not final yet
+  const Stopwatch t0;
+  if (!proofs_) {
+    proofs_ = std::make_unique<LaserProofs>(beams_, data_);
+    waiting_frames_.clear();
+    for (size_t f = 0; f < have_frame_.size(); ++f)
+      if (have_frame_[f]) waiting_frames_.push_back(int(f));
+  }
+  proofs_->prove(beams_, evidence_, s_.laser_carve, waiting_frames_);
+  for (int f : waiting_frames_) frame_proven_[size_t(f)] = 1;
+  waiting_frames_.clear();
+  ms_.combine += t0.ms();
+}
+
+void ModelStream::triangulate(size_t i, const View& f) {
+  const Laser& laser = *capture_.laser;
+  if (std::abs(laser.plane_in_camera[3]) < 1e-6)
+    throw PipelineError("laser.plane_in_camera: the light plane passes through the camera centre, so every "
+                        "camera ray is parallel to it; check the laser calibration");
+  if (f.image.empty())
+    throw PipelineError("laser.frames[" + std::to_string(i) + "] (" + f.image_file + "): image not decoded");
+  LaserSurface points;
+  const std::vector<StripePeak> peaks = find_stripe_peaks(f.image, s_.laser);
+  check_frame_peaks(peaks.size(), f.image.cols, i, f.image_file);
+  // The capture's whole, counted across threads (frames may arrive on several); a frame that comes
+  // again counts again, which only errs towards refusing.
+  if (laser_peaks_.fetch_add(std::int64_t(peaks.size())) + std::int64_t(peaks.size()) > kMaxLaserPoints)
+    throw InputError("laser.frames[" + std::to_string(i) + "] (" + f.image_file + ")",
+                     "the capture's frames light over " + std::to_string(kMaxLaserPoints) + " stripe peaks, the limit");
+  triangulate_frame(peaks, capture_.camera_of(f), laser.plane_in_camera, f.camera_from_world, int(i),
+                    s_.laser.table_tolerance, points);
+  frame_points_[i] = std::move(points);
+  if (!s_.paper) prepare_laser_frame(capture_, i, frame_points_[i], evidence_);
+  // The views' candidate holes already here see this frame's points now (the rest see them when
+  // they come): this frame's slot of each view only, so frames may arrive on several threads.
+  for (size_t v = 0; v < hole_candidates_.size(); ++v)
+    if (have_view_[v]) hole_hits_[v][i] = hits_of(v, i);
+  have_frame_[i] = 1;
+}
+
+void ModelStream::carve_confirmed_holes(const LaserSurface& laser, BeamData& data) {
+  // A candidate is confirmed where this view's line of sight to a table point is already free in
+  // the laser-carved model (engine/laser/hole_evidence.hpp); then the view carves again with it cleared.
+  const double step = 0.5 * beams_.beam_size;
+  const LineIsFree free = [&](const Eigen::Vector3d& eye, const Eigen::Vector3d& t) {
+    // From one beam above the table point (the bottom row of beams holds the table contact) up
+    // to where the line leaves the workspace.
+    const Eigen::Vector3d d = (eye - t).normalized();
+    for (double s = beams_.beam_size; s < 2000.0; s += step) {
+      const Eigen::Vector3d p = t + s * d;
+      if ((p.array() < beams_.lo.array()).any() || (p.array() > beams_.hi.array()).any()) break;
+      if (model_contains(beams_, data, p)) return false;
+    }
+    return true;
+  };
+  const std::vector<TableSighting> sightings = table_sightings(capture_, laser.table);
+  // What each view's candidates see of the laser points was found as views and frames arrived;
+  // here it is joined in frame order, `laser.table`'s order. No table point at all: nothing to judge.
+  std::vector<HoleCandidateSight> sights(silhouettes_.size());
+  if (!sightings.empty())
+    for (size_t i = 0; i < silhouettes_.size(); ++i) {
+      if (hole_candidates_[i].count == 0) continue;
+      sights[i].candidates = hole_candidates_[i];
+      size_t first = 0;  // the frame's first table point in `laser.table`
+      for (size_t f = 0; f < frame_points_.size(); ++f) {
+        add_hits(sights[i], hole_hits_[i][f], sightings.data() + first);
+        first += frame_points_[f].table.size();
+      }
+    }
+  // A hole carved opens lines of sight for the other views: repeat until nothing more is confirmed.
+  std::vector<char> done(silhouettes_.size(), 0);
+  for (bool more = true; more;) {
+    more = false;
+    for (size_t i = 0; i < silhouettes_.size(); ++i) {
+      Silhouette& sil = silhouettes_[i];
+      if (done[i] || sil.hole_candidates.empty()) continue;
+      const ConfirmedHoles holes = confirm_holes(sights[i], free, s_.holes);
+      spdlog::debug("views[{}]: {} candidate holes, {} table points in them, {} of {} lines of sight proven empty: {} "
+                    "confirmed ({} weakly)",
+                    i, holes.candidates, holes.table_points, holes.lines_free, holes.lines_tested, holes.confirmed,
+                    holes.confirmed_weakly);
+      if (holes.confirmed == 0) continue;
+      sil.mask = sil.mask & ~holes.mask;
+      sil.holes_kept = holes.confirmed;
+      carve_by(i, data);
+      done[i] = 1;
+      more = true;
+    }
+  }
+}
+
+ModelResult ModelStream::finish() {
+  // The silhouette model is kept as it is; the combined one starts as its copy and is carved in
+  // place (two copies of the beam data, no zeroed scratch: 30 MB each at 0.5 mm).
+  for (size_t i = 0; i < have_view_.size(); ++i)
+    if (!have_view_[i]) throw PipelineError("views[" + std::to_string(i) + "] never arrived");
+  for (size_t i = 0; i < have_frame_.size(); ++i)
+    if (!have_frame_[i])
+      throw PipelineError("laser.frames[" + std::to_string(i) + "] never arrived (a model without the laser is not "
+                          "what the capture describes)");
+  ModelResult r{beams_, data_, data_, {}, {}, {}, {}, ms_, {}, std::nullopt};
+  for (size_t i = 0; i < silhouettes_.size(); ++i)
+    if (silhouettes_[i].touches_border)
+      r.warnings.push_back("views[" + std::to_string(i) + "]: silhouette touches the image border");
+  BeamData& data = r.combined;
+  if (data.overflowed) r.warnings.push_back(std::to_string(data.overflowed) + " beam carvings skipped (too many intervals)");
+  if (data.non_empty() == 0)
+    throw PipelineError("the silhouettes carved the model to nothing: check the calibration (camera poses, "
+                        "intrinsics) and the workspace");
+  // The laser points in frame order, whatever order the frames came in.
+  size_t dark_frames = 0;
+  for (const LaserSurface& f : frame_points_) {
+    r.laser.surface.insert(r.laser.surface.end(), f.surface.begin(), f.surface.end());
+    r.laser.table.insert(r.laser.table.end(), f.table.begin(), f.table.end());
+    dark_frames += f.surface.empty() && f.table.empty();
+  }
+  if (frame_points_.empty()) r.warnings.push_back("no laser frames: the model is the silhouette model alone");
+  else if (dark_frames > 0)
+    r.warnings.push_back(std::to_string(dark_frames) + " of " + std::to_string(frame_points_.size()) +
+                         " laser frames show no laser line in the workspace (is the laser on, the plane right?)");
+
+  // II.G Combination (in full mode, the frames' proofs were tested as they came).
+  Stopwatch t0;
+  if (!r.laser.surface.empty() || !r.laser.table.empty()) {
+    if (s_.paper) {
+      cookie_cut(beams_, laser_height_map(beams_, r.laser, s_.combine.dilate), s_.combine, data);
+    } else {
+      prove_waiting_frames();
+      index_laser_cells(evidence_);
+      proofs_->carve(beams_, evidence_, s_.laser_carve, data);
+    }
+  }
+  carve_confirmed_holes(r.laser, data);
+  if (data.non_empty() == 0)
+    throw PipelineError("the laser surface cut the model to nothing: check the laser plane calibration");
+  r.ms.combine += t0.ms();
+  r.silhouettes = silhouettes_;  // with the confirmed holes cleared
+
+  // The surface.
+  t0 = Stopwatch();
+  std::vector<kernels::SilhouetteView> carved_from;
+  for (size_t i = 0; i < silhouettes_.size() && s_.silhouette_vertices; ++i)
+    carved_from.push_back(silhouette_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask,
+                                          capture_.outside_image));
+  r.mesh = extract_model_mesh(beams_, r.combined, carved_from);
+  r.surface_points = beam_surface_points(beams_, r.combined);
+  for (const auto& p : r.laser.surface) r.surface_points.push_back(p.world);
+  r.ms.mesh = t0.ms();
+  for (const auto& w : r.warnings) spdlog::warn("{}", printable(w));
+  return r;
+}
+
+std::vector<kernels::SilhouetteView> silhouette_views(const Capture& capture, const std::vector<Silhouette>& silhouettes) {
+  std::vector<kernels::SilhouetteView> views;
+  for (size_t i = 0; i < silhouettes.size() && i < capture.views.size(); ++i)
+    views.push_back(silhouette_view(capture.camera_of(capture.views[i]), capture.views[i].camera_from_world,
+                                    silhouettes[i].mask, capture.outside_image));
+  return views;
+}
+
+std::optional<ViewRegistration> register_capture(Capture& capture, const ModelSettings& settings) {
+  if (!settings.registration.enabled) return std::nullopt;
+  ModelSettings s = effective(settings);
+  s.silhouettes.coverage = true;  // the registration's carve is the contour carve
+  const std::vector<Silhouette> silhouettes = extract_silhouettes(capture, s.silhouettes);
+  const BeamModel beams = make_beam_model(capture.workspace, s.beam_size);
+  const ViewRegistration r = register_views(capture, silhouettes, beams, s.carve, s.registration);
+  apply_registration(capture, r);
+  return r;
+}
+
+ModelResult build_model(const Capture& capture, const ModelSettings& settings) {
+  if (settings.registration.enabled) {
+    Capture registered = capture;  // the images are shared, not copied
+    const std::optional<ViewRegistration> r = register_capture(registered, settings);
+    ModelSettings s = settings;
+    s.registration.enabled = false;
+    if (r && !r->accepted && settings.registration.refused_margin_px >= 0)
+      s.silhouettes.margin_px = settings.registration.refused_margin_px;
+    ModelResult out = build_model(registered, s);
+    out.registration = r;
+    return out;
+  }
+  // The paper's sections in order: II.D-II.E per view, II.F per frame, then II.G and the surface.
+  ModelStream stream(capture, settings);
+  stream.add_views(capture.views);
+  if (capture.laser) stream.add_laser_frames(capture.laser->frames);
+  return stream.finish();
+}
+
+}  // namespace beamgrasp

@@ -1,0 +1,136 @@
+// Sections II.D-II.G as one list of stage calls: silhouettes, carve, laser, combine, mesh.
+#pragma once
+
+#include <atomic>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/carve/beam_volume.hpp"
+#include "engine/laser/combine.hpp"
+#include "engine/carve/view_contour.hpp"
+#include "engine/laser/laser.hpp"
+#include "engine/laser/laser_carve.hpp"
+#include "engine/core/mesh.hpp"
+#include "engine/laser/hole_evidence.hpp"
+#include "engine/silhouette/silhouette.hpp"
+#include "engine/model/view_registration.hpp"
+
+namespace beamgrasp {
+
+struct ModelSettings {
+  double beam_size = 2.0;       // mm
+  bool paper = false;           // the paper's single-interval beams and outer-contour fill
+  SilhouetteSettings silhouettes;
+  HoleEvidenceSettings holes;    // which candidate holes the laser confirms
+  CarveSettings carve;
+  LaserExtractSettings laser;
+  CombineSettings combine;        // paper mode: the cookie cutter
+  LaserCarveSettings laser_carve; // full mode: what the laser proves empty
+  // The mesh's vertices on edges along no beam placed on the silhouettes (engine/model/model_mesh.hpp).
+  // Off by default: the surface then sits on its silhouettes (within 0.61 px in every bundled
+  // view, against 1.47 px), but the mesh and plan take 4.5 and 1.8 times as long (63% more
+  // facets), and in the simulated cycle, whose masks are grown by a 2 px margin, the grasps come
+  // out wider at a real arm's errors (README, "The surface").
+  bool silhouette_vertices = false;
+  // Register the views to each other first (engine/model/view_registration.hpp): off by default (a
+  // capture's poses are taken as given); the cycle's --register-views on turns it on
+  // (robot/cycle/run_cycle.hpp: register_views_in).
+  RegistrationSettings registration;
+};
+
+struct ModelTimings {
+  double silhouettes = 0, carve = 0, laser = 0, combine = 0, mesh = 0;  // ms
+};
+
+struct ModelResult {
+  BeamModel beams;
+  BeamData silhouette_only;     // after carving, before the laser (candidate holes filled)
+  BeamData combined;
+  LaserSurface laser;
+  std::vector<Silhouette> silhouettes;
+  TriangleMesh mesh;            // closed, world coordinates, mm
+  std::vector<Eigen::Vector3d> surface_points;  // beam endpoints on the surface, then laser points
+  ModelTimings ms;
+  std::vector<std::string> warnings;
+  std::optional<ViewRegistration> registration;  // when settings.registration.enabled
+};
+
+// With s.registration.enabled: the views' corrections (register_views) found on `capture`'s
+// silhouettes and applied to it (apply_registration); build_model then models the capture as it
+// stands. Without: nothing, and nullopt.
+std::optional<ViewRegistration> register_capture(Capture& capture, const ModelSettings& s);
+
+// Each view's silhouette as the carving kernels test points against it (the masks are borrowed:
+// they must outlive the result).
+std::vector<kernels::SilhouetteView> silhouette_views(const Capture& capture, const std::vector<Silhouette>& silhouettes);
+
+// Throws PipelineError for an empty silhouette (naming the view) or a model carved to nothing.
+// With settings.registration.enabled, a copy of the capture is registered first (register_capture).
+ModelResult build_model(const Capture& capture, const ModelSettings& settings);
+
+// The same pipeline fed as the rig produces its images: each view is segmented and carved when it
+// arrives, each laser frame's stripe triangulated when it arrives; finish() combines and meshes.
+// Any arrival order gives exactly build_model's result (carving is order independent; the laser
+// points are kept per frame and joined in frame order). In full mode each laser frame's proofs of
+// empty space (engine/laser/laser_carve.hpp) are tested when it arrives, once every view is in, so that
+// finish() is left with the last frame's share, the ends' refinement and the surface.
+// One caller at a time: add_view, add_laser_frame and finish share the stream's state unguarded
+// (each parallelises its own work inside), so a rig that delivers views and frames on two threads
+// queues them to one.
+class ModelStream {
+ public:
+  // `capture` supplies the camera, workspace, outside_image and laser plane; its images are not
+  // read here (they arrive through add_view and add_laser_frame). It must outlive the stream.
+  ModelStream(const Capture& capture, const ModelSettings& settings);
+  void add_view(size_t index, const View& view);
+  void add_laser_frame(size_t index, const View& frame);
+  // Every view (laser frame) at once, as indices 0, 1, ...: the silhouettes (stripes) on every
+  // core; the same result as adding them one by one.
+  void add_views(const std::vector<View>& views);
+  void add_laser_frames(const std::vector<View>& frames);
+  // Throws PipelineError naming the first view or laser frame of the capture that never arrived.
+  ModelResult finish();
+
+ private:
+  // Carves `data` by view `index` (with its contour when already prepared).
+  void carve_by(size_t index, BeamData& data, const ViewContour* ready = nullptr);
+  ViewContour contour_of(size_t index) const;
+  void carve_confirmed_holes(const LaserSurface& laser, BeamData& data);
+  void triangulate(size_t index, const View& frame);
+  // Frames just triangulated: linked with their neighbours, then proven once every view is in.
+  void frames_arrived(const std::vector<int>& frames);
+  void prove_waiting_frames();
+  // Labels view `index`'s candidate holes and finds the laser points under them of every frame
+  // already here (each frame that comes later finds its own: see triangulate).
+  void sight_candidates(size_t index);
+  // The laser points of frame `frame` under view `view`'s candidate holes (none without candidates).
+  CandidateHits hits_of(size_t view, size_t frame) const;
+
+  const Capture& capture_;
+  ModelSettings s_;
+  BeamModel beams_;
+  BeamData data_;
+  std::vector<Silhouette> silhouettes_;
+  std::vector<char> have_view_;
+  std::vector<std::pair<CameraModel, Pose>> view_poses_;  // each view's camera, as it arrived
+  std::vector<LaserSurface> frame_points_;
+  std::atomic<std::int64_t> laser_peaks_{0};  // against kMaxLaserPoints (engine/laser/laser.hpp)
+  std::vector<char> have_frame_;
+  // Each view's candidate holes, and per view and frame the laser points under them
+  // (engine/laser/hole_evidence.hpp): found as views and frames arrive, not after the last frame.
+  std::vector<HoleCandidates> hole_candidates_;
+  std::vector<std::vector<CandidateHits>> hole_hits_;  // [view][frame]
+  // Full mode: what the frames prove empty, found as they arrive (engine/laser/laser_carve.hpp). The
+  // proofs need the silhouette model, so they start when the last view is in; frames before that
+  // wait. A view or frame that arrives again starts them over.
+  LaserEvidence evidence_;
+  std::unique_ptr<LaserProofs> proofs_;
+  std::vector<int> waiting_frames_;
+  std::vector<char> frame_proven_;
+  ModelTimings ms_;
+};
+
+}  // namespace beamgrasp
