@@ -80,6 +80,8 @@ void check_ply_header(const fs::path& file, std::uint64_t file_bytes) {
       return;
     }
   }
+  // Assimp's PLY reader loops forever on a header that never ends (a fuzzer found it): refused here.
+  throw InputError(file.string(), "PLY header has no end_header line (within 10,000 lines)");
 }
 
 }  // namespace

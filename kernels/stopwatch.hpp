@@ -13,13 +13,6 @@ class Stopwatch {
 
   double ms() const { return std::chrono::duration<double, std::milli>(Clock::now() - start_).count(); }
   double seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
-  // The time so far, and the watch starts again from now (consecutive stages share one watch).
-  double lap_ms() {
-    const Clock::time_point now = Clock::now();
-    const double t = std::chrono::duration<double, std::milli>(now - start_).count();
-    start_ = now;
-    return t;
-  }
 
  private:
   Clock::time_point start_ = Clock::now();

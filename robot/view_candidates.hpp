@@ -1,4 +1,4 @@
-// Where extra views could be taken from (issue 14): silhouette views on a sphere of directions
+// Where extra views could be taken from: silhouette views on a sphere of directions
 // around the object, and laser sweeps with the wrist turned about the vertical so that the light
 // plane sweeps along another heading. Poses only; whether the arm reaches them is the cycle's
 // question (robot/cycle/extra_views.hpp), which of them pay is the engine's (engine/observe/next_views.hpp).
@@ -41,7 +41,7 @@ std::vector<Pose> turned_sweep(const AcquisitionPlan& plan, const Eigen::Vector3
 std::vector<ViewCandidate> candidate_views(const AcquisitionPlan& plan, const Eigen::Vector3d& centre,
                                            double half_span, const CandidateSpace& space = {});
 
-// Short sweeps over one pad of a grasp (issue 14: the pads should rest on observed surface): the
+// Short sweeps over one pad of a grasp (the pads should rest on observed surface): the
 // space's headings with its rolls but 0, each turned_sweep centred on the pad's contact `pad`
 // (world) over [-half_span, half_span], kept when the middle frame's camera and light (at
 // light_in_camera, the laser's origin) both face the pad's outward normal by at least facing_cos.

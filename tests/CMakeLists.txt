@@ -116,4 +116,4 @@ set_tests_properties(hostile_round2_cli PROPERTIES TIMEOUT 900)
 add_test(NAME import_loo_cli_real_set
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/import_loo_cli_test.sh $<TARGET_FILE:beamgrasp> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/cli-import)
-set_tests_properties(import_loo_cli_real_set PROPERTIES TIMEOUT 600)
+set_tests_properties(import_loo_cli_real_set PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -67,11 +67,10 @@ struct BeamData {
 // boundary (kernels/contour_carve.hpp: exact for the boundary given, which lies between pixel
 // centres where the grey levels put it, engine/silhouette/silhouette_boundary.hpp; 4-6x faster). Fed the
 // mask's pixel squares, the contour carve agrees with the lattice at every lattice point of the
-// bundled captures (tests/engine/contour_carve_test.cpp). On the evaluation grid at three times a
-// real arm's errors (seeds 1-3) it holds 101 of 108 picks against the lattice's 99, and 36 of 36
-// at a real arm's, with the same share of faces covered by one patch. It stays opt-in because on
-// two faces of the test set (the bundled tilted nut, a rendered wedge) its patches fall just under
-// the coverage the patch tests require (78% against 80%, 0.51 against 0.55).
+// bundled captures (tests/engine/contour_carve_test.cpp). It picks as well as the lattice on the
+// evaluation grids (README, "Latest figures"), but it is not the default yet: on two faces of the
+// test set (the bundled tilted nut, a rendered wedge) its patches fall just under the coverage the
+// patch tests require.
 enum class CarveMethod { Lattice, Contour };
 
 struct CarveSettings {

@@ -63,7 +63,7 @@ struct PlanSettings {
   int top_k = 1;                  // accepted grasps to return, best first
   double pad_stop_tolerance = 3.0;  // mm the pads' stop on the model may differ from the patches' width (the pick's tolerance)
   bool pad_fallback = true;       // fill up to top_k with grasps found by closing the pads on the model
-  // Observed surface ranks higher (issue 14): per facet of the model, whether the laser observed it
+  // Observed surface ranks higher: per facet of the model, whether the laser observed it
   // (engine/observe/surface_evidence.hpp; empty: not known). Each patch then carries its laser share, and
   // pairs rank by common area x (1 + observed_weight x the smaller laser share of the two), so a
   // pair both of whose patches were observed counts (1 + observed_weight) times its area. 0 ranks

@@ -4,7 +4,6 @@
 
 #include <opencv2/core.hpp>
 #include <spdlog/spdlog.h>
-#include <tbb/parallel_for.h>
 
 #include "engine/carve/view_contour.hpp"
 #include "engine/core/errors.hpp"
@@ -109,7 +108,7 @@ void ModelStream::add_views(const std::vector<View>& views) {
     view_poses_[i] = {capture_.camera_of(views[i]), views[i].camera_from_world};
   }
   const Stopwatch t2;
-  tbb::parallel_for(size_t(0), views.size(), [&](size_t i) { sight_candidates(i); });
+  for_each_index_in_parallel(views.size(), [&](size_t i) { sight_candidates(i); });
   ms_.silhouettes += t2.ms();
   // The contour carve's per-view preparation (boundary, lens, bins) on every core too; the beams are
   // then carved view by view, each view on every core.

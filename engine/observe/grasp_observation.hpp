@@ -1,5 +1,5 @@
 // Whether the chosen grasp's pads rest on observed surface, and when they do not, why not
-// (issue 14): what grasp.json's grasp.observation says.
+//: what grasp.json's grasp.observation says.
 //
 // A pad is observed when at least min_laser_share of the surface under it is laser-observed
 // (engine/observe/surface_evidence.hpp). When either pad of the chosen grasp is not, the verdict says what

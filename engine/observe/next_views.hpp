@@ -1,4 +1,4 @@
-// Next-best views (issue 14): which extra silhouette views and laser sweeps would settle most of
+// Next-best views: which extra silhouette views and laser sweeps would settle most of
 // what the model has not observed, chosen greedily from candidates the arm can reach.
 //
 // What counts as unobserved: every facet of the model's surface that no laser point observes
@@ -20,7 +20,7 @@
 //    true object, so this errs towards "blocked").
 // Each facet counts its area, times near_grasp_weight within near_grasp_mm of a candidate grasp's
 // contact (the surface a pad would rest on matters most).
-// The volumetric gain (NextViewGain::Volume, what issue 14 names) counts volume instead: the model's
+// The volumetric gain (NextViewGain::Volume) counts volume instead: the model's
 // unobserved volume as lattice points (model_points at volume_spacing_mm, those whose nearest facet
 // is unobserved: engine/observe/surface_evidence.hpp). Each point was tested along the line of sight of
 // every capture view whose image holds it, and survived. A silhouette view could carve a point when

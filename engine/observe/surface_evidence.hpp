@@ -1,4 +1,4 @@
-// What each part of the model's surface rests on (issue 14's first step). A facet is
+// What each part of the model's surface rests on (the first step of next-best views). A facet is
 //   laser:      within a tolerance of a laser point and facing the camera that saw it: observed;
 //   silhouette: on some view's silhouette cone (it projects onto that view's silhouette boundary,
 //               within a beam's width in pixels, and its normal is across that view's line of

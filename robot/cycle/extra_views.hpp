@@ -1,4 +1,4 @@
-// The arm's side of next-best views (issue 14): which candidates the arm can take, and the moves
+// The arm's side of next-best views: which candidates the arm can take, and the moves
 // that take them.
 #pragma once
 

@@ -24,7 +24,8 @@ struct CycleSettings {
     // part wider than planned. 2 px (0.5 mm at 300 mm) brought the worst six objects from 5/18 to
     // 15/18 held; 3 px did no better (beamgrasp eval, level 3). Registering the views to each
     // other instead (register_views_in; README "beamgrasp run") holds more at those errors, but
-    // at a real arm's its patches follow the faces less often, so it stays opt-in. Measured: what
+    // at a real arm's its patches follow the faces less often, so the CLI's `run` and `eval` register
+    // only views that disagree (--register-views auto) and this library default leaves it off. What
     // breaks the faces is the 0 px margin it carves with, not the shifts (the tilted nut at a real
     // arm's errors, unregistered, seeds 1-3: 0, 2, 1 of 6 faces covered by one patch at 0 px;
     // 3, 4, 1 at 2 px).

@@ -1,4 +1,4 @@
-// `--views auto` on the simulated rig (issue 14): after the fixed plan, model what was seen, choose
+// `--views auto` on the simulated rig: after the fixed plan, model what was seen, choose
 // the next-best views and sweeps the arm can reach (engine/observe/next_views.hpp), and render them into
 // the capture as ordinary views and laser frames, so any reader of the capture format uses them.
 #pragma once

@@ -36,7 +36,4 @@ void check_simulated_object(const TriangleMesh& mesh, const std::string& name);
 // into as few boxes as a greedy sweep finds. The union is within half a voxel of the solid.
 std::vector<ConvexPart> decompose_convex(const TriangleMesh& mesh, double voxel_mm = 1.0);
 
-// Volume of a part's convex hull (mm^3), for checks.
-double convex_part_volume(const ConvexPart& part);
-
 }  // namespace beamgrasp::sim

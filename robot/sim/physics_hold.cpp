@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 
@@ -47,9 +48,14 @@ using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
 // Loads MJCF text through MuJoCo's virtual file system (nothing is written to disk).
 ModelPtr load_mjcf(const std::string& xml) {
-  // MuJoCo's warnings (contact buffer full and the like) go to the debug log, not the terminal.
-  mju_user_warning = [](const char* msg) { spdlog::debug("mujoco: {}", msg); };
-  mjVFS vfs;
+  // MuJoCo's warnings (contact buffer full and the like) go to the debug log, not the terminal. The
+  // handler is a process-wide global: set once, not on every load, since eval loads scenes on
+  // several threads at a time.
+  static std::once_flag warnings_routed;
+  std::call_once(warnings_routed, [] { mju_user_warning = [](const char* msg) { spdlog::debug("mujoco: {}", msg); }; });
+  // mjVFS is about 2 MB (its file table): on the heap, not a thread's stack.
+  const auto vfs_owner = std::make_unique<mjVFS>();
+  mjVFS& vfs = *vfs_owner;
   mj_defaultVFS(&vfs);
   const char* name = "scene.xml";
   if (mj_makeEmptyFileVFS(&vfs, name, int(xml.size())) != 0) throw PipelineError("physics: MuJoCo's file system is full");

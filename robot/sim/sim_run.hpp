@@ -1,6 +1,6 @@
 // One whole cycle on the simulated workcell, assembled and judged: calibrate (or take a given
 // calibration), add the chosen errors of a real arm, acquire, model, plan, pick, and then what the
-// truth says (the geometric check on the true object, and the physics judge when built in). Used
+// truth says (the geometric check on the true object, and the MuJoCo physics judge). Used
 // by `beamgrasp run --robot sim` and by every run of `beamgrasp eval`.
 #pragma once
 

@@ -268,6 +268,9 @@ ply 4 4 '0 0 0\n1e6 0 0\n0 1e6 0\n0 0 1e6\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n'
 probe A2-km 1 "km.ply: the object is 1e\+06 mm across: over 1000 mm" -- "$BG" capture --sim --object km.ply --out cap
 ply 1000000 1 '0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' > claims.ply
 probe A2-claims 1 "claims.ply: PLY header declares more elements than the file's" -- "$BG" capture --sim --object claims.ply --out cap
+# What fuzz_image_mesh found: a PLY header that never ends, on which Assimp's reader loops forever.
+tail -c +2 "$SRC/fuzz/corpus/image_mesh/ply-without-end-header" > endless.ply
+probe A2-endless-header 1 "endless.ply: PLY header has no end_header line" -- "$BG" capture --sim --object endless.ply --out cap
 rm -f ./*.ply
 probe A3-seed 2 "^error: --seeds: seed 4294967297 is out of range \(0 to 4294967295\)" -- "$BG" eval --seeds 4294967297 --out e
 mut "j['views'][0]['image'] = 'views/00.png\u0000junk'"

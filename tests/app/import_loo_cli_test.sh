@@ -10,15 +10,15 @@ DINO="$SRC/../shared/data/middlebury-dinoSparseRing"
 
 # Bad input: a missing folder names it (exit 1); an unknown format is bad usage (exit 2).
 "$BG" import middlebury "$W/nowhere" --out "$W/x" > "$W/bad.log" 2>&1
-[ $? -eq 1 ] || fail "missing folder: exit $?"
+rc=$?; [ $rc -eq 1 ] || fail "missing folder (exit $rc)"
 grep -q "nowhere" "$W/bad.log" || fail "the message does not name the folder: $(cat "$W/bad.log")"
 "$BG" import voxels "$W" --out "$W/x" > /dev/null 2>&1
-[ $? -eq 2 ] || fail "unknown format should be bad usage"
+rc=$?; [ $rc -eq 2 ] || fail "unknown format should be bad usage (exit $rc)"
 [ ! -e "$W/x" ] || fail "a failed import left an output folder"
 
 if [ ! -d "$DINO" ]; then
   echo "SKIP: no ../shared/data/middlebury-dinoSparseRing here; the real-set part of this test did not run"
-  exit 0
+  exit 77  # ctest's SKIP_RETURN_CODE: reported as skipped, not passed
 fi
 "$BG" import middlebury "$DINO" --out "$W/dino" --leave-out dinoSR0003 > "$W/import.log" 2>&1 || fail "import: $(cat "$W/import.log")"
 grep -q "14 views" "$W/import.log" || fail "import summary: $(cat "$W/import.log")"
@@ -39,7 +39,7 @@ assert len(j["held_out"]) == 1 and j["held_out"][0]["name"] == "dinoSR0003.png",
 assert j["held_out"][0]["iou"] > 0.85, j
 PY
 "$BG" loo "$W/dino" --view 4 --min-median 0.999 > /dev/null 2>&1
-[ $? -eq 3 ] || fail "--min-median above the median should exit 3"
+rc=$?; [ $rc -eq 3 ] || fail "--min-median above the median should exit 3 (exit $rc)"
 "$BG" model "$W/dino" --out "$W/model" --debug "$W/debug" > "$W/model.log" 2>&1 || fail "model --debug: $(cat "$W/model.log")"
 [ "$(ls "$W/debug/views" | wc -l)" -eq 15 ] || fail "debug views: $(ls "$W/debug/views")"
 [ -s "$W/debug/views/held_out_dinoSR0003.png" ] || fail "no held-out debug picture"

@@ -6,6 +6,9 @@
 #include <optional>
 
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
 #include <opencv2/imgproc.hpp>
 
 #include "engine/silhouette/silhouette.hpp"
@@ -535,12 +538,13 @@ TEST(StageTimer, ReportsAStageOnceAlsoWhenAnErrorLeavesItAndNotWhenDropped) {
   robot::CycleLog log;
   try {
     robot::StageTimer stage(log, "views");
+    std::this_thread::sleep_for(std::chrono::milliseconds(3));  // the stage's time must be the time it took
     throw std::runtime_error("motion refused");
   } catch (const std::runtime_error&) {
   }
   ASSERT_EQ(log.stages.size(), 1u);
   EXPECT_EQ(log.stages[0].name, "views");
-  EXPECT_GE(log.stages[0].wall_ms, 0.0);
+  EXPECT_GE(log.stages[0].wall_ms, 2.5);  // recorded on the way out by the exception, not left at 0
   {
     robot::StageTimer stage(log, "model");
     stage.done();

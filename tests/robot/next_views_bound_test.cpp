@@ -1,4 +1,4 @@
-// What the extra silhouette views could reach at best (issue 14's IoU targets): views chosen one by
+// What the extra silhouette views could reach at best (the next-best views' IoU targets): views chosen one by
 // one by the true model IoU they give, from the candidates the arm reaches, with no time budget.
 // The choice the product makes cannot see the truth; this bounds it. A measurement, not a check
 // of the product, so it is disabled in the suite; run it with
