@@ -1,5 +1,6 @@
 #include "io/mesh_io.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <sstream>
@@ -20,15 +21,53 @@ namespace fs = std::filesystem;
 
 namespace {
 
+struct PlyElement {
+  std::string name;
+  std::uint64_t count = 0, row_bytes = 0;
+  int properties = 0;
+  bool list_last = false;  // the last property is a list (a face's vertex_indices)
+  bool list_elsewhere = false;
+};
+
+// Each ASCII row holds its element's scalars, and a trailing list its count and that many numbers.
+void check_ascii_rows(std::istream& in, const fs::path& file, const std::vector<PlyElement>& elements, int line_no) {
+  std::string line;
+  for (const PlyElement& e : elements) {
+    if (e.list_elsewhere) return;  // a layout this check does not follow: Assimp's own checks
+    for (std::uint64_t r = 0; r < e.count; ++r, ++line_no) {
+      if (!std::getline(in, line))
+        throw InputError(file.string(), "PLY ends before " + e.name + " row " + std::to_string(r));
+      std::istringstream ls(line);
+      std::vector<double> v;
+      for (double x; ls >> x;) v.push_back(x);
+      if (!ls.eof())
+        throw InputError(file.string(), "PLY line " + std::to_string(line_no) + ": not a row of numbers");
+      const size_t scalars = size_t(e.properties) - (e.list_last ? 1 : 0);
+      const bool fits = e.list_last ? v.size() > scalars && v[scalars] >= 0 && v[scalars] == std::floor(v[scalars]) &&
+                                          v.size() == scalars + 1 + size_t(v[scalars])
+                                    : v.size() == scalars;
+      if (!fits)
+        throw InputError(file.string(), "PLY line " + std::to_string(line_no) + ": " + std::to_string(v.size()) +
+                                            " numbers do not make a " + e.name + " row as the header declares it");
+    }
+  }
+}
+
 // What a PLY header declares, checked against the limits and against what the file can hold before
 // Assimp allocates for it (a 188-byte header may claim 100,000,000 vertices).
 void check_ply_header(const fs::path& file, std::uint64_t file_bytes) {
   std::ifstream in(file, std::ios::binary);
   std::string line;
-  if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) return;  // not a PLY: Assimp's own checks
+  if (!std::getline(in, line)) return;
+  std::string magic = line.substr(0, 3);
+  for (char& c : magic) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (magic != "ply") return;  // not a PLY: Assimp's own checks (it matches "ply" in any case)
+  // Assimp takes anything starting "ply" as a PLY, and loops on some such headers: exactly "ply".
+  if (line != "ply" && line != "ply\r")
+    throw InputError(file.string(), "a PLY's first line must be 'ply' alone");
   bool ascii = false;
   std::uint64_t header_bytes = line.size() + 1, least_body = 0;
-  struct Element { std::string name; std::uint64_t count = 0, row_bytes = 0; int properties = 0; };
+  using Element = PlyElement;
   std::vector<Element> elements;
   const auto type_bytes = [](const std::string& t) -> std::uint64_t {
     if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
@@ -61,10 +100,12 @@ void check_ply_header(const fs::path& file, std::uint64_t file_bytes) {
     } else if (word == "property" && !elements.empty()) {
       std::string type;
       ls >> type;
+      if (elements.back().list_last) elements.back().list_elsewhere = true;  // a property after a list
       if (type == "list") {
         std::string count_type;
         ls >> count_type;
         elements.back().row_bytes += type_bytes(count_type);  // a list may be empty: its count alone
+        elements.back().list_last = true;
       } else {
         elements.back().row_bytes += type_bytes(type);
       }
@@ -77,6 +118,8 @@ void check_ply_header(const fs::path& file, std::uint64_t file_bytes) {
         throw InputError(file.string(), "PLY header declares more elements than the file's " +
                                             std::to_string(file_bytes) + " bytes can hold (at least " +
                                             std::to_string(header_bytes + least_body) + " bytes needed)");
+      // ASCII rows as the header says: Assimp aborts (an assertion) on rows that do not match.
+      if (ascii) check_ascii_rows(in, file, elements, lines + 3);
       return;
     }
   }
