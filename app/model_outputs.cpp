@@ -12,10 +12,8 @@
 namespace beamgrasp::app {
 
 namespace {
-constexpr double kUnobservedSpacingMm = 1.0;  // the finest lattice of model.json's unobserved volume
-}  // namespace
 
-namespace {
+constexpr double kUnobservedSpacingMm = 1.0;  // the finest lattice of model.json's unobserved volume
 
 ModelResult stream_views_and_frames(const std::string& capture_dir, const Capture& capture,
                                     const ModelSettings& streamed, const std::optional<ViewRegistration>& registration) {

@@ -26,25 +26,29 @@ constexpr double kMaxDistortionCoefficient = 1000.0;
 
 }  // namespace
 
-void check_intrinsics(const CameraModel& cam, const std::string& path) {
-  const Eigen::Matrix3d& K = cam.K;
-  const std::string where = path + ".K";
-  // A pinhole's K: focal lengths of a real lens in pixels, the principal point near the image, the
-  // last row 0 0 1. A focal length of 1e-300 or a centre at 1e300 makes every projection NaN.
+void check_pinhole_matrix(const Eigen::Matrix3d& K, const std::string& where) {
+  // Focal lengths of a real lens in pixels and the last row 0 0 1: a focal length of 1e-300 makes
+  // every projection NaN.
   for (const auto& [f, name] : {std::pair{K(0, 0), "fx (K[0])"}, std::pair{K(1, 1), "fy (K[4])"}})
     if (!(f >= limits::kMinFocalPx && f <= limits::kMaxFocalPx))
       throw InputError(where, std::string(name) + " = " + number_text(f) + " px: focal lengths must lie between " +
-                                  std::to_string(int(limits::kMinFocalPx)) + " and " +
-                                  std::to_string(int(limits::kMaxFocalPx)) + " px");
+                                  number_text(limits::kMinFocalPx) + " and " + number_text(limits::kMaxFocalPx) + " px");
+  if (!(std::abs(K(0, 1)) <= K(0, 0)))
+    throw InputError(where, "skew K[1] = " + number_text(K(0, 1)) + " is larger than the focal length");
+  if (!(std::abs(K(1, 0)) <= 1e-9 && std::abs(K(2, 0)) <= 1e-9 && std::abs(K(2, 1)) <= 1e-9 && std::abs(K(2, 2) - 1) <= 1e-9))
+    throw InputError(where, "must be upper triangular with K[8] = 1 (rows fx s cx, 0 fy cy, 0 0 1)");
+}
+
+void check_intrinsics(const CameraModel& cam, const std::string& path) {
+  const Eigen::Matrix3d& K = cam.K;
+  const std::string where = path + ".K";
+  check_pinhole_matrix(K, where);
+  // The principal point near the image: a centre at 1e300 makes every projection NaN too.
   const double reach = limits::kMaxPrincipalPointOffset;
   if (!(std::abs(K(0, 2) - cam.width / 2.0) <= reach * cam.width) ||
       !(std::abs(K(1, 2) - cam.height / 2.0) <= reach * cam.height))
     throw InputError(where, "principal point (" + number_text(K(0, 2)) + ", " + number_text(K(1, 2)) +
                                 ") lies more than " + std::to_string(int(reach)) + " image sizes from the image centre");
-  if (!(std::abs(K(0, 1)) <= K(0, 0)))
-    throw InputError(where, "skew K[1] = " + number_text(K(0, 1)) + " is larger than the focal length");
-  if (std::abs(K(1, 0)) > 1e-9 || std::abs(K(2, 0)) > 1e-9 || std::abs(K(2, 1)) > 1e-9 || std::abs(K(2, 2) - 1) > 1e-9)
-    throw InputError(where, "must be upper triangular with K[8] = 1 (rows fx s cx, 0 fy cy, 0 0 1)");
 }
 
 CameraModel read_camera(const json& j, const std::string& path) {

@@ -21,6 +21,9 @@ CameraModel read_camera(const nlohmann::json& j, const std::string& path);
 // That a camera's K describes a pinhole (focal lengths and principal point within io/limits.hpp,
 // upper triangular): InputError naming `path`.K otherwise.
 void check_intrinsics(const CameraModel& cam, const std::string& path);
+// The part of that check that needs no image size (focal lengths, skew, the triangular shape), for
+// a K read before its image (an import's parameter file): InputError naming `where`.
+void check_pinhole_matrix(const Eigen::Matrix3d& K, const std::string& where);
 nlohmann::json camera_json(const CameraModel& cam);
 
 // `rel` as a path inside the capture `folder`; refuses (InputError naming `key`) an absolute path,

@@ -60,23 +60,6 @@ fs::path image_beside(const fs::path& dir, const std::string& stem) {
 
 }  // namespace
 
-namespace {
-
-// A source's K as the capture format will need it (io::check_intrinsics says the same of the
-// capture): named by the source's file and line, at import, not when the capture is first modelled.
-void check_source_intrinsics(const Eigen::Matrix3d& K, const std::string& where) {
-  if (!K.allFinite()) throw InputError(where, "K is not finite");
-  if (!(K(0, 0) >= limits::kMinFocalPx && K(0, 0) <= limits::kMaxFocalPx && K(1, 1) >= limits::kMinFocalPx &&
-        K(1, 1) <= limits::kMaxFocalPx))
-    throw InputError(where, "K's focal lengths (" + number_text(K(0, 0)) + ", " + number_text(K(1, 1)) +
-                                ") must lie between 1 and 1e6 px");
-  if (std::abs(K(1, 0)) > 1e-6 * K(0, 0) || std::abs(K(2, 0)) > 1e-9 || std::abs(K(2, 1)) > 1e-9 ||
-      std::abs(K(2, 2) - 1) > 1e-9)
-    throw InputError(where, "K must be upper triangular with K[8] = 1 (rows fx s cx, 0 fy cy, 0 0 1)");
-}
-
-}  // namespace
-
 std::vector<SourceView> read_middlebury(const fs::path& folder_or_par) {
   const fs::path par = par_file_of(folder_or_par, "_par.txt");
   if (par.empty()) throw InputError(folder_or_par.string(), "no *_par.txt file (a Middlebury folder has one)");
@@ -103,7 +86,8 @@ std::vector<SourceView> read_middlebury(const fs::path& folder_or_par) {
         v.K(a, b) = k[3 * a + b];
         v.R(a, b) = r[3 * a + b];
       }
-    check_source_intrinsics(v.K, where);
+    if (!v.K.allFinite()) throw InputError(where, "K is not finite");
+    check_pinhole_matrix(v.K, where);  // at import, naming the line, not when the capture is modelled
     // Printed to ~1e-6, and the capture format asks for 1e-6: the nearest rotation, but only of
     // what is a rotation to print precision (all zeros would silently become the identity).
     if (!v.R.allFinite() || (v.R.transpose() * v.R - Eigen::Matrix3d::Identity()).norm() > 1e-3 || v.R.determinant() <= 0)

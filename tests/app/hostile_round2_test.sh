@@ -234,9 +234,9 @@ lines[k] = " ".join([w[0]] + ["%.9g" % v for v in x]); open(sys.argv[2], "w").wr
 PY
 }
 mb_line 2 "x[0:9] = [0] * 9"
-probe A1-K-zero 1 "mb/nut_par.txt line 3: K's focal lengths \(0, 0\) must lie between 1 and 1e6 px" -- "$BG" import middlebury mb --out imp
+probe A1-K-zero 1 "mb/nut_par.txt line 3: fx \(K\[0\]\) = 0 px: focal lengths must lie between 1 and 1e\+06 px" -- "$BG" import middlebury mb --out imp
 mb_line 1 "x[0] = -x[0]"
-probe A1-fx-negative 1 "mb/nut_par.txt line 2: K's focal lengths" -- "$BG" import middlebury mb --out imp
+probe A1-fx-negative 1 "mb/nut_par.txt line 2: fx \(K\[0\]\) = -1150 px" -- "$BG" import middlebury mb --out imp
 mb_line 3 "x[9:18] = [0] * 9"
 probe A1-R-zero 1 "mb/nut_par.txt line 4: R is not a rotation" -- "$BG" import middlebury mb --out imp
 python3 -c "import sys; l=open('mb/par.orig').read().split('\n'); l[0]='3'; open('mb/nut_par.txt','w').write('\n'.join(l))"
