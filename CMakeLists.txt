@@ -31,17 +31,31 @@ endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# Each library exposes only its own headers' folder: build/include/LAYER/LAYER links to the source
-# folder, so a layer that includes a header of a layer it does not link fails to compile. Installed,
-# the headers live under include/beamgrasp/LAYER with the same spelling ("engine/grasp/grasp.hpp").
-function(beamgrasp_expose_headers target layer)
-  set(stage ${CMAKE_BINARY_DIR}/include/${layer})
-  file(MAKE_DIRECTORY ${stage})
-  if(NOT EXISTS ${stage}/${layer})
-    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${layer} ${stage}/${layer} SYMBOLIC)
+# Each library exposes only its own headers: build/include/STAGE/PATH links to the source's PATH (a
+# folder or one header), so a library that includes a header of a library it does not link fails to
+# compile. With no PATH, the folder of the stage's name ("engine"). Installed, the headers live under
+# include/beamgrasp/ with the same spelling ("engine/grasp/grasp.hpp").
+function(beamgrasp_expose_headers target stage)
+  set(paths ${ARGN})
+  if(NOT paths)
+    set(paths ${stage})
   endif()
-  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${stage}>
-                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/beamgrasp>)
+  set(root ${CMAKE_BINARY_DIR}/include/${stage})
+  foreach(path ${paths})
+    get_filename_component(parent ${root}/${path} DIRECTORY)
+    file(MAKE_DIRECTORY ${parent})
+    if(NOT EXISTS ${root}/${path})
+      file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${path} ${root}/${path} SYMBOLIC)
+    endif()
+  endforeach()
+  get_target_property(kind ${target} TYPE)
+  if(kind STREQUAL "INTERFACE_LIBRARY")
+    set(scope INTERFACE)
+  else()
+    set(scope PUBLIC)
+  endif()
+  target_include_directories(${target} ${scope} $<BUILD_INTERFACE:${root}>
+                                                $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/beamgrasp>)
 endfunction()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -62,9 +76,14 @@ find_package(urdfdom REQUIRED)
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 
+# The layers, each linking only those above it in this list: base (errors, the stopwatch), kernels,
+# engine, io, eval (what needs the truth), robot (robot_link, robot, sim, runs), app.
+add_library(beamgrasp_base INTERFACE)
+beamgrasp_expose_headers(beamgrasp_base base)
 add_subdirectory(kernels)
 add_subdirectory(engine)
 add_subdirectory(io)
+add_subdirectory(eval)
 add_subdirectory(robot)
 add_subdirectory(app)
 
@@ -72,16 +91,17 @@ add_subdirectory(app)
 # data (the arm's URDF, found beside the installed program) under P; find_package(beamgrasp) then
 # gives beamgrasp::beamgrasp (every layer) and one target per layer (tests/package shows it).
 add_library(beamgrasp_all INTERFACE)
-target_link_libraries(beamgrasp_all INTERFACE beamgrasp_robot beamgrasp_robot_link beamgrasp_io beamgrasp_engine
-                                              beamgrasp_kernels)
+target_link_libraries(beamgrasp_all INTERFACE beamgrasp_runs beamgrasp_sim beamgrasp_robot beamgrasp_robot_link
+                                              beamgrasp_eval beamgrasp_io beamgrasp_engine beamgrasp_kernels beamgrasp_base)
 set_target_properties(beamgrasp_all PROPERTIES EXPORT_NAME beamgrasp)
-foreach(layer kernels engine io robot_link robot)
+foreach(layer base kernels engine io eval robot_link robot sim runs)
   set_target_properties(beamgrasp_${layer} PROPERTIES EXPORT_NAME ${layer})
 endforeach()
-install(TARGETS beamgrasp_kernels beamgrasp_engine beamgrasp_io beamgrasp_robot_link beamgrasp_robot beamgrasp_all
+install(TARGETS beamgrasp_base beamgrasp_kernels beamgrasp_engine beamgrasp_io beamgrasp_eval beamgrasp_robot_link
+                beamgrasp_robot beamgrasp_sim beamgrasp_runs beamgrasp_all
         EXPORT beamgraspTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS beamgrasp beamgrasp-controller-emulator RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(layer kernels engine io robot)
+foreach(layer base kernels engine io eval robot)
   install(DIRECTORY ${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/beamgrasp/${layer} FILES_MATCHING PATTERN "*.hpp")
 endforeach()
 install(FILES robot/arm/crs_f3_like.urdf DESTINATION ${CMAKE_INSTALL_DATADIR}/beamgrasp)

@@ -8,11 +8,13 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/model_options.hpp"
+#include "engine/pipeline/plan_capture.hpp"
 #include "engine/grasp/grasp.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 #include "kernels/dispatch.hpp"
-#include "kernels/stopwatch.hpp"
+#include "base/stopwatch.hpp"
 
 namespace beamgrasp::app {
 
@@ -34,32 +36,32 @@ std::optional<double> paper_seconds_for(const std::string& capture) {
 }
 }  // namespace
 
-std::function<int()> add_bench_command(CLI::App& app) {
+std::function<ExitStatus()> add_bench_command(CLI::App& app) {
   struct Options {
     std::string capture;
     int runs = 10;
-    double beam_size = 2.0;
+    ModelOptions model;
     double paper_seconds = 0;  // 0: from the capture's object (paper_seconds_for)
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("bench", "Time modelling and planning on a capture (images decoded first)");
   sub->add_option("capture", opt->capture, "Capture folder")->required();
   sub->add_option("--runs", opt->runs, "Repetitions (the median is reported)")->check(CLI::Range(1, 1000));
-  sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
+  add_model_options(*sub, opt->model, ModelOptionsFor::Capture);
   sub->add_option("--paper-seconds", opt->paper_seconds,
                   "The paper's time for this object (Table 1: 2.18 hex nut, 3.74 bracket; default: from the "
                   "capture folder's name, none for other objects)")
       ->check(CLI::PositiveNumber);
   return [opt]() {
     const Capture capture = io::read_capture(opt->capture);
-    ModelSettings ms;
-    ms.beam_size = opt->beam_size;
+    const ModelSettings ms = model_settings(opt->model);
+    const PlanSettings ps = plan_settings(opt->model);
     std::vector<double> sil, carve, laser, combine, plan, total;
     for (int i = 0; i < opt->runs; ++i) {
       const Stopwatch whole;
       const ModelResult m = build_model(capture, ms);
       const Stopwatch planning;
-      const PlanResult p = plan_grasp(m.mesh, Gripper{}, PlanSettings{});
+      const PlanResult p = plan_on_model(capture, m, Gripper{}, ps);
       plan.push_back(planning.ms());
       total.push_back(whole.ms());
       sil.push_back(m.ms.silhouettes);
@@ -77,7 +79,7 @@ std::function<int()> add_bench_command(CLI::App& app) {
     if (paper) std::printf("%.1fx faster than the paper's %.2f s, ", 1000.0 * *paper / t, *paper);
     else std::printf("no paper time for this object (--paper-seconds gives one), ");
     std::printf("%.1fx inside the 4 s budget\n", 4000.0 / t);
-    return int(kOk);
+    return ExitStatus::Ok;
   };
 }
 

@@ -7,9 +7,9 @@
 #include <Eigen/Geometry>
 
 #include "app/commands.hpp"
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "io/output_folder.hpp"
-#include "robot/cycle/calibrate.hpp"
+#include "robot/cycle/calibrate_rig.hpp"
 #include "robot/sim/workcell.hpp"
 
 namespace beamgrasp::app {
@@ -22,7 +22,7 @@ struct CalibrateOptions {
 };
 }  // namespace
 
-std::function<int()> add_calibrate_command(CLI::App& app) {
+std::function<ExitStatus()> add_calibrate_command(CLI::App& app) {
   auto opt = std::make_shared<CalibrateOptions>();
   CLI::App* sub = app.add_subcommand("calibrate", "Calibrate the rig from a checkerboard on the table and write the "
                                                   "calibration file (camera, camera-to-wrist, table, laser plane)");
@@ -64,7 +64,7 @@ std::function<int()> add_calibrate_command(CLI::App& app) {
                 deg(c.flange_from_camera, t.flange_from_camera),
                 (c.robot_from_world.topRightCorner<3, 1>() - t.robot_from_world.topRightCorner<3, 1>()).norm(),
                 deg(c.robot_from_world, t.robot_from_world), plane_deg);
-    return int(kOk);
+    return ExitStatus::Ok;
   };
 }
 

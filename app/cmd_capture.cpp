@@ -3,14 +3,14 @@
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "io/mesh_io.hpp"
 #include "io/output_folder.hpp"
-#include "kernels/stopwatch.hpp"
+#include "base/stopwatch.hpp"
 #include "robot/sim/auto_views.hpp"
 #include "robot/sim/object_set.hpp"
-#include "robot/sim/objects.hpp"
-#include "robot/sim/rig.hpp"
+#include "robot/sim/object_meshes.hpp"
+#include "robot/sim/capture_renderer.hpp"
 
 namespace beamgrasp::app {
 
@@ -31,7 +31,7 @@ struct CaptureOptions {
 };
 }  // namespace
 
-std::function<int()> add_capture_command(CLI::App& app) {
+std::function<ExitStatus()> add_capture_command(CLI::App& app) {
   auto opt = std::make_shared<CaptureOptions>();
   CLI::App* sub = app.add_subcommand("capture", "Acquire a capture folder (capture-format.md)");
   sub->add_flag("--sim", opt->sim, "Use the simulated rig (the only rig so far)")->required();
@@ -93,7 +93,7 @@ std::function<int()> add_capture_command(CLI::App& app) {
     const double secs = watch.seconds();
     std::printf("wrote %s: %zu views, %zu laser frames (%.1f s)\n", opt->out.c_str(), capture.capture.views.size(),
                 capture.capture.laser ? capture.capture.laser->frames.size() : size_t(0), secs);
-    return int(kOk);
+    return ExitStatus::Ok;
   };
 }
 

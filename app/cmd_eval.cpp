@@ -10,16 +10,17 @@
 #include <unistd.h>
 
 #include "app/commands.hpp"
+#include "app/model_options.hpp"
 #include "app/eval_report.hpp"
-#include "engine/core/errors.hpp"
-#include "engine/eval/face_coverage.hpp"
+#include "base/error.hpp"
+#include "eval/face_coverage.hpp"
 #include "engine/observe/surface_evidence.hpp"
 #include "io/grasp_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/output_folder.hpp"
-#include "robot/calibration.hpp"
-#include "robot/cycle/calibrate.hpp"
-#include "robot/sim/sim_run.hpp"
+#include "robot/rig_calibration.hpp"
+#include "robot/cycle/calibrate_rig.hpp"
+#include "robot/runs/sim_run.hpp"
 
 namespace beamgrasp::app {
 
@@ -31,14 +32,8 @@ struct EvalOptions {
   std::string objects = "hexnut,bracket", poses = "flat,tilted,random", seeds = "1-5", levels = "1";
   std::string out, calibration, calibrate = "once", gripper;
   int jobs = 0;
-  double beam_size = 2.0;
-  int silhouette_margin_px = -1;  // -1: the cycle's default
-  std::string carve = "lattice";
-  std::string surface = "ends";
-  std::string views = "fixed";
-  double observed_weight = 2.0;
-  std::string view_gain = "rim";
-  std::string register_views = "auto";
+  ModelOptions model;
+  ViewOptions views;
   bool no_physics = false;
   double min_success = -1;
 };
@@ -133,7 +128,7 @@ struct GridRun {
   double level;
 };
 
-// How the run's patches follow the true object's faces (engine/eval/face_coverage.hpp).
+// How the run's patches follow the true object's faces (eval/face_coverage.hpp).
 void record_face_coverage(const sim::SimRunOutcome& o, const TriangleMesh& object_mesh, EvalRecord& r) {
   const PlanResult& plan = o.result.plan;
   if (!o.result.model || plan.surface.triangles.empty()) return;
@@ -166,7 +161,7 @@ EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot:
   r.seed = g.seed;
   r.level = g.level;
   r.success = o.success;
-  r.failure_stage = o.failure_stage;
+  r.failure_stage = robot::run_stage_name(o.failure_stage);
   r.failure_reason = o.failure_reason;
   if (o.accuracy) {
     r.iou = o.accuracy->iou;
@@ -203,7 +198,7 @@ std::string short_name(const std::string& object) { return fs::path(object).file
 
 }  // namespace
 
-std::function<int()> add_eval_command(CLI::App& app) {
+std::function<ExitStatus()> add_eval_command(CLI::App& app) {
   auto opt = std::make_shared<EvalOptions>();
   CLI::App* sub = app.add_subcommand(
       "eval", "Run the whole simulated cycle over objects x poses x seeds x error levels and report the pick success "
@@ -224,26 +219,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
                                                  "every run calibrates itself (seeded by its seed; slow)")
       ->check(CLI::IsMember({"once", "each"}));
   sub->add_option("--gripper", opt->gripper, "Gripper JSON (see plan --help)");
-  sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
-  sub->add_option("--silhouette-margin", opt->silhouette_margin_px,
-                  "Pixels the cycle's silhouettes are grown by (default: the cycle's, 2; 0 with --register-views on, and for "
-                  "the views --register-views auto registers)")
-      ->check(CLI::Range(0, 10));
-  sub->add_option("--carve", opt->carve, "How the views carve: lattice (default) or contour (see model --help)")
-      ->check(CLI::IsMember({"lattice", "contour"}));
-  sub->add_option("--surface", opt->surface,
-                  "Where the mesh's vertices between beam rows go: ends (default; from the beams' interval ends) "
-                  "or silhouettes (see model --help)")
-      ->check(CLI::IsMember({"ends", "silhouettes"}));
-  sub->add_option("--views", opt->views, "fixed (the paper's plan) or auto (then the next-best views; see run --help)")
-      ->check(CLI::IsMember({"fixed", "auto"}));
-  sub->add_option("--observed-weight", opt->observed_weight,
-                  "With --views auto: the re-plan ranks pairs by area x (1 + W x smaller laser share); default 2")
-      ->check(CLI::Range(0.0, 10.0));
-  sub->add_option("--register-views", opt->register_views, "auto (default), on or off: see run --help")
-      ->check(CLI::IsMember({"off", "on", "auto"}));
-  sub->add_option("--view-gain", opt->view_gain, "With --views auto: rim (default) or volume (see run --help)")
-      ->check(CLI::IsMember({"rim", "volume"}));
+  add_model_options(*sub, opt->model, ModelOptionsFor::Run);
+  add_view_options(*sub, opt->views);
   sub->add_flag("--no-physics", opt->no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
   sub->add_option("--min-success", opt->min_success, "Exit 3 when the overall success rate is under this (0-1)")
       ->check(CLI::Range(0.0, 1.0));
@@ -307,19 +284,13 @@ std::function<int()> add_eval_command(CLI::App& app) {
         spec.errors = sim::errors_at_level(g.level);
         spec.calibration = calibration;
         spec.gripper = gripper;
-        spec.beam_size = opt->beam_size;
-        if (opt->silhouette_margin_px >= 0) spec.silhouette_margin_px = opt->silhouette_margin_px;
-        spec.carve = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
-        spec.silhouette_vertices = opt->surface == "silhouettes";
+        spec.model = model_choice(opt->model);
         spec.physics = !opt->no_physics;
-        spec.extra_views = opt->views == "auto";
-        spec.register_views = robot::register_views_mode(opt->register_views);
-        spec.observed_weight = opt->observed_weight;
-        spec.view_gain = opt->view_gain == "volume" ? NextViewGain::Volume : NextViewGain::RimFacets;
+        spec.look = look_again(opt->views);
         robot::CycleLog log;
         try {
           const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
-          records[i] = record_of(g, o, log, opt->beam_size);
+          records[i] = record_of(g, o, log, opt->model.beam_size);
           record_face_coverage(o, spec.object.mesh, records[i]);
           record_pad_evidence(o, spec.gripper, records[i]);
         } catch (...) {
@@ -354,13 +325,8 @@ std::function<int()> add_eval_command(CLI::App& app) {
     for (const auto& r : records) results += r.to_json().dump() + "\n";
     std::ostringstream cmd;
     cmd << "beamgrasp eval --objects " << opt->objects << " --poses " << opt->poses << " --seeds " << opt->seeds
-        << " --error-levels " << opt->levels << (opt->no_physics ? " --no-physics" : "") << " --beam-size "
-        << opt->beam_size << (opt->silhouette_margin_px >= 0 ? " --silhouette-margin " + std::to_string(opt->silhouette_margin_px) : "")
-        << (opt->carve != "lattice" ? " --carve " + opt->carve : "")
-        << (opt->surface != "ends" ? " --surface " + opt->surface : "")
-        << (opt->register_views != "auto" ? " --register-views " + opt->register_views : "") << (opt->views != "fixed" ? " --views " + opt->views : "")
-        << (opt->views != "fixed" && opt->observed_weight != 2.0 ? " --observed-weight " + std::to_string(opt->observed_weight) : "")
-        << (opt->views != "fixed" && opt->view_gain != "rim" ? " --view-gain " + opt->view_gain : "");
+        << " --error-levels " << opt->levels << (opt->no_physics ? " --no-physics" : "")
+        << option_line(opt->model, ModelOptionsFor::Run) << option_line(opt->views);
     const std::string md = summary_markdown(records, cmd.str());
     io::write_text_atomically((tmp / "results.jsonl").string(), results);
     io::write_text_atomically((tmp / "summary.md").string(), md);
@@ -371,9 +337,9 @@ std::function<int()> add_eval_command(CLI::App& app) {
     const double rate = overall_success(records);
     if (opt->min_success >= 0 && rate < opt->min_success) {
       std::fprintf(stderr, "eval: success rate %.1f%% is under --min-success %.1f%%\n", 100 * rate, 100 * opt->min_success);
-      return int(kPipeline);
+      return ExitStatus::Pipeline;
     }
-    return int(kOk);
+    return ExitStatus::Ok;
   };
 }
 

@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "app/commands.hpp"
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "io/output_folder.hpp"
 #include "io/multiview_import.hpp"
 
@@ -18,7 +18,7 @@ struct ImportOptions {
 };
 }  // namespace
 
-std::function<int()> add_import_command(CLI::App& app) {
+std::function<ExitStatus()> add_import_command(CLI::App& app) {
   auto opt = std::make_shared<ImportOptions>();
   CLI::App* sub = app.add_subcommand("import", "Write a capture from a public multi-view set (Middlebury, projection matrices)");
   sub->add_option("format", opt->format, "middlebury (a folder with *_par.txt) or pmatrix (a list of 3x4 P matrices)")
@@ -76,7 +76,7 @@ std::function<int()> add_import_command(CLI::App& app) {
                 "[%.1f %.1f %.1f] mm -> %s\n",
                 r.views, r.masks, r.held_out, r.workspace.min.x(), r.workspace.min.y(), r.workspace.min.z(),
                 r.workspace.max.x(), r.workspace.max.y(), r.workspace.max.z(), opt->out.c_str());
-    return int(kOk);
+    return ExitStatus::Ok;
   };
 }
 

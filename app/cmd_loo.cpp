@@ -8,7 +8,8 @@
 #include <spdlog/spdlog.h>
 
 #include "app/commands.hpp"
-#include "engine/eval/leave_one_out.hpp"
+#include "app/model_options.hpp"
+#include "eval/leave_one_out.hpp"
 #include "engine/silhouette/silhouette.hpp"
 #include "io/capture_io.hpp"
 #include "io/multiview_import.hpp"
@@ -19,9 +20,8 @@ namespace {
 struct LooOptions {
   std::string capture;
   int view = -1;
-  double beam_size = 2.0;
-  bool paper = false, json = false;
-  std::string carve = "lattice";
+  ModelOptions model;
+  bool json = false;
   double min_median = 0;
 };
 
@@ -31,20 +31,14 @@ nlohmann::json agreement_json(const SilhouetteAgreement& a) {
 }
 }  // namespace
 
-std::function<int()> add_loo_command(CLI::App& app) {
+std::function<ExitStatus()> add_loo_command(CLI::App& app) {
   auto opt = std::make_shared<LooOptions>();
   CLI::App* sub = app.add_subcommand(
       "loo", "Leave-one-out: carve with all views but one, reproject into it, compare with its silhouette");
   sub->add_option("capture", opt->capture, "Capture folder")->required();
   sub->add_option("--view", opt->view, "Only this view (index into views)")->check(CLI::NonNegativeNumber);
-  sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
-  sub->add_flag("--paper", opt->paper, "The paper's method: one interval per beam, outer-contour fill");
+  add_model_options(*sub, opt->model, ModelOptionsFor::Capture);
   sub->add_flag("--json", opt->json, "Print JSON instead of the table");
-  sub->add_option("--carve", opt->carve,
-                  "How the views carve: lattice (default: the beams' points tested against the mask, ends "
-                  "bisected, as the paper did; --paper always uses it) or contour (the beams crossed with the "
-                  "silhouette's boundary, placed between pixel centres where the grey levels put it)")
-      ->check(CLI::IsMember({"lattice", "contour"}));
   sub->add_option("--min-median", opt->min_median, "Exit status 3 when the median IoU is below this")
       ->check(CLI::Range(0.0, 1.0));
   return [opt]() {
@@ -56,10 +50,7 @@ std::function<int()> add_loo_command(CLI::App& app) {
                                                std::to_string(capture.views.size() - 1) + ")");
     // Every fold repeats the same warnings (a silhouette at the border, no laser): only errors.
     if (spdlog::get_level() > spdlog::level::debug) spdlog::set_level(spdlog::level::err);
-    ModelSettings s;
-    s.beam_size = opt->beam_size;
-    s.paper = opt->paper;
-    s.carve.method = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
+    const ModelSettings s = model_settings(opt->model);
     std::optional<size_t> only;
     if (opt->view >= 0) only = size_t(opt->view);
     const LeaveOneOut loo = leave_one_out(capture, s, only);
@@ -70,7 +61,7 @@ std::function<int()> add_loo_command(CLI::App& app) {
     std::vector<SilhouetteAgreement> held_agreement;
     for (size_t i = 0; i < held.size(); ++i) {
       SilhouetteSettings ss = s.silhouettes;
-      ss.paper_fill = opt->paper;
+      ss.paper_fill = opt->model.paper;
       const cv::Mat sil = !held[i].mask.empty() ? held[i].mask : view_silhouette(held[i], i, ss).mask;
       held_agreement.push_back(held_out_agreement(capture, s, held[i], *held[i].camera, sil));
     }
@@ -106,9 +97,9 @@ std::function<int()> add_loo_command(CLI::App& app) {
     }
     if (opt->min_median > 0 && loo.median_iou < opt->min_median) {
       std::fprintf(stderr, "error: median IoU %.3f is below --min-median %.3f\n", loo.median_iou, opt->min_median);
-      return int(kPipeline);
+      return ExitStatus::Pipeline;
     }
-    return int(kOk);
+    return ExitStatus::Ok;
   };
 }
 

@@ -6,6 +6,7 @@
 
 #include "app/commands.hpp"
 #include "app/debug_pictures.hpp"
+#include "app/model_options.hpp"
 #include "app/model_outputs.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
@@ -14,40 +15,22 @@
 namespace beamgrasp::app {
 
 namespace {
-struct ModelOptions {
+struct ModelCommandOptions {
   std::string capture;
   std::string out;
-  double beam_size = 2.0;
-  bool paper = false;
+  ModelOptions model;
   bool eval = false;
   std::string debug;
-  std::string carve = "lattice";
-  std::string surface = "ends";
-  bool register_views = false;
 };
 }  // namespace
 
-std::function<int()> add_model_command(CLI::App& app) {
-  auto opt = std::make_shared<ModelOptions>();
+std::function<ExitStatus()> add_model_command(CLI::App& app) {
+  auto opt = std::make_shared<ModelCommandOptions>();
   CLI::App* sub = app.add_subcommand("model", "Build the combined solid model of a capture");
   sub->add_option("capture", opt->capture, "Capture folder")->required();
   sub->add_option("--out", opt->out, "Output folder: model.ply, surface_points.ply, model.json")->required();
-  sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
-  sub->add_flag("--paper", opt->paper, "The paper's method: one interval per beam, outer-contour fill");
+  add_model_options(*sub, opt->model, ModelOptionsFor::Capture);
   sub->add_flag("--eval", opt->eval, "Compare with the capture's truth/ (synthetic captures)");
-  sub->add_option("--surface", opt->surface,
-                  "Where the mesh's vertices between beam rows go: ends (default: from the beams' interval "
-                  "ends; a top between two rows put half way, rims bevelled) or silhouettes (on the silhouettes "
-                  "the beams were carved from, rims cut through their edge; see README)")
-      ->check(CLI::IsMember({"ends", "silhouettes"}));
-  sub->add_flag("--register-views", opt->register_views,
-                "Before carving, shift the views' poses so that their silhouettes agree (engine/model/view_registration.hpp); "
-                  "model.json's registration says what was found and whether it was kept");
-  sub->add_option("--carve", opt->carve,
-                  "How the views carve: lattice (default: the beams' points tested against the mask, ends "
-                  "bisected, as the paper did; --paper always uses it) or contour (the beams crossed with the "
-                  "silhouette's boundary, placed between pixel centres where the grey levels put it)")
-      ->check(CLI::IsMember({"lattice", "contour"}));
   sub->add_option("--debug", opt->debug,
                   "Also write pictures here: each view with its silhouette boundary and holes, each laser frame "
                   "with its points");
@@ -64,14 +47,9 @@ std::function<int()> add_model_command(CLI::App& app) {
     }
     io::OutputFolder out(opt->out, {"model.json"}, {opt->capture});
     Capture capture;
-    ModelSettings s;
-    s.beam_size = opt->beam_size;
-    s.paper = opt->paper;
-    s.carve.method = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
-    s.silhouette_vertices = opt->surface == "silhouettes";
-    s.registration.enabled = opt->register_views;
+    const ModelSettings s = model_settings(opt->model);
     const ModelResult r = stream_model_from_folder(opt->capture, capture, s);
-    const nlohmann::json j = write_model_outputs(out.path(), opt->capture, capture, r, opt->paper, opt->eval);
+    const nlohmann::json j = write_model_outputs(out.path(), opt->capture, capture, r, opt->model.paper, opt->eval);
     out.commit();
     if (!opt->debug.empty()) write_debug_pictures(opt->debug, opt->capture, capture, r);
     std::printf("model: %d of %d beams, %zu surface points, volume %.0f mm^3, carve %.1f ms, combine %.1f ms",
@@ -82,7 +60,7 @@ std::function<int()> add_model_command(CLI::App& app) {
                   j["eval"]["silhouette_iou"].get<double>(), j["eval"]["missed_fraction"].get<double>(),
                   j["eval"]["top_rms_mm"].get<double>());
     std::printf("\n");
-    return int(kOk);
+    return ExitStatus::Ok;
   };
 }
 

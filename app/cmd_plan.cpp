@@ -3,17 +3,19 @@
 #include <filesystem>
 
 #include "app/commands.hpp"
+#include "app/model_options.hpp"
 #include "app/model_outputs.hpp"
 #include "engine/grasp/grasp.hpp"
-#include "engine/eval/face_coverage.hpp"
+#include "engine/pipeline/plan_capture.hpp"
+#include "eval/face_coverage.hpp"
 #include "engine/observe/grasp_observation.hpp"
-#include "engine/eval/grasp_eval.hpp"
+#include "eval/grasp_eval.hpp"
 #include "io/capture_io.hpp"
 #include "io/grasp_io.hpp"
 #include "io/grasp_picture.hpp"
 #include "io/output_folder.hpp"
 #include "io/json_fields.hpp"
-#include "kernels/stopwatch.hpp"
+#include "base/stopwatch.hpp"
 
 namespace beamgrasp::app {
 
@@ -32,18 +34,15 @@ void print_face_coverage(const Capture& capture, const PlanResult& plan, const T
 
 struct PlanOptions {
   std::string capture, out, gripper;
-  double beam_size = 2.0;
-  bool paper = false, eval = false, render = false;
-  std::string carve = "lattice";
-  std::string surface = "ends";
-  bool register_views = false;
+  ModelOptions model;
+  bool eval = false, render = false;
   int top = 1;
   unsigned seed = 1;
 };
 
 }  // namespace
 
-std::function<int()> add_plan_command(CLI::App& app) {
+std::function<ExitStatus()> add_plan_command(CLI::App& app) {
   auto opt = std::make_shared<PlanOptions>();
   CLI::App* sub = app.add_subcommand(
       "plan", "Model a capture and plan a grasp: writes the model files and grasp.json (grasp-format.md). "
@@ -53,45 +52,26 @@ std::function<int()> add_plan_command(CLI::App& app) {
   sub->add_option("--gripper", opt->gripper, "Gripper JSON (max_opening, jaw_width, jaw_length, finger_length, "
                                              "finger_thickness, mm); default: Robohand RPL-4-like 60/20/20/45/5");
   sub->add_option("--top", opt->top, "Return the K best grasps (ranked)")->check(CLI::Range(1, 100));
-  sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
   sub->add_option("--seed", opt->seed, "Seed of the robustness perturbations");
-  sub->add_flag("--paper", opt->paper, "The paper's modelling and its global facet grouping");
-  sub->add_flag("--render", opt->render, "Write grasp.png: patches and the open jaws over the first view");
+  add_model_options(*sub, opt->model, ModelOptionsFor::Capture);
+  sub->add_flag("--render", opt->render, "Write grasp.png: the two chosen patches and the open jaws over the first view");
   sub->add_flag("--eval", opt->eval, "Check the model and the grasp against the capture's truth/");
-  sub->add_option("--surface", opt->surface,
-                  "Where the mesh's vertices between beam rows go: ends (default) or silhouettes (see model --help)")
-      ->check(CLI::IsMember({"ends", "silhouettes"}));
-  sub->add_flag("--register-views", opt->register_views,
-                "Before carving, shift the views' poses so that their silhouettes agree (engine/model/view_registration.hpp); "
-                  "model.json's registration says what was found and whether it was kept");
-  sub->add_option("--carve", opt->carve,
-                  "How the views carve: lattice (default: the beams' points tested against the mask, ends "
-                  "bisected, as the paper did; --paper always uses it) or contour (the beams crossed with the "
-                  "silhouette's boundary, placed between pixel centres where the grey levels put it)")
-      ->check(CLI::IsMember({"lattice", "contour"}));
   return [opt]() {
     // Model and grasp land together or not at all; an existing folder is replaced only when it is
     // a plan's or a model's output.
     io::OutputFolder folder(opt->out, {"grasp.json", "model.json"}, {opt->capture, opt->gripper});
     Capture capture;
     const Gripper gripper = opt->gripper.empty() ? Gripper{} : io::read_gripper(opt->gripper);
-    ModelSettings ms;
-    ms.beam_size = opt->beam_size;
-    ms.paper = opt->paper;
-    ms.carve.method = opt->carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
-    ms.silhouette_vertices = opt->surface == "silhouettes";
-    ms.registration.enabled = opt->register_views;
-    const ModelResult model = stream_model_from_folder(opt->capture, capture, ms);
-    PlanSettings ps;
+    PlanSettings ps = plan_settings(opt->model);
     ps.top_k = opt->top;
     ps.seed = opt->seed;
-    ps.patches.connected = !opt->paper;
-    if (opt->paper) ps.pad_seat = 0;  // the paper put the jaw tip on the closing line
-    const Stopwatch planning;
-    const PlanResult plan = plan_grasp(model.mesh, gripper, ps);
-    const double plan_ms = planning.ms();
+    ModelResult modelled = stream_model_from_folder(opt->capture, capture, model_settings(opt->model));
+    const CapturePlan planned = plan_capture(capture, std::move(modelled), gripper, ps);
+    const ModelResult& model = planned.model;
+    const PlanResult& plan = planned.plan;
+    const double plan_ms = planned.plan_ms;
     const std::filesystem::path out = folder.path();
-    nlohmann::json mj = write_model_outputs(out, opt->capture, capture, model, opt->paper, opt->eval);
+    nlohmann::json mj = write_model_outputs(out, opt->capture, capture, model, opt->model.paper, opt->eval);
     io::GraspFileInputs gi;
     gi.plan = &plan;
     gi.gripper = gripper;
@@ -99,11 +79,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
     gi.robot_from_world = capture.robot_from_world;
     gi.timings_ms = {{"silhouettes", model.ms.silhouettes}, {"carve", model.ms.carve}, {"laser", model.ms.laser},
                      {"combine", model.ms.combine + model.ms.mesh}, {"plan", plan_ms}};
-    EvidenceSettings es;
-    es.beam_size = model.beams.beam_size;
-    gi.contact_evidence = grasp_evidence(plan.surface, surface_evidence(plan.surface, capture, model.silhouettes,
-                                                                        model.laser, es),
-                                         plan.grasps, gripper);
+    gi.contact_evidence = planned.contact_evidence;
     gi.looked = "plan models the capture's views as they are (beamgrasp run --views auto takes more)";
     io::write_grasp_file(out / "grasp.json", gi);
     if (opt->render) io::write_grasp_picture(out / "grasp.png", capture, plan, gripper);
@@ -112,7 +88,7 @@ std::function<int()> add_plan_command(CLI::App& app) {
     const double total = model.ms.silhouettes + model.ms.carve + model.ms.laser + model.ms.combine + model.ms.mesh + plan_ms;
     if (plan.grasps.empty()) {
       std::printf("no grasp: %s (%d pairs examined; %.0f ms)\n", plan.reason.c_str(), plan.pairs, total);
-      return int(kPipeline);
+      return ExitStatus::Pipeline;
     }
     // What grasp.json's grasp.observation says, when the pads do not both rest on observed surface.
     const auto print_observation = [&] {
@@ -131,11 +107,11 @@ std::function<int()> add_plan_command(CLI::App& app) {
                   t.both_touch, t.force_closure, t.true_width, t.clears_table);
       std::printf("\n");
       print_observation();
-      return t.pass() ? int(kOk) : int(kPipeline);
+      return t.pass() ? ExitStatus::Ok : ExitStatus::Pipeline;
     }
     std::printf("\n");
     print_observation();
-    return int(kOk);
+    return ExitStatus::Ok;
   };
 }
 

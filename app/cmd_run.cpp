@@ -2,19 +2,20 @@
 // on the simulated workcell or on a controller over a serial line, with progress by stage, each
 // stage's time, and whether the pick held. `--out DIR` keeps capture/, grasp.json and run.json.
 // The options and the terminal are here; the devices, the cycle and the folder are the robot
-// layer's (robot/sim/sim_run.hpp, robot/cycle/serial_run.hpp, robot/cycle/run_folder.hpp).
+// layer's (robot/runs/sim_run.hpp, robot/runs/serial_run.hpp, robot/runs/run_folder.hpp).
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 
 #include "app/commands.hpp"
+#include "app/model_options.hpp"
 #include "io/grasp_io.hpp"
 #include "io/output_folder.hpp"
-#include "kernels/stopwatch.hpp"
-#include "robot/cycle/run_folder.hpp"
-#include "robot/cycle/serial_run.hpp"
-#include "robot/sim/objects.hpp"
-#include "robot/sim/sim_run.hpp"
+#include "base/stopwatch.hpp"
+#include "robot/runs/run_folder.hpp"
+#include "robot/runs/serial_run.hpp"
+#include "robot/sim/object_meshes.hpp"
+#include "robot/runs/sim_run.hpp"
 
 namespace beamgrasp::app {
 
@@ -25,14 +26,11 @@ namespace {
 struct RunOptions {
   std::string robot = "sim", object = "hexnut", pose = "flat", out, calibration, camera = "sim", gripper;
   unsigned seed = 1;
-  double beam_size = 2.0;
+  ModelOptions model;
+  ViewOptions views;
   sim::SimErrors errors;
   int baud = 115200;
   bool no_physics = false;
-  std::string views = "fixed";
-  std::string register_views = "auto";
-  int max_extra_views = 6;
-  std::string view_gain = "rim";
 };
 
 // One wording for the outcome: what the cycle itself knows (held or not), and apart from it what
@@ -71,7 +69,7 @@ void print_summary(const robot::RunOutcome& rec, const robot::CycleLog& log) {
 
 }  // namespace
 
-std::function<int()> add_run_command(CLI::App& app) {
+std::function<ExitStatus()> add_run_command(CLI::App& app) {
   auto opt = std::make_shared<RunOptions>();
   CLI::App* sub = app.add_subcommand(
       "run", "The whole cycle: calibrate (or --calibration), acquire, model, plan and pick, with each stage's time. "
@@ -87,7 +85,8 @@ std::function<int()> add_run_command(CLI::App& app) {
                                            "OpenCV VideoCapture source (device index or path)");
   sub->add_option("--baud", opt->baud, "serial runs: baud rate")->check(CLI::IsMember({9600, 19200, 38400, 57600, 115200}));
   sub->add_option("--gripper", opt->gripper, "Gripper JSON (see plan --help)");
-  sub->add_option("--beam-size", opt->beam_size, "Beam side, mm")->check(CLI::Range(0.25, 20.0));
+  add_model_options(*sub, opt->model, ModelOptionsFor::Run);
+  add_view_options(*sub, opt->views);
   sub->add_option("--pose-error-mm", opt->errors.pose_mm, "sim: robot pose error per move, mm (1 sigma per axis)")
       ->check(CLI::Range(0.0, 20.0));
   sub->add_option("--pose-error-deg", opt->errors.pose_deg, "sim: robot pose error per move, degrees")->check(CLI::Range(0.0, 10.0));
@@ -98,23 +97,6 @@ std::function<int()> add_run_command(CLI::App& app) {
                                                  "simulation (MuJoCo: close with 30 N, lift 100 mm, hold 1 s, shake)");
   sub->add_option("--laser-timing-ms", opt->errors.laser_timing_ms, "sim: laser frames exposed this late after their stamp")
       ->check(CLI::Range(-200.0, 200.0));
-  sub->add_option("--views", opt->views,
-                  "fixed: the paper's plan; auto: after its model, take the next-best views and laser sweeps the arm "
-                  "reaches (at most --max-extra-views, 10 s of motion), then model and plan again")
-      ->check(CLI::IsMember({"fixed", "auto"}));
-  sub->add_option("--max-extra-views", opt->max_extra_views, "With --views auto: extra views and sweeps at most")
-      ->check(CLI::Range(0, 30));
-  sub->add_option("--register-views", opt->register_views,
-                  "on: before carving, shift the views' poses so that their silhouettes agree, and carve the "
-                  "silhouettes as found, not 2 px grown (engine/model/view_registration.hpp; run.json's registration says "
-                  "what was found and whether it was kept); off: carve from the poses as the arm and the calibration "
-                  "give them; auto (default): register only views whose silhouettes disagree by 6 px or more as "
-                  "given (3 times a real arm's errors; a real arm's stay under 4), else as off")
-      ->check(CLI::IsMember({"off", "on", "auto"}));
-  sub->add_option("--view-gain", opt->view_gain,
-                  "With --views auto: what a candidate's expected gain counts: rim (the unobserved surface on its "
-                  "rim, the default) or volume (the unobserved volume its lines of sight could carve)")
-      ->check(CLI::IsMember({"rim", "volume"}));
   return [opt, out_option]() {
     const Stopwatch since_start;
     robot::CycleLog log;
@@ -142,7 +124,6 @@ std::function<int()> add_run_command(CLI::App& app) {
     std::optional<robot::Calibration> loaded;
     if (!opt->calibration.empty()) loaded = robot::read_calibration(opt->calibration);
 
-    const NextViewGain gain = opt->view_gain == "volume" ? NextViewGain::Volume : NextViewGain::RimFacets;
     robot::RunOutcome outcome;
     if (!serial) {
       sim::SimRunSpec spec;
@@ -152,12 +133,9 @@ std::function<int()> add_run_command(CLI::App& app) {
       spec.errors = opt->errors;
       spec.calibration = loaded;
       spec.gripper = gripper;
-      spec.beam_size = opt->beam_size;
+      spec.model = model_choice(opt->model);
       spec.physics = !opt->no_physics;
-      spec.extra_views = opt->views == "auto";
-      spec.register_views = robot::register_views_mode(opt->register_views);
-      spec.max_extra_views = opt->max_extra_views;
-      spec.view_gain = gain;
+      spec.look = look_again(opt->views);
       outcome = sim::run_sim_cycle(spec, log);
     } else {
       robot::SerialRunSpec spec;
@@ -168,12 +146,9 @@ std::function<int()> add_run_command(CLI::App& app) {
       spec.world_from_object = sim::object_pose(object.mesh, kind, opt->seed);
       spec.calibration = *loaded;
       spec.gripper = gripper;
-      spec.beam_size = opt->beam_size;
+      spec.model = model_choice(opt->model);
       spec.seed = opt->seed;
-      spec.extra_views = opt->views == "auto";
-      spec.register_views = robot::register_views_mode(opt->register_views);
-      spec.max_extra_views = opt->max_extra_views;
-      spec.view_gain = gain;
+      spec.look = look_again(opt->views);
       outcome = robot::run_serial_cycle(spec, log);
     }
     const robot::RunRequest request{opt->robot, opt->object, opt->pose, opt->seed, opt->errors, opt->calibration};

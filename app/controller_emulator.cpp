@@ -15,7 +15,7 @@
 
 #include "robot/motion.hpp"
 #include "robot/serial/rapl.hpp"
-#include "robot/sim/objects.hpp"
+#include "robot/sim/object_meshes.hpp"
 #include "robot/sim/workcell.hpp"
 
 namespace {

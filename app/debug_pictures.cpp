@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/core/reprojection.hpp"
 #include "engine/silhouette/silhouette.hpp"
 #include "engine/observe/surface_evidence.hpp"

@@ -25,7 +25,7 @@ struct EvalRecord {
   double motion_s = 0, host_ms = 0;
   int attempts = 0;
   int truth_geometric = -1, truth_physics = -1;  // -1 unknown, 0 no, 1 yes
-  // Do the patches follow the true faces (engine/eval/face_coverage.hpp)? Of the faces a pad can rest on
+  // Do the patches follow the true faces (eval/face_coverage.hpp)? Of the faces a pad can rest on
   // that some view saw: how many, how many one patch covers for at least 80% of their seen area,
   // and the lowest share. faces = -1: no plan.
   int faces = -1, faces_covered = 0;

@@ -9,11 +9,12 @@
 #include "engine/core/printable_text.hpp"
 #include "engine/core/process_memory.hpp"
 #include "kernels/dispatch.hpp"
-#include "kernels/error.hpp"
+#include "base/error.hpp"
 
 namespace {
 
 using namespace beamgrasp::app;
+using beamgrasp::ExitStatus;
 
 // CLI11 reports an unknown first word as "A subcommand is required": name it instead.
 bool unknown_subcommand(CLI::App& app, int argc, char** argv) {
@@ -48,8 +49,8 @@ int main(int argc, char** argv) {
     std::cout << "\n";
     throw CLI::Success();
   }, "Print the active and supported kernel variants (BEAMGRASP_KERNELS forces one) and exit");
-  std::map<CLI::App*, std::function<int()>> runners;
-  auto reg = [&](std::function<int()> run) { runners[app.get_subcommands({}).back()] = std::move(run); };
+  std::map<CLI::App*, std::function<ExitStatus()>> runners;
+  auto reg = [&](std::function<ExitStatus()> run) { runners[app.get_subcommands({}).back()] = std::move(run); };
   reg(add_capture_command(app));
   reg(add_model_command(app));
   reg(add_plan_command(app));
@@ -60,29 +61,29 @@ int main(int argc, char** argv) {
   reg(add_loo_command(app));
   reg(add_bench_command(app));
   require_finite_numbers(app);
-  // One catch for the whole family (kernels/error.hpp): each error carries its exit status.
+  // One catch for the whole family (base/error.hpp): each error carries its exit status.
   try {
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-      if (unknown_subcommand(app, argc, argv)) return kUsage;
+      if (unknown_subcommand(app, argc, argv)) return int(ExitStatus::Usage);
       const int code = app.exit(e);
-      return code == 0 ? kOk : kUsage;
+      return int(code == 0 ? ExitStatus::Ok : ExitStatus::Usage);
     }
     spdlog::set_level(verbose ? spdlog::level::debug : spdlog::level::info);
     spdlog::debug("kernels: {} {}", beamgrasp::kernels::active_kernels().name, beamgrasp::kernels::active_kernels_note());
     for (auto& [sub, run] : runners)
-      if (sub->parsed()) return run();
+      if (sub->parsed()) return int(run());
   } catch (const beamgrasp::Error& e) {
     // Messages carry input text (paths, keys, parser complaints): escaped and capped, one line.
     std::cerr << "error: " << beamgrasp::printable(e.what()) << "\n";
     return int(e.exit_status());
   } catch (const CLI::Error& e) {
     std::cerr << "error: " << beamgrasp::printable(e.what()) << "\n";
-    return kUsage;
+    return int(ExitStatus::Usage);
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << beamgrasp::printable(e.what()) << "\n";
-    return kInternal;
+    return int(ExitStatus::Internal);
   }
-  return kUsage;
+  return int(ExitStatus::Usage);
 }

@@ -1,7 +1,7 @@
 #include "app/model_outputs.hpp"
 
-#include "engine/core/errors.hpp"
-#include "engine/eval/evaluate.hpp"
+#include "base/error.hpp"
+#include "eval/evaluate.hpp"
 #include "engine/model/model_mesh.hpp"
 #include "engine/observe/surface_evidence.hpp"
 #include "io/capture_io.hpp"

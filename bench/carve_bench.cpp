@@ -21,7 +21,7 @@
 #include "engine/silhouette/silhouette.hpp"
 #include "engine/carve/skip_field.hpp"
 #include "kernels/dispatch.hpp"
-#include "kernels/stopwatch.hpp"
+#include "base/stopwatch.hpp"
 
 using namespace beamgrasp;
 

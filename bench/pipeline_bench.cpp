@@ -15,7 +15,7 @@
 #include "engine/model/model_mesh.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "io/grasp_io.hpp"
-#include "kernels/stopwatch.hpp"
+#include "base/stopwatch.hpp"
 
 using namespace beamgrasp;
 

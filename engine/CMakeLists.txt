@@ -1,7 +1,8 @@
 # The pipeline stages over plain data. Depends on kernels. One folder a room, each including only
-# the rooms before it: core (poses, cameras, meshes, errors), silhouette (II.C-D), carve (II.E),
+# the rooms before it: core (poses, cameras, meshes, rays), silhouette (II.C-D), carve (II.E),
 # laser (II.F-G), model (the stream that runs them), grasp (III), observe (what the sensors saw,
-# next views), eval (what needs the truth).
+# next views), pipeline (steps 3-7 for one capture as one call). What needs the truth is eval/, a
+# library of its own above io.
 add_library(beamgrasp_engine
   core/camera.cpp
   core/mesh.cpp
@@ -33,10 +34,7 @@ add_library(beamgrasp_engine
   observe/grasp_observation.cpp
   observe/next_views.cpp
   observe/surface_evidence.cpp
-  eval/evaluate.cpp
-  eval/face_coverage.cpp
-  eval/grasp_eval.cpp
-  eval/leave_one_out.cpp
+  pipeline/plan_capture.cpp
 )
 beamgrasp_expose_headers(beamgrasp_engine engine)
 target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb

@@ -3,7 +3,7 @@
 // files are checked for presence against a folder holding one gray view and one laser frame.
 #include <opencv2/imgcodecs.hpp>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "fuzz/fuzz_common.hpp"
 #include "io/capture_io.hpp"
 

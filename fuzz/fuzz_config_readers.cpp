@@ -1,9 +1,9 @@
 // The gripper file and the calibration file as untrusted input: the first byte picks the reader,
 // the rest is the document. Only InputError may come out.
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "fuzz/fuzz_common.hpp"
 #include "io/grasp_io.hpp"
-#include "robot/calibration.hpp"
+#include "robot/rig_calibration.hpp"
 
 using namespace beamgrasp;
 

@@ -4,7 +4,7 @@
 // file name); only InputError and PipelineError may come out.
 #include <opencv2/imgcodecs.hpp>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/core/mesh.hpp"
 #include "engine/silhouette/silhouette.hpp"
 #include "fuzz/fuzz_common.hpp"

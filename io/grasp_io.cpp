@@ -2,7 +2,7 @@
 
 #include <fstream>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/core/printable_text.hpp"
 #include "engine/observe/grasp_observation.hpp"
 #include "io/json_fields.hpp"

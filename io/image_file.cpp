@@ -9,7 +9,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "io/input_file.hpp"
 #include "io/limits.hpp"
 #include "io/output_folder.hpp"

@@ -6,7 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 
 namespace beamgrasp::io {
 

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/core/printable_text.hpp"
 #include "io/input_file.hpp"
 #include "io/limits.hpp"

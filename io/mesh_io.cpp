@@ -10,7 +10,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "io/input_file.hpp"
 #include "io/limits.hpp"
 #include "io/output_folder.hpp"

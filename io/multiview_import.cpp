@@ -10,7 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/core/printable_text.hpp"
 #include "io/limits.hpp"
 #include "io/capture_io.hpp"
@@ -213,7 +213,7 @@ Eigen::Matrix3d up_rotation(const std::string& up) {
   else if (up == "-x") u = -Eigen::Vector3d::UnitX();
   else if (up == "-y") u = -Eigen::Vector3d::UnitY();
   else if (up == "-z") u = -Eigen::Vector3d::UnitZ();
-  else throw InputError("--up", "must be x, y, z, -x, -y or -z, not '" + up + "'");
+  else throw InputError("ImportSettings::up", "must be x, y, z, -x, -y or -z, not '" + up + "'");
   // A right-handed frame (a, b, u): capture = M source with rows a, b, u.
   const Eigen::Vector3d a = std::abs(u.x()) > 0.5 ? Eigen::Vector3d(u.y(), u.z(), u.x()) : Eigen::Vector3d(u.z(), u.x(), u.y());
   const Eigen::Vector3d b = u.cross(a);
@@ -268,7 +268,7 @@ Workspace common_field_of_view(const std::vector<View>& views, const std::vector
           hi = hi.cwiseMax(p);
         }
       }
-  if (!(lo.x() <= hi.x())) throw InputError("--box", "the views share no field of view: give the workspace with --box");
+  if (!(lo.x() <= hi.x())) throw InputError("ImportSettings::box", "the views share no field of view: give the workspace");
   const Eigen::Vector3d pad = Eigen::Vector3d::Constant(r / (kGrid - 1));
   return Workspace{lo - pad, hi + pad};
 }
@@ -276,7 +276,7 @@ Workspace common_field_of_view(const std::vector<View>& views, const std::vector
 }  // namespace
 
 ImportReport import_multiview(const std::vector<SourceView>& sources, const ImportSettings& s, const fs::path& out) {
-  if (!(s.scale > 0) || !std::isfinite(s.scale)) throw InputError("--scale", "must be a positive number");
+  if (!(s.scale > 0) || !std::isfinite(s.scale)) throw InputError("ImportSettings::scale", "must be a positive number");
   const Eigen::Matrix3d M = up_rotation(s.up);  // capture = scale * M * source
   Capture c;
   c.outside_image = s.outside;
@@ -297,7 +297,7 @@ ImportReport import_multiview(const std::vector<SourceView>& sources, const Impo
     v.camera_from_world = make_pose(src.R * M.transpose(), s.scale * src.t);
     if (!s.masks.empty()) {
       const fs::path m = image_beside(s.masks, stem_of(src.name));
-      if (m.empty()) throw InputError((s.masks / src.name).string(), "no mask for this view in --masks");
+      if (m.empty()) throw InputError((s.masks / src.name).string(), "no mask for this view in the masks folder");
       v.mask = read_image_file(m, cv::IMREAD_GRAYSCALE, "mask of view " + src.name);
       if (v.mask.size() != v.image.size()) throw InputError(m.string(), "the mask's size is not the image's");
       cv::threshold(v.mask, v.mask, 127, 255, cv::THRESH_BINARY);
@@ -313,13 +313,13 @@ ImportReport import_multiview(const std::vector<SourceView>& sources, const Impo
     }
   }
   for (const std::string& n : s.leave_out)
-    if (!named_in(n, held_names)) throw InputError("--leave-out", "no view named " + n);
+    if (!named_in(n, held_names)) throw InputError("ImportSettings::leave_out", "no view named " + n);
   for (const std::string& n : s.only) {
     bool found = false;
     for (const SourceView& src : sources) found = found || named_in(src.name, {n});
     if (!found) throw InputError(s.only_from, "names view '" + n + "', which the source does not have");
   }
-  if (c.views.empty()) throw InputError("views", "no views to import (check --only and --leave-out)");
+  if (c.views.empty()) throw InputError("views", "no views to import (check the views taken and those left out)");
   // One camera block when every view shares it.
   c.camera = cams.front();
   bool shared = true;

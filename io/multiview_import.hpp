@@ -52,7 +52,7 @@ struct ImportSettings {
   std::filesystem::path masks;               // optional folder of masks, matched by image stem
   std::vector<std::string> leave_out;        // names or stems: written under truth/, not as views
   std::vector<std::string> only;             // when not empty: the views to take (names or stems)
-  std::string only_from = "--only";  // where `only` came from, for messages
+  std::string only_from = "ImportSettings::only";  // where `only` came from, for messages
 };
 
 struct ImportReport {

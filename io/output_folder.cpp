@@ -10,7 +10,7 @@
 #include <unistd.h>
 #include <utility>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 
 namespace beamgrasp::io {
 
@@ -76,7 +76,7 @@ bool lies_within_canonical(const fs::path& inner, const fs::path& outer) {
 }
 
 fs::path normalised(const fs::path& target) {
-  if (target.empty()) throw InputError("--out", "empty path");
+  if (target.empty()) throw InputError("output path", "empty path");
   fs::path p = fs::absolute(target).lexically_normal();
   if (!p.has_filename()) p = p.parent_path();  // "dir/" and "." name the folder itself
   if (p == p.root_path()) throw InputError(target.string(), "cannot replace the root folder");
@@ -270,7 +270,7 @@ void remove_stale_temporaries(const fs::path& target) {
 }
 
 void check_output_file(const fs::path& file, const std::vector<fs::path>& inputs) {
-  if (file.empty()) throw InputError("--out", "empty path");
+  if (file.empty()) throw InputError("output path", "empty path");
   std::error_code ec;
   if (fs::is_directory(file, ec)) throw InputError(file.string(), "is a folder: an output file was expected here");
   // Only a regular file is replaced: never a link (/dev/stdout is one), a device or a FIFO.
@@ -288,7 +288,7 @@ void check_output_file(const fs::path& file, const std::vector<fs::path>& inputs
 
 void write_file_atomically(const fs::path& file, const std::string& bytes) {
   const std::string shown = shown_path(file);
-  if (file.empty()) throw InputError("--out", "empty path");
+  if (file.empty()) throw InputError("output path", "empty path");
   std::error_code ec;
   if (fs::is_directory(file, ec)) throw InputError(shown, "is a folder: an output file was expected here");
   const fs::path target = fs::absolute(file).lexically_normal();

@@ -1,6 +1,6 @@
 // run.json (format "run/1"): what `beamgrasp run` did, from the options it ran with to the pick's
 // attempts and, in simulation, what the truth says. Plain data, so that any layer above io can
-// fill it (robot/cycle/run_folder.hpp does, from a RunOutcome) and any tool can read the file.
+// fill it (robot/runs/run_folder.hpp does, from a RunOutcome) and any tool can read the file.
 #pragma once
 
 #include <filesystem>

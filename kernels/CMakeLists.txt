@@ -11,13 +11,13 @@ add_library(beamgrasp_kernels
   dispatch.cpp
 )
 beamgrasp_expose_headers(beamgrasp_kernels kernels)
-target_link_libraries(beamgrasp_kernels PRIVATE xsimd)
+target_link_libraries(beamgrasp_kernels PUBLIC beamgrasp_base PRIVATE xsimd)
 target_compile_options(beamgrasp_kernels PRIVATE -ffp-contract=off)
 # One source (isa_variant.cpp) compiled once per instruction set, each with its flags, namespace
 # and xsimd architecture; the objects go into the kernels library.
 foreach(isa sse42 avx2 avx512)
   add_library(beamgrasp_isa_${isa} OBJECT isa_variant.cpp)
-  target_include_directories(beamgrasp_isa_${isa} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(beamgrasp_isa_${isa} PRIVATE ${PROJECT_SOURCE_DIR})  # kernels/ and base/ headers
   target_link_libraries(beamgrasp_isa_${isa} PRIVATE xsimd)
   target_compile_options(beamgrasp_isa_${isa} PRIVATE -ffp-contract=off)
   target_sources(beamgrasp_kernels PRIVATE $<TARGET_OBJECTS:beamgrasp_isa_${isa}>)

@@ -6,7 +6,7 @@
 
 #include <xsimd/config/xsimd_cpuid.hpp>
 
-#include "kernels/error.hpp"
+#include "base/error.hpp"
 #include "kernels/isa_variant.hpp"
 
 namespace beamgrasp::kernels {

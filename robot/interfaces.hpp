@@ -1,6 +1,6 @@
 // What the acquisition and pick sequences need from the hardware (libfranka's split of a Robot
 // from its model): a Robot that moves its flange and works the gripper, a Camera that grabs a frame,
-// a Laser that turns on and off, and the Rig that joins them with the calibration. The sequences in
+// a LineLaser that turns on and off, and the Rig that joins them with the calibration. The sequences in
 // robot/cycle/ are written once against these; robot/sim/ and robot/serial/ implement them.
 #pragma once
 
@@ -11,7 +11,7 @@
 
 #include "engine/core/pose.hpp"
 #include "robot/arm/kinematics.hpp"
-#include "robot/calibration.hpp"
+#include "robot/rig_calibration.hpp"
 
 namespace beamgrasp::robot {
 
@@ -64,9 +64,9 @@ class Camera {
   virtual double frame_period_s() const = 0;
 };
 
-class Laser {
+class LineLaser {
  public:
-  virtual ~Laser() = default;
+  virtual ~LineLaser() = default;
   virtual void set(bool on) = 0;
 };
 
@@ -74,7 +74,7 @@ class Laser {
 struct Rig {
   Robot& robot;
   Camera& camera;
-  Laser& laser;
+  LineLaser& laser;
   const MotionPlanner& planner;  // the arm (base -> flange), its limits and clearance checks
   Calibration calibration;
 

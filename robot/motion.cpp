@@ -9,7 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "engine/grasp/grasp.hpp"
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 
 namespace beamgrasp::robot {
 

@@ -2,7 +2,7 @@
 
 #include <cctype>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 
 namespace beamgrasp::robot {
 

@@ -43,7 +43,8 @@ add_executable(beamgrasp_tests
   robot/next_views_test.cpp
   robot/next_views_bound_test.cpp
 )
-target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_robot beamgrasp_io beamgrasp_engine GTest::gtest_main)
+target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_runs beamgrasp_sim beamgrasp_eval beamgrasp_robot beamgrasp_io beamgrasp_engine
+                                              GTest::gtest_main)
 target_include_directories(beamgrasp_tests PRIVATE ${PROJECT_SOURCE_DIR})  # tests/ helpers
 target_compile_definitions(beamgrasp_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(beamgrasp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

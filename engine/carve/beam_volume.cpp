@@ -1,6 +1,6 @@
 #include "engine/carve/beam_volume.hpp"
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 
 #include <cmath>
 #include <cstdio>

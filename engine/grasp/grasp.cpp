@@ -431,18 +431,19 @@ bool fills_open_jaws(const Grasp& g, const Gripper& gripper, const PlanSettings&
   return g.width > gripper.max_opening - 2 * s.open_clearance;
 }
 
-PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& s) {
+PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& s,
+                      const std::vector<char>& facet_observed) {
   PlanResult r;
   // III.A: facets, flat patches.
   r.surface = smooth_surface(model, s.patches.smoothing_iterations);
   const Facets facets = facet_geometry(r.surface);
   const int count = group_facets(r.surface, facets, s.patches, r.labels);
   r.patches = make_patches(facets, r.labels, count);
-  if (s.facet_observed.size() == r.surface.triangles.size())
+  if (facet_observed.size() == r.surface.triangles.size())
     for (Patch& p : r.patches) {
       double seen = 0;
       for (int f : p.facets)
-        if (s.facet_observed[size_t(f)]) seen += facets.area[size_t(f)];
+        if (facet_observed[size_t(f)]) seen += facets.area[size_t(f)];
       p.laser_share = p.area > 0 ? seen / p.area : 0.0;
     }
   // III.B: the pairs, largest common projected area first (weighted by what was observed).

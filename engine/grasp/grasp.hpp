@@ -63,12 +63,10 @@ struct PlanSettings {
   int top_k = 1;                  // accepted grasps to return, best first
   double pad_stop_tolerance = 3.0;  // mm the pads' stop on the model may differ from the patches' width (the pick's tolerance)
   bool pad_fallback = true;       // fill up to top_k with grasps found by closing the pads on the model
-  // Observed surface ranks higher: per facet of the model, whether the laser observed it
-  // (engine/observe/surface_evidence.hpp; empty: not known). Each patch then carries its laser share, and
-  // pairs rank by common area x (1 + observed_weight x the smaller laser share of the two), so a
-  // pair both of whose patches were observed counts (1 + observed_weight) times its area. 0 ranks
-  // by area alone, as the paper does.
-  std::vector<char> facet_observed;
+  // Observed surface ranks higher, where plan_grasp is told which facets the laser observed: each
+  // patch then carries its laser share, and pairs rank by common area x (1 + observed_weight x the
+  // smaller laser share of the two), so a pair both of whose patches were observed counts
+  // (1 + observed_weight) times its area. 0 ranks by area alone, as the paper does.
   double observed_weight = 0.0;
 };
 
@@ -115,7 +113,10 @@ struct PlanResult {
 };
 
 // Plans on the model's closed surface mesh (world mm). Never throws for "no grasp": see reason.
-PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& settings);
+// facet_observed: per facet of the model, whether the laser observed it (laser_observed,
+// engine/observe/surface_evidence.hpp); empty: not known, and pairs rank by area alone.
+PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& settings,
+                      const std::vector<char>& facet_observed = {});
 
 // Whether the grasp's width leaves the open fingers less than settings.open_clearance beside the
 // part on each side (plan_grasp ranks such grasps last).

@@ -6,7 +6,7 @@
 
 #include <opencv2/calib3d.hpp>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "kernels/dispatch.hpp"
 
 namespace beamgrasp {

@@ -6,12 +6,12 @@
 #include <spdlog/spdlog.h>
 
 #include "engine/carve/view_contour.hpp"
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/model/model_mesh.hpp"
 #include "engine/core/parallel_each.hpp"
 #include "engine/core/printable_text.hpp"
 #include "engine/carve/skip_field.hpp"
-#include "kernels/stopwatch.hpp"
+#include "base/stopwatch.hpp"
 
 namespace beamgrasp {
 
@@ -354,6 +354,16 @@ ModelResult build_model(const Capture& capture, const ModelSettings& settings) {
   stream.add_views(capture.views);
   if (capture.laser) stream.add_laser_frames(capture.laser->frames);
   return stream.finish();
+}
+
+void register_views_in(ModelSettings& s, RegisterViews mode) {
+  if (mode == RegisterViews::Off) return;
+  s.registration.enabled = true;
+  if (mode == RegisterViews::Auto) {
+    s.registration.min_incoherence_px = kAutoRegistrationPx;
+    s.registration.refused_margin_px = s.silhouettes.margin_px;
+  }
+  s.silhouettes.margin_px = 0;
 }
 
 }  // namespace beamgrasp

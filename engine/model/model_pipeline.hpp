@@ -36,10 +36,23 @@ struct ModelSettings {
   // out wider at a real arm's errors (README, "The surface").
   bool silhouette_vertices = false;
   // Register the views to each other first (engine/model/view_registration.hpp): off by default (a
-  // capture's poses are taken as given); the cycle's --register-views on turns it on
-  // (robot/cycle/run_cycle.hpp: register_views_in).
+  // capture's poses are taken as given); register_views_in below turns it on.
   RegistrationSettings registration;
 };
+
+// Whether the views are registered to each other before carving: Off (the poses as given, the
+// silhouettes grown by their margin), On (registered, and the silhouettes carved as found, not
+// grown: the margin was there to absorb the misregistration), or Auto (registered only when the
+// views as given disagree by at least kAutoRegistrationPx; otherwise, or when the shifts are
+// refused, carved as with Off).
+enum class RegisterViews { Off, On, Auto };
+// The threshold, measured on the simulated workcell (docs/results.md, "Registration"): at a real
+// arm's errors the views disagree by 1.9-5.5 px and registering gains nothing there while its 0 px
+// margin breaks faces up; at 3 times those errors by 5.3-9.3 px, where registering holds the small
+// parts and halves the width error.
+inline constexpr double kAutoRegistrationPx = 6.0;
+// Sets `settings` for the mode (its silhouettes' margin as the one used when the shifts are refused).
+void register_views_in(ModelSettings& settings, RegisterViews mode);
 
 struct ModelTimings {
   double silhouettes = 0, carve = 0, laser = 0, combine = 0, mesh = 0;  // ms

@@ -9,7 +9,7 @@
 #include "engine/carve/view_contour.hpp"
 #include "engine/model/model_mesh.hpp"
 #include "engine/core/reprojection.hpp"
-#include "kernels/stopwatch.hpp"
+#include "base/stopwatch.hpp"
 
 namespace beamgrasp {
 

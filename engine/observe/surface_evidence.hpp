@@ -86,7 +86,7 @@ struct UnobservedVolume {
 UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvidence& evidence, double spacing,
                                    double table_mm = 1.5);
 
-// Per facet, whether the laser observed it: what PlanSettings::facet_observed takes.
+// Per facet, whether the laser observed it: what plan_grasp's facet_observed takes.
 std::vector<char> laser_observed(const SurfaceEvidence& evidence);
 // Per facet of `facets` (the surface's facet_geometry), whether it is unobserved surface: not
 // laser-observed, and not the bottom resting on the table (lower than table_mm, facing down: no

@@ -6,7 +6,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/silhouette/silhouette.hpp"
 
 namespace beamgrasp {

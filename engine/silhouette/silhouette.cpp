@@ -5,7 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/core/parallel_each.hpp"
 #include "engine/silhouette/silhouette_boundary.hpp"
 

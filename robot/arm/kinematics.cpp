@@ -15,7 +15,7 @@
 #include <spdlog/spdlog.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 
 namespace beamgrasp::robot {
 

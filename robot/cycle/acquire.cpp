@@ -7,11 +7,11 @@
 #include <Eigen/Geometry>
 
 #include "engine/silhouette/centering.hpp"
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/silhouette/silhouette.hpp"
 #include "robot/cycle/camera_roll.hpp"
 #include "robot/motion.hpp"
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 
 namespace beamgrasp::robot {
 
@@ -175,7 +175,7 @@ void laser_sweep(Rig& rig, const AcquireSettings& s, CycleLog& log, const Aim& a
   StageTimer timer(log, "laser sweep", &rig.robot);
   const AcquisitionPlan& plan = s.plan;
   const Calibration& cal = rig.calibration;
-  c.laser.emplace();  // the capture's laser block (robot::Laser is the device)
+  c.laser.emplace();  // the capture's laser block (robot::LineLaser is the device)
   beamgrasp::Laser& laser = *c.laser;
   laser.plane_in_camera = cal.laser_plane_in_camera;
   laser.origin_in_camera = cal.laser_origin_in_camera;

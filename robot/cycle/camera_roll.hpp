@@ -12,7 +12,7 @@
 
 #include "engine/core/pose.hpp"
 #include "robot/motion.hpp"
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 
 namespace beamgrasp::robot {
 

@@ -11,7 +11,7 @@
 #include "engine/observe/surface_evidence.hpp"
 #include "robot/cycle/camera_roll.hpp"
 #include "robot/cycle/pick.hpp"
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 
 namespace beamgrasp::robot {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "kernels/stopwatch.hpp"
+#include "base/stopwatch.hpp"
 #include "robot/interfaces.hpp"
 
 namespace beamgrasp::robot {
@@ -28,7 +28,7 @@ struct CycleLog {
   }
 };
 
-// Times one stage of a cycle on the host (kernels/stopwatch.hpp) and on the robot (its motion
+// Times one stage of a cycle on the host (base/stopwatch.hpp) and on the robot (its motion
 // seconds over the same span), and adds the report when the stage ends: at done(), or when it is
 // left early (an error stops the cycle), so a failed stage still shows what it cost.
 class StageTimer {

@@ -5,7 +5,7 @@
 
 #include "robot/cycle/acquire.hpp"
 #include "robot/motion.hpp"
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 
 namespace beamgrasp::robot {
 

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "engine/observe/surface_evidence.hpp"
+#include "engine/pipeline/plan_capture.hpp"
 
 namespace beamgrasp::robot {
 
@@ -28,33 +28,47 @@ void look_again(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
             " reachable candidates (" + std::to_string(for_pads) + " to light the best grasp's pads), " +
             std::to_string(x.plan.motion_s).substr(0, 4) + " s added to the arm's time (" + x.plan.stopped + ")");
   if (x.chosen.empty()) return;
+  r.stage = CycleStage::Acquire;
   take_extra_views(rig, x.chosen, speed, log, r.acquisition, true_mask);
 
+  r.stage = CycleStage::Model;
   StageTimer model_stage(log, "model (with extra views)");
   r.model = build_model(r.acquisition.capture, s.model);
   model_stage.done();
   const std::vector<Grasp> fixed_plan = r.plan.grasps;
+  r.stage = CycleStage::Plan;
   StageTimer plan_stage(log, "plan (with extra views)");
   PlanSettings ps = s.plan;
-  if (s.extra.observed_weight > 0) {
-    EvidenceSettings es;
-    es.beam_size = r.model->beams.beam_size;
-    ps.facet_observed = laser_observed(
-        surface_evidence(r.model->mesh, r.acquisition.capture, r.model->silhouettes, r.model->laser, es));
-    ps.observed_weight = s.extra.observed_weight;
-  }
-  r.plan = plan_grasp(r.model->mesh, s.gripper, ps);
+  ps.observed_weight = s.extra.observed_weight;
+  r.plan = plan_on_model(r.acquisition.capture, *r.model, s.gripper, ps, s.extra.observed_weight > 0);
   plan_stage.done();
   r.fallback_grasps = grasps_not_in(fixed_plan, r.plan.grasps);
 }
 
 }  // namespace
 
-RegisterViews register_views_mode(const std::string& name) {
-  if (name == "off") return RegisterViews::Off;
-  if (name == "on") return RegisterViews::On;
-  if (name == "auto") return RegisterViews::Auto;
-  throw std::invalid_argument("--register-views: expected off, on or auto, got '" + name + "'");
+void choose_model_in(CycleSettings& cs, const ModelChoice& choice) {
+  cs.model.beam_size = choice.beam_size;
+  cs.model.carve.method = choice.carve;
+  cs.model.silhouette_vertices = choice.silhouette_vertices;
+  if (choice.paper) use_paper_method(cs.model, cs.plan);
+  register_views_in(cs, choice.register_views);
+  if (choice.silhouette_margin_px) {
+    // With auto, the margin of the views left as the arm placed them; registered ones carve as found.
+    if (choice.register_views == RegisterViews::Auto)
+      cs.model.registration.refused_margin_px = *choice.silhouette_margin_px;
+    else
+      cs.model.silhouettes.margin_px = *choice.silhouette_margin_px;
+  }
+  // The model's stated error: a beam, plus what calibration and the arm add at the grasp.
+  cs.pick.width_tolerance_mm = pick_width_tolerance(cs.pick, choice.beam_size);
+}
+
+void look_again_in(CycleSettings& cs, const LookAgain& look) {
+  cs.extra_views = look.enabled;
+  cs.extra.choice.max_extra = look.max_extra_views;
+  cs.extra.choice.gain = look.gain;
+  cs.extra.observed_weight = look.observed_weight;
 }
 
 std::vector<Grasp> grasps_not_in(const std::vector<Grasp>& grasps, const std::vector<Grasp>& already) {
@@ -75,20 +89,26 @@ std::vector<Grasp> grasps_not_in(const std::vector<Grasp>& grasps, const std::ve
 
 void run_cycle(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
                const std::function<cv::Mat()>& true_mask) {
+  r.stage = CycleStage::Acquire;
   acquire(rig, s.acquire, log, r.acquisition, true_mask);
 
+  r.stage = CycleStage::Model;
   StageTimer model_stage(log, "model");
   r.model = build_model(r.acquisition.capture, s.model);
   model_stage.done();
   log.event("model: " + std::to_string(r.model->mesh.triangles.size()) + " triangles, " +
             std::to_string(r.model->surface_points.size()) + " surface points");
 
+  r.stage = CycleStage::Plan;
   StageTimer plan_stage(log, "plan");
-  r.plan = plan_grasp(r.model->mesh, s.gripper, s.plan);
+  r.plan = plan_on_model(r.acquisition.capture, *r.model, s.gripper, s.plan);
   plan_stage.done();
   // Where the extra views begin: the pick may go back through it.
   const Joints rest = rig.robot.state().joints;
-  if (s.extra_views) look_again(rig, s, log, r, true_mask);
+  if (s.extra_views) {
+    r.stage = CycleStage::Acquire;  // the extra views' motions first
+    look_again(rig, s, log, r, true_mask);
+  }
   if (r.plan.grasps.empty() && r.fallback_grasps.empty()) {
     log.event("plan: no grasp (" + r.plan.reason + ")");
     r.pick.reason = "no grasp was planned: " + r.plan.reason;
@@ -99,6 +119,7 @@ void run_cycle(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
             std::to_string(r.fallback_grasps.size()) + " more from the fixed plan), best width " +
             std::to_string(best.width).substr(0, 5) + " mm");
 
+  r.stage = CycleStage::Pick;
   StageTimer pick_stage(log, "pick", &rig.robot);
   std::vector<Grasp> ranked = r.plan.grasps;
   ranked.insert(ranked.end(), r.fallback_grasps.begin(), r.fallback_grasps.end());

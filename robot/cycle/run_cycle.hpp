@@ -45,32 +45,42 @@ struct CycleSettings {
   ExtraViewSettings extra;
 };
 
-// --register-views: off (the poses as the arm and the calibration give them, the silhouettes grown
-// by the margin), on (the views registered to each other before carving, and their silhouettes
-// carved as found, not grown: the margin was there to absorb the misregistration), or auto
-// (registered only when the views as given disagree by at least kAutoRegistrationPx; otherwise,
-// or when the shifts are refused, carved as with off).
-enum class RegisterViews { Off, On, Auto };
-// The threshold, measured (beamgrasp eval --objects hexnut,bracket,set --poses flat,tilted,random
-// --seeds 1, results.jsonl's registration.incoherence_px.before): at a real arm's errors the views
-// disagree by 1.9-3.9 px (the small held-out parts, a 16 mm ball, a 10 mm cube, a pen: 3.1-5.5 px),
-// and registering them gains nothing there while its 0 px margin breaks faces up; at 3 times those
-// errors 5.3-7.2 px (small parts 7.0-9.3 at seed 6), where registering holds the small parts
-// (seeds 6, 8, 9: 34 -> 45 of 45) and halves the width error.
-inline constexpr double kAutoRegistrationPx = 6.0;
+// The cycle's model registers its views as `mode` says (engine/model/model_pipeline.hpp), from the
+// cycle's 2 px margin.
+using beamgrasp::RegisterViews;
 inline void register_views_in(CycleSettings& s, RegisterViews mode = RegisterViews::On) {
-  if (mode == RegisterViews::Off) return;
-  s.model.registration.enabled = true;
-  if (mode == RegisterViews::Auto) {
-    s.model.registration.min_incoherence_px = kAutoRegistrationPx;
-    s.model.registration.refused_margin_px = s.model.silhouettes.margin_px;
-  }
-  s.model.silhouettes.margin_px = 0;
+  beamgrasp::register_views_in(s.model, mode);
 }
-// "off", "on" or "auto" (anything else throws std::invalid_argument).
-RegisterViews register_views_mode(const std::string& name);
+
+// The modelling choices a run offers (the program's modelling options, app/model_options.hpp),
+// the same on the simulated workcell and on a controller.
+struct ModelChoice {
+  double beam_size = 2.0;                      // mm
+  CarveMethod carve = CarveMethod::Lattice;    // engine/carve/beam_volume.hpp
+  bool silhouette_vertices = false;            // ModelSettings::silhouette_vertices
+  bool paper = false;                          // the paper's method (use_paper_method)
+  RegisterViews register_views = RegisterViews::Off;
+  std::optional<int> silhouette_margin_px;     // else the cycle's 2 px
+};
+
+// Sets the cycle's model, plan and pick for `choice`: the pick's width tolerance follows the beam.
+void choose_model_in(CycleSettings& settings, const ModelChoice& choice);
+
+// Whether and how the cycle looks again after its first plan (the program's --views auto).
+struct LookAgain {
+  bool enabled = false;
+  int max_extra_views = 6;
+  NextViewGain gain = NextViewGain::RimFacets;  // engine/observe/next_views.hpp
+  double observed_weight = 2.0;                 // the re-plan's ranking (robot/cycle/extra_views.hpp)
+};
+void look_again_in(CycleSettings& settings, const LookAgain& look);
+
+// The cycle's stages, in order. A robot or pipeline error stops the cycle in one of them, and the
+// run reports that one (robot/runs/run_outcome.hpp), whatever the error's message says.
+enum class CycleStage { Acquire, Model, Plan, Pick };
 
 struct CycleResult {
+  CycleStage stage = CycleStage::Acquire;  // the stage the cycle is in, or stopped in
   Acquisition acquisition;
   std::optional<ModelResult> model;  // set once the model is built (again after extra views)
   std::optional<ExtraViewChoice> extra_views;  // set when extra views were chosen

@@ -7,7 +7,7 @@
 #include <termios.h>
 #include <unistd.h>
 
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 
 namespace beamgrasp::robot {
 

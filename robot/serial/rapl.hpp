@@ -26,7 +26,7 @@
 #include <string>
 #include <thread>
 
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 #include "robot/serial/line_transport.hpp"
 #include "robot/serial/pose6.hpp"
 

@@ -46,7 +46,7 @@ class SerialRobot : public Robot {
 };
 
 // The wrist laser on the controller's output line.
-class SerialLaser : public Laser {
+class SerialLaser : public LineLaser {
  public:
   explicit SerialLaser(RaplDriver& driver) : driver_(driver) {}
   void set(bool on) override { driver_.set_laser(on); }

@@ -5,7 +5,6 @@
 #include "engine/grasp/grasp.hpp"
 #include "robot/cycle/extra_views.hpp"
 #include "robot/sim/renderer.hpp"
-#include "robot/sim/sim_run.hpp"
 #include "robot/sim/workcell.hpp"
 
 namespace beamgrasp::sim {

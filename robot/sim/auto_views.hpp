@@ -8,7 +8,7 @@
 
 #include "engine/model/model_pipeline.hpp"
 #include "robot/cycle/extra_views.hpp"
-#include "robot/sim/rig.hpp"
+#include "robot/sim/capture_renderer.hpp"
 
 namespace beamgrasp::sim {
 

@@ -4,7 +4,7 @@
 
 #include <Eigen/Geometry>
 
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 
 namespace beamgrasp::sim {
 

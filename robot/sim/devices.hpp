@@ -7,7 +7,7 @@
 #include <optional>
 #include <random>
 
-#include "engine/eval/grasp_eval.hpp"
+#include "eval/grasp_eval.hpp"
 
 #include "robot/interfaces.hpp"
 #include "robot/motion.hpp"
@@ -75,7 +75,7 @@ class SimRobot : public robot::Robot {
   static constexpr double kGripperSeconds = 0.5;  // pneumatic jaws, open or close
 };
 
-class SimLaser : public robot::Laser {
+class SimLaser : public robot::LineLaser {
  public:
   void set(bool on) override { on_ = on; }
   bool on() const { return on_; }

@@ -5,11 +5,11 @@
 #include <map>
 #include <numbers>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/core/printable_text.hpp"
 #include "engine/core/raycast.hpp"
 #include "io/mesh_io.hpp"
-#include "robot/sim/objects.hpp"
+#include "robot/sim/object_meshes.hpp"
 
 namespace beamgrasp::sim {
 

@@ -12,7 +12,7 @@
 #include <mujoco/mujoco.h>
 #include <spdlog/spdlog.h>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 
 namespace beamgrasp::sim {
 

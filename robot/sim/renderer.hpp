@@ -11,7 +11,7 @@
 #include "engine/core/camera.hpp"
 #include "engine/core/mesh.hpp"
 #include "engine/core/raycast.hpp"
-#include "robot/calibration.hpp"
+#include "robot/rig_calibration.hpp"
 
 namespace beamgrasp::sim {
 

@@ -1,6 +1,6 @@
 #include "robot/sim/workcell.hpp"
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "robot/acquisition_plan.hpp"
 
 namespace beamgrasp::sim {
@@ -30,6 +30,11 @@ robot::Calibration SimWorkcell::nominal_calibration() const {
   c.camera.dist = {};
   c.camera.K(0, 0) = c.camera.K(1, 1) = 1100.0;
   return c;
+}
+
+const robot::ArmKinematics& default_arm() {
+  static const robot::ArmKinematics arm(robot::default_arm_urdf(), "base", "flange");
+  return arm;
 }
 
 }  // namespace beamgrasp::sim

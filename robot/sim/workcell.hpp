@@ -42,4 +42,7 @@ class SimWorkcell {
 // Joints of the arm's rest pose: over the table, camera down.
 robot::Joints home_joints(const robot::ArmKinematics& arm, const Pose& robot_from_world);
 
+// The arm the simulated workcell uses (the URDF's), loaded once.
+const robot::ArmKinematics& default_arm();
+
 }  // namespace beamgrasp::sim

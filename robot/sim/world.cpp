@@ -6,7 +6,7 @@
 
 #include <Eigen/Geometry>
 
-#include "robot/sim/rig.hpp"
+#include "robot/sim/capture_renderer.hpp"
 
 namespace beamgrasp::sim {
 

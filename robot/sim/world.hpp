@@ -8,7 +8,7 @@
 #include "engine/grasp/grasp.hpp"
 #include "engine/core/mesh.hpp"
 #include "robot/arm/kinematics.hpp"
-#include "robot/calibration.hpp"
+#include "robot/rig_calibration.hpp"
 #include "robot/sim/renderer.hpp"
 
 namespace beamgrasp::sim {

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/grasp/grasp.hpp"
-#include "engine/eval/grasp_eval.hpp"
+#include "eval/grasp_eval.hpp"
 #include "engine/grasp/pad_grasps.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "engine/core/raycast.hpp"
@@ -21,7 +21,7 @@
 #include "io/grasp_io.hpp"
 #include "io/mesh_io.hpp"
 #include "kernels/facet_group.hpp"
-#include "robot/sim/objects.hpp"
+#include "robot/sim/object_meshes.hpp"
 
 using namespace beamgrasp;
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/eval/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "engine/laser/laser.hpp"
 #include "engine/laser/laser_carve.hpp"
 #include "engine/model/model_pipeline.hpp"

@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <random>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/laser/laser.hpp"
 #include "io/capture_io.hpp"
 #include "kernels/dispatch.hpp"
-#include "robot/sim/objects.hpp"
-#include "robot/sim/rig.hpp"
+#include "robot/sim/object_meshes.hpp"
+#include "robot/sim/capture_renderer.hpp"
 
 using namespace beamgrasp;
 

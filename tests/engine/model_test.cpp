@@ -8,16 +8,16 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "engine/silhouette/centering.hpp"
-#include "engine/core/errors.hpp"
-#include "engine/eval/evaluate.hpp"
+#include "base/error.hpp"
+#include "eval/evaluate.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "engine/core/raycast.hpp"
 #include "engine/core/reprojection.hpp"
 #include "engine/model/model_mesh.hpp"
 #include "io/capture_io.hpp"
 #include "io/mesh_io.hpp"
-#include "robot/sim/objects.hpp"
-#include "robot/sim/rig.hpp"
+#include "robot/sim/object_meshes.hpp"
+#include "robot/sim/capture_renderer.hpp"
 
 using namespace beamgrasp;
 

@@ -6,7 +6,7 @@
 
 #include "engine/grasp/pad_grasps.hpp"
 #include "robot/sim/object_set.hpp"
-#include "robot/sim/objects.hpp"
+#include "robot/sim/object_meshes.hpp"
 
 namespace beamgrasp {
 namespace {

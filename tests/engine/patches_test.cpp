@@ -9,14 +9,14 @@
 #include <random>
 #include <string>
 
-#include "engine/eval/face_coverage.hpp"
+#include "eval/face_coverage.hpp"
 #include "engine/grasp/grasp.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 #include "io/mesh_io.hpp"
 #include "robot/sim/object_set.hpp"
-#include "robot/sim/objects.hpp"
-#include "robot/sim/rig.hpp"
+#include "robot/sim/object_meshes.hpp"
+#include "robot/sim/capture_renderer.hpp"
 
 using namespace beamgrasp;
 

@@ -8,7 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "engine/eval/leave_one_out.hpp"
+#include "eval/leave_one_out.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
 #include "io/multiview_import.hpp"

@@ -11,7 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/eval/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "engine/laser/hole_evidence.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "engine/silhouette/silhouette.hpp"
@@ -19,7 +19,7 @@
 #include "io/mesh_io.hpp"
 #include "robot/acquisition_plan.hpp"
 #include "robot/sim/object_set.hpp"
-#include "robot/sim/objects.hpp"
+#include "robot/sim/object_meshes.hpp"
 #include "robot/sim/renderer.hpp"
 
 using namespace beamgrasp;

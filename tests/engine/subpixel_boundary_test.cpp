@@ -15,7 +15,7 @@
 
 #include "engine/carve/beam_volume.hpp"
 #include "engine/carve/view_contour.hpp"
-#include "engine/eval/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "engine/silhouette/silhouette.hpp"
 #include "engine/silhouette/silhouette_boundary.hpp"

@@ -121,8 +121,8 @@ TEST(SurfaceEvidence, PairsOnObservedSurfaceRankFirst) {
   ASSERT_GE(base.grasps.size(), 2u);
   PlanSettings all = plain;
   all.observed_weight = 2.0;
-  all.facet_observed.assign(j.model.mesh.triangles.size(), 1);
-  const PlanResult same = plan_grasp(j.model.mesh, Gripper{}, all);
+  const std::vector<char> every(j.model.mesh.triangles.size(), 1);
+  const PlanResult same = plan_grasp(j.model.mesh, Gripper{}, all, every);
   ASSERT_EQ(same.grasps.size(), base.grasps.size());
   for (size_t i = 0; i < base.grasps.size(); ++i)
     EXPECT_EQ(same.grasps[i].world_from_tool, base.grasps[i].world_from_tool);
@@ -130,11 +130,11 @@ TEST(SurfaceEvidence, PairsOnObservedSurfaceRankFirst) {
 
   PlanSettings second = plain;
   second.observed_weight = 2.0;
-  second.facet_observed.assign(j.model.mesh.triangles.size(), 0);
+  std::vector<char> second_pads(j.model.mesh.triangles.size(), 0);
   const Grasp& g1 = base.grasps[1];
   for (const Contact& c : g1.contacts)
-    for (int f : base.patches[size_t(c.patch)].facets) second.facet_observed[size_t(f)] = 1;
-  const PlanResult moved = plan_grasp(j.model.mesh, Gripper{}, second);
+    for (int f : base.patches[size_t(c.patch)].facets) second_pads[size_t(f)] = 1;
+  const PlanResult moved = plan_grasp(j.model.mesh, Gripper{}, second, second_pads);
   ASSERT_FALSE(moved.grasps.empty());
   EXPECT_EQ(moved.grasps[0].contacts[0].patch, g1.contacts[0].patch);
   EXPECT_EQ(moved.grasps[0].contacts[1].patch, g1.contacts[1].patch);

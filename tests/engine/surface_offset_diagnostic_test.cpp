@@ -14,8 +14,8 @@
 #include "engine/core/reprojection.hpp"
 #include "engine/silhouette/silhouette.hpp"
 #include "robot/sim/object_set.hpp"
-#include "robot/sim/objects.hpp"
-#include "robot/sim/rig.hpp"
+#include "robot/sim/object_meshes.hpp"
+#include "robot/sim/capture_renderer.hpp"
 
 using namespace beamgrasp;
 

@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <random>
 
-#include "engine/eval/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "engine/model/view_registration.hpp"
-#include "robot/sim/objects.hpp"
-#include "robot/sim/rig.hpp"
+#include "robot/sim/object_meshes.hpp"
+#include "robot/sim/capture_renderer.hpp"
 
 namespace beamgrasp {
 namespace {

@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "io/capture_io.hpp"
 
 using namespace beamgrasp;

@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "engine/core/camera.hpp"
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "io/capture_io.hpp"
 #include "io/multiview_import.hpp"
 

@@ -2,7 +2,7 @@
 // writes after find_package(beamgrasp).
 #include <cstdio>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/grasp/grasp.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"

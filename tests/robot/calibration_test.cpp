@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/camera.hpp"
-#include "robot/cycle/calibrate.hpp"
+#include "robot/cycle/calibrate_rig.hpp"
 #include "robot/sim/workcell.hpp"
 
 namespace beamgrasp {

@@ -13,9 +13,9 @@
 
 #include "engine/silhouette/silhouette.hpp"
 #include "robot/cycle/run_cycle.hpp"
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 #include "robot/sim/object_set.hpp"
-#include "robot/sim/objects.hpp"
+#include "robot/sim/object_meshes.hpp"
 #include "robot/sim/physics_hold.hpp"
 #include "robot/sim/workcell.hpp"
 #include "robot/cycle/camera_roll.hpp"

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <random>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "robot/arm/kinematics.hpp"
 
 using namespace beamgrasp;

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "robot/motion.hpp"
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 #include "robot/serial/pose6.hpp"
 #include "robot/sim/workcell.hpp"
 

@@ -13,14 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "engine/eval/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "robot/cycle/extra_views.hpp"
 #include "robot/sim/object_set.hpp"
-#include "robot/sim/objects.hpp"
+#include "robot/sim/object_meshes.hpp"
 #include "robot/sim/renderer.hpp"
-#include "robot/sim/rig.hpp"
-#include "robot/sim/sim_run.hpp"
+#include "robot/sim/capture_renderer.hpp"
+#include "robot/runs/sim_run.hpp"
 #include "robot/sim/workcell.hpp"
 #include "robot/view_candidates.hpp"
 

@@ -9,13 +9,13 @@
 #include <cstdio>
 
 #include "engine/core/camera.hpp"
-#include "engine/eval/evaluate.hpp"
+#include "eval/evaluate.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "engine/core/raycast.hpp"
 #include "engine/observe/surface_evidence.hpp"
 #include "robot/sim/auto_views.hpp"
 #include "robot/sim/object_set.hpp"
-#include "robot/sim/objects.hpp"
+#include "robot/sim/object_meshes.hpp"
 #include "robot/view_candidates.hpp"
 
 using namespace beamgrasp;
@@ -135,9 +135,8 @@ TEST(NextViews, EachPadOfTheBestGraspGetsASweepThatLightsIt) {
     EvidenceSettings es;
     es.beam_size = m.beams.beam_size;
     const SurfaceEvidence ev = surface_evidence(m.mesh, c, m.silhouettes, m.laser, es);
-    ps.facet_observed = laser_observed(ev);
     ps.observed_weight = robot::ExtraViewSettings{}.observed_weight;  // as the cycle re-plans
-    const PlanResult plan = plan_grasp(m.mesh, Gripper{}, ps);
+    const PlanResult plan = plan_grasp(m.mesh, Gripper{}, ps, laser_observed(ev));
     if (plan.grasps.empty()) return -1.0;
     const auto pads = grasp_evidence(plan.surface, surface_evidence(plan.surface, c, m.silhouettes, m.laser, es),
                                      {plan.grasps.front()}, Gripper{}).front();

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/mesh.hpp"
-#include "robot/sim/objects.hpp"
+#include "robot/sim/object_meshes.hpp"
 #include "robot/sim/physics_hold.hpp"
 
 namespace beamgrasp {

@@ -13,9 +13,9 @@
 #include "engine/core/raycast.hpp"
 #include "io/capture_io.hpp"
 #include "io/mesh_io.hpp"
-#include "robot/sim/objects.hpp"
+#include "robot/sim/object_meshes.hpp"
 #include "robot/sim/renderer.hpp"
-#include "robot/sim/rig.hpp"
+#include "robot/sim/capture_renderer.hpp"
 
 using namespace beamgrasp;
 namespace fs = std::filesystem;

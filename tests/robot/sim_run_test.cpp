@@ -7,8 +7,8 @@
 
 #include <cstdio>
 
-#include "robot/sim/objects.hpp"
-#include "robot/sim/sim_run.hpp"
+#include "robot/sim/object_meshes.hpp"
+#include "robot/runs/sim_run.hpp"
 
 namespace beamgrasp {
 namespace {
@@ -47,7 +47,7 @@ TEST(SimRun, TwoCyclesOnTwoThreadsGiveWhatEachGivesAlone) {
   EXPECT_EQ(alone_a.planned_width, together_a.planned_width);
   EXPECT_EQ(alone_b.planned_width, together_b.planned_width);
   EXPECT_EQ(alone_a.motion_s, together_a.motion_s);
-  EXPECT_TRUE(alone_a.success) << alone_a.failure_stage << ": " << alone_a.failure_reason << "\n" << events(la);
+  EXPECT_TRUE(alone_a.success) << beamgrasp::robot::run_stage_name(alone_a.failure_stage) << ": " << alone_a.failure_reason << "\n" << events(la);
 }
 
 // --views auto in the cycle: after the fixed plan's model the arm takes the next-best views and
@@ -55,7 +55,7 @@ TEST(SimRun, TwoCyclesOnTwoThreadsGiveWhatEachGivesAlone) {
 // views and laser frames in the capture), and the pick still holds.
 TEST(SimRun, TheCycleLooksAgainUnderTheTProfilesFlangeAndStillPicks) {
   sim::SimRunSpec spec = spec_for("t-profile", sim::PoseKind::Flat, 2, 1.0);
-  spec.extra_views = true;
+  spec.look.enabled = true;
   robot::CycleLog log;
   const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
   ASSERT_TRUE(o.result.extra_views.has_value()) << events(log);
@@ -77,7 +77,7 @@ TEST(SimRun, TheCycleLooksAgainUnderTheTProfilesFlangeAndStillPicks) {
   if (sweeps > 0) {
     EXPECT_GT(c.laser->frames.size(), 70u);
   }
-  EXPECT_TRUE(o.success) << o.failure_stage << ": " << o.failure_reason << "\n" << events(log);
+  EXPECT_TRUE(o.success) << beamgrasp::robot::run_stage_name(o.failure_stage) << ": " << o.failure_reason << "\n" << events(log);
 }
 
 }  // namespace
@@ -98,10 +98,10 @@ TEST(SimRun, RegisteringTheViewsGivesASmallCubeBackItsModelAtThreeTimesARealArms
   s.errors = sim::errors_at_level(3.0);
   s.calibration = sim::rig_as_built(sim::default_arm(), true, 1).as_calibration();
   s.physics = false;
-  s.register_views = robot::RegisterViews::Off;
+  s.model.register_views = robot::RegisterViews::Off;
   robot::CycleLog off_log, on_log;
   const sim::SimRunOutcome off = sim::run_sim_cycle(s, off_log);
-  s.register_views = robot::RegisterViews::On;
+  s.model.register_views = robot::RegisterViews::On;
   const sim::SimRunOutcome on = sim::run_sim_cycle(s, on_log);
   ASSERT_TRUE(off.accuracy && on.accuracy);
   ASSERT_TRUE(on.result.model && on.result.model->registration);
@@ -112,7 +112,7 @@ TEST(SimRun, RegisteringTheViewsGivesASmallCubeBackItsModelAtThreeTimesARealArms
   EXPECT_LT(off.accuracy->iou, 0.4) << "the errors should carve the cube away";
   EXPECT_TRUE(r.accepted);
   EXPECT_GT(on.accuracy->iou, off.accuracy->iou + 0.25);
-  EXPECT_TRUE(on.success) << on.failure_stage << ": " << on.failure_reason;
+  EXPECT_TRUE(on.success) << beamgrasp::robot::run_stage_name(on.failure_stage) << ": " << on.failure_reason;
 }
 
 }  // namespace beamgrasp
@@ -141,7 +141,7 @@ TEST(SimRun, ABallIsHeldOnThePadsFacesNotSqueezedOutByTheirTipEdges) {
   std::printf("seed %u seated: %s / %s; tip on the line: %s / %s\n", s.seed, seated.success ? "held" : "not held",
               seated.physics_detail.c_str(), on_edges.success ? "held" : "not held",
               on_edges.physics_detail.c_str());
-  EXPECT_TRUE(seated.success) << seated.failure_stage << ": " << seated.failure_reason << "\n" << events(seated_log);
+  EXPECT_TRUE(seated.success) << beamgrasp::robot::run_stage_name(seated.failure_stage) << ": " << seated.failure_reason << "\n" << events(seated_log);
   EXPECT_FALSE(on_edges.success) << events(edge_log);
 }
 

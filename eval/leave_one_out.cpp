@@ -1,8 +1,8 @@
-#include "engine/eval/leave_one_out.hpp"
+#include "eval/leave_one_out.hpp"
 
 #include <algorithm>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 
 namespace beamgrasp {
 

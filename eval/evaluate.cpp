@@ -1,4 +1,4 @@
-#include "engine/eval/evaluate.hpp"
+#include "eval/evaluate.hpp"
 
 #include <cmath>
 

@@ -10,7 +10,7 @@
 
 #include "engine/observe/next_views.hpp"
 #include "robot/cycle/log.hpp"
-#include "robot/cycle/run_outcome.hpp"
+#include "robot/runs/run_outcome.hpp"
 #include "robot/sim/object_set.hpp"
 
 namespace beamgrasp::robot {
@@ -25,12 +25,9 @@ struct SerialRunSpec {
   Pose world_from_object = Pose::Identity();
   Calibration calibration;            // a serial run is never calibrated on the fly
   Gripper gripper;
-  double beam_size = 2.0;
+  ModelChoice model;                  // robot/cycle/run_cycle.hpp
   unsigned seed = 1;                  // the rendered camera's noise
-  bool extra_views = false;           // --views auto (robot/cycle/run_cycle.hpp)
-  RegisterViews register_views = RegisterViews::Off;  // robot/cycle/run_cycle.hpp
-  int max_extra_views = 6;
-  NextViewGain view_gain = NextViewGain::RimFacets;  // engine/observe/next_views.hpp
+  LookAgain look;                     // robot/cycle/run_cycle.hpp
 };
 
 // The devices of a serial run, owned together, joined into a Rig with the run's calibration.

@@ -1,17 +1,12 @@
-#include "robot/sim/sim_run.hpp"
+#include "robot/runs/sim_run.hpp"
 
-#include "engine/core/errors.hpp"
-#include "kernels/stopwatch.hpp"
-#include "robot/cycle/calibrate.hpp"
-#include "robot/serial/errors.hpp"
+#include "base/error.hpp"
+#include "base/stopwatch.hpp"
+#include "robot/cycle/calibrate_rig.hpp"
+#include "robot/serial/robot_error.hpp"
 #include "robot/sim/physics_hold.hpp"
 
 namespace beamgrasp::sim {
-
-const robot::ArmKinematics& default_arm() {
-  static const robot::ArmKinematics arm(robot::default_arm_urdf(), "base", "flange");
-  return arm;
-}
 
 SimErrors errors_at_level(double level) {
   SimErrors e;
@@ -22,18 +17,6 @@ SimErrors errors_at_level(double level) {
   e.laser_timing_ms = 5.0 * level;
   return e;
 }
-
-namespace {
-
-// The stage a robot error stopped, from the command it names.
-std::string stage_of_command(const std::string& command) {
-  if (command.rfind("calibration", 0) == 0) return "calibrate";
-  for (const char* pick : {"approach", "grasp", "lift", "retreat", "GRIP", "OPEN"})
-    if (command.rfind(pick, 0) == 0) return "pick";
-  return "acquire";
-}
-
-}  // namespace
 
 robot::Calibration calibrate_sim_rig(unsigned seed, robot::CycleLog& log) {
   log.event("calibrating: the checkerboard on the table");
@@ -70,14 +53,12 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
     try {
       out.calibration = calibrate_sim_rig(spec.seed, log);
     } catch (const robot::CalibrationError& e) {
-      out.failure_stage = "calibrate";
-      out.failure_reason = out.error = e.what();
-      out.exit_status = 3;
+      out.error = e.what();
+      out.fail(robot::RunStage::Calibrate, e.what(), ExitStatus::Pipeline);
       return finish();
     } catch (const robot::RobotError& e) {
-      out.failure_stage = "calibrate";
-      out.failure_reason = out.error = e.what();
-      out.exit_status = 5;
+      out.error = e.what();
+      out.fail(robot::RunStage::Calibrate, e.what(), ExitStatus::Robot);
       out.stop_confirmed = true;  // the simulated arm stops when told
       return finish();
     }
@@ -113,38 +94,19 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   robot::Rig rig = cell.rig(used);
   robot::CycleSettings cs;
   cs.gripper = spec.gripper;
-  cs.model.beam_size = spec.beam_size;
-  cs.model.carve.method = spec.carve;
-  cs.model.silhouette_vertices = spec.silhouette_vertices;
-  robot::register_views_in(cs, spec.register_views);
-  if (spec.silhouette_margin_px) {
-    // With auto, the margin of the views left as the arm placed them; registered ones carve as found.
-    if (spec.register_views == robot::RegisterViews::Auto)
-      cs.model.registration.refused_margin_px = *spec.silhouette_margin_px;
-    else
-      cs.model.silhouettes.margin_px = *spec.silhouette_margin_px;
-  }
-  cs.extra_views = spec.extra_views;
-  cs.extra.choice.max_extra = spec.max_extra_views;
-  cs.extra.choice.gain = spec.view_gain;
-  cs.extra.observed_weight = spec.observed_weight;
+  robot::choose_model_in(cs, spec.model);
+  robot::look_again_in(cs, spec.look);
   cs.plan.pad_seat = spec.pad_seat;
-  // The model's stated error: a beam, plus what calibration and the arm add at the grasp.
-  cs.pick.width_tolerance_mm = robot::pick_width_tolerance(cs.pick, spec.beam_size);
   try {
     robot::run_cycle(rig, cs, log, out.result, [&cell] { return cell.camera.last_true_mask(); });
   } catch (const robot::RobotError& e) {
     out.error = e.what();
-    out.exit_status = 5;
-    out.failure_stage = stage_of_command(e.command());
-    out.failure_reason = e.what();
+    out.fail(robot::run_stage_of(out.result.stage), e.what(), ExitStatus::Robot);
     log.event("stopped: " + out.error);
     out.stop_confirmed = cell.robot.stop();
   } catch (const PipelineError& e) {
     out.error = e.what();
-    out.exit_status = 3;
-    out.failure_stage = out.result.model ? "plan" : "model";
-    out.failure_reason = e.what();
+    out.fail(robot::run_stage_of(out.result.stage), e.what(), ExitStatus::Pipeline);
     log.event("stopped: " + out.error);
   }
   out.motion_s = cell.robot.motion_seconds();
@@ -157,15 +119,11 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
 
   const robot::PickResult& pick = out.result.pick;
   if (!any_grasp) {
-    out.failure_stage = "plan";
-    out.failure_reason = out.result.plan.reason;
-    out.exit_status = 3;
+    out.fail(robot::RunStage::Plan, out.result.plan.reason, ExitStatus::Pipeline);
     return finish();
   }
   if (!pick.held) {
-    out.failure_stage = "pick";
-    out.failure_reason = pick.reason;
-    out.exit_status = 3;
+    out.fail(robot::RunStage::Pick, pick.reason, ExitStatus::Pipeline);
     return finish();
   }
   // The cycle says held: what does the truth say, at the jaws' real pose when they closed?
@@ -187,10 +145,10 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   if (truth) {
     out.success = true;
   } else {
-    out.failure_stage = "truth";
-    out.failure_reason = out.truth_physics ? "the jaws reported a hold, but in the physics simulation " + out.physics_detail
-                                           : "the jaws reported a hold, but the true object is not held (rays from the pads)";
-    out.exit_status = 3;
+    out.fail(robot::RunStage::Truth,
+             out.truth_physics ? "the jaws reported a hold, but in the physics simulation " + out.physics_detail
+                               : "the jaws reported a hold, but the true object is not held (rays from the pads)",
+             ExitStatus::Pipeline);
   }
   return finish();
 }

@@ -1,13 +1,13 @@
-#include "robot/cycle/serial_run.hpp"
+#include "robot/runs/serial_run.hpp"
 
-#include "engine/core/errors.hpp"
-#include "kernels/stopwatch.hpp"
+#include "base/error.hpp"
+#include "base/stopwatch.hpp"
 #include "robot/motion.hpp"
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 #include "robot/serial/serial_robot.hpp"
 #include "robot/sim/devices.hpp"
-#include "robot/sim/rig.hpp"
-#include "robot/sim/sim_run.hpp"
+#include "robot/sim/capture_renderer.hpp"
+#include "robot/runs/sim_run.hpp"
 #include "robot/sim/workcell.hpp"
 #include "robot/video_camera.hpp"
 
@@ -16,16 +16,16 @@ namespace beamgrasp::robot {
 namespace {
 
 // Sends the laser command to the controller and tells the rendered camera, which draws the line.
-class TeeLaser : public Laser {
+class TeeLaser : public LineLaser {
  public:
-  TeeLaser(Laser& a, Laser& b) : a_(a), b_(b) {}
+  TeeLaser(LineLaser& a, LineLaser& b) : a_(a), b_(b) {}
   void set(bool on) override {
     a_.set(on);
     b_.set(on);
   }
 
  private:
-  Laser &a_, &b_;
+  LineLaser &a_, &b_;
 };
 
 // A real-time controller behind a rendered camera grabs a frame per render: sweep slower so the
@@ -74,7 +74,7 @@ struct SerialWorkcell::Devices {
   std::unique_ptr<TeeLaser> tee;
   std::unique_ptr<Camera> camera;
   sim::SimCamera* rendered_camera = nullptr;
-  Laser* laser = &serial_laser;
+  LineLaser* laser = &serial_laser;
   Stopwatch since_start;
 };
 
@@ -100,32 +100,23 @@ RunOutcome run_serial_cycle(const SerialRunSpec& spec, CycleLog& log) {
   Rig rig = cell.rig();
   CycleSettings cs;
   cs.gripper = spec.gripper;
-  cs.model.beam_size = spec.beam_size;
-  register_views_in(cs, spec.register_views);
-  cs.extra_views = spec.extra_views;
-  cs.extra.choice.max_extra = spec.max_extra_views;
-  cs.extra.choice.gain = spec.view_gain;
-  cs.pick.width_tolerance_mm = pick_width_tolerance(cs.pick, spec.beam_size);
+  choose_model_in(cs, spec.model);
+  look_again_in(cs, spec.look);
   if (out.simulated_camera) cs.acquire.sweep_speed_mm_s = kRenderedSweepSpeedMmS;
   try {
     run_cycle(rig, cs, log, out.result, cell.true_mask());
     out.success = out.result.pick.held;
-    out.exit_status = out.success ? int(ExitStatus::Ok) : int(ExitStatus::Pipeline);
-    if (!out.success) {
-      out.failure_stage = out.result.plan.grasps.empty() ? "plan" : "pick";
-      out.failure_reason = out.result.pick.reason;
-    }
+    if (!out.success)
+      out.fail(out.result.plan.grasps.empty() && out.result.fallback_grasps.empty() ? RunStage::Plan : RunStage::Pick,
+               out.result.pick.reason, ExitStatus::Pipeline);
   } catch (const RobotError& e) {
     out.error = e.what();
-    out.exit_status = int(ExitStatus::Robot);
-    out.failure_stage = "robot";
+    out.fail(run_stage_of(out.result.stage), e.what(), ExitStatus::Robot);
   } catch (const PipelineError& e) {
     out.error = e.what();
-    out.exit_status = int(ExitStatus::Pipeline);
-    out.failure_stage = "model";
+    out.fail(run_stage_of(out.result.stage), e.what(), ExitStatus::Pipeline);
   }
   if (!out.error.empty()) {
-    out.failure_reason = out.error;
     log.event("stopping: " + out.error);
     try {
       out.stop_confirmed = cell.robot().stop();

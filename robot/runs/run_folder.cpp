@@ -1,10 +1,10 @@
-#include "robot/cycle/run_folder.hpp"
+#include "robot/runs/run_folder.hpp"
 
 #include "io/capture_io.hpp"
 #include "io/grasp_io.hpp"
 #include "io/mesh_io.hpp"
-#include "engine/observe/surface_evidence.hpp"
-#include "robot/sim/rig.hpp"
+#include "engine/pipeline/plan_capture.hpp"
+#include "robot/sim/capture_renderer.hpp"
 
 namespace beamgrasp::robot {
 
@@ -37,7 +37,7 @@ io::RunReport run_report(const RunRequest& request, const RunOutcome& o, const C
   r.events = log.events;
   r.error = o.error;
   r.stop_confirmed = o.stop_confirmed;
-  r.failure_stage = o.failure_stage;
+  r.failure_stage = run_stage_name(o.failure_stage);
   r.failure_reason = o.failure_reason;
   const PickResult& pick = o.result.pick;
   r.pick.held = pick.held;
@@ -90,12 +90,7 @@ void write_run_folder(const std::filesystem::path& folder, const io::RunReport& 
     gi.robot_from_world = o.calibration.robot_from_world;
     const ModelTimings& ms = o.result.model->ms;
     gi.timings_ms = {{"silhouettes", ms.silhouettes}, {"carve", ms.carve}, {"laser", ms.laser}, {"combine", ms.combine + ms.mesh}};
-    const ModelResult& m = *o.result.model;
-    EvidenceSettings es;
-    es.beam_size = m.beams.beam_size;
-    gi.contact_evidence = grasp_evidence(o.result.plan.surface,
-                                         surface_evidence(o.result.plan.surface, c, m.silhouettes, m.laser, es),
-                                         o.result.plan.grasps, gripper);
+    gi.contact_evidence = pad_evidence(c, *o.result.model, o.result.plan, o.result.plan.grasps, gripper);
     gi.looked = looked_clause(o.result.extra_views);
     io::write_grasp_file(folder / "grasp.json", gi);
     io::write_ply(folder / "model.ply", o.result.model->mesh);

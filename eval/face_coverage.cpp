@@ -1,4 +1,4 @@
-#include "engine/eval/face_coverage.hpp"
+#include "eval/face_coverage.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 
 #include "io/run_report.hpp"
 #include "robot/cycle/log.hpp"
-#include "robot/cycle/run_outcome.hpp"
+#include "robot/runs/run_outcome.hpp"
 #include "robot/sim/world.hpp"
 
 namespace beamgrasp::robot {

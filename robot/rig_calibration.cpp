@@ -1,14 +1,13 @@
-#include "robot/calibration.hpp"
+#include "robot/rig_calibration.hpp"
 
 #include <fstream>
 #include <sstream>
 
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/core/printable_text.hpp"
 #include "io/capture_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/limits.hpp"
-#include "robot/interfaces.hpp"
 
 namespace beamgrasp::robot {
 
@@ -79,18 +78,6 @@ Pose BoardSpec::world_from_board() const {
   p(0, 3) = first_corner.x();
   p(1, 3) = first_corner.y();
   return p;
-}
-
-Pose Rig::flange_for_camera(const Pose& world_from_camera) const {
-  return calibration.robot_from_world * world_from_camera * rigid_inverse(calibration.flange_from_camera);
-}
-
-Pose Rig::flange_for_tool(const Pose& world_from_tool) const {
-  return calibration.robot_from_world * world_from_tool * rigid_inverse(calibration.flange_from_tool);
-}
-
-Pose Rig::camera_from_world(const Pose& base_from_flange) const {
-  return rigid_inverse(rigid_inverse(calibration.robot_from_world) * base_from_flange * calibration.flange_from_camera);
 }
 
 }  // namespace beamgrasp::robot

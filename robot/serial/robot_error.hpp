@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "kernels/error.hpp"
+#include "base/error.hpp"
 
 namespace beamgrasp::robot {
 

@@ -8,8 +8,8 @@
 
 #include <vector>
 
-#include "engine/core/errors.hpp"
-#include "robot/calibration.hpp"
+#include "base/error.hpp"
+#include "robot/rig_calibration.hpp"
 #include "robot/cycle/log.hpp"
 #include "robot/interfaces.hpp"
 

@@ -1,4 +1,4 @@
-#include "robot/sim/rig.hpp"
+#include "robot/sim/capture_renderer.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/silhouette/centering.hpp"
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "io/capture_io.hpp"
 #include "io/image_file.hpp"
 #include "io/output_folder.hpp"

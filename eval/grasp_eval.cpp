@@ -1,4 +1,4 @@
-#include "engine/eval/grasp_eval.hpp"
+#include "eval/grasp_eval.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "robot/cycle/calibrate.hpp"
+#include "robot/cycle/calibrate_rig.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -12,11 +12,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/core/camera.hpp"
-#include "engine/core/errors.hpp"
+#include "base/error.hpp"
 #include "engine/laser/laser.hpp"
 #include "robot/cycle/camera_roll.hpp"
 #include "robot/motion.hpp"
-#include "robot/serial/errors.hpp"
+#include "robot/serial/robot_error.hpp"
 
 namespace beamgrasp::robot {
 

@@ -1,4 +1,4 @@
-#include "robot/sim/objects.hpp"
+#include "robot/sim/object_meshes.hpp"
 
 #include "io/mesh_io.hpp"
 #include "robot/sim/object_set.hpp"

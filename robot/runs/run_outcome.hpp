@@ -1,29 +1,45 @@
 // What one whole cycle leaves behind, wherever it ran: on the simulated workcell
-// (robot/sim/sim_run.hpp, with what the truth says) or on a controller over a serial line
-// (robot/cycle/serial_run.hpp, with whether the arm confirmed its stop). The run report
-// (io/run_report.hpp) and the run folder (robot/cycle/run_folder.hpp) are made from it.
+// (robot/runs/sim_run.hpp, with what the truth says) or on a controller over a serial line
+// (robot/runs/serial_run.hpp, with whether the arm confirmed its stop). The run report
+// (io/run_report.hpp) and the run folder (robot/runs/run_folder.hpp) are made from it.
 #pragma once
 
 #include <optional>
 #include <string>
 
-#include "engine/eval/evaluate.hpp"
-#include "robot/calibration.hpp"
+#include "base/error.hpp"
+#include "eval/evaluate.hpp"
+#include "robot/rig_calibration.hpp"
 #include "robot/cycle/run_cycle.hpp"
 
 namespace beamgrasp::robot {
+
+// Where a run stopped short of a held pick: calibration, a stage of the cycle, or the truth (the
+// cycle said held, the simulation's truth did not agree).
+enum class RunStage { None, Calibrate, Acquire, Model, Plan, Pick, Truth };
+
+// The stage's name in run.json and results.jsonl ("" for None).
+const char* run_stage_name(RunStage stage);
+RunStage run_stage_of(CycleStage stage);
 
 struct RunOutcome {
   CycleResult result;
   Calibration calibration;                     // as calibrated or given (before any hand-eye error)
   Pose world_from_object = Pose::Identity();
   bool calibrated = false;                     // calibrated in this run
-  // The run's verdict: "held" (the cycle says held and, in simulation, the truth agrees), or the
-  // stage that failed first (calibrate, acquire, model, plan, pick, truth, robot) with its reason.
+  // The run's verdict: held (the cycle says held and, in simulation, the truth agrees), or the
+  // stage that failed first with its reason (for people; code branches on the stage and status).
   bool success = false;
-  std::string failure_stage, failure_reason;
+  RunStage failure_stage = RunStage::None;
+  std::string failure_reason;
   std::string error;                           // a robot or pipeline error that stopped the cycle
-  int exit_status = 0;                         // 0 held, 3 not held / no grasp / calibration, 5 robot
+  ExitStatus exit_status = ExitStatus::Ok;     // Ok held; Pipeline not held, no grasp, calibration; Robot
+  // Marks the run failed at `stage`, with the reason and the exit status it gives.
+  void fail(RunStage stage, std::string reason, ExitStatus status) {
+    failure_stage = stage;
+    failure_reason = std::move(reason);
+    exit_status = status;
+  }
   std::optional<bool> stop_confirmed;          // after an error: did the robot confirm that it stopped?
   // Simulation: what the truth says about the grasp that the cycle reported held (empty without one).
   std::optional<bool> truth_geometric;         // rays from the pads: both touch, force closure
