@@ -1,6 +1,7 @@
 // beamgrasp: model and grasp an unknown object from a wrist camera and a wrist line laser.
 #include <iostream>
 #include <map>
+#include <string>
 
 #include <spdlog/spdlog.h>
 
@@ -15,6 +16,21 @@ namespace {
 
 using namespace beamgrasp::app;
 using beamgrasp::ExitStatus;
+
+// The option a user typed for a setting the library names in an InputError (its `where`); any
+// other `where` (a file, a key of a file) is shown as it is. The only place that knows both names.
+std::string option_named(const std::string& where) {
+  static const std::map<std::string, std::string> options = {
+      {"output path", "--out"},
+      {"ImportSettings::up", "--up"},
+      {"ImportSettings::box", "--box"},
+      {"ImportSettings::scale", "--scale"},
+      {"ImportSettings::leave_out", "--leave-out"},
+      {"ImportSettings::only", "--only"},
+  };
+  const auto it = options.find(where);
+  return it == options.end() ? where : it->second;
+}
 
 // CLI11 reports an unknown first word as "A subcommand is required": name it instead.
 bool unknown_subcommand(CLI::App& app, int argc, char** argv) {
@@ -74,6 +90,10 @@ int main(int argc, char** argv) {
     spdlog::debug("kernels: {} {}", beamgrasp::kernels::active_kernels().name, beamgrasp::kernels::active_kernels_note());
     for (auto& [sub, run] : runners)
       if (sub->parsed()) return int(run());
+  } catch (const beamgrasp::InputError& e) {
+    // The library names the setting at fault; the user typed an option.
+    std::cerr << "error: " << beamgrasp::printable(option_named(e.where()) + ": " + e.detail()) << "\n";
+    return int(e.exit_status());
   } catch (const beamgrasp::Error& e) {
     // Messages carry input text (paths, keys, parser complaints): escaped and capped, one line.
     std::cerr << "error: " << beamgrasp::printable(e.what()) << "\n";

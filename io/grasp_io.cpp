@@ -74,10 +74,10 @@ void write_grasp_file(const std::filesystem::path& file, const GraspFileInputs& 
     j["ranked"] = ranked;
   }
   json rejected = json::object();
-  for (const auto& [reason, n] : p.rejected) rejected[reason] = n;
+  for (const auto& [reason, n] : p.rejected) rejected[rejection_text(reason)] = n;
   json each = json::array();
   for (const auto& x : p.rejections)
-    each.push_back({{"patches", {x.patch_a, x.patch_b}}, {"common_projected_area", x.common_area}, {"reason", x.reason}});
+    each.push_back({{"patches", {x.patch_a, x.patch_b}}, {"common_projected_area", x.common_area}, {"reason", rejection_text(x.reason)}});
   j["candidates"] = {{"pairs", p.pairs}, {"accepted", p.grasps.size()}, {"rejected", rejected},
                      {"rejections", each}, {"patches", p.patches.size()}, {"pad_grasps", p.pad_grasps},
                      {"tight", p.tight_grasps}};

@@ -71,6 +71,9 @@ add_test(NAME bundled_captures_follow_the_spec
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_capture.py
                  ${PROJECT_SOURCE_DIR}/datasets/hexnut-flat ${PROJECT_SOURCE_DIR}/datasets/hexnut-tilted
                  ${PROJECT_SOURCE_DIR}/datasets/bracket-flat ${PROJECT_SOURCE_DIR}/datasets/bracket-tilted)
+# The engine's rooms include only the rooms before them (the libraries' layering the build enforces).
+add_test(NAME engine_rooms_include_only_earlier_rooms
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_rooms.py ${PROJECT_SOURCE_DIR})
 # A capture rendered from a mesh file by the program itself passes it too, and bad usage exits 2.
 add_test(NAME capture_cli_from_mesh_file
          COMMAND ${CMAKE_COMMAND} -DBEAMGRASP=$<TARGET_FILE:beamgrasp> -DPYTHON=${Python3_EXECUTABLE}

@@ -18,13 +18,16 @@ namespace beamgrasp {
 
 namespace {
 
+// A check's verdict on a candidate: its rejection, or nothing when it passes.
+using Verdict = std::optional<RejectReason>;
+
 bool box_contains(const Box& b, const Eigen::Vector3d& p) {
   return ((p - b.centre).cwiseAbs() - b.half).maxCoeff() <= 0;
 }
 
 // The fingers, open, along the approach from the approach waypoint to the grasp: clear of the
-// table and of the model. Returns an empty string or the reason.
-std::string check_approach(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& g, const PlanSettings& s) {
+// table and of the model. Returns the reason, or nothing when they clear both.
+Verdict check_approach(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& g, const PlanSettings& s) {
   const auto boxes = finger_boxes(g, g.max_opening);
   const int steps = 12;
   // The approach only slides the boxes along the tool's z (by up to approach_offset), so a vertex
@@ -50,13 +53,13 @@ std::string check_approach(const TriangleMesh& model, const Pose& grasp_pose, co
     for (size_t bi = 0; bi < boxes.size(); ++bi) {
       const Box& b = boxes[bi];
       for (int c = 0; c < 8; ++c) {
-        if (transform_point(pose, corner(b, c)).z() < s.table_clearance) return "fingers hit the table";
+        if (transform_point(pose, corner(b, c)).z() < s.table_clearance) return RejectReason::FingersHitTable;
       }
       for (size_t k : candidates[bi])
-        if (box_contains(b, transform_point(tool_from_world, model.vertices[k]))) return "fingers hit the object";
+        if (box_contains(b, transform_point(tool_from_world, model.vertices[k]))) return RejectReason::FingersHitObject;
     }
   }
-  return "";
+  return std::nullopt;
 }
 
 // The closing line through `origin` along `y` meets patch a going -y and patch b going +y; cast(p,
@@ -100,9 +103,25 @@ class ClosingLines {
 
 }  // namespace
 
-std::string approach_blocked(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& gripper,
-                             const PlanSettings& settings) {
+std::optional<RejectReason> approach_blocked(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& gripper,
+                                             const PlanSettings& settings) {
   return check_approach(model, grasp_pose, gripper, settings);
+}
+
+const char* rejection_text(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::SmallCommonArea: return "common projected area too small";
+    case RejectReason::SteepClosingAxis: return "closing axis too steep to approach from above";
+    case RejectReason::ClosingLineMissesPatch: return "closing line misses a patch";
+    case RejectReason::LittlePatchUnderPads: return "too little of a patch under the pads";
+    case RejectReason::WiderThanOpening: return "wider than the gripper opening";
+    case RejectReason::ContactsOutOfOrder: return "contacts out of order along the closing axis";
+    case RejectReason::NoForceClosure: return "no force closure";
+    case RejectReason::FingersHitTable: return "fingers hit the table";
+    case RejectReason::FingersHitObject: return "fingers hit the object";
+    case RejectReason::PadsMeetElsewhere: return "the pads meet the model elsewhere first";
+  }
+  return "";
 }
 
 bool two_contact_force_closure(const Eigen::Vector3d& p0, const Eigen::Vector3d& n0, const Eigen::Vector3d& p1,
@@ -190,15 +209,15 @@ std::vector<Pair> anti_parallel_pairs(const PlanResult& r, const PlanSettings& s
 // Steps 10-11: the jaw tip at the centroids' midpoint, the jaws parallel to the patches, approach
 // from above. The closing line through the tip must meet both patches. Departure from the paper:
 // when it does not (the centroid of a face with a hole lies in the hole), the tip moves to the
-// nearest point, within a pad's half width, whose closing line meets both. "" or the rejection.
-std::string place_jaws(const PlanResult& r, const Facets& facets, const Pair& pr, const Gripper& gripper,
-                       const PlanSettings& s, Candidate& c) {
-  if (pr.area < s.min_common_area) return "common projected area too small";
+// nearest point, within a pad's half width, whose closing line meets both. The rejection, if any.
+Verdict place_jaws(const PlanResult& r, const Facets& facets, const Pair& pr, const Gripper& gripper,
+                   const PlanSettings& s, Candidate& c) {
+  if (pr.area < s.min_common_area) return RejectReason::SmallCommonArea;
   const Patch &a = r.patches[pr.a], &b = r.patches[pr.b];
   const Eigen::Vector3d mid = 0.5 * (a.centroid + b.centroid);
   c.y = pr.y;
   if (std::abs(c.y.z()) > std::sin(s.steepest_closing_deg * std::numbers::pi / 180.0))
-    return "closing axis too steep to approach from above";
+    return RejectReason::SteepClosingAxis;
   c.z = (-Eigen::Vector3d::UnitZ() - (-Eigen::Vector3d::UnitZ()).dot(c.y) * c.y).normalized();
   c.x = c.y.cross(c.z);
   c.rot.col(0) = c.x;
@@ -223,7 +242,7 @@ std::string place_jaws(const PlanResult& r, const Facets& facets, const Pair& pr
         c.tip = cand;
       }
     }
-  if (!met) return "closing line misses a patch";
+  if (!met) return RejectReason::ClosingLineMissesPatch;
   g.world_from_tool = make_pose(c.rot, c.tip);
   c0.centroid = a.centroid;
   c0.patch_normal = a.normal;
@@ -234,7 +253,7 @@ std::string place_jaws(const PlanResult& r, const Facets& facets, const Pair& pr
   c1.area = b.area;
   c1.patch = pr.b;
   g.width = (c1.point - c0.point).dot(c.y);
-  return "";
+  return std::nullopt;
 }
 
 // The pads reach back from the tips along -z: enough of each patch must lie under them. Departure
@@ -242,9 +261,9 @@ std::string place_jaws(const PlanResult& r, const Facets& facets, const Pair& pr
 // the pads mostly above the patches; the tip slides along the approach, in 0.5 mm steps, no
 // further than the shallower patch's deepest point nor than the fingers keep clear of the table,
 // until enough of both lies under the pads, and the closing line is taken there (the least slide
-// that works). Then the width must fit the opening. "" or the rejection.
-std::string check_pads(const PlanResult& r, const Facets& facets, const Pair& pr, const Gripper& gripper,
-                       const PlanSettings& s, Candidate& c) {
+// that works). Then the width must fit the opening. The rejection, if any.
+Verdict check_pads(const PlanResult& r, const Facets& facets, const Pair& pr, const Gripper& gripper,
+                   const PlanSettings& s, Candidate& c) {
   const Patch &a = r.patches[pr.a], &b = r.patches[pr.b];
   Grasp& g = c.g;
   auto pad_overlap = [&](const Eigen::Vector3d& at, double* deepest) {
@@ -286,29 +305,30 @@ std::string check_pads(const PlanResult& r, const Facets& facets, const Pair& pr
       overlap = true;
     }
   }
-  if (!overlap) return "too little of a patch under the pads";
-  if (g.width > gripper.max_opening) return "wider than the gripper opening";
-  if (g.width <= 0) return "contacts out of order along the closing axis";
-  return "";
+  if (!overlap) return RejectReason::LittlePatchUnderPads;
+  if (g.width > gripper.max_opening) return RejectReason::WiderThanOpening;
+  if (g.width <= 0) return RejectReason::ContactsOutOfOrder;
+  return std::nullopt;
 }
 
-// Our check 4: force closure on the actual contacts. "" or the rejection.
-std::string check_closure(const PlanSettings& s, Candidate& c) {
+// Our check 4: force closure on the actual contacts. The rejection, if any.
+Verdict check_closure(const PlanSettings& s, Candidate& c) {
   const Contact &c0 = c.g.contacts[0], &c1 = c.g.contacts[1];
   const bool patches = s.closure_on_patch_normals;
   c.g.force_closure = two_contact_force_closure(c0.point, patches ? c0.patch_normal : c0.normal, c1.point,
                                                 patches ? c1.patch_normal : c1.normal, s.friction);
-  return c.g.force_closure ? "" : "no force closure";
+  if (c.g.force_closure) return std::nullopt;
+  return RejectReason::NoForceClosure;
 }
 
 // The jaws close from fully open: the whole pads, not just the closing line, must first meet the
 // planned patches (a star's points in front of its inner faces stop them wider), on the smoothed
 // surface the width was measured on (the beam grid's steps would stop them early).
-std::string check_pad_stop(const RayScene& surface, const Gripper& gripper, const PlanSettings& s, const Candidate& c) {
+Verdict check_pad_stop(const RayScene& surface, const Gripper& gripper, const PlanSettings& s, const Candidate& c) {
   const double stop = pad_stop_width(surface, c.g.world_from_tool, gripper);
-  if (std::abs(stop - c.g.width) <= s.pad_stop_tolerance) return "";
+  if (std::abs(stop - c.g.width) <= s.pad_stop_tolerance) return std::nullopt;
   spdlog::debug("pads stop at {:.2f} mm, the patches are {:.2f} mm apart", stop, c.g.width);
-  return "the pads meet the model elsewhere first";
+  return RejectReason::PadsMeetElsewhere;
 }
 
 // The facets of `surface` the pads can touch closing from fully open, with the tip anywhere from
@@ -413,6 +433,13 @@ double robustness(const PlanResult& r, const Facets& facets, const Pair& pr, con
   return trials > 0 ? double(std::count(held.begin(), held.end(), 1)) / trials : 0.0;
 }
 
+// The counts by the reasons' text: ties in most_common go to the first in the text's order.
+std::map<std::string, int> by_text(const std::map<RejectReason, int>& counts) {
+  std::map<std::string, int> out;
+  for (const auto& [reason, n] : counts) out[rejection_text(reason)] += n;
+  return out;
+}
+
 // The most common key of a rejection count.
 std::string most_common(const std::map<std::string, int>& counts, const std::string& otherwise) {
   std::string why = otherwise;
@@ -464,17 +491,17 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
   for (const Pair& pr : pairs) {
     if (int(r.grasps.size()) >= s.top_k) break;
     Candidate c;
-    std::string why = place_jaws(r, facets, pr, gripper, s, c);
-    if (why.empty()) why = check_pads(r, facets, pr, gripper, s, c);
-    if (why.empty()) why = check_closure(s, c);
+    Verdict why = place_jaws(r, facets, pr, gripper, s, c);
+    if (!why) why = check_pads(r, facets, pr, gripper, s, c);
+    if (!why) why = check_closure(s, c);
     // The pads seated past the closing line: the deepest of the full seat, half and none that
     // passes the approach and the pads' stop.
     c.line = c.tip;
-    const double room = why.empty() ? seat_room(gripper, s, c) : 0.0;
+    const double room = !why ? seat_room(gripper, s, c) : 0.0;
     std::vector<double> depths;
     if (room > 0.5) depths = {room, 0.5 * room};
     depths.push_back(0.0);
-    const std::string unplaced = why;
+    const Verdict unplaced = why;
     pad_scene.reset();
     for (double depth : depths) {
       why = unplaced;
@@ -484,25 +511,25 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
       // The approach fully open; failing that, opened to the width and the clearance only (and the
       // pads' stop then checked from there, where they start closing).
       Gripper preshaped = gripper;
-      if (why.empty()) {
+      if (!why) {
         why = check_approach(model, c.g.world_from_tool, gripper, s);
         const double narrow = c.g.width + 2.0 * s.preshape_clearance;
-        if (!why.empty() && why.rfind("fingers hit", 0) == 0 && narrow < gripper.max_opening) {
+        if (why && fingers_hit(*why) && narrow < gripper.max_opening) {
           preshaped.max_opening = narrow;
-          if (check_approach(model, c.g.world_from_tool, preshaped, s).empty()) {
-            why.clear();
+          if (!check_approach(model, c.g.world_from_tool, preshaped, s)) {
+            why.reset();
             c.g.approach_opening = narrow;
           }
         }
       }
-      if (why.empty()) why = pad_stop(c, preshaped, room);
-      if (why.empty() || !unplaced.empty()) break;
+      if (!why) why = pad_stop(c, preshaped, room);
+      if (!why || unplaced) break;
     }
-    if (!why.empty()) {
-      ++r.rejected[why];
-      r.rejections.push_back({pr.a, pr.b, pr.area, why});
+    if (why) {
+      ++r.rejected[*why];
+      r.rejections.push_back({pr.a, pr.b, pr.area, *why});
       spdlog::debug("pair {}-{} (areas {:.0f}, {:.0f} mm^2, common {:.1f} mm^2): {}", pr.a, pr.b,
-                    r.patches[pr.a].area, r.patches[pr.b].area, pr.area, why);
+                    r.patches[pr.a].area, r.patches[pr.b].area, pr.area, rejection_text(*why));
       continue;
     }
     c.g.robustness = robustness(r, facets, pr, s, c, rng);
@@ -525,7 +552,7 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
   if (r.grasps.empty())
     r.reason = !no_pairs.empty() ? no_pairs
                                  : "no grasp: every anti-parallel pair was rejected (most often: " +
-                                       most_common(r.rejected, "no candidate passed") + ")";
+                                       most_common(by_text(r.rejected), "no candidate passed") + ")";
   if (r.grasps.empty() && !r.pad_rejected.empty())
     r.reason += "; closing the pads on the model found none either (" + most_common(r.pad_rejected, "") + ")";
   return r;

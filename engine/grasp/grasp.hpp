@@ -93,17 +93,35 @@ struct Grasp {
 // The gap the jaws open to for the approach and the descent to the grasp pose.
 double opening_on_approach(const Grasp& g, const Gripper& gripper);
 
+// Why a candidate pair was rejected, checked in this order. Code branches on the value; the text
+// (rejection_text) is for people and for grasp.json's candidates.rejected.
+enum class RejectReason {
+  SmallCommonArea,         // under PlanSettings::min_common_area
+  SteepClosingAxis,        // steeper than PlanSettings::steepest_closing_deg
+  ClosingLineMissesPatch,  // within a pad's half width of the centroids' midpoint
+  LittlePatchUnderPads,    // under PlanSettings::min_pad_overlap of a patch under the pads
+  WiderThanOpening,
+  ContactsOutOfOrder,      // along the closing axis
+  NoForceClosure,
+  FingersHitTable,         // the open fingers along the approach
+  FingersHitObject,
+  PadsMeetElsewhere,       // closing from fully open, the pads stop off the planned width
+};
+const char* rejection_text(RejectReason reason);
+// Whether the open fingers, not the pair, were at fault (a narrower opening may pass).
+inline bool fingers_hit(RejectReason r) { return r == RejectReason::FingersHitTable || r == RejectReason::FingersHitObject; }
+
 struct PlanResult {
   TriangleMesh surface;           // the smoothed model surface the patches live on
   std::vector<int> labels;        // (nt) patch of each facet
   std::vector<Patch> patches;
   std::vector<Grasp> grasps;      // accepted, best first (at most top_k)
   int pairs = 0;                  // anti-parallel candidate pairs examined
-  std::map<std::string, int> rejected;  // count by reason
+  std::map<RejectReason, int> rejected;  // count by reason
   struct Rejection {
     int patch_a, patch_b;
     double common_area;           // mm^2
-    std::string reason;
+    RejectReason reason;
   };
   std::vector<Rejection> rejections;    // every rejected candidate, in the order examined
   std::string reason;             // why nothing was found (empty when found)

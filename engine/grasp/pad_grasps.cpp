@@ -163,9 +163,8 @@ std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const Triangl
                                  ((t->jaw[0].point - c.jaw[0].point).norm() < 1.0 &&
                                   (t->jaw[1].point - c.jaw[1].point).norm() < 1.0)));
     if (duplicate) continue;
-    const std::string blocked = approach_blocked(model, c.pose, g, plan);
-    if (!blocked.empty()) {
-      ++rejected["pads: " + blocked];
+    if (const auto blocked = approach_blocked(model, c.pose, g, plan)) {
+      ++rejected[std::string("pads: ") + rejection_text(*blocked)];
       continue;
     }
     taken.push_back(&c);

@@ -13,6 +13,8 @@
 // within 1 mm) are skipped.
 #pragma once
 
+#include <optional>
+
 #include <map>
 #include <string>
 #include <vector>
@@ -45,8 +47,9 @@ std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const Triangl
 // jaws would stop at (0 when a pad meets nothing). `scene` holds the model.
 double pad_stop_width(const RayScene& scene, const Pose& grasp_pose, const Gripper& gripper);
 
-// The open fingers along the approach clear the table and the model (the check plan_grasp makes).
-std::string approach_blocked(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& gripper,
-                             const PlanSettings& settings);
+// Whether the open fingers along the approach hit the table or the model (the check plan_grasp
+// makes): the reason, or nothing when they clear both.
+std::optional<RejectReason> approach_blocked(const TriangleMesh& model, const Pose& grasp_pose, const Gripper& gripper,
+                                             const PlanSettings& settings);
 
 }  // namespace beamgrasp

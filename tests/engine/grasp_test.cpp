@@ -118,10 +118,10 @@ TEST(Grasp, WiderThanTheOpeningEverywhereIsNotFound) {
   const PlanResult r = plan_grasp(sim::make_box(80, 70, 20), Gripper{}, exact_mesh_settings());
   EXPECT_TRUE(r.grasps.empty());
   EXPECT_NE(r.reason.find("wider than the gripper opening"), std::string::npos) << r.reason;
-  EXPECT_GT(r.rejected.at("wider than the gripper opening"), 0);
+  EXPECT_GT(r.rejected.at(RejectReason::WiderThanOpening), 0);
   int listed = 0;
-  for (const auto& x : r.rejections) listed += x.reason == "wider than the gripper opening";
-  EXPECT_EQ(listed, r.rejected.at("wider than the gripper opening"));
+  for (const auto& x : r.rejections) listed += x.reason == RejectReason::WiderThanOpening;
+  EXPECT_EQ(listed, r.rejected.at(RejectReason::WiderThanOpening));
 }
 
 // A width that leaves the open fingers no room beside the part ranks after every other grasp:
@@ -271,7 +271,7 @@ TEST(Grasp, ALowTiltedBarIsApproachedWithTheJawsOpenedOnlySoFar) {
   s.pad_fallback = false;
   const PlanResult open_only = plan_grasp(tilted, Gripper{}, s);
   EXPECT_TRUE(open_only.grasps.empty());
-  EXPECT_GT(open_only.rejected.count("fingers hit the table"), 0u) << open_only.reason;
+  EXPECT_GT(open_only.rejected.count(RejectReason::FingersHitTable), 0u) << open_only.reason;
 }
 
 TEST(Grasp, ConnectivityNeverJoinsSeparateCoplanarFaces) {

@@ -3,8 +3,7 @@
 #include <cstdio>
 
 #include "base/error.hpp"
-#include "engine/grasp/grasp.hpp"
-#include "engine/model/model_pipeline.hpp"
+#include "engine/pipeline/plan_capture.hpp"
 #include "io/capture_io.hpp"
 
 int main(int argc, char** argv) {
@@ -14,8 +13,11 @@ int main(int argc, char** argv) {
   }
   try {
     const beamgrasp::Capture capture = beamgrasp::io::read_capture(argv[1]);
-    const beamgrasp::ModelResult model = beamgrasp::build_model(capture, {});
-    const beamgrasp::PlanResult plan = beamgrasp::plan_grasp(model.mesh, beamgrasp::Gripper{}, {});
+    // The README's example, as written there.
+    const beamgrasp::CapturePlan p = beamgrasp::plan_capture(capture, beamgrasp::ModelSettings{},
+                                                             beamgrasp::Gripper{}, beamgrasp::PlanSettings{});
+    const beamgrasp::ModelResult& model = p.model;
+    const beamgrasp::PlanResult& plan = p.plan;
     if (plan.grasps.empty()) {
       std::printf("no grasp: %s\n", plan.reason.c_str());
       return 3;
