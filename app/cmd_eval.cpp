@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
@@ -12,9 +14,10 @@
 #include "app/commands.hpp"
 #include "app/model_options.hpp"
 #include "app/eval_report.hpp"
+#include "app/success_plot.hpp"
 #include "base/error.hpp"
 #include "eval/face_coverage.hpp"
-#include "engine/observe/surface_evidence.hpp"
+#include "engine/pipeline/plan_capture.hpp"
 #include "io/grasp_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/output_folder.hpp"
@@ -145,12 +148,9 @@ void record_face_coverage(const sim::SimRunOutcome& o, const TriangleMesh& objec
 void record_pad_evidence(const sim::SimRunOutcome& o, const Gripper& gripper, EvalRecord& r) {
   const PlanResult& plan = o.result.plan;
   if (!o.result.model || plan.grasps.empty()) return;
-  const ModelResult& m = *o.result.model;
-  EvidenceSettings es;
-  es.beam_size = m.beams.beam_size;
-  const SurfaceEvidence ev = surface_evidence(plan.surface, o.result.acquisition.capture, m.silhouettes, m.laser, es);
   const int rank = o.result.pick.held && o.result.pick.rank >= 0 ? o.result.pick.rank : 0;
-  const auto pads = grasp_evidence(plan.surface, ev, {o.result.grasp_at(rank)}, gripper).front();
+  const auto pads =
+      pad_evidence(o.result.acquisition.capture, *o.result.model, plan, {o.result.grasp_at(rank)}, gripper).front();
   r.pad_laser_min = std::min(pads[0].laser, pads[1].laser);
 }
 
@@ -196,6 +196,137 @@ EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot:
 
 std::string short_name(const std::string& object) { return fs::path(object).filename().string(); }
 
+// The grid the options name: objects x poses x levels x seeds, checked before anything runs.
+std::vector<GridRun> eval_grid(const EvalOptions& opt, std::vector<std::string>& objects) {
+  objects = expand_objects(opt.objects);
+  std::vector<std::string> poses = split(opt.poses);
+  for (const auto& p : poses)
+    if (p != "flat" && p != "tilted" && p != "random")
+      throw CLI::ValidationError("--poses", "expected flat, tilted or random, got '" + p + "'");
+  if (poses.empty()) throw CLI::ValidationError("--poses", "no pose given");
+  const std::vector<unsigned> seeds = parse_seeds(opt.seeds);
+  const std::vector<double> levels = parse_levels(opt.levels);
+  const unsigned long long runs = (unsigned long long)objects.size() * poses.size() * levels.size() * seeds.size();
+  if (runs > kMaxEvalRuns)
+    throw InputError("--objects x --poses x --error-levels x --seeds",
+                     std::to_string(runs) + " runs, over the limit of " + std::to_string(kMaxEvalRuns));
+  std::vector<GridRun> grid;
+  for (const auto& o : objects)
+    for (const auto& p : poses)
+      for (double l : levels)
+        for (unsigned s : seeds) grid.push_back({o, p, s, l});
+  return grid;
+}
+
+// The calibration every run uses (written into the output when calibrated here), unless each
+// calibrates itself.
+std::optional<robot::Calibration> eval_calibration(const EvalOptions& opt, const fs::path& out) {
+  if (!opt.calibration.empty()) return robot::read_calibration(opt.calibration);
+  if (opt.calibrate != "once") return std::nullopt;
+  robot::CycleLog log;
+  std::printf("eval: calibrating the simulated rig (seed 1)\n");
+  std::fflush(stdout);
+  const robot::Calibration c = sim::calibrate_sim_rig(1, log);  // CalibrationError: exit 3, nothing run
+  robot::write_calibration(out / "calibration.json", c);
+  return c;
+}
+
+// One line of progress: a bar on a terminal, a line a run otherwise.
+void print_progress(bool tty, int done, size_t total, int held, const GridRun& g, const EvalRecord& r) {
+  if (tty) {
+    const int width = 30, fill = int(width * double(done) / total);
+    std::printf("\r[%s%s] %d/%zu held %d (%.1f%%)  %-40.40s", std::string(size_t(fill), '#').c_str(),
+                std::string(size_t(width - fill), ' ').c_str(), done, total, held, 100.0 * held / done,
+                (short_name(g.object) + " " + g.pose + " seed " + std::to_string(g.seed)).c_str());
+  } else {
+    std::printf("eval %d/%zu: %s %s seed %u level %g: %s\n", done, total, short_name(g.object).c_str(), g.pose.c_str(),
+                g.seed, g.level, r.success ? "held" : (r.failure_stage + ": " + r.failure_reason).c_str());
+  }
+  std::fflush(stdout);
+}
+
+// Every run of the grid on `jobs` threads, each record in its grid place (so the results do not
+// depend on the threads). The first error stops the others and is rethrown.
+std::vector<EvalRecord> run_grid(const std::vector<GridRun>& grid, const std::map<std::string, sim::SimObject>& loaded,
+                                 const sim::SimRunSpec& base, const EvalOptions& opt) {
+  const bool tty = ::isatty(STDOUT_FILENO);
+  std::vector<EvalRecord> records(grid.size());
+  std::atomic<size_t> next{0};
+  std::atomic<int> done{0}, held{0};
+  std::mutex print;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (size_t i = next++; i < grid.size(); i = next++) {
+      const GridRun& g = grid[i];
+      sim::SimRunSpec spec = base;
+      spec.object = loaded.at(g.object);
+      spec.pose = sim::pose_kind(g.pose);
+      spec.seed = g.seed;
+      spec.errors = sim::errors_at_level(g.level);
+      robot::CycleLog log;
+      try {
+        const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
+        records[i] = record_of(g, o, log, spec.model.beam_size);
+        record_face_coverage(o, spec.object.mesh, records[i]);
+        record_pad_evidence(o, spec.gripper, records[i]);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(print);
+        if (!failure) failure = std::current_exception();
+        next = grid.size();
+        return;
+      }
+      const int d = ++done, h = held += records[i].success;
+      std::lock_guard<std::mutex> lock(print);
+      print_progress(tty, d, grid.size(), h, g, records[i]);
+    }
+  };
+  const int jobs = opt.jobs > 0 ? opt.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (tty) std::printf("\n");
+  if (failure) std::rethrow_exception(failure);
+  return records;
+}
+
+// results.jsonl, summary.md (the command line that made it on top) and success.png.
+std::string write_eval_report(const std::vector<EvalRecord>& records, const EvalOptions& opt, const fs::path& folder) {
+  std::string results;
+  for (const auto& r : records) results += r.to_json().dump() + "\n";
+  std::ostringstream cmd;
+  cmd << "beamgrasp eval --objects " << opt.objects << " --poses " << opt.poses << " --seeds " << opt.seeds
+      << " --error-levels " << opt.levels << (opt.no_physics ? " --no-physics" : "")
+      << option_line(opt.model, ModelOptionsFor::Run) << option_line(opt.views);
+  const std::string md = summary_markdown(records, cmd.str());
+  io::write_text_atomically((folder / "results.jsonl").string(), results);
+  io::write_text_atomically((folder / "summary.md").string(), md);
+  write_success_plot(records, folder / "success.png");
+  return md;
+}
+
+void add_eval_options(CLI::App& sub, EvalOptions& opt) {
+  sub.add_option("--objects", opt.objects, "Comma list: hexnut, bracket, the object set's names, 'set' (all of them), "
+                                           "mesh files, or folders of mesh files");
+  sub.add_option("--poses", opt.poses, "Comma list of flat, tilted, random");
+  sub.add_option("--seeds", opt.seeds, "Seeds: N, A-B, or a comma list of them");
+  sub.add_option("--error-levels", opt.levels,
+                 "Comma list of error levels: 0 none, 1 a real arm's (pose 0.1 mm 0.05 deg a move, hand-eye 0.5 mm "
+                 "0.1 deg, laser frames 5 ms late), L: L times those");
+  sub.add_option("--out", opt.out, "Output folder (written under a temporary name, then renamed)")->required();
+  sub.add_option("--jobs", opt.jobs, "Runs at once (default: the cores); the results do not depend on it")
+      ->check(CLI::Range(1, 64));
+  sub.add_option("--calibration", opt.calibration, "Calibration file for every run (else --calibrate)");
+  sub.add_option("--calibrate", opt.calibrate, "once: calibrate the simulated rig once (seed 1) for all runs; each: "
+                                               "every run calibrates itself (seeded by its seed; slow)")
+      ->check(CLI::IsMember({"once", "each"}));
+  sub.add_option("--gripper", opt.gripper, "Gripper JSON (see plan --help)");
+  add_model_options(sub, opt.model, ModelOptionsFor::Run);
+  add_view_options(sub, opt.views);
+  sub.add_flag("--no-physics", opt.no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
+  sub.add_option("--min-success", opt.min_success, "Exit 3 when the overall success rate is under this (0-1)")
+      ->check(CLI::Range(0.0, 1.0));
+}
+
 }  // namespace
 
 std::function<ExitStatus()> add_eval_command(CLI::App& app) {
@@ -204,136 +335,27 @@ std::function<ExitStatus()> add_eval_command(CLI::App& app) {
       "eval", "Run the whole simulated cycle over objects x poses x seeds x error levels and report the pick success "
               "rate (Wilson 95%), the failures by stage and reason, and the times. Writes DIR/results.jsonl, "
               "DIR/summary.md, DIR/success.png. Exits 0, or 3 when the rate is under --min-success.");
-  sub->add_option("--objects", opt->objects, "Comma list: hexnut, bracket, the object set's names, 'set' (all of them), "
-                                             "mesh files, or folders of mesh files");
-  sub->add_option("--poses", opt->poses, "Comma list of flat, tilted, random");
-  sub->add_option("--seeds", opt->seeds, "Seeds: N, A-B, or a comma list of them");
-  sub->add_option("--error-levels", opt->levels,
-                  "Comma list of error levels: 0 none, 1 a real arm's (pose 0.1 mm 0.05 deg a move, hand-eye 0.5 mm "
-                  "0.1 deg, laser frames 5 ms late), L: L times those");
-  sub->add_option("--out", opt->out, "Output folder (written under a temporary name, then renamed)")->required();
-  sub->add_option("--jobs", opt->jobs, "Runs at once (default: the cores); the results do not depend on it")
-      ->check(CLI::Range(1, 64));
-  sub->add_option("--calibration", opt->calibration, "Calibration file for every run (else --calibrate)");
-  sub->add_option("--calibrate", opt->calibrate, "once: calibrate the simulated rig once (seed 1) for all runs; each: "
-                                                 "every run calibrates itself (seeded by its seed; slow)")
-      ->check(CLI::IsMember({"once", "each"}));
-  sub->add_option("--gripper", opt->gripper, "Gripper JSON (see plan --help)");
-  add_model_options(*sub, opt->model, ModelOptionsFor::Run);
-  add_view_options(*sub, opt->views);
-  sub->add_flag("--no-physics", opt->no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
-  sub->add_option("--min-success", opt->min_success, "Exit 3 when the overall success rate is under this (0-1)")
-      ->check(CLI::Range(0.0, 1.0));
-  std::string command_line;
+  add_eval_options(*sub, *opt);
   return [opt]() {
-    const std::vector<std::string> objects = expand_objects(opt->objects);
-    std::vector<std::string> poses = split(opt->poses);
-    for (const auto& p : poses)
-      if (p != "flat" && p != "tilted" && p != "random")
-        throw CLI::ValidationError("--poses", "expected flat, tilted or random, got '" + p + "'");
-    if (poses.empty()) throw CLI::ValidationError("--poses", "no pose given");
-    const std::vector<unsigned> seeds = parse_seeds(opt->seeds);
-    const std::vector<double> levels = parse_levels(opt->levels);
-    const unsigned long long runs =
-        (unsigned long long)objects.size() * poses.size() * levels.size() * seeds.size();
-    if (runs > kMaxEvalRuns)
-      throw InputError("--objects x --poses x --error-levels x --seeds",
-                       std::to_string(runs) + " runs, over the limit of " + std::to_string(kMaxEvalRuns));
+    std::vector<std::string> objects;
+    const std::vector<GridRun> grid = eval_grid(*opt, objects);
     // Every object is read (and decomposed) once, before any run: a bad file fails at once.
     std::map<std::string, sim::SimObject> loaded;
     for (const auto& o : objects) loaded.emplace(o, sim::sim_object(o));
-    Gripper gripper;
-    if (!opt->gripper.empty()) gripper = io::read_gripper(opt->gripper);
+    sim::SimRunSpec base;
+    if (!opt->gripper.empty()) base.gripper = io::read_gripper(opt->gripper);
     std::vector<fs::path> inputs(objects.begin(), objects.end());
     inputs.insert(inputs.end(), {opt->gripper, opt->calibration});
     io::OutputFolder folder(opt->out, {"results.jsonl"}, inputs);
-    const fs::path out = folder.target();
-    const fs::path tmp = folder.path();
-
-    std::vector<GridRun> grid;
-    for (const auto& o : objects)
-      for (const auto& p : poses)
-        for (double l : levels)
-          for (unsigned s : seeds) grid.push_back({o, p, s, l});
-
-    // The calibration every run uses, unless each calibrates itself.
-    std::optional<robot::Calibration> calibration;
-    if (!opt->calibration.empty()) {
-      calibration = robot::read_calibration(opt->calibration);
-    } else if (opt->calibrate == "once") {
-      robot::CycleLog log;
-      std::printf("eval: calibrating the simulated rig (seed 1)\n");
-      std::fflush(stdout);
-      calibration = sim::calibrate_sim_rig(1, log);  // CalibrationError: exit 3, nothing run
-      robot::write_calibration(tmp / "calibration.json", *calibration);
-    }
-
-    const bool tty = ::isatty(STDOUT_FILENO);
-    std::vector<EvalRecord> records(grid.size());
-    std::atomic<size_t> next{0};
-    std::atomic<int> done{0}, held{0};
-    std::mutex print;
-    std::exception_ptr failure;
-    auto worker = [&] {
-      for (size_t i = next++; i < grid.size(); i = next++) {
-        const GridRun& g = grid[i];
-        sim::SimRunSpec spec;
-        spec.object = loaded.at(g.object);
-        spec.pose = sim::pose_kind(g.pose);
-        spec.seed = g.seed;
-        spec.errors = sim::errors_at_level(g.level);
-        spec.calibration = calibration;
-        spec.gripper = gripper;
-        spec.model = model_choice(opt->model);
-        spec.physics = !opt->no_physics;
-        spec.look = look_again(opt->views);
-        robot::CycleLog log;
-        try {
-          const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
-          records[i] = record_of(g, o, log, opt->model.beam_size);
-          record_face_coverage(o, spec.object.mesh, records[i]);
-          record_pad_evidence(o, spec.gripper, records[i]);
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(print);
-          if (!failure) failure = std::current_exception();
-          next = grid.size();
-          return;
-        }
-        const int d = ++done, h = held += records[i].success;
-        std::lock_guard<std::mutex> lock(print);
-        if (tty) {
-          const int width = 30, fill = int(width * double(d) / grid.size());
-          std::printf("\r[%s%s] %d/%zu held %d (%.1f%%)  %-40.40s", std::string(size_t(fill), '#').c_str(),
-                      std::string(size_t(width - fill), ' ').c_str(), d, grid.size(), h, 100.0 * h / d,
-                      (short_name(g.object) + " " + g.pose + " seed " + std::to_string(g.seed)).c_str());
-        } else {
-          std::printf("eval %d/%zu: %s %s seed %u level %g: %s\n", d, grid.size(), short_name(g.object).c_str(),
-                      g.pose.c_str(), g.seed, g.level,
-                      records[i].success ? "held" : (records[i].failure_stage + ": " + records[i].failure_reason).c_str());
-        }
-        std::fflush(stdout);
-      }
-    };
-    const int jobs = opt->jobs > 0 ? opt->jobs : int(std::max(1u, std::thread::hardware_concurrency()));
-    std::vector<std::thread> pool;
-    for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-    if (tty) std::printf("\n");
-    if (failure) std::rethrow_exception(failure);
-
-    std::string results;
-    for (const auto& r : records) results += r.to_json().dump() + "\n";
-    std::ostringstream cmd;
-    cmd << "beamgrasp eval --objects " << opt->objects << " --poses " << opt->poses << " --seeds " << opt->seeds
-        << " --error-levels " << opt->levels << (opt->no_physics ? " --no-physics" : "")
-        << option_line(opt->model, ModelOptionsFor::Run) << option_line(opt->views);
-    const std::string md = summary_markdown(records, cmd.str());
-    io::write_text_atomically((tmp / "results.jsonl").string(), results);
-    io::write_text_atomically((tmp / "summary.md").string(), md);
-    write_success_plot(records, tmp / "success.png");
+    base.calibration = eval_calibration(*opt, folder.path());
+    base.model = model_choice(opt->model);
+    base.physics = !opt->no_physics;
+    base.look = look_again(opt->views);
+    const std::vector<EvalRecord> records = run_grid(grid, loaded, base, *opt);
+    const std::string md = write_eval_report(records, *opt, folder.path());
     folder.commit();  // the new folder replaces the old one whole
     std::printf("%s", md.c_str());
-    std::printf("\nwrote %s/results.jsonl, summary.md, success.png\n", out.c_str());
+    std::printf("\nwrote %s/results.jsonl, summary.md, success.png\n", folder.target().c_str());
     const double rate = overall_success(records);
     if (opt->min_success >= 0 && rate < opt->min_success) {
       std::fprintf(stderr, "eval: success rate %.1f%% is under --min-success %.1f%%\n", 100 * rate, 100 * opt->min_success);

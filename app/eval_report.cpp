@@ -3,14 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <set>
 #include <sstream>
-#include <unistd.h>
-
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
-#include "io/image_file.hpp"
+#include <tuple>
 
 namespace beamgrasp::app {
 
@@ -82,21 +76,20 @@ double overall_success(const std::vector<EvalRecord>& records) {
          double(records.size());
 }
 
-std::string summary_markdown(const std::vector<EvalRecord>& records, const std::string& command) {
-  std::ostringstream md;
-  md << "# beamgrasp eval\n\n`" << command << "`\n\n";
-  auto rate_cells = [](int k, int n) {
-    const auto [lo, hi] = wilson_interval(k, n);
-    return std::to_string(k) + "/" + std::to_string(n) + " | " + fmt("%.1f%%", 100.0 * k / std::max(1, n)) + " | " +
-           fmt("%.1f", 100 * lo) + "-" + fmt("%.1f%%", 100 * hi);
-  };
-  // By object, pose and level (grid order of first appearance).
+namespace {
+
+std::string rate_cells(int k, int n) {
+  const auto [lo, hi] = wilson_interval(k, n);
+  return std::to_string(k) + "/" + std::to_string(n) + " | " + fmt("%.1f%%", 100.0 * k / std::max(1, n)) + " | " +
+         fmt("%.1f", 100 * lo) + "-" + fmt("%.1f%%", 100 * hi);
+}
+
+// Success by object, pose and level (in the grid's order of first appearance), then by level.
+void success_tables(std::ostringstream& md, const std::vector<EvalRecord>& records) {
   struct Key {
     std::string object, pose;
     double level;
-    bool operator<(const Key& o) const {
-      return std::tie(object, pose, level) < std::tie(o.object, o.pose, o.level);
-    }
+    bool operator<(const Key& o) const { return std::tie(object, pose, level) < std::tie(o.object, o.pose, o.level); }
   };
   std::vector<Key> order;
   std::map<Key, std::pair<int, int>> cells;
@@ -119,25 +112,31 @@ std::string summary_markdown(const std::vector<EvalRecord>& records, const std::
   for (const auto& [l, c] : by_level) md << "| " << level_name(l) << " | " << rate_cells(c.first, c.second) << " |\n";
   const int total_ok = int(std::count_if(records.begin(), records.end(), [](const EvalRecord& r) { return r.success; }));
   md << "| all | " << rate_cells(total_ok, int(records.size())) << " |\n";
+}
 
-  // Failures by stage and reason.
+// Failures by stage and reason, most frequent first.
+void failure_table(std::ostringstream& md, const std::vector<EvalRecord>& records) {
   std::map<std::pair<std::string, std::string>, int> fails;
   for (const auto& r : records)
     if (!r.success) ++fails[{r.failure_stage, r.failure_reason.substr(0, 160)}];
   md << "\n## Failures by stage and reason\n\n";
-  if (fails.empty()) md << "None.\n";
-  else {
-    md << "| stage | reason | runs |\n|---|---|---|\n";
-    std::vector<std::pair<int, std::pair<std::string, std::string>>> sorted;
-    for (const auto& [k, n] : fails) sorted.push_back({-n, k});
-    std::sort(sorted.begin(), sorted.end());
-    for (const auto& [n, k] : sorted) {
-      std::string reason = k.second;
-      std::replace(reason.begin(), reason.end(), '|', '/');
-      md << "| " << k.first << " | " << reason << " | " << -n << " |\n";
-    }
+  if (fails.empty()) {
+    md << "None.\n";
+    return;
   }
-  // Times.
+  md << "| stage | reason | runs |\n|---|---|---|\n";
+  std::vector<std::pair<int, std::pair<std::string, std::string>>> sorted;
+  for (const auto& [k, n] : fails) sorted.push_back({-n, k});
+  std::sort(sorted.begin(), sorted.end());
+  for (const auto& [n, k] : sorted) {
+    std::string reason = k.second;
+    std::replace(reason.begin(), reason.end(), '|', '/');
+    md << "| " << k.first << " | " << reason << " | " << -n << " |\n";
+  }
+}
+
+// The arm's cycle time, the host's per run, and each stage's host time.
+void time_table(std::ostringstream& md, const std::vector<EvalRecord>& records) {
   std::vector<double> cycle, host;
   std::map<std::string, std::vector<double>> stages;
   std::vector<std::string> stage_order;
@@ -156,7 +155,10 @@ std::string summary_markdown(const std::vector<EvalRecord>& records, const std::
   for (const auto& name : stage_order)
     md << "| " << name << " | " << fmt("%.1f ms", quantile(stages[name], 0.5)) << " | "
        << fmt("%.1f ms", quantile(stages[name], 0.95)) << " |\n";
-  // Model accuracy and width.
+}
+
+// The model's accuracy, the planned width against the true one, the faces and the pads' evidence.
+void model_paragraphs(std::ostringstream& md, const std::vector<EvalRecord>& records) {
   std::vector<double> iou, width_err;
   int under = 0;  // planned narrower than the part by more than the stated error
   int faces = 0, faces_covered = 0, with_pads = 0, pads_observed = 0;
@@ -193,61 +195,18 @@ std::string summary_markdown(const std::vector<EvalRecord>& records, const std::
      << " runs with a grasp both pads rest at least 50% on laser-observed surface; the smaller pad's laser share: "
         "median "
      << fmt("%.2f", quantile(pad_laser, 0.5)) << ", p5 " << fmt("%.2f", quantile(pad_laser, 0.05)) << ".\n";
-  return md.str();
 }
 
-void write_success_plot(const std::vector<EvalRecord>& records, const std::filesystem::path& png) {
-  const int W = 720, H = 480, left = 70, right = 170, top = 40, bottom = 60;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  std::set<double> levels;
-  std::vector<std::string> objects;
-  for (const auto& r : records) {
-    levels.insert(r.level);
-    if (std::find(objects.begin(), objects.end(), r.object) == objects.end()) objects.push_back(r.object);
-  }
-  objects.push_back("all");
-  const double lmax = levels.empty() ? 1.0 : std::max(1.0, *levels.rbegin());
-  auto px = [&](double level) { return int(left + 20 + (W - left - right - 50) * level / lmax); };  // clear of the legend
-  // The rate axis spans 50-100%: below that the run is broken, and the differences that matter
-  // are at the top.
-  auto py = [&](double rate) { return int(top + (H - top - bottom) * (1.0 - std::clamp((rate - 0.5) / 0.5, 0.0, 1.0))); };
-  const cv::Scalar grey(200, 200, 200), black(0, 0, 0);
-  for (int p = 50; p <= 100; p += 10) {
-    cv::line(img, {left, py(p / 100.0)}, {W - right, py(p / 100.0)}, grey, 1);
-    cv::putText(img, std::to_string(p) + "%", {8, py(p / 100.0) + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
-  }
-  for (double l : levels) {
-    cv::line(img, {px(l), top}, {px(l), H - bottom}, grey, 1);
-    cv::putText(img, level_name(l), {px(l) - 5, H - bottom + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
-  }
-  cv::putText(img, "error level (1: a real arm's errors)", {left + 120, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1,
-              cv::LINE_AA);
-  cv::putText(img, "pick success rate (Wilson 95%)", {left, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.55, black, 1, cv::LINE_AA);
-  for (size_t oi = 0; oi < objects.size(); ++oi) {
-    const bool all = objects[oi] == "all";
-    const cv::Scalar colour = all ? black : cv::Scalar(60 + (oi * 97) % 180, 40 + (oi * 53) % 200, 200 - (oi * 71) % 180);
-    cv::Point prev(-1, -1);
-    for (double l : levels) {
-      int k = 0, n = 0;
-      for (const auto& r : records)
-        if (r.level == l && (all || r.object == objects[oi])) {
-          k += r.success;
-          ++n;
-        }
-      if (n == 0) continue;
-      const double off = (double(oi) - objects.size() / 2.0) * 2.0;  // spread the bars apart
-      const cv::Point p(px(l) + int(off), py(double(k) / n));
-      const auto [lo, hi] = wilson_interval(k, n);
-      cv::line(img, {p.x, py(lo)}, {p.x, py(hi)}, colour, 1);
-      cv::circle(img, p, all ? 5 : 3, colour, cv::FILLED, cv::LINE_AA);
-      if (prev.x >= 0) cv::line(img, prev, p, colour, all ? 3 : 1, cv::LINE_AA);
-      prev = p;
-    }
-    cv::line(img, {W - right + 15, top + 18 * int(oi) + 8}, {W - right + 35, top + 18 * int(oi) + 8}, colour, all ? 3 : 2);
-    cv::putText(img, objects[oi], {W - right + 40, top + 18 * int(oi) + 13}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
-                cv::LINE_AA);
-  }
-  io::write_png_file(png, img);
+}  // namespace
+
+std::string summary_markdown(const std::vector<EvalRecord>& records, const std::string& command) {
+  std::ostringstream md;
+  md << "# beamgrasp eval\n\n`" << command << "`\n\n";
+  success_tables(md, records);
+  failure_table(md, records);
+  time_table(md, records);
+  model_paragraphs(md, records);
+  return md.str();
 }
 
 }  // namespace beamgrasp::app

@@ -1,6 +1,6 @@
 // `beamgrasp eval`'s report: one record per simulated cycle, and the summary a user reads (success
 // rate with its Wilson 95% interval per object, pose and error level; failures by stage and
-// reason; cycle and host times), as Markdown and as a PNG plot of success against error level.
+// reason; cycle and host times), as Markdown (the plot is app/success_plot.hpp).
 #pragma once
 
 #include <filesystem>
@@ -52,9 +52,6 @@ std::pair<double, double> wilson_interval(int k, int n, double z = 1.96);
 // The summary as Markdown (also printed): the table by object, pose and level, the totals by
 // level, the failures by stage and reason, cycle time median and p95, host time per stage.
 std::string summary_markdown(const std::vector<EvalRecord>& records, const std::string& command);
-
-// Success rate against error level, one line per object and one for all (with Wilson bars).
-void write_success_plot(const std::vector<EvalRecord>& records, const std::filesystem::path& png);
 
 double overall_success(const std::vector<EvalRecord>& records);
 

@@ -22,11 +22,13 @@ add_library(beamgrasp_engine
   laser/hole_evidence.cpp
   laser/laser.cpp
   laser/laser_carve.cpp
+  laser/laser_evidence.cpp
   model/model_mesh.cpp
   model/model_pipeline.cpp
   model/view_registration.cpp
   grasp/common_area.cpp
   grasp/grasp.cpp
+  grasp/jaws.cpp
   grasp/pad_grasps.cpp
   grasp/patch_cast.cpp
   grasp/patches.cpp

@@ -113,6 +113,114 @@ std::vector<Sample> samples_on(const TriangleMesh& m, const TrueFace& f, double 
   return out;
 }
 
+// A true face's plane coordinates (u, w about its centroid) and its boundary there (the edges
+// used once within the face).
+struct FacePlane {
+  Eigen::Vector3d u, w, centroid;
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boundary;
+  Eigen::Vector2d flat(const Eigen::Vector3d& p) const { return Eigen::Vector2d(u.dot(p - centroid), w.dot(p - centroid)); }
+};
+FacePlane face_plane(const TriangleMesh& truth, const TrueFace& f) {
+  FacePlane fp{f.normal.unitOrthogonal(), f.normal.cross(f.normal.unitOrthogonal()), f.centroid, {}};
+  std::map<std::pair<Key, Key>, std::pair<int, std::pair<Eigen::Vector2d, Eigen::Vector2d>>> edge_use;
+  for (int t : f.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d &p = truth.vertices[truth.triangles[size_t(t)][k]],
+                            &q = truth.vertices[truth.triangles[size_t(t)][(k + 1) % 3]];
+      Key a = key_of(p), b = key_of(q);
+      if (b < a) std::swap(a, b);
+      auto& e = edge_use[{a, b}];
+      ++e.first;
+      e.second = {fp.flat(p), fp.flat(q)};
+    }
+  for (const auto& [key, e] : edge_use)
+    if (e.first == 1) fp.boundary.push_back(e.second);
+  return fp;
+}
+
+// Whether a pad fits on the face: some sample lies pad_depth or more inside its boundary.
+bool pad_fits(const FacePlane& fp, const std::vector<Sample>& samples, double pad_depth) {
+  double deepest = 0;
+  for (const Sample& sm : samples) {
+    double d = 1e30;
+    for (const auto& [a, b] : fp.boundary) d = std::min(d, segment_distance(fp.flat(sm.p), a, b));
+    deepest = std::max(deepest, d);
+  }
+  return deepest >= pad_depth;
+}
+
+// The model's facets that could lie over the face (facing its way within the tilt, near its
+// plane), bucketed by their footprint on the plane in 1 mm cells over the samples' box.
+struct FacetBuckets {
+  Eigen::Vector2d lo;
+  int nx = 0, ny = 0;
+  double cell = 1.0;
+  std::vector<std::vector<int>> of;
+  const std::vector<int>& at(const Eigen::Vector2d& q) const {
+    const int x = std::clamp(int((q.x() - lo.x()) / cell), 0, nx - 1), y = std::clamp(int((q.y() - lo.y()) / cell), 0, ny - 1);
+    return of[size_t(y) * size_t(nx) + size_t(x)];
+  }
+};
+FacetBuckets facets_over(const TriangleMesh& surface, const Facets& model, const TrueFace& f, const FacePlane& fp,
+                         const std::vector<Sample>& samples, double cos_tilt, const FaceCoverageSettings& s) {
+  FacetBuckets b;
+  Eigen::Vector2d lo(1e30, 1e30), hi(-1e30, -1e30);
+  for (const Sample& sm : samples) {
+    lo = lo.cwiseMin(fp.flat(sm.p));
+    hi = hi.cwiseMax(fp.flat(sm.p));
+  }
+  b.lo = lo;
+  const double cell = b.cell;
+  b.nx = int((hi.x() - lo.x()) / cell) + 1;
+  b.ny = int((hi.y() - lo.y()) / cell) + 1;
+  b.of.resize(size_t(b.nx) * size_t(b.ny));
+  for (size_t t = 0; t < surface.triangles.size(); ++t) {
+    const auto& tri = surface.triangles[t];
+    const Eigen::Vector3d &pa3 = surface.vertices[tri[0]], &pb3 = surface.vertices[tri[1]], &pc3 = surface.vertices[tri[2]];
+    if (model.area[t] == 0 || model.normal[t].dot(f.normal) < cos_tilt) continue;
+    const double off = f.normal.dot(model.centroid[t] - f.centroid);
+    if (std::abs(off) > s.max_offset + 2.0) continue;
+    const Eigen::Vector2d pa = fp.flat(pa3), pb = fp.flat(pb3), pc = fp.flat(pc3);
+    const Eigen::Vector2d tlo = pa.cwiseMin(pb).cwiseMin(pc), thi = pa.cwiseMax(pb).cwiseMax(pc);
+    const int x0 = std::max(0, int(std::floor((tlo.x() - lo.x()) / cell))), x1 = std::min(b.nx - 1, int((thi.x() - lo.x()) / cell));
+    const int y0 = std::max(0, int(std::floor((tlo.y() - lo.y()) / cell))), y1 = std::min(b.ny - 1, int((thi.y() - lo.y()) / cell));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) b.of[size_t(y) * size_t(b.nx) + size_t(x)].push_back(int(t));
+  }
+  return b;
+}
+
+// Whether some viewpoint sees the sample (in front of the face, the line to it clear of the truth).
+bool seen_from_any(const RayScene& truth, const Sample& sm, const Eigen::Vector3d& normal,
+                   const std::vector<Eigen::Vector3d>& viewpoints) {
+  for (const Eigen::Vector3d& c : viewpoints) {
+    const Eigen::Vector3d to = c - sm.p;
+    if (to.dot(normal) <= 0) continue;
+    if (!truth.occluded(sm.p + 1e-3 * normal, to.normalized(), 0.0, to.norm())) return true;
+  }
+  return false;
+}
+
+// The model facet over the sample, within max_offset along the face's normal (the nearest), or -1.
+int facet_over(const TriangleMesh& surface, const Facets& model, const FacetBuckets& buckets, const FacePlane& fp,
+               const Sample& sm, const Eigen::Vector3d& normal, double max_offset) {
+  const Eigen::Vector2d q = fp.flat(sm.p);
+  int best = -1;
+  double best_t = max_offset;
+  for (int t : buckets.at(q)) {
+    const auto& tri = surface.triangles[size_t(t)];
+    const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]], &c = surface.vertices[tri[2]];
+    if (!inside_triangle(q, fp.flat(a), fp.flat(b), fp.flat(c))) continue;
+    const Eigen::Vector3d& nf = model.normal[size_t(t)];
+    const double along = nf.dot(a - sm.p) / nf.dot(normal);  // sm.p + along * normal lies on the facet
+    if (std::abs(along) <= best_t) {
+      best_t = std::abs(along);
+      best = t;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 std::vector<FaceCoverage> face_coverage(const TriangleMesh& truth, const TriangleMesh& surface,
@@ -126,88 +234,19 @@ std::vector<FaceCoverage> face_coverage(const TriangleMesh& truth, const Triangl
   const Facets model = facet_geometry(surface);  // once, for every face
   std::vector<FaceCoverage> out;
   for (const TrueFace& f : true_faces(truth, s)) {
-    // The face's plane coordinates and its boundary (edges used once within the face).
-    const Eigen::Vector3d u = f.normal.unitOrthogonal(), w = f.normal.cross(u);
-    auto flat = [&](const Eigen::Vector3d& p) { return Eigen::Vector2d(u.dot(p - f.centroid), w.dot(p - f.centroid)); };
-    std::map<std::pair<Key, Key>, std::pair<int, std::pair<Eigen::Vector2d, Eigen::Vector2d>>> edge_use;
-    for (int t : f.triangles)
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector3d &p = truth.vertices[truth.triangles[size_t(t)][k]],
-                              &q = truth.vertices[truth.triangles[size_t(t)][(k + 1) % 3]];
-        Key a = key_of(p), b = key_of(q);
-        if (b < a) std::swap(a, b);
-        auto& e = edge_use[{a, b}];
-        ++e.first;
-        e.second = {flat(p), flat(q)};
-      }
-    std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boundary;
-    for (const auto& [key, e] : edge_use)
-      if (e.first == 1) boundary.push_back(e.second);
+    const FacePlane fp = face_plane(truth, f);
     const std::vector<Sample> samples = samples_on(truth, f, s.sample_step);
-    double deepest = 0;
-    for (const Sample& sm : samples) {
-      double d = 1e30;
-      for (const auto& [a, b] : boundary) d = std::min(d, segment_distance(flat(sm.p), a, b));
-      deepest = std::max(deepest, d);
-    }
-    if (deepest < s.pad_depth) continue;
-
-    // The model's facets that could lie over the face, bucketed by their footprint on its plane.
-    Eigen::Vector2d lo(1e30, 1e30), hi(-1e30, -1e30);
-    for (const Sample& sm : samples) {
-      lo = lo.cwiseMin(flat(sm.p));
-      hi = hi.cwiseMax(flat(sm.p));
-    }
-    const double cell = 1.0;
-    const int nx = int((hi.x() - lo.x()) / cell) + 1, ny = int((hi.y() - lo.y()) / cell) + 1;
-    std::vector<std::vector<int>> bucket(size_t(nx) * size_t(ny));
-    for (size_t t = 0; t < surface.triangles.size(); ++t) {
-      const auto& tri = surface.triangles[t];
-      const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]], &c = surface.vertices[tri[2]];
-      if (model.area[t] == 0 || model.normal[t].dot(f.normal) < cos_tilt) continue;
-      const double off = f.normal.dot(model.centroid[t] - f.centroid);
-      if (std::abs(off) > s.max_offset + 2.0) continue;
-      const Eigen::Vector2d pa = flat(a), pb = flat(b), pc = flat(c);
-      const Eigen::Vector2d tlo = pa.cwiseMin(pb).cwiseMin(pc), thi = pa.cwiseMax(pb).cwiseMax(pc);
-      const int x0 = std::max(0, int(std::floor((tlo.x() - lo.x()) / cell))), x1 = std::min(nx - 1, int((thi.x() - lo.x()) / cell));
-      const int y0 = std::max(0, int(std::floor((tlo.y() - lo.y()) / cell))), y1 = std::min(ny - 1, int((thi.y() - lo.y()) / cell));
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) bucket[size_t(y) * size_t(nx) + size_t(x)].push_back(int(t));
-    }
-
+    if (!pad_fits(fp, samples, s.pad_depth)) continue;
+    const FacetBuckets buckets = facets_over(surface, model, f, fp, samples, cos_tilt, s);
     FaceCoverage fc;
     fc.normal = f.normal;
     fc.centroid = f.centroid;
     fc.area = f.area;
     std::map<int, double> by_patch;
     for (const Sample& sm : samples) {
-      if (sm.p.z() < s.table_clearance) continue;
-      bool seen = false;
-      for (const Eigen::Vector3d& c : viewpoints) {
-        const Eigen::Vector3d to = c - sm.p;
-        if (to.dot(f.normal) <= 0) continue;
-        if (!scene.occluded(sm.p + 1e-3 * f.normal, to.normalized(), 0.0, to.norm())) {
-          seen = true;
-          break;
-        }
-      }
-      if (!seen) continue;
+      if (sm.p.z() < s.table_clearance || !seen_from_any(scene, sm, f.normal, viewpoints)) continue;
       fc.seen_area += sm.weight;
-      const Eigen::Vector2d q = flat(sm.p);
-      const int x = std::clamp(int((q.x() - lo.x()) / cell), 0, nx - 1), y = std::clamp(int((q.y() - lo.y()) / cell), 0, ny - 1);
-      int best = -1;
-      double best_t = s.max_offset;
-      for (int t : bucket[size_t(y) * size_t(nx) + size_t(x)]) {
-        const auto& tri = surface.triangles[size_t(t)];
-        const Eigen::Vector3d &a = surface.vertices[tri[0]], &b = surface.vertices[tri[1]], &c = surface.vertices[tri[2]];
-        if (!inside_triangle(q, flat(a), flat(b), flat(c))) continue;
-        const Eigen::Vector3d& nf = model.normal[size_t(t)];
-        const double along = nf.dot(a - sm.p) / nf.dot(f.normal);  // sm.p + along * normal lies on the facet
-        if (std::abs(along) <= best_t) {
-          best_t = std::abs(along);
-          best = t;
-        }
-      }
+      const int best = facet_over(surface, model, buckets, fp, sm, f.normal, s.max_offset);
       if (best >= 0) by_patch[labels[size_t(best)]] += sm.weight;
     }
     if (fc.seen_area == 0) continue;

@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "io/json_fields.hpp"
+#include "io/image_file.hpp"
 
 namespace beamgrasp::io {
 
@@ -24,13 +23,21 @@ cv::Mat grasp_picture(const Capture& capture, const PlanResult& plan, const Grip
   for (size_t f = 0; f < plan.surface.triangles.size(); ++f)
     order.emplace_back(-(plan.surface.vertices[plan.surface.triangles[f][0]] - eye).norm(), int(f));
   std::sort(order.begin(), order.end());
+  // The two patches the best grasp rests on in colour (yellow and cyan), every other facet grey,
+  // shaded by how squarely it faces the camera so the model's shape still reads.
+  const int chosen_a = best ? best->contacts[0].patch : -1, chosen_b = best ? best->contacts[1].patch : -1;
   for (const auto& [d, f] : order) {
-    const int label = plan.labels[f];
-    cv::Scalar colour((label * 67) % 200 + 30, (label * 131) % 200 + 30, (label * 197) % 200 + 30);
-    if (best && (label == best->contacts[0].patch || label == best->contacts[1].patch)) colour = {0, 255, 255};
+    const int label = plan.labels[size_t(f)];
+    const auto& t = plan.surface.triangles[size_t(f)];
+    const Eigen::Vector3d& p0 = plan.surface.vertices[t[0]];
+    const Eigen::Vector3d n = (plan.surface.vertices[t[1]] - p0).cross(plan.surface.vertices[t[2]] - p0).normalized();
+    const double facing = std::abs(n.dot((eye - p0).normalized()));
+    cv::Scalar colour = cv::Scalar::all(70 + 130 * facing);
+    if (label >= 0 && label == chosen_a) colour = {0, 230, 255};
+    else if (label >= 0 && label == chosen_b) colour = {255, 230, 0};
     std::vector<cv::Point> pts;
     for (int k = 0; k < 3; ++k) {
-      const auto uv = project(cam, view.camera_from_world, plan.surface.vertices[plan.surface.triangles[f][k]]);
+      const auto uv = project(cam, view.camera_from_world, plan.surface.vertices[t[k]]);
       if (!uv) break;
       pts.emplace_back(int(std::lround(uv->x())), int(std::lround(uv->y())));
     }
@@ -55,14 +62,15 @@ cv::Mat grasp_picture(const Capture& capture, const PlanResult& plan, const Grip
       if (const auto uv = project(cam, view.camera_from_world, ct.point))
         cv::circle(img, cv::Point(int(uv->x()), int(uv->y())), 3, cv::Scalar(255, 0, 255), -1);
   }
+  const char* legend = best ? "yellow, cyan: the patches the jaws close on; red: the open jaws; magenta: contacts"
+                             : "no grasp found";
+  cv::putText(img, legend, {8, img.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   return img;
 }
 
 void write_grasp_picture(const std::filesystem::path& file, const Capture& capture, const PlanResult& plan,
                          const Gripper& gripper) {
-  std::vector<uchar> png;
-  cv::imencode(".png", grasp_picture(capture, plan, gripper), png);
-  write_text_atomically(file.string(), std::string(png.begin(), png.end()));
+  write_png_file(file, grasp_picture(capture, plan, gripper));
 }
 
 

@@ -94,6 +94,46 @@ void add_all_crossings(SegmentSideTest test, const ContourPencil& p, const doubl
   }
 }
 
+// The beam runs through the camera centre: it is seen as its vanishing point alone, inside when a
+// half-line from there (the one across e1) crosses the boundary an odd number of times.
+int carve_through_centre(SegmentSideTest test, const ContourPencil& p, const double* b, const double* in, int n_in,
+                         double* out, int max_out, int* n_out) {
+  const double* d = p.d;
+  const double* e = p.e1;
+  const double n1[3] = {e[1] * d[2] - e[2] * d[1], e[2] * d[0] - e[0] * d[2], e[0] * d[1] - e[1] * d[0]};
+  Crossings probe;
+  add_all_crossings(test, p, n1, e, 1.0, 0.0, probe);
+  bool inside = (p.infinity_inside != 0) != ((probe.n & 1) != 0);
+  if (probe.overflow) return kCarveTooManyIntervals;
+  double lo = -kFar, hi = kFar;
+  if (d[2] > 0.0) lo = (p.min_depth - b[2]) / d[2];
+  else if (d[2] < 0.0) hi = (p.min_depth - b[2]) / d[2];
+  else inside = false;
+  const double view_iv[2] = {lo, hi};
+  const int m = intersect_intervals(in, n_in, view_iv, inside && lo < hi ? 1 : 0, out, max_out);
+  if (m < 0) return kCarveTooManyIntervals;
+  *n_out = m;
+  return kCarveOk;
+}
+
+// The paper's single interval: the view's intervals within the current span [in[0], in[last]]
+// joined from the first inside point to the last, in view_iv[0..1]. Returns the count (0 or 1).
+int one_interval_within(const double* in, int n_in, double* view_iv, int nv) {
+  const double span_lo = in[0], span_hi = in[2 * n_in - 1];
+  double first = kFar, last = -kFar;
+  for (int k = 0; k < nv; ++k) {
+    const double lo = view_iv[2 * k] > span_lo ? view_iv[2 * k] : span_lo;
+    const double hi = view_iv[2 * k + 1] < span_hi ? view_iv[2 * k + 1] : span_hi;
+    if (!(lo < hi)) continue;
+    if (lo < first) first = lo;
+    if (hi > last) last = hi;
+  }
+  if (!(first < last)) return 0;
+  view_iv[0] = first;
+  view_iv[1] = last;
+  return 1;
+}
+
 }  // namespace
 
 int carve_beam_contour_with(SegmentSideTest test, const ContourPencil& p, const BeamLine& beam, const double* in,
@@ -110,25 +150,7 @@ int carve_beam_contour_with(SegmentSideTest test, const ContourPencil& p, const 
   const double n[3] = {b[1] * d[2] - b[2] * d[1], b[2] * d[0] - b[0] * d[2], b[0] * d[1] - b[1] * d[0]};
   // 2. Its crossings with the candidate segments, as axis coordinates s.
   Crossings c;
-  if (!(ww > 1e-18)) {
-    // The beam runs through the camera centre: it is seen as its vanishing point alone, inside when
-    // a half-line from there (the one across e1) crosses the boundary an odd number of times.
-    const double* e = p.e1;
-    const double n1[3] = {e[1] * d[2] - e[2] * d[1], e[2] * d[0] - e[0] * d[2], e[0] * d[1] - e[1] * d[0]};
-    Crossings probe;
-    add_all_crossings(test, p, n1, e, 1.0, 0.0, probe);
-    bool inside = (p.infinity_inside != 0) != ((probe.n & 1) != 0);
-    if (probe.overflow) return kCarveTooManyIntervals;
-    double lo = -kFar, hi = kFar;
-    if (d[2] > 0.0) lo = (p.min_depth - b[2]) / d[2];
-    else if (d[2] < 0.0) hi = (p.min_depth - b[2]) / d[2];
-    else inside = false;
-    const double view_iv[2] = {lo, hi};
-    const int m = intersect_intervals(in, n_in, view_iv, inside && lo < hi ? 1 : 0, out, max_out);
-    if (m < 0) return kCarveTooManyIntervals;
-    *n_out = m;
-    return kCarveOk;
-  }
+  if (!(ww > 1e-18)) return carve_through_centre(test, p, b, in, n_in, out, max_out, n_out);
   {
     const double a = w[0] * p.e1[0] + w[1] * p.e1[1] + w[2] * p.e1[2];
     const double bb = w[0] * p.e2[0] + w[1] * p.e2[1] + w[2] * p.e2[2];
@@ -174,23 +196,7 @@ int carve_beam_contour_with(SegmentSideTest test, const ContourPencil& p, const 
   }
   if (inside && !close(kFar)) return kCarveTooManyIntervals;
   // 5. Paper mode: one interval from the first inside point of the current span to the last.
-  if (single_interval && nv > 0) {
-    const double span_lo = in[0], span_hi = in[2 * n_in - 1];
-    double first = kFar, last = -kFar;
-    for (int k = 0; k < nv; ++k) {
-      const double lo = view_iv[2 * k] > span_lo ? view_iv[2 * k] : span_lo;
-      const double hi = view_iv[2 * k + 1] < span_hi ? view_iv[2 * k + 1] : span_hi;
-      if (!(lo < hi)) continue;
-      if (lo < first) first = lo;
-      if (hi > last) last = hi;
-    }
-    nv = 0;
-    if (first < last) {
-      view_iv[0] = first;
-      view_iv[1] = last;
-      nv = 1;
-    }
-  }
+  if (single_interval && nv > 0) nv = one_interval_within(in, n_in, view_iv, nv);
   // 6. Intersect with the current intervals. A beam grazing a pixel staircase can meet more pieces
   // than the caller holds: the narrowest gaps are then closed (material kept, as a hull must).
   double joined[2 * (kMaxView + 64)];

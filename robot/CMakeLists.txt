@@ -25,6 +25,7 @@ add_library(beamgrasp_robot
   cycle/acquire.cpp
   cycle/pick.cpp
   cycle/calibrate_rig.cpp
+  cycle/calibration_fits.cpp
   cycle/run_cycle.cpp
   cycle/extra_views.cpp
   video_camera.cpp

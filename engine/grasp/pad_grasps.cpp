@@ -92,25 +92,19 @@ double pad_stop_width(const RayScene& scene, const Pose& grasp_pose, const Gripp
   return g.max_opening - a.travel - b.travel;
 }
 
-std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const TriangleMesh& model, const Gripper& g,
-                                      const PlanSettings& plan,
-                                      const PadGraspSettings& s, int wanted, std::map<std::string, int>& rejected) {
-  std::vector<Grasp> out;
-  Eigen::Vector3d lo, hi;
-  if (wanted <= 0 || !mesh_bounds(surface, lo, hi)) return out;
-  RayScene scene;
-  scene.add_mesh(surface, 1);
-  scene.commit();
-  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+namespace {
 
-  // 1. The candidates: axes x offsets x heights, each closed on the model (any core, same result).
+// The candidates: axes x offsets x heights about the surface's centre, each closed on the model
+// (any core, same result).
+std::vector<Candidate> closed_candidates(const RayScene& scene, const Eigen::Vector3d& centre, double top,
+                                         const Gripper& g, const PlanSettings& plan, const PadGraspSettings& s) {
   std::vector<Candidate> cands;
   const int axes = std::max(1, int(std::lround(180.0 / s.axis_step_deg)));
   for (int a = 0; a < axes; ++a)
     for (int o = -s.offsets; o <= s.offsets; ++o)
       for (int h = 0; h < s.heights; ++h) {
         const double height = plan.table_clearance + h * s.height_step_mm;
-        if (h > 0 && height > hi.z() - plan.min_pad_overlap) break;
+        if (h > 0 && height > top - plan.min_pad_overlap) break;
         cands.push_back({a * s.axis_step_deg, o * s.offset_step_mm, height, a, Pose::Identity(), {}, 0, 0});
       }
   const Eigen::Vector3d z(0, 0, -1);  // approach from above
@@ -130,74 +124,101 @@ std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const Triangl
     c.pose = make_pose(r, tip + 0.5 * (c.jaw[0].travel - c.jaw[1].travel) * y);
     c.score_rays = std::min(c.jaw[0].rays, c.jaw[1].rays);
   });
+  return cands;
+}
 
-  // 2. Best first: the larger smaller contact, then nearer the middle, lower, by axis.
+// The sound candidates, best first: the larger smaller contact, then nearer the middle, lower, by
+// axis; a width that leaves the open fingers no room beside the part last
+// (PlanSettings::open_clearance). The others are counted by reason.
+std::vector<size_t> ranked_candidates(const std::vector<Candidate>& cands, const Gripper& g, const PlanSettings& plan,
+                                      const PadGraspSettings& s, std::map<std::string, int>& rejected) {
   std::vector<size_t> order;
   for (size_t i = 0; i < cands.size(); ++i) {
     const std::string why = unsound(cands[i], g, plan, s);
     if (why.empty()) order.push_back(i);
     else ++rejected[why];
   }
-  // A width that leaves the open fingers no room beside the part goes last (PlanSettings::open_clearance).
   const double roomy = g.max_opening - 2 * plan.open_clearance;
   std::sort(order.begin(), order.end(), [&](size_t i, size_t j) {
     const Candidate &a = cands[i], &b = cands[j];
     return std::make_tuple(a.width > roomy, -a.score_rays, std::abs(a.offset), a.height, a.axis_index) <
            std::make_tuple(b.width > roomy, -b.score_rays, std::abs(b.offset), b.height, b.axis_index);
   });
+  return order;
+}
 
-  // 3. Accept in order: the approach clear, not a near-duplicate of one accepted; robustness as
-  // the share of seeded pose errors (perturb_mm across, perturb_deg about the vertical) after which
-  // the pads still make a sound contact.
+// The same axis and tips under 5 mm apart; or the same axis and the same squeeze, both jaws'
+// contacts within 1 mm (one height step higher on a part the pads already cover whole).
+bool repeats_one_of(const Candidate& c, const std::vector<const Candidate*>& taken) {
+  for (const Candidate* t : taken)
+    if (t->axis_index == c.axis_index &&
+        ((t->pose.topRightCorner<3, 1>() - c.pose.topRightCorner<3, 1>()).norm() < 5.0 ||
+         ((t->jaw[0].point - c.jaw[0].point).norm() < 1.0 && (t->jaw[1].point - c.jaw[1].point).norm() < 1.0)))
+      return true;
+  return false;
+}
+
+// The candidate as a grasp; its robustness the share of seeded pose errors (perturb_mm across,
+// perturb_deg about the vertical) after which the pads still make a sound contact.
+Grasp pad_grasp_of(const Candidate& c, size_t index, const RayScene& scene, const Gripper& g, const PlanSettings& plan,
+                   const PadGraspSettings& s) {
   const double cell = (g.jaw_width / kCols) * (g.jaw_length / kRows);  // mm^2 a ray stands for
+  Grasp gr;
+  gr.world_from_tool = c.pose;
+  gr.width = c.width;
+  for (int side = 0; side < 2; ++side) {
+    Contact& ct = gr.contacts[side];
+    ct.point = ct.centroid = c.jaw[side].point;
+    ct.normal = ct.patch_normal = c.jaw[side].normal;
+    ct.area = c.jaw[side].rays * cell;
+    ct.patch = -1;
+  }
+  gr.common_area = c.score_rays * cell;
+  gr.force_closure = true;
+  std::mt19937 rng(plan.seed + unsigned(index));
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int trials = 20;
+  int held = 0;
+  for (int t = 0; t < trials; ++t) {
+    const double ang = u(rng) * plan.perturb_deg * std::numbers::pi / 180.0;
+    const Eigen::Vector3d shift(u(rng) * plan.perturb_mm, u(rng) * plan.perturb_mm, 0.0);
+    Eigen::Matrix3d rz;
+    rz = Eigen::AngleAxisd(ang, Eigen::Vector3d::UnitZ());
+    const Pose T = make_pose(rz * c.pose.topLeftCorner<3, 3>(), c.pose.topRightCorner<3, 1>() + shift);
+    Candidate p = c;
+    for (int side = 0; side < 2; ++side) p.jaw[side] = close_pad(scene, T, g, side, g.max_opening, s.contact_band_mm);
+    if (p.jaw[0].travel >= 1e29 || p.jaw[1].travel >= 1e29) continue;
+    p.width = g.max_opening - p.jaw[0].travel - p.jaw[1].travel;
+    held += sound(p, g, plan, s);
+  }
+  gr.robustness = double(held) / trials;
+  return gr;
+}
+
+}  // namespace
+
+std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const TriangleMesh& model, const Gripper& g,
+                                      const PlanSettings& plan,
+                                      const PadGraspSettings& s, int wanted, std::map<std::string, int>& rejected) {
+  std::vector<Grasp> out;
+  Eigen::Vector3d lo, hi;
+  if (wanted <= 0 || !mesh_bounds(surface, lo, hi)) return out;
+  RayScene scene;
+  scene.add_mesh(surface, 1);
+  scene.commit();
+  const std::vector<Candidate> cands = closed_candidates(scene, 0.5 * (lo + hi), hi.z(), g, plan, s);
+  // Accepted in order: the approach clear, not a near-duplicate of one accepted.
   std::vector<const Candidate*> taken;
-  for (size_t i : order) {
+  for (size_t i : ranked_candidates(cands, g, plan, s, rejected)) {
     if (int(out.size()) >= wanted) break;
     const Candidate& c = cands[i];
-    bool duplicate = false;
-    // The same axis and tips under 5 mm apart; or the same axis and the same squeeze, both jaws'
-    // contacts within 1 mm (one height step higher on a part the pads already cover whole).
-    for (const Candidate* t : taken)
-      duplicate = duplicate || (t->axis_index == c.axis_index &&
-                                ((t->pose.topRightCorner<3, 1>() - c.pose.topRightCorner<3, 1>()).norm() < 5.0 ||
-                                 ((t->jaw[0].point - c.jaw[0].point).norm() < 1.0 &&
-                                  (t->jaw[1].point - c.jaw[1].point).norm() < 1.0)));
-    if (duplicate) continue;
+    if (repeats_one_of(c, taken)) continue;
     if (const auto blocked = approach_blocked(model, c.pose, g, plan)) {
       ++rejected[std::string("pads: ") + rejection_text(*blocked)];
       continue;
     }
     taken.push_back(&c);
-    Grasp gr;
-    gr.world_from_tool = c.pose;
-    gr.width = c.width;
-    for (int side = 0; side < 2; ++side) {
-      Contact& ct = gr.contacts[side];
-      ct.point = ct.centroid = c.jaw[side].point;
-      ct.normal = ct.patch_normal = c.jaw[side].normal;
-      ct.area = c.jaw[side].rays * cell;
-      ct.patch = -1;
-    }
-    gr.common_area = c.score_rays * cell;
-    gr.force_closure = true;
-    std::mt19937 rng(plan.seed + unsigned(i));
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    const int trials = 20;
-    int held = 0;
-    for (int t = 0; t < trials; ++t) {
-      const double ang = u(rng) * plan.perturb_deg * std::numbers::pi / 180.0;
-      const Eigen::Vector3d shift(u(rng) * plan.perturb_mm, u(rng) * plan.perturb_mm, 0.0);
-      Eigen::Matrix3d rz;
-      rz = Eigen::AngleAxisd(ang, Eigen::Vector3d::UnitZ());
-      const Pose T = make_pose(rz * c.pose.topLeftCorner<3, 3>(), c.pose.topRightCorner<3, 1>() + shift);
-      Candidate p = c;
-      for (int side = 0; side < 2; ++side) p.jaw[side] = close_pad(scene, T, g, side, g.max_opening, s.contact_band_mm);
-      if (p.jaw[0].travel >= 1e29 || p.jaw[1].travel >= 1e29) continue;
-      p.width = g.max_opening - p.jaw[0].travel - p.jaw[1].travel;
-      held += sound(p, g, plan, s);
-    }
-    gr.robustness = double(held) / trials;
-    out.push_back(gr);
+    out.push_back(pad_grasp_of(c, i, scene, g, plan, s));
   }
   return out;
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 
 #include <tbb/parallel_for.h>
@@ -102,129 +103,114 @@ bool inside_silhouettes(const std::vector<kernels::SilhouetteView>& views, const
   return true;
 }
 
-}  // namespace
-
-TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
-                                const std::vector<kernels::SilhouetteView>& carved_from) {
-  // 1. Node values on the padded grid (nx + 2) x (ny + 2) x (nz + 2), held only over the model's
-  // box: a node is inside only where both its beams hold material, so every cell with surface has
-  // its corners within one node of the box of such nodes. Outside that margin no value is read; on
-  // it the values are real (an outside corner's own stack distance places an edge's vertex). At
-  // 0.5 mm the whole grid is 14 M nodes and a part fills a few percent of it.
-  const int gx = m.nx + 2, gy = m.ny + 2, gz = m.nz + 2;
-  // A generous clamp keeps the field linear across a nearly horizontal face (its distance along x
-  // or y to the interval end is long), so crossings on the z edges are interpolated, not stepped.
-  const double cap = 8.0 * m.beam_size;
-  // The box of inside-capable nodes, in padded coordinates: x beams give its j and k, y beams its i and k.
-  int lo[3] = {gx, gy, gz}, hi[3] = {-1, -1, -1};
+// The nodes that can be inside, as a box in padded grid coordinates (the grid is (nx + 2) x
+// (ny + 2) x (nz + 2)): a node is inside only where both its beams hold material, so every cell
+// with surface has its corners within one node of the box of such nodes, which is grown by one.
+// Empty when no node can be inside.
+struct NodeBox {
+  int lo[3], hi[3];
+};
+std::optional<NodeBox> inside_capable_box(const BeamModel& m, const BeamData& d) {
+  const int dims[3] = {m.nx + 2, m.ny + 2, m.nz + 2};
+  NodeBox b{{dims[0], dims[1], dims[2]}, {-1, -1, -1}};
+  // x beams give the box's j and k, y beams its i and k.
   for (int k = 0; k < m.nz; ++k)
     for (int j = 0; j < m.ny; ++j)
       if (d.count[k * m.ny + j] > 0) {
-        lo[1] = std::min(lo[1], j + 1), hi[1] = std::max(hi[1], j + 1);
-        lo[2] = std::min(lo[2], k + 1), hi[2] = std::max(hi[2], k + 1);
+        b.lo[1] = std::min(b.lo[1], j + 1), b.hi[1] = std::max(b.hi[1], j + 1);
+        b.lo[2] = std::min(b.lo[2], k + 1), b.hi[2] = std::max(b.hi[2], k + 1);
       }
-  int klo_y = gz, khi_y = -1;
+  int klo_y = dims[2], khi_y = -1;
   for (int k = 0; k < m.nz; ++k)
     for (int i = 0; i < m.nx; ++i)
       if (d.count[m.nx_beams() + k * m.nx + i] > 0) {
-        lo[0] = std::min(lo[0], i + 1), hi[0] = std::max(hi[0], i + 1);
+        b.lo[0] = std::min(b.lo[0], i + 1), b.hi[0] = std::max(b.hi[0], i + 1);
         klo_y = std::min(klo_y, k + 1), khi_y = std::max(khi_y, k + 1);
       }
-  lo[2] = std::max(lo[2], klo_y);
-  hi[2] = std::min(hi[2], khi_y);
-  TriangleMesh mesh;
+  b.lo[2] = std::max(b.lo[2], klo_y);
+  b.hi[2] = std::min(b.hi[2], khi_y);
   for (int a = 0; a < 3; ++a)
-    if (lo[a] > hi[a]) return mesh;  // no node is inside
-  const int dims[3] = {gx, gy, gz};
+    if (b.lo[a] > b.hi[a]) return std::nullopt;
   for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max(0, lo[a] - 1);
-    hi[a] = std::min(dims[a] - 1, hi[a] + 1);
+    b.lo[a] = std::max(0, b.lo[a] - 1);
+    b.hi[a] = std::min(dims[a] - 1, b.hi[a] + 1);
   }
-  const int bx = hi[0] - lo[0] + 1, by = hi[1] - lo[1] + 1, bz = hi[2] - lo[2] + 1;
+  return b;
+}
+
+// The signed distances to the model's surface at the nodes of the box. Outside the box no value
+// is read; on its margin the values are real (an outside corner's own stack distance places an
+// edge's vertex). At 0.5 mm the whole grid is 14 M nodes and a part fills a few percent of it.
+struct NodeField {
+  const BeamModel& m;
+  NodeBox box;
+  int gx, gy, gz;  // the padded grid
+  int bx, by, bz;  // the box
+  // A generous clamp keeps the field linear across a nearly horizontal face (its distance along x
+  // or y to the interval end is long), so crossings on the z edges are interpolated, not stepped.
+  double cap;
   // Each node keeps both beams' distances: the surface is where either one ends (the model is the
   // intersection of the two stacks), so each edge's vertex is found from each constraint on its own.
-  std::vector<float, HugePageAllocator<float>> fx(size_t(bx) * by * bz, float(-cap)), fy(fx.size(), float(-cap));
-  std::vector<float, HugePageAllocator<float>> f(fx.size(), float(-cap));  // min of the two: inside when > 0
-  // Padded grid node (i, j, k) in the box's arrays; its whole-grid index names it (edge keys).
-  auto idx = [&](int i, int j, int k) { return (size_t(k - lo[2]) * by + size_t(j - lo[1])) * bx + size_t(i - lo[0]); };
-  auto grid_index = [&](int i, int j, int k) { return (size_t(k) * gy + j) * gx + i; };
-  // row_lit marks the box's node rows along x holding a positive value. Slices of z on every core:
-  // each node is written once, from its own two beams.
-  std::vector<char> row_lit(size_t(by) * bz, 0);
-  auto lit = [&](int j, int k) { return row_lit[size_t(k - lo[2]) * by + size_t(j - lo[1])] != 0; };
-  tbb::parallel_for(std::max(lo[2], 1), std::min(hi[2], m.nz) + 1, [&](int kk) {
-    const int k = kk - 1;
-    for (int jj = std::max(lo[1], 1); jj <= std::min(hi[1], m.ny); ++jj) {
-      const int j = jj - 1;
-      const int bxb = k * m.ny + j;
-      bool any = false;
-      for (int ii = std::max(lo[0], 1); ii <= std::min(hi[0], m.nx); ++ii) {
-        const int i = ii - 1;
-        const int byb = m.nx_beams() + k * m.nx + i;
-        double vx = signed_distance(d.of(bxb), d.count[bxb], m.x_centre(i), cap);
-        double vy = signed_distance(d.of(byb), d.count[byb], m.y_centre(j), cap);
-        if (vx == 0.0) vx = -1e-6;  // no value exactly on the surface
-        if (vy == 0.0) vy = -1e-6;
-        const size_t n = idx(ii, jj, kk);
-        fx[n] = float(vx);
-        fy[n] = float(vy);
-        f[n] = std::min(fx[n], fy[n]);
-        any = any || f[n] > 0;
+  std::vector<float, HugePageAllocator<float>> fx, fy, f;  // f: the min of the two, inside when > 0
+  // Which of the box's node rows along x hold a positive value.
+  std::vector<char> row_lit;
+
+  NodeField(const BeamModel& model, const BeamData& d, const NodeBox& b)
+      : m(model), box(b), gx(model.nx + 2), gy(model.ny + 2), gz(model.nz + 2), bx(b.hi[0] - b.lo[0] + 1),
+        by(b.hi[1] - b.lo[1] + 1), bz(b.hi[2] - b.lo[2] + 1), cap(8.0 * model.beam_size),
+        fx(size_t(bx) * by * bz, float(-cap)), fy(fx.size(), float(-cap)), f(fx.size(), float(-cap)),
+        row_lit(size_t(by) * bz, 0) {
+    // Slices of z on every core: each node is written once, from its own two beams.
+    tbb::parallel_for(std::max(box.lo[2], 1), std::min(box.hi[2], m.nz) + 1, [&](int kk) {
+      const int k = kk - 1;
+      for (int jj = std::max(box.lo[1], 1); jj <= std::min(box.hi[1], m.ny); ++jj) {
+        const int j = jj - 1;
+        const int bxb = k * m.ny + j;
+        bool any = false;
+        for (int ii = std::max(box.lo[0], 1); ii <= std::min(box.hi[0], m.nx); ++ii) {
+          const int i = ii - 1;
+          const int byb = m.nx_beams() + k * m.nx + i;
+          double vx = signed_distance(d.of(bxb), d.count[bxb], m.x_centre(i), cap);
+          double vy = signed_distance(d.of(byb), d.count[byb], m.y_centre(j), cap);
+          if (vx == 0.0) vx = -1e-6;  // no value exactly on the surface
+          if (vy == 0.0) vy = -1e-6;
+          const size_t n = index(ii, jj, kk);
+          fx[n] = float(vx);
+          fy[n] = float(vy);
+          f[n] = std::min(fx[n], fy[n]);
+          any = any || f[n] > 0;
+        }
+        row_lit[size_t(kk - box.lo[2]) * by + size_t(jj - box.lo[1])] = any;
       }
-      row_lit[size_t(kk - lo[2]) * by + size_t(jj - lo[1])] = any;
-    }
-  });
-  // A corner of the tetrahedra: a grid node, or the centre of a cube split around it.
-  struct Corner {
-    size_t key;               // grid node index, or node count + the cube's lowest node index
-    Eigen::Vector3d pos;
-    float f, fx, fy;
-    bool inside() const { return f > 0; }
-  };
-  // Where a grid edge leaves the model: from its inside corner, the first place where either
-  // stack's interval ends. Each stack's distance is interpolated on its own; a distance clamped at
-  // -cap (an empty beam, or one whose end is further than cap) says only that the surface lies
-  // somewhere between the two corners, and the midpoint is the unbiased guess. Interpolating the
-  // minimum of the two instead pulls every vertex towards the inside corner wherever the other stack
-  // is the nearer one: the inward bias of the model's surface.
-  auto exit_fraction = [&](const Corner& in, const Corner& out) {
-    double t = 1.0;
-    for (const auto [vi, vo] : {std::pair<double, double>{in.fx, out.fx}, {in.fy, out.fy}}) {
-      if (vo > 0) continue;  // this stack keeps the outside corner: not where the model ends
-      const double tc = vo <= -cap + 1e-6 ? 0.5 : vi / (vi - vo);
-      t = std::min(t, tc);
-    }
-    // A grid node inside has both distances positive, so t is in (0, 1] already; a cube's centre
-    // that the silhouettes put inside may not, and its vertex must stay on the edge.
-    return std::clamp(t, 0.0, 1.0);
-  };
-  auto node_pos = [&](int i, int j, int k) {
+    });
+  }
+  // Padded grid node (i, j, k) in the box's arrays; its whole-grid index names it (edge keys).
+  size_t index(int i, int j, int k) const {
+    return (size_t(k - box.lo[2]) * by + size_t(j - box.lo[1])) * bx + size_t(i - box.lo[0]);
+  }
+  size_t grid_index(int i, int j, int k) const { return (size_t(k) * gy + j) * gx + i; }
+  size_t node_count() const { return size_t(gx) * gy * gz; }
+  bool lit(int j, int k) const { return row_lit[size_t(k - box.lo[2]) * by + size_t(j - box.lo[1])] != 0; }
+  Eigen::Vector3d position(int i, int j, int k) const {
     return Eigen::Vector3d(m.x_centre(i - 1), m.y_centre(j - 1), m.z_centre(k - 1));
-  };
-  // 2. Marching tetrahedra, vertices shared through their edge.
-  std::unordered_map<std::uint64_t, int> edge_vertex;
-  auto vertex_on = [&](const Corner& a, const Corner& b) {
-    const std::uint64_t key = a.key < b.key ? (std::uint64_t(a.key) << 32) | std::uint64_t(b.key)
-                                            : (std::uint64_t(b.key) << 32) | std::uint64_t(a.key);
-    auto it = edge_vertex.find(key);
-    if (it != edge_vertex.end()) return it->second;
-    const Corner& in = a.inside() ? a : b;
-    const Corner& out = a.inside() ? b : a;
-    double t = exit_fraction(in, out);
-    // An edge along no beam (a z edge, a diagonal, an edge to a cube's centre): no interval end
-    // says where it crosses; the silhouettes do.
-    const Eigen::Vector3d step = out.pos - in.pos;
-    const bool along_a_beam = step.z() == 0 && (step.x() == 0 || step.y() == 0);
-    if (!along_a_beam && !carved_from.empty()) {
-      const double ts = silhouette_exit(carved_from, in.pos, out.pos);
-      if (ts >= 0) t = ts;
-    }
-    mesh.vertices.push_back(in.pos + t * step);
-    const int id = int(mesh.vertices.size()) - 1;
-    edge_vertex.emplace(key, id);
-    return id;
-  };
-  auto march = [&](const Corner* c[4]) {
+  }
+};
+
+// A corner of the tetrahedra: a grid node, or the centre of a cube split around it.
+struct Corner {
+  size_t key;               // grid node index, or node count + the cube's lowest node index
+  Eigen::Vector3d pos;
+  float f, fx, fy;
+  bool inside() const { return f > 0; }
+};
+
+// Marching tetrahedra into `mesh`, the vertices shared through their edge.
+class TetraMarcher {
+ public:
+  TetraMarcher(const NodeField& field, const std::vector<kernels::SilhouetteView>& carved_from, TriangleMesh& mesh)
+      : cap_(field.cap), carved_from_(carved_from), mesh_(mesh) {}
+
+  void march(const Corner* c[4]) {
     SmallList in, out;
     for (int q = 0; q < 4; ++q) (c[q]->inside() ? in : out).push_back(q);
     if (in.empty() || out.empty()) return;
@@ -241,7 +227,7 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
       int a = vertex_on(*c[ea.first], *c[ea.second]), b = vertex_on(*c[eb.first], *c[eb.second]),
           d = vertex_on(*c[ec.first], *c[ec.second]);
       if ((mb - ma).cross(mc - ma).dot(outward) < 0) std::swap(b, d);
-      mesh.triangles.emplace_back(a, b, d);
+      mesh_.triangles.emplace_back(a, b, d);
     };
     if (in.size() == 1 || out.size() == 1) {
       const int lone = in.size() == 1 ? in[0] : out[0];
@@ -252,88 +238,158 @@ TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
       emit({in[0], out[0]}, {in[0], out[1]}, {in[1], out[1]});
       emit({in[0], out[0]}, {in[1], out[1]}, {in[1], out[0]});
     }
-  };
-  static const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  // The six tetrahedra around the main diagonal 0-6 (Kuhn's split). Every face is cut along its
-  // diagonal from the low-low to the high-high corner, the same in every cube, so faces conform.
-  static const int tets[6][4] = {{0, 5, 1, 6}, {0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}};
-  // Each face's corners in order round it, from its low-low corner: its Kuhn diagonal is q0-q2.
-  static const int faces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4}, {3, 2, 6, 7}, {0, 3, 7, 4}, {1, 2, 6, 5}};
-  // A face with one corner inside (or one outside) whose lone corner is off the Kuhn diagonal is
-  // cut along the other diagonal, through that corner: the vertex on it then lands on the model's
-  // convex (concave) edge itself, where the Kuhn diagonal would bevel the edge off. Only the
-  // face's own values decide, so both cubes sharing it cut it alike; a cube with such a face is
-  // split into twelve tetrahedra around its centre, two on each face.
-  auto anti_diagonal = [&](const size_t id[8], int face) {
-    const int* q = faces[face];
-    int in = 0;
-    for (int r = 0; r < 4; ++r) in += f[id[q[r]]] > 0;
-    if (in != 1 && in != 3) return false;
-    const bool lone_inside = in == 1;
-    return (f[id[q[1]]] > 0) == lone_inside || (f[id[q[3]]] > 0) == lone_inside;
-  };
-  const size_t node_count = size_t(gx) * gy * gz;
-  for (int k = lo[2]; k < hi[2]; ++k)
-    for (int j = lo[1]; j < hi[1]; ++j) {
+  }
+
+ private:
+  // Where a grid edge leaves the model: from its inside corner, the first place where either
+  // stack's interval ends. Each stack's distance is interpolated on its own; a distance clamped at
+  // -cap (an empty beam, or one whose end is further than cap) says only that the surface lies
+  // somewhere between the two corners, and the midpoint is the unbiased guess. Interpolating the
+  // minimum of the two instead pulls every vertex towards the inside corner wherever the other stack
+  // is the nearer one: the inward bias of the model's surface.
+  double exit_fraction(const Corner& in, const Corner& out) const {
+    double t = 1.0;
+    for (const auto [vi, vo] : {std::pair<double, double>{in.fx, out.fx}, {in.fy, out.fy}}) {
+      if (vo > 0) continue;  // this stack keeps the outside corner: not where the model ends
+      const double tc = vo <= -cap_ + 1e-6 ? 0.5 : vi / (vi - vo);
+      t = std::min(t, tc);
+    }
+    // A grid node inside has both distances positive, so t is in (0, 1] already; a cube's centre
+    // that the silhouettes put inside may not, and its vertex must stay on the edge.
+    return std::clamp(t, 0.0, 1.0);
+  }
+
+  int vertex_on(const Corner& a, const Corner& b) {
+    const std::uint64_t key = a.key < b.key ? (std::uint64_t(a.key) << 32) | std::uint64_t(b.key)
+                                            : (std::uint64_t(b.key) << 32) | std::uint64_t(a.key);
+    auto it = edge_vertex_.find(key);
+    if (it != edge_vertex_.end()) return it->second;
+    const Corner& in = a.inside() ? a : b;
+    const Corner& out = a.inside() ? b : a;
+    double t = exit_fraction(in, out);
+    // An edge along no beam (a z edge, a diagonal, an edge to a cube's centre): no interval end
+    // says where it crosses; the silhouettes do.
+    const Eigen::Vector3d step = out.pos - in.pos;
+    const bool along_a_beam = step.z() == 0 && (step.x() == 0 || step.y() == 0);
+    if (!along_a_beam && !carved_from_.empty()) {
+      const double ts = silhouette_exit(carved_from_, in.pos, out.pos);
+      if (ts >= 0) t = ts;
+    }
+    mesh_.vertices.push_back(in.pos + t * step);
+    const int id = int(mesh_.vertices.size()) - 1;
+    edge_vertex_.emplace(key, id);
+    return id;
+  }
+
+  double cap_;
+  const std::vector<kernels::SilhouetteView>& carved_from_;
+  TriangleMesh& mesh_;
+  std::unordered_map<std::uint64_t, int> edge_vertex_;
+};
+
+constexpr int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+// The six tetrahedra around the main diagonal 0-6 (Kuhn's split). Every face is cut along its
+// diagonal from the low-low to the high-high corner, the same in every cube, so faces conform.
+constexpr int kTets[6][4] = {{0, 5, 1, 6}, {0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6}, {0, 7, 4, 6}, {0, 4, 5, 6}};
+// Each face's corners in order round it, from its low-low corner: its Kuhn diagonal is q0-q2.
+constexpr int kFaces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4}, {3, 2, 6, 7}, {0, 3, 7, 4}, {1, 2, 6, 5}};
+
+// A face with one corner inside (or one outside) whose lone corner is off the Kuhn diagonal is
+// cut along the other diagonal, through that corner: the vertex on it then lands on the model's
+// convex (concave) edge itself, where the Kuhn diagonal would bevel the edge off. Only the face's
+// own values decide, so both cubes sharing it cut it alike; a cube with such a face is split into
+// twelve tetrahedra around its centre, two on each face.
+bool cut_on_anti_diagonal(const NodeField& field, const size_t id[8], int face) {
+  const int* q = kFaces[face];
+  int in = 0;
+  for (int r = 0; r < 4; ++r) in += field.f[id[q[r]]] > 0;
+  if (in != 1 && in != 3) return false;
+  const bool lone_inside = in == 1;
+  return (field.f[id[q[1]]] > 0) == lone_inside || (field.f[id[q[3]]] > 0) == lone_inside;
+}
+
+// The centre of a cube split around it: the corners' mean, for each stack (so its sign, and an
+// edge's vertex where no silhouette bounds it, follow the same rule as the nodes'). Where the
+// silhouettes alone bound the cube (each outside corner is outside one of them), they decide the
+// centre too: the corners' mean misjudges a centre near a convex edge.
+Corner cube_centre(const Corner cs[8], size_t key, const std::vector<kernels::SilhouetteView>& carved_from) {
+  Corner centre;
+  centre.key = key;
+  centre.pos = Eigen::Vector3d::Zero();
+  double sx = 0, sy = 0;
+  for (int c = 0; c < 8; ++c) {
+    centre.pos += cs[c].pos / 8.0;
+    sx += cs[c].fx / 8.0;
+    sy += cs[c].fy / 8.0;
+  }
+  centre.fx = float(sx);
+  centre.fy = float(sy);
+  centre.f = std::min(centre.fx, centre.fy);
+  if (centre.f == 0.0f) centre.f = centre.fx = centre.fy = -1e-6f;
+  if (!carved_from.empty()) {
+    bool bounded = true;
+    for (int c = 0; c < 8 && bounded; ++c) bounded = cs[c].inside() || !inside_silhouettes(carved_from, cs[c].pos);
+    if (bounded) {
+      const bool in = inside_silhouettes(carved_from, centre.pos);
+      if (in != centre.inside()) centre.f = in ? 1e-6f : -1e-6f;
+    }
+  }
+  return centre;
+}
+
+// The cell whose lowest node is (i, j, k): six tetrahedra, or twelve around its centre when a
+// face is cut on its other diagonal.
+void march_cell(const NodeField& field, int i, int j, int k, const std::vector<kernels::SilhouetteView>& carved_from,
+                TetraMarcher& marcher) {
+  size_t id[8], key[8];
+  int inside = 0;
+  for (int c = 0; c < 8; ++c) {
+    id[c] = field.index(i + kCorner[c][0], j + kCorner[c][1], k + kCorner[c][2]);
+    key[c] = field.grid_index(i + kCorner[c][0], j + kCorner[c][1], k + kCorner[c][2]);
+    inside += field.f[id[c]] > 0;
+  }
+  if (inside == 0 || inside == 8) return;
+  Corner cs[9];
+  for (int c = 0; c < 8; ++c)
+    cs[c] = {key[c], field.position(i + kCorner[c][0], j + kCorner[c][1], k + kCorner[c][2]), field.f[id[c]],
+             field.fx[id[c]], field.fy[id[c]]};
+  bool flip[6], any_flip = false;
+  for (int face = 0; face < 6; ++face) any_flip |= flip[face] = !carved_from.empty() && cut_on_anti_diagonal(field, id, face);
+  if (!any_flip) {
+    for (const auto& t : kTets) {
+      const Corner* c[4] = {&cs[t[0]], &cs[t[1]], &cs[t[2]], &cs[t[3]]};
+      marcher.march(c);
+    }
+    return;
+  }
+  cs[8] = cube_centre(cs, field.node_count() + key[0], carved_from);
+  const Corner& centre = cs[8];
+  for (int face = 0; face < 6; ++face) {
+    const int* q = kFaces[face];
+    const int a = flip[face] ? q[1] : q[0], b = flip[face] ? q[2] : q[1], d = flip[face] ? q[3] : q[2],
+              e = flip[face] ? q[0] : q[3];
+    // The face's two triangles (a, b, d) and (a, d, e), each with the centre.
+    const Corner* t1[4] = {&cs[a], &cs[b], &cs[d], &centre};
+    const Corner* t2[4] = {&cs[a], &cs[d], &cs[e], &centre};
+    marcher.march(t1);
+    marcher.march(t2);
+  }
+}
+
+}  // namespace
+
+TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
+                                const std::vector<kernels::SilhouetteView>& carved_from) {
+  TriangleMesh mesh;
+  const std::optional<NodeBox> box = inside_capable_box(m, d);
+  if (!box) return mesh;  // no node is inside
+  const NodeField field(m, d, *box);
+  TetraMarcher marcher(field, carved_from, mesh);
+  for (int k = box->lo[2]; k < box->hi[2]; ++k)
+    for (int j = box->lo[1]; j < box->hi[1]; ++j) {
       // A row of cells whose four node rows hold no positive value has no surface.
-      if (!lit(j, k) && !lit(j + 1, k) && !lit(j, k + 1) && !lit(j + 1, k + 1)) continue;
-      for (int i = lo[0]; i < hi[0]; ++i) {
-        size_t id[8], key[8];
-        int inside = 0;
-        for (int c = 0; c < 8; ++c) {
-          id[c] = idx(i + corner[c][0], j + corner[c][1], k + corner[c][2]);
-          key[c] = grid_index(i + corner[c][0], j + corner[c][1], k + corner[c][2]);
-          inside += f[id[c]] > 0;
-        }
-        if (inside == 0 || inside == 8) continue;
-        Corner cs[9];
-        for (int c = 0; c < 8; ++c)
-          cs[c] = {key[c], node_pos(i + corner[c][0], j + corner[c][1], k + corner[c][2]), f[id[c]], fx[id[c]], fy[id[c]]};
-        bool flip[6], any_flip = false;
-        for (int face = 0; face < 6; ++face) any_flip |= flip[face] = !carved_from.empty() && anti_diagonal(id, face);
-        if (!any_flip) {
-          for (const auto& t : tets) {
-            const Corner* c[4] = {&cs[t[0]], &cs[t[1]], &cs[t[2]], &cs[t[3]]};
-            march(c);
-          }
-          continue;
-        }
-        // The centre: the corners' mean, for each stack (so its sign, and an edge's vertex where
-        // no silhouette bounds it, follow the same rule as the nodes').
-        Corner& centre = cs[8];
-        centre.key = node_count + key[0];
-        centre.pos = Eigen::Vector3d::Zero();
-        double sx = 0, sy = 0;
-        for (int c = 0; c < 8; ++c) {
-          centre.pos += cs[c].pos / 8.0;
-          sx += cs[c].fx / 8.0;
-          sy += cs[c].fy / 8.0;
-        }
-        centre.fx = float(sx);
-        centre.fy = float(sy);
-        centre.f = std::min(centre.fx, centre.fy);
-        if (centre.f == 0.0f) centre.f = centre.fx = centre.fy = -1e-6f;
-        // Where the silhouettes alone bound the cube (each outside corner is outside one of them),
-        // they decide the centre too: the corners' mean misjudges a centre near a convex edge.
-        if (!carved_from.empty()) {
-          bool bounded = true;
-          for (int c = 0; c < 8 && bounded; ++c) bounded = cs[c].inside() || !inside_silhouettes(carved_from, cs[c].pos);
-          if (bounded) {
-            const bool in = inside_silhouettes(carved_from, centre.pos);
-            if (in != centre.inside()) centre.f = in ? 1e-6f : -1e-6f;
-          }
-        }
-        for (int face = 0; face < 6; ++face) {
-          const int* q = faces[face];
-          const int a = flip[face] ? q[1] : q[0], b = flip[face] ? q[2] : q[1], d = flip[face] ? q[3] : q[2],
-                    e = flip[face] ? q[0] : q[3];
-          // The face's two triangles (a, b, d) and (a, d, e), each with the centre.
-          const Corner* t1[4] = {&cs[a], &cs[b], &cs[d], &centre};
-          const Corner* t2[4] = {&cs[a], &cs[d], &cs[e], &centre};
-          march(t1);
-          march(t2);
-        }
-      }
+      if (!field.lit(j, k) && !field.lit(j + 1, k) && !field.lit(j, k + 1) && !field.lit(j + 1, k + 1)) continue;
+      for (int i = box->lo[0]; i < box->hi[0]; ++i) march_cell(field, i, j, k, carved_from, marcher);
     }
   return mesh;
 }

@@ -110,73 +110,57 @@ Pose shifted_in_camera(const Pose& camera_from_world, const Eigen::Vector2d& shi
   return p;
 }
 
-ViewRegistration register_views(const Capture& capture, const std::vector<Silhouette>& silhouettes,
-                                const BeamModel& beams, const CarveSettings& carve, const RegistrationSettings& s) {
-  const Stopwatch clock;
-  ViewRegistration r;
-  const size_t n = capture.views.size();
-  r.view_mm.assign(n, Eigen::Vector2d::Zero());
-  if (n < 3) return r;  // two views leave each one nothing to be held against but the other
-  const Views views(capture, silhouettes, beams, carve);
-  std::vector<std::vector<cv::Point2f>> edge(n);
-  tbb::parallel_for(size_t(0), n, [&](size_t i) { edge[i] = boundary_pixels(silhouettes[i].mask); });
-  auto poses_with = [&](const Eigen::Vector2d& common, const std::vector<Eigen::Vector2d>& own) {
-    std::vector<Pose> p(n);
-    for (size_t i = 0; i < n; ++i) p[i] = shifted_in_camera(capture.views[i].camera_from_world, common + own[i]);
-    return p;
-  };
-  // How far (RMS px) each view's silhouette boundary stands outside the hull the others carve, seen
-  // from it: 0 for views that agree and exact masks. Mean over the views.
-  auto incoherence = [&](const std::vector<Pose>& poses) {
-    double sum = 0;
-    int counted = 0;
-    for (size_t k = 0; k < n; ++k) {
-      if (edge[k].empty()) continue;
-      const CameraModel& cam = capture.camera_of(capture.views[k]);
-      const TriangleMesh hull = extract_model_mesh(beams, views.carve_all_but(poses, k));
-      cv::Rect roi = cv::boundingRect(edge[k]);
-      roi = cv::Rect(roi.x - 2, roi.y - 2, roi.width + 4, roi.height + 4) & cv::Rect(0, 0, cam.width, cam.height);
-      const cv::Mat seen = reproject_mesh(hull, cam, poses[k], roi);
-      double outside = 0;
-      if (cv::countNonZero(seen) == 0) {
-        outside = s.max_shift_px;  // the others carved all of it away: as far out as a shift may go
-      } else {
-        cv::Mat distance;
-        cv::distanceTransform(seen == 0, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-        double sq = 0;
-        for (const cv::Point2f& p : edge[k]) {
-          const double d = std::min<double>(distance.at<float>(int(p.y) - roi.y, int(p.x) - roi.x), s.max_shift_px);
-          sq += d * d;
-        }
-        outside = std::sqrt(sq / double(edge[k].size()));
+namespace {
+
+std::vector<Pose> shifted_poses(const Capture& capture, const Eigen::Vector2d& common,
+                                const std::vector<Eigen::Vector2d>& own) {
+  std::vector<Pose> p(capture.views.size());
+  for (size_t i = 0; i < p.size(); ++i) p[i] = shifted_in_camera(capture.views[i].camera_from_world, common + own[i]);
+  return p;
+}
+
+// How far (RMS px) each view's silhouette boundary stands outside the hull the others carve, seen
+// from it: 0 for views that agree and exact masks. Mean over the views.
+double incoherence(const Capture& capture, const Views& views, const BeamModel& beams,
+                   const std::vector<std::vector<cv::Point2f>>& edge, const std::vector<Pose>& poses,
+                   const RegistrationSettings& s) {
+  double sum = 0;
+  int counted = 0;
+  for (size_t k = 0; k < edge.size(); ++k) {
+    if (edge[k].empty()) continue;
+    const CameraModel& cam = capture.camera_of(capture.views[k]);
+    const TriangleMesh hull = extract_model_mesh(beams, views.carve_all_but(poses, k));
+    cv::Rect roi = cv::boundingRect(edge[k]);
+    roi = cv::Rect(roi.x - 2, roi.y - 2, roi.width + 4, roi.height + 4) & cv::Rect(0, 0, cam.width, cam.height);
+    const cv::Mat seen = reproject_mesh(hull, cam, poses[k], roi);
+    double outside = 0;
+    if (cv::countNonZero(seen) == 0) {
+      outside = s.max_shift_px;  // the others carved all of it away: as far out as a shift may go
+    } else {
+      cv::Mat distance;
+      cv::distanceTransform(seen == 0, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+      double sq = 0;
+      for (const cv::Point2f& p : edge[k]) {
+        const double d = std::min<double>(distance.at<float>(int(p.y) - roi.y, int(p.x) - roi.x), s.max_shift_px);
+        sq += d * d;
       }
-      sum += outside;
-      ++counted;
+      outside = std::sqrt(sq / double(edge[k].size()));
     }
-    return counted ? sum / counted : 0.0;
-  };
-  const std::vector<Eigen::Vector2d> none(n, Eigen::Vector2d::Zero());
-  r.volume_before_mm3 = views.volume(views.carve_all_but(poses_with(Eigen::Vector2d::Zero(), none), n));
-  r.incoherence_before_px = incoherence(poses_with(Eigen::Vector2d::Zero(), none));
-  if (r.incoherence_before_px < s.min_incoherence_px) {  // coherent enough as given: no search
-    r.incoherence_after_px = r.incoherence_before_px;
-    r.volume_after_mm3 = r.volume_before_mm3;
-    r.ms = clock.ms();
-    return r;
+    sum += outside;
+    ++counted;
   }
-  // 1. The common shift, by the volume the views carve together.
-  double volume = 0;
-  Eigen::Vector2d common = climb(
-      [&](const Eigen::Vector2d& t) {
-        return views.volume(views.carve_all_but(poses_with(t, none), n));
-      },
-      Eigen::Vector2d::Zero(), s.common_range_mm, s.common_step_mm, s.finest_step_mm, s.min_gain, volume);
-  // 2. Each view's own, against what the others carve.
-  std::vector<Eigen::Vector2d> own = none;
+  return counted ? sum / counted : 0.0;
+}
+
+// Each view's own shift, against what the others carve, in passes until none moves.
+std::vector<Eigen::Vector2d> own_shifts(const Capture& capture, const Views& views, const Eigen::Vector2d& common,
+                                        const RegistrationSettings& s) {
+  const size_t n = capture.views.size();
+  std::vector<Eigen::Vector2d> own(n, Eigen::Vector2d::Zero());
   for (int pass = 0; pass < s.per_view_passes; ++pass) {
     bool moved = false;
     for (size_t i = 0; i < n; ++i) {
-      const BeamData rest = views.carve_all_but(poses_with(common, own), i);
+      const BeamData rest = views.carve_all_but(shifted_poses(capture, common, own), i);
       double v = 0;
       const Eigen::Vector2d best = climb(
           [&](const Eigen::Vector2d& t) {
@@ -190,22 +174,59 @@ ViewRegistration register_views(const Capture& capture, const std::vector<Silhou
     }
     if (!moved) break;
   }
-  // 3. The views' own shifts, less what is a move of the whole scene: shifts R_i w (the world
-  // moved by w, seen in each camera) carve the same hull wherever the object stands, so the volume
-  // cannot see them, but they would move the model, and the grasp, by w. The least-squares w goes.
-  // (The common shift is no such move: the same shift in every camera frame is not a world
-  // translation seen from cameras turned different ways.)
+  return own;
+}
+
+// The views' own shifts, less what is a move of the whole scene: shifts R_i w (the world moved by
+// w, seen in each camera) carve the same hull wherever the object stands, so the volume cannot see
+// them, but they would move the model, and the grasp, by w. The least-squares w goes. (The common
+// shift is no such move: the same shift in every camera frame is not a world translation seen from
+// cameras turned different ways.)
+void remove_scene_move(const Capture& capture, std::vector<Eigen::Vector2d>& own) {
   Eigen::Matrix3d normal = 1e-9 * Eigen::Matrix3d::Identity();
   Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = 0; i < own.size(); ++i) {
     const Eigen::Matrix<double, 2, 3> P = capture.views[i].camera_from_world.topLeftCorner<2, 3>();
     normal += P.transpose() * P;
     rhs += P.transpose() * own[i];
   }
   const Eigen::Vector3d w = normal.ldlt().solve(rhs);
-  for (size_t i = 0; i < n; ++i) own[i] -= capture.views[i].camera_from_world.topLeftCorner<2, 3>() * w;
-  r.incoherence_after_px = incoherence(poses_with(common, own));
-  r.volume_after_mm3 = views.volume(views.carve_all_but(poses_with(common, own), n));
+  for (size_t i = 0; i < own.size(); ++i) own[i] -= capture.views[i].camera_from_world.topLeftCorner<2, 3>() * w;
+}
+
+}  // namespace
+
+ViewRegistration register_views(const Capture& capture, const std::vector<Silhouette>& silhouettes,
+                                const BeamModel& beams, const CarveSettings& carve, const RegistrationSettings& s) {
+  const Stopwatch clock;
+  ViewRegistration r;
+  const size_t n = capture.views.size();
+  r.view_mm.assign(n, Eigen::Vector2d::Zero());
+  if (n < 3) return r;  // two views leave each one nothing to be held against but the other
+  const Views views(capture, silhouettes, beams, carve);
+  std::vector<std::vector<cv::Point2f>> edge(n);
+  tbb::parallel_for(size_t(0), n, [&](size_t i) { edge[i] = boundary_pixels(silhouettes[i].mask); });
+  const std::vector<Eigen::Vector2d> none(n, Eigen::Vector2d::Zero());
+  const std::vector<Pose> as_given = shifted_poses(capture, Eigen::Vector2d::Zero(), none);
+  r.volume_before_mm3 = views.volume(views.carve_all_but(as_given, n));
+  r.incoherence_before_px = incoherence(capture, views, beams, edge, as_given, s);
+  if (r.incoherence_before_px < s.min_incoherence_px) {  // coherent enough as given: no search
+    r.incoherence_after_px = r.incoherence_before_px;
+    r.volume_after_mm3 = r.volume_before_mm3;
+    r.ms = clock.ms();
+    return r;
+  }
+  // 1. The common shift, by the volume the views carve together; 2. each view's own; 3. less a
+  // move of the whole scene.
+  double volume = 0;
+  const Eigen::Vector2d common = climb(
+      [&](const Eigen::Vector2d& t) { return views.volume(views.carve_all_but(shifted_poses(capture, t, none), n)); },
+      Eigen::Vector2d::Zero(), s.common_range_mm, s.common_step_mm, s.finest_step_mm, s.min_gain, volume);
+  std::vector<Eigen::Vector2d> own = own_shifts(capture, views, common, s);
+  remove_scene_move(capture, own);
+  const std::vector<Pose> registered = shifted_poses(capture, common, own);
+  r.incoherence_after_px = incoherence(capture, views, beams, edge, registered, s);
+  r.volume_after_mm3 = views.volume(views.carve_all_but(registered, n));
   // 4. Kept only when the views then agree better: the largest hull is not always the true one.
   r.accepted = r.incoherence_after_px < r.incoherence_before_px - s.min_coherence_gain_px &&
                r.incoherence_after_px < s.max_incoherence_ratio * r.incoherence_before_px;

@@ -164,6 +164,253 @@ Reach sweep_reach(const std::vector<Pose>& frames, const Capture& capture, const
   return r;
 }
 
+// What the gain counts: each unobserved facet (by its area), or each unobserved model point (by
+// its volume), with the lines along which the capture's views already tested it; `facet` of a
+// unit is what a sweep must light to settle it.
+struct GainUnits {
+  std::vector<FacetState> state;
+  std::vector<int> facet;
+  std::vector<ModelPoint> points;  // the volumetric gain's units
+};
+
+// Within near_grasp_mm of a contact of the grasps in focus a unit weighs near_grasp_weight times more.
+double grasp_weight(const GraspFocus& focus, const NextViewSettings& s, const Eigen::Vector3d& c) {
+  for (const Eigen::Vector3d& g : focus.contacts)
+    if ((g - c).norm() <= s.near_grasp_mm) return s.near_grasp_weight;
+  return 1.0;
+}
+
+// The volumetric gain's units: the model's unobserved points, and the lines of sight of every
+// capture view whose image holds each.
+GainUnits unobserved_points(const TriangleMesh& surface, const std::vector<char>& unobserved, const Capture& capture,
+                            const std::vector<Silhouette>& silhouettes, const GraspFocus& focus,
+                            const NextViewSettings& s) {
+  GainUnits u;
+  const double spacing = s.volume_spacing_mm > 0 ? s.volume_spacing_mm : s.evidence.beam_size;
+  const double voxel = spacing * spacing * spacing;
+  for (const ModelPoint& p : model_points(surface, spacing))
+    if (p.facet >= 0 && unobserved[size_t(p.facet)]) u.points.push_back(p);
+  u.state.resize(u.points.size());
+  u.facet.resize(u.points.size());
+  tbb::parallel_for(size_t(0), u.points.size(), [&](size_t q) {
+    FacetState& st = u.state[q];
+    st.unobserved = true;
+    st.area = voxel;
+    st.weight = grasp_weight(focus, s, u.points[q].p) * voxel;
+    u.facet[q] = u.points[q].facet;
+    for (size_t i = 0; i < capture.views.size() && i < silhouettes.size(); ++i) {
+      if (silhouettes[i].mask.empty()) continue;
+      const View& v = capture.views[i];
+      const CameraModel& cam = v.camera ? *v.camera : capture.camera;
+      if (!inside_image(cam, v.camera_from_world, u.points[q].p, 0.0)) continue;
+      u.state[q].lines.push_back((u.points[q].p - camera_centre(v.camera_from_world)).normalized());
+    }
+  });
+  return u;
+}
+
+// The rim gain's units: every facet, the unobserved ones with the in-plane lines of the views on
+// whose cone they lie.
+GainUnits unobserved_facet_units(const Facets& facets, const std::vector<char>& unobserved, const Capture& capture,
+                                 const std::vector<Silhouette>& silhouettes, const GraspFocus& focus,
+                                 const NextViewSettings& s) {
+  GainUnits u;
+  const size_t nt = facets.area.size();
+  u.state.resize(nt);
+  u.facet.resize(nt);
+  const ViewCones cones(capture, silhouettes, s.evidence);
+  tbb::parallel_for(size_t(0), nt, [&](size_t f) {
+    FacetState& st = u.state[f];
+    const Eigen::Vector3d& c = facets.centroid[f];
+    const Eigen::Vector3d& n = facets.normal[f];
+    u.facet[f] = int(f);
+    st.area = facets.area[f];
+    st.unobserved = unobserved[f] != 0;
+    if (!st.unobserved) return;
+    st.weight = grasp_weight(focus, s, c) * st.area;
+    for (size_t i = 0; i < cones.views(); ++i) {
+      Eigen::Vector3d sight;
+      if (!cones.on_cone(i, c, n, s.rim_cos, &sight)) continue;
+      const Eigen::Vector3d l = in_plane(sight, n);
+      if (!l.isZero()) st.lines.push_back(l);
+    }
+  });
+  return u;
+}
+
+// What each candidate would settle (reach, in gain units) and, for a sweep, the facets it lights.
+struct CandidateReach {
+  std::vector<Reach> reach, sweep_facets;
+};
+
+CandidateReach candidate_reach(const TriangleMesh& surface, const Facets& facets, const std::vector<char>& observed,
+                               const std::vector<char>& unobserved, const GainUnits& units, bool by_volume,
+                               const Capture& capture, const std::vector<ViewCandidate>& candidates,
+                               const NextViewSettings& s) {
+  const size_t nt = facets.area.size();
+  RayScene model_scene, observed_scene;
+  model_scene.add_mesh(surface, 0);
+  model_scene.commit();
+  const bool any_observed = std::any_of(observed.begin(), observed.end(), [](char c) { return c != 0; });
+  if (any_observed) observed_scene.add_mesh(facets_of(surface, observed), 0);
+  observed_scene.commit();
+  CandidateReach r;
+  r.reach.resize(candidates.size());
+  r.sweep_facets.resize(candidates.size());
+  std::vector<std::vector<int>> points_of_facet;
+  if (by_volume) {
+    points_of_facet.resize(nt);
+    for (size_t q = 0; q < units.points.size(); ++q) points_of_facet[size_t(units.points[q].facet)].push_back(int(q));
+  }
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    const ViewCandidate& v = candidates[k];
+    if (v.poses.empty()) continue;
+    if (v.kind == ViewCandidate::Kind::LaserSweep) {
+      r.sweep_facets[k] = sweep_reach(v.poses, capture, facets, unobserved, model_scene, s);
+      if (!by_volume) {
+        r.reach[k] = r.sweep_facets[k];
+        continue;
+      }
+      for (const auto& e : r.sweep_facets[k].units)
+        for (int q : points_of_facet[size_t(e.first)]) r.reach[k].units.emplace_back(q, Eigen::Vector3d::Zero());
+    } else {
+      r.reach[k] = by_volume ? view_reach_points(v.poses.front(), capture.camera, units.points, observed_scene,
+                                                 any_observed, s)
+                             : view_reach(v.poses.front(), capture.camera, facets, units.state, observed_scene,
+                                          any_observed, s);
+    }
+  }
+  return r;
+}
+
+// The greedy choice over the candidates: what each would still settle, and taking one within the
+// arm's time budget.
+class GreedyChoice {
+ public:
+  GreedyChoice(const std::vector<ViewCandidate>& candidates, GainUnits& units, const CandidateReach& reach,
+               const NextViewSettings& s, const MotionSeconds& motion_seconds, size_t facet_count, NextViewPlan& plan)
+      : candidates_(candidates), units_(units), reach_(reach), s_(s), motion_seconds_(motion_seconds), plan_(plan),
+        cos_new_(std::cos(s.new_line_deg * kDeg)), lit_(facet_count, 0), taken_(candidates.size(), 0) {}
+
+  // The candidate's gain and area as things stand.
+  ChosenView expected(size_t k) const {
+    ChosenView c{k, 0, 0};
+    for (const auto& e : reach_.reach[k].units)
+      if (counts(candidates_[k], e)) {
+        c.gain += units_.state[size_t(e.first)].weight;
+        c.area += units_.state[size_t(e.first)].area;
+      }
+    return c;
+  }
+
+  // Takes a candidate when the arm can add it within the motion budget (false: passed over).
+  bool take(ChosenView c) {
+    if (motion_seconds_) {
+      std::vector<size_t> order;
+      for (const ChosenView& v : plan_.chosen) order.push_back(v.candidate);
+      order.push_back(c.candidate);
+      double seconds = 1e30;
+      try {
+        seconds = motion_seconds_(order);
+      } catch (...) {
+      }
+      if (seconds > s_.max_motion_s) return false;
+      plan_.motion_s = seconds;
+    }
+    const ViewCandidate& v = candidates_[c.candidate];
+    if (v.kind == ViewCandidate::Kind::LaserSweep) {
+      for (const auto& e : reach_.sweep_facets[c.candidate].units) lit_[size_t(e.first)] = 1;
+    } else {
+      for (const auto& e : reach_.reach[c.candidate].units)
+        if (counts(v, e)) units_.state[size_t(e.first)].lines.push_back(e.second);
+    }
+    taken_[c.candidate] = 1;
+    plan_.settled_weight += c.gain;
+    plan_.chosen.push_back(c);
+    return true;
+  }
+
+  // Each pad of the best grasp under the laser share first: the sweeps that would bring it to the
+  // share, shortest first (the arm's time; then the most of the pad lit); the first the arm can
+  // add is taken.
+  void light_the_pads(const GraspFocus& focus, const Facets& facets, const std::vector<char>& observed) {
+    const size_t nt = facets.area.size();
+    for (size_t side = 0; side < focus.pads.size() && int(plan_.chosen.size()) < s_.max_extra; ++side) {
+      double area = 0, seen = 0;
+      std::vector<char> on_pad(nt, 0);
+      for (int f : focus.pads[side]) {
+        if (f < 0 || size_t(f) >= nt) continue;
+        on_pad[size_t(f)] = 1;
+        area += facets.area[size_t(f)];
+        if (observed[size_t(f)] || lit_[size_t(f)]) seen += facets.area[size_t(f)];
+      }
+      if (area <= 0 || seen >= s_.pad_laser_share * area) continue;
+      std::vector<std::pair<double, size_t>> lights;
+      for (size_t k = 0; k < candidates_.size(); ++k) {
+        if (taken_[k] || candidates_[k].kind != ViewCandidate::Kind::LaserSweep) continue;
+        double a = 0;
+        for (const auto& e : reach_.sweep_facets[k].units)
+          if (on_pad[size_t(e.first)] && !lit_[size_t(e.first)]) a += facets.area[size_t(e.first)];
+        if (seen + a >= s_.pad_laser_share * area) lights.emplace_back(a, k);
+      }
+      std::stable_sort(lights.begin(), lights.end(), [&](const auto& x, const auto& y) {
+        const size_t fx = candidates_[x.second].poses.size(), fy = candidates_[y.second].poses.size();
+        return fx != fy ? fx < fy : x.first > y.first;
+      });
+      for (const auto& [a, k] : lights) {
+        ChosenView c = expected(k);
+        c.for_pad = int(side);
+        if (take(c)) break;
+        ++plan_.passed_over;
+      }
+    }
+  }
+
+  // Then the largest gain first, until the count, the candidates or the gain run out.
+  void choose_by_gain() {
+    plan_.stopped = "budget";
+    while (int(plan_.chosen.size()) < s_.max_extra) {
+      ChosenView best;
+      bool any = false;
+      for (size_t k = 0; k < candidates_.size(); ++k) {
+        if (taken_[k]) continue;
+        const ChosenView c = expected(k);
+        if (!any || c.gain > best.gain) best = c, any = true;
+      }
+      if (!any) {
+        plan_.stopped = plan_.passed_over ? "motion budget" : "no candidates";
+        break;
+      }
+      if (best.gain <= 0 || best.gain < s_.min_gain * plan_.unobserved_weight) {
+        plan_.stopped = "gain under threshold";
+        break;
+      }
+      if (!take(best)) {
+        taken_[best.candidate] = 1;  // passed over: too far, or not reachable from the others
+        ++plan_.passed_over;
+      }
+    }
+  }
+
+ private:
+  // Whether a unit a candidate reaches still counts: not lit by a sweep taken, and (for a view)
+  // along a line new for it.
+  bool counts(const ViewCandidate& v, const std::pair<int, Eigen::Vector3d>& e) const {
+    const FacetState& st = units_.state[size_t(e.first)];
+    if (lit_[size_t(units_.facet[size_t(e.first)])]) return false;
+    return v.kind == ViewCandidate::Kind::LaserSweep || line_is_new(st, e.second, cos_new_);
+  }
+
+  const std::vector<ViewCandidate>& candidates_;
+  GainUnits& units_;
+  const CandidateReach& reach_;
+  const NextViewSettings& s_;
+  const MotionSeconds& motion_seconds_;
+  NextViewPlan& plan_;
+  double cos_new_;
+  std::vector<char> lit_, taken_;
+};
+
 }  // namespace
 
 NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidence& evidence, const Capture& capture,
@@ -174,65 +421,13 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
   NextViewPlan plan;
   plan.gain = s.gain;
   const Facets facets = facet_geometry(surface);
-  const size_t nt = surface.triangles.size();
   const bool by_volume = s.gain == NextViewGain::Volume;
   std::vector<char> observed = laser_observed(evidence);
-  observed.resize(nt, 0);
+  observed.resize(surface.triangles.size(), 0);
   const std::vector<char> unobserved = unobserved_facets(facets, evidence, s.table_mm);
-  auto grasp_weight = [&](const Eigen::Vector3d& c) {
-    for (const Eigen::Vector3d& g : focus.contacts)
-      if ((g - c).norm() <= s.near_grasp_mm) return s.near_grasp_weight;
-    return 1.0;
-  };
-  // What the gain counts: each unobserved facet (by its area), or each unobserved model point (by
-  // its volume); `facet` is what a sweep must light to settle it.
-  std::vector<FacetState> state;
-  std::vector<int> unit_facet;
-  std::vector<ModelPoint> points;
-  if (by_volume) {
-    const double spacing = s.volume_spacing_mm > 0 ? s.volume_spacing_mm : s.evidence.beam_size;
-    const double voxel = spacing * spacing * spacing;
-    for (const ModelPoint& p : model_points(surface, spacing))
-      if (p.facet >= 0 && unobserved[size_t(p.facet)]) points.push_back(p);
-    state.resize(points.size());
-    unit_facet.resize(points.size());
-    // The lines each point was tested along: every capture view whose image holds it.
-    tbb::parallel_for(size_t(0), points.size(), [&](size_t q) {
-      FacetState& st = state[q];
-      st.unobserved = true;
-      st.area = voxel;
-      st.weight = grasp_weight(points[q].p) * voxel;
-      unit_facet[q] = points[q].facet;
-      for (size_t i = 0; i < capture.views.size() && i < silhouettes.size(); ++i) {
-        if (silhouettes[i].mask.empty()) continue;
-        const View& v = capture.views[i];
-        const CameraModel& cam = v.camera ? *v.camera : capture.camera;
-        if (!inside_image(cam, v.camera_from_world, points[q].p, 0.0)) continue;
-        st.lines.push_back((points[q].p - camera_centre(v.camera_from_world)).normalized());
-      }
-    });
-  } else {
-    state.resize(nt);
-    unit_facet.resize(nt);
-    const ViewCones cones(capture, silhouettes, s.evidence);
-    tbb::parallel_for(size_t(0), nt, [&](size_t f) {
-      FacetState& st = state[f];
-      const Eigen::Vector3d& c = facets.centroid[f];
-      const Eigen::Vector3d& n = facets.normal[f];
-      unit_facet[f] = int(f);
-      st.area = facets.area[f];
-      st.unobserved = unobserved[f] != 0;
-      if (!st.unobserved) return;
-      st.weight = grasp_weight(c) * st.area;
-      for (size_t i = 0; i < cones.views(); ++i) {
-        Eigen::Vector3d sight;
-        if (!cones.on_cone(i, c, n, s.rim_cos, &sight)) continue;
-        const Eigen::Vector3d l = in_plane(sight, n);
-        if (!l.isZero()) st.lines.push_back(l);
-      }
-    });
-  }
-  for (const FacetState& st : state) {
+  GainUnits units = by_volume ? unobserved_points(surface, unobserved, capture, silhouettes, focus, s)
+                              : unobserved_facet_units(facets, unobserved, capture, silhouettes, focus, s);
+  for (const FacetState& st : units.state) {
     if (!st.unobserved) continue;
     plan.unobserved_area += st.area;
     plan.unobserved_weight += st.weight;
@@ -241,136 +436,12 @@ NextViewPlan choose_next_views(const TriangleMesh& surface, const SurfaceEvidenc
     plan.stopped = "no candidates";
     return plan;
   }
-  RayScene model_scene, observed_scene;
-  model_scene.add_mesh(surface, 0);
-  model_scene.commit();
-  const bool any_observed = std::any_of(observed.begin(), observed.end(), [](char c) { return c != 0; });
-  if (any_observed) observed_scene.add_mesh(facets_of(surface, observed), 0);
-  observed_scene.commit();
-
-  // reach: the units each candidate would settle; sweep_facets: the facets each sweep lights.
-  std::vector<Reach> reach(candidates.size()), sweep_facets(candidates.size());
-  std::vector<std::vector<int>> points_of_facet;
-  if (by_volume) {
-    points_of_facet.resize(nt);
-    for (size_t q = 0; q < points.size(); ++q) points_of_facet[size_t(points[q].facet)].push_back(int(q));
-  }
-  for (size_t k = 0; k < candidates.size(); ++k) {
-    const ViewCandidate& v = candidates[k];
-    if (v.poses.empty()) continue;
-    if (v.kind == ViewCandidate::Kind::LaserSweep) {
-      sweep_facets[k] = sweep_reach(v.poses, capture, facets, unobserved, model_scene, s);
-      if (!by_volume) {
-        reach[k] = sweep_facets[k];
-        continue;
-      }
-      for (const auto& e : sweep_facets[k].units)
-        for (int q : points_of_facet[size_t(e.first)]) reach[k].units.emplace_back(q, Eigen::Vector3d::Zero());
-    } else {
-      reach[k] = by_volume ? view_reach_points(v.poses.front(), capture.camera, points, observed_scene, any_observed, s)
-                           : view_reach(v.poses.front(), capture.camera, facets, state, observed_scene, any_observed, s);
-    }
-  }
-
-  const double cos_new = std::cos(s.new_line_deg * kDeg);
-  std::vector<char> lit(nt, 0), taken(candidates.size(), 0);
-  auto counts = [&](const ViewCandidate& v, const std::pair<int, Eigen::Vector3d>& e) {
-    const FacetState& st = state[size_t(e.first)];
-    if (lit[size_t(unit_facet[size_t(e.first)])]) return false;
-    return v.kind == ViewCandidate::Kind::LaserSweep || line_is_new(st, e.second, cos_new);
-  };
-  auto expected = [&](size_t k) {
-    ChosenView c{k, 0, 0};
-    for (const auto& e : reach[k].units)
-      if (counts(candidates[k], e)) {
-        c.gain += state[size_t(e.first)].weight;
-        c.area += state[size_t(e.first)].area;
-      }
-    return c;
-  };
-  for (size_t k = 0; k < candidates.size(); ++k) plan.first_gains.push_back(expected(k).gain);
-  // Takes a candidate when the arm can add it within the motion budget (false: passed over).
-  auto take = [&](ChosenView c) {
-    if (motion_seconds) {
-      std::vector<size_t> order;
-      for (const ChosenView& v : plan.chosen) order.push_back(v.candidate);
-      order.push_back(c.candidate);
-      double seconds = 1e30;
-      try {
-        seconds = motion_seconds(order);
-      } catch (...) {
-      }
-      if (seconds > s.max_motion_s) return false;
-      plan.motion_s = seconds;
-    }
-    const ViewCandidate& v = candidates[c.candidate];
-    if (v.kind == ViewCandidate::Kind::LaserSweep) {
-      for (const auto& e : sweep_facets[c.candidate].units) lit[size_t(e.first)] = 1;
-    } else {
-      for (const auto& e : reach[c.candidate].units)
-        if (counts(v, e)) state[size_t(e.first)].lines.push_back(e.second);
-    }
-    taken[c.candidate] = 1;
-    plan.settled_weight += c.gain;
-    plan.chosen.push_back(c);
-    return true;
-  };
-
-  // The best grasp's pads first.
-  for (size_t side = 0; side < focus.pads.size() && int(plan.chosen.size()) < s.max_extra; ++side) {
-    double area = 0, seen = 0;
-    std::vector<char> on_pad(nt, 0);
-    for (int f : focus.pads[side]) {
-      if (f < 0 || size_t(f) >= nt) continue;
-      on_pad[size_t(f)] = 1;
-      area += facets.area[size_t(f)];
-      if (observed[size_t(f)] || lit[size_t(f)]) seen += facets.area[size_t(f)];
-    }
-    if (area <= 0 || seen >= s.pad_laser_share * area) continue;
-    // The sweeps that would bring the pad to the share, shortest first (the arm's time; then the
-    // most of the pad lit); the first the arm can add is taken.
-    std::vector<std::pair<double, size_t>> lights;
-    for (size_t k = 0; k < candidates.size(); ++k) {
-      if (taken[k] || candidates[k].kind != ViewCandidate::Kind::LaserSweep) continue;
-      double a = 0;
-      for (const auto& e : sweep_facets[k].units)
-        if (on_pad[size_t(e.first)] && !lit[size_t(e.first)]) a += facets.area[size_t(e.first)];
-      if (seen + a >= s.pad_laser_share * area) lights.emplace_back(a, k);
-    }
-    std::stable_sort(lights.begin(), lights.end(), [&](const auto& x, const auto& y) {
-      const size_t fx = candidates[x.second].poses.size(), fy = candidates[y.second].poses.size();
-      return fx != fy ? fx < fy : x.first > y.first;
-    });
-    for (const auto& [a, k] : lights) {
-      ChosenView c = expected(k);
-      c.for_pad = int(side);
-      if (take(c)) break;
-      ++plan.passed_over;
-    }
-  }
-
-  plan.stopped = "budget";
-  while (int(plan.chosen.size()) < s.max_extra) {
-    ChosenView best;
-    bool any = false;
-    for (size_t k = 0; k < candidates.size(); ++k) {
-      if (taken[k]) continue;
-      const ChosenView c = expected(k);
-      if (!any || c.gain > best.gain) best = c, any = true;
-    }
-    if (!any) {
-      plan.stopped = plan.passed_over ? "motion budget" : "no candidates";
-      break;
-    }
-    if (best.gain <= 0 || best.gain < s.min_gain * plan.unobserved_weight) {
-      plan.stopped = "gain under threshold";
-      break;
-    }
-    if (!take(best)) {
-      taken[best.candidate] = 1;  // passed over: too far, or not reachable from the others
-      ++plan.passed_over;
-    }
-  }
+  const CandidateReach reach =
+      candidate_reach(surface, facets, observed, unobserved, units, by_volume, capture, candidates, s);
+  GreedyChoice choice(candidates, units, reach, s, motion_seconds, surface.triangles.size(), plan);
+  for (size_t k = 0; k < candidates.size(); ++k) plan.first_gains.push_back(choice.expected(k).gain);
+  choice.light_the_pads(focus, facets, observed);
+  choice.choose_by_gain();
   return plan;
 }
 

@@ -33,6 +33,103 @@ double pick_width_tolerance(const PickSettings& s, double beam_size_mm) {
   return std::max(s.width_tolerance_mm, 1.5 * beam_size_mm);
 }
 
+namespace {
+
+// The moves of one grasp in the jaw order whose path plans and whose approach is the quicker
+// (joint 6 may turn half a circle less; the first order on a tie): both give the same grasp. Empty
+// when neither plans (`why` says what refused the last).
+struct GraspMoves {
+  std::vector<Waypoint6> moves;      // approach, grasp, lift
+  std::optional<Waypoint6> detour;   // back to rest first
+  bool flipped = false;
+};
+GraspMoves plan_grasp_moves(Rig& rig, const Grasp& g, const Gripper& gripper, const PlanSettings& plan,
+                            const PickSettings& s, const std::optional<Joints>& rest, std::string& why) {
+  GraspMoves best;
+  double quickest = std::numeric_limits<double>::infinity();
+  const Joints here = rig.robot.state().joints;
+  const double opening = opening_on_approach(g, gripper);
+  for (bool flip : {false, true}) {
+    Grasp twin = g;
+    if (flip) twin.world_from_tool = jaw_flipped(g.world_from_tool);
+    std::vector<Waypoint6> candidate;
+    for (const Waypoint& w : grasp_waypoints(twin, gripper, plan)) {
+      const MotionKind kind = w.name == "approach" ? MotionKind::Joint : MotionKind::Straight;
+      const double speed = w.name == "grasp" ? s.approach_speed_mm_s : s.lift_speed_mm_s;
+      // The fingers as the jaws stand on the way in (the lift checked as if still open so far).
+      candidate.push_back({w.name, rig.flange_for_tool(w.world_from_tool), kind, kind == MotionKind::Joint ? 0 : speed,
+                           opening});
+    }
+    std::optional<Waypoint6> via_rest;
+    double seconds = 0;
+    // Retreat: back up along the approach if the grip is refused (same pose as approach).
+    try {
+      check_moves(rig, here, candidate);
+      seconds = rig.planner.plan(here, candidate[0].base_from_flange, MotionKind::Joint, "approach", 0, opening).duration;
+    } catch (const MotionError& e) {
+      why = e.what();
+      if (!rest) continue;
+      // Through the rest pose: back there first, then the same moves.
+      std::vector<Waypoint6> via = candidate;
+      via.insert(via.begin(), {"back to rest before the approach", rig.planner.arm().forward(*rest), MotionKind::Joint});
+      try {
+        check_moves(rig, here, via);
+        seconds = rig.planner.plan(here, via[0].base_from_flange, MotionKind::Joint, via[0].name).duration +
+                  rig.planner.plan(*rest, candidate[0].base_from_flange, MotionKind::Joint, "approach", 0, opening).duration;
+      } catch (const MotionError&) {
+        continue;
+      }
+      via_rest = via.front();
+    }
+    if (seconds >= quickest) continue;
+    quickest = seconds;
+    best.moves = candidate;
+    best.detour = via_rest;
+    best.flipped = flip;
+  }
+  return best;
+}
+
+// Open, approach, close where the jaws stall, judge the width, lift, judge the slip. Returns
+// whether it held; `attempt` says what happened.
+bool try_grasp(Rig& rig, const Grasp& g, const Gripper& gripper, const GraspMoves& m, const PickSettings& s,
+               size_t rank, CycleLog& log, PickAttempt& attempt) {
+  const double opening = opening_on_approach(g, gripper);
+  if (m.detour) {
+    log.event("grasp " + std::to_string(rank) + ": the approach is refused from here; going through rest");
+    rig.robot.move(m.detour->base_from_flange, m.detour->kind, m.detour->name);
+  }
+  rig.robot.open_gripper(opening);
+  rig.robot.move(m.moves[0].base_from_flange, m.moves[0].kind, "approach");
+  rig.robot.move(m.moves[1].base_from_flange, m.moves[1].kind, "grasp", m.moves[1].speed_mm_s);
+  const double target = std::max(0.0, g.width - s.close_beyond_mm);
+  attempt.measured_width = rig.robot.close_gripper(target);
+  const double error = attempt.measured_width - g.width;
+  const bool closed_fully = attempt.measured_width <= target + 0.05;
+  const double wider = s.width_tolerance_mm + s.wider_allowance_mm;
+  if (closed_fully || error < -s.width_tolerance_mm || error > wider) {
+    attempt.outcome = closed_fully ? "nothing between the jaws (closed to " + mm(attempt.measured_width) + ")"
+                                   : "jaws stopped at " + mm(attempt.measured_width) + ", planned " + mm(g.width) +
+                                         " (-" + mm(s.width_tolerance_mm) + ", +" + mm(wider) +
+                                         "): not the planned surfaces";
+    log.event("grasp " + std::to_string(rank) + ": " + attempt.outcome + "; backing off");
+    rig.robot.open_gripper(opening);
+    rig.robot.move(m.moves[0].base_from_flange, MotionKind::Straight, "retreat", s.lift_speed_mm_s);
+    return false;
+  }
+  rig.robot.move(m.moves[2].base_from_flange, m.moves[2].kind, "lift", m.moves[2].speed_mm_s);
+  // The width after the lift says whether the object slipped out.
+  const double after = rig.robot.state().gripper_width;
+  if (std::abs(after - attempt.measured_width) > s.slip_width_mm) {
+    attempt.outcome = "the object slipped during the lift";
+    return false;
+  }
+  attempt.outcome = "held";
+  return true;
+}
+
+}  // namespace
+
 PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripper, const PlanSettings& plan,
                 const PickSettings& s, CycleLog& log, const std::optional<Joints>& rest) {
   PickResult result;
@@ -45,91 +142,18 @@ PickResult pick(Rig& rig, const std::vector<Grasp>& ranked, const Gripper& gripp
     PickAttempt attempt;
     attempt.rank = int(rank);
     attempt.planned_width = g.width;
-    // Both jaw orders give the same grasp; take the one whose path plans and whose approach is
-    // the quicker (joint 6 may turn half a circle less), the first order on a tie.
-    std::vector<Waypoint6> moves;
-    std::optional<Waypoint6> detour;  // back to rest first
-    double quickest = std::numeric_limits<double>::infinity();
     std::string why;
-    const Joints here = rig.robot.state().joints;
-    const double opening = opening_on_approach(g, gripper);
-    for (bool flip : {false, true}) {
-      Grasp twin = g;
-      if (flip) twin.world_from_tool = jaw_flipped(g.world_from_tool);
-      std::vector<Waypoint6> candidate;
-      for (const Waypoint& w : grasp_waypoints(twin, gripper, plan)) {
-        const MotionKind kind = w.name == "approach" ? MotionKind::Joint : MotionKind::Straight;
-        const double speed = w.name == "grasp" ? s.approach_speed_mm_s : s.lift_speed_mm_s;
-        // The fingers as the jaws stand on the way in (the lift checked as if still open so far).
-        candidate.push_back({w.name, rig.flange_for_tool(w.world_from_tool), kind, kind == MotionKind::Joint ? 0 : speed,
-                             opening});
-      }
-      std::optional<Waypoint6> via_rest;
-      double seconds = 0;
-      // Retreat: back up along the approach if the grip is refused (same pose as approach).
-      try {
-        check_moves(rig, here, candidate);
-        seconds = rig.planner.plan(here, candidate[0].base_from_flange, MotionKind::Joint, "approach", 0, opening).duration;
-      } catch (const MotionError& e) {
-        why = e.what();
-        if (!rest) continue;
-        // Through the rest pose: back there first, then the same moves.
-        std::vector<Waypoint6> via = candidate;
-        via.insert(via.begin(), {"back to rest before the approach", rig.planner.arm().forward(*rest), MotionKind::Joint});
-        try {
-          check_moves(rig, here, via);
-          seconds = rig.planner.plan(here, via[0].base_from_flange, MotionKind::Joint, via[0].name).duration +
-                    rig.planner.plan(*rest, candidate[0].base_from_flange, MotionKind::Joint, "approach", 0, opening).duration;
-        } catch (const MotionError&) {
-          continue;
-        }
-        via_rest = via.front();
-      }
-      if (seconds >= quickest) continue;
-      quickest = seconds;
-      moves = candidate;
-      detour = via_rest;
-      attempt.flipped = flip;
-    }
-    if (moves.empty()) {
+    const GraspMoves moves = plan_grasp_moves(rig, g, gripper, plan, s, rest, why);
+    attempt.flipped = moves.flipped;
+    if (moves.moves.empty()) {
       attempt.outcome = "unreachable: " + why;
       log.event("grasp " + std::to_string(rank) + " unreachable, trying the next");
       result.attempts.push_back(attempt);
       continue;
     }
-    if (detour) {
-      log.event("grasp " + std::to_string(rank) + ": the approach is refused from here; going through rest");
-      rig.robot.move(detour->base_from_flange, detour->kind, detour->name);
-    }
-    rig.robot.open_gripper(opening);
-    rig.robot.move(moves[0].base_from_flange, moves[0].kind, "approach");
-    rig.robot.move(moves[1].base_from_flange, moves[1].kind, "grasp", moves[1].speed_mm_s);
-    const double target = std::max(0.0, g.width - s.close_beyond_mm);
-    attempt.measured_width = rig.robot.close_gripper(target);
-    const double error = attempt.measured_width - g.width;
-    const bool closed_fully = attempt.measured_width <= target + 0.05;
-    const double wider = s.width_tolerance_mm + s.wider_allowance_mm;
-    if (closed_fully || error < -s.width_tolerance_mm || error > wider) {
-      attempt.outcome = closed_fully ? "nothing between the jaws (closed to " + mm(attempt.measured_width) + ")"
-                                     : "jaws stopped at " + mm(attempt.measured_width) + ", planned " + mm(g.width) +
-                                           " (-" + mm(s.width_tolerance_mm) + ", +" + mm(wider) +
-                                           "): not the planned surfaces";
-      log.event("grasp " + std::to_string(rank) + ": " + attempt.outcome + "; backing off");
-      rig.robot.open_gripper(opening);
-      rig.robot.move(moves[0].base_from_flange, MotionKind::Straight, "retreat", s.lift_speed_mm_s);
-      result.attempts.push_back(attempt);
-      continue;
-    }
-    rig.robot.move(moves[2].base_from_flange, moves[2].kind, "lift", moves[2].speed_mm_s);
-    // The width after the lift says whether the object slipped out.
-    const double after = rig.robot.state().gripper_width;
-    if (std::abs(after - attempt.measured_width) > s.slip_width_mm) {
-      attempt.outcome = "the object slipped during the lift";
-      result.attempts.push_back(attempt);
-      continue;
-    }
-    attempt.outcome = "held";
+    const bool held = try_grasp(rig, g, gripper, moves, s, rank, log, attempt);
     result.attempts.push_back(attempt);
+    if (!held) continue;
     result.held = true;
     result.rank = int(rank);
     result.world_from_tool = attempt.flipped ? jaw_flipped(g.world_from_tool) : g.world_from_tool;

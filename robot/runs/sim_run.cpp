@@ -31,66 +31,64 @@ robot::Calibration calibrate_sim_rig(unsigned seed, robot::CycleLog& log) {
   return robot::calibrate(rig, robot::BoardSpec{}, plan, board.as_built.flange_from_laser, log).calibration;
 }
 
-SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
-  const Stopwatch host;
-  SimRunOutcome out;
-  out.world_from_object = object_pose(spec.object.mesh, spec.pose, spec.seed);
-  SimErrors errors = spec.errors;
-  errors.seed = spec.seed;
-  WorkcellSettings ws;
-  ws.gripper = spec.gripper;
-  ws.errors = errors;
-  ws.render.seed = spec.seed;
-  auto finish = [&] {
-    out.host_ms = host.ms();
-    return out;
-  };
+namespace {
 
-  // Calibration: given, or found on the simulated rig with the board on the table.
+// Calibration: given, or found on the simulated rig with the board on the table. False when it
+// failed (the outcome then says why).
+bool calibrate_for(const SimRunSpec& spec, robot::CycleLog& log, SimRunOutcome& out) {
   if (spec.calibration) {
     out.calibration = *spec.calibration;
-  } else {
-    try {
-      out.calibration = calibrate_sim_rig(spec.seed, log);
-    } catch (const robot::CalibrationError& e) {
-      out.error = e.what();
-      out.fail(robot::RunStage::Calibrate, e.what(), ExitStatus::Pipeline);
-      return finish();
-    } catch (const robot::RobotError& e) {
-      out.error = e.what();
-      out.fail(robot::RunStage::Calibrate, e.what(), ExitStatus::Robot);
-      out.stop_confirmed = true;  // the simulated arm stops when told
-      return finish();
-    }
-    out.calibrated = true;
+    return true;
   }
-  robot::Calibration used = out.calibration;
+  try {
+    out.calibration = calibrate_sim_rig(spec.seed, log);
+  } catch (const robot::CalibrationError& e) {
+    out.error = e.what();
+    out.fail(robot::RunStage::Calibrate, e.what(), ExitStatus::Pipeline);
+    return false;
+  } catch (const robot::RobotError& e) {
+    out.error = e.what();
+    out.fail(robot::RunStage::Calibrate, e.what(), ExitStatus::Robot);
+    out.stop_confirmed = true;  // the simulated arm stops when told
+    return false;
+  }
+  out.calibrated = true;
+  return true;
+}
+
+// The calibration as the cycle uses it: with the run's hand-eye error on top.
+robot::Calibration with_hand_eye_error(robot::Calibration used, const SimErrors& errors, unsigned seed) {
   if (errors.hand_eye_mm > 0 || errors.hand_eye_deg > 0) {
-    std::mt19937 rng(spec.seed * 31u + 7u);
+    std::mt19937 rng(seed * 31u + 7u);
     used.flange_from_camera = used.flange_from_camera * random_pose_error(rng, errors.hand_eye_mm, errors.hand_eye_deg);
   }
+  return used;
+}
 
-  SimWorkcell cell(default_arm(), spec.object.mesh, out.world_from_object, ws);
-  if (spec.physics) {
-    // The lift as the physics sees it (the jaws close and lift, no hold or shake): a part that
-    // stays behind lets the jaws close on, and the cycle's width check after its lift sees that,
-    // as it would on a real gripper. The hold's verdict below is still the whole test.
-    PhysicsHoldSettings lift_only;
-    lift_only.hold_s = 0;
-    lift_only.shake_s = 0;
-    cell.robot.set_lift_judge([&spec, &out, &cell, lift_only](const Pose& world_from_tool) -> std::optional<double> {
-      PhysicsHold ph;
-      Gripper from_open = spec.gripper;  // the jaws close from the gap they stood at
-      from_open.max_opening = cell.robot.last_open_width();
-      try {
-        ph = judge_hold_with_physics(spec.object, out.world_from_object, world_from_tool, from_open, lift_only);
-      } catch (const PipelineError&) {
-        return 0.0;  // MuJoCo refused the model: the jaws stay, and the hold's verdict below says so
-      }
-      if (!ph.touched || !ph.touching_at_end) return std::nullopt;
-      return ph.width_mm - ph.width_at_end_mm;
-    });
-  }
+// The lift as the physics sees it (the jaws close and lift, no hold or shake): a part that stays
+// behind lets the jaws close on, and the cycle's width check after its lift sees that, as it would
+// on a real gripper. The hold's verdict (judge_truth) is still the whole test.
+void feel_the_lift(SimWorkcell& cell, const SimRunSpec& spec, const Pose& world_from_object) {
+  PhysicsHoldSettings lift_only;
+  lift_only.hold_s = 0;
+  lift_only.shake_s = 0;
+  cell.robot.set_lift_judge([&spec, world_from_object, &cell, lift_only](const Pose& world_from_tool) -> std::optional<double> {
+    PhysicsHold ph;
+    Gripper from_open = spec.gripper;  // the jaws close from the gap they stood at
+    from_open.max_opening = cell.robot.last_open_width();
+    try {
+      ph = judge_hold_with_physics(spec.object, world_from_object, world_from_tool, from_open, lift_only);
+    } catch (const PipelineError&) {
+      return 0.0;  // MuJoCo refused the model: the jaws stay, and the hold's verdict says so
+    }
+    if (!ph.touched || !ph.touching_at_end) return std::nullopt;
+    return ph.width_mm - ph.width_at_end_mm;
+  });
+}
+
+// The cycle on the workcell; a robot or pipeline error stops it in the stage it was in.
+void run_cycle_on(SimWorkcell& cell, const robot::Calibration& used, const SimRunSpec& spec, robot::CycleLog& log,
+                  SimRunOutcome& out) {
   robot::Rig rig = cell.rig(used);
   robot::CycleSettings cs;
   cs.gripper = spec.gripper;
@@ -109,24 +107,11 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
     out.fail(robot::run_stage_of(out.result.stage), e.what(), ExitStatus::Pipeline);
     log.event("stopped: " + out.error);
   }
-  out.motion_s = cell.robot.motion_seconds();
-  if (out.result.model)
-    out.accuracy = evaluate_model(out.result.model->beams, out.result.model->combined, out.result.model->mesh,
-                                  cell.world.object_in_world());
-  const bool any_grasp = !out.result.plan.grasps.empty() || !out.result.fallback_grasps.empty();
-  if (any_grasp) out.planned_width = out.result.grasp_at(0).width;
-  if (!out.error.empty()) return finish();
+}
 
+// The cycle says held: what does the truth say, at the jaws' real pose when they closed?
+void judge_truth(const SimWorkcell& cell, const SimRunSpec& spec, SimRunOutcome& out) {
   const robot::PickResult& pick = out.result.pick;
-  if (!any_grasp) {
-    out.fail(robot::RunStage::Plan, out.result.plan.reason, ExitStatus::Pipeline);
-    return finish();
-  }
-  if (!pick.held) {
-    out.fail(robot::RunStage::Pick, pick.reason, ExitStatus::Pipeline);
-    return finish();
-  }
-  // The cycle says held: what does the truth say, at the jaws' real pose when they closed?
   out.planned_width = out.result.grasp_at(pick.rank).width;
   out.true_width = cell.robot.last_closing().width;
   out.truth_geometric = cell.robot.last_hold().pass();
@@ -150,6 +135,45 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
                                : "the jaws reported a hold, but the true object is not held (rays from the pads)",
              ExitStatus::Pipeline);
   }
+}
+
+}  // namespace
+
+SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
+  const Stopwatch host;
+  SimRunOutcome out;
+  auto finish = [&] {
+    out.host_ms = host.ms();
+    return out;
+  };
+  out.world_from_object = object_pose(spec.object.mesh, spec.pose, spec.seed);
+  SimErrors errors = spec.errors;
+  errors.seed = spec.seed;
+  if (!calibrate_for(spec, log, out)) return finish();
+  WorkcellSettings ws;
+  ws.gripper = spec.gripper;
+  ws.errors = errors;
+  ws.render.seed = spec.seed;
+  SimWorkcell cell(default_arm(), spec.object.mesh, out.world_from_object, ws);
+  if (spec.physics) feel_the_lift(cell, spec, out.world_from_object);
+  run_cycle_on(cell, with_hand_eye_error(out.calibration, errors, spec.seed), spec, log, out);
+
+  out.motion_s = cell.robot.motion_seconds();
+  if (out.result.model)
+    out.accuracy = evaluate_model(out.result.model->beams, out.result.model->combined, out.result.model->mesh,
+                                  cell.world.object_in_world());
+  const bool any_grasp = !out.result.plan.grasps.empty() || !out.result.fallback_grasps.empty();
+  if (any_grasp) out.planned_width = out.result.grasp_at(0).width;
+  if (!out.error.empty()) return finish();
+  if (!any_grasp) {
+    out.fail(robot::RunStage::Plan, out.result.plan.reason, ExitStatus::Pipeline);
+    return finish();
+  }
+  if (!out.result.pick.held) {
+    out.fail(robot::RunStage::Pick, out.result.pick.reason, ExitStatus::Pipeline);
+    return finish();
+  }
+  judge_truth(cell, spec, out);
   return finish();
 }
 

@@ -232,62 +232,30 @@ void check_simulated_object(const TriangleMesh& mesh, const std::string& name) {
                                mm(size.y()) + " x " + mm(size.z()) + ": not a closed solid (flat, open or degenerate)");
 }
 
-std::vector<ConvexPart> decompose_convex(const TriangleMesh& mesh, double voxel_mm) {
-  // 1. Connected components (by shared vertices).
-  const int nv = int(mesh.vertices.size());
-  std::vector<int> up(static_cast<size_t>(nv));
-  for (int i = 0; i < nv; ++i) up[size_t(i)] = i;
-  auto find = [&](int x) {
-    while (up[size_t(x)] != x) x = up[size_t(x)] = up[size_t(up[size_t(x)])];
-    return x;
-  };
-  for (const auto& t : mesh.triangles)
-    for (int k = 1; k < 3; ++k) up[size_t(find(t[k]))] = find(t[0]);
-  std::map<int, TriangleMesh> components;
-  std::vector<int> local(static_cast<size_t>(nv), -1);
-  for (const auto& t : mesh.triangles) {
-    TriangleMesh& c = components[find(t[0])];
-    Eigen::Vector3i lt;
-    for (int k = 0; k < 3; ++k) {
-      if (local[size_t(t[k])] < 0) {
-        local[size_t(t[k])] = int(c.vertices.size());
-        c.vertices.push_back(mesh.vertices[size_t(t[k])]);
-      }
-      lt[k] = local[size_t(t[k])];
-    }
-    c.triangles.push_back(lt);
+namespace {
+
+// Convex: every vertex on the inner side of every facet's plane (within tol).
+bool is_convex(const TriangleMesh& c, double tol) {
+  for (const auto& t : c.triangles) {
+    const Eigen::Vector3d &a = c.vertices[size_t(t[0])], &b = c.vertices[size_t(t[1])], &cc = c.vertices[size_t(t[2])];
+    const Eigen::Vector3d n = (b - a).cross(cc - a);
+    if (n.norm() < 1e-12) continue;
+    for (const auto& v : c.vertices)
+      if (n.normalized().dot(v - a) > tol) return false;
   }
-  std::vector<ConvexPart> parts;
-  for (const auto& [root, c] : components) {
-    // 2. Convex: every vertex on the inner side of every facet's plane.
-    Eigen::Vector3d lo, hi;
-    mesh_bounds(c, lo, hi);
-    const double tol = 1e-6 * (hi - lo).norm() + 1e-9;
-    bool convex = true;
-    for (const auto& t : c.triangles) {
-      const Eigen::Vector3d &a = c.vertices[size_t(t[0])], &b = c.vertices[size_t(t[1])], &cc = c.vertices[size_t(t[2])];
-      const Eigen::Vector3d n = (b - a).cross(cc - a);
-      if (n.norm() < 1e-12) continue;
-      for (const auto& v : c.vertices)
-        if (n.normalized().dot(v - a) > tol) {
-          convex = false;
-          break;
-        }
-      if (!convex) break;
-    }
-    if (convex) {
-      parts.push_back(c.vertices);
-      continue;
-    }
-    // 3. Voxels whose centres are inside (the parity of crossings along +z), then boxes: runs
-    // along x, extended over y while the next row has the same run, then over z likewise.
-    RayScene scene;
-    scene.add_mesh(c, 1);
-    scene.commit();
-    const Eigen::Vector3i n = ((hi - lo) / voxel_mm).array().ceil().cast<int>().max(1);
-    auto inside = [&](int i, int j) {
-      // One ray per column: the z ranges inside.
-      std::vector<char> col(size_t(n.z()), 0);
+  return true;
+}
+
+// The voxels of the box (lo, n voxels a side) whose centres are inside the closed mesh: the parity
+// of crossings along +z, one ray per column. Indexed (z * n.y + j) * n.x + i.
+std::vector<char> inside_voxels(const TriangleMesh& c, const Eigen::Vector3d& lo, const Eigen::Vector3i& n,
+                                double voxel_mm) {
+  RayScene scene;
+  scene.add_mesh(c, 1);
+  scene.commit();
+  std::vector<char> filled(size_t(n.x()) * n.y() * n.z(), 0);
+  for (int j = 0; j < n.y(); ++j)
+    for (int i = 0; i < n.x(); ++i) {
       const Eigen::Vector3d o(lo.x() + (i + 0.5) * voxel_mm, lo.y() + (j + 0.5) * voxel_mm, lo.z() - 1.0);
       std::vector<double> hits;
       double t0 = 0;
@@ -300,46 +268,63 @@ std::vector<ConvexPart> decompose_convex(const TriangleMesh& mesh, double voxel_
       for (size_t k = 0; k + 1 < hits.size(); k += 2)
         for (int z = 0; z < n.z(); ++z) {
           const double zc = lo.z() - o.z() + (z + 0.5) * voxel_mm;
-          if (zc > hits[k] && zc < hits[k + 1]) col[size_t(z)] = 1;
+          if (zc > hits[k] && zc < hits[k + 1]) filled[(size_t(z) * n.y() + j) * n.x() + i] = 1;
         }
-      return col;
-    };
-    std::vector<char> filled(size_t(n.x()) * n.y() * n.z(), 0);
-    auto at = [&](int i, int j, int z) -> char& { return filled[(size_t(z) * n.y() + j) * n.x() + i]; };
+    }
+  return filled;
+}
+
+// The filled voxels merged greedily into boxes: runs along x, extended over y while the next row
+// has the same run, then over z likewise. Each box as its 8 corners.
+void merge_into_boxes(std::vector<char>& filled, const Eigen::Vector3d& lo, const Eigen::Vector3i& n, double voxel_mm,
+                      std::vector<ConvexPart>& parts) {
+  auto at = [&](int i, int j, int z) -> char& { return filled[(size_t(z) * n.y() + j) * n.x() + i]; };
+  for (int z = 0; z < n.z(); ++z)
     for (int j = 0; j < n.y(); ++j)
       for (int i = 0; i < n.x(); ++i) {
-        const auto col = inside(i, j);
-        for (int z = 0; z < n.z(); ++z) at(i, j, z) = col[size_t(z)];
+        if (!at(i, j, z)) continue;
+        int i1 = i;
+        while (i1 + 1 < n.x() && at(i1 + 1, j, z)) ++i1;
+        auto row_full = [&](int jj, int zz) {
+          for (int ii = i; ii <= i1; ++ii)
+            if (!at(ii, jj, zz)) return false;
+          return true;
+        };
+        int j1 = j;
+        while (j1 + 1 < n.y() && row_full(j1 + 1, z)) ++j1;
+        int z1 = z;
+        auto layer_full = [&](int zz) {
+          for (int jj = j; jj <= j1; ++jj)
+            if (!row_full(jj, zz)) return false;
+          return true;
+        };
+        while (z1 + 1 < n.z() && layer_full(z1 + 1)) ++z1;
+        for (int zz = z; zz <= z1; ++zz)
+          for (int jj = j; jj <= j1; ++jj)
+            for (int ii = i; ii <= i1; ++ii) at(ii, jj, zz) = 0;
+        ConvexPart box;
+        for (int k = 0; k < 8; ++k)
+          box.emplace_back(lo.x() + (k & 1 ? i1 + 1 : i) * voxel_mm, lo.y() + (k & 2 ? j1 + 1 : j) * voxel_mm,
+                           lo.z() + (k & 4 ? z1 + 1 : z) * voxel_mm);
+        parts.push_back(std::move(box));
       }
-    for (int z = 0; z < n.z(); ++z)
-      for (int j = 0; j < n.y(); ++j)
-        for (int i = 0; i < n.x(); ++i) {
-          if (!at(i, j, z)) continue;
-          int i1 = i;
-          while (i1 + 1 < n.x() && at(i1 + 1, j, z)) ++i1;
-          auto row_full = [&](int jj, int zz) {
-            for (int ii = i; ii <= i1; ++ii)
-              if (!at(ii, jj, zz)) return false;
-            return true;
-          };
-          int j1 = j;
-          while (j1 + 1 < n.y() && row_full(j1 + 1, z)) ++j1;
-          int z1 = z;
-          auto layer_full = [&](int zz) {
-            for (int jj = j; jj <= j1; ++jj)
-              if (!row_full(jj, zz)) return false;
-            return true;
-          };
-          while (z1 + 1 < n.z() && layer_full(z1 + 1)) ++z1;
-          for (int zz = z; zz <= z1; ++zz)
-            for (int jj = j; jj <= j1; ++jj)
-              for (int ii = i; ii <= i1; ++ii) at(ii, jj, zz) = 0;
-          ConvexPart box;
-          for (int k = 0; k < 8; ++k)
-            box.emplace_back(lo.x() + (k & 1 ? i1 + 1 : i) * voxel_mm, lo.y() + (k & 2 ? j1 + 1 : j) * voxel_mm,
-                             lo.z() + (k & 4 ? z1 + 1 : z) * voxel_mm);
-          parts.push_back(std::move(box));
-        }
+}
+
+}  // namespace
+
+std::vector<ConvexPart> decompose_convex(const TriangleMesh& mesh, double voxel_mm) {
+  std::vector<ConvexPart> parts;
+  // Each connected component (engine/core/raycast.hpp), in the order its first triangle comes.
+  for (const TriangleMesh& c : connected_components(mesh)) {
+    Eigen::Vector3d lo, hi;
+    mesh_bounds(c, lo, hi);
+    if (is_convex(c, 1e-6 * (hi - lo).norm() + 1e-9)) {
+      parts.push_back(c.vertices);
+      continue;
+    }
+    const Eigen::Vector3i n = ((hi - lo) / voxel_mm).array().ceil().cast<int>().max(1);
+    std::vector<char> filled = inside_voxels(c, lo, n, voxel_mm);
+    merge_into_boxes(filled, lo, n, voxel_mm, parts);
   }
   return parts;
 }

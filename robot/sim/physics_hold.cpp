@@ -7,6 +7,8 @@
 #include <mutex>
 #include <numbers>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
@@ -89,10 +91,12 @@ double physics_part_volume(const ConvexPart& part) {
   return m->body_mass[1] / 1000.0 / (kM * kM * kM);
 }
 
-PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_from_object, const Pose& world_from_tool,
-                                    const Gripper& g, const PhysicsHoldSettings& s) {
-  // 1. The scene. Collision groups: object 3 (meets table and jaws), table 1, jaws 2 (the jaws
-  // never meet the table: the arm's motion checks keep them above it).
+namespace {
+
+// The scene as MJCF text. Collision groups: object 3 (meets table and jaws), table 1, jaws 2 (the
+// jaws never meet the table: the arm's motion checks keep them above it).
+std::string hold_scene(const SimObject& object, const Pose& world_from_object, const Pose& world_from_tool,
+                       const Gripper& g, const PhysicsHoldSettings& s) {
   const double open = g.max_opening;
   std::ostringstream x;
   x.precision(9);
@@ -149,116 +153,149 @@ PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_f
     x << "<position joint=\"j" << side << "\" kp=\"20000\" forcelimited=\"true\" forcerange=\"" << -s.grip_force_n << " "
       << s.grip_force_n << "\"/>";
   x << "</actuator>\n</mujoco>\n";
-  const ModelPtr m = load_mjcf(x.str());
-  const DataPtr d(mj_makeData(m.get()));
-  mjModel* M = m.get();
-  mjData* D = d.get();
-  const int object_body = mj_name2id(M, mjOBJ_BODY, "object");
-  const int jaw_body[2] = {mj_name2id(M, mjOBJ_BODY, "jaw0"), mj_name2id(M, mjOBJ_BODY, "jaw1")};
-  const int j0 = M->jnt_qposadr[mj_name2id(M, mjOBJ_JOINT, "j0")];
-  const int j0v = M->jnt_dofadr[mj_name2id(M, mjOBJ_JOINT, "j0")];
-  const int j1 = M->jnt_qposadr[mj_name2id(M, mjOBJ_JOINT, "j1")];
-  const int j1v = M->jnt_dofadr[mj_name2id(M, mjOBJ_JOINT, "j1")];
-  std::vector<mjtNum> pinned(D->qpos, D->qpos + 7);
-  auto object_pos = [&]() -> Eigen::Vector3d { return Eigen::Vector3d(D->xpos[3 * object_body], D->xpos[3 * object_body + 1], D->xpos[3 * object_body + 2]) / kM; };
-  auto touching = [&] {
+  return x.str();
+}
+
+// The loaded scene, stepped with the hand where the test puts it: the hand's motion prescribed,
+// the jaws force-limited, the object free.
+class HoldScene {
+ public:
+  HoldScene(const std::string& mjcf, const Pose& world_from_tool, double open_mm)
+      : model_(load_mjcf(mjcf)), data_(mj_makeData(model_.get())), M(model_.get()), D(data_.get()), open_(open_mm),
+        hand0_(world_from_tool.topRightCorner<3, 1>() * kM) {
+    object_body_ = mj_name2id(M, mjOBJ_BODY, "object");
+    jaw_body_[0] = mj_name2id(M, mjOBJ_BODY, "jaw0");
+    jaw_body_[1] = mj_name2id(M, mjOBJ_BODY, "jaw1");
+    j0_ = M->jnt_qposadr[mj_name2id(M, mjOBJ_JOINT, "j0")];
+    j0v_ = M->jnt_dofadr[mj_name2id(M, mjOBJ_JOINT, "j0")];
+    j1_ = M->jnt_qposadr[mj_name2id(M, mjOBJ_JOINT, "j1")];
+    j1v_ = M->jnt_dofadr[mj_name2id(M, mjOBJ_JOINT, "j1")];
+    pinned_.assign(D->qpos, D->qpos + 7);
+    for (int k = 0; k < 3; ++k) {
+      const int j = mj_name2id(M, mjOBJ_JOINT, ("h" + std::to_string(k)).c_str());
+      hq_[k] = M->jnt_qposadr[j];
+      hv_[k] = M->jnt_dofadr[j];
+    }
+    // The hand and jaws carry their own weight (the arm holds them): without this, gravity would
+    // pull them down within each step and the prescribed hand motion would put them back unseen by
+    // the contacts, which then creep (a few mm/s) as if the jaws slid down the object.
+    for (int b : {mj_name2id(M, mjOBJ_BODY, "hand"), jaw_body_[0], jaw_body_[1]})
+      D->xfrc_applied[6 * b + 2] = M->body_mass[b] * 9.81;
+  }
+
+  const Eigen::Vector3d& hand0() const { return hand0_; }
+  Eigen::Vector3d object_pos() const {
+    return Eigen::Vector3d(D->xpos[3 * object_body_], D->xpos[3 * object_body_ + 1], D->xpos[3 * object_body_ + 2]) / kM;
+  }
+  // The object's place relative to the hand, mm.
+  Eigen::Vector3d in_hand() const { return Eigen::Vector3d(object_pos() - (hand0_ + hand_offset_) / kM); }
+  double width_mm() const { return open_ - (D->qpos[j0_] + D->qpos[j1_]) / kM; }
+  bool touching() const {
     for (int c = 0; c < D->ncon; ++c) {
       const int b1 = M->geom_bodyid[D->contact[c].geom1], b2 = M->geom_bodyid[D->contact[c].geom2];
-      const bool jaw1 = b1 == jaw_body[0] || b1 == jaw_body[1], jaw2 = b2 == jaw_body[0] || b2 == jaw_body[1];
-      if ((jaw1 && b2 == object_body) || (jaw2 && b1 == object_body)) return true;
+      const bool jaw1 = b1 == jaw_body_[0] || b1 == jaw_body_[1], jaw2 = b2 == jaw_body_[0] || b2 == jaw_body_[1];
+      if ((jaw1 && b2 == object_body_) || (jaw2 && b1 == object_body_)) return true;
     }
     return false;
-  };
-  const Eigen::Vector3d hand0 = world_from_tool.topRightCorner<3, 1>() * kM;
-  int hq[3], hv[3];
-  for (int k = 0; k < 3; ++k) {
-    const int j = mj_name2id(M, mjOBJ_JOINT, ("h" + std::to_string(k)).c_str());
-    hq[k] = M->jnt_qposadr[j];
-    hv[k] = M->jnt_dofadr[j];
   }
-  // The hand at p (m, world), moving at v (m/s): set before each step.
-  Eigen::Vector3d hand_offset = Eigen::Vector3d::Zero();
-  auto set_hand = [&](const Eigen::Vector3d& p_m, const Eigen::Vector3d& v = Eigen::Vector3d::Zero()) {
-    hand_offset = p_m - hand0;
+  // One step with the hand at p (m, world), moving at v (m/s).
+  void step_with_hand_at(const Eigen::Vector3d& p_m, const Eigen::Vector3d& v = Eigen::Vector3d::Zero()) {
+    hand_offset_ = p_m - hand0_;
     for (int k = 0; k < 3; ++k) {
-      D->qpos[hq[k]] = hand_offset[k];
-      D->qvel[hv[k]] = v[k];
+      D->qpos[hq_[k]] = hand_offset_[k];
+      D->qvel[hv_[k]] = v[k];
     }
-  };
-  auto hand_pos = [&]() -> Eigen::Vector3d { return (hand0 + hand_offset) / kM; };
-  // The hand and jaws carry their own weight (the arm holds them): without this, gravity would
-  // pull them down within each step and the prescribed hand motion would put them back unseen by
-  // the contacts, which then creep (a few mm/s) as if the jaws slid down the object.
-  for (int b : {mj_name2id(M, mjOBJ_BODY, "hand"), jaw_body[0], jaw_body[1]})
-    D->xfrc_applied[6 * b + 2] = M->body_mass[b] * 9.81;
-  PhysicsHold out;
-
-  // 2. Close, force-limited, toward fully closed. The object stays where it stands (a propped pose
-  // on its prop) until a jaw first touches it; from then on only contacts hold it.
-  D->ctrl[0] = D->ctrl[1] = open / 2 * kM;
-  mj_forward(M, D);
-  double still = 0, t = 0;
-  for (; t < 1.5; t += s.timestep_s) {
-    set_hand(hand0);
     mj_step(M, D);
-    if (!out.touched) {
-      if (touching()) {
-        out.touched = true;
-      } else {
-        for (int k = 0; k < 7; ++k) D->qpos[k] = pinned[size_t(k)];
-        for (int k = 0; k < 6; ++k) D->qvel[k] = 0;
-      }
-    }
-    still = std::abs(D->qvel[j0v]) < 1e-3 && std::abs(D->qvel[j1v]) < 1e-3 ? still + s.timestep_s : 0;
-    if (out.touched && still > 0.05 && t > 0.1) break;
   }
-  out.width_mm = open - (D->qpos[j0] + D->qpos[j1]) / kM;
+
+  // Closes, force-limited, toward fully closed. The object stays where it stands (a propped pose
+  // on its prop) until a jaw first touches it; from then on only contacts hold it. Returns whether
+  // a jaw touched it.
+  bool close(const PhysicsHoldSettings& s) {
+    D->ctrl[0] = D->ctrl[1] = open_ / 2 * kM;
+    mj_forward(M, D);
+    bool touched = false;
+    double still = 0;
+    for (double t = 0; t < 1.5; t += s.timestep_s) {
+      step_with_hand_at(hand0_);
+      if (!touched) {
+        if (touching()) {
+          touched = true;
+        } else {
+          for (int k = 0; k < 7; ++k) D->qpos[k] = pinned_[size_t(k)];
+          for (int k = 0; k < 6; ++k) D->qvel[k] = 0;
+        }
+      }
+      still = std::abs(D->qvel[j0v_]) < 1e-3 && std::abs(D->qvel[j1v_]) < 1e-3 ? still + s.timestep_s : 0;
+      if (touched && still > 0.05 && t > 0.1) break;
+    }
+    return touched;
+  }
+
+  void hold_at(const Eigen::Vector3d& p_m, double seconds, double timestep) {
+    for (double u = 0; u < seconds; u += timestep) step_with_hand_at(p_m);
+  }
+
+  // Up by lift_mm over lift_s, smoothly (zero speed at both ends).
+  void lift(const PhysicsHoldSettings& s) {
+    for (double u = 0; u < s.lift_s; u += s.timestep_s) {
+      const double f = u / s.lift_s, smooth = f * f * (3 - 2 * f);
+      const double rate = 6 * f * (1 - f) / s.lift_s;
+      step_with_hand_at(hand0_ + Eigen::Vector3d(0, 0, smooth * s.lift_mm * kM),
+                        Eigen::Vector3d(0, 0, rate * s.lift_mm * kM));
+    }
+  }
+
+  // Sideways about `centre`, shake_mm at shake_hz for shake_s.
+  void shake(const Eigen::Vector3d& centre, const PhysicsHoldSettings& s) {
+    const double w = 2 * std::numbers::pi * s.shake_hz;
+    for (double u = 0; u < s.shake_s; u += s.timestep_s) {
+      const double a = s.shake_mm * kM * std::sin(w * u);
+      const double v = s.shake_mm * kM * w * std::cos(w * u);
+      step_with_hand_at(centre + Eigen::Vector3d(a, a, 0), Eigen::Vector3d(v, v, 0));
+    }
+  }
+
+ private:
+  ModelPtr model_;
+  DataPtr data_;
+  mjModel* M;
+  mjData* D;
+  double open_;
+  Eigen::Vector3d hand0_, hand_offset_ = Eigen::Vector3d::Zero();
+  int object_body_, jaw_body_[2], j0_, j0v_, j1_, j1v_, hq_[3], hv_[3];
+  std::vector<mjtNum> pinned_;
+};
+
+}  // namespace
+
+PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_from_object, const Pose& world_from_tool,
+                                    const Gripper& g, const PhysicsHoldSettings& s) {
+  HoldScene scene(hold_scene(object, world_from_object, world_from_tool, g, s), world_from_tool, g.max_opening);
+  PhysicsHold out;
+  out.touched = scene.close(s);
+  out.width_mm = scene.width_mm();
   if (!out.touched || out.width_mm < 0.5) {
     out.detail = out.touched ? "the jaws closed fully: the object slipped out" : "the jaws closed on nothing";
     return out;
   }
-  // 3. Settle, then the object's place in the jaws.
-  for (double u = 0; u < 0.2; u += s.timestep_s) {
-    set_hand(hand0);
-    mj_step(M, D);
-  }
-  const Eigen::Vector3d start = object_pos();
-  auto in_hand = [&]() -> Eigen::Vector3d {
-    return Eigen::Vector3d(object_pos() - hand_pos());
-  };
-  const Eigen::Vector3d rel0 = in_hand();
-  // 4. Lift (smooth), hold, shake sideways.
-  for (double u = 0; u < s.lift_s; u += s.timestep_s) {
-    const double f = u / s.lift_s, smooth = f * f * (3 - 2 * f);
-    const double rate = 6 * f * (1 - f) / s.lift_s;
-    set_hand(hand0 + Eigen::Vector3d(0, 0, smooth * s.lift_mm * kM), Eigen::Vector3d(0, 0, rate * s.lift_mm * kM));
-    mj_step(M, D);
-  }
-  const double after_lift = (in_hand() - rel0).norm();
-  const Eigen::Vector3d top = hand0 + Eigen::Vector3d(0, 0, s.lift_mm * kM);
-  for (double u = 0; u < s.hold_s; u += s.timestep_s) {
-    set_hand(top);
-    mj_step(M, D);
-  }
-  const double after_hold = (in_hand() - rel0).norm();
-  const double w = 2 * std::numbers::pi * s.shake_hz;
-  for (double u = 0; u < s.shake_s; u += s.timestep_s) {
-    const double a = s.shake_mm * kM * std::sin(w * u);
-    const double v = s.shake_mm * kM * w * std::cos(w * u);
-    set_hand(top + Eigen::Vector3d(a, a, 0), Eigen::Vector3d(v, v, 0));
-    mj_step(M, D);
-  }
-  for (double u = 0; u < 0.2; u += s.timestep_s) {
-    set_hand(top);
-    mj_step(M, D);
-  }
-  // 5. The verdict.
-  out.rise_mm = object_pos().z() - start.z();
-  out.slip_mm = (in_hand() - rel0).norm();
-  // Held: the object rose with the jaws and is still between them. It may have turned in them (a
-  // cylinder across its diameter swings about the closing line): that is reported, not a drop.
-  out.touching_at_end = touching();
-  out.width_at_end_mm = open - (D->qpos[j0] + D->qpos[j1]) / kM;
+  // Settle, then the object's place in the jaws; lift, hold, shake sideways, settle.
+  scene.hold_at(scene.hand0(), 0.2, s.timestep_s);
+  const Eigen::Vector3d start = scene.object_pos();
+  const Eigen::Vector3d rel0 = scene.in_hand();
+  scene.lift(s);
+  const double after_lift = (scene.in_hand() - rel0).norm();
+  const Eigen::Vector3d top = scene.hand0() + Eigen::Vector3d(0, 0, s.lift_mm * kM);
+  scene.hold_at(top, s.hold_s, s.timestep_s);
+  const double after_hold = (scene.in_hand() - rel0).norm();
+  scene.shake(top, s);
+  scene.hold_at(top, 0.2, s.timestep_s);
+  // The verdict. Held: the object rose with the jaws and is still between them. It may have turned
+  // in them (a cylinder across its diameter swings about the closing line): that is reported, not a drop.
+  out.rise_mm = scene.object_pos().z() - start.z();
+  out.slip_mm = (scene.in_hand() - rel0).norm();
+  out.touching_at_end = scene.touching();
+  out.width_at_end_mm = scene.width_mm();
   out.held = out.rise_mm > 0.8 * s.lift_mm && out.touching_at_end && out.slip_mm < s.slip_limit_mm;
   char b[240];
   std::snprintf(b, sizeof b,

@@ -40,6 +40,13 @@ grep -q "Patches follow faces: " "$W/ev/summary.md" || fail "summary has no face
 grep -q "Pads on observed surface: " "$W/ev/summary.md" || fail "summary has no pad evidence"
 grep -q "| all | 6/6 | 100.0%" "$W/ev/summary.md" || fail "summary total: $(grep '| all' "$W/ev/summary.md")"
 python3 -c "import sys; d=open(sys.argv[1],'rb').read(8); sys.exit(d != b'\x89PNG\r\n\x1a\n')" "$W/ev/success.png" || fail "success.png is no PNG"
+# One error level: a bar per object and one for all (app/success_plot.cpp), the picture as tall as
+# its four rows need: 50 + 4 x 24 + 40 px.
+python3 - "$W/ev/success.png" <<'PY' || fail "success.png is not the bar chart of 3 objects and all"
+import struct, sys
+w, h = struct.unpack(">II", open(sys.argv[1], "rb").read(24)[16:24])
+assert (w, h) == (760, 186), (w, h)
+PY
 
 # The same arguments give the same results (times aside), here with one job instead of two.
 "$BG" eval --objects hexnut --poses tilted --seeds 1 --error-levels 1 --calibration "$W/ev/calibration.json" \
