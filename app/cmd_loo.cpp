@@ -62,7 +62,7 @@ std::function<ExitStatus()> add_loo_command(CLI::App& app) {
     for (size_t i = 0; i < held.size(); ++i) {
       SilhouetteSettings ss = s.silhouettes;
       ss.paper_fill = opt->model.paper;
-      const cv::Mat sil = !held[i].mask.empty() ? held[i].mask : view_silhouette(held[i], i, ss).mask;
+      const cv::Mat sil = !held[i].mask.empty() ? held[i].mask : extract_silhouette(held[i], i, ss).mask;
       held_agreement.push_back(held_out_agreement(capture, s, held[i], *held[i].camera, sil));
     }
     if (opt->json) {

@@ -102,7 +102,7 @@ void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, c
     const std::vector<View> held = io::read_held_out_views(capture_dir, &names);
     for (size_t i = 0; i < held.size(); ++i) {
       cv::Mat img = colour_copy(held[i].image);
-      const cv::Mat sil = !held[i].mask.empty() ? held[i].mask : view_silhouette(held[i], i, {}).mask;
+      const cv::Mat sil = !held[i].mask.empty() ? held[i].mask : extract_silhouette(held[i], i, {}).mask;
       draw_outline(img, sil, {0, 255, 0});
       draw_outline(img, reproject_mesh(r.mesh, *held[i].camera, held[i].camera_from_world), {255, 128, 0});
       write(tmp / "views" / ("held_out_" + fs::path(names[i]).stem().string() + ".png"), img);

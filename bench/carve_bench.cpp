@@ -62,7 +62,7 @@ void carve_all(const CarveScene& s, const CarveSettings& cs, BeamData& d) {
   for (size_t i = 0; i < s.capture->views.size(); ++i) {
     const View& v = s.capture->views[i];
     const kernels::SilhouetteView sv =
-        silhouette_view(s.capture->camera_of(v), v.camera_from_world, s.silhouettes[i].mask, s.capture->outside_image);
+        kernel_view(s.capture->camera_of(v), v.camera_from_world, s.silhouettes[i].mask, s.capture->outside_image);
     if (cs.skip) {
       // The skip field is part of the kernel's cost: built here, per view, inside the timing.
       const SkipFieldImage field = make_skip_field(s.silhouettes[i].mask, s.capture->outside_image, sv.camera);

@@ -104,7 +104,7 @@ void BM_Mesh(benchmark::State& state, const char* name, bool silhouette_vertices
   ms.beam_size = double(state.range(0)) / 100.0;
   const ModelResult m = build_model(c, ms);
   const std::vector<kernels::SilhouetteView> views =
-      silhouette_vertices ? silhouette_views(c, m.silhouettes) : std::vector<kernels::SilhouetteView>{};
+      silhouette_vertices ? kernel_views(c, m.silhouettes) : std::vector<kernels::SilhouetteView>{};
   size_t facets = 0;
   for (auto _ : state) facets = extract_model_mesh(m.beams, m.combined, views).triangles.size();
   state.counters["facets"] = double(facets);

@@ -20,7 +20,6 @@ add_executable(beamgrasp_tests
   engine/triangle_overlap_test.cpp
   engine/common_area_test.cpp
   engine/model_test.cpp
-  engine/surface_offset_diagnostic_test.cpp
   engine/silhouette_test.cpp
   engine/contour_carve_test.cpp
   engine/subpixel_boundary_test.cpp

@@ -88,7 +88,7 @@ int BeamData::non_empty() const {
   return n;
 }
 
-kernels::SilhouetteView silhouette_view(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
+kernels::SilhouetteView kernel_view(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
                                         OutsideImage outside) {
   kernels::SilhouetteView v{};
   v.camera = projection_camera(cam, camera_from_world);

@@ -110,7 +110,7 @@ void carve_every_beam(const BeamModel& m, BeamData& d, CarveBeam carve) {
   });
 }
 
-kernels::SilhouetteView silhouette_view(const CameraModel& cam, const Pose& camera_from_world,
+kernels::SilhouetteView kernel_view(const CameraModel& cam, const Pose& camera_from_world,
                                         const cv::Mat& mask, OutsideImage outside);
 
 // Carves every beam against one view (threads over beams; the result does not depend on them).

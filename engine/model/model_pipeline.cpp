@@ -48,7 +48,7 @@ void ModelStream::add_view(size_t i, const View& v) {
   // II.D the silhouette, then II.E carving by it.
   if (have_view_[i]) proofs_.reset();  // a view again: the silhouette model changes under the proofs
   const Stopwatch t0;
-  silhouettes_[i] = view_silhouette(v, i, s_.silhouettes);
+  silhouettes_[i] = extract_silhouette(v, i, s_.silhouettes);
   have_view_[i] = 1;
   view_poses_[i] = {capture_.camera_of(v), v.camera_from_world};
   sight_candidates(i);
@@ -82,7 +82,7 @@ void ModelStream::carve_by(size_t i, BeamData& data, const ViewContour* ready) {
     return;
   }
   const kernels::SilhouetteView sv =
-      silhouette_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image);
+      kernel_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image);
   if (s_.carve.skip) {
     const SkipFieldImage field = make_skip_field(silhouettes_[i].mask, capture_.outside_image, sv.camera);
     const kernels::SkipField f = field.field();
@@ -101,7 +101,7 @@ void ModelStream::add_views(const std::vector<View>& views) {
                         std::to_string(silhouettes_.size()));
   proofs_.reset();
   const Stopwatch t0;
-  for_each_index_in_parallel(views.size(), [&](size_t i) { silhouettes_[i] = view_silhouette(views[i], i, s_.silhouettes); });
+  for_each_index_in_parallel(views.size(), [&](size_t i) { silhouettes_[i] = extract_silhouette(views[i], i, s_.silhouettes); });
   ms_.silhouettes += t0.ms();
   for (size_t i = 0; i < views.size(); ++i) {
     have_view_[i] = 1;
@@ -308,7 +308,7 @@ ModelResult ModelStream::finish() {
   t0 = Stopwatch();
   std::vector<kernels::SilhouetteView> carved_from;
   for (size_t i = 0; i < silhouettes_.size() && s_.silhouette_vertices; ++i)
-    carved_from.push_back(silhouette_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask,
+    carved_from.push_back(kernel_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask,
                                           capture_.outside_image));
   r.mesh = extract_model_mesh(beams_, r.combined, carved_from);
   r.surface_points = beam_surface_points(beams_, r.combined);
@@ -318,10 +318,10 @@ ModelResult ModelStream::finish() {
   return r;
 }
 
-std::vector<kernels::SilhouetteView> silhouette_views(const Capture& capture, const std::vector<Silhouette>& silhouettes) {
+std::vector<kernels::SilhouetteView> kernel_views(const Capture& capture, const std::vector<Silhouette>& silhouettes) {
   std::vector<kernels::SilhouetteView> views;
   for (size_t i = 0; i < silhouettes.size() && i < capture.views.size(); ++i)
-    views.push_back(silhouette_view(capture.camera_of(capture.views[i]), capture.views[i].camera_from_world,
+    views.push_back(kernel_view(capture.camera_of(capture.views[i]), capture.views[i].camera_from_world,
                                     silhouettes[i].mask, capture.outside_image));
   return views;
 }

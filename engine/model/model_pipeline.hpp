@@ -78,7 +78,7 @@ std::optional<ViewRegistration> register_capture(Capture& capture, const ModelSe
 
 // Each view's silhouette as the carving kernels test points against it (the masks are borrowed:
 // they must outlive the result).
-std::vector<kernels::SilhouetteView> silhouette_views(const Capture& capture, const std::vector<Silhouette>& silhouettes);
+std::vector<kernels::SilhouetteView> kernel_views(const Capture& capture, const std::vector<Silhouette>& silhouettes);
 
 // Throws PipelineError for an empty silhouette (naming the view) or a model carved to nothing.
 // With settings.registration.enabled, a copy of the capture is registered first (register_capture).

@@ -467,7 +467,7 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
   return out;
 }
 
-Silhouette view_silhouette(const View& v, size_t index, const SilhouetteSettings& s) {
+Silhouette extract_silhouette(const View& v, size_t index, const SilhouetteSettings& s) {
   const std::string name = "views[" + std::to_string(index) + "] (" + v.image_file + ")";
   Silhouette sil;
   if (!v.mask.empty()) {
@@ -484,7 +484,7 @@ Silhouette view_silhouette(const View& v, size_t index, const SilhouetteSettings
 
 std::vector<Silhouette> extract_silhouettes(const Capture& capture, const SilhouetteSettings& s) {
   std::vector<Silhouette> out(capture.views.size());
-  for_each_index_in_parallel(out.size(), [&](size_t i) { out[i] = view_silhouette(capture.views[i], i, s); });
+  for_each_index_in_parallel(out.size(), [&](size_t i) { out[i] = extract_silhouette(capture.views[i], i, s); });
   return out;
 }
 

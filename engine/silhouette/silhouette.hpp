@@ -72,9 +72,9 @@ cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const Silhou
 
 // One view's silhouette: its ready-made mask when the capture has one, else segmented from its
 // image. Throws PipelineError naming views[index] when it is empty or the image is missing.
-Silhouette view_silhouette(const View& view, size_t index, const SilhouetteSettings& s);
+Silhouette extract_silhouette(const View& view, size_t index, const SilhouetteSettings& s);
 
-// Every view of the capture (view_silhouette of each, the views on every core; a failure names the
+// Every view of the capture (extract_silhouette of each, the views on every core; a failure names the
 // first bad view by index).
 std::vector<Silhouette> extract_silhouettes(const Capture& capture, const SilhouetteSettings& s);
 

@@ -119,7 +119,7 @@ Aim overview_and_centre(Rig& rig, const AcquisitionPlan& plan, CycleLog& log, Ca
 // II.D: the nine views, each at the planned roll or the nearest reachable one, all planned before
 // the first moves; re-centred (and started again) when the top view's silhouette touches the
 // image border.
-void silhouette_views(Rig& rig, const AcquireSettings& s, CycleLog& log, Aim& aim, Acquisition& out,
+void take_silhouette_views(Rig& rig, const AcquireSettings& s, CycleLog& log, Aim& aim, Acquisition& out,
                       const std::function<cv::Mat()>& true_mask) {
   const AcquisitionPlan& plan = s.plan;
   Capture& c = out.capture;
@@ -219,7 +219,7 @@ void acquire(Rig& rig, const AcquireSettings& s, CycleLog& log, Acquisition& out
     sweep_span(s.plan, aim, lo, hi);
     plan_sweep(rig, s.plan, aim.centre, lo, hi, sweep_speed(rig, s), nullptr);
   }
-  silhouette_views(rig, s, log, aim, out, true_mask);
+  take_silhouette_views(rig, s, log, aim, out, true_mask);
   out.centre = aim.centre;
   c.workspace = workspace_around(s.plan, aim.centre);
   laser_sweep(rig, s, log, aim, c);

@@ -1,5 +1,5 @@
 #!/bin/bash
-# Hostile but fair input (issue 15): every case ends in the documented exit status with a message
+# Hostile but fair input: every case ends in the documented exit status with a message
 # naming the option, key or file at fault, never a crash, and never a half-replaced output.
 # Usage: hostile_input_test.sh BEAMGRASP SOURCE_DIR WORKDIR [KILL_SEED]
 set -u

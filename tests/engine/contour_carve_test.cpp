@@ -41,7 +41,7 @@ Carved carve_both(const BeamModel& m, const std::vector<std::pair<CameraModel, P
   Carved c{BeamData(m), BeamData(m), std::vector<char>(size_t(m.beam_count()), 0)};
   const kernels::KernelSet& k = kernels::active_kernels();
   for (size_t i = 0; i < views.size(); ++i) {
-    const kernels::SilhouetteView sv = silhouette_view(views[i].first, views[i].second, masks[i], outside);
+    const kernels::SilhouetteView sv = kernel_view(views[i].first, views[i].second, masks[i], outside);
     const ViewContour vc = view_contour(views[i].first, views[i].second, masks[i], outside, m, 1.0);
     for (int b = 0; b < m.beam_count(); ++b) {
       const kernels::BeamLine line = m.line(b);
@@ -191,7 +191,7 @@ TEST(ContourCarve, KeepsASliverTheLatticeStepsOver) {
   EXPECT_NEAR(out[0], lo, 1e-9);
   EXPECT_NEAR(out[1], hi, 1e-9);
   // The lattice, stepping 0.2 mm, finds at most one point of it, and none where it falls between.
-  const kernels::SilhouetteView sv = silhouette_view(cam, pose, mask, OutsideImage::Carve);
+  const kernels::SilhouetteView sv = kernel_view(cam, pose, mask, OutsideImage::Carve);
   double lat[32];
   kernels::IntervalBuffer lattice{lat, 16};
   kernels::carve_beam_ref(sv, beam, {in, 1}, {}, lattice);
@@ -209,7 +209,7 @@ TEST(ContourCarve, VanishingPointInsideTheImage) {
   Workspace ws;
   const BeamModel m = make_beam_model(ws, 2.0);
   const ViewContour contour = view_contour(cam, pose, mask, OutsideImage::Carve, m, 1.0);
-  const kernels::SilhouetteView sv = silhouette_view(cam, pose, mask, OutsideImage::Carve);
+  const kernels::SilhouetteView sv = kernel_view(cam, pose, mask, OutsideImage::Carve);
   for (double off : {10.0, -7.0, 3.0, 0.0}) {
     const kernels::BeamLine beam{{0, off, 40}, 0, -60, 0.2};
     const double in[] = {-60, 60};

@@ -125,12 +125,12 @@ TEST(Model, EmptySilhouetteNamesTheView) {
 }
 
 TEST(Silhouette, EveryViewAtOnceIsEachViewOnItsOwn) {
-  // extract_silhouettes segments the views on every core: the masks are view_silhouette's, view by view.
+  // extract_silhouettes segments the views on every core: the masks are extract_silhouette's, view by view.
   const Capture c = io::read_capture(dataset("bracket-tilted"));
   const std::vector<Silhouette> all = extract_silhouettes(c, {});
   ASSERT_EQ(all.size(), c.views.size());
   for (size_t i = 0; i < c.views.size(); ++i) {
-    const Silhouette one = view_silhouette(c.views[i], i, {});
+    const Silhouette one = extract_silhouette(c.views[i], i, {});
     EXPECT_EQ(cv::countNonZero(all[i].mask != one.mask), 0) << "view " << i;
     ASSERT_EQ(all[i].hole_candidates.empty(), one.hole_candidates.empty()) << "view " << i;
     if (!one.hole_candidates.empty())
@@ -315,7 +315,7 @@ TEST(Model, SurfaceSitsOnTheSilhouettesItWasCarvedFrom) {
     const ModelResult r = build_model(c, {});
     // The masks it was carved from: candidate holes still filled.
     const std::vector<Silhouette> carved_from = extract_silhouettes(c, {});
-    const TriangleMesh mesh = extract_model_mesh(r.beams, r.silhouette_only, silhouette_views(c, carved_from));
+    const TriangleMesh mesh = extract_model_mesh(r.beams, r.silhouette_only, kernel_views(c, carved_from));
     const TriangleMesh ends_only = extract_model_mesh(r.beams, r.silhouette_only);
     double sum = 0, sum_abs = 0, sum_abs_ends_only = 0;
     for (size_t i = 0; i < c.views.size(); ++i) {
@@ -394,7 +394,7 @@ TEST(Model, SilhouetteVerticesAreTheMeshOfTheCombinedModelOnItsOwnSilhouettes) {
   ModelSettings s;
   s.silhouette_vertices = true;
   const ModelResult on = build_model(c, s);
-  const TriangleMesh again = extract_model_mesh(on.beams, on.combined, silhouette_views(c, on.silhouettes));
+  const TriangleMesh again = extract_model_mesh(on.beams, on.combined, kernel_views(c, on.silhouettes));
   ASSERT_EQ(on.mesh.vertices.size(), again.vertices.size());
   for (size_t v = 0; v < again.vertices.size(); ++v) ASSERT_EQ(on.mesh.vertices[v], again.vertices[v]) << v;
   const ModelResult off = build_model(c, {});

@@ -72,7 +72,7 @@ TEST(Silhouette, BoundaryWithinAQuarterPixelOfTheTruthOnEveryBundledView) {
     const auto dir = dataset(name);
     const Capture c = io::read_capture(dir);
     for (size_t i = 0; i < c.views.size(); ++i) {
-      const Silhouette sil = view_silhouette(c.views[i], i, {});
+      const Silhouette sil = extract_silhouette(c.views[i], i, {});
       char file[32];
       std::snprintf(file, sizeof file, "%02zu.png", i);
       const cv::Mat truth = cv::imread((dir / "truth" / "masks" / file).string(), cv::IMREAD_GRAYSCALE);
@@ -84,7 +84,7 @@ TEST(Silhouette, BoundaryWithinAQuarterPixelOfTheTruthOnEveryBundledView) {
       SilhouetteSettings paper;
       paper.paper_fill = true;
       if (i == 0) {
-        EXPECT_GT(boundary_offset_px(view_silhouette(c.views[i], i, paper).mask, truth), 0.5) << name;
+        EXPECT_GT(boundary_offset_px(extract_silhouette(c.views[i], i, paper).mask, truth), 0.5) << name;
       }
     }
   }
@@ -154,8 +154,8 @@ TEST(Silhouette, PaperFillIsTheEdgeRegionsOuterContour) {
   const Capture c = io::read_capture(dataset("hexnut-flat"));
   SilhouetteSettings paper;
   paper.paper_fill = true;
-  const Silhouette p = view_silhouette(c.views[0], 0, paper);
-  const Silhouette d = view_silhouette(c.views[0], 0, {});
+  const Silhouette p = extract_silhouette(c.views[0], 0, paper);
+  const Silhouette d = extract_silhouette(c.views[0], 0, {});
   EXPECT_TRUE(p.hole_candidates.empty());
   EXPECT_EQ(p.holes_kept, 0);
   EXPECT_EQ(cv::countNonZero(d.mask & ~p.mask), 0) << "the refined boundary lies within the edge fill";
@@ -164,7 +164,7 @@ TEST(Silhouette, PaperFillIsTheEdgeRegionsOuterContour) {
 
 TEST(Silhouette, TheNutsBoreIsACandidateHoleAndTheLaserConfirmsIt) {
   Capture c = io::read_capture(dataset("hexnut-flat"));
-  const Silhouette top = view_silhouette(c.views[0], 0, {});
+  const Silhouette top = extract_silhouette(c.views[0], 0, {});
   ASSERT_EQ(top.hole_candidate_count, 1);
   EXPECT_EQ(cv::countNonZero(top.mask & top.hole_candidates), cv::countNonZero(top.hole_candidates))
       << "a candidate stays filled in the segmented mask";

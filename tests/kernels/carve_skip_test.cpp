@@ -32,7 +32,7 @@ struct Scene {
     const Eigen::Vector3d eye(150 * u(rng), 150 * u(rng), 20 + 200 * std::abs(u(rng)));
     const OutsideImage outside = seed % 2 ? OutsideImage::Keep : OutsideImage::Carve;
     const cv::Mat m(480, 640, CV_8U, mask.data());
-    view = silhouette_view(cam, look_at(eye, Eigen::Vector3d(0, 0, 10)), m, outside);
+    view = kernel_view(cam, look_at(eye, Eigen::Vector3d(0, 0, 10)), m, outside);
     field = make_skip_field(m, outside, view.camera);
   }
 };

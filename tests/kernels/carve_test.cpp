@@ -20,7 +20,7 @@ struct Fixture {
   SilhouetteView view{};
   Fixture() {
     const CameraModel cam = default_camera(false);
-    view = silhouette_view(cam, look_at(Eigen::Vector3d(0, 0, 300), Eigen::Vector3d::Zero()),
+    view = kernel_view(cam, look_at(Eigen::Vector3d(0, 0, 300), Eigen::Vector3d::Zero()),
                            cv::Mat(480, 640, CV_8U, mask.data()), OutsideImage::Carve);
   }
   void fill_columns(int u0, int u1) {

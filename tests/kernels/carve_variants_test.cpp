@@ -30,7 +30,7 @@ struct RandomScene {
     std::uniform_real_distribution<double> u(-1, 1);
     const CameraModel cam = test::random_camera_and_discs(rng, {150, 100, 20, 60}, mask);
     const Eigen::Vector3d eye(150 * u(rng), 150 * u(rng), 150 + 150 * std::abs(u(rng)));
-    view = silhouette_view(cam, look_at(eye, Eigen::Vector3d(0, 0, 10)), cv::Mat(480, 640, CV_8U, mask.data()),
+    view = kernel_view(cam, look_at(eye, Eigen::Vector3d(0, 0, 10)), cv::Mat(480, 640, CV_8U, mask.data()),
                            seed % 2 ? OutsideImage::Keep : OutsideImage::Carve);
   }
 };

@@ -1,21 +1,22 @@
-// Diagnostics behind the surface figures of the issue-13 notes (not run by ctest: they print
-// tables, they assert nothing). Run with
-//   build/tests/beamgrasp_tests --gtest_also_run_disabled_tests --gtest_filter='SurfaceOffsetDiagnostic.*'
-// Each row is one capture (seed 1, rendered): the signed mean boundary offset (px) per view.
-#include <gtest/gtest.h>
-
+// How far the model's surface sits from the silhouettes, per view (a diagnostic: it prints tables
+// and asserts nothing; the tests that assert the figures are Model.SurfaceSits* and
+// Silhouette.Boundary*). Each row is one capture (seed 1, rendered): the signed mean boundary
+// offset (px) of the reprojected mesh in each view. Run with
+//   build/bench/beamgrasp_surface_offsets [objects|box|wedge]
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
+#include "engine/core/reprojection.hpp"
 #include "engine/model/model_mesh.hpp"
 #include "engine/model/model_pipeline.hpp"
-#include "engine/core/reprojection.hpp"
 #include "engine/silhouette/silhouette.hpp"
-#include "robot/sim/object_set.hpp"
-#include "robot/sim/object_meshes.hpp"
 #include "robot/sim/capture_renderer.hpp"
+#include "robot/sim/object_meshes.hpp"
+#include "robot/sim/object_set.hpp"
 
 using namespace beamgrasp;
 
@@ -41,11 +42,9 @@ sim::SimCapture render(const char* object, sim::PoseKind pose) {
   return sim::simulate_capture(obj.mesh, sim::object_pose(obj.mesh, pose, 1), rig);
 }
 
-}  // namespace
-
 // The silhouette-only mesh against the masks it was carved from, interval ends alone and with the
 // silhouette vertices; then the combined mesh against the true masks.
-TEST(SurfaceOffsetDiagnostic, DISABLED_RenderedObjects) {
+void rendered_objects() {
   for (const char* o : {"box", "cylinder", "t-profile", "wedge", "star", "plate", "hexnut", "bracket"})
     for (sim::PoseKind pose : {sim::PoseKind::Flat, sim::PoseKind::Tilted}) {
       const sim::SimCapture cap = render(o, pose);
@@ -56,13 +55,13 @@ TEST(SurfaceOffsetDiagnostic, DISABLED_RenderedObjects) {
       const std::string n = std::string(o) + (pose == sim::PoseKind::Flat ? "/flat" : "/tilted");
       print_offsets(n + " ends", cap.capture, extract_model_mesh(r.beams, r.silhouette_only), masks);
       print_offsets(n + " silhouettes", cap.capture,
-                    extract_model_mesh(r.beams, r.silhouette_only, silhouette_views(cap.capture, from)), masks);
+                    extract_model_mesh(r.beams, r.silhouette_only, kernel_views(cap.capture, from)), masks);
       print_offsets(n + " combined vs truth", cap.capture, r.mesh, cap.true_masks);
     }
 }
 
 // A 40 x 30 x 20 box given its exact masks as ready-made masks, yawed 0 to 45 degrees.
-TEST(SurfaceOffsetDiagnostic, DISABLED_BoxWithExactMasks) {
+void box_with_exact_masks() {
   for (double yaw : {0.0, 10.0, 30.0, 45.0}) {
     Pose w = Pose::Identity();
     w.topLeftCorner<3, 3>() = Eigen::AngleAxisd(yaw * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -76,13 +75,13 @@ TEST(SurfaceOffsetDiagnostic, DISABLED_BoxWithExactMasks) {
     const std::string n = "box yaw " + std::to_string(int(yaw));
     print_offsets(n + " ends", cap.capture, extract_model_mesh(r.beams, r.silhouette_only), cap.true_masks);
     print_offsets(n + " silhouettes", cap.capture,
-                  extract_model_mesh(r.beams, r.silhouette_only, silhouette_views(cap.capture, r.silhouettes)),
+                  extract_model_mesh(r.beams, r.silhouette_only, kernel_views(cap.capture, r.silhouettes)),
                   cap.true_masks);
   }
 }
 
 // The flat wedge's combined mesh against its true masks, with one laser proof changed at a time.
-TEST(SurfaceOffsetDiagnostic, DISABLED_WedgeLaserProofs) {
+void wedge_laser_proofs() {
   const sim::SimCapture cap = render("wedge", sim::PoseKind::Flat);
   for (int variant = 0; variant < 7; ++variant) {
     Capture c = cap.capture;
@@ -96,4 +95,14 @@ TEST(SurfaceOffsetDiagnostic, DISABLED_WedgeLaserProofs) {
     if (variant == 6) s.laser_carve.band_px = 0.5, s.laser_carve.margin = 1.0, name = "wedge band 0.5, margin 1";
     print_offsets(name, c, build_model(c, s).mesh, cap.true_masks);
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string which = argc > 1 ? argv[1] : "all";
+  if (which == "all" || which == "objects") rendered_objects();
+  if (which == "all" || which == "box") box_with_exact_masks();
+  if (which == "all" || which == "wedge") wedge_laser_proofs();
+  return 0;
 }
