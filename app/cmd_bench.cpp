@@ -1,11 +1,14 @@
 // `beamgrasp bench CAPTURE`: the pipeline timed from decoded images in memory to a planned grasp,
 // run several times; the median of each stage, and the ratio to the paper's Table 1 and 4 s budget.
-// (The full suite, per kernel variant and with JSON output, is build/bench/beamgrasp_bench.)
+// --json prints the same as one JSON object with each stage's spread. (The full suite, per kernel
+// variant, is build/bench/beamgrasp_bench.)
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
 #include "app/model_options.hpp"
@@ -22,6 +25,15 @@ namespace {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// A stage's times over the runs: median, the fastest and slowest, and the interquartile range
+// (nearest ranks), so a reader sees how noisy the machine was.
+nlohmann::json spread_json(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  auto rank = [&](double q) { return v.empty() ? 0.0 : v[size_t(q * double(v.size() - 1) + 0.5)]; };
+  return {{"median", median(v)}, {"min", v.empty() ? 0.0 : v.front()}, {"max", v.empty() ? 0.0 : v.back()},
+          {"q1", rank(0.25)}, {"q3", rank(0.75)}};
 }
 
 // The paper's Table 1 time for the object a capture holds, judged by the folder's name (the bundled
@@ -42,6 +54,7 @@ std::function<ExitStatus()> add_bench_command(CLI::App& app) {
     int runs = 10;
     ModelOptions model;
     double paper_seconds = 0;  // 0: from the capture's object (paper_seconds_for)
+    bool json = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("bench", "Time modelling and planning on a capture (images decoded first)");
@@ -52,6 +65,9 @@ std::function<ExitStatus()> add_bench_command(CLI::App& app) {
                   "The paper's time for this object (Table 1: 2.18 hex nut, 3.74 bracket; default: from the "
                   "capture folder's name, none for other objects)")
       ->check(CLI::PositiveNumber);
+  sub->add_flag("--json", opt->json,
+                "Print one JSON object instead: the kernels, the runs, each stage's median, min, max and quartiles "
+                "(ms), and the ratios to the paper and the 4 s budget");
   return [opt]() {
     const Capture capture = io::read_capture(opt->capture);
     const ModelSettings ms = model_settings(opt->model);
@@ -72,6 +88,24 @@ std::function<ExitStatus()> add_bench_command(CLI::App& app) {
     }
     const double t = median(total);
     const std::optional<double> paper = opt->paper_seconds > 0 ? opt->paper_seconds : paper_seconds_for(opt->capture);
+    if (opt->json) {
+      nlohmann::json j = {{"capture", opt->capture},
+                          {"kernels", kernels::active_kernels().name},
+                          {"runs", opt->runs},
+                          {"beam_mm", opt->model.beam_size},
+                          {"carve", opt->model.carve},
+                          {"stages_ms",
+                           {{"silhouettes", spread_json(sil)},
+                            {"carve", spread_json(carve)},
+                            {"laser", spread_json(laser)},
+                            {"combine", spread_json(combine)},
+                            {"plan", spread_json(plan)},
+                            {"total", spread_json(total)}}},
+                          {"x_budget_4s", 4000.0 / t}};
+      if (paper) j["paper_s"] = *paper, j["x_paper"] = 1000.0 * *paper / t;
+      std::printf("%s\n", j.dump(2).c_str());
+      return ExitStatus::Ok;
+    }
     std::printf("kernels %s; median of %d runs, ms: silhouettes %.1f, carve %.1f, laser %.1f, combine %.1f, plan %.1f, "
                 "total %.1f; ",
                 kernels::active_kernels().name, opt->runs, median(sil), median(carve), median(laser), median(combine),
