@@ -3,7 +3,7 @@
 #include "base/error.hpp"
 #include "eval/evaluate.hpp"
 #include "engine/model/model_mesh.hpp"
-#include "engine/observe/surface_evidence.hpp"
+#include "engine/pipeline/plan_capture.hpp"
 #include "io/capture_io.hpp"
 #include "io/json_fields.hpp"
 #include "io/mesh_io.hpp"
@@ -12,8 +12,6 @@
 namespace beamgrasp::app {
 
 namespace {
-
-constexpr double kUnobservedSpacingMm = 1.0;  // the finest lattice of model.json's unobserved volume
 
 ModelResult stream_views_and_frames(const std::string& capture_dir, const Capture& capture,
                                     const ModelSettings& streamed, const std::optional<ViewRegistration>& registration) {
@@ -84,15 +82,12 @@ nlohmann::json write_model_outputs(const std::filesystem::path& out, const std::
                          {"volume_mm3", {{"before", g.volume_before_mm3}, {"after", g.volume_after_mm3}}},
                          {"ms", g.ms}};
   }
-  // What the surface rests on (engine/observe/surface_evidence.hpp): area shares of the mesh.
-  EvidenceSettings es;
-  es.beam_size = r.beams.beam_size;
-  const SurfaceEvidence ev = surface_evidence(r.mesh, capture, r.silhouettes, r.laser, es);
-  // Sampled at half a beam, but never finer than 1 mm: a share of the volume needs no finer
-  // lattice, and at 0.25 mm beams a 0.125 mm one took minutes (the model itself under a second).
-  const UnobservedVolume unseen = unobserved_volume(r.mesh, ev, std::max(r.beams.beam_size / 2, kUnobservedSpacingMm));
-  j["evidence"] = {{"laser", ev.whole.laser},        {"silhouette", ev.whole.silhouette},
-                   {"none", ev.whole.none},          {"area_mm2", ev.whole.area},
+  // What the surface rests on and what of the inside is unobserved (engine/pipeline/plan_capture.hpp).
+  const ModelEvidence evidence = model_evidence(capture, r);
+  const EvidenceShares& ev = evidence.surface;
+  const UnobservedVolume& unseen = evidence.volume;
+  j["evidence"] = {{"laser", ev.laser},        {"silhouette", ev.silhouette},
+                   {"none", ev.none},          {"area_mm2", ev.area},
                    {"volume_mm3", unseen.volume_mm3}, {"unobserved_mm3", unseen.unobserved_mm3},
                    {"unobserved_share", unseen.volume_mm3 > 0 ? unseen.unobserved_mm3 / unseen.volume_mm3 : 0.0}};
   if (eval) {

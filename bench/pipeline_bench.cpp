@@ -14,6 +14,7 @@
 #include "engine/laser/laser_carve.hpp"
 #include "engine/model/model_mesh.hpp"
 #include "engine/model/model_pipeline.hpp"
+#include "engine/pipeline/plan_capture.hpp"
 #include "io/grasp_io.hpp"
 #include "base/stopwatch.hpp"
 
@@ -128,6 +129,25 @@ void BM_LaserCarve(benchmark::State& state, const char* name, bool between_sheet
 
 }  // namespace
 
+// model.json's evidence (the surface's shares and the unobserved volume) at 2, 0.5 and 0.25 mm
+// beams: at 0.25 mm it once took minutes where the model took under a second.
+void BM_ModelEvidence(benchmark::State& state, const char* name) {
+  const Capture& c = bench::bundled(name);
+  ModelSettings ms;
+  ms.beam_size = double(state.range(0)) / 100.0;
+  const ModelResult m = build_model(c, ms);
+  double unobserved = 0;
+  for (auto _ : state) {
+    const ModelEvidence e = model_evidence(c, m);
+    benchmark::DoNotOptimize(e);  // the const form: the read-write one clobbers a double with GCC 12
+    unobserved = e.volume.unobserved_mm3;
+  }
+  state.counters["beam_mm"] = ms.beam_size;
+  state.counters["facets"] = double(m.mesh.triangles.size());
+  state.counters["unobserved_mm3"] = unobserved;
+}
+BENCHMARK_CAPTURE(BM_ModelEvidence, hexnut_tilted, "hexnut-tilted")
+    ->Arg(200)->Arg(50)->Arg(25)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK_CAPTURE(BM_LaserCarve, bracket_tilted, "bracket-tilted", true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LaserCarve, bracket_tilted_sheets_only, "bracket-tilted", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Plan, bracket_tilted, "bracket-tilted")->Arg(200)->Arg(50)->Unit(benchmark::kMillisecond);

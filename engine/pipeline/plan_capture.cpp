@@ -1,5 +1,7 @@
 #include "engine/pipeline/plan_capture.hpp"
 
+#include <algorithm>
+
 #include "base/stopwatch.hpp"
 
 namespace beamgrasp {
@@ -25,6 +27,13 @@ std::vector<std::array<EvidenceShares, 2>> pad_evidence(const Capture& capture, 
   const SurfaceEvidence seen =
       surface_evidence(plan.surface, capture, model.silhouettes, model.laser, evidence_settings_for(model));
   return grasp_evidence(plan.surface, seen, grasps, gripper);
+}
+
+ModelEvidence model_evidence(const Capture& capture, const ModelResult& model) {
+  const SurfaceEvidence ev =
+      surface_evidence(model.mesh, capture, model.silhouettes, model.laser, evidence_settings_for(model));
+  const double spacing = std::max(model.beams.beam_size / 2, kFinestUnobservedSpacingMm);
+  return ModelEvidence{ev.whole, unobserved_volume(model.mesh, ev, spacing)};
 }
 
 void use_paper_method(ModelSettings& model, PlanSettings& plan) {

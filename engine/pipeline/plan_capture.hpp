@@ -27,6 +27,18 @@ std::vector<std::array<EvidenceShares, 2>> pad_evidence(const Capture& capture, 
                                                         const PlanResult& plan, const std::vector<Grasp>& grasps,
                                                         const Gripper& gripper);
 
+// What the model's surface rests on (area shares: laser-observed, only bounded by a silhouette,
+// neither) and how much of its inside is unobserved (model.json's evidence).
+struct ModelEvidence {
+  EvidenceShares surface;
+  UnobservedVolume volume;
+};
+// The unobserved volume is sampled at half a beam, but never finer than 1 mm: a share of the
+// volume needs no finer lattice, and at 0.25 mm beams a 0.125 mm one took minutes where the model
+// itself took under a second (BM_ModelEvidence keeps it in view).
+inline constexpr double kFinestUnobservedSpacingMm = 1.0;
+ModelEvidence model_evidence(const Capture& capture, const ModelResult& model);
+
 // The paper's method (section II and III as published): single-interval beams and outer-contour
 // fill, facets grouped globally, the jaw tip on the closing line.
 void use_paper_method(ModelSettings& model, PlanSettings& plan);
