@@ -1,4 +1,4 @@
-// Resource limits on every input, stated once (the README's "Limits" lists them). A request over
+// Resource limits on every input, stated once (docs/formats.md, "Limits", lists them). A request over
 // a limit is refused as bad input (exit 1) naming the limit, before the memory or the time is
 // spent: image sizes are read from the file header before decoding, meshes are checked by file
 // size before parsing, beam counts from the workspace and beam size before allocation.

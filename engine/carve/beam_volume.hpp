@@ -41,7 +41,7 @@ struct BeamModel {
 // The beams filling `ws` at `beam_size` (the workspace is divided into whole beams; a remainder
 // smaller than a beam is left out evenly on both sides). lattice_step: no coarser than the pixel
 // footprint of the nearest view (0.2 mm for the rig's 300 mm range and 1150 px focal length).
-// Limits on the model's size (the README's "Limits"): 1,000,000 beams hold 256 MB of intervals;
+// Limits on the model's size (docs/formats.md, "Limits"): 1,000,000 beams hold 256 MB of intervals;
 // 0.25 mm beams in the 120 mm cube need 460,800 beams and 110.6 M cells.
 inline constexpr double kMaxBeams = 1'000'000;
 inline constexpr double kMaxCells = 128'000'000;
@@ -68,7 +68,7 @@ struct BeamData {
 // centres where the grey levels put it, engine/silhouette/silhouette_boundary.hpp; 4-6x faster). Fed the
 // mask's pixel squares, the contour carve agrees with the lattice at every lattice point of the
 // bundled captures (tests/engine/contour_carve_test.cpp). It picks as well as the lattice on the
-// evaluation grids (README, "Latest figures"), but it is not the default yet: on two faces of the
+// evaluation grids (docs/results.md, "The carve"), but it is not the default yet: on two faces of the
 // test set (the bundled tilted nut, a rendered wedge) its patches fall just under the coverage the
 // patch tests require.
 enum class CarveMethod { Lattice, Contour };

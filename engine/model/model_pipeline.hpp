@@ -33,7 +33,7 @@ struct ModelSettings {
   // Off by default: the surface then sits on its silhouettes (within 0.61 px in every bundled
   // view, against 1.47 px), but the mesh and plan take 4.5 and 1.8 times as long (63% more
   // facets), and in the simulated cycle, whose masks are grown by a 2 px margin, the grasps come
-  // out wider at a real arm's errors (README, "The surface").
+  // out wider at a real arm's errors (docs/results.md, "The surface").
   bool silhouette_vertices = false;
   // Register the views to each other first (engine/model/view_registration.hpp): off by default (a
   // capture's poses are taken as given); register_views_in below turns it on.

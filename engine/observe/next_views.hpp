@@ -28,7 +28,7 @@
 // is new (more than new_line_deg from every line that tested it). A sweep settles the points whose
 // facet it lights. Each point counts its volume, times near_grasp_weight near a grasp's contact.
 // Measured on 31 simulated captures (12 objects), its choice's IoU is on average 0.3-1 point above
-// the rim gain's, but it loses where the rim gain wins (the README gives both), so the rim gain
+// the rim gain's, but it loses where the rim gain wins (docs/results.md, "Next-best views", gives both), so the rim gain
 // stays the default.
 // The best grasp's pads first: a pad less than pad_laser_share laser-observed is a face the laser
 // must light for the grasp to rest on observed surface, and the weighted gain alone seldom picks

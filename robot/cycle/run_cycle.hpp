@@ -23,7 +23,7 @@ struct CycleSettings {
     // other's rims: with exact silhouettes, 13 of 36 picks at 3x a real arm's errors closed on a
     // part wider than planned. 2 px (0.5 mm at 300 mm) brought the worst six objects from 5/18 to
     // 15/18 held; 3 px did no better (beamgrasp eval, level 3). Registering the views to each
-    // other instead (register_views_in; README "beamgrasp run") holds more at those errors, but
+    // other instead (register_views_in; docs/cycle.md) holds more at those errors, but
     // at a real arm's its patches follow the faces less often, so the CLI's `run` and `eval` register
     // only views that disagree (--register-views auto) and this library default leaves it off. What
     // breaks the faces is the 0 px margin it carves with, not the shifts (the tilted nut at a real
