@@ -26,16 +26,15 @@ struct PickSettings {
   // How much further a stop may lie on the wide side. Registration error only ever narrows the
   // model: each view carves what its silhouette, misplaced, leaves out, and the views' cones
   // misaligned meet in less than the part, so a stop wider than planned is what a misregistered
-  // model looks like, not a sign of other surfaces. Measured over the evaluation grid: at a real
-  // arm's errors the held grasps' true widths lie within 3 mm of the plan either way; at three
-  // times those they run up to 7.5 mm wider, never more than 1.9 mm narrower.
+  // model looks like, not a sign of other surfaces: at three times a real arm's errors held
+  // grasps ran up to 7.5 mm wider than planned, never 2 mm narrower (docs/results.md, "The pick's
+  // tolerance").
   double wider_allowance_mm = 4.5;
   // After the lift the jaws may stand this much closer (or wider) than where they stopped before
   // the part counts as slipped. A held part settles or turns a little in the jaws; one sliding out
-  // lets them close on by several millimetres. Seen in the physics judge's lifts of the six runs
-  // that changed on the level-3 grid, seeds 4-5: held parts moved the jaws 0.0-1.3 mm, parts that
-  // slid out 3.4-13.6 mm (a wedge), 33 mm (a gear's teeth). Over that grid 1.5 mm held 72/72 with
-  // 80 attempts; 0.5 mm held 72/72 with 84.
+  // lets them close on by several millimetres: in the physics judge's lifts held parts moved the
+  // jaws up to 1.3 mm, parts that slid out 3.4 mm and more (docs/results.md, "The pick's
+  // tolerance").
   double slip_width_mm = 1.5;
   double approach_speed_mm_s = 50;  // the last straight-line move onto the object
   double lift_speed_mm_s = 50;

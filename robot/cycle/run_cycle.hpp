@@ -20,15 +20,12 @@ struct CycleSettings {
     ModelSettings m;
     // The arm's views are placed only as well as its calibration (the gate takes hand-eye errors
     // up to 1 mm and 0.2 degree) and its repeatability allow, and views that far apart carve each
-    // other's rims: with exact silhouettes, 13 of 36 picks at 3x a real arm's errors closed on a
-    // part wider than planned. 2 px (0.5 mm at 300 mm) brought the worst six objects from 5/18 to
-    // 15/18 held; 3 px did no better (beamgrasp eval, level 3). Registering the views to each
-    // other instead (register_views_in; docs/cycle.md) holds more at those errors, but
-    // at a real arm's its patches follow the faces less often, so the CLI's `run` and `eval` register
-    // only views that disagree (--register-views auto) and this library default leaves it off. What
-    // breaks the faces is the 0 px margin it carves with, not the shifts (the tilted nut at a real
-    // arm's errors, unregistered, seeds 1-3: 0, 2, 1 of 6 faces covered by one patch at 0 px;
-    // 3, 4, 1 at 2 px).
+    // other's rims, so the model comes out narrower than the part. A 2 px margin (0.5 mm at
+    // 300 mm) absorbs that; 3 px did no better. Registering the views to each other instead
+    // (register_views_in; docs/cycle.md) holds more at larger errors, but its 0 px margin breaks
+    // faces up at a real arm's, so the CLI's `run` and `eval` register only views that disagree
+    // (--register-views auto) and this library default leaves it off (docs/results.md,
+    // "Registration").
     m.silhouettes.margin_px = 2;
     return m;
   }();
@@ -87,8 +84,8 @@ struct CycleResult {
   PlanResult plan;
   // With extra views: the fixed plan's grasps that plan's do not repeat, which the pick tries after
   // plan's. Views registered only as well as the calibration carve each other's rims, and more
-  // views carve more: at 3x a real arm's errors the re-plan's model was too thin at the pads in 7
-  // of 108 runs where the fixed plan's grasp held (beamgrasp eval --views auto, level 3).
+  // views carve more: at larger errors the re-plan's model can be too thin at the pads where the
+  // fixed plan's grasp would have held (docs/next-views.md).
   std::vector<Grasp> fallback_grasps;
   PickResult pick;
   // What the pick tried at `rank`: plan.grasps, then fallback_grasps.
