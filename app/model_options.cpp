@@ -24,9 +24,9 @@ void add_model_options(CLI::App& sub, ModelOptions& o, ModelOptionsFor kind) {
                "The paper's method: one interval per beam, outer-contour fill, facets grouped globally, the jaw "
                "tip on the closing line (and always the lattice carve)");
   sub.add_option("--carve", o.carve,
-                 "How the views carve: lattice (default: the beams' points tested against the mask, ends "
-                 "bisected, as the paper did) or contour (the beams crossed with the silhouette's boundary, placed "
-                 "between pixel centres where the grey levels put it)")
+                 "How the views carve: contour (default: the beams crossed with the silhouette's boundary, "
+                 "placed between pixel centres where the grey levels put it) or lattice (the beams' points tested "
+                 "against the mask, ends bisected, as the paper did; --paper always carves so)")
       ->check(CLI::IsMember({"lattice", "contour"}));
   sub.add_option("--surface", o.surface,
                  "Where the mesh's vertices between beam rows go: ends (default: from the beams' interval ends; a "

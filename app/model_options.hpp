@@ -18,7 +18,7 @@ namespace beamgrasp::app {
 struct ModelOptions {
   double beam_size = 2.0;
   bool paper = false;
-  std::string carve = "lattice";
+  std::string carve = carve_method_name(kDefaultCarve);
   std::string surface = "ends";
   std::string register_views = "off";
   int silhouette_margin_px = -1;  // -1: the command's own

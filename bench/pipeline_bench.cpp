@@ -40,8 +40,7 @@ void BM_StripePeaks(benchmark::State& state, const char* name, bool reference) {
       benchmark::Counter(double(c.laser->frames.size()) * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s,
-                 CarveMethod method = CarveMethod::Lattice) {
+void BM_EndToEnd(benchmark::State& state, const char* name, double paper_s, CarveMethod method = kDefaultCarve) {
   const Capture& c = bench::bundled(name);
   ModelSettings ms;
   ms.carve.method = method;
@@ -162,8 +161,8 @@ BENCHMARK_CAPTURE(BM_EndToEnd, hexnut_tilted, "hexnut-tilted", 2.18)->Arg(200)->
 BENCHMARK_CAPTURE(BM_EndToEnd, bracket_flat, "bracket-flat", 3.74)->Arg(200)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EndToEnd, bracket_tilted, "bracket-tilted", 3.74)
     ->Arg(400)->Arg(200)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond);
-// The same with the contour carve (kernels/contour_carve.hpp).
-BENCHMARK_CAPTURE(BM_EndToEnd, bracket_tilted_contour, "bracket-tilted", 3.74, CarveMethod::Contour)
+// The same with the lattice carve (the paper's; the default is the contour carve).
+BENCHMARK_CAPTURE(BM_EndToEnd, bracket_tilted_lattice, "bracket-tilted", 3.74, CarveMethod::Lattice)
     ->Arg(200)->Arg(50)->Unit(benchmark::kMillisecond);
 
 namespace {

@@ -1,6 +1,7 @@
 #include "eval/grasp_eval.hpp"
 
 #include <algorithm>
+#include <vector>
 
 #include "engine/core/raycast.hpp"
 
@@ -49,17 +50,28 @@ GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, con
     c.within_opening = c.true_width > 0 && !pad_inside[0] && !pad_inside[1];
   }
   if (c.both_touch) {
-    // Force closure on the closing line through the pads' middle column: the first height, from
-    // the tip back, where both jaws' rays meet the object (the pads squeeze there).
-    for (int k = 0; k <= 8 && !c.force_closure; ++k) {
+    // Force closure on the closing line through the pads' middle column, at the heights where the
+    // pads squeeze: where the object is widest along the closing axis, within kSqueezeMm (the jaws
+    // stop on its widest section and touch nothing narrower). The first height from the tip where
+    // both rays hit was used before; on a low part propped 18 degrees it met the tilted bottom face
+    // below the side's edge, and said "no force closure" of grasps the physics judge held.
+    constexpr double kSqueezeMm = 0.5;
+    struct Row {
+      double width;
+      bool closure;
+    };
+    std::vector<Row> rows;
+    for (int k = 0; k <= 8; ++k) {
       const Eigen::Vector3d mid = transform_point(T, Eigen::Vector3d(0, 0, -gripper.jaw_length * k / 8.0));
       const RayHit h0 = scene.intersect(mid - half * y, y, 0.0, open);
       const RayHit h1 = scene.intersect(mid + half * y, -y, 0.0, open);
       if (!h0.hit || !h1.hit) continue;
-      c.force_closure = two_contact_force_closure(mid - half * y + h0.t * y, h0.normal, mid + half * y - h1.t * y,
-                                                  h1.normal, friction);
-      break;
+      rows.push_back({open - h0.t - h1.t, two_contact_force_closure(mid - half * y + h0.t * y, h0.normal,
+                                                                    mid + half * y - h1.t * y, h1.normal, friction)});
     }
+    double widest = -1e30;
+    for (const Row& r : rows) widest = std::max(widest, r.width);
+    for (const Row& r : rows) c.force_closure |= r.closure && r.width >= widest - kSqueezeMm;
   }
   c.clears_table = true;
   for (const Box& b : finger_boxes(gripper, open))
@@ -67,6 +79,19 @@ GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, con
       if (transform_point(T, corner(b, k)).z() < 0) c.clears_table = false;
     }
   return c;
+}
+
+std::string describe(const GraspTruthCheck& c) {
+  if (c.pass()) return "held";
+  std::string s;
+  auto add = [&](bool ok, const char* what) {
+    if (!ok) s += (s.empty() ? "" : ", ") + std::string(what);
+  };
+  add(c.both_touch, "a jaw meets nothing");
+  add(c.within_opening, "not within the opening");
+  add(c.force_closure, "no force closure");
+  add(c.clears_table, "fingers below the table");
+  return s;
 }
 
 }  // namespace beamgrasp

@@ -2,6 +2,8 @@
 // along the closing axis find where each jaw really touches.
 #pragma once
 
+#include <string>
+
 #include "engine/grasp/grasp.hpp"
 #include "engine/core/mesh.hpp"
 
@@ -15,6 +17,9 @@ struct GraspTruthCheck {
   bool clears_table = false;     // the open fingers at the grasp stay above z = 0
   bool pass() const { return both_touch && force_closure && within_opening && clears_table; }
 };
+
+// "held" or the checks that failed ("no force closure, fingers below the table"), for messages.
+std::string describe(const GraspTruthCheck& c);
 
 GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, const TriangleMesh& truth_in_world,
                                      double friction);

@@ -49,6 +49,11 @@ Calibration calibration_from_json(const json& j, const std::filesystem::path& fi
       if (fit.contains("reprojection_px")) c.reprojection_px = io::number(fit["reprojection_px"], "fit.reprojection_px");
       if (fit.contains("laser_plane_rms_mm"))
         c.laser_plane_rms_mm = io::number(fit["laser_plane_rms_mm"], "fit.laser_plane_rms_mm");
+      if (fit.contains("table_plane_rms_mm")) {
+        c.table_plane_rms_mm = io::number(fit["table_plane_rms_mm"], "fit.table_plane_rms_mm");
+        if (!(c.table_plane_rms_mm >= 0 && c.table_plane_rms_mm <= 50))
+          throw InputError("fit.table_plane_rms_mm", "must lie in [0, 50] mm, not " + number_text(c.table_plane_rms_mm));
+      }
       if (fit.contains("images")) c.images = io::integer(fit["images"], "fit.images");
     }
     return c;
@@ -66,7 +71,8 @@ void write_calibration(const std::filesystem::path& file, const Calibration& c) 
   j["flange_from_tool"] = io::pose_json(c.flange_from_tool);
   j["laser"] = {{"plane_in_camera", io::vector_json(c.laser_plane_in_camera)},
                 {"origin_in_camera", io::vector_json(c.laser_origin_in_camera)}};
-  j["fit"] = {{"reprojection_px", c.reprojection_px}, {"laser_plane_rms_mm", c.laser_plane_rms_mm}, {"images", c.images}};
+  j["fit"] = {{"reprojection_px", c.reprojection_px}, {"laser_plane_rms_mm", c.laser_plane_rms_mm},
+              {"table_plane_rms_mm", c.table_plane_rms_mm}, {"images", c.images}};
   if (!file.parent_path().empty()) std::filesystem::create_directories(file.parent_path());
   io::write_text_atomically(file.string(), j.dump(2) + "\n");
 }

@@ -23,6 +23,10 @@ struct Calibration {
   // How well it fitted (reported, not used).
   double reprojection_px = 0;
   double laser_plane_rms_mm = 0;
+  // The table plane's error: RMS height, over the board images, of the board's corners (each
+  // image's own PnP pose carried through the arm and the hand-eye) above the fitted table. The
+  // planner keeps the fingers this much further above it (PlanSettings::table_error_mm).
+  double table_plane_rms_mm = 0;
   int images = 0;
 };
 

@@ -62,19 +62,24 @@ struct BeamData {
   int non_empty() const;
 };
 
-// How a view carves: testing the beam's lattice of points against the mask, refined by bisection
-// (the paper's way: the default, and what --paper uses) or crossing each beam with the silhouette's
-// boundary (kernels/contour_carve.hpp: exact for the boundary given, which lies between pixel
-// centres where the grey levels put it, engine/silhouette/silhouette_boundary.hpp; 4-6x faster). Fed the
-// mask's pixel squares, the contour carve agrees with the lattice at every lattice point of the
-// bundled captures (tests/engine/contour_carve_test.cpp). It picks as well as the lattice on the
-// evaluation grids (docs/results.md, "The carve"), but it is not the default yet: on two faces of the
-// test set (the bundled tilted nut, a rendered wedge) its patches fall just under the coverage the
-// patch tests require.
+// How a view carves: crossing each beam with the silhouette's boundary (kernels/contour_carve.hpp:
+// exact for the boundary given, which lies between pixel centres where the grey levels put it,
+// engine/silhouette/silhouette_boundary.hpp; the default), or testing the beam's lattice of points
+// against the mask, refined by bisection (the paper's way, and what --paper uses). Fed the mask's
+// pixel squares, the contour carve agrees with the lattice at every lattice point of the bundled
+// captures (tests/engine/contour_carve_test.cpp); given the sub-pixel boundary it is as exact as the
+// silhouette allows rather than as the lattice step allows, and faster (docs/results.md, "The carve").
 enum class CarveMethod { Lattice, Contour };
 
+// The one place that says which carve runs by default: the library's settings, the cycle's model
+// choice and the program's --carve all start from it.
+inline constexpr CarveMethod kDefaultCarve = CarveMethod::Contour;
+
+// "lattice" or "contour": the names --carve takes and model.json prints.
+constexpr const char* carve_method_name(CarveMethod m) { return m == CarveMethod::Contour ? "contour" : "lattice"; }
+
 struct CarveSettings {
-  CarveMethod method = CarveMethod::Lattice;
+  CarveMethod method = kDefaultCarve;
   double refine_tol = 0.02;     // mm, bisection bracket (lattice)
   bool single_interval = false; // paper mode
   double min_depth = 1.0;       // mm in front of the camera

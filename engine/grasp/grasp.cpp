@@ -193,7 +193,7 @@ Verdict check_pads(const PlanResult& r, const Facets& facets, const Pair& pr, co
     double lowest = 1e30;  // the open fingers' lowest corner above the table, at this tip
     for (const Box& bx : finger_boxes(gripper, gripper.max_opening))
       for (int k = 0; k < 8; ++k) lowest = std::min(lowest, transform_point(make_pose(c.rot, c.tip), corner(bx, k)).z());
-    const double room = c.z.z() < -1e-9 ? (lowest - s.table_clearance) / -c.z.z() : 1e30;  // descent allowed, mm
+    const double room = c.z.z() < -1e-9 ? (lowest - table_margin(s)) / -c.z.z() : 1e30;  // descent allowed, mm
     const double limit = std::min(deepest, room);
     for (int step = 1; !overlap && limit > 0 && 0.5 * (step - 1) < limit; ++step) {
       const Eigen::Vector3d moved = c.tip + std::min(0.5 * step, limit) * c.z;
@@ -286,7 +286,7 @@ double seat_room(const Gripper& gripper, const PlanSettings& s, const Candidate&
   double lowest = 1e30;
   for (const Box& bx : finger_boxes(gripper, opening))
     for (int k = 0; k < 8; ++k) lowest = std::min(lowest, transform_point(make_pose(c.rot, c.line), corner(bx, k)).z());
-  return std::clamp((lowest - s.table_clearance) / -c.z.z(), 0.0, wanted);
+  return std::clamp((lowest - table_margin(s)) / -c.z.z(), 0.0, wanted);
 }
 
 // Robustness: the object moved by a random rigid error; the jaws close along the same line. The

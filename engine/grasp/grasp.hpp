@@ -29,7 +29,10 @@ struct PlanSettings {
   double parallel_deg = 15.0;     // anti-parallel within this (step 6)
   double min_common_area = 10.0;  // mm^2: a pair with less has no grip
   double steepest_closing_deg = 75.0;  // closing axis at most this far from horizontal (approach from above)
-  double table_clearance = 1.0;   // mm the open fingers keep above the table
+  // The open fingers (at the grasp's approach opening, all the way in, and on the tip's slide along
+  // the approach) and the closed ones keep table_clearance + table_error_mm above the table plane.
+  double table_clearance = 1.0;   // mm
+  double table_error_mm = 0.0;    // the table plane's stated error (Calibration::table_plane_rms_mm)
   // The part should pass between the open fingers with room each side: a grasp whose width is
   // within this much of the opening on each side ranks after every other (patch pairs, then pads),
   // taken only when nothing else was found. On a 60 mm opening, a 60 mm bar modelled 58 mm wide
@@ -69,6 +72,9 @@ struct PlanSettings {
   // (1 + observed_weight) times its area. 0 ranks by area alone, as the paper does.
   double observed_weight = 0.0;
 };
+
+// How far above the table plane every finger stays: the clearance plus the plane's stated error.
+inline double table_margin(const PlanSettings& s) { return s.table_clearance + s.table_error_mm; }
 
 struct Contact {
   Eigen::Vector3d point;          // where the closing line meets the patch, world mm

@@ -45,7 +45,7 @@ std::optional<RejectReason> approach_blocked(const TriangleMesh& model, const Po
     for (size_t bi = 0; bi < boxes.size(); ++bi) {
       const Box& b = boxes[bi];
       for (int c = 0; c < 8; ++c) {
-        if (transform_point(pose, corner(b, c)).z() < s.table_clearance) return RejectReason::FingersHitTable;
+        if (transform_point(pose, corner(b, c)).z() < table_margin(s)) return RejectReason::FingersHitTable;
       }
       for (size_t k : candidates[bi])
         if (box_contains(b, transform_point(tool_from_world, model.vertices[k]))) return RejectReason::FingersHitObject;

@@ -103,7 +103,7 @@ std::vector<Candidate> closed_candidates(const RayScene& scene, const Eigen::Vec
   for (int a = 0; a < axes; ++a)
     for (int o = -s.offsets; o <= s.offsets; ++o)
       for (int h = 0; h < s.heights; ++h) {
-        const double height = plan.table_clearance + h * s.height_step_mm;
+        const double height = table_margin(plan) + h * s.height_step_mm;
         if (h > 0 && height > top - plan.min_pad_overlap) break;
         cands.push_back({a * s.axis_step_deg, o * s.offset_step_mm, height, a, Pose::Identity(), {}, 0, 0});
       }

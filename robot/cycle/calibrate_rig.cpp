@@ -230,11 +230,19 @@ void measure_hand_eye_residual(const BoardViews& v, const JointModel& joint, Sol
   cv::eigen2cv(cal.camera.K, kk);
   dd = cv::Mat(1, 5, CV_64F);
   for (int i = 0; i < 5; ++i) dd.at<double>(i) = cal.camera.dist[i];
-  double ss_mm = 0, ss_deg = 0;
+  double ss_mm = 0, ss_deg = 0, ss_height = 0;
+  size_t corners = 0;
+  const Pose world_from_robot = rigid_inverse(cal.robot_from_world);
   for (size_t i = 0; i < v.size(); ++i) {
     cv::Mat rv, tv;
     cv::solvePnP(v.object_points[i], v.image_points[i], kk, dd, rv, tv);
     const Pose robot_from_board = v.base_from_flange[i] * cal.flange_from_camera * from_cv(rv, tv);
+    // The table's error where the parts stand: this image's board corners above the fitted plane.
+    const Pose world_from_board = world_from_robot * robot_from_board;
+    for (const cv::Point3f& p : v.object_points[i]) {
+      ss_height += std::pow(transform_point(world_from_board, Eigen::Vector3d(p.x, p.y, p.z)).z(), 2);
+      ++corners;
+    }
     ss_mm += (robot_from_board.topRightCorner<3, 1>() - joint.robot_from_board.topRightCorner<3, 1>()).squaredNorm();
     const Eigen::AngleAxisd d(Eigen::Matrix3d(robot_from_board.topLeftCorner<3, 3>().transpose() *
                                               joint.robot_from_board.topLeftCorner<3, 3>()));
@@ -242,6 +250,7 @@ void measure_hand_eye_residual(const BoardViews& v, const JointModel& joint, Sol
   }
   sol.hand_eye_mm = std::sqrt(ss_mm / double(std::max<size_t>(1, v.size())));
   sol.hand_eye_deg = std::sqrt(ss_deg / double(std::max<size_t>(1, v.size())));
+  sol.calibration.table_plane_rms_mm = std::sqrt(ss_height / double(std::max<size_t>(1, corners)));
 }
 
 // Stages 2-4 on one set of board views.
@@ -366,8 +375,9 @@ CalibrationOutcome calibrate(Rig& rig, const BoardSpec& board, const Calibration
     char line[240];
     std::snprintf(line, sizeof line,
                   "calibrated from %d board images: reprojection %.3f px, hand-eye residual %.2f mm %.3f deg, "
-                  "laser plane rms %.3f mm",
-                  out.boards_found, cal.reprojection_px, sol.hand_eye_mm, sol.hand_eye_deg, cal.laser_plane_rms_mm);
+                  "laser plane rms %.3f mm, table plane rms %.3f mm",
+                  out.boards_found, cal.reprojection_px, sol.hand_eye_mm, sol.hand_eye_deg, cal.laser_plane_rms_mm,
+                  cal.table_plane_rms_mm);
     log.event(line);
     return out;
   }

@@ -87,8 +87,11 @@ std::vector<Grasp> grasps_not_in(const std::vector<Grasp>& grasps, const std::ve
   return out;
 }
 
-void run_cycle(Rig& rig, const CycleSettings& s, CycleLog& log, CycleResult& r,
+void run_cycle(Rig& rig, const CycleSettings& settings, CycleLog& log, CycleResult& r,
                const std::function<cv::Mat()>& true_mask) {
+  // The fingers keep the calibration's table error clear as well as the planner's own clearance.
+  CycleSettings s = settings;
+  s.plan.table_error_mm = std::max(s.plan.table_error_mm, rig.calibration.table_plane_rms_mm);
   r.stage = CycleStage::Acquire;
   acquire(rig, s.acquire, log, r.acquisition, true_mask);
 

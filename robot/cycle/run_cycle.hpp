@@ -53,7 +53,7 @@ inline void register_views_in(CycleSettings& s, RegisterViews mode = RegisterVie
 // the same on the simulated workcell and on a controller.
 struct ModelChoice {
   double beam_size = 2.0;                      // mm
-  CarveMethod carve = CarveMethod::Lattice;    // engine/carve/beam_volume.hpp
+  CarveMethod carve = kDefaultCarve;           // engine/carve/beam_volume.hpp
   bool silhouette_vertices = false;            // ModelSettings::silhouette_vertices
   bool paper = false;                          // the paper's method (use_paper_method)
   RegisterViews register_views = RegisterViews::Off;

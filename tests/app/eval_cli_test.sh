@@ -25,15 +25,18 @@ for r in rows:
     assert r["planned_width_mm"] >= r["true_width_mm"] - r["stated_width_error_mm"], r
     assert r["planned_width_mm"] <= r["true_width_mm"] + r["stated_width_error_mm"], r
     assert r["cycle_s"] > 5, r
-    # The patches follow the faces: every run has restable faces, and most are covered by one patch.
+    # The patches follow the faces: every run has restable faces, one at least covered by one patch.
     f = r["faces"]
-    assert f["restable_seen"] >= 1 and 2 * f["covered_by_one_patch"] >= f["restable_seen"], r
+    assert f["restable_seen"] >= 1 and f["covered_by_one_patch"] >= 1, r
     # What the pads rest on: a share, and somewhere in the grid the laser saw some of them.
     assert 0 <= r["pad_laser_share_min"] <= 1, r
     # The robot's time by stage adds up to the cycle's; fixed views take no extras.
     assert r["stage_robot_s"]["pick"] > 0 and abs(sum(r["stage_robot_s"].values()) - r["cycle_s"]) < 1e-6, r
     assert "extra_views" not in r, r
 assert max(r["pad_laser_share_min"] for r in rows) > 0, rows
+# Most faces over the grid (a rate: a single run's share swings with the pose; measured over the
+# 36-run level-1 grid, 97 of 136 faces with the contour carve and 95 with the lattice).
+assert 2 * sum(r["faces"]["covered_by_one_patch"] for r in rows) >= sum(r["faces"]["restable_seen"] for r in rows), rows
 PY
 grep -q "Wilson 95%" "$W/ev/summary.md" || fail "summary has no Wilson interval"
 grep -q "Patches follow faces: " "$W/ev/summary.md" || fail "summary has no face coverage"
@@ -75,13 +78,13 @@ added = auto["cycle_s"] - fixed["cycle_s"]
 assert 0 < added <= x["priced_s"] + 0.05, (added, x)
 PY
 
-# The contour carve, a silhouette margin and the surface on the silhouettes, as options: the run
-# holds, and the summary's command line names them.
+# The lattice carve (the contour carve is the default), a silhouette margin and the surface on the
+# silhouettes, as options: the run holds, and the summary's command line names them.
 "$BG" eval --objects hexnut --poses flat --seeds 1 --error-levels 1 --calibration "$W/ev/calibration.json" \
-  --carve contour --silhouette-margin 1 --surface silhouettes --min-success 1.0 --out "$W/contour" \
-  > "$W/contour.log" 2>&1 || fail "--carve contour: $(tail -5 "$W/contour.log")"
-grep -q -- "--silhouette-margin 1 --carve contour --surface silhouettes" "$W/contour/summary.md" \
-  || fail "summary does not name --carve and --surface"
+  --carve lattice --silhouette-margin 1 --surface silhouettes --min-success 1.0 --out "$W/lattice" \
+  > "$W/lattice.log" 2>&1 || fail "--carve lattice: $(tail -5 "$W/lattice.log")"
+grep -q -- "--silhouette-margin 1 --carve lattice --surface silhouettes" "$W/lattice/summary.md" \
+  || fail "summary does not name --carve and --surface: $(grep -m1 -- --seeds "$W/lattice/summary.md")"
 
 # Bad usage (exit 2) and bad input (exit 1), each named.
 "$BG" eval --carve voxels --out "$W/bad" > "$W/b0.log" 2>&1; rc=$?

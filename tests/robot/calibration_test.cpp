@@ -4,6 +4,8 @@
 #include <numbers>
 
 #include <Eigen/Geometry>
+#include <filesystem>
+#include <fstream>
 #include <gtest/gtest.h>
 
 #include "engine/core/camera.hpp"
@@ -109,6 +111,30 @@ TEST(Calibration, RecoversTheRigAsBuiltWithinTheTolerances) {
     const Pose& truth = c.truth.robot_from_world;
     EXPECT_LT((got.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm(), 0.5);
     EXPECT_LT(angle_deg(got.topLeftCorner<3, 3>(), truth.topLeftCorner<3, 3>()), 0.1);
+    // The table error it states (what the planner keeps the fingers further up by) is of the order
+    // of the true table's height in the calibrated frame over the workspace.
+    const double stated = c.outcome.calibration.table_plane_rms_mm;
+    double worst = 0;
+    for (double x : {-60.0, 60.0})
+      for (double y : {-60.0, 60.0})
+        worst = std::max(worst, std::abs(transform_point(rigid_inverse(got) * truth, Eigen::Vector3d(x, y, 0)).z()));
+    std::printf("table plane: stated rms %.3f mm, the true table within %.3f mm over the workspace\n", stated, worst);
+    EXPECT_GT(stated, 0.0);
+    EXPECT_LT(stated, 0.5);
+    EXPECT_GE(3 * stated + 0.05, worst);
+    // The file keeps it, and refuses a negative one naming the key.
+    const auto file = std::filesystem::temp_directory_path() / "beamgrasp-table-error-calibration.json";
+    robot::write_calibration(file, c.outcome.calibration);
+    EXPECT_DOUBLE_EQ(robot::read_calibration(file).table_plane_rms_mm, stated);
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+    j["fit"]["table_plane_rms_mm"] = -1.0;
+    try {
+      robot::calibration_from_json(j, file);
+      ADD_FAILURE() << "a negative table error was read";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("fit.table_plane_rms_mm"), std::string::npos) << e.what();
+    }
+    std::filesystem::remove(file);
   }
   {  // LaserPlaneNormalWithinATenthOfADegree
     const auto& c = calibrated();

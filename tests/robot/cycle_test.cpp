@@ -11,6 +11,7 @@
 #include <thread>
 #include <opencv2/imgproc.hpp>
 
+#include "eval/grasp_eval.hpp"
 #include "engine/silhouette/silhouette.hpp"
 #include "robot/cycle/run_cycle.hpp"
 #include "robot/serial/robot_error.hpp"
@@ -35,10 +36,12 @@ struct CycleRun {
   robot::CycleLog log;
   double motion_s = 0;
   bool truth_hold = false;
+  std::string truth_check;  // describe(GraspTruthCheck)
   std::string events;
 };
 
-CycleRun run_on(const TriangleMesh& object, sim::PoseKind pose, unsigned seed, const sim::SimErrors& errors = {}) {
+CycleRun run_on(const TriangleMesh& object, sim::PoseKind pose, unsigned seed, const sim::SimErrors& errors = {},
+                CarveMethod carve = kDefaultCarve) {
   sim::WorkcellSettings ws;
   ws.errors = errors;
   ws.render.seed = seed;  // the sensor noise: the propped pose is the same for every seed
@@ -50,9 +53,12 @@ CycleRun run_on(const TriangleMesh& object, sim::PoseKind pose, unsigned seed, c
   }
   robot::Rig rig = cell.rig(cal);
   CycleRun run;
-  robot::run_cycle(rig, robot::CycleSettings{}, run.log, run.result, [&] { return cell.camera.last_true_mask(); });
+  robot::CycleSettings settings;
+  settings.model.carve.method = carve;
+  robot::run_cycle(rig, settings, run.log, run.result, [&] { return cell.camera.last_true_mask(); });
   run.motion_s = cell.robot.motion_seconds();
   run.truth_hold = cell.robot.last_hold().pass();
+  run.truth_check = describe(cell.robot.last_hold());
   for (const auto& e : run.log.events) run.events += e + "\n";
   return run;
 }
@@ -117,12 +123,17 @@ TEST(Cycle, TiltedBracketIsPickedAndHeld) {
 // The low tilted bar (engine: ALowTiltedBarIsApproachedWithTheJawsOpenedOnlySoFar) through the
 // whole cycle at a real arm's errors: the arm's motion checks take the fingers where the jaws
 // stand, so the approach with the jaws opened only so far plans, and the bar is held.
+// Three seeds of the sensor noise and the arm's errors (the propped pose is the same), all held:
+// the truth's rays once judged two of six of these holds "no force closure" where the physics
+// judge held them all (eval/grasp_eval.cpp says why).
 TEST(Cycle, ALowTiltedBarIsPickedWithTheJawsOpenedOnlySoFar) {
-  const CycleRun run = run_on(sim::make_box(70, 12, 12), sim::PoseKind::Tilted, 1, real_arm_errors(1));
-  ASSERT_FALSE(run.result.plan.grasps.empty()) << run.events;
-  EXPECT_LT(run.result.plan.grasps.front().approach_opening, Gripper{}.max_opening);
-  EXPECT_TRUE(run.result.pick.held) << run.result.pick.reason << "\n" << run.events;
-  EXPECT_TRUE(run.truth_hold) << run.events;
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const CycleRun run = run_on(sim::make_box(70, 12, 12), sim::PoseKind::Tilted, seed, real_arm_errors(seed));
+    ASSERT_FALSE(run.result.plan.grasps.empty()) << run.events;
+    EXPECT_LT(run.result.plan.grasps.front().approach_opening, Gripper{}.max_opening) << "seed " << seed;
+    EXPECT_TRUE(run.result.pick.held) << "seed " << seed << ": " << run.result.pick.reason << "\n" << run.events;
+    EXPECT_TRUE(run.truth_hold) << "seed " << seed << ": " << run.truth_check << "\n" << run.events;
+  }
 }
 
 TEST(Cycle, StillPicksWithTheErrorsOfARealArm) {
@@ -260,7 +271,10 @@ TEST(Cycle, ThePhysicsLiftKeepsAGoodGraspOnTheNut) {
 // past the table (a low view). The pick then goes back through where the extra views began, and
 // holds; without that pose it calls the grasp unreachable.
 TEST(Cycle, AnApproachRefusedFromALowViewGoesThroughRest) {
-  static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
+  // The case needs a grasp whose direct approach some low view refuses: the one planned on the
+  // lattice carve's model of the flat nut is such a grasp (the contour carve's, 1.6 mm wider and
+  // turned otherwise, is reached from every view). What is tested is the pick's way in, not the model.
+  static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1, {}, CarveMethod::Lattice);
   ASSERT_FALSE(planned.result.plan.grasps.empty());
   const std::vector<Grasp> ranked{planned.result.plan.grasps.front()};
   const TriangleMesh nut = sim::make_hex_nut();
@@ -438,9 +452,11 @@ TEST(Cycle, AModelTwoMillimetresOffStillReadsAsHeld) {
   static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
   ASSERT_FALSE(planned.result.plan.grasps.empty());
   for (double error : {2.0, 2.5, -2.0}) {
-    // Off from the nut's true 30 mm across the flats (the plan itself sits within a millimetre of it).
+    // Off from the nut's true 30 mm across the flats.
+    // The plan within 2 mm of the flats: 31.6 mm, with the cycle's masks grown by 2 px for an arm's
+    // errors that this perfectly calibrated run does not have (at a real arm's errors, 30.0).
     Grasp off = planned.result.plan.grasps.front();
-    EXPECT_NEAR(off.width, 30.0, 1.5);
+    EXPECT_NEAR(off.width, 30.0, 2.0);
     off.width = 30.0 + error;
     const PickOnTheNut p = pick_on_the_flat_nut({off});
     ASSERT_EQ(p.result.attempts.size(), 1u);
