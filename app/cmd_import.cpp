@@ -4,13 +4,15 @@
 #include "app/commands.hpp"
 #include "base/error.hpp"
 #include "io/output_folder.hpp"
+#include "io/colmap_import.hpp"
 #include "io/multiview_import.hpp"
+#include "io/nerf_import.hpp"
 
 namespace beamgrasp::app {
 
 namespace {
 struct ImportOptions {
-  std::string format, source, out, images, masks, up = "z", outside = "keep";
+  std::string format, source, out, images, masks, up, outside = "keep";  // up "": the format's default
   std::vector<std::string> leave_out, only;
   std::vector<double> box;
   double scale = 0;  // 0: the format's default (Middlebury: metres to mm)
@@ -20,25 +22,37 @@ struct ImportOptions {
 
 std::function<ExitStatus()> add_import_command(CLI::App& app) {
   auto opt = std::make_shared<ImportOptions>();
-  CLI::App* sub = app.add_subcommand("import", "Write a capture from a public multi-view set (Middlebury, projection matrices)");
-  sub->add_option("format", opt->format, "middlebury (a folder with *_par.txt) or pmatrix (a list of 3x4 P matrices)")
+  CLI::App* sub = app.add_subcommand(
+      "import", "Write a capture from a multi-view set (Middlebury, projection matrices, COLMAP, NeRF transforms.json)");
+  sub->add_option("format", opt->format,
+                  "middlebury (a folder with *_par.txt), pmatrix (a list of 3x4 P matrices), colmap (a text model: "
+                  "cameras.txt and images.txt) or nerf (a transforms.json, instant-ngp or nerfstudio)")
       ->required()
-      ->check(CLI::IsMember({"middlebury", "pmatrix"}));
+      ->check(CLI::IsMember({"middlebury", "pmatrix", "colmap", "nerf"}));
   sub->add_option("source", opt->source,
-                  "middlebury: the folder (or its *_par.txt); pmatrix: a file of lines 'image p11 ... p34', or a "
-                  "folder of NAME.P / NAME.txt files beside the images")
+                  "middlebury: the folder (or its *_par.txt); pmatrix: a file of lines 'image p11 ... p34' (after an "
+                  "optional count line), or a folder of NAME.P / NAME.txt files beside the images; colmap: the model "
+                  "folder (e.g. sparse/0); nerf: the transforms.json or its folder")
       ->required();
   sub->add_option("--out", opt->out, "Capture folder to write (replaced only when complete)")->required();
-  sub->add_option("--images", opt->images, "pmatrix: the folder holding the images (default: beside the matrices)");
+  sub->add_option("--images", opt->images,
+                  "pmatrix: the folder holding the images (default: beside the matrices); colmap: the folder the "
+                  "image names are relative to (default: the first of MODEL/images, MODEL/../images, "
+                  "MODEL/../../images, MODEL that has them)");
   sub->add_option("--masks", opt->masks, "Folder of ready-made masks, matched to the images by file stem");
   sub->add_option("--leave-out", opt->leave_out,
                   "A view (image name or stem) kept out of the views and written with its camera under truth/");
   sub->add_option("--only", opt->only, "Take only these views (names or stems)");
   sub->add_flag("--all-views", opt->all_views, "middlebury: take every view, not only *_good_silhouette_images.txt");
-  sub->add_option("--scale", opt->scale, "Source units to mm (default: middlebury 1000, pmatrix 1)")
+  sub->add_option("--scale", opt->scale,
+                  "Source units to mm (default: middlebury 1000, pmatrix 1; colmap and nerf have no unit: the scale "
+                  "that makes the workspace's longest side 120 mm)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--up", opt->up, "The source axis that points up in the capture: x, y, z, -x, -y, -z")
-      ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z"}));
+  sub->add_option("--up", opt->up,
+                  "The source axis that points up in the capture: x, y, z, -x, -y, -z, or auto (the cameras' mean "
+                  "image-up, or the normal of their ring where they stand on one). Default: z; auto for colmap "
+                  "and nerf")
+      ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z", "auto"}));
   sub->add_option("--box", opt->box, "Workspace, mm in the capture frame: xmin ymin zmin xmax ymax zmax "
                                      "(default: what at least half the views see)")
       ->expected(6);
@@ -56,13 +70,24 @@ std::function<ExitStatus()> add_import_command(CLI::App& app) {
         s.only = io::middlebury_good_views(opt->source);
         s.only_from = io::middlebury_good_views_file(opt->source).string();
       }
+    } else if (opt->format == "colmap") {
+      views = io::read_colmap(opt->source, opt->images);
+      s.auto_scale = true;
+      s.up = "auto";
+    } else if (opt->format == "nerf") {
+      views = io::read_nerf(opt->source);
+      s.auto_scale = true;
+      s.up = "auto";
     } else {
       views = io::read_projection_matrices(opt->source, opt->images);
       s.scale = 1.0;
     }
-    if (opt->scale > 0) s.scale = opt->scale;
+    if (opt->scale > 0) {
+      s.scale = opt->scale;
+      s.auto_scale = false;
+    }
     if (!opt->only.empty()) s.only = opt->only;
-    s.up = opt->up;
+    if (!opt->up.empty()) s.up = opt->up;
     s.outside = opt->outside == "keep" ? OutsideImage::Keep : OutsideImage::Carve;
     s.masks = opt->masks;
     s.leave_out = opt->leave_out;
@@ -72,10 +97,13 @@ std::function<ExitStatus()> add_import_command(CLI::App& app) {
       s.box = w;
     }
     const io::ImportReport r = io::import_multiview(views, s, opt->out);
-    std::printf("import: %d views (%d with masks), %d held out under truth/, workspace [%.1f %.1f %.1f] to "
-                "[%.1f %.1f %.1f] mm -> %s\n",
-                r.views, r.masks, r.held_out, r.workspace.min.x(), r.workspace.min.y(), r.workspace.min.z(),
-                r.workspace.max.x(), r.workspace.max.y(), r.workspace.max.z(), opt->out.c_str());
+    std::printf("import: %d views (%d with masks), %d held out under truth/, scale %.6g mm per source unit%s, up "
+                "(%.3f %.3f %.3f) of the source%s, workspace [%.1f %.1f %.1f] to [%.1f %.1f %.1f] mm%s -> %s\n",
+                r.views, r.masks, r.held_out, r.scale, s.auto_scale && !s.box ? " (chosen: the workspace 120 mm)" : "",
+                r.up_in_source.x(), r.up_in_source.y(), r.up_in_source.z(), s.up == "auto" ? " (from the cameras)" : "",
+                r.workspace.min.x(), r.workspace.min.y(), r.workspace.min.z(), r.workspace.max.x(),
+                r.workspace.max.y(), r.workspace.max.z(), s.box ? "" : " (the views' common field of view)",
+                opt->out.c_str());
     return ExitStatus::Ok;
   };
 }

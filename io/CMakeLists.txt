@@ -8,6 +8,8 @@ add_library(beamgrasp_io
   mesh_io.cpp
   grasp_io.cpp
   multiview_import.cpp
+  colmap_import.cpp
+  nerf_import.cpp
   run_report.cpp
   grasp_picture.cpp
 )

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -50,6 +51,8 @@ bool named_in(const std::string& name, const std::vector<std::string>& list) {
   return false;
 }
 
+}  // namespace
+
 fs::path image_beside(const fs::path& dir, const std::string& stem) {
   for (const char* ext : {".png", ".jpg", ".jpeg", ".ppm", ".pgm", ".bmp", ".tif", ".tiff"}) {
     const fs::path p = dir / (stem + ext);
@@ -57,8 +60,6 @@ fs::path image_beside(const fs::path& dir, const std::string& stem) {
   }
   return {};
 }
-
-}  // namespace
 
 std::vector<SourceView> read_middlebury(const fs::path& folder_or_par) {
   const fs::path par = par_file_of(folder_or_par, "_par.txt");
@@ -187,7 +188,7 @@ std::vector<SourceView> read_projection_matrices(const fs::path& source, const f
     std::istringstream in(read_regular_file(source, "text file", limits::kMaxJsonFileBytes));
     if (!in) throw InputError(source.string(), "cannot open");
     const fs::path dir = image_dir_in.empty() ? source.parent_path() : image_dir_in;
-    int line_no = 0;
+    int line_no = 0, counted = -1, count_line = 0;
     for (std::string line; std::getline(in, line);) {
       ++line_no;
       if (line.empty() || line[0] == '#') continue;
@@ -197,9 +198,19 @@ std::vector<SourceView> read_projection_matrices(const fs::path& source, const f
       if (name.empty()) continue;
       std::vector<double> p;
       for (double x; ls >> x;) p.push_back(x);
+      // A leading line holding only the view count (the Oxford and Middlebury files have one).
+      if (out.empty() && counted < 0 && p.empty() && name.find_first_not_of("0123456789") == std::string::npos &&
+          name.size() <= 6) {
+        counted = std::stoi(name);
+        count_line = line_no;
+        continue;
+      }
       add(name, p, source.string() + " line " + std::to_string(line_no), dir);
     }
     if (out.empty()) throw InputError(source.string(), "no views (lines of: image p11 ... p34)");
+    if (counted >= 0 && counted != int(out.size()))
+      throw InputError(source.string() + " line " + std::to_string(count_line),
+                       "counts " + std::to_string(counted) + " views, the file has " + std::to_string(out.size()));
   }
   return out;
 }
@@ -224,7 +235,49 @@ Eigen::Matrix3d up_rotation(const std::string& up) {
   return m;
 }
 
+Eigen::Vector3d up_from_cameras(const std::vector<SourceView>& views) {
+  if (views.empty()) return Eigen::Vector3d::UnitZ();
+  // Each camera's image-up (-y) in the source frame, and its centre.
+  Eigen::Vector3d up = Eigen::Vector3d::Zero(), mean = Eigen::Vector3d::Zero();
+  for (const SourceView& v : views) up += -v.R.row(1).transpose();
+  if (!(up.norm() > 1e-9)) throw InputError("--up auto", "the cameras' image-up directions cancel out: give --up");
+  up.normalize();
+  // The ring is of the cameras that look across up, not along it (a view from straight above is
+  // not on the turntable's circle).
+  std::vector<Eigen::Vector3d> centres;
+  for (const SourceView& v : views)
+    if (std::abs(v.R.row(2).dot(up)) < std::cos(30.0 * M_PI / 180.0)) {
+      centres.push_back(-v.R.transpose() * v.t);
+      mean += centres.back();
+    }
+  if (!centres.empty()) mean /= double(centres.size());
+  if (centres.size() >= 4) {
+    // A ring (a turntable, a circle of cameras): its normal is a better up than the mean.
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& c : centres) cov += (c - mean) * (c - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
+    if (ev[0] < 0.05 * ev[1]) {
+      Eigen::Vector3d n = eig.eigenvectors().col(0);
+      if (n.dot(up) < 0) n = -n;
+      if (n.dot(up) > std::cos(60.0 * M_PI / 180.0)) up = n;  // the ring is across the images' up, as a turntable's is
+    }
+  }
+  return up;
+}
+
 namespace {
+
+// The rotation taking `up` (source) to +z, with the source's x (or y) kept in the x-z plane.
+Eigen::Matrix3d rotation_to_up(const Eigen::Vector3d& up) {
+  Eigen::Vector3d a = std::abs(up.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  a = (a - a.dot(up) * up).normalized();
+  Eigen::Matrix3d m;
+  m.row(0) = a.transpose();
+  m.row(1) = up.cross(a).transpose();
+  m.row(2) = up.transpose();
+  return m;
+}
 
 // The box (capture frame, mm) of points that at least `fraction` of the views see inside their image:
 // sampled on a grid around the point nearest every optical axis.
@@ -277,13 +330,18 @@ Workspace common_field_of_view(const std::vector<View>& views, const std::vector
 
 ImportReport import_multiview(const std::vector<SourceView>& sources, const ImportSettings& s, const fs::path& out) {
   if (!(s.scale > 0) || !std::isfinite(s.scale)) throw InputError("ImportSettings::scale", "must be a positive number");
-  const Eigen::Matrix3d M = up_rotation(s.up);  // capture = scale * M * source
+  ImportReport report;
+  std::vector<SourceView> taken;
+  for (const SourceView& src : sources)
+    if (named_in(src.name, s.leave_out) || s.only.empty() || named_in(src.name, s.only)) taken.push_back(src);
+  const Eigen::Matrix3d M = s.up == "auto" ? rotation_to_up(up_from_cameras(taken)) : up_rotation(s.up);  // capture = scale * M * source
+  report.up_in_source = M.row(2).transpose();
+  report.scale = s.scale;
   Capture c;
   c.outside_image = s.outside;
   std::vector<View> held;
   std::vector<std::string> held_names;
   std::vector<CameraModel> cams, held_cams;
-  ImportReport report;
   for (const SourceView& src : sources) {
     const bool leave_out = named_in(src.name, s.leave_out);
     if (!leave_out && !s.only.empty() && !named_in(src.name, s.only)) continue;
@@ -293,6 +351,11 @@ ImportReport import_multiview(const std::vector<SourceView>& sources, const Impo
     cam.width = v.image.cols;
     cam.height = v.image.rows;
     cam.K = src.K;
+    cam.dist = src.dist;
+    if (src.width > 0 && (src.width != cam.width || src.height != cam.height))
+      throw InputError(src.image.string(), "is " + std::to_string(cam.width) + " x " + std::to_string(cam.height) +
+                                               " px, the source's camera " + std::to_string(src.width) + " x " +
+                                               std::to_string(src.height));
     // x_cam_mm = scale (R X + t) = R M^T X_mm + scale t.
     v.camera_from_world = make_pose(src.R * M.transpose(), s.scale * src.t);
     if (!s.masks.empty()) {
@@ -323,10 +386,23 @@ ImportReport import_multiview(const std::vector<SourceView>& sources, const Impo
   // One camera block when every view shares it.
   c.camera = cams.front();
   bool shared = true;
-  for (const auto& k : cams) shared = shared && k.K == c.camera.K && k.width == c.camera.width && k.height == c.camera.height;
+  for (const auto& k : cams)
+    shared = shared && k.K == c.camera.K && k.dist == c.camera.dist && k.width == c.camera.width &&
+             k.height == c.camera.height;
   if (shared)
     for (auto& v : c.views) v.camera.reset();
   c.workspace = s.box ? *s.box : common_field_of_view(c.views, cams, s.fov_fraction);
+  if (s.auto_scale && !s.box) {
+    // Everything scales about the world origin: the poses' translations and the box with them.
+    const double side = (c.workspace.max - c.workspace.min).maxCoeff();
+    if (!(side > 0) || !std::isfinite(side)) throw InputError("--scale", "the views' common field of view has no size: give --scale");
+    const double k = ImportSettings::kAutoWorkspaceMm / side;
+    auto rescale = [k](View& v) { v.camera_from_world.topRightCorner<3, 1>() *= k; };
+    for (View& v : c.views) rescale(v);
+    for (View& v : held) rescale(v);
+    c.workspace = Workspace{k * c.workspace.min, k * c.workspace.max};
+    report.scale = s.scale * k;
+  }
   for (const auto& v : c.views) report.masks += !v.mask.empty();
   report.views = int(c.views.size());
   report.held_out = int(held.size());

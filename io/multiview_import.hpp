@@ -5,6 +5,7 @@
 // leave-one-out or held-out evaluation can use them.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -23,6 +24,8 @@ struct SourceView {
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  std::array<double, 5> dist{};     // k1, k2, p1, p2, k3 (OpenCV's, on normalised coordinates)
+  int width = 0, height = 0;        // px the source states; 0: whatever the image has
 };
 
 // A Middlebury folder (or its *_par.txt): "N" then "name k11..k33 r11..r33 t1 t2 t3" per line; the
@@ -40,12 +43,23 @@ std::filesystem::path middlebury_good_views_file(const std::filesystem::path& fo
 // rotation). `image_dir` is where the images are (default: beside the matrices).
 std::vector<SourceView> read_projection_matrices(const std::filesystem::path& source,
                                                  const std::filesystem::path& image_dir = {});
+// The image dir/stem.(png|jpg|jpeg|ppm|pgm|bmp|tif|tiff) that exists, or an empty path.
+std::filesystem::path image_beside(const std::filesystem::path& dir, const std::string& stem);
+
 // K [R | t] of one 3x4 P; throws InputError naming `where` when P is degenerate.
 SourceView decompose_projection(const Eigen::Matrix<double, 3, 4>& P, const std::string& where);
 
 struct ImportSettings {
   double scale = 1.0;                        // source units to mm (Middlebury: metres, 1000)
-  std::string up = "z";                      // the source axis that is up: x, y, z, -x, -y or -z
+  // Sources with no unit (COLMAP, NeRF): the scale that makes the workspace's longest side
+  // kAutoWorkspaceMm, the paper's 120 mm cube, so that the beam grid is the one the defaults are
+  // tuned for. Where a box is given it is in source units times `scale`.
+  bool auto_scale = false;
+  static constexpr double kAutoWorkspaceMm = 120.0;
+  // The source axis that is up: x, y, z, -x, -y or -z; or auto: the cameras' mean image-up
+  // direction (photographs are taken upright), made the normal of the cameras' ring where their
+  // centres lie on one (a turntable).
+  std::string up = "z";
   std::optional<Workspace> box;              // mm, capture frame; default: the views' common field of view
   double fov_fraction = 0.9;                // that common field: points at least this share of the views see
   OutsideImage outside = OutsideImage::Keep; // public sets often run out of frame
@@ -58,6 +72,8 @@ struct ImportSettings {
 struct ImportReport {
   int views = 0, held_out = 0, masks = 0;
   Workspace workspace;
+  double scale = 1.0;                        // the source units to mm used
+  Eigen::Vector3d up_in_source = Eigen::Vector3d::UnitZ();  // the source direction made +z
 };
 
 // Writes the capture atomically (temporary folder, then rename). Throws InputError naming the
@@ -71,5 +87,7 @@ std::vector<View> read_held_out_views(const std::filesystem::path& capture_folde
 
 // The rotation taking the source's `up` axis to +z (a right-handed frame); throws InputError.
 Eigen::Matrix3d up_rotation(const std::string& up);
+// The up direction of `views` in the source frame, as ImportSettings::up = "auto" finds it.
+Eigen::Vector3d up_from_cameras(const std::vector<SourceView>& views);
 
 }  // namespace beamgrasp::io

@@ -8,6 +8,7 @@ set(simulator_free_tests
   kernels/project_variants_test.cpp
   io/capture_io_test.cpp
   io/multiview_import_test.cpp
+  io/colmap_nerf_import_test.cpp
   io/run_report_test.cpp
   io/output_folder_test.cpp
   robot/serial_driver_test.cpp
@@ -28,6 +29,7 @@ add_executable(beamgrasp_tests
   engine/patch_cast_test.cpp
   engine/pad_grasps_test.cpp
   engine/patches_test.cpp
+  engine/table_clearance_test.cpp
   engine/surface_evidence_test.cpp
   engine/grasp_observation_test.cpp
   engine/view_registration_test.cpp

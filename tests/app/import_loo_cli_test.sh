@@ -16,6 +16,59 @@ grep -q "nowhere" "$W/bad.log" || fail "the message does not name the folder: $(
 rc=$?; [ $rc -eq 2 ] || fail "unknown format should be bad usage (exit $rc)"
 [ ! -e "$W/x" ] || fail "a failed import left an output folder"
 
+# COLMAP and NeRF: a bundled rendered capture written in each format (an independent writer here),
+# imported with no option but the format, and modelled; the command says the scale, up and
+# workspace it chose (tests/io/colmap_nerf_import_test.cpp checks the cameras themselves).
+python3 - "$SRC/datasets/bracket-tilted" "$W/formats" <<'PY' || fail "writing the COLMAP and NeRF files"
+import json, math, os, shutil, sys
+src, out = sys.argv[1], sys.argv[2]
+c = json.load(open(os.path.join(src, "capture.json")))
+def quaternion(R):  # Shepperd: from the largest of w, x, y, z, so no division by a small one
+    tr = R[0][0] + R[1][1] + R[2][2]
+    if tr > 0:
+        s = 2 * math.sqrt(1 + tr)
+        return [s / 4, (R[2][1] - R[1][2]) / s, (R[0][2] - R[2][0]) / s, (R[1][0] - R[0][1]) / s]
+    i = max(range(3), key=lambda k: R[k][k])
+    j, k = (i + 1) % 3, (i + 2) % 3
+    s = 2 * math.sqrt(1 + R[i][i] - R[j][j] - R[k][k])
+    q = [0.0] * 4
+    q[0] = (R[k][j] - R[j][k]) / s
+    q[1 + i] = s / 4
+    q[1 + j] = (R[j][i] + R[i][j]) / s
+    q[1 + k] = (R[k][i] + R[i][k]) / s
+    return q
+os.makedirs(os.path.join(out, "images"))
+cams, imgs, frames = [], [], []
+for i, v in enumerate(c["views"]):
+    k = v.get("camera", c["camera"])
+    K, d = k["K"], k.get("dist", [0] * 5)
+    name = "v%d.png" % i
+    shutil.copy(os.path.join(src, v["image"]), os.path.join(out, "images", name))
+    cams.append("%d OPENCV %d %d %r %r %r %r %r %r %r %r" % (i + 1, k["width"], k["height"], K[0], K[4], K[2] + 0.5, K[5] + 0.5, d[0], d[1], d[2], d[3]))
+    m = v["camera_from_world"]
+    R = [[m[0], m[1], m[2]], [m[4], m[5], m[6]], [m[8], m[9], m[10]]]
+    t = [m[3], m[7], m[11]]
+    q = quaternion(R)
+    imgs.append("%d %r %r %r %r %r %r %r %d %s\n" % (i + 1, q[0], q[1], q[2], q[3], t[0], t[1], t[2], i + 1, name))
+    # camera-to-world, then the OpenGL camera axes (y and z flipped)
+    Rt = [[R[j][i2] for j in range(3)] for i2 in range(3)]
+    o = [-sum(Rt[r][j] * t[j] for j in range(3)) for r in range(3)]
+    tm = [[Rt[r][0], -Rt[r][1], -Rt[r][2], o[r]] for r in range(3)] + [[0, 0, 0, 1]]
+    frames.append({"file_path": "images/v%d" % i, "transform_matrix": tm, "fl_x": K[0], "fl_y": K[4],
+                   "cx": K[2] + 0.5, "cy": K[5] + 0.5, "k1": d[0], "k2": d[1], "p1": d[2], "p2": d[3]})
+open(os.path.join(out, "cameras.txt"), "w").write("# written by import_loo_cli_test.sh\n" + "\n".join(cams) + "\n")
+open(os.path.join(out, "images.txt"), "w").write("".join(imgs))
+json.dump({"frames": frames}, open(os.path.join(out, "transforms.json"), "w"))
+PY
+for f in colmap nerf; do
+  "$BG" import $f "$W/formats" --out "$W/$f" > "$W/$f.log" 2>&1 || fail "import $f: $(cat "$W/$f.log")"
+  grep -q "scale .* (chosen: the workspace 120 mm), up .* (from the cameras), workspace .* (the views' common field of view)" \
+    "$W/$f.log" || fail "import $f does not say what it chose: $(cat "$W/$f.log")"
+  "$BG" model "$W/$f" --out "$W/$f-model" > "$W/$f-model.log" 2>&1 || fail "model of the $f import: $(tail -3 "$W/$f-model.log")"
+done
+"$BG" import colmap "$W/nowhere" --out "$W/x" > "$W/bad-colmap.log" 2>&1
+rc=$?; [ $rc -eq 1 ] && grep -q "nowhere" "$W/bad-colmap.log" || fail "colmap: a missing model (exit $rc)"
+
 if [ ! -d "$DINO" ]; then
   echo "SKIP: no ../shared/data/middlebury-dinoSparseRing here; the real-set part of this test did not run"
   exit 77  # ctest's SKIP_RETURN_CODE: reported as skipped, not passed
