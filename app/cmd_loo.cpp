@@ -23,6 +23,7 @@ struct LooOptions {
   ModelOptions model;
   bool json = false;
   double min_median = 0;
+  bool peer = false;
 };
 
 nlohmann::json agreement_json(const SilhouetteAgreement& a) {
@@ -39,6 +40,10 @@ std::function<ExitStatus()> add_loo_command(CLI::App& app) {
   sub->add_option("--view", opt->view, "Only this view (index into views)")->check(CLI::NonNegativeNumber);
   add_model_options(*sub, opt->model, ModelOptionsFor::Capture);
   sub->add_flag("--json", opt->json, "Print JSON instead of the table");
+  sub->add_flag("--peer", opt->peer,
+                "Beside each view, the same leave-one-out from a plain voxel-centre carve of the same silhouettes "
+                "at the beam size (each view's own camera, outside_image honoured): how far ahead of the crude "
+                "method the model is");
   sub->add_option("--min-median", opt->min_median, "Exit status 3 when the median IoU is below this")
       ->check(CLI::Range(0.0, 1.0));
   return [opt]() {
@@ -53,7 +58,7 @@ std::function<ExitStatus()> add_loo_command(CLI::App& app) {
     const ModelSettings s = model_settings(opt->model);
     std::optional<size_t> only;
     if (opt->view >= 0) only = size_t(opt->view);
-    const LeaveOneOut loo = leave_one_out(capture, s, only);
+    const LeaveOneOut loo = leave_one_out(capture, s, only, opt->peer);
     // Held-out views, when the import left some under truth/: compared with their masks when
     // they have them, else with their own silhouette.
     std::vector<std::string> names;
@@ -72,10 +77,15 @@ std::function<ExitStatus()> add_loo_command(CLI::App& app) {
         nlohmann::json vj = agreement_json(v.agreement);
         vj["view"] = v.index;
         vj["image"] = capture.views[v.index].image_file;
+        if (v.peer) vj["peer"] = agreement_json(*v.peer);
         j["views"].push_back(vj);
       }
       j["median_iou"] = loo.median_iou;
       j["min_iou"] = loo.min_iou;
+      if (loo.peer_median_iou) {
+        j["peer_median_iou"] = *loo.peer_median_iou;
+        j["peer_min_iou"] = *loo.peer_min_iou;
+      }
       j["held_out"] = nlohmann::json::array();
       for (size_t i = 0; i < held.size(); ++i) {
         nlohmann::json hj = agreement_json(held_agreement[i]);
@@ -85,11 +95,17 @@ std::function<ExitStatus()> add_loo_command(CLI::App& app) {
       }
       std::cout << j.dump(2) << "\n";
     } else {
-      std::printf("view  image            IoU    missed  extra\n");
-      for (const auto& v : loo.views)
-        std::printf("%4zu  %-15s  %.3f  %.3f   %.3f\n", v.index, capture.views[v.index].image_file.c_str(), v.agreement.iou,
+      std::printf("view  image            IoU    missed  extra%s\n", opt->peer ? "   voxel peer: IoU  missed" : "");
+      for (const auto& v : loo.views) {
+        std::printf("%4zu  %-15s  %.3f  %.3f   %.3f", v.index, capture.views[v.index].image_file.c_str(), v.agreement.iou,
                     v.agreement.missed, v.agreement.extra);
+        if (v.peer) std::printf("               %.3f  %.3f", v.peer->iou, v.peer->missed);
+        std::printf("\n");
+      }
       std::printf("median IoU %.3f, lowest %.3f over %zu views\n", loo.median_iou, loo.min_iou, loo.views.size());
+      if (loo.peer_median_iou)
+        std::printf("voxel-centre peer at %.2f mm: median IoU %.3f, lowest %.3f\n", s.beam_size, *loo.peer_median_iou,
+                    *loo.peer_min_iou);
       for (size_t i = 0; i < held.size(); ++i)
         std::printf("held out %s (against its %s): IoU %.3f, missed %.3f, extra %.3f\n", names[i].c_str(),
                     held[i].mask.empty() ? "silhouette" : "mask", held_agreement[i].iou, held_agreement[i].missed,

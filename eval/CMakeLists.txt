@@ -7,6 +7,7 @@ add_library(beamgrasp_eval
   face_coverage.cpp
   grasp_eval.cpp
   leave_one_out.cpp
+  voxel_peer.cpp
 )
 beamgrasp_expose_headers(beamgrasp_eval eval)
 target_link_libraries(beamgrasp_eval PUBLIC beamgrasp_engine)

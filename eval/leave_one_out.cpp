@@ -3,10 +3,22 @@
 #include <algorithm>
 
 #include "base/error.hpp"
+#include "eval/voxel_peer.hpp"
 
 namespace beamgrasp {
 
-LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings, std::optional<size_t> only) {
+namespace {
+
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings, std::optional<size_t> only,
+                          bool peer) {
   if (capture.views.size() < 2) throw PipelineError("leave-one-out needs at least two views");
   if (only && *only >= capture.views.size())
     throw InputError("view " + std::to_string(*only), "the capture has " + std::to_string(capture.views.size()) + " views");
@@ -20,14 +32,31 @@ LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings,
     const ModelResult r = build_model(rest, settings);
     const View& v = capture.views[k];
     const cv::Mat model = reproject_mesh(r.mesh, capture.camera_of(v), v.camera_from_world);
-    out.views.push_back({k, compare_masks(model, all.silhouettes[k].mask)});
+    LeaveOneOutView result{k, compare_masks(model, all.silhouettes[k].mask), std::nullopt};
+    if (peer) {
+      std::vector<cv::Mat> masks;
+      std::vector<size_t> use;
+      for (size_t j = 0; j < capture.views.size(); ++j) {
+        masks.push_back(all.silhouettes[j].mask);
+        if (j != k) use.push_back(j);
+      }
+      const VoxelCarve voxels = voxel_centre_carve(capture, masks, use, settings.beam_size);
+      result.peer = compare_masks(reproject_voxels(voxels, capture.camera_of(v), v.camera_from_world),
+                                  all.silhouettes[k].mask);
+    }
+    out.views.push_back(result);
   }
-  std::vector<double> iou;
-  for (const auto& v : out.views) iou.push_back(v.agreement.iou);
-  std::sort(iou.begin(), iou.end());
-  const size_t n = iou.size();
-  out.median_iou = n % 2 ? iou[n / 2] : 0.5 * (iou[n / 2 - 1] + iou[n / 2]);
-  out.min_iou = iou.front();
+  std::vector<double> iou, peer_iou;
+  for (const auto& v : out.views) {
+    iou.push_back(v.agreement.iou);
+    if (v.peer) peer_iou.push_back(v.peer->iou);
+  }
+  out.median_iou = median_of(iou);
+  out.min_iou = *std::min_element(iou.begin(), iou.end());
+  if (!peer_iou.empty()) {
+    out.peer_median_iou = median_of(peer_iou);
+    out.peer_min_iou = *std::min_element(peer_iou.begin(), peer_iou.end());
+  }
   return out;
 }
 

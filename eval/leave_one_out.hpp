@@ -15,16 +15,21 @@ namespace beamgrasp {
 struct LeaveOneOutView {
   size_t index = 0;                // into capture.views
   SilhouetteAgreement agreement;
+  std::optional<SilhouetteAgreement> peer;  // the voxel-centre carve's (eval/voxel_peer.hpp), when asked
 };
 
 struct LeaveOneOut {
   std::vector<LeaveOneOutView> views;
   double median_iou = 0, min_iou = 0;
+  std::optional<double> peer_median_iou, peer_min_iou;
 };
 
 // Every view in turn, or only `only`. The compared silhouette is the view's own, as the model
-// from every view segments it (confirmed holes cleared). Throws PipelineError as build_model does.
-LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings, std::optional<size_t> only = {});
+// from every view segments it (confirmed holes cleared). With `peer`, each view is also compared
+// with a voxel-centre carve of the other views' same silhouettes at the beam size. Throws
+// PipelineError as build_model does.
+LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings, std::optional<size_t> only = {},
+                          bool peer = false);
 
 // The model from every view of `capture`, reprojected into `held_out` (a view the capture does
 // not hold) and compared with `silhouette`.

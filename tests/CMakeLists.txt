@@ -30,6 +30,7 @@ add_executable(beamgrasp_tests
   engine/pad_grasps_test.cpp
   engine/patches_test.cpp
   engine/table_clearance_test.cpp
+  engine/voxel_peer_test.cpp
   engine/surface_evidence_test.cpp
   engine/grasp_observation_test.cpp
   engine/view_registration_test.cpp

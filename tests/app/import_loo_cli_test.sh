@@ -91,6 +91,15 @@ assert j["views"][0]["iou"] > 0.85, j
 assert len(j["held_out"]) == 1 and j["held_out"][0]["name"] == "dinoSR0003.png", j
 assert j["held_out"][0]["iou"] > 0.85, j
 PY
+"$BG" loo "$W/dino" --view 4 --peer --json > "$W/loo-peer.json" 2> "$W/loo-peer.err" || fail "loo --peer: $(cat "$W/loo-peer.err")"
+python3 - "$W/loo-peer.json" <<'PY' || fail "loo --peer json: $(cat "$W/loo-peer.json")"
+import json, sys
+j = json.load(open(sys.argv[1]))
+p = j["views"][0]["peer"]
+assert 0.5 < p["iou"] <= 1 and 0 <= p["missed"] <= 1, p
+assert j["peer_median_iou"] == p["iou"] and j["peer_min_iou"] == p["iou"], j
+PY
+"$BG" loo "$W/dino" --view 4 --peer | grep -q "voxel-centre peer at 2.00 mm: median IoU" || fail "loo --peer prints no peer line"
 "$BG" loo "$W/dino" --view 4 --min-median 0.999 > /dev/null 2>&1
 rc=$?; [ $rc -eq 3 ] || fail "--min-median above the median should exit 3 (exit $rc)"
 "$BG" model "$W/dino" --out "$W/model" --debug "$W/debug" > "$W/model.log" 2>&1 || fail "model --debug: $(cat "$W/model.log")"
