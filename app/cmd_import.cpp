@@ -45,7 +45,7 @@ std::function<ExitStatus()> add_import_command(CLI::App& app) {
   sub->add_option("--only", opt->only, "Take only these views (names or stems)");
   sub->add_flag("--all-views", opt->all_views, "middlebury: take every view, not only *_good_silhouette_images.txt");
   sub->add_option("--scale", opt->scale,
-                  "Source units to mm (default: middlebury 1000, pmatrix 1; colmap and nerf have no unit: the scale "
+                  "Source units to mm (default: middlebury 1000; pmatrix, colmap and nerf have no unit: the scale "
                   "that makes the workspace's longest side 120 mm)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--up", opt->up,
@@ -80,7 +80,7 @@ std::function<ExitStatus()> add_import_command(CLI::App& app) {
       s.up = "auto";
     } else {
       views = io::read_projection_matrices(opt->source, opt->images);
-      s.scale = 1.0;
+      s.auto_scale = true;  // a projective P has no unit
     }
     if (opt->scale > 0) {
       s.scale = opt->scale;
@@ -104,6 +104,9 @@ std::function<ExitStatus()> add_import_command(CLI::App& app) {
                 r.workspace.min.x(), r.workspace.min.y(), r.workspace.min.z(), r.workspace.max.x(),
                 r.workspace.max.y(), r.workspace.max.z(), s.box ? "" : " (the views' common field of view)",
                 opt->out.c_str());
+    if (r.mirrored)
+      std::printf("import: the source's world is mirrored (as given, the scene lies behind the cameras): its z "
+                  "was flipped, so the capture is the mirror image of the scene\n");
     return ExitStatus::Ok;
   };
 }

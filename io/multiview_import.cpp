@@ -282,13 +282,18 @@ Eigen::Matrix3d rotation_to_up(const Eigen::Vector3d& up) {
 // The box (capture frame, mm) of points that at least `fraction` of the views see inside their image:
 // sampled on a grid around the point nearest every optical axis.
 Workspace common_field_of_view(const std::vector<View>& views, const std::vector<CameraModel>& cams, double fraction) {
-  // The point nearest all optical axes (least squares).
+  // The point nearest every view's ray through its image's middle (least squares). Not the optical
+  // axes: a projection matrix may put the principal point far off the image (the Oxford dinosaur's
+  // lies 1,000 px above it), and its axis then misses what the view looks at.
   Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
   std::vector<double> reach;
   for (size_t i = 0; i < views.size(); ++i) {
     const Pose w = rigid_inverse(views[i].camera_from_world);
-    const Eigen::Vector3d o = w.topRightCorner<3, 1>(), d = w.block<3, 1>(0, 2);
+    const CameraModel& cam = cams[i];
+    const Eigen::Vector3d middle(0.5 * (cam.width - 1), 0.5 * (cam.height - 1), 1.0);
+    const Eigen::Vector3d o = w.topRightCorner<3, 1>(),
+                          d = (w.topLeftCorner<3, 3>() * cam.K.inverse() * middle).normalized();
     const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - d * d.transpose();
     A += P;
     b += P * o;
@@ -328,7 +333,58 @@ Workspace common_field_of_view(const std::vector<View>& views, const std::vector
 
 }  // namespace
 
-ImportReport import_multiview(const std::vector<SourceView>& sources, const ImportSettings& s, const fs::path& out) {
+namespace {
+
+// Whether the scene (the point nearest every view's line through its image's middle) lies behind
+// most of the cameras as decomposed: a projection list whose world is mirrored (the Oxford
+// dinosaur's: its P have det < 0 with the object at w > 0) has no decomposition with positive
+// focal lengths, a rotation and the scene in front.
+bool scene_behind_most_views(const std::vector<SourceView>& views) {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> centre(views.size()), dir(views.size());
+  for (size_t i = 0; i < views.size(); ++i) {
+    const SourceView& v = views[i];
+    cv::Size size(v.width, v.height);
+    if (size.width <= 0) size = read_image_file(v.image, cv::IMREAD_UNCHANGED, "view " + v.name).size();
+    const Eigen::Vector3d middle(0.5 * (size.width - 1), 0.5 * (size.height - 1), 1.0);
+    centre[i] = -v.R.transpose() * v.t;
+    dir[i] = (v.R.transpose() * v.K.inverse() * middle).normalized();
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - dir[i] * dir[i].transpose();
+    A += P;
+    b += P * centre[i];
+  }
+  if (views.size() < 2 || std::abs(A.determinant()) < 1e-12) return false;  // parallel lines: no scene point
+  const Eigen::Vector3d scene = A.ldlt().solve(b);
+  size_t behind = 0;
+  for (size_t i = 0; i < views.size(); ++i) behind += (views[i].R * scene + views[i].t).z() < 0;
+  return 2 * behind > views.size();
+}
+
+// The same cameras for the world mirrored in its z (X' = diag(1, 1, -1) X): each P = K [R | t]
+// becomes P diag(1, 1, -1, 1), decomposed again.
+std::vector<SourceView> mirrored_in_z(const std::vector<SourceView>& views) {
+  std::vector<SourceView> out;
+  for (const SourceView& v : views) {
+    Eigen::Matrix<double, 3, 4> P;
+    P << v.K * v.R, v.K * v.t;
+    P.col(2) *= -1;
+    SourceView m = decompose_projection(P, "view " + v.name);
+    m.name = v.name;
+    m.image = v.image;
+    m.dist = v.dist;
+    m.width = v.width;
+    m.height = v.height;
+    out.push_back(m);
+  }
+  return out;
+}
+
+}  // namespace
+
+ImportReport import_multiview(const std::vector<SourceView>& given, const ImportSettings& s, const fs::path& out) {
+  const bool mirror = scene_behind_most_views(given);
+  const std::vector<SourceView> sources = mirror ? mirrored_in_z(given) : given;
   if (!(s.scale > 0) || !std::isfinite(s.scale)) throw InputError("ImportSettings::scale", "must be a positive number");
   ImportReport report;
   std::vector<SourceView> taken;
@@ -337,6 +393,7 @@ ImportReport import_multiview(const std::vector<SourceView>& sources, const Impo
   const Eigen::Matrix3d M = s.up == "auto" ? rotation_to_up(up_from_cameras(taken)) : up_rotation(s.up);  // capture = scale * M * source
   report.up_in_source = M.row(2).transpose();
   report.scale = s.scale;
+  report.mirrored = mirror;
   Capture c;
   c.outside_image = s.outside;
   std::vector<View> held;

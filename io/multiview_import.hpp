@@ -74,6 +74,9 @@ struct ImportReport {
   Workspace workspace;
   double scale = 1.0;                        // the source units to mm used
   Eigen::Vector3d up_in_source = Eigen::Vector3d::UnitZ();  // the source direction made +z
+  // The source's world was mirrored in its z first: as given, the scene lay behind most cameras
+  // (a projection list can only be decomposed that way), so up_in_source is of the mirrored world.
+  bool mirrored = false;
 };
 
 // Writes the capture atomically (temporary folder, then rename). Throws InputError naming the

@@ -252,3 +252,51 @@ TEST(ColmapNerfImport, BadInputNamesTheFileLineAndField) {
   EXPECT_NE(nerf("[1, 2").find("transforms.json"), std::string::npos);
   fs::remove_all(dir);
 }
+
+// A projection list whose world is mirrored (det P[:, :3] < 0 with the scene at w > 0, as the
+// Oxford dinosaur's is) has no decomposition with the scene in front of positive focal lengths:
+// the import mirrors the world's z, says so, and every scene point still lands on its pixel.
+TEST(ProjectionListImport, AMirroredWorldIsMirroredBackAndSaysSo) {
+  const fs::path dir = temp("mirrored");
+  Eigen::Matrix3d K;
+  K << 800, 0, 319.5, 0, 800, 239.5, 0, 0, 1;
+  std::ofstream list(dir / "P.txt");
+  list.precision(17);
+  std::vector<Eigen::Matrix<double, 3, 4>> Ps;
+  for (int i = 0; i < 8; ++i) {
+    // A ring of cameras 400 units out, looking at the origin, z up.
+    const double a = 2 * std::numbers::pi * i / 8;
+    const Eigen::Vector3d c(400 * std::cos(a), 400 * std::sin(a), 150);
+    const Eigen::Vector3d f = (-c).normalized(), r = f.cross(Eigen::Vector3d::UnitZ()).normalized(), d = f.cross(r);
+    Eigen::Matrix3d R;
+    R.row(0) = r.transpose();
+    R.row(1) = d.transpose();
+    R.row(2) = f.transpose();
+    Eigen::Matrix<double, 3, 4> P;
+    P << K * R, -K * R * c;
+    P.col(2) *= -1;  // the world mirrored: a scene point (x, y, z) is written (x, y, -z)
+    Ps.push_back(P);
+    const std::string name = "v" + std::to_string(i) + ".png";
+    blank_image(dir / name, 640, 480);
+    list << name;
+    for (int row = 0; row < 3; ++row)
+      for (int col = 0; col < 4; ++col) list << " " << P(row, col);
+    list << "\n";
+  }
+  list.close();
+  io::ImportSettings s;
+  s.box = Workspace{{-50, -50, -50}, {50, 50, 50}};
+  const fs::path out = temp("mirrored_capture");
+  const io::ImportReport r = io::import_multiview(io::read_projection_matrices(dir / "P.txt"), s, out);
+  EXPECT_TRUE(r.mirrored);
+  const Capture c = io::read_capture(out);
+  for (size_t i = 0; i < c.views.size(); ++i) {
+    const Eigen::Vector3d source_point(10, -20, -30);  // as the list writes it
+    const Eigen::Vector3d x = Ps[i] * source_point.homogeneous();
+    const Eigen::Vector3d capture_point(10, -20, 30);  // mirrored back
+    const Eigen::Vector2d px = pixel(c, i, capture_point);
+    EXPECT_LT((px - x.hnormalized()).norm(), 1e-6) << "view " << i;
+    // And it lies in front of the camera.
+    EXPECT_GT(transform_point(c.views[i].camera_from_world, capture_point).z(), 0.0);
+  }
+}
