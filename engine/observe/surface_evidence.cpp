@@ -147,8 +147,13 @@ std::vector<ModelPoint> model_points(const TriangleMesh& surface, double spacing
   const size_t nt = facets.area.size();
   Eigen::Vector3d lo = surface.vertices.front(), hi = lo;
   for (const Eigen::Vector3d& v : surface.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  // Facet centroids hashed by cell for the nearest-facet search.
-  const double cell = std::max(2.0 * spacing, 4.0);
+  // Facet centroids hashed by cell for the nearest-facet search, cells a few facets across: with
+  // 4 mm cells a 0.25 mm beam model's surface put ~1,000 centroids in each, and the search of a
+  // 1 mm lattice took 0.4 s of a 2.4 s model (perf); any cell size gives the same nearest facet.
+  double area = 0;
+  for (double a : facets.area) area += a;
+  const double facet_side = std::sqrt(area / double(std::max<size_t>(1, nt)));
+  const double cell = std::clamp(3.0 * facet_side, spacing, 4.0);
   const Eigen::Array3i dims = (((hi - lo) / cell).array().floor().cast<int>() + 1);
   std::vector<std::vector<int>> cells(size_t(dims.prod()));
   auto cell_of = [&](const Eigen::Vector3d& p) {
