@@ -46,15 +46,16 @@ const CarveScene& scene(const std::string& name, double beam) {
 
 void carve_all(const CarveScene& s, const CarveSettings& cs, BeamData& d) {
   if (cs.method == CarveMethod::Contour) {
-    // As ModelStream::add_views does it: every view's boundary, undistortion and bins on every
-    // core (inside the timing: they are the carve's cost), then the beams view by view.
+    // As ModelStream::add_views does it: every view's sub-pixel boundary (the silhouettes carry
+    // their coverage), undistortion (by the variant's kernel) and bins on every core (inside the
+    // timing: they are the carve's cost), then the beams view by view.
     const size_t n = s.capture->views.size();
     std::vector<std::unique_ptr<ViewContour>> contours(n);
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
       const View& v = s.capture->views[i];
       contours[i] = std::make_unique<ViewContour>(view_contour(s.capture->camera_of(v), v.camera_from_world,
                                                                s.silhouettes[i].mask, s.capture->outside_image, s.model,
-                                                               cs.min_depth));
+                                                               cs.min_depth, s.silhouettes[i].coverage, *cs.kernels));
     });
     for (size_t i = 0; i < n; ++i) carve_view_contour(s.model, *contours[i], cs, d);
     return;

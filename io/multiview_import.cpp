@@ -380,6 +380,31 @@ std::vector<SourceView> mirrored_in_z(const std::vector<SourceView>& views) {
   return out;
 }
 
+// The views left out, under truth/ of the capture being written in `tmp` (modelling never reads it).
+void write_held_out(const fs::path& tmp, const std::vector<View>& held, const std::vector<std::string>& held_names,
+                    const std::vector<CameraModel>& held_cams) {
+  if (held.empty()) return;
+  fs::create_directories(tmp / "truth" / "held_out");
+  json j;
+  j["format"] = "held-out/1";
+  j["views"] = json::array();
+  for (size_t i = 0; i < held.size(); ++i) {
+    const std::string stem = stem_of(held_names[i]);
+    json vj;
+    vj["name"] = held_names[i];
+    vj["image"] = "truth/held_out/" + stem + ".png";
+    vj["camera"] = camera_json(held_cams[i]);
+    vj["camera_from_world"] = pose_json(held[i].camera_from_world);
+    write_png_file(tmp / "truth" / "held_out" / (stem + ".png"), held[i].image);
+    if (!held[i].mask.empty()) {
+      vj["mask"] = "truth/held_out/" + stem + "_mask.png";
+      write_png_file(tmp / "truth" / "held_out" / (stem + "_mask.png"), held[i].mask);
+    }
+    j["views"].push_back(vj);
+  }
+  write_file_atomically(tmp / "truth" / "held_out.json", j.dump(2) + "\n");
+}
+
 }  // namespace
 
 ImportReport import_multiview(const std::vector<SourceView>& given, const ImportSettings& s, const fs::path& out) {
@@ -471,28 +496,7 @@ ImportReport import_multiview(const std::vector<SourceView>& given, const Import
     std::snprintf(buf, sizeof buf, "masks/%02zu.png", i);
     c.views[i].mask_file = buf;
   }
-  write_capture(c, out, [&](const fs::path& tmp) {
-    if (held.empty()) return;
-    fs::create_directories(tmp / "truth" / "held_out");
-    json j;
-    j["format"] = "held-out/1";
-    j["views"] = json::array();
-    for (size_t i = 0; i < held.size(); ++i) {
-      const std::string stem = stem_of(held_names[i]);
-      json vj;
-      vj["name"] = held_names[i];
-      vj["image"] = "truth/held_out/" + stem + ".png";
-      vj["camera"] = camera_json(held_cams[i]);
-      vj["camera_from_world"] = pose_json(held[i].camera_from_world);
-      write_png_file(tmp / "truth" / "held_out" / (stem + ".png"), held[i].image);
-      if (!held[i].mask.empty()) {
-        vj["mask"] = "truth/held_out/" + stem + "_mask.png";
-        write_png_file(tmp / "truth" / "held_out" / (stem + "_mask.png"), held[i].mask);
-      }
-      j["views"].push_back(vj);
-    }
-    write_file_atomically(tmp / "truth" / "held_out.json", j.dump(2) + "\n");
-  });
+  write_capture(c, out, [&](const fs::path& tmp) { write_held_out(tmp, held, held_names, held_cams); });
   return report;
 }
 

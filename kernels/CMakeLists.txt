@@ -8,6 +8,7 @@ add_library(beamgrasp_kernels
   contour_carve_ref.cpp
   facet_group_ref.cpp
   stripe_ref.cpp
+  undistort_ref.cpp
   dispatch.cpp
 )
 beamgrasp_expose_headers(beamgrasp_kernels kernels)

@@ -16,8 +16,8 @@ namespace {
 // segment_side_test has no SIMD variant yet: every set uses the reference. A beam tests only the
 // few segments of its bin (2-6 on the bundled captures), and the test is about 3% of the contour
 // carve's time (perf, BM_Carve/contour_reference_1thread); the per-view preparation (boundary
-// scan, undistortion, binning) is what bounds it. ContourVariant.EqualsTheReferenceBitForBit holds
-// any variant put here to the reference.
+// scan, undistortion, binning) is what bounds it, and its undistortion has variants.
+// ContourVariant.EqualsTheReferenceBitForBit holds every set's contour carve to the reference's.
 struct Table {
   KernelSet sets[4];
   int count = 0;
@@ -25,14 +25,15 @@ struct Table {
     const auto cpu = xsimd::available_architectures();
     if (cpu.avx512f && cpu.avx512cd && cpu.avx512dq && cpu.avx512bw)
       sets[count++] = {"avx512", avx512::lattice_test, avx512::facet_join, avx512::first_lit_pixel,
-                       avx512::project_along_axis, segment_side_test_ref};
+                       avx512::project_along_axis, segment_side_test_ref, avx512::undistort_normalised};
     if (cpu.fma3_avx2)
       sets[count++] = {"avx2", avx2::lattice_test, avx2::facet_join, avx2::first_lit_pixel, avx2::project_along_axis,
-                       segment_side_test_ref};
+                       segment_side_test_ref, avx2::undistort_normalised};
     if (cpu.sse4_2)
       sets[count++] = {"sse4.2", sse42::lattice_test, sse42::facet_join, sse42::first_lit_pixel,
-                       sse42::project_along_axis, segment_side_test_ref};
-    sets[count++] = {"reference", lattice_test_ref, facet_join_ref, first_lit_pixel_ref, project_along_axis_ref, segment_side_test_ref};
+                       sse42::project_along_axis, segment_side_test_ref, sse42::undistort_normalised};
+    sets[count++] = {"reference", lattice_test_ref, facet_join_ref, first_lit_pixel_ref, project_along_axis_ref, segment_side_test_ref,
+                       undistort_normalised_ref};
   }
 };
 

@@ -5,6 +5,7 @@
 
 #include "kernels/carve.hpp"
 #include "kernels/contour_carve.hpp"
+#include "kernels/undistort.hpp"
 #include "kernels/facet_group.hpp"
 #include "kernels/stripe.hpp"
 
@@ -17,6 +18,7 @@ struct KernelSet {
   FirstLitPixel first_lit_pixel;
   ProjectAlongAxis project_along_axis;
   SegmentSideTest segment_side_test;
+  UndistortNormalised undistort_normalised;
 };
 
 // Every variant this CPU can run, best first, the reference last.

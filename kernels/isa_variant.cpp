@@ -7,6 +7,7 @@
 #include "kernels/isa_variant.hpp"
 #include "kernels/project_simd.hpp"
 #include "kernels/stripe_simd.hpp"
+#include "kernels/undistort_simd.hpp"
 
 #if !defined(BEAMGRASP_ISA) || !defined(BEAMGRASP_ISA_ARCH)
 #error "compile with -DBEAMGRASP_ISA=<namespace> -DBEAMGRASP_ISA_ARCH=<xsimd architecture>"
@@ -32,6 +33,11 @@ int first_lit_pixel(const unsigned char* row, int width, int from, int threshold
 void project_along_axis(const ProjectionCamera& c, const double origin[3], int axis, const double* s, int n,
                         double min_depth, double* u, double* v, double* range, unsigned char* in_front) {
   ProjectAlongAxisSimd{}(Arch{}, c, origin, axis, s, n, min_depth, u, v, range, in_front);
+}
+
+void undistort_normalised(const LensTerms& lens, const double* xd, const double* yd, int n, double* x, double* y,
+                          unsigned char* converged) {
+  UndistortSimd{}(Arch{}, lens, xd, yd, n, x, y, converged);
 }
 
 }  // namespace beamgrasp::kernels::BEAMGRASP_ISA

@@ -4,6 +4,7 @@
 
 #include "kernels/camera_project.hpp"
 #include "kernels/carve.hpp"
+#include "kernels/undistort.hpp"
 
 #define BEAMGRASP_DECLARE_ISA_VARIANT(ns)                                                                        \
   namespace beamgrasp::kernels::ns {                                                                            \
@@ -13,6 +14,8 @@
   int first_lit_pixel(const unsigned char* row, int width, int from, int threshold);                            \
   void project_along_axis(const ProjectionCamera& c, const double origin[3], int axis, const double* s, int n,   \
                           double min_depth, double* u, double* v, double* range, unsigned char* in_front);      \
+  void undistort_normalised(const LensTerms& lens, const double* xd, const double* yd, int n, double* x,         \
+                            double* y, unsigned char* converged);                                               \
   }
 
 BEAMGRASP_DECLARE_ISA_VARIANT(sse42)

@@ -6,6 +6,7 @@ set(simulator_free_tests
   kernels/carve_skip_test.cpp
   kernels/stripe_variants_test.cpp
   kernels/project_variants_test.cpp
+  kernels/undistort_variants_test.cpp
   io/capture_io_test.cpp
   io/multiview_import_test.cpp
   io/colmap_nerf_import_test.cpp

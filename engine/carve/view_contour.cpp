@@ -42,7 +42,8 @@ int ViewContour::longest_straight_run(const CameraModel& cam, double tol) {
 }
 
 ViewContour::ViewContour(const CameraModel& cam, const Pose& camera_from_world, const BoundarySegments& boundary,
-                         const Eigen::Vector3d& aim, int bins_per_stack, double min_depth) {
+                         const Eigen::Vector3d& aim, int bins_per_stack, double min_depth,
+                         const kernels::KernelSet& k) {
   // 1. Every end point undistorted on its own, so an end shared by several segments gets the same
   // normalised coordinates in each (the contract that keeps the curves closed).
   const size_t n = boundary.size();
@@ -51,7 +52,7 @@ ViewContour::ViewContour(const CameraModel& cam, const Pose& camera_from_world, 
     px[2 * k] = {boundary.x0[k], boundary.y0[k]};
     px[2 * k + 1] = {boundary.x1[k], boundary.y1[k]};
   }
-  const std::vector<Eigen::Vector2d> norm = undistort_pixels(cam, px);
+  const std::vector<Eigen::Vector2d> norm = undistort_pixels(cam, px, k);
   x0_.resize(n);
   y0_.resize(n);
   x1_.resize(n);
@@ -174,15 +175,16 @@ BoundarySegments view_boundary(const CameraModel& cam, const cv::Mat& mask, Outs
 }
 
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const BoundarySegments& boundary,
-                         const BeamModel& m, double min_depth) {
+                         const BeamModel& m, double min_depth, const kernels::KernelSet& k) {
   // About one bin per beam of a stack: a beam then meets the few segments around its own line.
   const int bins = std::clamp(std::max(m.nx_beams(), m.ny_beams()), 256, 1 << 16);
-  return ViewContour(cam, camera_from_world, boundary, 0.5 * (m.lo + m.hi), bins, min_depth);
+  return ViewContour(cam, camera_from_world, boundary, 0.5 * (m.lo + m.hi), bins, min_depth, k);
 }
 
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
-                         OutsideImage outside, const BeamModel& m, double min_depth, const cv::Mat& coverage) {
-  return view_contour(cam, camera_from_world, view_boundary(cam, mask, outside, coverage), m, min_depth);
+                         OutsideImage outside, const BeamModel& m, double min_depth, const cv::Mat& coverage,
+                         const kernels::KernelSet& k) {
+  return view_contour(cam, camera_from_world, view_boundary(cam, mask, outside, coverage), m, min_depth, k);
 }
 
 void carve_view_contour(const BeamModel& m, const ViewContour& view, const CarveSettings& s, BeamData& d) {

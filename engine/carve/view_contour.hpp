@@ -18,8 +18,10 @@ class ViewContour {
  public:
   // `aim`: a world point the beams surround (the workspace centre): the pencil's angles are measured
   // from its direction, so that the beams' angles never wrap.
+  // `k`: whose undistortion (every kernel set gives identical segments).
   ViewContour(const CameraModel& cam, const Pose& camera_from_world, const BoundarySegments& boundary,
-              const Eigen::Vector3d& aim, int bins_per_stack, double min_depth);
+              const Eigen::Vector3d& aim, int bins_per_stack, double min_depth,
+              const kernels::KernelSet& k = kernels::active_kernels());
   ViewContour(const ViewContour&) = delete;  // the pencils point into this object's arrays
   ViewContour& operator=(const ViewContour&) = delete;
   ViewContour(ViewContour&&) = default;      // a vector's move keeps its buffer, so the pointers hold
@@ -44,7 +46,8 @@ class ViewContour {
 // pixel centres by `coverage` (Silhouette::coverage) when given (subpixel_boundary), else the sides
 // of the mask's pixels (pixel_boundary, with runs short enough for the lens).
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
-                         OutsideImage outside, const BeamModel& m, double min_depth, const cv::Mat& coverage = {});
+                         OutsideImage outside, const BeamModel& m, double min_depth, const cv::Mat& coverage = {},
+                         const kernels::KernelSet& k = kernels::active_kernels());
 
 // The boundary view_contour carves by: subpixel_boundary where `coverage` is given, else
 // pixel_boundary with runs short enough for the lens. It does not depend on the view's pose.
@@ -53,7 +56,7 @@ BoundarySegments view_boundary(const CameraModel& cam, const cv::Mat& mask, Outs
 
 // view_contour from a boundary already extracted (one boundary, carved from several poses).
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const BoundarySegments& boundary,
-                         const BeamModel& m, double min_depth);
+                         const BeamModel& m, double min_depth, const kernels::KernelSet& k = kernels::active_kernels());
 
 // Carves every beam against one view's boundary (threads over beams; the result does not depend on
 // them).

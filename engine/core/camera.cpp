@@ -1,5 +1,7 @@
 #include "engine/core/camera.hpp"
 
+#include "kernels/dispatch.hpp"
+
 #include <cmath>
 #include <vector>
 
@@ -51,59 +53,43 @@ std::optional<Eigen::Vector2d> project(const kernels::ProjectionCamera& pc, cons
   return uv;
 }
 
-namespace {
-
-// Newton's method on the lens model of kernels::camera_to_pixel: distorted normalised coordinates
-// (xd, yd) back to undistorted ones. Converges to rounding in 3-5 steps where OpenCV's fixed-point
-// iteration, asked for 1e-12 px, runs its 100 iterations (80 us a laser frame, measured).
-// Returns false when it does not converge (far outside the calibrated field).
-bool undistort_newton(const CameraModel& cam, double xd, double yd, double& x, double& y) {
-  const double k1 = cam.dist[0], k2 = cam.dist[1], p1 = cam.dist[2], p2 = cam.dist[3], k3 = cam.dist[4];
-  x = xd;
-  y = yd;
-  for (int it = 0; it < 30; ++it) {
-    const double r2 = x * x + y * y;
-    const double radial = 1.0 + r2 * (k1 + r2 * (k2 + r2 * k3));
-    const double dradial = k1 + r2 * (2.0 * k2 + 3.0 * k3 * r2);  // d radial / d r2
-    const double fx = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x) - xd;
-    const double fy = y * radial + p1 * (r2 + 2.0 * y * y) + 2.0 * p2 * x * y - yd;
-    const double jxx = radial + 2.0 * x * x * dradial + 2.0 * p1 * y + 6.0 * p2 * x;
-    const double jxy = 2.0 * x * y * dradial + 2.0 * p1 * x + 2.0 * p2 * y;
-    const double jyy = radial + 2.0 * y * y * dradial + 6.0 * p1 * y + 2.0 * p2 * x;
-    const double det = jxx * jyy - jxy * jxy;
-    if (!(std::abs(det) > 1e-12)) return false;
-    const double dx = (jyy * fx - jxy * fy) / det, dy = (jxx * fy - jxy * fx) / det;
-    x -= dx;
-    y -= dy;
-    if (!(std::abs(x) < 1e3 && std::abs(y) < 1e3)) return false;
-    if (std::abs(dx) + std::abs(dy) < 1e-15 * (1.0 + std::abs(x) + std::abs(y))) return true;
-  }
-  return false;
-}
-
-}  // namespace
 
 std::vector<Eigen::Vector2d> undistort_pixels(const CameraModel& cam, const std::vector<Eigen::Vector2d>& pixels) {
-  std::vector<Eigen::Vector2d> out(pixels.size());
-  std::vector<size_t> hard;  // where Newton did not converge: OpenCV's iteration
-  for (size_t i = 0; i < pixels.size(); ++i) {
-    const double xd = (pixels[i].x() - cam.cx()) / cam.fx(), yd = (pixels[i].y() - cam.cy()) / cam.fy();
-    if (!cam.has_distortion()) {
-      out[i] = Eigen::Vector2d(xd, yd);
-      continue;
-    }
-    double x, y;
-    if (undistort_newton(cam, xd, yd, x, y)) out[i] = Eigen::Vector2d(x, y);
+  return undistort_pixels(cam, pixels, kernels::active_kernels());
+}
+
+std::vector<Eigen::Vector2d> undistort_pixels(const CameraModel& cam, const std::vector<Eigen::Vector2d>& pixels,
+                                              const kernels::KernelSet& k) {
+  const size_t n = pixels.size();
+  std::vector<Eigen::Vector2d> out(n);
+  std::vector<double> xd(n), yd(n);
+  for (size_t i = 0; i < n; ++i) {
+    xd[i] = (pixels[i].x() - cam.cx()) / cam.fx();
+    yd[i] = (pixels[i].y() - cam.cy()) / cam.fy();
+  }
+  if (!cam.has_distortion()) {
+    for (size_t i = 0; i < n; ++i) out[i] = Eigen::Vector2d(xd[i], yd[i]);
+    return out;
+  }
+  // Newton's method on the lens model (kernels/undistort.hpp); where it does not converge (far
+  // outside the calibrated field), OpenCV's iteration.
+  const kernels::LensTerms lens{cam.dist[0], cam.dist[1], cam.dist[2], cam.dist[3], cam.dist[4]};
+  std::vector<double> x(n), y(n);
+  std::vector<unsigned char> converged(n);
+  k.undistort_normalised(lens, xd.data(), yd.data(), int(n), x.data(), y.data(), converged.data());
+  std::vector<size_t> hard;
+  for (size_t i = 0; i < n; ++i) {
+    if (converged[i]) out[i] = Eigen::Vector2d(x[i], y[i]);
     else hard.push_back(i);
   }
   if (hard.empty()) return out;
   std::vector<cv::Point2d> in(hard.size()), norm;
   for (size_t i = 0; i < hard.size(); ++i) in[i] = {pixels[hard[i]].x(), pixels[hard[i]].y()};
-  cv::Mat k(3, 3, CV_64F), d(1, 5, CV_64F);
+  cv::Mat kk(3, 3, CV_64F), d(1, 5, CV_64F);
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) k.at<double>(r, c) = cam.K(r, c);
+    for (int c = 0; c < 3; ++c) kk.at<double>(r, c) = cam.K(r, c);
   for (int i = 0; i < 5; ++i) d.at<double>(0, i) = cam.dist[i];
-  cv::undistortPoints(in, norm, k, d, cv::noArray(), cv::noArray(),
+  cv::undistortPoints(in, norm, kk, d, cv::noArray(), cv::noArray(),
                       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
   for (size_t i = 0; i < hard.size(); ++i) out[hard[i]] = Eigen::Vector2d(norm[i].x, norm[i].y);
   return out;

@@ -9,6 +9,7 @@
 
 #include "engine/core/pose.hpp"
 #include "kernels/camera_project.hpp"
+#include "kernels/dispatch.hpp"
 
 namespace beamgrasp {
 
@@ -44,6 +45,9 @@ std::optional<Eigen::Vector2d> project(const kernels::ProjectionCamera& pc, cons
 // rounding (Newton's method; cv::undistortPoints iterated to 1e-12 px where Newton fails), or the
 // plain pinhole inverse when there is no distortion.
 std::vector<Eigen::Vector2d> undistort_pixels(const CameraModel& cam, const std::vector<Eigen::Vector2d>& pixels);
+// The same with the kernel set `k` (its undistort_normalised; every set gives identical points).
+std::vector<Eigen::Vector2d> undistort_pixels(const CameraModel& cam, const std::vector<Eigen::Vector2d>& pixels,
+                                              const kernels::KernelSet& k);
 
 // The unit ray direction (camera frame) through pixel (u, v), undoing the lens distortion.
 Eigen::Vector3d pixel_ray(const CameraModel& cam, double u, double v);

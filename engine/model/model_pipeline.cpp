@@ -70,7 +70,7 @@ CandidateHits ModelStream::hits_of(size_t view, size_t frame) const {
 
 ViewContour ModelStream::contour_of(size_t i) const {
   return view_contour(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image,
-                      beams_, s_.carve.min_depth, silhouettes_[i].coverage);
+                      beams_, s_.carve.min_depth, silhouettes_[i].coverage, *s_.carve.kernels);
 }
 
 void ModelStream::carve_by(size_t i, BeamData& data, const ViewContour* ready) {

@@ -293,21 +293,36 @@ class ContourVariant : public ::testing::TestWithParam<const kernels::KernelSet*
 
 TEST_P(ContourVariant, EqualsTheReferenceBitForBit) {
   const kernels::KernelSet& k = *GetParam();
-  // A set without its own side test would only compare the reference with itself.
-  if (k.segment_side_test == kernels::segment_side_test_ref && std::string(k.name) != "reference")
-    GTEST_SKIP() << k.name << " has no SIMD segment side test yet (kernels/dispatch.cpp says why)";
+  const kernels::KernelSet& reference = *kernels::find_kernel_set("reference");
+  // Each SIMD set brings its own undistortion of the boundary (the side test is still the
+  // reference's, kernels/dispatch.cpp says why): a set that fell back to the reference would
+  // compare the reference with itself.
+  if (&k != &reference) EXPECT_NE(k.undistort_normalised, kernels::undistort_normalised_ref) << k.name;
+  // The bundled tilted bracket (its lens has distortion), at the sub-pixel boundary the model
+  // carves by, each set preparing its own views.
   const Capture c = io::read_capture(std::string(BEAMGRASP_SOURCE_DIR) + "/datasets/bracket-tilted");
-  const std::vector<Silhouette> sil = extract_silhouettes(c, {});
+  ASSERT_TRUE(c.camera.has_distortion());
+  SilhouetteSettings ss;
+  ss.coverage = true;
+  const std::vector<Silhouette> sil = extract_silhouettes(c, ss);
   const BeamModel m = make_beam_model(c.workspace, 2.0);
   CarveSettings ref, var;
-  ref.kernels = kernels::find_kernel_set("reference");
+  ref.kernels = &reference;
   var.kernels = &k;
   BeamData a(m), b(m);
   for (size_t i = 0; i < c.views.size(); ++i) {
-    const ViewContour v = view_contour(c.camera_of(c.views[i]), c.views[i].camera_from_world, sil[i].mask,
-                                       c.outside_image, m, 1.0);
-    carve_view_contour(m, v, ref, a);
-    carve_view_contour(m, v, var, b);
+    const CameraModel& cam = c.camera_of(c.views[i]);
+    const ViewContour va = view_contour(cam, c.views[i].camera_from_world, sil[i].mask, c.outside_image, m, 1.0,
+                                        sil[i].coverage, reference);
+    const ViewContour vb = view_contour(cam, c.views[i].camera_from_world, sil[i].mask, c.outside_image, m, 1.0,
+                                        sil[i].coverage, k);
+    ASSERT_EQ(va.segments(), vb.segments());
+    for (int axis = 0; axis < 2; ++axis)
+      for (size_t e = 0; e < va.segments(); ++e)
+        ASSERT_TRUE(va.pencil(axis).x0[e] == vb.pencil(axis).x0[e] && va.pencil(axis).y1[e] == vb.pencil(axis).y1[e])
+            << k.name << " view " << i << " segment " << e;
+    carve_view_contour(m, va, ref, a);
+    carve_view_contour(m, vb, var, b);
   }
   ASSERT_EQ(a.count, b.count) << k.name;
   for (int beam = 0; beam < m.beam_count(); ++beam)
