@@ -97,9 +97,11 @@ std::function<ExitStatus()> add_import_command(CLI::App& app) {
       s.box = w;
     }
     const io::ImportReport r = io::import_multiview(views, s, opt->out);
+    char chosen[64];
+    std::snprintf(chosen, sizeof chosen, " (chosen: the workspace %.0f mm)", io::ImportSettings::kAutoWorkspaceMm);
     std::printf("import: %d views (%d with masks), %d held out under truth/, scale %.6g mm per source unit%s, up "
                 "(%.3f %.3f %.3f) of the source%s, workspace [%.1f %.1f %.1f] to [%.1f %.1f %.1f] mm%s -> %s\n",
-                r.views, r.masks, r.held_out, r.scale, s.auto_scale && !s.box ? " (chosen: the workspace 120 mm)" : "",
+                r.views, r.masks, r.held_out, r.scale, s.auto_scale && !s.box ? chosen : "",
                 r.up_in_source.x(), r.up_in_source.y(), r.up_in_source.z(), s.up == "auto" ? " (from the cameras)" : "",
                 r.workspace.min.x(), r.workspace.min.y(), r.workspace.min.z(), r.workspace.max.x(),
                 r.workspace.max.y(), r.workspace.max.z(), s.box ? "" : " (the views' common field of view)",
