@@ -19,6 +19,9 @@ if(BEAMGRASP_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 option(BEAMGRASP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(BEAMGRASP_PYTHON "Build the Python module (pybind11) under build/python" ON)
+# The libraries are static; the Python module is a shared object that links them all.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(BEAMGRASP_BUILD_BENCH "Build the Google Benchmark suite" ON)
 
 # The whole project builds for baseline x86-64; only kernel files that name an ISA get more flags.
@@ -86,6 +89,16 @@ add_subdirectory(io)
 add_subdirectory(eval)
 add_subdirectory(robot)
 add_subdirectory(app)
+if(BEAMGRASP_PYTHON)
+  # Debian's interpreter, whose NumPy and pytest the tests use, before any other python3 on PATH.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+  add_subdirectory(python)
+endif()
 
 # The package: `cmake --install build --prefix P` puts the libraries, headers, the program and its
 # data (the arm's URDF, found beside the installed program) under P; find_package(beamgrasp) then

@@ -9,9 +9,11 @@
 
 #include "app/commands.hpp"
 #include "app/model_options.hpp"
+#include "engine/core/printable_text.hpp"
 #include "io/grasp_io.hpp"
 #include "io/output_folder.hpp"
 #include "base/stopwatch.hpp"
+#include "robot/runs/bridge_run.hpp"
 #include "robot/runs/run_folder.hpp"
 #include "robot/runs/serial_run.hpp"
 #include "robot/sim/object_meshes.hpp"
@@ -75,7 +77,10 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
       "run", "The whole cycle: calibrate (or --calibration), acquire, model, plan and pick, with each stage's time. "
              "Exits 0 when the pick held, 3 when it did not (or nothing was found), 5 when the robot refused or "
              "faulted (it says whether the stop was confirmed; the capture and log so far are kept).");
-  sub->add_option("--robot", opt->robot, "sim, or serial:DEVICE (a controller or the emulator's pseudo-terminal)");
+  sub->add_option("--robot", opt->robot,
+                  "sim; serial:DEVICE (a controller or the emulator's pseudo-terminal); bridge:COMMAND (a program "
+                  "that drives any arm, camera and laser over its stdin and stdout) or bridge:tcp://HOST:PORT (one "
+                  "already listening): docs/robot-bridge.md");
   sub->add_option("--object", opt->object, "hexnut, bracket, or a mesh file (PLY, STL, OBJ; mm): the scene on the table");
   sub->add_option("--pose", opt->pose, "flat, tilted or random")->check(CLI::IsMember({"flat", "tilted", "random"}));
   sub->add_option("--seed", opt->seed, "Seed of the random pose, the sensor noise and the simulated errors");
@@ -109,9 +114,13 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
     const sim::PoseKind kind = sim::pose_kind(opt->pose);
     opt->errors.seed = opt->seed;
     const bool serial = opt->robot.rfind("serial:", 0) == 0;
-    if (!serial && opt->robot != "sim") throw CLI::ValidationError("--robot", "expected sim or serial:DEVICE, got '" + opt->robot + "'");
-    if (serial && opt->calibration.empty())
-      throw CLI::ValidationError("--calibration", "a serial run needs a calibration file (beamgrasp calibrate writes one)");
+    const bool bridge = opt->robot.rfind("bridge:", 0) == 0;
+    if (!serial && !bridge && opt->robot != "sim")
+      throw CLI::ValidationError("--robot", "expected sim, serial:DEVICE or bridge:COMMAND, got '" + printable(opt->robot, 200) + "'");
+    if (bridge && opt->robot.size() == 7) throw CLI::ValidationError("--robot", "bridge: needs a command or tcp://HOST:PORT");
+    if ((serial || bridge) && opt->calibration.empty())
+      throw CLI::ValidationError("--calibration", std::string("a ") + (serial ? "serial" : "bridge") +
+                                                      " run needs a calibration file (beamgrasp calibrate writes one)");
     // The whole run lands as one folder (run.json with everything it names), also when the pick
     // failed or the robot stopped; a crash leaves the old folder as it was.
     std::optional<io::OutputFolder> folder;
@@ -125,7 +134,15 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
     if (!opt->calibration.empty()) loaded = robot::read_calibration(opt->calibration);
 
     robot::RunOutcome outcome;
-    if (!serial) {
+    if (bridge) {
+      robot::BridgeRunSpec spec;
+      spec.target = opt->robot.substr(7);
+      spec.calibration = *loaded;
+      spec.gripper = gripper;
+      spec.model = model_choice(opt->model);
+      spec.look = look_again(opt->views);
+      outcome = robot::run_bridge_cycle(spec, log);
+    } else if (!serial) {
       sim::SimRunSpec spec;
       spec.object = object;
       spec.pose = kind;

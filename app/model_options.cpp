@@ -2,19 +2,8 @@
 
 #include <sstream>
 
-#include "engine/pipeline/plan_capture.hpp"
 
 namespace beamgrasp::app {
-
-namespace {
-
-RegisterViews register_views_mode(const std::string& name) {
-  if (name == "on") return RegisterViews::On;
-  if (name == "auto") return RegisterViews::Auto;
-  return RegisterViews::Off;  // CLI11 has checked the name
-}
-
-}  // namespace
 
 void add_model_options(CLI::App& sub, ModelOptions& o, ModelOptionsFor kind) {
   const bool run = kind == ModelOptionsFor::Run;
@@ -98,36 +87,6 @@ std::string option_line(const ViewOptions& o) {
   if (o.observed_weight != d.observed_weight) line << " --observed-weight " << o.observed_weight;
   if (o.view_gain != d.view_gain) line << " --view-gain " << o.view_gain;
   return line.str();
-}
-
-ModelSettings model_settings(const ModelOptions& o) {
-  ModelSettings s;
-  PlanSettings unused;
-  s.beam_size = o.beam_size;
-  if (o.paper) use_paper_method(s, unused);
-  s.carve.method = o.carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
-  s.silhouette_vertices = o.surface == "silhouettes";
-  register_views_in(s, register_views_mode(o.register_views));
-  if (o.silhouette_margin_px >= 0) s.silhouettes.margin_px = o.silhouette_margin_px;
-  return s;
-}
-
-PlanSettings plan_settings(const ModelOptions& o) {
-  PlanSettings p;
-  ModelSettings unused;
-  if (o.paper) use_paper_method(unused, p);
-  return p;
-}
-
-robot::ModelChoice model_choice(const ModelOptions& o) {
-  robot::ModelChoice c;
-  c.beam_size = o.beam_size;
-  c.carve = o.carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
-  c.silhouette_vertices = o.surface == "silhouettes";
-  c.paper = o.paper;
-  c.register_views = register_views_mode(o.register_views);
-  if (o.silhouette_margin_px >= 0) c.silhouette_margin_px = o.silhouette_margin_px;
-  return c;
 }
 
 }  // namespace beamgrasp::app

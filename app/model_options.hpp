@@ -9,20 +9,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "engine/grasp/grasp.hpp"
-#include "engine/model/model_pipeline.hpp"
-#include "robot/cycle/run_cycle.hpp"
+#include "app/model_settings.hpp"
 
 namespace beamgrasp::app {
-
-struct ModelOptions {
-  double beam_size = 2.0;
-  bool paper = false;
-  std::string carve = carve_method_name(kDefaultCarve);
-  std::string surface = "ends";
-  std::string register_views = "off";
-  int silhouette_margin_px = -1;  // -1: the command's own
-};
 
 // Which subcommand registers them: a run (run, eval) also offers --silhouette-margin, and
 // registers its views by default where they disagree.
@@ -47,9 +36,5 @@ robot::LookAgain look_again(const ViewOptions& options);
 std::string option_line(const ModelOptions& options, ModelOptionsFor kind);
 std::string option_line(const ViewOptions& options);
 
-// What the options say, as the library's settings.
-ModelSettings model_settings(const ModelOptions& options);
-PlanSettings plan_settings(const ModelOptions& options);  // the paper's grouping and tip with --paper
-robot::ModelChoice model_choice(const ModelOptions& options);
 
 }  // namespace beamgrasp::app

@@ -5,19 +5,23 @@
 #   robot       kinematics, motion, the device interfaces, the serial robot, the cycle's sequences;
 #   sim         the simulated workcell (world, renderer, devices, physics judge, objects); it judges
 #               picks against the truth, so it links eval;
-#   runs        one whole cycle on the simulated workcell or a controller, and its run folder.
+#   runs        one whole cycle on the simulated workcell, a controller or a robot bridge, and its
+#               run folder.
 add_library(beamgrasp_robot_link
   serial/line_transport.cpp
   serial/rapl.cpp
   serial/pose6.cpp
+  bridge/bridge_link.cpp
   rig_calibration.cpp
 )
-beamgrasp_expose_headers(beamgrasp_robot_link robot_link robot/serial robot/rig_calibration.hpp)
-target_link_libraries(beamgrasp_robot_link PUBLIC beamgrasp_engine beamgrasp_io Threads::Threads PRIVATE util)
+beamgrasp_expose_headers(beamgrasp_robot_link robot_link robot/serial robot/bridge/bridge_link.hpp robot/rig_calibration.hpp)
+target_link_libraries(beamgrasp_robot_link PUBLIC beamgrasp_engine beamgrasp_io Threads::Threads nlohmann_json::nlohmann_json
+                      PRIVATE util)
 
 add_library(beamgrasp_robot
   interfaces.cpp
   serial/serial_robot.cpp
+  bridge/bridge_devices.cpp
   arm/kinematics.cpp
   acquisition_plan.cpp
   view_candidates.cpp
@@ -30,13 +34,14 @@ add_library(beamgrasp_robot
   cycle/extra_views.cpp
   video_camera.cpp
 )
-beamgrasp_expose_headers(beamgrasp_robot robot robot/arm robot/cycle robot/interfaces.hpp robot/motion.hpp
+beamgrasp_expose_headers(beamgrasp_robot robot robot/arm robot/cycle robot/bridge/bridge_devices.hpp robot/interfaces.hpp robot/motion.hpp
                          robot/acquisition_plan.hpp robot/view_candidates.hpp robot/video_camera.hpp)
 target_link_libraries(beamgrasp_robot PUBLIC beamgrasp_robot_link beamgrasp_engine beamgrasp_io Threads::Threads
                       PRIVATE TBB::tbb)
 target_include_directories(beamgrasp_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(beamgrasp_robot PRIVATE ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES})
-target_compile_definitions(beamgrasp_robot PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(beamgrasp_robot PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           BEAMGRASP_VERSION="${PROJECT_VERSION}")
 
 add_library(beamgrasp_sim
   sim/object_meshes.cpp
@@ -57,6 +62,7 @@ add_library(beamgrasp_runs
   runs/run_outcome.cpp
   runs/sim_run.cpp
   runs/serial_run.cpp
+  runs/bridge_run.cpp
   runs/run_folder.cpp
 )
 beamgrasp_expose_headers(beamgrasp_runs runs robot/runs)

@@ -13,6 +13,7 @@ set(simulator_free_tests
   io/run_report_test.cpp
   io/output_folder_test.cpp
   robot/serial_driver_test.cpp
+  robot/bridge_link_test.cpp
 )
 add_executable(beamgrasp_tests
   engine/pose_test.cpp
@@ -124,3 +125,15 @@ add_test(NAME import_loo_cli_real_set
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/import_loo_cli_test.sh $<TARGET_FILE:beamgrasp> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/cli-import)
 set_tests_properties(import_loo_cli_real_set PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+# The Python module (pytest, Debian's python3-pytest) and the robot bridge's whole cycle over the
+# reference bridge, which serves the simulated workcell through that module.
+if(BEAMGRASP_PYTHON)
+  add_test(NAME python_module
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:beamgrasp_python>;BEAMGRASP_BIN=$<TARGET_FILE:beamgrasp>;BEAMGRASP_SOURCE=${PROJECT_SOURCE_DIR}")
+  add_test(NAME bridge_cli_whole_cycle
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/bridge_cli_test.sh $<TARGET_FILE:beamgrasp> ${Python_EXECUTABLE}
+                   $<TARGET_FILE_DIR:beamgrasp_python> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-bridge)
+  set_tests_properties(bridge_cli_whole_cycle PROPERTIES TIMEOUT 900)
+endif()

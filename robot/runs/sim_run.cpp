@@ -110,22 +110,15 @@ void run_cycle_on(SimWorkcell& cell, const robot::Calibration& used, const SimRu
 }
 
 // The cycle says held: what does the truth say, at the jaws' real pose when they closed?
-void judge_truth(const SimWorkcell& cell, const SimRunSpec& spec, SimRunOutcome& out) {
+void judge_truth(const SimRunScene& scene, SimRunOutcome& out) {
   const robot::PickResult& pick = out.result.pick;
   out.planned_width = out.result.grasp_at(pick.rank).width;
-  out.true_width = cell.robot.last_closing().width;
-  out.truth_geometric = cell.robot.last_hold().pass();
-  const Stopwatch judge;
-  if (spec.physics) {
-    Gripper from_open = spec.gripper;  // the jaws close from the gap they stood at
-    from_open.max_opening = cell.robot.last_open_width();
-    const PhysicsHold ph = judge_hold_with_physics(spec.object, out.world_from_object,
-                                                   cell.robot.last_close_world_from_tool(), from_open,
-                                                   PhysicsHoldSettings{});
-    out.truth_physics = ph.held;
-    out.physics_detail = ph.detail;
-  }
-  out.judge_ms = judge.ms();
+  out.true_width = scene.cell().robot.last_closing().width;
+  const HoldTruth t = judge_last_close(scene);
+  out.truth_geometric = t.pad_rays;
+  out.truth_physics = t.physics;
+  out.physics_detail = t.physics_detail;
+  out.judge_ms = t.judge_ms;
   const bool truth = out.truth_physics ? *out.truth_physics : *out.truth_geometric;
   if (truth) {
     out.success = true;
@@ -139,6 +132,36 @@ void judge_truth(const SimWorkcell& cell, const SimRunSpec& spec, SimRunOutcome&
 
 }  // namespace
 
+SimRunScene::SimRunScene(const SimRunSpec& spec)
+    : spec_(spec), world_from_object_(object_pose(spec.object.mesh, spec.pose, spec.seed)) {
+  SimErrors errors = spec.errors;
+  errors.seed = spec.seed;
+  WorkcellSettings ws;
+  ws.gripper = spec.gripper;
+  ws.errors = errors;
+  ws.render.seed = spec.seed;
+  cell_ = std::make_unique<SimWorkcell>(default_arm(), spec.object.mesh, world_from_object_, ws);
+  if (spec.physics) feel_the_lift(*cell_, spec_, world_from_object_);
+}
+
+HoldTruth judge_last_close(const SimRunScene& scene) {
+  const SimWorkcell& cell = scene.cell();
+  HoldTruth t;
+  t.pad_rays = cell.robot.last_hold().pass();
+  const Stopwatch judge;
+  if (scene.spec().physics) {
+    Gripper from_open = scene.spec().gripper;  // the jaws close from the gap they stood at
+    from_open.max_opening = cell.robot.last_open_width();
+    const PhysicsHold ph = judge_hold_with_physics(scene.spec().object, scene.world_from_object(),
+                                                   cell.robot.last_close_world_from_tool(), from_open,
+                                                   PhysicsHoldSettings{});
+    t.physics = ph.held;
+    t.physics_detail = ph.detail;
+  }
+  t.judge_ms = judge.ms();
+  return t;
+}
+
 SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
   const Stopwatch host;
   SimRunOutcome out;
@@ -146,16 +169,15 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
     out.host_ms = host.ms();
     return out;
   };
-  out.world_from_object = object_pose(spec.object.mesh, spec.pose, spec.seed);
   SimErrors errors = spec.errors;
   errors.seed = spec.seed;
-  if (!calibrate_for(spec, log, out)) return finish();
-  WorkcellSettings ws;
-  ws.gripper = spec.gripper;
-  ws.errors = errors;
-  ws.render.seed = spec.seed;
-  SimWorkcell cell(default_arm(), spec.object.mesh, out.world_from_object, ws);
-  if (spec.physics) feel_the_lift(cell, spec, out.world_from_object);
+  if (!calibrate_for(spec, log, out)) {
+    out.world_from_object = object_pose(spec.object.mesh, spec.pose, spec.seed);
+    return finish();
+  }
+  SimRunScene scene(spec);
+  out.world_from_object = scene.world_from_object();
+  SimWorkcell& cell = scene.cell();
   run_cycle_on(cell, with_hand_eye_error(out.calibration, errors, spec.seed), spec, log, out);
 
   out.motion_s = cell.robot.motion_seconds();
@@ -173,7 +195,7 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
     out.fail(robot::RunStage::Pick, out.result.pick.reason, ExitStatus::Pipeline);
     return finish();
   }
-  judge_truth(cell, spec, out);
+  judge_truth(scene, out);
   return finish();
 }
 

@@ -4,6 +4,7 @@
 // by `beamgrasp run --robot sim` and by every run of `beamgrasp eval`.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -32,6 +33,36 @@ struct SimRunSpec {
 
 // The outcome of a simulated run (robot/runs/run_outcome.hpp): the truth's fields are set.
 using SimRunOutcome = robot::RunOutcome;
+
+// The scene of a simulated run as run_sim_cycle builds it: the object at its seeded pose, the
+// workcell with the run's errors and sensor noise, and (spec.physics) the lift felt by the physics
+// judge. The reference robot bridge serves one (examples/bridge/sim_bridge.py, through python/).
+class SimRunScene {
+ public:
+  explicit SimRunScene(const SimRunSpec& spec);
+  SimRunScene(const SimRunScene&) = delete;
+  SimRunScene& operator=(const SimRunScene&) = delete;
+
+  const SimRunSpec& spec() const { return spec_; }
+  const Pose& world_from_object() const { return world_from_object_; }
+  SimWorkcell& cell() { return *cell_; }
+  const SimWorkcell& cell() const { return *cell_; }
+
+ private:
+  SimRunSpec spec_;
+  Pose world_from_object_;
+  std::unique_ptr<SimWorkcell> cell_;
+};
+
+// What the truth says of the scene's last close, at the jaws' real pose: rays from the pads, and
+// with spec.physics the MuJoCo judge (close with 30 N, lift, hold, shake).
+struct HoldTruth {
+  bool pad_rays = false;
+  std::optional<bool> physics;
+  std::string physics_detail;
+  double judge_ms = 0;
+};
+HoldTruth judge_last_close(const SimRunScene& scene);
 
 // Never throws for what a cycle can do wrong (calibration refused, motion refused, no grasp): see
 // failure_stage. Throws InputError for a bad specification.

@@ -1,5 +1,6 @@
 #include "robot/serial/line_transport.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
@@ -92,17 +93,29 @@ std::unique_ptr<FdTransport> open_serial(const std::string& device, int baud) {
   return std::make_unique<FdTransport>(fd, true, device);
 }
 
-FdTransport::FdTransport(int fd, bool owns, std::string name) : fd_(fd), owns_(owns), name_(std::move(name)) {}
+FdTransport::FdTransport(int fd, bool owns, std::string name) : FdTransport(fd, fd, owns, std::move(name)) {}
+
+FdTransport::FdTransport(int read_fd, int write_fd, bool owns, std::string name)
+    : fd_(read_fd), write_fd_(write_fd), owns_(owns), name_(std::move(name)) {}
 
 FdTransport::~FdTransport() {
-  if (owns_ && fd_ >= 0) ::close(fd_);
+  if (!owns_) return;
+  if (write_fd_ >= 0 && write_fd_ != fd_) ::close(write_fd_);
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void FdTransport::close_write() {
+  if (write_fd_ < 0 || write_fd_ == fd_) return;
+  if (owns_) ::close(write_fd_);
+  write_fd_ = -1;
 }
 
 void FdTransport::write_line(const std::string& line) {
   const std::string out = line + "\n";
   size_t done = 0;
+  if (write_fd_ < 0) throw ConnectionError(line, "unknown", name_ + ": the link is closed for writing");
   while (done < out.size()) {
-    const ssize_t n = ::write(fd_, out.data() + done, out.size() - done);
+    const ssize_t n = ::write(write_fd_, out.data() + done, out.size() - done);
     if (n < 0) {
       if (errno == EINTR || errno == EAGAIN) continue;
       throw ConnectionError(line, "unknown", name_ + ": write failed: " + std::strerror(errno));
@@ -114,23 +127,26 @@ void FdTransport::write_line(const std::string& line) {
 std::optional<std::string> FdTransport::read_line(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
-    const auto nl = buffer_.find('\n');
+    // Only the bytes not yet searched: a long line (an inline image) arrives in many reads.
+    const auto nl = buffer_.find('\n', scanned_);
+    scanned_ = nl == std::string::npos ? buffer_.size() : 0;
     if (nl != std::string::npos) {
       std::string line = buffer_.substr(0, nl);
       buffer_.erase(0, nl + 1);
       if (!line.empty() && line.back() == '\r') line.pop_back();
-      if (line.size() > kMaxLineBytes)
+      if (line.size() > max_line_)
         throw ProtocolError("read", "unknown", name_ + ": a line of " + std::to_string(line.size()) +
-                                                   " bytes, over the limit of " + std::to_string(kMaxLineBytes));
+                                                   " bytes, over the limit of " + std::to_string(max_line_));
       if (!is_text_line(line))
         throw ProtocolError("read", "unknown", name_ + ": a line that is not UTF-8 text: '" + printable(line) + "'");
       return line;
     }
-    if (buffer_.size() > kMaxLineBytes) {
+    if (buffer_.size() > max_line_) {
       const size_t n = buffer_.size();
       buffer_.clear();
+      scanned_ = 0;
       throw ProtocolError("read", "unknown", name_ + ": " + std::to_string(n) + " bytes without a line end, over the limit of " +
-                                                 std::to_string(kMaxLineBytes));
+                                                 std::to_string(max_line_));
     }
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) return std::nullopt;
@@ -139,7 +155,7 @@ std::optional<std::string> FdTransport::read_line(std::chrono::milliseconds time
     if (r < 0 && errno == EINTR) continue;
     if (r < 0) throw ConnectionError("read", "unknown", name_ + ": poll failed: " + std::strerror(errno));
     if (r == 0) return std::nullopt;
-    char buf[256];
+    char buf[65536];
     const ssize_t n = ::read(fd_, buf, sizeof buf);
     if (n > 0) {
       buffer_.append(buf, size_t(n));

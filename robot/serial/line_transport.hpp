@@ -31,20 +31,29 @@ class LineTransport {
   virtual std::optional<std::string> read_line(std::chrono::milliseconds timeout) = 0;
 };
 
-// Over a file descriptor (a serial device or a pty end); closes it on destruction when it owns it.
+// Over a file descriptor (a serial device, a pty end or a socket), or a pair of them (a child
+// process's stdout to read and its stdin to write); closes them on destruction when it owns them.
 class FdTransport : public LineTransport {
  public:
   FdTransport(int fd, bool owns, std::string name);
+  FdTransport(int read_fd, int write_fd, bool owns, std::string name);
   ~FdTransport() override;
   void write_line(const std::string& line) override;
   std::optional<std::string> read_line(std::chrono::milliseconds timeout) override;
   int fd() const { return fd_; }
+  // The longest line read_line accepts (kMaxLineBytes unless set): a robot bridge's image replies
+  // carry an inline PNG.
+  void set_line_limit(size_t bytes) { max_line_ = bytes; }
+  // Closes the write side only (a child process reads end of file on its stdin).
+  void close_write();
 
  private:
-  int fd_;
+  int fd_, write_fd_;
   bool owns_;
   std::string name_;
   std::string buffer_;
+  size_t scanned_ = 0;  // bytes of buffer_ already searched for a line end
+  size_t max_line_ = kMaxLineBytes;
 };
 
 // Opens a serial device raw at `baud` (9600 .. 115200), 8N1, no flow control, and discards

@@ -1,0 +1,32 @@
+// The modelling choices as words (the program's --beam-size, --carve, --surface, --paper,
+// --register-views and --silhouette-margin) and what they mean as the library's settings: one
+// translation, shared by the command line (app/model_options.hpp) and the Python module (python/),
+// so that both model and plan a capture alike.
+#pragma once
+
+#include <string>
+
+#include "engine/grasp/grasp.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "robot/cycle/run_cycle.hpp"
+
+namespace beamgrasp::app {
+
+struct ModelOptions {
+  double beam_size = 2.0;
+  bool paper = false;
+  std::string carve = carve_method_name(kDefaultCarve);
+  std::string surface = "ends";
+  std::string register_views = "off";
+  int silhouette_margin_px = -1;  // -1: the command's own
+};
+
+// "off", "on" or "auto" (anything else is off: the caller checks the name).
+RegisterViews register_views_mode(const std::string& name);
+
+// What the options say, as the library's settings.
+ModelSettings model_settings(const ModelOptions& options);
+PlanSettings plan_settings(const ModelOptions& options);  // the paper's grouping and tip with --paper
+robot::ModelChoice model_choice(const ModelOptions& options);
+
+}  // namespace beamgrasp::app
