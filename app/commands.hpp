@@ -27,6 +27,8 @@ std::function<ExitStatus()> add_eval_command(CLI::App& app);
 std::function<ExitStatus()> add_import_command(CLI::App& app);
 // Registers `loo`.
 std::function<ExitStatus()> add_loo_command(CLI::App& app);
+// Registers `views`.
+std::function<ExitStatus()> add_views_command(CLI::App& app);
 // Registers `bench`.
 std::function<ExitStatus()> add_bench_command(CLI::App& app);
 

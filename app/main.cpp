@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
   reg(add_model_command(app));
   reg(add_plan_command(app));
   reg(add_run_command(app));
+  reg(add_views_command(app));
   reg(add_calibrate_command(app));
   reg(add_eval_command(app));
   reg(add_import_command(app));

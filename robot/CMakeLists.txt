@@ -32,6 +32,7 @@ add_library(beamgrasp_robot
   cycle/calibration_fits.cpp
   cycle/run_cycle.cpp
   cycle/extra_views.cpp
+  cycle/views_plan.cpp
   video_camera.cpp
 )
 beamgrasp_expose_headers(beamgrasp_robot robot robot/arm robot/cycle robot/bridge/bridge_devices.hpp robot/interfaces.hpp robot/motion.hpp
@@ -63,6 +64,7 @@ add_library(beamgrasp_runs
   runs/sim_run.cpp
   runs/serial_run.cpp
   runs/bridge_run.cpp
+  runs/host_arm.cpp
   runs/run_folder.cpp
 )
 beamgrasp_expose_headers(beamgrasp_runs runs robot/runs)

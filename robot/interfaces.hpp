@@ -70,6 +70,11 @@ class LineLaser {
   virtual void set(bool on) = 0;
 };
 
+// The flange pose that puts the camera (tool) at world_from_camera (world_from_tool), by the
+// calibration's frames.
+Pose flange_for_camera(const Calibration& cal, const Pose& world_from_camera);
+Pose flange_for_tool(const Calibration& cal, const Pose& world_from_tool);
+
 // The arm's geometry and what calibration found, with the devices.
 struct Rig {
   Robot& robot;

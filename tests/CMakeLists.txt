@@ -136,4 +136,9 @@ if(BEAMGRASP_PYTHON)
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/bridge_cli_test.sh $<TARGET_FILE:beamgrasp> ${Python_EXECUTABLE}
                    $<TARGET_FILE_DIR:beamgrasp_python> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-bridge)
   set_tests_properties(bridge_cli_whole_cycle PROPERTIES TIMEOUT 900)
+  # The README's first way to use a real rig: beamgrasp views, the user's script, beamgrasp plan.
+  add_test(NAME views_cli_any_arm
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/views_cli_test.sh $<TARGET_FILE:beamgrasp> ${Python_EXECUTABLE}
+                   $<TARGET_FILE_DIR:beamgrasp_python> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-views)
+  set_tests_properties(views_cli_any_arm PROPERTIES TIMEOUT 900)
 endif()

@@ -17,50 +17,53 @@ namespace beamgrasp::robot {
 
 namespace {
 
-// The first roll of `camera` about its optical axis whose move from q plans (a silhouette view
-// does not care about the roll); updates q.
 std::optional<Waypoint6> reachable_roll(const Rig& rig, Joints& q, const Pose& camera_from_world,
                                         const std::string& name, std::string* why) {
+  return reachable_roll(rig.planner, rig.calibration, q, camera_from_world, name, why);
+}
+
+}  // namespace
+
+std::optional<Waypoint6> reachable_roll(const MotionPlanner& planner, const Calibration& cal, Joints& q,
+                                        const Pose& camera_from_world, const std::string& name, std::string* why) {
   std::optional<Waypoint6> reached;
   first_reachable_roll(camera_from_world, 0.0, {0.0, 90.0, -90.0, 180.0, 45.0, -45.0, 135.0, -135.0},
                        [&](const Pose& camera) {
-                         const Waypoint6 w{name, rig.flange_for_camera(rigid_inverse(camera)), MotionKind::Joint};
-                         q = rig.planner.plan(q, w.base_from_flange, w.kind, w.name).path.back();
+                         const Waypoint6 w{name, flange_for_camera(cal, rigid_inverse(camera)), MotionKind::Joint};
+                         q = planner.plan(q, w.base_from_flange, w.kind, w.name).path.back();
                          reached = w;
                        },
                        why);
   return reached;
 }
 
-}  // namespace
-
-double check_moves(const Rig& rig, const Joints& start, const std::vector<Waypoint6>& targets) {
+double check_moves(const MotionPlanner& planner, const Joints& start, const std::vector<Waypoint6>& targets) {
   Joints q = start;
   double seconds = 0;
   for (const Waypoint6& w : targets) {
-    const PlannedMotion m = rig.planner.plan(q, w.base_from_flange, w.kind, w.name, w.speed_mm_s, w.jaw_opening);
+    const PlannedMotion m = planner.plan(q, w.base_from_flange, w.kind, w.name, w.speed_mm_s, w.jaw_opening);
     q = m.path.back();
     seconds += m.duration;
   }
   return seconds;
 }
 
-namespace {
+double check_moves(const Rig& rig, const Joints& start, const std::vector<Waypoint6>& targets) {
+  return check_moves(rig.planner, start, targets);
+}
 
-// The sweep's two waypoints over x_lo .. x_hi at the centre's y: along +x, else along -x (the other
-// start puts the wrist elsewhere, and a line that meets a joint limit one way may clear it the
-// other; the frames carry their own poses either way). Throws MotionError when neither plans.
-std::vector<Waypoint6> plan_sweep(const Rig& rig, const AcquisitionPlan& plan, const Eigen::Vector3d& centre,
-                                  double x_lo, double x_hi, double speed, CycleLog* log) {
+std::vector<Waypoint6> plan_sweep(const MotionPlanner& planner, const Calibration& cal, const Joints& from_joints,
+                                  const AcquisitionPlan& plan, const Eigen::Vector3d& centre, double x_lo, double x_hi,
+                                  double speed, CycleLog* log) {
   std::vector<Waypoint6> sweep;
   for (int dir = 0; dir < 2; ++dir) {
     const double from = dir == 0 ? x_lo : x_hi, to = dir == 0 ? x_hi : x_lo;
-    sweep = {{"laser sweep start", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, from, centre.y()))),
+    sweep = {{"laser sweep start", flange_for_camera(cal, rigid_inverse(laser_scan_pose(plan, from, centre.y()))),
               MotionKind::Joint},
-             {"laser sweep", rig.flange_for_camera(rigid_inverse(laser_scan_pose(plan, to, centre.y()))),
+             {"laser sweep", flange_for_camera(cal, rigid_inverse(laser_scan_pose(plan, to, centre.y()))),
               MotionKind::Straight, speed}};
     try {
-      check_moves(rig, rig.robot.state().joints, sweep);
+      check_moves(planner, from_joints, sweep);
       break;
     } catch (const MotionError& e) {
       if (dir == 1) throw;
@@ -68,6 +71,20 @@ std::vector<Waypoint6> plan_sweep(const Rig& rig, const AcquisitionPlan& plan, c
     }
   }
   return sweep;
+}
+
+void sweep_span(const AcquisitionPlan& plan, const Eigen::Vector3d& centre, double found_lo, double found_hi,
+                double& lo, double& hi) {
+  const Workspace ws = workspace_around(plan, centre);
+  lo = std::max(found_lo, ws.min.x());
+  hi = std::min(found_hi, ws.max.x());
+}
+
+namespace {
+
+std::vector<Waypoint6> plan_sweep(const Rig& rig, const AcquisitionPlan& plan, const Eigen::Vector3d& centre,
+                                  double x_lo, double x_hi, double speed, CycleLog* log) {
+  return plan_sweep(rig.planner, rig.calibration, rig.robot.state().joints, plan, centre, x_lo, x_hi, speed, log);
 }
 
 }  // namespace
@@ -80,11 +97,8 @@ struct Aim {
   double x_lo = 0, x_hi = 0;
 };
 
-// The sweep's extent for this centre: the edges the images found, within the workspace.
 void sweep_span(const AcquisitionPlan& plan, const Aim& aim, double& lo, double& hi) {
-  const Workspace ws = workspace_around(plan, aim.centre);
-  lo = std::max(aim.x_lo, ws.min.x());
-  hi = std::min(aim.x_hi, ws.max.x());
+  sweep_span(plan, aim.centre, aim.x_lo, aim.x_hi, lo, hi);
 }
 
 double sweep_speed(const Rig& rig, const AcquireSettings& s) {

@@ -10,6 +10,7 @@
 #include "robot/acquisition_plan.hpp"
 #include "robot/cycle/log.hpp"
 #include "robot/interfaces.hpp"
+#include "robot/motion.hpp"
 
 namespace beamgrasp::robot {
 
@@ -42,5 +43,22 @@ struct Waypoint6 {
   double jaw_opening = 0;  // mm the fingers stand apart during the move (0: fully open)
 };
 double check_moves(const Rig& rig, const Joints& start, const std::vector<Waypoint6>& targets);
+double check_moves(const MotionPlanner& planner, const Joints& start, const std::vector<Waypoint6>& targets);
+
+// The planning half of the acquisition, which moves nothing: shared by acquire() and the
+// acquisition plan that `beamgrasp views` writes for any arm (robot/cycle/views_plan.hpp).
+// The first roll of the camera about its optical axis (a silhouette does not care about it) whose
+// joint move from q plans; updates q. nullopt, with *why, when none does.
+std::optional<Waypoint6> reachable_roll(const MotionPlanner& planner, const Calibration& cal, Joints& q,
+                                        const Pose& camera_from_world, const std::string& name, std::string* why);
+// The sweep's two waypoints over x_lo .. x_hi at the centre's y: along +x, else along -x (the other
+// start puts the wrist elsewhere, and a line that meets a joint limit one way may clear it the
+// other; the frames carry their own poses either way). Throws MotionError when neither plans.
+std::vector<Waypoint6> plan_sweep(const MotionPlanner& planner, const Calibration& cal, const Joints& from,
+                                  const AcquisitionPlan& plan, const Eigen::Vector3d& centre, double x_lo, double x_hi,
+                                  double speed, CycleLog* log);
+// The sweep's extent for this centre: the edges the images found, within the workspace.
+void sweep_span(const AcquisitionPlan& plan, const Eigen::Vector3d& centre, double found_lo, double found_hi,
+                double& lo, double& hi);
 
 }  // namespace beamgrasp::robot

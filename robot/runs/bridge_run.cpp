@@ -4,8 +4,7 @@
 #include "robot/bridge/bridge_devices.hpp"
 #include "robot/motion.hpp"
 #include "robot/serial/robot_error.hpp"
-#include "robot/sim/world.hpp"
-#include "robot/sim/workcell.hpp"
+#include "robot/runs/host_arm.hpp"
 
 namespace beamgrasp::robot {
 
@@ -34,15 +33,10 @@ RunOutcome run_bridge_cycle(const BridgeRunSpec& spec, CycleLog& log) {
   RunOutcome out;
   out.calibration = spec.calibration;
   out.simulated_camera = false;  // whatever the bridge's camera is, this side has no truth of it
-  // The arm model that checks each move before it is sent: the default rig's, as on the serial
-  // driver (docs/robot-bridge.md, "The host's checks").
-  const sim::WorkcellSettings settings;
-  const sim::RigAsBuilt built = sim::rig_as_built(sim::default_arm(), true, settings.build_seed);
-  const MotionPlanner planner(sim::default_arm(), spec.calibration.robot_from_world,
-                              default_flange_body(spec.calibration.flange_from_camera, built.flange_from_laser,
-                                                  spec.calibration.flange_from_tool, spec.gripper.max_opening,
-                                                  settings.limits),
-                              settings.limits);
+  // The arm model that checks each move before it is sent, as on the serial driver
+  // (docs/robot-bridge.md, "The host's checks").
+  const HostArm arm(spec.calibration, spec.gripper);
+  const MotionPlanner& planner = arm.planner;
   std::unique_ptr<BridgeLink> link;
   std::unique_ptr<BridgeRobot> robot;
   try {
@@ -50,8 +44,7 @@ RunOutcome run_bridge_cycle(const BridgeRunSpec& spec, CycleLog& log) {
     link = BridgeLink::open(spec.target, spec.timeouts);
     // Before the hello: whatever answers on the link is asked to stop if the run ends in an error.
     robot = std::make_unique<BridgeRobot>(*link, planner, spec.calibration.flange_from_tool, spec.gripper.max_opening,
-                                          spec.grip_force_n,
-                                          sim::home_joints(sim::default_arm(), spec.calibration.robot_from_world));
+                                          spec.grip_force_n, arm.home);
     const BridgeHello hello = say_hello(*link, spec.calibration.flange_from_tool, spec.gripper.max_opening);
     log.event("bridge: " + (hello.bridge.empty() ? std::string("(unnamed)") : hello.bridge));
     BridgeLaser laser(*link);
