@@ -76,6 +76,10 @@ find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
 # MuJoCo (Debian libmujoco-dev 2.2.2), the physics judge of simulated picks. Found by hand: the
 # package's CMake config names qhull's headers, which nothing of ours includes.
+# Aravis (Debian libaravis-dev), for GenICam cameras: optional, found through pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ARAVIS IMPORTED_TARGET aravis-0.8)
+set(BEAMGRASP_HAVE_ARAVIS ${ARAVIS_FOUND})
 find_library(MUJOCO_LIBRARY mujoco REQUIRED)
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 

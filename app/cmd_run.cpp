@@ -86,8 +86,10 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
   sub->add_option("--seed", opt->seed, "Seed of the random pose, the sensor noise and the simulated errors");
   CLI::Option* out_option = sub->add_option("--out", opt->out, "Keep the run: DIR/capture/, DIR/grasp.json, DIR/run.json, DIR/calibration.json");
   sub->add_option("--calibration", opt->calibration, "Calibration file to load (else: calibrate on the simulated rig)");
-  sub->add_option("--camera", opt->camera, "serial runs: 'sim' renders the scene at the controller's pose, else an "
-                                           "OpenCV VideoCapture source (device index or path)");
+  sub->add_option("--camera", opt->camera,
+                  "sim: the rendered camera (serial runs: rendered at the pose the controller reports); aravis:NAME: a "
+                  "GenICam camera through Aravis (aravis:fake with --robot sim: the renders served over GigE Vision on "
+                  "the loopback); serial runs also take an OpenCV VideoCapture source (device index or path)");
   sub->add_option("--baud", opt->baud, "serial runs: baud rate")->check(CLI::IsMember({9600, 19200, 38400, 57600, 115200}));
   sub->add_option("--gripper", opt->gripper, "Gripper JSON (see plan --help)");
   add_model_options(*sub, opt->model, ModelOptionsFor::Run);
@@ -118,6 +120,8 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
     if (!serial && !bridge && opt->robot != "sim")
       throw CLI::ValidationError("--robot", "expected sim, serial:DEVICE or bridge:COMMAND, got '" + printable(opt->robot, 200) + "'");
     if (bridge && opt->robot.size() == 7) throw CLI::ValidationError("--robot", "bridge: needs a command or tcp://HOST:PORT");
+    if (!serial && !bridge && opt->camera != "sim" && opt->camera != "aravis:fake")
+      throw CLI::ValidationError("--camera", "--robot sim takes sim or aravis:fake, got '" + printable(opt->camera, 200) + "'");
     if ((serial || bridge) && opt->calibration.empty())
       throw CLI::ValidationError("--calibration", std::string("a ") + (serial ? "serial" : "bridge") +
                                                       " run needs a calibration file (beamgrasp calibrate writes one)");
@@ -141,6 +145,7 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
       spec.gripper = gripper;
       spec.model = model_choice(opt->model);
       spec.look = look_again(opt->views);
+      if (opt->camera != "sim") spec.camera = opt->camera;
       outcome = robot::run_bridge_cycle(spec, log);
     } else if (!serial) {
       sim::SimRunSpec spec;
@@ -153,6 +158,7 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
       spec.model = model_choice(opt->model);
       spec.physics = !opt->no_physics;
       spec.look = look_again(opt->views);
+      spec.camera = opt->camera;
       outcome = sim::run_sim_cycle(spec, log);
     } else {
       robot::SerialRunSpec spec;

@@ -200,6 +200,25 @@ void BM_LatencyAfterLastFrame(benchmark::State& state, const char* name) {
 }  // namespace
 
 BENCHMARK_CAPTURE(BM_LatencyAfterLastFrame, hexnut_tilted, "hexnut-tilted")->Unit(benchmark::kMillisecond);
+
+namespace {
+
+// The whole streamed model: every view and laser frame added one at a time (decoded already), then
+// finish(). bench/python_stream_bench.py times the same calls from Python against this.
+void BM_StreamCapture(benchmark::State& state, const char* name) {
+  const Capture& c = bench::bundled(name);
+  for (auto _ : state) {
+    ModelStream stream(c, {});
+    for (size_t i = 0; i < c.views.size(); ++i) stream.add_view(i, c.views[i]);
+    for (size_t i = 0; i < c.laser->frames.size(); ++i) stream.add_laser_frame(i, c.laser->frames[i]);
+    benchmark::DoNotOptimize(stream.finish().mesh.triangles.size());
+  }
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_StreamCapture, hexnut_tilted, "hexnut-tilted")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_StreamCapture, bracket_tilted, "bracket-tilted")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_LatencyAfterLastFrame, bracket_tilted, "bracket-tilted")->Unit(benchmark::kMillisecond);
 
 namespace {

@@ -34,9 +34,10 @@ add_library(beamgrasp_robot
   cycle/extra_views.cpp
   cycle/views_plan.cpp
   video_camera.cpp
+  aravis_camera.cpp
 )
 beamgrasp_expose_headers(beamgrasp_robot robot robot/arm robot/cycle robot/bridge/bridge_devices.hpp robot/interfaces.hpp robot/motion.hpp
-                         robot/acquisition_plan.hpp robot/view_candidates.hpp robot/video_camera.hpp)
+                         robot/acquisition_plan.hpp robot/view_candidates.hpp robot/video_camera.hpp robot/aravis_camera.hpp)
 target_link_libraries(beamgrasp_robot PUBLIC beamgrasp_robot_link beamgrasp_engine beamgrasp_io Threads::Threads
                       PRIVATE TBB::tbb)
 target_include_directories(beamgrasp_robot SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
@@ -54,10 +55,18 @@ add_library(beamgrasp_sim
   sim/object_set.cpp
   sim/physics_hold.cpp
   sim/auto_views.cpp
+  sim/gige_camera.cpp
 )
 beamgrasp_expose_headers(beamgrasp_sim sim robot/sim)
 target_link_libraries(beamgrasp_sim PUBLIC beamgrasp_robot beamgrasp_eval PRIVATE TBB::tbb ${MUJOCO_LIBRARY})
 target_include_directories(beamgrasp_sim SYSTEM PRIVATE ${MUJOCO_INCLUDE_DIR})
+# GenICam cameras (Debian's libaravis-dev): AravisCamera, and the simulated camera behind GigE Vision.
+if(BEAMGRASP_HAVE_ARAVIS)
+  foreach(lib beamgrasp_robot beamgrasp_sim)
+    target_link_libraries(${lib} PRIVATE PkgConfig::ARAVIS)
+    target_compile_definitions(${lib} PRIVATE BEAMGRASP_HAVE_ARAVIS)
+  endforeach()
+endif()
 
 add_library(beamgrasp_runs
   runs/run_outcome.cpp

@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(cmake g++ make pkg-config libeigen3-dev libopencv-dev libembree-dev libxsimd-dev xtl-dev
           libtbb-dev libbenchmark-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev
           libspdlog-dev libassimp-dev libboost-dev liborocos-kdl-dev liburdfdom-dev libmujoco-dev python3
-          python3-dev pybind11-dev python3-numpy python3-pytest
+          python3-dev pybind11-dev python3-numpy python3-pytest libaravis-dev libusb-1.0-0-dev aravis-tools-cli
           clang libclang-rt-14-dev)  # clang: the sanitizer subset and the fuzz targets (scripts/fuzz.sh)
 missing=()
 for p in "${packages[@]}"; do

@@ -141,4 +141,13 @@ if(BEAMGRASP_PYTHON)
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/views_cli_test.sh $<TARGET_FILE:beamgrasp> ${Python_EXECUTABLE}
                    $<TARGET_FILE_DIR:beamgrasp_python> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-views)
   set_tests_properties(views_cli_any_arm PROPERTIES TIMEOUT 900)
+  set_tests_properties(package_install_and_consume PROPERTIES ENVIRONMENT "PYTHON=${Python_EXECUTABLE}")
+endif()
+# GenICam through Aravis: the cycle's frames from a fake GigE Vision camera on the loopback (one at
+# a time on a machine: GVCP's port there).
+if(BEAMGRASP_HAVE_ARAVIS)
+  add_test(NAME aravis_cli_gige_camera
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/aravis_cli_test.sh $<TARGET_FILE:beamgrasp> ${Python3_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli-aravis)
+  set_tests_properties(aravis_cli_gige_camera PROPERTIES TIMEOUT 900 RESOURCE_LOCK gige_loopback)
 endif()

@@ -1,6 +1,7 @@
 #include "robot/runs/bridge_run.hpp"
 
 #include "base/stopwatch.hpp"
+#include "robot/aravis_camera.hpp"
 #include "robot/bridge/bridge_devices.hpp"
 #include "robot/motion.hpp"
 #include "robot/serial/robot_error.hpp"
@@ -48,8 +49,19 @@ RunOutcome run_bridge_cycle(const BridgeRunSpec& spec, CycleLog& log) {
     const BridgeHello hello = say_hello(*link, spec.calibration.flange_from_tool, spec.gripper.max_opening);
     log.event("bridge: " + (hello.bridge.empty() ? std::string("(unnamed)") : hello.bridge));
     BridgeLaser laser(*link);
-    BridgeCamera camera(*link, hello.frame_period_s, laser.on());
-    Rig rig{*robot, camera, laser, planner, spec.calibration};
+    std::unique_ptr<Camera> camera;
+    if (spec.camera.rfind("aravis:", 0) == 0) {
+      AravisSettings a;
+      a.device = spec.camera.substr(7);
+      a.width = spec.calibration.camera.width;
+      a.height = spec.calibration.camera.height;
+      a.frame_period_s = hello.frame_period_s;
+      camera = std::make_unique<AravisCamera>(a, [&robot] { return robot->state().time_s; },
+                                              [&laser] { return laser.on(); });
+    } else {
+      camera = std::make_unique<BridgeCamera>(*link, hello.frame_period_s, laser.on());
+    }
+    Rig rig{*robot, *camera, laser, planner, spec.calibration};
     CycleSettings cs;
     cs.gripper = spec.gripper;
     choose_model_in(cs, spec.model);

@@ -19,6 +19,9 @@ struct BridgeRunSpec {
   ModelChoice model;                // robot/cycle/run_cycle.hpp
   LookAgain look;                   // robot/cycle/run_cycle.hpp
   double grip_force_n = 30.0;       // the close's force limit, sent with each close
+  // "bridge": the bridge's `image` replies; "aravis:NAME": a GenICam camera on this host, each
+  // frame stamped with the bridge's clock (a `pose` request) when it is triggered.
+  std::string camera = "bridge";
   BridgeTimeouts timeouts;
 };
 

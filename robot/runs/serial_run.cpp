@@ -9,6 +9,7 @@
 #include "robot/sim/capture_renderer.hpp"
 #include "robot/runs/sim_run.hpp"
 #include "robot/sim/workcell.hpp"
+#include "robot/aravis_camera.hpp"
 #include "robot/video_camera.hpp"
 
 namespace beamgrasp::robot {
@@ -57,6 +58,16 @@ struct SerialWorkcell::Devices {
       auto rendered = std::make_unique<sim::SimCamera>(*world, mount, sim_laser, render);
       rendered_camera = rendered.get();
       camera = std::move(rendered);
+    } else if (spec.camera.rfind("aravis:", 0) == 0) {
+      // A GenICam camera, its frames stamped on the host's clock (the controller's reports are too).
+      AravisSettings a;
+      a.device = spec.camera.substr(7);
+      a.width = spec.calibration.camera.width;
+      a.height = spec.calibration.camera.height;
+      // The simulated laser only keeps the state (on or off) the frames are taken in.
+      tee = std::make_unique<TeeLaser>(serial_laser, sim_laser);
+      laser = tee.get();
+      camera = std::make_unique<AravisCamera>(a, [this] { return since_start.seconds(); }, [this] { return sim_laser.on(); });
     } else {
       camera = std::make_unique<VideoCamera>(spec.camera);
     }

@@ -4,7 +4,11 @@
 #include "base/stopwatch.hpp"
 #include "robot/cycle/calibrate_rig.hpp"
 #include "robot/serial/robot_error.hpp"
+#include "robot/aravis_camera.hpp"
+#include "robot/sim/gige_camera.hpp"
 #include "robot/sim/physics_hold.hpp"
+
+#include <unistd.h>
 
 namespace beamgrasp::sim {
 
@@ -89,7 +93,22 @@ void feel_the_lift(SimWorkcell& cell, const SimRunSpec& spec, const Pose& world_
 // The cycle on the workcell; a robot or pipeline error stops it in the stage it was in.
 void run_cycle_on(SimWorkcell& cell, const robot::Calibration& used, const SimRunSpec& spec, robot::CycleLog& log,
                   SimRunOutcome& out) {
-  robot::Rig rig = cell.rig(used);
+  // Through GigE Vision: the renders cross the loopback to an AravisCamera, which the rig uses.
+  std::unique_ptr<GigECameraServer> server;
+  std::unique_ptr<robot::AravisCamera> gige;
+  if (spec.camera == "aravis:fake") {
+    server = std::make_unique<GigECameraServer>(cell.camera, "BG" + std::to_string(::getpid() % 1000000));
+    robot::AravisSettings a;
+    a.device = server->device();
+    a.width = used.camera.width;
+    a.height = used.camera.height;
+    a.frame_period_s = cell.camera.frame_period_s();
+    gige = std::make_unique<robot::AravisCamera>(a, [&cell] { return cell.robot.now(); },
+                                                 [&cell] { return cell.laser.on(); });
+    log.event("camera: " + server->name() + " over GigE Vision at " + a.device + ", " + gige->pixel_format());
+  }
+  robot::Camera& camera = gige ? static_cast<robot::Camera&>(*gige) : cell.camera;
+  robot::Rig rig{cell.robot, camera, cell.laser, cell.planner, used};
   robot::CycleSettings cs;
   cs.gripper = spec.gripper;
   robot::choose_model_in(cs, spec.model);

@@ -29,6 +29,9 @@ struct SimRunSpec {
   bool physics = true;                         // judge the hold with the physics simulation (MuJoCo)
   robot::LookAgain look;                       // robot/cycle/run_cycle.hpp
   double pad_seat = PlanSettings{}.pad_seat;   // PlanSettings::pad_seat (engine/grasp/grasp.hpp)
+  // "sim": the rendered camera as it is; "aravis:fake": the same renders served by an in-process
+  // GigE Vision camera on the loopback and taken through AravisCamera (robot/sim/gige_camera.hpp).
+  std::string camera = "sim";
 };
 
 // The outcome of a simulated run (robot/runs/run_outcome.hpp): the truth's fields are set.
