@@ -25,7 +25,8 @@ namespace {
 using nlohmann::json;
 
 struct ViewsOptions {
-  std::string calibration, overview, out, gripper;
+  std::string calibration, overview, capture, out, gripper;
+  int max_extra_views = 6;
   double frame_period_s = 1.0 / 30.0;
 };
 
@@ -33,7 +34,7 @@ struct ViewsOptions {
 std::string file_for(const robot::PlannedPose& p, int view, int frame) {
   char b[32];
   if (p.role == "overview") return "overview.png";
-  if (p.role == "view") {
+  if (p.role == "view" || p.role == "extra view") {
     std::snprintf(b, sizeof b, "views/%02d.png", view);
     return b;
   }
@@ -68,19 +69,22 @@ json capture_template(const robot::Calibration& cal, const robot::ViewsPlan& pla
   return c;
 }
 
-json views_json(const ViewsOptions& o, const robot::Calibration& cal, const robot::ViewsPlan& plan) {
+// The images' names continue a capture's own (extra views are added to it).
+json views_json(const ViewsOptions& o, const robot::Calibration& cal, const robot::ViewsPlan& plan, int views = 0,
+                int frames = 0) {
   json poses = json::array();
-  int views = 0, frames = 0;
   for (const robot::PlannedPose& p : plan.poses) {
     poses.push_back(pose_entry(p, cal, views, frames));
     if (p.take != robot::TakeAt::Image || p.role == "overview") continue;
-    if (p.role == "view") ++views;
+    if (p.role == "view" || p.role == "extra view") ++views;
     else ++frames;
   }
+  const char* step = !o.capture.empty() ? "extra" : o.overview.empty() ? "overview" : "views";
   json j = {{"format", "views/1"},
-            {"step", o.overview.empty() ? "overview" : "views"},
+            {"step", step},
             {"calibration", std::filesystem::absolute(o.calibration).string()},
             {"poses", poses}};
+  if (!o.capture.empty()) j["capture_folder"] = std::filesystem::absolute(o.capture).string();
   if (plan.centre) j["centre"] = io::vector_json(*plan.centre);
   if (plan.sweep_speed_mm_s > 0)
     j["laser_sweep"] = {{"speed_mm_s", plan.sweep_speed_mm_s},
@@ -98,10 +102,17 @@ std::function<ExitStatus()> add_views_command(CLI::App& app) {
       "views",
       "The acquisition plan for any arm (docs/views.md): with --calibration alone, the overview pose; with "
       "--overview IMAGE (taken there), the 9 views and the laser sweep around the object, in the order to visit "
-      "them, each as robot_from_tool with world_from_tool beside it, and the capture.json to fill in. Exits 3 when "
-      "the overview shows no object, 5 when the arm model cannot reach a pose.");
+      "them, each as robot_from_tool with world_from_tool beside it, and the capture.json to fill in; with --capture "
+      "DIR, the next-best views and sweeps to add to that capture. Exits 3 when the overview shows no object, 5 "
+      "when the arm model cannot reach a pose.");
   sub->add_option("--calibration", opt->calibration, "The rig's calibration file (beamgrasp calibrate writes one)")->required();
-  sub->add_option("--overview", opt->overview, "The overview image, taken at the first step's pose");
+  CLI::Option* overview = sub->add_option("--overview", opt->overview, "The overview image, taken at the first step's pose");
+  sub->add_option("--capture", opt->capture,
+                  "A capture folder: the next-best views and laser sweeps for its model and grasps (what run --views "
+                  "auto would take), to add to it")
+      ->excludes(overview);
+  sub->add_option("--max-extra-views", opt->max_extra_views, "With --capture: extra views and sweeps at most")
+      ->check(CLI::Range(1, 30));
   sub->add_option("--out", opt->out, "The plan to write (JSON, views/1)")->required();
   sub->add_option("--gripper", opt->gripper, "Gripper JSON (see plan --help): the fingers the arm model keeps off the table");
   sub->add_option("--frame-period", opt->frame_period_s, "The camera's frame period, s: the continuous sweep moves "
@@ -113,7 +124,18 @@ std::function<ExitStatus()> add_views_command(CLI::App& app) {
     const robot::HostArm arm(cal, gripper);
     const robot::AcquisitionPlan plan = robot::arm_acquisition_plan();
     robot::ViewsPlan views;
-    if (opt->overview.empty()) {
+    int first_view = 0, first_frame = 0;
+    if (!opt->capture.empty()) {
+      const Capture capture = io::read_capture(opt->capture);
+      first_view = int(capture.views.size());
+      first_frame = capture.laser ? int(capture.laser->frames.size()) : 0;
+      robot::ExtraViewsRequest r;
+      r.capture = &capture;
+      r.gripper = gripper;
+      r.choice.max_extra = opt->max_extra_views;
+      r.frame_period_s = opt->frame_period_s;
+      views = robot::plan_extra_views(arm.planner, cal, arm.home, plan, r);
+    } else if (opt->overview.empty()) {
       views = robot::plan_overview(arm.planner, cal, arm.home, plan);
     } else {
       const cv::Mat image = io::read_image_file(opt->overview, cv::IMREAD_GRAYSCALE, "--overview");
@@ -123,8 +145,11 @@ std::function<ExitStatus()> add_views_command(CLI::App& app) {
                                             std::to_string(cal.camera.width) + " x " + std::to_string(cal.camera.height));
       views = robot::plan_views(arm.planner, cal, arm.home, plan, image, opt->frame_period_s);
     }
-    io::write_text_atomically(opt->out, views_json(*opt, cal, views).dump(2) + "\n");
-    if (views.centre)
+    io::write_text_atomically(opt->out, views_json(*opt, cal, views, first_view, first_frame).dump(2) + "\n");
+    if (!opt->capture.empty())
+      std::printf("%zu extra poses (views, and sweeps with their frames) for %s; wrote %s\n", views.poses.size(),
+                  printable(opt->capture).c_str(), printable(opt->out).c_str());
+    else if (views.centre)
       std::printf("object centre (%.1f, %.1f) mm; %zu poses: 9 views, the laser sweep at %.0f mm/s (or %d frames "
                   "%.0f mm apart); wrote %s\n",
                   views.centre->x(), views.centre->y(), views.poses.size(), views.sweep_speed_mm_s,

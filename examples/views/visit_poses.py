@@ -6,6 +6,8 @@
     beamgrasp views --calibration cal.json --overview capture/overview.png --out views.json
     python3 visit_poses.py views.json --out capture           # writes capture/capture.json and its images
     beamgrasp plan capture --out result                       # result/grasp.json: where to grasp
+    beamgrasp views --calibration cal.json --capture capture --out extra.json   # optional: look again
+    python3 visit_poses.py extra.json --out capture           # adds the next-best views to capture/
 
 Only the class Arm talks to hardware. As shipped it stands in for one with beamgrasp's simulated
 workcell (the object and seed on the command line); replace its four methods with your arm's,
@@ -57,6 +59,9 @@ def main():
     calibration = json.load(open(plan["calibration"]))  # an absolute path
     arm = Arm(args, calibration)
     capture = plan.get("capture")
+    if plan["step"] == "extra":  # more views for a capture already taken: added to its capture.json
+        capture = json.load(open(os.path.join(args.out, "capture.json")))
+        capture.setdefault("laser", {"frames": []}).setdefault("frames", [])
     for sub in ("views", "laser"):
         os.makedirs(os.path.join(args.out, sub), exist_ok=True)
     laser_on = False
@@ -74,7 +79,7 @@ def main():
         shot = {"image": pose["image"], "camera_from_world": pose["camera_from_world"]}
         if capture is None:
             continue
-        if pose["role"] == "view":
+        if pose["role"] in ("view", "extra view"):
             capture["views"].append(shot)
         elif pose["role"] in ("laser frame", "laser end"):
             capture["laser"]["frames"].append(shot)

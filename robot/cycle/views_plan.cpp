@@ -4,7 +4,9 @@
 
 #include "base/error.hpp"
 #include "engine/silhouette/centering.hpp"
+#include "engine/pipeline/plan_capture.hpp"
 #include "robot/cycle/acquire.hpp"
+#include "robot/cycle/extra_views.hpp"
 #include "robot/serial/robot_error.hpp"
 
 namespace beamgrasp::robot {
@@ -79,6 +81,90 @@ ViewsPlan plan_views(const MotionPlanner& planner, const Calibration& cal, const
     f.speed_mm_s = out.sweep_speed_mm_s;
     f.laser = true;
     out.poses.push_back(f);
+  }
+  return out;
+}
+
+namespace {
+
+// A Rig for planning alone: choosing extra views asks the arm model, the calibration and the
+// camera's frame period, and never moves or grabs.
+class PlanningOnly : public Robot, public Camera, public LineLaser {
+ public:
+  explicit PlanningOnly(double frame_period_s) : period_(frame_period_s) {}
+  void move(const Pose&, MotionKind, const std::string& name, double, bool) override { refuse(name); }
+  void wait_until_stopped() override {}
+  double close_gripper(double) override { refuse("gripper"); }
+  void open_gripper(double) override { refuse("gripper"); }
+  RobotState state() override { return {}; }
+  Pose flange_at(double) override { return Pose::Identity(); }
+  bool stop() override { return true; }
+  double motion_seconds() const override { return 0; }
+  Frame grab() override { refuse("camera"); }
+  double frame_period_s() const override { return period_; }
+  void set(bool) override {}
+
+ private:
+  [[noreturn]] static void refuse(const std::string& what) {
+    throw MotionError(what, "planning only", "the acquisition plan moves nothing");
+  }
+  double period_;
+};
+
+// A sweep's poses: its start, then every frame (straight, the laser on), the last as its end.
+void add_sweep(const Calibration& cal, const ViewCandidate& v, double speed, std::vector<PlannedPose>& out) {
+  PlannedPose start;
+  start.name = v.name + " start";
+  start.role = "laser start";
+  start.camera_from_world = v.poses.front();
+  start.robot_from_flange = flange_for_camera(cal, rigid_inverse(v.poses.front()));
+  start.take = TakeAt::None;
+  out.push_back(start);
+  for (size_t k = 0; k < v.poses.size(); ++k) {
+    PlannedPose f;
+    const bool last = k + 1 == v.poses.size();
+    f.name = last ? v.name + " end" : v.name + " frame " + std::to_string(k);
+    f.role = last ? "laser end" : "laser frame";
+    f.camera_from_world = v.poses[k];
+    f.robot_from_flange = flange_for_camera(cal, rigid_inverse(v.poses[k]));
+    f.motion = MotionKind::Straight;
+    f.speed_mm_s = speed;
+    f.laser = true;
+    out.push_back(f);
+  }
+}
+
+}  // namespace
+
+ViewsPlan plan_extra_views(const MotionPlanner& planner, const Calibration& cal, const Joints& home,
+                           const AcquisitionPlan& plan, const ExtraViewsRequest& r) {
+  const Capture& capture = *r.capture;
+  const ModelResult model = build_model(capture, r.model);
+  const PlanResult grasps = plan_on_model(capture, model, r.gripper, r.plan);
+  PlanningOnly devices(r.frame_period_s);
+  Rig rig{devices, devices, devices, planner, cal};
+  ExtraViewSettings settings;
+  settings.choice = r.choice;
+  const double speed = plan.laser_spacing / r.frame_period_s;
+  const ExtraViewChoice choice =
+      choose_extra_views(rig, home, plan, capture, model, grasps, r.gripper, speed, settings);
+  ViewsPlan out;
+  out.centre = 0.5 * (capture.workspace.min + capture.workspace.max);
+  out.workspace = capture.workspace;
+  out.sweep_speed_mm_s = speed;
+  out.frame_spacing_mm = plan.laser_spacing;
+  for (const ViewCandidate& v : choice.chosen) {
+    if (v.poses.empty()) continue;
+    if (v.kind == ViewCandidate::Kind::LaserSweep) {
+      add_sweep(cal, v, speed, out.poses);
+      continue;
+    }
+    PlannedPose p;
+    p.name = v.name;
+    p.role = "extra view";
+    p.camera_from_world = v.poses.front();
+    p.robot_from_flange = flange_for_camera(cal, rigid_inverse(v.poses.front()));
+    out.poses.push_back(p);
   }
   return out;
 }

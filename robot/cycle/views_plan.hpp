@@ -11,6 +11,9 @@
 
 #include <opencv2/core.hpp>
 
+#include "engine/grasp/grasp.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/observe/next_views.hpp"
 #include "robot/acquisition_plan.hpp"
 #include "robot/motion.hpp"
 
@@ -21,7 +24,7 @@ enum class TakeAt { Image, None };
 
 struct PlannedPose {
   std::string name;            // "overview", "view 3", "laser sweep start", "laser frame 12", "laser sweep end"
-  std::string role;            // "overview", "view", "laser start", "laser frame", "laser end"
+  std::string role;            // "overview", "view", "extra view", "laser start", "laser frame", "laser end"
   Pose camera_from_world;      // where the camera is to be (the capture's camera_from_world)
   Pose robot_from_flange;      // the flange pose that puts it there
   MotionKind motion = MotionKind::Joint;  // how to come to it from the pose before
@@ -49,5 +52,21 @@ ViewsPlan plan_overview(const MotionPlanner& planner, const Calibration& cal, co
 // when the overview shows no object, MotionError when a pose cannot be reached.
 ViewsPlan plan_views(const MotionPlanner& planner, const Calibration& cal, const Joints& home,
                      const AcquisitionPlan& plan, const cv::Mat& overview, double frame_period_s);
+
+// After a capture: the next-best views and laser sweeps (engine/observe/next_views.hpp, as
+// `run --views auto` chooses them) for the model and grasps planned from it, the arm model
+// reaching each from `home`: views as "extra view", sweeps as their start, frames and end, in the
+// order to visit them. Empty when nothing is worth another look. Throws what modelling and
+// planning throw (PipelineError for a capture that carves to nothing).
+struct ExtraViewsRequest {
+  const Capture* capture = nullptr;
+  ModelSettings model;
+  PlanSettings plan;
+  Gripper gripper;
+  NextViewSettings choice;
+  double frame_period_s = 1.0 / 30.0;
+};
+ViewsPlan plan_extra_views(const MotionPlanner& planner, const Calibration& cal, const Joints& home,
+                           const AcquisitionPlan& plan, const ExtraViewsRequest& request);
 
 }  // namespace beamgrasp::robot

@@ -44,6 +44,19 @@ PYEOF
     "$BG" plan $d --out $d-result >> $d.log 2>&1 || fail "$d: plan: $(tail -3 $d.log)"
     w=$(json $d-result/grasp.json 'd["grasp"]["width"]')
     "$PY" -c "import sys; sys.exit(0 if 28.5 <= $w <= 33.5 else 1)" || fail "$d: a grasp $w mm wide on a 30 mm nut"
+    # Looking again: the next-best views for this capture, visited and added to it, planned again.
+    if [ $seed = 3 ]; then
+      n0=$(json $d/capture.json 'len(d["views"]) + len(d["laser"]["frames"])')
+      "$BG" views --calibration cal.json --capture $d --out $d-extra.json >> $d.log 2>&1 || fail "$d: views --capture: $(tail -3 $d.log)"
+      [ "$(json $d-extra.json 'd["step"]')" = extra ] || fail "$d: the extra plan's step"
+      $VISIT $d-extra.json --out $d --pose $pose --seed $seed >> $d.log 2>&1 || fail "$d: visiting the extra views: $(tail -3 $d.log)"
+      n1=$(json $d/capture.json 'len(d["views"]) + len(d["laser"]["frames"])')
+      [ "$n1" -gt "$n0" ] || fail "$d: no extra views or frames were added ($n0 -> $n1)"
+      "$PY" "$SRC/tools/check_capture.py" $d > /dev/null || fail "$d: the capture with extra views breaks the spec"
+      "$BG" plan $d --out $d-result2 >> $d.log 2>&1 || fail "$d: plan after the extra views: $(tail -3 $d.log)"
+      w=$(json $d-result2/grasp.json 'd["grasp"]["width"]')
+      "$PY" -c "import sys; sys.exit(0 if 28.5 <= $w <= 33.5 else 1)" || fail "$d: after extra views, a grasp $w mm wide"
+    fi
   done
 done
 
@@ -60,4 +73,6 @@ grep -q "small.png" bad.log || fail "a wrong-size overview: the file not named"
 [ ! -e x.json ] || fail "a failed views run left x.json"
 "$BG" views --out x.json > bad.log 2>&1
 [ $? -eq 2 ] || fail "views without --calibration must exit 2"
+"$BG" views --calibration cal.json --overview black.png --capture flat-3 --out x.json > bad.log 2>&1
+[ $? -eq 2 ] || fail "views with both --overview and --capture must exit 2"
 echo "views CLI: all checks passed"
