@@ -18,7 +18,10 @@ namespace {
 // One simulated workcell, its devices addressed by the bridge's requests.
 class PyWorkcell {
  public:
-  explicit PyWorkcell(const sim::SimRunSpec& spec) : scene_(std::make_unique<sim::SimRunScene>(spec)) {}
+  explicit PyWorkcell(const sim::SimRunSpec& spec)
+      : scene_(std::make_unique<sim::SimRunScene>(spec)), cell_(&scene_->cell()) {}
+  // The calibration board on the table instead of an object.
+  explicit PyWorkcell(unsigned board_seed) : board_(sim::board_workcell(board_seed)), cell_(board_.get()) {}
 
   void set_tool(const Pose& flange_from_tool) { tool_from_flange_ = rigid_inverse(flange_from_tool); flange_from_tool_ = flange_from_tool; }
 
@@ -56,12 +59,12 @@ class PyWorkcell {
     return robot().close_gripper(width);
   }
   void gripper_open(double width) { robot().open_gripper(width); }
-  void laser(bool on) { scene_->cell().laser.set(on); }
+  void laser(bool on) { cell_->laser.set(on); }
   py::dict grab() {
     robot::Frame f;
     {
       py::gil_scoped_release release;
-      f = scene_->cell().camera.grab();
+      f = cell_->camera.grab();
     }
     py::dict d;
     d["image"] = array_from_image(f.image);
@@ -70,6 +73,7 @@ class PyWorkcell {
   }
   bool stop() { return robot().stop(); }
   py::dict verdict() {
+    if (!scene_) throw InputError("verdict", "the board on the table is not picked");
     sim::HoldTruth t;
     {
       py::gil_scoped_release release;
@@ -82,14 +86,16 @@ class PyWorkcell {
     d["true_width"] = robot().last_closing().width;
     return d;
   }
-  double frame_period_s() const { return scene_->cell().camera.frame_period_s(); }
-  double motion_seconds() const { return scene_->cell().robot.motion_seconds(); }
-  Pose world_from_object() const { return scene_->world_from_object(); }
+  double frame_period_s() const { return cell_->camera.frame_period_s(); }
+  double motion_seconds() const { return cell_->robot.motion_seconds(); }
+  Pose world_from_object() const { return scene_ ? scene_->world_from_object() : Pose::Identity(); }
 
  private:
-  sim::SimRobot& robot() { return scene_->cell().robot; }
+  sim::SimRobot& robot() { return cell_->robot; }
 
   std::unique_ptr<sim::SimRunScene> scene_;
+  std::unique_ptr<sim::SimWorkcell> board_;
+  sim::SimWorkcell* cell_;
   Pose flange_from_tool_ = Pose::Identity(), tool_from_flange_ = Pose::Identity();
 };
 
@@ -119,13 +125,16 @@ void define_sim(py::module_& sim) {
                          "it for the same object, pose, seed and errors")
       .def(py::init([](const std::string& object, const std::string& pose, unsigned seed, double pose_error_mm,
                        double pose_error_deg, double laser_timing_ms, bool physics,
-                       const std::optional<std::string>& gripper) {
+                       const std::optional<std::string>& gripper, bool board) {
+             if (board) return std::make_unique<PyWorkcell>(seed);
              return std::make_unique<PyWorkcell>(
                  scene_spec(object, pose, seed, pose_error_mm, pose_error_deg, laser_timing_ms, physics, gripper));
            }),
            py::arg("object") = "hexnut", py::arg("pose") = "flat", py::arg("seed") = 1u, py::arg("pose_error_mm") = 0.0,
            py::arg("pose_error_deg") = 0.0, py::arg("laser_timing_ms") = 0.0, py::arg("physics") = true,
-           py::arg("gripper") = std::nullopt)
+           py::arg("gripper") = std::nullopt, py::arg("board") = false,
+           "board=True: the calibration checkerboard on the table instead of an object, as `calibrate --robot sim` "
+           "renders it for the same seed")
       .def("set_tool", &PyWorkcell::set_tool, py::arg("flange_from_tool"),
            "The tool on the flange (the host's calibration): poses in and out are the tool's")
       .def("move_to", &PyWorkcell::move_to, py::arg("robot_from_tool") = std::nullopt,

@@ -108,7 +108,7 @@ def handle(link, wc, args, rid, op, req):
             return error(rid, "bad_request", f"this bridge speaks protocol {PROTOCOL}")
         wc.set_tool(pose_of(req["flange_from_tool"]))
         return {**ok, "protocol": PROTOCOL, "bridge": f"sim_bridge.py (beamgrasp {beamgrasp.__version__})",
-                "frame_period_s": wc.frame_period_s, "verdict": True}
+                "frame_period_s": wc.frame_period_s, "verdict": not args.board}
     if op == "move_to":
         wait = bool(req.get("wait", True))
         # The flange's pose as sent (an arm commanded at its flange); else the tool's.
@@ -163,6 +163,7 @@ def main():
     ap.add_argument("--laser-timing-ms", type=float, default=0.0)
     ap.add_argument("--gripper", help="gripper JSON (the host's --gripper)")
     ap.add_argument("--no-physics", action="store_true", help="judge holds by rays from the pads only")
+    ap.add_argument("--board", action="store_true", help="the calibration checkerboard on the table (for calibrate)")
     ap.add_argument("--images", help="write frames as PNG files here and reply with their paths (else inline base64)")
     ap.add_argument("--listen", type=int, help="serve one TCP connection on 127.0.0.1:PORT instead of stdin/stdout")
     args = ap.parse_args()
@@ -170,7 +171,7 @@ def main():
         wc = beamgrasp.sim.Workcell(object=args.object, pose=args.pose, seed=args.seed,
                                     pose_error_mm=args.pose_error_mm, pose_error_deg=args.pose_error_deg,
                                     laser_timing_ms=args.laser_timing_ms, physics=not args.no_physics,
-                                    gripper=args.gripper)
+                                    gripper=args.gripper, board=args.board)
     except beamgrasp.Error as e:
         print(f"sim_bridge.py: {e}", file=sys.stderr)
         return 1

@@ -6,6 +6,8 @@
 #include "robot/motion.hpp"
 #include "robot/serial/robot_error.hpp"
 #include "robot/runs/host_arm.hpp"
+#include "robot/sim/workcell.hpp"
+#include "robot/sim/world.hpp"
 
 namespace beamgrasp::robot {
 
@@ -29,6 +31,52 @@ void record_verdict(BridgeLink& link, RunOutcome& out, CycleLog& log) {
 
 }  // namespace
 
+// The devices of one bridge session: the link, the robot (made before the hello, so that whatever
+// answers on the link is asked to stop if the session ends in an error), the laser and a camera
+// (the bridge's image replies, or a GenICam camera on this host).
+struct BridgeDevices {
+  BridgeDevices(const std::string& target, const BridgeTimeouts& timeouts, const MotionPlanner& planner,
+                const Calibration& cal, const Gripper& gripper, double grip_force_n, const Joints& home, CycleLog& log) {
+    log.event("starting the bridge: " + printable(target));
+    link = BridgeLink::open(target, timeouts);
+    robot = std::make_unique<BridgeRobot>(*link, planner, cal.flange_from_tool, gripper.max_opening, grip_force_n, home);
+  }
+  // The hello, then the laser and the camera (its frame period is the hello's).
+  void start(const Calibration& cal, const Gripper& gripper, const std::string& camera_name, CycleLog& log) {
+    hello = say_hello(*link, cal.flange_from_tool, gripper.max_opening);
+    log.event("bridge: " + (hello.bridge.empty() ? std::string("(unnamed)") : hello.bridge));
+    laser = std::make_unique<BridgeLaser>(*link);
+    if (camera_name.rfind("aravis:", 0) == 0) {
+      AravisSettings a;
+      a.device = camera_name.substr(7);
+      a.width = cal.camera.width;
+      a.height = cal.camera.height;
+      a.frame_period_s = hello.frame_period_s;
+      camera = std::make_unique<AravisCamera>(a, [this] { return robot->state().time_s; },
+                                              [this] { return laser->on(); });
+    } else {
+      camera = std::make_unique<BridgeCamera>(*link, hello.frame_period_s, laser->on());
+    }
+  }
+  std::unique_ptr<BridgeLink> link;
+  std::unique_ptr<BridgeRobot> robot;
+  BridgeHello hello;
+  std::unique_ptr<BridgeLaser> laser;
+  std::unique_ptr<Camera> camera;
+};
+
+namespace {
+
+// After an error: the stop sent and its confirmation said (nothing to stop before the link opened).
+bool stop_after_error(const std::unique_ptr<BridgeDevices>& d, const std::string& error, CycleLog& log) {
+  log.event("stopping: " + error);
+  const bool confirmed = d && d->robot ? d->robot->stop() : false;
+  log.event(stop_words(confirmed));
+  return confirmed;
+}
+
+}  // namespace
+
 RunOutcome run_bridge_cycle(const BridgeRunSpec& spec, CycleLog& log) {
   const Stopwatch host;
   RunOutcome out;
@@ -37,31 +85,14 @@ RunOutcome run_bridge_cycle(const BridgeRunSpec& spec, CycleLog& log) {
   // The arm model that checks each move before it is sent, as on the serial driver
   // (docs/robot-bridge.md, "The host's checks").
   const HostArm arm(spec.calibration, spec.gripper);
-  const MotionPlanner& planner = arm.planner;
-  std::unique_ptr<BridgeLink> link;
-  std::unique_ptr<BridgeRobot> robot;
+  std::unique_ptr<BridgeDevices> d;
+  // Inside the try: a bridge that cannot start, or refuses the hello, ends the run like any other
+  // robot error (and is asked to stop).
   try {
-    log.event("starting the bridge: " + printable(spec.target));
-    link = BridgeLink::open(spec.target, spec.timeouts);
-    // Before the hello: whatever answers on the link is asked to stop if the run ends in an error.
-    robot = std::make_unique<BridgeRobot>(*link, planner, spec.calibration.flange_from_tool, spec.gripper.max_opening,
-                                          spec.grip_force_n, arm.home);
-    const BridgeHello hello = say_hello(*link, spec.calibration.flange_from_tool, spec.gripper.max_opening);
-    log.event("bridge: " + (hello.bridge.empty() ? std::string("(unnamed)") : hello.bridge));
-    BridgeLaser laser(*link);
-    std::unique_ptr<Camera> camera;
-    if (spec.camera.rfind("aravis:", 0) == 0) {
-      AravisSettings a;
-      a.device = spec.camera.substr(7);
-      a.width = spec.calibration.camera.width;
-      a.height = spec.calibration.camera.height;
-      a.frame_period_s = hello.frame_period_s;
-      camera = std::make_unique<AravisCamera>(a, [&robot] { return robot->state().time_s; },
-                                              [&laser] { return laser.on(); });
-    } else {
-      camera = std::make_unique<BridgeCamera>(*link, hello.frame_period_s, laser.on());
-    }
-    Rig rig{*robot, *camera, laser, planner, spec.calibration};
+    d = std::make_unique<BridgeDevices>(spec.target, spec.timeouts, arm.planner, spec.calibration, spec.gripper,
+                                        spec.grip_force_n, arm.home, log);
+    d->start(spec.calibration, spec.gripper, spec.camera, log);
+    Rig rig{*d->robot, *d->camera, *d->laser, arm.planner, spec.calibration};
     CycleSettings cs;
     cs.gripper = spec.gripper;
     choose_model_in(cs, spec.model);
@@ -71,8 +102,8 @@ RunOutcome run_bridge_cycle(const BridgeRunSpec& spec, CycleLog& log) {
     if (!out.success)
       out.fail(out.result.plan.grasps.empty() && out.result.fallback_grasps.empty() ? RunStage::Plan : RunStage::Pick,
                out.result.pick.reason, ExitStatus::Pipeline);
-    else if (hello.reports_verdict)
-      record_verdict(*link, out, log);
+    else if (d->hello.reports_verdict)
+      record_verdict(*d->link, out, log);
   } catch (const RobotError& e) {
     out.error = e.what();
     out.fail(run_stage_of(out.result.stage), e.what(), ExitStatus::Robot);
@@ -80,18 +111,32 @@ RunOutcome run_bridge_cycle(const BridgeRunSpec& spec, CycleLog& log) {
     out.error = e.what();
     out.fail(run_stage_of(out.result.stage), e.what(), ExitStatus::Pipeline);
   }
-  if (!out.error.empty()) {
-    log.event("stopping: " + out.error);
-    out.stop_confirmed = robot ? robot->stop() : false;
-    log.event(stop_words(*out.stop_confirmed));
-  }
-  if (robot) out.motion_s = robot->motion_seconds();
+  if (!out.error.empty()) out.stop_confirmed = stop_after_error(d, out.error, log);
+  if (d && d->robot) out.motion_s = d->robot->motion_seconds();
   if (!out.result.plan.grasps.empty() || !out.result.fallback_grasps.empty()) {
     const int rank = out.result.pick.held ? out.result.pick.rank : 0;
     out.planned_width = out.result.grasp_at(rank).width;
   }
   out.host_ms = host.ms();
   return out;
+}
+
+CalibrationOutcome calibrate_over_bridge(const BridgeCalibrateSpec& spec, CycleLog& log) {
+  const HostArm arm(spec.nominal, spec.gripper);
+  // The laser housing's place on the flange, where calibration starts the light's fan from: the
+  // default rig's, as `calibrate --robot sim` takes it.
+  const sim::RigAsBuilt rig_built = sim::rig_as_built(sim::default_arm(), true, sim::WorkcellSettings{}.build_seed);
+  std::unique_ptr<BridgeDevices> d;
+  try {
+    d = std::make_unique<BridgeDevices>(spec.target, spec.timeouts, arm.planner, spec.nominal, spec.gripper, 30.0,
+                                        arm.home, log);
+    d->start(spec.nominal, spec.gripper, spec.camera, log);
+    Rig rig{*d->robot, *d->camera, *d->laser, arm.planner, spec.nominal};
+    return calibrate(rig, BoardSpec{}, spec.plan, rig_built.flange_from_laser, log);
+  } catch (const RobotError& e) {
+    stop_after_error(d, e.what(), log);  // the log says whether the stop was confirmed
+    throw;
+  }
 }
 
 }  // namespace beamgrasp::robot

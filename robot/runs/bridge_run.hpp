@@ -6,6 +6,7 @@
 #include <string>
 
 #include "robot/bridge/bridge_link.hpp"
+#include "robot/cycle/calibrate_rig.hpp"
 #include "robot/cycle/log.hpp"
 #include "robot/cycle/run_cycle.hpp"
 #include "robot/runs/run_outcome.hpp"
@@ -30,5 +31,19 @@ struct BridgeRunSpec {
 // cycle's own (the jaws' stop against the plan); a bridge that answers "verdict" (a simulator)
 // adds the truth beside it (truth_geometric, truth_physics), which does not change the verdict.
 RunOutcome run_bridge_cycle(const BridgeRunSpec& spec, CycleLog& log);
+
+// Calibration over a bridge (`beamgrasp calibrate --robot bridge:...`): the board views flown
+// from the nominal calibration (the rig's drawings: what to aim with before it is calibrated), as
+// on the simulated rig (robot/cycle/calibrate_rig.hpp). Throws CalibrationError when the gate
+// refuses, and the robot's errors after the stop was sent (the log says whether it was confirmed).
+struct BridgeCalibrateSpec {
+  std::string target;
+  Calibration nominal;
+  CalibrationPlan plan;
+  Gripper gripper;
+  std::string camera = "bridge";
+  BridgeTimeouts timeouts;
+};
+CalibrationOutcome calibrate_over_bridge(const BridgeCalibrateSpec& spec, CycleLog& log);
 
 }  // namespace beamgrasp::robot

@@ -22,13 +22,18 @@ SimErrors errors_at_level(double level) {
   return e;
 }
 
-robot::Calibration calibrate_sim_rig(unsigned seed, robot::CycleLog& log) {
-  log.event("calibrating: the checkerboard on the table");
+std::unique_ptr<SimWorkcell> board_workcell(unsigned seed) {
   WorkcellSettings bs;
   bs.render.seed = seed;
   bs.render.supersample = 3;
   bs.render.noise_sigma = 1.0;  // the board poses are taken at rest, with the arm's repeatability
-  SimWorkcell board(default_arm(), {}, Pose::Identity(), bs, Checkerboard{});
+  return std::make_unique<SimWorkcell>(default_arm(), TriangleMesh{}, Pose::Identity(), bs, Checkerboard{});
+}
+
+robot::Calibration calibrate_sim_rig(unsigned seed, robot::CycleLog& log) {
+  log.event("calibrating: the checkerboard on the table");
+  const std::unique_ptr<SimWorkcell> cell = board_workcell(seed);
+  SimWorkcell& board = *cell;
   robot::Rig rig = board.rig(board.nominal_calibration());
   robot::CalibrationPlan plan;
   plan.seed = seed;

@@ -71,6 +71,10 @@ HoldTruth judge_last_close(const SimRunScene& scene);
 // failure_stage. Throws InputError for a bad specification.
 SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log);
 
+// The simulated rig with the calibration checkerboard on the table instead of an object, its
+// sensor noise seeded (the reference robot bridge serves one for `calibrate --robot bridge:...`).
+std::unique_ptr<SimWorkcell> board_workcell(unsigned seed);
+
 // Calibrates the simulated rig from the checkerboard (sensor noise seeded). Throws
 // robot::CalibrationError when the gate refuses every attempt.
 robot::Calibration calibrate_sim_rig(unsigned seed, robot::CycleLog& log);

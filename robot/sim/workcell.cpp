@@ -24,8 +24,10 @@ SimWorkcell::SimWorkcell(const robot::ArmKinematics& arm, TriangleMesh object, c
       robot(planner, world, s.gripper, s.errors, home_joints(arm, as_built.robot_from_world)),
       camera(world, mount_on(robot), laser, s.render, s.errors.laser_timing_ms) {}
 
-robot::Calibration SimWorkcell::nominal_calibration() const {
-  robot::Calibration c = rig_as_built(planner.arm(), false, 0).as_calibration();  // the drawings
+robot::Calibration SimWorkcell::nominal_calibration() const { return sim::nominal_calibration(planner.arm()); }
+
+robot::Calibration nominal_calibration(const robot::ArmKinematics& arm) {
+  robot::Calibration c = rig_as_built(arm, false, 0).as_calibration();  // the drawings
   // Nominal intrinsics from the lens's data sheet: no distortion, the principal point centred.
   c.camera.dist = {};
   c.camera.K(0, 0) = c.camera.K(1, 1) = 1100.0;

@@ -42,6 +42,10 @@ class SimWorkcell {
 // Joints of the arm's rest pose: over the table, camera down.
 robot::Joints home_joints(const robot::ArmKinematics& arm, const Pose& robot_from_world);
 
+// The default rig's drawings as a calibration, with a lens data sheet's intrinsics (no
+// distortion, the principal point centred): what calibration starts from, before it is measured.
+robot::Calibration nominal_calibration(const robot::ArmKinematics& arm);
+
 // The arm the simulated workcell uses (the URDF's), loaded once.
 const robot::ArmKinematics& default_arm();
 

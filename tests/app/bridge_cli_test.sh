@@ -14,6 +14,20 @@ BRIDGE="$PY $SRC/examples/bridge/sim_bridge.py"
 FAKE="$PY $SRC/tests/robot/fake_bridge.py"
 
 "$BG" calibrate --robot sim --seed 1 --out "$W/cal.json" > "$W/cal.log" 2>&1 || fail "calibrate: $(tail -3 "$W/cal.log")"
+# Calibration over the bridge (the board on its table) gives the simulated rig's calibration.
+"$BG" calibrate --robot "bridge:$BRIDGE --board --seed 1" --out "$W/cal-bridge.json" > "$W/cal-bridge.log" 2>&1 \
+  || fail "calibrate over the bridge: $(tail -3 "$W/cal-bridge.log")"
+"$PY" - "$W/cal.json" "$W/cal-bridge.json" <<'PYEOF' || fail "the bridge's calibration differs from the simulated rig's"
+import json, sys
+def flat(d):
+    if isinstance(d, dict):
+        for v in d.values(): yield from flat(v)
+    elif isinstance(d, list):
+        for v in d: yield from flat(v)
+    elif isinstance(d, (int, float)) and not isinstance(d, bool): yield d
+a, b = (list(flat(json.load(open(p)))) for p in sys.argv[1:3])
+sys.exit(0 if len(a) == len(b) and max(abs(x - y) for x, y in zip(a, b)) <= 1e-6 else 1)
+PYEOF
 
 # 1. The same cycle in process and over the bridge: the same grasp to 1e-6, both held.
 same_grasp() {  # A B: grasp.world_from_tool and width equal to 1e-6
@@ -66,6 +80,13 @@ fault garbage "stop confirmed" --fault garbage --on laser
 fault no-stop "stop NOT confirmed" --fault refuse --on move_to --code fault --no-stop
 fault old-protocol "stop confirmed" --protocol 2
 grep -q "speaks protocol 2" "$W/old-protocol.log" || fail "old-protocol: not said"
+
+fault image-dies "stop NOT confirmed" --fault die --on image
+# A bridge that dies while calibrating: exit 5, the stop said, no calibration file.
+timeout 120 "$BG" calibrate --robot "bridge:$FAKE --fault die --on move_to" --out "$W/never.json" > "$W/cal-dies.log" 2>&1
+[ $? -eq 5 ] || fail "calibrate over a bridge that dies must exit 5"
+grep -q "stop NOT confirmed" "$W/cal-dies.log" || fail "calibrate over a bridge that dies: the stop not said"
+[ ! -e "$W/never.json" ] || fail "a failed calibration wrote its file"
 
 # 4. Bad usage.
 "$BG" run --robot "bridge:$FAKE" > "$W/nocal.log" 2>&1
