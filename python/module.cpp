@@ -14,6 +14,7 @@
 
 #include "app/model_settings.hpp"
 #include "base/error.hpp"
+#include "engine/core/process_memory.hpp"
 #include "engine/grasp/grasp.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "engine/pipeline/plan_capture.hpp"
@@ -176,7 +177,9 @@ class PyModelStream {
         stream_(std::make_unique<ModelStream>(*capture_, app::model_settings(options_))) {}
 
   void add_view(int index, const py::array& image, const Pose& camera_from_world) {
-    View v = view_at(index, capture_->views.size(), "views", image, camera_from_world);
+    // Copied: the capture keeps the view, as a capture read from a folder does.
+    View v = view_at(index, capture_->views.size(), "views", image_from_array(image, "views[" + std::to_string(index) + "]"),
+                     camera_from_world);
     // The capture holds what arrived, as a capture read from a folder does: the stream and the
     // plan read the views' poses (and images) from it.
     capture_->views[size_t(index)] = v;
@@ -185,7 +188,9 @@ class PyModelStream {
   }
   void add_laser_frame(int index, const py::array& image, const Pose& camera_from_world) {
     const size_t n = capture_->laser ? capture_->laser->frames.size() : 0;
-    View v = view_at(index, n, "laser.frames", image, camera_from_world);
+    // Over the array's memory: the stream keeps a frame's stripe, not its image.
+    const ArrayImage frame = image_over_array(image, "laser.frames[" + std::to_string(index) + "]");
+    View v = view_at(index, n, "laser.frames", frame.image, camera_from_world);
     capture_->laser->frames[size_t(index)].camera_from_world = camera_from_world;  // its image is not kept
     py::gil_scoped_release release;
     stream_->add_laser_frame(size_t(index), v);
@@ -201,12 +206,12 @@ class PyModelStream {
   }
 
  private:
-  View view_at(int index, size_t count, const std::string& key, const py::array& image, const Pose& pose) const {
+  View view_at(int index, size_t count, const std::string& key, const cv::Mat& image, const Pose& pose) const {
     if (!stream_) throw PipelineError("the stream was finished already");
     if (index < 0 || size_t(index) >= count)
       throw InputError(key, "index " + std::to_string(index) + " outside 0 .. " + std::to_string(int(count) - 1));
     View v;
-    v.image = image_from_array(image, key + "[" + std::to_string(index) + "]");
+    v.image = image;
     v.camera_from_world = pose;
     if (v.image.cols != capture_->camera.width || v.image.rows != capture_->camera.height)
       throw InputError(key + "[" + std::to_string(index) + "]", "the image is not the camera's size");
@@ -236,17 +241,20 @@ void find_data_dir() {
 
 }  // namespace
 
-cv::Mat image_from_array(const py::array& a, const std::string& what) {
+ArrayImage image_over_array(const py::array& a, const std::string& what) {
   if (!py::isinstance<py::array_t<std::uint8_t>>(a))
     throw InputError(what, "an image must be a uint8 NumPy array");
-  const auto c = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  ArrayImage out{py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(a), {}};
+  const auto& c = out.array;
   if (!(c.ndim() == 2 || (c.ndim() == 3 && (c.shape(2) == 3 || c.shape(2) == 1))) || c.shape(0) < 1 || c.shape(1) < 1 ||
       c.shape(0) > io::limits::kMaxImageSide || c.shape(1) > io::limits::kMaxImageSide)
     throw InputError(what, "an image must be H x W (gray) or H x W x 3 (BGR), each side 1 .. 16384");
   const int channels = c.ndim() == 3 ? int(c.shape(2)) : 1;
-  const cv::Mat view(int(c.shape(0)), int(c.shape(1)), CV_8UC(channels), const_cast<std::uint8_t*>(c.data()));
-  return view.clone();
+  out.image = cv::Mat(int(c.shape(0)), int(c.shape(1)), CV_8UC(channels), const_cast<std::uint8_t*>(c.data()));
+  return out;
 }
+
+cv::Mat image_from_array(const py::array& a, const std::string& what) { return image_over_array(a, what).image.clone(); }
 
 py::array_t<std::uint8_t> array_from_image(const cv::Mat& img) {
   const cv::Mat c = img.isContinuous() ? img : img.clone();
@@ -332,16 +340,21 @@ void define_engine(py::module_& m) {
 
   m.def(
       "encode_png",
-      [](const py::array& image) {
-        const cv::Mat img = image_from_array(image, "image");
+      [](const py::array& image, int compression) {
+        if (compression < -1 || compression > 9) throw InputError("compression", "must be in -1 .. 9");
+        const ArrayImage img = image_over_array(image, "image");
         std::vector<unsigned char> bytes;
         {
           py::gil_scoped_release release;
-          cv::imencode(".png", img, bytes);
+          // -1: OpenCV's own choice (level 1 with zlib's run-length strategy: the quickest here).
+          if (compression < 0) cv::imencode(".png", img.image, bytes);
+          else cv::imencode(".png", img.image, bytes, {cv::IMWRITE_PNG_COMPRESSION, compression});
         }
         return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
       },
-      py::arg("image"), "PNG bytes of an 8-bit image (H x W gray or H x W x 3 BGR)");
+      py::arg("image"), py::arg("compression") = -1,
+      "PNG bytes of an 8-bit image (H x W gray or H x W x 3 BGR); compression 0 .. 9 is zlib's level, -1 OpenCV's "
+      "default (the quickest)");
   m.def(
       "write_png",
       [](const std::string& path, const py::array& image) {
@@ -382,6 +395,11 @@ void define_engine(py::module_& m) {
 PYBIND11_MODULE(beamgrasp, m) {
   namespace bp = beamgrasp::python;
   bp::find_data_dir();
+  // As the program does (engine/core/process_memory.hpp): image-sized buffers freed and taken again
+  // without page faults; a streamed model took 40% longer without it. BEAMGRASP_KEEP_FREED_MEMORY=0
+  // leaves the interpreter's allocator as it was.
+  if (const char* keep = std::getenv("BEAMGRASP_KEEP_FREED_MEMORY"); !keep || std::string(keep) != "0")
+    beamgrasp::keep_freed_memory();
   m.doc() = "beamgrasp: model and grasp an unknown object from a wrist camera and a wrist line laser";
   m.attr("__version__") = BEAMGRASP_VERSION;
   // The program's errors, as Python exceptions with the same messages; registered base first.

@@ -140,7 +140,7 @@ def handle(link, wc, args, rid, op, req):
             path = os.path.join(args.images, f"frame_{rid:06d}.png")
             beamgrasp.write_png(path, frame["image"])
             return {**ok, "time": frame["time"], "path": os.path.abspath(path)}
-        png = beamgrasp.encode_png(frame["image"])
+        png = beamgrasp.encode_png(frame["image"])  # OpenCV's default: quicker than stored or deflated here
         return {**ok, "time": frame["time"], "png_base64": base64.b64encode(png).decode("ascii")}
     if op == "laser":
         wc.laser(bool(req["on"]))

@@ -82,6 +82,25 @@ int connect_tcp(const std::string& target, milliseconds timeout) {
 
 }  // namespace
 
+std::optional<std::string> take_string_field(std::string& line, const std::string& key) {
+  const std::string quoted = "\"" + key + "\"";
+  const size_t k = line.find(quoted);
+  if (k == std::string::npos) return std::nullopt;
+  size_t i = k + quoted.size();
+  while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+  if (i >= line.size() || line[i] != ':') return std::nullopt;
+  ++i;
+  while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+  if (i >= line.size() || line[i] != '"') return std::nullopt;
+  const size_t begin = i + 1;
+  const size_t end = line.find('"', begin);
+  if (end == std::string::npos) return std::nullopt;
+  if (line.find('\\', begin) < end) return std::nullopt;  // escapes: the JSON parser's business
+  std::string value = line.substr(begin, end - begin);
+  line.erase(begin, end - begin);
+  return value;
+}
+
 // The child process of a command-line bridge: its own process group, so that ending it ends
 // whatever the shell started.
 struct BridgeLink::Peer {
@@ -224,7 +243,11 @@ nlohmann::json BridgeLink::request(const std::string& op, nlohmann::json fields,
                          gone(name_ + (silent ? ": no reply and no heartbeat for " : ": no reply in ") +
                               std::to_string(int(std::lround(s * 1000))) + " ms"));
     }
+    // An image reply's inline PNG is taken out before the line is parsed: base64 needs no JSON
+    // unescaping, and a megabyte string through the JSON lexer costs more than the frame's decode.
+    std::optional<std::string> payload = op == "image" ? take_string_field(*got, "png_base64") : std::nullopt;
     nlohmann::json reply = nlohmann::json::parse(*got, nullptr, false);
+    if (payload && reply.is_object()) reply["png_base64"] = std::move(*payload);
     if (reply.is_discarded() || !reply.is_object() || !reply.contains("id") || !reply["id"].is_number_integer()) {
       transport_->set_line_limit(kMaxBridgeLineBytes);
       throw ProtocolError(command, last_state_, name_ + ": not a reply (a JSON object with an integer id): '" +
@@ -282,19 +305,27 @@ std::optional<std::string> decode_base64(const std::string& text) {
   size_t n = text.size();
   while (n > 0 && text[n - 1] == '=' && text.size() - n < 2) --n;
   if (n % 4 == 1) return std::nullopt;
-  std::string out;
-  out.reserve(n / 4 * 3 + 2);
-  unsigned acc = 0;
-  int bits = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const int v = table[static_cast<unsigned char>(text[i])];
-    if (v < 0) return std::nullopt;
-    acc = (acc << 6) | unsigned(v);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out += char((acc >> bits) & 0xff);
+  std::string out(n / 4 * 3 + (n % 4 ? n % 4 - 1 : 0), '\0');
+  const auto* in = reinterpret_cast<const unsigned char*>(text.data());
+  size_t o = 0, i = 0;
+  for (; i + 4 <= n; i += 4) {  // four characters, three bytes
+    const int a = table[in[i]], b = table[in[i + 1]], c = table[in[i + 2]], d = table[in[i + 3]];
+    if ((a | b | c | d) < 0) return std::nullopt;
+    const unsigned v = (unsigned(a) << 18) | (unsigned(b) << 12) | (unsigned(c) << 6) | unsigned(d);
+    out[o++] = char(v >> 16);
+    out[o++] = char((v >> 8) & 0xff);
+    out[o++] = char(v & 0xff);
+  }
+  if (i < n) {  // the last two or three characters
+    unsigned v = 0;
+    for (size_t k = i; k < n; ++k) {
+      const int t = table[in[k]];
+      if (t < 0) return std::nullopt;
+      v = (v << 6) | unsigned(t);
     }
+    v <<= 6 * (4 - (n - i));
+    out[o++] = char(v >> 16);
+    if (n - i == 3) out[o++] = char((v >> 8) & 0xff);
   }
   return out;
 }

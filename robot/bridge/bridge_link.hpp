@@ -81,6 +81,10 @@ class BridgeLink {
   std::string last_code_;  // the last error reply's code
 };
 
+// A string field's value taken out of a JSON line (the line keeps the key with an empty string),
+// when it holds no escape; nullopt (the line unchanged) otherwise.
+std::optional<std::string> take_string_field(std::string& line, const std::string& key);
+
 // Decodes standard base64 (RFC 4648, padding optional, no line breaks): an image reply's inline
 // PNG. nullopt for anything else.
 std::optional<std::string> decode_base64(const std::string& text);

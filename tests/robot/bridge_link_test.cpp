@@ -177,3 +177,14 @@ TEST(Base64, DecodesStandardAlphabetAndRefusesTheRest) {
   EXPECT_FALSE(decode_base64("a"));
   EXPECT_FALSE(decode_base64("aGVsbG8==="));
 }
+
+TEST(TakeStringField, TakesAPlainValueAndLeavesEscapesToTheParser) {
+  std::string line = R"({"id": 3, "ok": true, "png_base64" : "aGVsbG8=", "time": 1.5})";
+  EXPECT_EQ(take_string_field(line, "png_base64"), "aGVsbG8=");
+  EXPECT_EQ(line, R"({"id": 3, "ok": true, "png_base64" : "", "time": 1.5})");
+  std::string escaped = R"({"png_base64": "a\u0041"})";
+  EXPECT_FALSE(take_string_field(escaped, "png_base64"));
+  EXPECT_EQ(escaped, R"({"png_base64": "a\u0041"})");
+  std::string missing = R"({"path": "/tmp/x.png"})";
+  EXPECT_FALSE(take_string_field(missing, "png_base64"));
+}
