@@ -15,6 +15,7 @@
 #include "io/grasp_io.hpp"
 #include "io/image_file.hpp"
 #include "io/json_fields.hpp"
+#include "io/output_folder.hpp"
 #include "robot/cycle/views_plan.hpp"
 #include "robot/runs/host_arm.hpp"
 
@@ -119,6 +120,7 @@ std::function<ExitStatus()> add_views_command(CLI::App& app) {
                                                          "one frame spacing (1 mm) per frame")
       ->check(CLI::Range(0.001, 10.0));
   return [opt]() {
+    io::check_output_file(opt->out);
     const robot::Calibration cal = robot::read_calibration(opt->calibration);
     const Gripper gripper = opt->gripper.empty() ? Gripper{} : io::read_gripper(opt->gripper);
     const robot::HostArm arm(cal, gripper);

@@ -423,6 +423,10 @@ PYBIND11_MODULE(beamgrasp, m) {
       error(e.what());
     }
   });
+  m.def("data_dir", [] {
+    const char* d = std::getenv("BEAMGRASP_DATA_DIR");
+    return std::string(d ? d : "");
+  }, "Where the module finds its data (the arm's URDF): PREFIX/share/beamgrasp when installed");
   bp::define_engine(m);
   bp::py::module_ sim = m.def_submodule("sim", "The simulated workcell (the reference robot bridge serves it)");
   bp::define_sim(sim);

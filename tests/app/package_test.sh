@@ -37,7 +37,7 @@ c = beamgrasp.load_capture('$SRC/datasets/hexnut-flat')
 g = beamgrasp.plan(beamgrasp.model(c))[0]
 assert abs(g.width - 30) < 2.5, g.width
 w = beamgrasp.sim.Workcell()          # the arm's URDF, found beside the module
-assert os.environ['BEAMGRASP_DATA_DIR'] == '$W/moved/share/beamgrasp', os.environ.get('BEAMGRASP_DATA_DIR')
+assert beamgrasp.data_dir() == '$W/moved/share/beamgrasp', beamgrasp.data_dir()
 print('python ok', g.width)") > "$W/python.log" 2>&1 || fail "the installed Python module: $(tail -5 "$W/python.log")"
 fi
 echo "package: all checks passed"
