@@ -105,11 +105,9 @@ RunOutcome run_bridge_cycle(const BridgeRunSpec& spec, CycleLog& log) {
     else if (d->hello.reports_verdict)
       record_verdict(*d->link, out, log);
   } catch (const RobotError& e) {
-    out.error = e.what();
-    out.fail(run_stage_of(out.result.stage), e.what(), ExitStatus::Robot);
+    out.stopped(run_stage_of(out.result.stage), e.what(), ExitStatus::Robot);
   } catch (const PipelineError& e) {
-    out.error = e.what();
-    out.fail(run_stage_of(out.result.stage), e.what(), ExitStatus::Pipeline);
+    out.stopped(run_stage_of(out.result.stage), e.what(), ExitStatus::Pipeline);
   }
   if (!out.error.empty()) out.stop_confirmed = stop_after_error(d, out.error, log);
   if (d && d->robot) out.motion_s = d->robot->motion_seconds();

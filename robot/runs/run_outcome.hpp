@@ -40,6 +40,11 @@ struct RunOutcome {
     failure_reason = std::move(reason);
     exit_status = status;
   }
+  // A robot or pipeline error stopped the cycle in `stage`: kept as the error, and the failure.
+  void stopped(RunStage stage, const std::string& what, ExitStatus status) {
+    error = what;
+    fail(stage, what, status);
+  }
   std::optional<bool> stop_confirmed;          // after an error: did the robot confirm that it stopped?
   // Simulation: what the truth says about the grasp that the cycle reported held (empty without one).
   std::optional<bool> truth_geometric;         // rays from the pads: both touch, force closure

@@ -121,11 +121,9 @@ RunOutcome run_serial_cycle(const SerialRunSpec& spec, CycleLog& log) {
       out.fail(out.result.plan.grasps.empty() && out.result.fallback_grasps.empty() ? RunStage::Plan : RunStage::Pick,
                out.result.pick.reason, ExitStatus::Pipeline);
   } catch (const RobotError& e) {
-    out.error = e.what();
-    out.fail(run_stage_of(out.result.stage), e.what(), ExitStatus::Robot);
+    out.stopped(run_stage_of(out.result.stage), e.what(), ExitStatus::Robot);
   } catch (const PipelineError& e) {
-    out.error = e.what();
-    out.fail(run_stage_of(out.result.stage), e.what(), ExitStatus::Pipeline);
+    out.stopped(run_stage_of(out.result.stage), e.what(), ExitStatus::Pipeline);
   }
   if (!out.error.empty()) {
     log.event("stopping: " + out.error);

@@ -52,12 +52,10 @@ bool calibrate_for(const SimRunSpec& spec, robot::CycleLog& log, SimRunOutcome& 
   try {
     out.calibration = calibrate_sim_rig(spec.seed, log);
   } catch (const robot::CalibrationError& e) {
-    out.error = e.what();
-    out.fail(robot::RunStage::Calibrate, e.what(), ExitStatus::Pipeline);
+    out.stopped(robot::RunStage::Calibrate, e.what(), ExitStatus::Pipeline);
     return false;
   } catch (const robot::RobotError& e) {
-    out.error = e.what();
-    out.fail(robot::RunStage::Calibrate, e.what(), ExitStatus::Robot);
+    out.stopped(robot::RunStage::Calibrate, e.what(), ExitStatus::Robot);
     out.stop_confirmed = true;  // the simulated arm stops when told
     return false;
   }
@@ -122,13 +120,11 @@ void run_cycle_on(SimWorkcell& cell, const robot::Calibration& used, const SimRu
   try {
     robot::run_cycle(rig, cs, log, out.result, [&cell] { return cell.camera.last_true_mask(); });
   } catch (const robot::RobotError& e) {
-    out.error = e.what();
-    out.fail(robot::run_stage_of(out.result.stage), e.what(), ExitStatus::Robot);
+    out.stopped(robot::run_stage_of(out.result.stage), e.what(), ExitStatus::Robot);
     log.event("stopped: " + out.error);
     out.stop_confirmed = cell.robot.stop();
   } catch (const PipelineError& e) {
-    out.error = e.what();
-    out.fail(robot::run_stage_of(out.result.stage), e.what(), ExitStatus::Pipeline);
+    out.stopped(robot::run_stage_of(out.result.stage), e.what(), ExitStatus::Pipeline);
     log.event("stopped: " + out.error);
   }
 }
