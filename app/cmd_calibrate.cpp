@@ -12,6 +12,7 @@
 #include "robot/cycle/calibrate_rig.hpp"
 #include "engine/core/printable_text.hpp"
 #include "robot/runs/bridge_run.hpp"
+#include "robot/runs/serial_run.hpp"
 #include "robot/runs/sim_run.hpp"
 #include "robot/sim/workcell.hpp"
 
@@ -20,8 +21,10 @@ namespace beamgrasp::app {
 namespace {
 struct CalibrateOptions {
   std::string robot = "sim", out, nominal, camera = "bridge";
+  robot::CameraFormat camera_format;
   unsigned seed = 1;
   int poses = 30;
+  int baud = 115200;
 };
 
 void print_fit(const std::string& out, const robot::CalibrationOutcome& r) {
@@ -37,15 +40,23 @@ std::function<ExitStatus()> add_calibrate_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("calibrate", "Calibrate the rig from a checkerboard on the table and write the "
                                                   "calibration file (camera, camera-to-wrist, table, laser plane)");
   sub->add_option("--robot", opt->robot,
-                  "sim (the simulated rig renders the board), or bridge:COMMAND / bridge:tcp://HOST:PORT (any arm "
-                  "through a robot bridge, docs/robot-bridge.md, with the board on its table)")
+                  "sim (the simulated rig renders the board); serial:DEVICE (a controller; --camera sim renders the "
+                  "board at the pose it reports); or bridge:COMMAND / bridge:tcp://HOST:PORT (any arm through a "
+                  "robot bridge, docs/robot-bridge.md, with the board on its table)")
       ->check([](const std::string& v) {
-        return v == "sim" || (v.rfind("bridge:", 0) == 0 && v.size() > 7) ? std::string() : "expected sim or bridge:COMMAND";
+        const bool device = (v.rfind("bridge:", 0) == 0 || v.rfind("serial:", 0) == 0) && v.size() > 7;
+        return v == "sim" || device ? std::string() : "expected sim, serial:DEVICE or bridge:COMMAND";
       });
+  sub->add_option("--baud", opt->baud, "serial: baud rate")->check(CLI::IsMember({9600, 19200, 38400, 57600, 115200}));
   sub->add_option("--nominal", opt->nominal,
-                  "bridge: the rig's drawings as a calibration file (what the board views are aimed with); default: "
+                  "serial, bridge: the rig's drawings as a calibration file (what the board views are aimed with); default: "
                   "the default rig's");
-  sub->add_option("--camera", opt->camera, "bridge: 'bridge' (its image replies) or aravis:NAME (a GenICam camera here)");
+  sub->add_option("--camera", opt->camera,
+                  "bridge: 'bridge' (its image replies); serial: 'sim' (rendered at the reported pose, the default) or "
+                  "an OpenCV VideoCapture source; either: aravis:NAME (a GenICam camera here)");
+  sub->add_option("--pixel-format", opt->camera_format.pixel_format, "aravis cameras: a GenICam pixel format; auto: colour");
+  sub->add_option("--exposure-us", opt->camera_format.exposure_us, "aravis cameras: the exposure, microseconds (0: as set)")
+      ->check(CLI::Range(0.0, 10e6));
   sub->add_option("--out", opt->out, "Calibration file to write (atomically)")->required();
   sub->add_option("--seed", opt->seed, "Seed of the sensor noise");
   sub->add_option("--poses", opt->poses, "Board views to take")->check(CLI::Range(6, 200));
@@ -56,14 +67,31 @@ std::function<ExitStatus()> add_calibrate_command(CLI::App& app) {
     robot::CalibrationPlan plan;
     plan.poses = opt->poses;
     plan.seed = opt->seed;
+    const robot::Calibration nominal = opt->nominal.empty() ? sim::nominal_calibration(sim::default_arm())
+                                                            : robot::read_calibration(opt->nominal);
+    if (opt->robot.rfind("serial:", 0) == 0) {
+      // A controller on a serial line; the camera renders the board at the pose it reports, or is real.
+      robot::SerialRunSpec spec;
+      spec.device = opt->robot.substr(7);
+      spec.baud = opt->baud;
+      spec.camera = opt->camera == "bridge" ? "sim" : opt->camera;
+      spec.camera_format = opt->camera_format;
+      spec.calibration = nominal;
+      spec.seed = opt->seed;
+      spec.board = true;
+      const robot::CalibrationOutcome r = robot::calibrate_over_serial(spec, plan, log);
+      robot::write_calibration(opt->out, r.calibration);
+      print_fit(opt->out, r);
+      return ExitStatus::Ok;
+    }
     if (opt->robot.rfind("bridge:", 0) == 0) {
       // The board views flown over the bridge, aimed with the nominal calibration.
       robot::BridgeCalibrateSpec spec;
       spec.target = opt->robot.substr(7);
-      spec.nominal = opt->nominal.empty() ? sim::nominal_calibration(sim::default_arm())
-                                          : robot::read_calibration(opt->nominal);
+      spec.nominal = nominal;
       spec.plan = plan;
       if (opt->camera != "bridge") spec.camera = opt->camera;
+      spec.camera_format = opt->camera_format;
       const robot::CalibrationOutcome r = robot::calibrate_over_bridge(spec, log);
       robot::write_calibration(opt->out, r.calibration);
       print_fit(opt->out, r);

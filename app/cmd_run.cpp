@@ -33,6 +33,7 @@ struct RunOptions {
   sim::SimErrors errors;
   int baud = 115200;
   bool no_physics = false;
+  robot::CameraFormat camera_format;
 };
 
 // One wording for the outcome: what the cycle itself knows (held or not), and apart from it what
@@ -90,6 +91,10 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
                   "sim: the rendered camera (serial runs: rendered at the pose the controller reports); aravis:NAME: a "
                   "GenICam camera through Aravis (aravis:fake with --robot sim: the renders served over GigE Vision on "
                   "the loopback); serial runs also take an OpenCV VideoCapture source (device index or path)");
+  sub->add_option("--pixel-format", opt->camera_format.pixel_format,
+                  "aravis cameras: a GenICam pixel format (Mono8, RGB8, BayerRG8, ...); auto: colour where the camera has it");
+  sub->add_option("--exposure-us", opt->camera_format.exposure_us, "aravis cameras: the exposure, microseconds (0: as set)")
+      ->check(CLI::Range(0.0, 10e6));
   sub->add_option("--baud", opt->baud, "serial runs: baud rate")->check(CLI::IsMember({9600, 19200, 38400, 57600, 115200}));
   sub->add_option("--gripper", opt->gripper, "Gripper JSON (see plan --help)");
   add_model_options(*sub, opt->model, ModelOptionsFor::Run);
@@ -146,6 +151,7 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
       spec.model = model_choice(opt->model);
       spec.look = look_again(opt->views);
       if (opt->camera != "sim") spec.camera = opt->camera;
+      spec.camera_format = opt->camera_format;
       outcome = robot::run_bridge_cycle(spec, log);
     } else if (!serial) {
       sim::SimRunSpec spec;
@@ -159,12 +165,14 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
       spec.physics = !opt->no_physics;
       spec.look = look_again(opt->views);
       spec.camera = opt->camera;
+      spec.camera_format = opt->camera_format;
       outcome = sim::run_sim_cycle(spec, log);
     } else {
       robot::SerialRunSpec spec;
       spec.device = opt->robot.substr(7);
       spec.baud = opt->baud;
       spec.camera = opt->camera;
+      spec.camera_format = opt->camera_format;
       spec.object = object;
       spec.world_from_object = sim::object_pose(object.mesh, kind, opt->seed);
       spec.calibration = *loaded;

@@ -87,10 +87,20 @@ py::array_t<std::int32_t> faces_of(const TriangleMesh& m) {
   return a;
 }
 
-std::vector<PyGrasp> plan_model(const PyModel& model, const std::optional<std::string>& gripper_file, int top,
-                                unsigned seed) {
+// None (the default gripper), a gripper file's path, or a dict of its keys (mm).
+Gripper gripper_of(const py::object& g) {
+  if (g.is_none()) return Gripper{};
+  if (py::isinstance<py::str>(g)) return io::read_gripper(g.cast<std::string>());
+  if (py::isinstance<py::dict>(g)) {
+    const std::string text = py::module_::import("json").attr("dumps")(g).cast<std::string>();
+    return io::gripper_from_json(nlohmann::json::parse(text), "gripper");
+  }
+  throw InputError("gripper", "give None, a gripper file's path, or a dict of its keys");
+}
+
+std::vector<PyGrasp> plan_model(const PyModel& model, const py::object& gripper_arg, int top, unsigned seed) {
   if (top < 1 || top > 100) throw InputError("top", "must be in 1 .. 100");
-  const Gripper gripper = gripper_file ? io::read_gripper(*gripper_file) : Gripper{};
+  const Gripper gripper = gripper_of(gripper_arg);
   PlanSettings ps = app::plan_settings(model.options);
   ps.top_k = top;
   ps.seed = seed;
@@ -364,10 +374,10 @@ void define_engine(py::module_& m) {
       },
       py::arg("path"), py::arg("image"), "Writes a PNG file through a temporary name, then renames it");
 
-  m.def("plan", &plan_model, py::arg("model"), py::arg("gripper") = std::nullopt, py::arg("top") = 1,
+  m.def("plan", &plan_model, py::arg("model"), py::arg("gripper") = py::none(), py::arg("top") = 1,
         py::arg("seed") = 1u,
-        "The `top` best grasps on a model, best first, as `beamgrasp plan` ranks them (gripper: a gripper JSON "
-        "file); raises PipelineError when there is none, saying why");
+        "The `top` best grasps on a model, best first, as `beamgrasp plan` ranks them (gripper: None, a gripper "
+        "JSON file's path, or a dict of its keys, mm); raises PipelineError when there is none, saying why");
 
   py::class_<PyModelStream>(m, "ModelStream",
                             "Models while the arm moves: add each view and laser frame as it is taken, then finish()")

@@ -15,6 +15,18 @@
 
 namespace beamgrasp::robot {
 
+AravisSettings aravis_settings(const std::string& device, const CameraModel& calibrated, const CameraFormat& format,
+                               double frame_period_s) {
+  AravisSettings a;
+  a.device = device;
+  a.width = calibrated.width;
+  a.height = calibrated.height;
+  a.pixel_format = format.pixel_format;
+  a.exposure_us = format.exposure_us;
+  a.frame_period_s = frame_period_s;
+  return a;
+}
+
 #ifdef BEAMGRASP_HAVE_ARAVIS
 
 namespace {

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "engine/core/camera.hpp"
 #include "robot/interfaces.hpp"
 
 namespace beamgrasp::robot {
@@ -48,6 +49,15 @@ class AravisCamera : public Camera {
   std::string format_;
   int frames_ = 0;
 };
+
+// What the program's --pixel-format and --exposure-us ask of an Aravis camera.
+struct CameraFormat {
+  std::string pixel_format = "auto";
+  double exposure_us = 0;
+};
+// The settings for `device` at the calibrated camera's size, in `format`.
+AravisSettings aravis_settings(const std::string& device, const CameraModel& calibrated, const CameraFormat& format,
+                               double frame_period_s);
 
 // Whether this build has Aravis (Debian's libaravis-dev); without it AravisCamera throws InputError.
 bool aravis_available();

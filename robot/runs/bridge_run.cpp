@@ -42,16 +42,13 @@ struct BridgeDevices {
     robot = std::make_unique<BridgeRobot>(*link, planner, cal.flange_from_tool, gripper.max_opening, grip_force_n, home);
   }
   // The hello, then the laser and the camera (its frame period is the hello's).
-  void start(const Calibration& cal, const Gripper& gripper, const std::string& camera_name, CycleLog& log) {
+  void start(const Calibration& cal, const Gripper& gripper, const std::string& camera_name,
+             const CameraFormat& format, CycleLog& log) {
     hello = say_hello(*link, cal.flange_from_tool, gripper.max_opening);
     log.event("bridge: " + (hello.bridge.empty() ? std::string("(unnamed)") : hello.bridge));
     laser = std::make_unique<BridgeLaser>(*link);
     if (camera_name.rfind("aravis:", 0) == 0) {
-      AravisSettings a;
-      a.device = camera_name.substr(7);
-      a.width = cal.camera.width;
-      a.height = cal.camera.height;
-      a.frame_period_s = hello.frame_period_s;
+      const AravisSettings a = aravis_settings(camera_name.substr(7), cal.camera, format, hello.frame_period_s);
       camera = std::make_unique<AravisCamera>(a, [this] { return robot->state().time_s; },
                                               [this] { return laser->on(); });
     } else {
@@ -91,7 +88,7 @@ RunOutcome run_bridge_cycle(const BridgeRunSpec& spec, CycleLog& log) {
   try {
     d = std::make_unique<BridgeDevices>(spec.target, spec.timeouts, arm.planner, spec.calibration, spec.gripper,
                                         spec.grip_force_n, arm.home, log);
-    d->start(spec.calibration, spec.gripper, spec.camera, log);
+    d->start(spec.calibration, spec.gripper, spec.camera, spec.camera_format, log);
     Rig rig{*d->robot, *d->camera, *d->laser, arm.planner, spec.calibration};
     CycleSettings cs;
     cs.gripper = spec.gripper;
@@ -128,7 +125,7 @@ CalibrationOutcome calibrate_over_bridge(const BridgeCalibrateSpec& spec, CycleL
   try {
     d = std::make_unique<BridgeDevices>(spec.target, spec.timeouts, arm.planner, spec.nominal, spec.gripper, 30.0,
                                         arm.home, log);
-    d->start(spec.nominal, spec.gripper, spec.camera, log);
+    d->start(spec.nominal, spec.gripper, spec.camera, spec.camera_format, log);
     Rig rig{*d->robot, *d->camera, *d->laser, arm.planner, spec.nominal};
     return calibrate(rig, BoardSpec{}, spec.plan, rig_built.flange_from_laser, log);
   } catch (const RobotError& e) {

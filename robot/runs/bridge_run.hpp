@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "robot/aravis_camera.hpp"
 #include "robot/bridge/bridge_link.hpp"
 #include "robot/cycle/calibrate_rig.hpp"
 #include "robot/cycle/log.hpp"
@@ -23,6 +24,7 @@ struct BridgeRunSpec {
   // "bridge": the bridge's `image` replies; "aravis:NAME": a GenICam camera on this host, each
   // frame stamped with the bridge's clock (a `pose` request) when it is triggered.
   std::string camera = "bridge";
+  CameraFormat camera_format;       // an Aravis camera's
   BridgeTimeouts timeouts;
 };
 
@@ -42,6 +44,7 @@ struct BridgeCalibrateSpec {
   CalibrationPlan plan;
   Gripper gripper;
   std::string camera = "bridge";
+  CameraFormat camera_format;       // an Aravis camera's
   BridgeTimeouts timeouts;
 };
 CalibrationOutcome calibrate_over_bridge(const BridgeCalibrateSpec& spec, CycleLog& log);

@@ -49,7 +49,13 @@ struct SerialWorkcell::Devices {
     if (spec.camera == "sim") {
       sim::RenderSettings render = settings.render;
       render.seed = spec.seed;
-      world = std::make_unique<sim::SimWorld>(built, spec.object.mesh, spec.world_from_object);
+      if (spec.board) {
+        render.supersample = 3;   // as calibrate_sim_rig renders the board
+        render.noise_sigma = 1.0;
+        world = std::make_unique<sim::SimWorld>(built, TriangleMesh{}, Pose::Identity(), sim::Checkerboard{});
+      } else {
+        world = std::make_unique<sim::SimWorld>(built, spec.object.mesh, spec.world_from_object);
+      }
       tee = std::make_unique<TeeLaser>(serial_laser, sim_laser);
       laser = tee.get();
       // The rendered camera is posed at the flange the controller reports, on the host's clock.
@@ -60,10 +66,7 @@ struct SerialWorkcell::Devices {
       camera = std::move(rendered);
     } else if (spec.camera.rfind("aravis:", 0) == 0) {
       // A GenICam camera, its frames stamped on the host's clock (the controller's reports are too).
-      AravisSettings a;
-      a.device = spec.camera.substr(7);
-      a.width = spec.calibration.camera.width;
-      a.height = spec.calibration.camera.height;
+      const AravisSettings a = aravis_settings(spec.camera.substr(7), spec.calibration.camera, spec.camera_format, 1.0 / 30.0);
       // The simulated laser only keeps the state (on or off) the frames are taken in.
       tee = std::make_unique<TeeLaser>(serial_laser, sim_laser);
       laser = tee.get();
@@ -145,6 +148,26 @@ RunOutcome run_serial_cycle(const SerialRunSpec& spec, CycleLog& log) {
                                   transformed(spec.object.mesh, spec.world_from_object));
   out.host_ms = host.ms();
   return out;
+}
+
+CalibrationOutcome calibrate_over_serial(const SerialRunSpec& spec, const CalibrationPlan& plan, CycleLog& log) {
+  SerialWorkcell cell(spec);
+  Rig rig = cell.rig();
+  // The laser housing's place on the flange, where calibration starts the light's fan from: the
+  // default rig's, as `calibrate --robot sim` takes it.
+  const sim::RigAsBuilt rig_built = sim::rig_as_built(sim::default_arm(), true, sim::WorkcellSettings{}.build_seed);
+  try {
+    return calibrate(rig, BoardSpec{}, plan, rig_built.flange_from_laser, log);
+  } catch (const RobotError& e) {
+    log.event("stopping: " + std::string(e.what()));
+    bool confirmed = false;
+    try {
+      confirmed = cell.robot().stop();
+    } catch (const std::exception&) {
+    }
+    log.event(stop_words(confirmed));
+    throw;
+  }
 }
 
 }  // namespace beamgrasp::robot

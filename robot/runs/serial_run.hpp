@@ -9,6 +9,8 @@
 #include <string>
 
 #include "engine/observe/next_views.hpp"
+#include "robot/cycle/calibrate_rig.hpp"
+#include "robot/aravis_camera.hpp"
 #include "robot/cycle/log.hpp"
 #include "robot/runs/run_outcome.hpp"
 #include "robot/sim/object_set.hpp"
@@ -21,6 +23,7 @@ struct SerialRunSpec {
   // "sim": the scene is rendered at the flange pose the controller reports; else an OpenCV
   // VideoCapture source (a device index or a path).
   std::string camera = "sim";
+  CameraFormat camera_format;         // an Aravis camera's (--camera aravis:NAME)
   sim::SimObject object;              // the scene a rendered camera sees
   Pose world_from_object = Pose::Identity();
   Calibration calibration;            // a serial run is never calibrated on the fly
@@ -28,6 +31,9 @@ struct SerialRunSpec {
   ModelChoice model;                  // robot/cycle/run_cycle.hpp
   unsigned seed = 1;                  // the rendered camera's noise
   LookAgain look;                     // robot/cycle/run_cycle.hpp
+  // The rendered camera sees the calibration checkerboard on the table instead of the object
+  // (calibrate_over_serial), rendered as `calibrate --robot sim` renders it.
+  bool board = false;
 };
 
 // The devices of a serial run, owned together, joined into a Rig with the run's calibration.
@@ -52,5 +58,11 @@ class SerialWorkcell {
 // Never throws for what the cycle can do wrong (motion refused, a fault, no grasp): see the
 // outcome's failure_stage and exit_status. Throws InputError when the device cannot be opened.
 RunOutcome run_serial_cycle(const SerialRunSpec& spec, CycleLog& log);
+
+// Calibration over the serial line (`beamgrasp calibrate --robot serial:DEVICE`): the board views
+// flown from spec.calibration, the nominal one (the rig's drawings), as on the simulated rig.
+// Throws CalibrationError when the gate refuses, and the robot's errors after the stop was sent
+// (the log says whether it was confirmed).
+CalibrationOutcome calibrate_over_serial(const SerialRunSpec& spec, const CalibrationPlan& plan, CycleLog& log);
 
 }  // namespace beamgrasp::robot

@@ -101,11 +101,8 @@ void run_cycle_on(SimWorkcell& cell, const robot::Calibration& used, const SimRu
   std::unique_ptr<robot::AravisCamera> gige;
   if (spec.camera == "aravis:fake") {
     server = std::make_unique<GigECameraServer>(cell.camera, "BG" + std::to_string(::getpid() % 1000000));
-    robot::AravisSettings a;
-    a.device = server->device();
-    a.width = used.camera.width;
-    a.height = used.camera.height;
-    a.frame_period_s = cell.camera.frame_period_s();
+    const robot::AravisSettings a =
+        robot::aravis_settings(server->device(), used.camera, spec.camera_format, cell.camera.frame_period_s());
     gige = std::make_unique<robot::AravisCamera>(a, [&cell] { return cell.robot.now(); },
                                                  [&cell] { return cell.laser.on(); });
     log.event("camera: " + server->name() + " over GigE Vision at " + a.device + ", " + gige->pixel_format());

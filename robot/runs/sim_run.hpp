@@ -9,6 +9,7 @@
 #include <string>
 
 #include "eval/evaluate.hpp"
+#include "robot/aravis_camera.hpp"
 #include "engine/observe/next_views.hpp"
 #include "robot/cycle/run_cycle.hpp"
 #include "robot/runs/run_outcome.hpp"
@@ -32,6 +33,7 @@ struct SimRunSpec {
   // "sim": the rendered camera as it is; "aravis:fake": the same renders served by an in-process
   // GigE Vision camera on the loopback and taken through AravisCamera (robot/sim/gige_camera.hpp).
   std::string camera = "sim";
+  robot::CameraFormat camera_format;           // the Aravis camera's
 };
 
 // The outcome of a simulated run (robot/runs/run_outcome.hpp): the truth's fields are set.

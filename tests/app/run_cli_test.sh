@@ -2,7 +2,8 @@
 # beamgrasp calibrate and run, end to end: the simulated workcell; the same cycle over the serial
 # line against the controller emulator (backed by the simulated arm and scene), with the fixed plan
 # and with --views auto; a disconnect in the
-# middle of the run; bad usage and bad input. Usage: run_cli_test.sh BEAMGRASP EMULATOR WORKDIR
+# middle of the run; bad usage and bad input; calibration over the serial line.
+# Usage: run_cli_test.sh BEAMGRASP EMULATOR WORKDIR
 set -u
 BG=$1 EMU=$2 W=$3
 rm -rf "$W" && mkdir -p "$W"
@@ -118,4 +119,22 @@ echo '{"format": "calibration/1"}' > "$W/bad.json"
 [ $rc -eq 1 ] && grep -q "bad.json: camera" "$W/bad.log" || fail "a calibration without camera: exit $rc $(cat "$W/bad.log")"
 "$BG" run --robot serial:/dev/does-not-exist --calibration "$W/cal.json" > "$W/nodev.log" 2>&1; rc=$?
 [ $rc -eq 5 ] && grep -q "does-not-exist" "$W/nodev.log" || fail "a missing serial device: exit $rc"
+# Calibration over the serial line: the board rendered at the poses the controller reports, the
+# calibration within 0.05 mm and 0.05 degree of the simulated rig's (the reports' precision).
+"$EMU" --object hexnut --pose flat --seed 1 > "$W/emu4.out" 2> /dev/null &
+EMU_PID=$!
+for _ in $(seq 50); do [ -s "$W/emu4.out" ] && break; sleep 0.1; done
+"$BG" calibrate --robot "serial:$(head -1 "$W/emu4.out")" --seed 1 --out "$W/cal-serial.json" > "$W/cal-serial.log" 2>&1
+rc=$?
+kill $EMU_PID 2>/dev/null; wait $EMU_PID 2>/dev/null
+[ $rc -eq 0 ] || fail "calibrate over the serial line: exit $rc: $(tail -3 "$W/cal-serial.log")"
+python3 - "$W/cal.json" "$W/cal-serial.json" <<'PYEOF' || fail "the serial calibration is off the simulated rig's"
+import json, math, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+fa, fb = a["flange_from_camera"], b["flange_from_camera"]
+dt = math.dist([fa[3], fa[7], fa[11]], [fb[3], fb[7], fb[11]])
+dr = max(abs(x - y) for x, y in zip(fa, fb) if abs(x) <= 1.0)  # the rotation's entries
+sys.exit(0 if dt < 0.05 and dr < 1e-3 else 1)
+PYEOF
+
 echo "run CLI: all checks passed"

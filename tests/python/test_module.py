@@ -51,6 +51,18 @@ def test_plan_gives_the_grasp_the_command_line_gives(tmp_path, modelled):
         assert np.abs(pose.reshape(16) - np.array(wp["world_from_tool"])).max() <= 1e-9
 
 
+def test_a_gripper_as_a_dict_or_a_file(tmp_path, modelled):
+    narrow = {"max_opening": 40.0, "jaw_width": 12.0}
+    g = beamgrasp.plan(modelled, gripper=narrow, top=3)
+    assert all(x.width < 40.0 for x in g)
+    f = tmp_path / "gripper.json"
+    f.write_text(json.dumps(narrow))
+    h = beamgrasp.plan(modelled, gripper=str(f), top=3)
+    assert [x.width for x in g] == [x.width for x in h]
+    with pytest.raises(beamgrasp.InputError, match="max_opening"):
+        beamgrasp.plan(modelled, gripper={"max_opening": -5})
+
+
 def test_the_model_is_a_closed_mesh_in_numpy(modelled):
     v, f = modelled.vertices, modelled.faces
     assert v.ndim == 2 and v.shape[1] == 3 and v.dtype == np.float64
