@@ -406,7 +406,7 @@ PYBIND11_MODULE(beamgrasp, m) {
   namespace bp = beamgrasp::python;
   bp::find_data_dir();
   // As the program does (engine/core/process_memory.hpp): image-sized buffers freed and taken again
-  // without page faults; a streamed model took 40% longer without it. BEAMGRASP_KEEP_FREED_MEMORY=0
+  // without page faults (bench/python_stream_bench.py measures the difference). BEAMGRASP_KEEP_FREED_MEMORY=0
   // leaves the interpreter's allocator as it was.
   if (const char* keep = std::getenv("BEAMGRASP_KEEP_FREED_MEMORY"); !keep || std::string(keep) != "0")
     beamgrasp::keep_freed_memory();

@@ -118,16 +118,13 @@ RunOutcome run_bridge_cycle(const BridgeRunSpec& spec, CycleLog& log) {
 
 CalibrationOutcome calibrate_over_bridge(const BridgeCalibrateSpec& spec, CycleLog& log) {
   const HostArm arm(spec.nominal, spec.gripper);
-  // The laser housing's place on the flange, where calibration starts the light's fan from: the
-  // default rig's, as `calibrate --robot sim` takes it.
-  const sim::RigAsBuilt rig_built = sim::rig_as_built(sim::default_arm(), true, sim::WorkcellSettings{}.build_seed);
   std::unique_ptr<BridgeDevices> d;
   try {
     d = std::make_unique<BridgeDevices>(spec.target, spec.timeouts, arm.planner, spec.nominal, spec.gripper, 30.0,
                                         arm.home, log);
     d->start(spec.nominal, spec.gripper, spec.camera, spec.camera_format, log);
     Rig rig{*d->robot, *d->camera, *d->laser, arm.planner, spec.nominal};
-    return calibrate(rig, BoardSpec{}, spec.plan, rig_built.flange_from_laser, log);
+    return calibrate(rig, BoardSpec{}, spec.plan, default_flange_from_laser(), log);
   } catch (const RobotError& e) {
     stop_after_error(d, e.what(), log);  // the log says whether the stop was confirmed
     throw;

@@ -5,13 +5,15 @@
 
 namespace beamgrasp::robot {
 
+Pose default_flange_from_laser() {
+  return sim::rig_as_built(sim::default_arm(), true, sim::WorkcellSettings{}.build_seed).flange_from_laser;
+}
+
 namespace {
 MotionPlanner host_planner(const Calibration& cal, const Gripper& gripper) {
   const sim::WorkcellSettings settings;
-  // The laser housing's place on the flange is the drawing's: calibration finds the light plane, not the housing.
-  const sim::RigAsBuilt built = sim::rig_as_built(sim::default_arm(), true, settings.build_seed);
   return MotionPlanner(sim::default_arm(), cal.robot_from_world,
-                       default_flange_body(cal.flange_from_camera, built.flange_from_laser, cal.flange_from_tool,
+                       default_flange_body(cal.flange_from_camera, default_flange_from_laser(), cal.flange_from_tool,
                                            gripper.max_opening, settings.limits),
                        settings.limits);
 }

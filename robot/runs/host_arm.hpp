@@ -10,6 +10,10 @@
 
 namespace beamgrasp::robot {
 
+// The default rig's laser housing on the flange, where calibration starts the light's fan from
+// (as `calibrate --robot sim` takes it), and what the arm model keeps off the table.
+Pose default_flange_from_laser();
+
 struct HostArm {
   HostArm(const Calibration& calibration, const Gripper& gripper);
   MotionPlanner planner;

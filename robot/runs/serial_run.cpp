@@ -7,6 +7,7 @@
 #include "robot/serial/serial_robot.hpp"
 #include "robot/sim/devices.hpp"
 #include "robot/sim/capture_renderer.hpp"
+#include "robot/runs/host_arm.hpp"
 #include "robot/runs/sim_run.hpp"
 #include "robot/sim/workcell.hpp"
 #include "robot/aravis_camera.hpp"
@@ -153,11 +154,8 @@ RunOutcome run_serial_cycle(const SerialRunSpec& spec, CycleLog& log) {
 CalibrationOutcome calibrate_over_serial(const SerialRunSpec& spec, const CalibrationPlan& plan, CycleLog& log) {
   SerialWorkcell cell(spec);
   Rig rig = cell.rig();
-  // The laser housing's place on the flange, where calibration starts the light's fan from: the
-  // default rig's, as `calibrate --robot sim` takes it.
-  const sim::RigAsBuilt rig_built = sim::rig_as_built(sim::default_arm(), true, sim::WorkcellSettings{}.build_seed);
   try {
-    return calibrate(rig, BoardSpec{}, plan, rig_built.flange_from_laser, log);
+    return calibrate(rig, BoardSpec{}, plan, default_flange_from_laser(), log);
   } catch (const RobotError& e) {
     log.event("stopping: " + std::string(e.what()));
     bool confirmed = false;

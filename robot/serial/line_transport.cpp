@@ -1,6 +1,5 @@
 #include "robot/serial/line_transport.hpp"
 
-#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
