@@ -54,7 +54,7 @@ std::function<ExitStatus()> add_import_command(CLI::App& app) {
                   "and nerf")
       ->check(CLI::IsMember({"x", "y", "z", "-x", "-y", "-z", "auto"}));
   sub->add_option("--box", opt->box, "Workspace, mm in the capture frame: xmin ymin zmin xmax ymax zmax "
-                                     "(default: what at least half the views see)")
+                                     "(default: the box of the object's coarse hull from its silhouettes, or what the views see where none shows an object)")
       ->expected(6);
   sub->add_option("--outside", opt->outside, "outside_image: keep (the object may leave the frame) or carve")
       ->check(CLI::IsMember({"keep", "carve"}));
@@ -104,8 +104,12 @@ std::function<ExitStatus()> add_import_command(CLI::App& app) {
                 r.views, r.masks, r.held_out, r.scale, s.auto_scale && !s.box ? chosen : "",
                 r.up_in_source.x(), r.up_in_source.y(), r.up_in_source.z(), s.up == "auto" ? " (from the cameras)" : "",
                 r.workspace.min.x(), r.workspace.min.y(), r.workspace.min.z(), r.workspace.max.x(),
-                r.workspace.max.y(), r.workspace.max.z(), s.box ? "" : " (the views' common field of view)",
+                r.workspace.max.y(), r.workspace.max.z(), s.box ? "" : (" (" + r.workspace_from + ")").c_str(),
                 opt->out.c_str());
+    if (r.deskewed > 0)
+      std::printf("import: %d views had a skewed camera (K[1] != 0), which captures do not carry: their images "
+                  "were resampled along their rows to a camera without skew\n",
+                  r.deskewed);
     if (r.mirrored)
       std::printf("import: the source's world is mirrored (as given, the scene lies behind the cameras): its z "
                   "was flipped, so the capture is the mirror image of the scene\n");

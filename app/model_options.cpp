@@ -30,6 +30,17 @@ void add_model_options(CLI::App& sub, ModelOptions& o, ModelOptionsFor kind) {
                              "as off. Default: ") +
                      (run ? "auto" : "off"))
       ->check(CLI::IsMember({"off", "on", "auto"}));
+  sub.add_option("--background", o.background,
+                 "What the views are segmented against: auto (default: the black pad's edges and fill where the "
+                 "image border is mostly dark and the object leaves most of the image to it, else colours), pad (the "
+                 "black pad, always), or colour (a few background colours learnt from the image border, shadows "
+                 "and folds of the same colour included, the boundary settled by GrabCut; docs/model.md)")
+      ->check(CLI::IsMember({"auto", "pad", "colour"}));
+  sub.add_option("--segmentation-rounds", o.colour_rounds,
+                 "Rounds of multi-view segmentation for the views segmented by colour: the model reprojected proves "
+                 "what lies outside it empty, and those views are segmented again with that evidence (default 1; "
+                 "0: none)")
+      ->check(CLI::Range(0, 5));
   if (run)
     sub.add_option("--silhouette-margin", o.silhouette_margin_px,
                    "Pixels the cycle's silhouettes are grown by (default 2; 0 with --register-views on, and for the "

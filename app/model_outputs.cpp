@@ -15,15 +15,18 @@ namespace {
 
 ModelResult stream_views_and_frames(const std::string& capture_dir, const Capture& capture,
                                     const ModelSettings& streamed, const std::optional<ViewRegistration>& registration) {
-  ModelStream stream(capture, streamed);
-  for (size_t i = 0; i < capture.views.size(); ++i) stream.add_view(i, capture.views[i]);
-  if (capture.laser)
-    for (size_t i = 0; i < capture.laser->frames.size(); ++i) {
-      View frame = capture.laser->frames[i];
-      frame.image = io::load_laser_frame(capture_dir, capture, i);
-      stream.add_laser_frame(i, frame);
-    }
-  ModelResult r = stream.finish();
+  const auto feed = [&](ModelStream& stream) {
+    for (size_t i = 0; i < capture.views.size(); ++i) stream.add_view(i, capture.views[i]);
+    if (capture.laser)
+      for (size_t i = 0; i < capture.laser->frames.size(); ++i) {
+        View frame = capture.laser->frames[i];
+        frame.image = io::load_laser_frame(capture_dir, capture, i);
+        stream.add_laser_frame(i, frame);
+      }
+  };
+  ModelStream stream(capture, first_round_settings(streamed));
+  feed(stream);
+  ModelResult r = segment_again_by_colour(capture, stream.finish(), streamed, feed);
   r.registration = registration;
   return r;
 }

@@ -10,6 +10,12 @@ RegisterViews register_views_mode(const std::string& name) {
   return RegisterViews::Off;  // the caller has checked the name
 }
 
+Background background_mode(const std::string& name) {
+  if (name == "pad") return Background::DarkPad;
+  if (name == "colour") return Background::Colour;
+  return Background::Automatic;
+}
+
 ModelSettings model_settings(const ModelOptions& o) {
   ModelSettings s;
   PlanSettings unused;
@@ -19,6 +25,8 @@ ModelSettings model_settings(const ModelOptions& o) {
   s.silhouette_vertices = o.surface == "silhouettes";
   register_views_in(s, register_views_mode(o.register_views));
   if (o.silhouette_margin_px >= 0) s.silhouettes.margin_px = o.silhouette_margin_px;
+  s.silhouettes.background = background_mode(o.background);
+  s.colour_rounds = o.colour_rounds;
   return s;
 }
 

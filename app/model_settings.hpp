@@ -1,5 +1,5 @@
 // The modelling choices as words (the program's --beam-size, --carve, --surface, --paper,
-// --register-views and --silhouette-margin) and what they mean as the library's settings: one
+// --register-views, --silhouette-margin, --background and --segmentation-rounds) and what they mean as the library's settings: one
 // translation, shared by the command line (app/model_options.hpp) and the Python module (python/),
 // so that both model and plan a capture alike.
 #pragma once
@@ -19,7 +19,12 @@ struct ModelOptions {
   std::string surface = "ends";
   std::string register_views = "off";
   int silhouette_margin_px = -1;  // -1: the command's own
+  std::string background = "auto";  // auto, pad or colour (engine/silhouette/silhouette.hpp)
+  int colour_rounds = 1;            // rounds of multi-view segmentation for the colour views
 };
+
+// "auto", "pad" or "colour" (anything else is auto: the caller checks the name).
+Background background_mode(const std::string& name);
 
 // "off", "on" or "auto" (anything else is off: the caller checks the name).
 RegisterViews register_views_mode(const std::string& name);

@@ -13,6 +13,8 @@ add_library(beamgrasp_engine
   core/reprojection.cpp
   silhouette/centering.cpp
   silhouette/edges.cpp
+  silhouette/object_extent.cpp
+  silhouette/background_colour.cpp
   silhouette/silhouette.cpp
   silhouette/silhouette_boundary.cpp
   carve/beam_volume.cpp

@@ -43,6 +43,13 @@ void check_intrinsics(const CameraModel& cam, const std::string& path) {
   const Eigen::Matrix3d& K = cam.K;
   const std::string where = path + ".K";
   check_pinhole_matrix(K, where);
+  // The format's K has no skew slot in use (shared/spec/capture-format.md), and every projection
+  // here is fx x + cx: a skewed K would be read and silently mis-projected. `import` resamples a
+  // skewed source camera's images into one without skew.
+  if (!(std::abs(K(0, 1)) <= 1e-9 * K(0, 0)))
+    throw InputError(where, "skew K[1] = " + number_text(K(0, 1)) +
+                                " must be 0 (the capture format's cameras have none; beamgrasp import resamples a "
+                                "skewed camera's images)");
   // The principal point near the image: a centre at 1e300 makes every projection NaN too.
   const double reach = limits::kMaxPrincipalPointOffset;
   if (!(std::abs(K(0, 2) - cam.width / 2.0) <= reach * cam.width) ||

@@ -12,7 +12,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "base/error.hpp"
+#include "engine/core/parallel_each.hpp"
 #include "engine/core/printable_text.hpp"
+#include "engine/silhouette/object_extent.hpp"
+#include "engine/silhouette/silhouette.hpp"
 #include "io/limits.hpp"
 #include "io/capture_io.hpp"
 #include "io/image_file.hpp"
@@ -317,7 +320,7 @@ Workspace common_field_of_view(const std::vector<View>& views, const std::vector
         const Eigen::Vector3d p = centre + r * (Eigen::Vector3d(a, bb, c) * (2.0 / (kGrid - 1)) - Eigen::Vector3d::Ones());
         size_t seen = 0;
         for (size_t i = 0; i < views.size() && seen < need; ++i) {
-          const auto px = project(cams[i], views[i].camera_from_world, p);
+          const auto px = project(cams[i], views[i].camera_from_world, p, 0.0);
           if (px && px->x() >= -0.5 && px->y() >= -0.5 && px->x() <= cams[i].width - 0.5 && px->y() <= cams[i].height - 0.5)
             ++seen;
         }
@@ -334,6 +337,45 @@ Workspace common_field_of_view(const std::vector<View>& views, const std::vector
 }  // namespace
 
 namespace {
+
+// A camera with skew (u = fx x + s y + cx, as a decomposed projection matrix has) made one without:
+// each row of the image (and mask) shifted by -(s / fy)(v - v_mid), and cx moved to match, so that
+// every point projects where it did, shifted along its row. The shift is zero at the middle row
+// and at most |s| h / (2 fy) px at the top and bottom, where the border is replicated. False when
+// there was no skew.
+bool deskew(CameraModel& cam, cv::Mat& image, cv::Mat& mask) {
+  const double s = cam.K(0, 1), fy = cam.K(1, 1);
+  if (std::abs(s) <= 1e-9 * cam.K(0, 0)) return false;
+  const double v_mid = 0.5 * (cam.height - 1), k = s / fy;
+  // dst(u', v) = src(u' + k (v - v_mid), v): the inverse map, as warpAffine takes with WARP_INVERSE_MAP.
+  const cv::Matx23d inverse(1, k, -k * v_mid, 0, 1, 0);
+  cv::warpAffine(image, image, inverse, image.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+  if (!mask.empty()) {
+    cv::warpAffine(mask, mask, inverse, mask.size(), cv::INTER_NEAREST | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
+  }
+  cam.K(0, 2) -= k * (cam.K(1, 2) - v_mid);
+  cam.K(0, 1) = 0;
+  return true;
+}
+
+// The object's box from its silhouettes (engine/silhouette/object_extent.hpp): each view's
+// ready-made mask, or its image segmented as the model would (a view that shows nothing is left
+// out). nullopt where that finds no object.
+std::optional<ObjectExtent> extent_from_silhouettes(const std::vector<View>& views, const std::vector<CameraModel>& cams) {
+  std::vector<cv::Mat> masks(views.size());
+  for_each_index_in_parallel(views.size(), [&](size_t i) {
+    if (!views[i].mask.empty()) {
+      masks[i] = views[i].mask;
+      return;
+    }
+    try {
+      masks[i] = extract_silhouette(views[i].image, SilhouetteSettings{}, "view " + std::to_string(i)).mask;
+    } catch (const PipelineError&) {
+      // no object in this view: it says nothing about where the object is
+    }
+  });
+  return object_extent(views, cams, masks);
+}
 
 // Whether the scene (the point nearest every view's line through its image's middle) lies behind
 // most of the cameras as decomposed: a projection list whose world is mirrored (the Oxford
@@ -447,6 +489,7 @@ ImportReport import_multiview(const std::vector<SourceView>& given, const Import
       if (v.mask.size() != v.image.size()) throw InputError(m.string(), "the mask's size is not the image's");
       cv::threshold(v.mask, v.mask, 127, 255, cv::THRESH_BINARY);
     }
+    if (deskew(cam, v.image, v.mask)) ++report.deskewed;
     if (leave_out) {
       held.push_back(std::move(v));
       held_cams.push_back(cam);
@@ -473,11 +516,20 @@ ImportReport import_multiview(const std::vector<SourceView>& given, const Import
              k.height == c.camera.height;
   if (shared)
     for (auto& v : c.views) v.camera.reset();
-  c.workspace = s.box ? *s.box : common_field_of_view(c.views, cams, s.fov_fraction);
+  if (s.box) {
+    c.workspace = *s.box;
+    report.workspace_from = "given";
+  } else if (const auto extent = extent_from_silhouettes(c.views, cams)) {
+    c.workspace = extent->box;
+    report.workspace_from = "the object's silhouettes in " + std::to_string(extent->views_used) + " views";
+  } else {
+    c.workspace = common_field_of_view(c.views, cams, s.fov_fraction);
+    report.workspace_from = "the views' common field of view";
+  }
   if (s.auto_scale && !s.box) {
     // Everything scales about the world origin: the poses' translations and the box with them.
     const double side = (c.workspace.max - c.workspace.min).maxCoeff();
-    if (!(side > 0) || !std::isfinite(side)) throw InputError("--scale", "the views' common field of view has no size: give --scale");
+    if (!(side > 0) || !std::isfinite(side)) throw InputError("--scale", "the workspace found has no size: give --scale");
     const double k = ImportSettings::kAutoWorkspaceMm / side;
     auto rescale = [k](View& v) { v.camera_from_world.topRightCorner<3, 1>() *= k; };
     for (View& v : c.views) rescale(v);

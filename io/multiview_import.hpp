@@ -60,7 +60,10 @@ struct ImportSettings {
   // direction (photographs are taken upright), made the normal of the cameras' ring where their
   // centres lie on one (a turntable).
   std::string up = "z";
-  std::optional<Workspace> box;              // mm, capture frame; default: the views' common field of view
+  // mm, capture frame; default: the box of the object's coarse hull from its silhouettes
+  // (engine/silhouette/object_extent.hpp), or, where no view shows an object, the views' common
+  // field of view
+  std::optional<Workspace> box;
   double fov_fraction = 0.9;                // that common field: points at least this share of the views see
   OutsideImage outside = OutsideImage::Keep; // public sets often run out of frame
   std::filesystem::path masks;               // optional folder of masks, matched by image stem
@@ -71,7 +74,9 @@ struct ImportSettings {
 
 struct ImportReport {
   int views = 0, held_out = 0, masks = 0;
+  int deskewed = 0;                          // views whose skewed camera was resampled to one without
   Workspace workspace;
+  std::string workspace_from;                // what chose it: "given", the silhouettes, or the field of view
   double scale = 1.0;                        // the source units to mm used
   Eigen::Vector3d up_in_source = Eigen::Vector3d::UnitZ();  // the source direction made +z
   // The source's world was mirrored in its z first: as given, the scene lay behind most cameras

@@ -48,6 +48,7 @@ target_compile_definitions(beamgrasp_robot PRIVATE BEAMGRASP_SOURCE_DIR="${PROJE
 add_library(beamgrasp_sim
   sim/object_meshes.cpp
   sim/renderer.cpp
+  sim/pad_look.cpp
   sim/capture_renderer.cpp
   sim/world.cpp
   sim/devices.cpp

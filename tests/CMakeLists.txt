@@ -24,6 +24,7 @@ add_executable(beamgrasp_tests
   engine/common_area_test.cpp
   engine/model_test.cpp
   engine/silhouette_test.cpp
+  engine/background_colour_test.cpp
   engine/contour_carve_test.cpp
   engine/subpixel_boundary_test.cpp
   engine/real_set_test.cpp

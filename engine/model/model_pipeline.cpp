@@ -3,6 +3,7 @@
 #include <memory>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <spdlog/spdlog.h>
 
 #include "engine/carve/view_contour.hpp"
@@ -10,6 +11,7 @@
 #include "engine/model/model_mesh.hpp"
 #include "engine/core/parallel_each.hpp"
 #include "engine/core/printable_text.hpp"
+#include "engine/core/reprojection.hpp"
 #include "engine/carve/skip_field.hpp"
 #include "base/stopwatch.hpp"
 
@@ -35,6 +37,7 @@ ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
       beams_(make_beam_model(capture.workspace, s_.beam_size)),
       data_(beams_),
       silhouettes_(capture.views.size()),
+      proven_empty_(capture.views.size()),
       have_view_(capture.views.size(), 0),
       view_poses_(capture.views.size(), {capture.camera, Pose::Identity()}),
       frame_points_(capture.laser ? capture.laser->frames.size() : 0),
@@ -44,11 +47,17 @@ ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
       evidence_(empty_laser_evidence(capture)),
       frame_proven_(frame_points_.size(), 0) {}
 
+void ModelStream::prove_empty(size_t i, cv::Mat proven_empty) {
+  if (i >= proven_empty_.size())
+    throw PipelineError("prove_empty: view " + std::to_string(i) + " of " + std::to_string(proven_empty_.size()));
+  proven_empty_[i] = std::move(proven_empty);
+}
+
 void ModelStream::add_view(size_t i, const View& v) {
   // II.D the silhouette, then II.E carving by it.
   if (have_view_[i]) proofs_.reset();  // a view again: the silhouette model changes under the proofs
   const Stopwatch t0;
-  silhouettes_[i] = extract_silhouette(v, i, s_.silhouettes);
+  silhouettes_[i] = extract_silhouette(v, i, s_.silhouettes, proven_empty_[i]);
   have_view_[i] = 1;
   view_poses_[i] = {capture_.camera_of(v), v.camera_from_world};
   sight_candidates(i);
@@ -101,7 +110,9 @@ void ModelStream::add_views(const std::vector<View>& views) {
                         std::to_string(silhouettes_.size()));
   proofs_.reset();
   const Stopwatch t0;
-  for_each_index_in_parallel(views.size(), [&](size_t i) { silhouettes_[i] = extract_silhouette(views[i], i, s_.silhouettes); });
+  for_each_index_in_parallel(views.size(), [&](size_t i) {
+    silhouettes_[i] = extract_silhouette(views[i], i, s_.silhouettes, proven_empty_[i]);
+  });
   ms_.silhouettes += t0.ms();
   for (size_t i = 0; i < views.size(); ++i) {
     have_view_[i] = 1;
@@ -350,10 +361,77 @@ ModelResult build_model(const Capture& capture, const ModelSettings& settings) {
     return out;
   }
   // The paper's sections in order: II.D-II.E per view, II.F per frame, then II.G and the surface.
-  ModelStream stream(capture, settings);
+  ModelStream stream(capture, first_round_settings(settings));
   stream.add_views(capture.views);
   if (capture.laser) stream.add_laser_frames(capture.laser->frames);
-  return stream.finish();
+  return segment_again_by_colour(capture, stream.finish(), settings, [&](ModelStream& again) {
+    again.add_views(capture.views);
+    if (capture.laser) again.add_laser_frames(capture.laser->frames);
+  });
+}
+
+ModelSettings first_round_settings(const ModelSettings& settings) {
+  // Where rounds of multi-view segmentation may follow, the first takes the colour classification
+  // as it is: its silhouettes only have to place the model that proves pixels empty (grown by the
+  // discretisation before it does), and GrabCut, most of a colour view's cost, settles the
+  // boundaries in the round that has that evidence.
+  ModelSettings s = settings;
+  if (settings.colour_rounds > 0 && !settings.paper) s.silhouettes.colour.grabcut_iterations = 0;
+  return s;
+}
+
+ModelResult segment_again_by_colour(const Capture& capture, ModelResult out, const ModelSettings& settings,
+                                    const std::function<void(ModelStream&)>& feed) {
+  std::vector<SegmentationRound> rounds;
+  for (int round = 0; round < settings.colour_rounds && !settings.paper; ++round) {
+    SegmentationRound r = proofs_of_emptiness(capture, out, settings);
+    if (r.proven_empty.empty()) break;
+    ModelStream again(capture, round + 1 < settings.colour_rounds ? first_round_settings(settings) : settings);
+    for (size_t i = 0; i < r.proven_empty.size(); ++i)
+      if (!r.proven_empty[i].empty()) again.prove_empty(i, r.proven_empty[i]);
+    feed(again);
+    const ModelTimings before = out.ms;
+    out = again.finish();
+    out.ms.silhouettes += before.silhouettes;
+    out.ms.carve += before.carve;
+    out.ms.laser += before.laser;
+    out.ms.combine += before.combine;
+    out.ms.mesh += before.mesh;
+    rounds.push_back(std::move(r));
+  }
+  out.rounds = std::move(rounds);
+  return out;
+}
+
+SegmentationRound proofs_of_emptiness(const Capture& capture, const ModelResult& model, const ModelSettings& s) {
+  SegmentationRound r;
+  if (s.colour_rounds <= 0) return r;
+  bool any = false;
+  for (const Silhouette& sil : model.silhouettes) any = any || sil.by_colour;
+  if (!any || model.mesh.triangles.empty()) return r;
+  r.before.resize(capture.views.size());
+  r.proven_empty.resize(capture.views.size());
+  const Eigen::Vector3d centre = 0.5 * (capture.workspace.min + capture.workspace.max);
+  for_each_index_in_parallel(capture.views.size(), [&](size_t i) {
+    if (!model.silhouettes[i].by_colour) return;
+    const View& v = capture.views[i];
+    const CameraModel& cam = capture.camera_of(v);
+    const cv::Mat seen = reproject_mesh(model.mesh, cam, v.camera_from_world);
+    // The model's discretisation in this view: 1.5 beams at the workspace's centre, in pixels.
+    const double depth = std::max(1e-6, (v.camera_from_world * centre.homogeneous()).z());
+    const int grow = int(std::ceil(1.5 * s.beam_size * std::max(cam.K(0, 0), cam.K(1, 1)) / depth + s.proof_margin_px));
+    cv::Mat reach;
+    cv::dilate(seen, reach, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * grow + 1, 2 * grow + 1)));
+    // Evidence only where the model and the view broadly agree: a model that leaves most of the
+    // view's silhouette out (a workspace that clips the object, a view off its calibration) proves
+    // nothing about this view, and learning the object's colours as background would erase it.
+    const cv::Mat& mask = model.silhouettes[i].mask;
+    const double kept = double(cv::countNonZero(mask & reach)) / std::max(1, cv::countNonZero(mask));
+    if (kept < s.min_proof_agreement) return;
+    r.before[i] = mask;
+    r.proven_empty[i] = ~reach;
+  });
+  return r;
 }
 
 void register_views_in(ModelSettings& s, RegisterViews mode) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 
 #include <memory>
 #include <optional>
@@ -38,6 +39,24 @@ struct ModelSettings {
   // Register the views to each other first (engine/model/view_registration.hpp): off by default (a
   // capture's poses are taken as given); register_views_in below turns it on.
   RegistrationSettings registration;
+  // Rounds of multi-view segmentation where views were segmented by background colour: the model
+  // reprojected into each such view proves what lies outside it empty, the view is segmented again
+  // with that evidence (engine/silhouette/background_colour.hpp), and everything is carved again.
+  // A cloth fold or a shadow that only one view takes as object is cleared this way. The pad path's
+  // views are left as they are.
+  int colour_rounds = 1;
+  // px beyond the reprojected model that are not proven empty, on top of 1.5 beams' width in the
+  // view (the model's discretisation).
+  double proof_margin_px = 2.0;
+  // A view whose silhouette lies less than this share within the reprojected model gets no proofs.
+  double min_proof_agreement = 0.8;
+};
+
+// One round of the multi-view segmentation, for --debug: each view's silhouette before it, and
+// what the round proved empty (empty matrices for views it left alone).
+struct SegmentationRound {
+  std::vector<cv::Mat> before;        // the mask the round started from
+  std::vector<cv::Mat> proven_empty;  // 255: outside the other views' carve
 };
 
 // Whether the views are registered to each other before carving: Off (the poses as given, the
@@ -69,6 +88,7 @@ struct ModelResult {
   ModelTimings ms;
   std::vector<std::string> warnings;
   std::optional<ViewRegistration> registration;  // when settings.registration.enabled
+  std::vector<SegmentationRound> rounds;         // the multi-view segmentation's rounds, in order
 };
 
 // With s.registration.enabled: the views' corrections (register_views) found on `capture`'s
@@ -79,6 +99,12 @@ std::optional<ViewRegistration> register_capture(Capture& capture, const ModelSe
 // Each view's silhouette as the carving kernels test points against it (the masks are borrowed:
 // they must outlive the result).
 std::vector<kernels::SilhouetteView> kernel_views(const Capture& capture, const std::vector<Silhouette>& silhouettes);
+
+// The evidence of one round of the multi-view segmentation: for each view segmented by colour,
+// the pixels outside `model`'s reprojection, grown by the discretisation and the margin (an empty
+// matrix for a view whose silhouette the model does not broadly agree with). Empty when no view
+// was segmented by colour.
+SegmentationRound proofs_of_emptiness(const Capture& capture, const ModelResult& model, const ModelSettings& s);
 
 // Throws PipelineError for an empty silhouette (naming the view) or a model carved to nothing.
 // With settings.registration.enabled, a copy of the capture is registered first (register_capture).
@@ -98,6 +124,9 @@ class ModelStream {
   // `capture` supplies the camera, workspace, outside_image and laser plane; its images are not
   // read here (they arrive through add_view and add_laser_frame). It must outlive the stream.
   ModelStream(const Capture& capture, const ModelSettings& settings);
+  // What other views prove empty in view `index` (8-bit, 255 empty), for its segmentation: set
+  // before the view arrives (extract_silhouette).
+  void prove_empty(size_t index, cv::Mat proven_empty);
   void add_view(size_t index, const View& view);
   void add_laser_frame(size_t index, const View& frame);
   // Every view (laser frame) at once, as indices 0, 1, ...: the silhouettes (stripes) on every
@@ -127,6 +156,7 @@ class ModelStream {
   BeamModel beams_;
   BeamData data_;
   std::vector<Silhouette> silhouettes_;
+  std::vector<cv::Mat> proven_empty_;
   std::vector<char> have_view_;
   std::vector<std::pair<CameraModel, Pose>> view_poses_;  // each view's camera, as it arrived
   std::vector<LaserSurface> frame_points_;
@@ -145,5 +175,16 @@ class ModelStream {
   std::vector<char> frame_proven_;
   ModelTimings ms_;
 };
+
+// The settings of a first (or not last) round: GrabCut off where rounds of multi-view
+// segmentation follow (the round with the evidence settles the boundaries).
+ModelSettings first_round_settings(const ModelSettings& settings);
+
+// The rounds of multi-view segmentation (ModelSettings::colour_rounds) after a first model `first`
+// built with first_round_settings: each round proves pixels empty, and `feed` gives a fresh stream
+// (its proofs set) every view and laser frame again. `first` unchanged where no view was segmented
+// by colour; the result's `rounds` lists what each round did.
+ModelResult segment_again_by_colour(const Capture& capture, ModelResult first, const ModelSettings& settings,
+                                    const std::function<void(ModelStream&)>& feed);
 
 }  // namespace beamgrasp

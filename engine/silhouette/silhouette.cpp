@@ -392,10 +392,36 @@ cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const Silhou
   return out;
 }
 
-Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s, const std::string& view_name) {
-  cv::Mat grey;
-  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  else grey = image;
+namespace {
+
+// The view segmented against learnt background colours: the object GrabCut settles, its dark
+// creases closed and its enclosed regions filled as on the pad path (those regions are the
+// candidate holes), grown by the margin.
+Silhouette colour_silhouette(const cv::Mat& image, const SilhouetteSettings& s, const std::string& view_name,
+                             const cv::Mat& proven_empty) {
+  Silhouette out;
+  out.by_colour = true;
+  ColourSegmentation seg = segment_by_colour(image, s.colour, s.min_region_area, proven_empty);
+  out.background = std::move(seg.model);
+  if (cv::countNonZero(seg.object) == 0)
+    throw PipelineError(view_name + ": empty silhouette (every pixel is one of the background's colours)");
+  cv::Mat refined = seg.object;
+  if (s.close_px > 0)
+    cv::morphologyEx(refined, refined, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * s.close_px + 1, 2 * s.close_px + 1)),
+                     {-1, -1}, 1, cv::BORDER_REPLICATE);
+  cv::Mat mask = fill_enclosed(refined);
+  const cv::Mat candidates = without_small_components(mask & ~refined, s.min_region_area, out.hole_candidate_count);
+  if (out.hole_candidate_count > 0) out.hole_candidates = candidates;
+  if (s.margin_px > 0)
+    cv::dilate(mask, mask, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * s.margin_px + 1, 2 * s.margin_px + 1)));
+  out.mask = mask;
+  out.touches_border = touches_border(out.mask);
+  return out;
+}
+
+// The paper's path on the black pad, with the mid-level boundary and the candidate holes.
+Silhouette pad_silhouette(const cv::Mat& grey, const SilhouetteSettings& s, const std::string& view_name) {
   Silhouette out;
   int pad_like = 0;
   const GreyHistogram whole = s.paper_fill ? GreyHistogram{} : image_histogram(grey);
@@ -467,7 +493,28 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
   return out;
 }
 
-Silhouette extract_silhouette(const View& v, size_t index, const SilhouetteSettings& s) {
+}  // namespace
+
+Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s, const std::string& view_name,
+                              const cv::Mat& proven_empty) {
+  cv::Mat grey;
+  if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  else grey = image;
+  // The paper's fill is the paper's pad: it never learns colours.
+  if (s.paper_fill || s.background == Background::DarkPad) return pad_silhouette(grey, s, view_name);
+  if (s.background == Background::Colour || !proven_empty.empty() || !border_looks_dark(grey, s.dark_border_level))
+    return colour_silhouette(image, s, view_name, proven_empty);
+  // The pad path's own check: on a pad the object leaves most of the image to it.
+  try {
+    Silhouette pad = pad_silhouette(grey, s, view_name);
+    if (double(cv::countNonZero(pad.mask)) <= s.max_pad_share * double(grey.total())) return pad;
+  } catch (const PipelineError&) {
+    // nothing found on a pad that looked dark: the colours may still find it
+  }
+  return colour_silhouette(image, s, view_name, proven_empty);
+}
+
+Silhouette extract_silhouette(const View& v, size_t index, const SilhouetteSettings& s, const cv::Mat& proven_empty) {
   const std::string name = "views[" + std::to_string(index) + "] (" + v.image_file + ")";
   Silhouette sil;
   if (!v.mask.empty()) {
@@ -477,7 +524,7 @@ Silhouette extract_silhouette(const View& v, size_t index, const SilhouetteSetti
     sil.touches_border = touches_border(sil.mask);
   } else {
     if (v.image.empty()) throw PipelineError(name + ": image not decoded");
-    sil = extract_silhouette(v.image, s, name);
+    sil = extract_silhouette(v.image, s, name, proven_empty);
   }
   return sil;
 }

@@ -24,11 +24,22 @@
 #include <opencv2/core.hpp>
 
 #include "engine/core/capture.hpp"
+#include "engine/silhouette/background_colour.hpp"
 #include "engine/silhouette/edges.hpp"
 
 namespace beamgrasp {
 
+// Which background the views are segmented against. Automatic: the paper's black pad (edges, fill,
+// the mid-level boundary) where the image's border is mostly dark and that path's silhouette
+// leaves most of the image to the pad; otherwise the learnt background colours
+// (engine/silhouette/background_colour.hpp).
+enum class Background { Automatic, DarkPad, Colour };
+
 struct SilhouetteSettings {
+  Background background = Background::Automatic;
+  ColourBackgroundSettings colour;
+  double dark_border_level = 42.0;  // grey: a border pixel at or under this is the pad's
+  double max_pad_share = 0.6;       // the pad path's silhouette over this share of the image: not a pad
   EdgeSettings edges;
   double background_tolerance = 12.0;  // grey levels: an inner region this close to the pad is a candidate hole
   double min_region_area = 40.0;       // px: smaller outer contours (and candidate holes) are noise
@@ -53,6 +64,8 @@ struct Silhouette {
   int holes_kept = 0;            // holes cleared from mask (confirmed candidates)
   int hole_candidate_count = 0;  // enclosed pad-like regions found
   bool from_capture = false;     // a ready-made mask from the capture was used
+  bool by_colour = false;        // segmented against learnt background colours, not the black pad
+  BackgroundModel background;    // those colours (empty on the pad path)
   // CV_32F: the object's share of each pixel on either side of the refined boundary, as the
   // grey levels give it ((grey - pad) / (object - pad), clamped to [0, 1]); -1 elsewhere and where
   // the contrast is too low to tell (with margin_px > 0: every pixel's, grown with the mask). Empty
@@ -62,7 +75,10 @@ struct Silhouette {
 };
 
 // Segments one view image. Throws PipelineError naming `view_name` when no object is found.
-Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s, const std::string& view_name);
+// `proven_empty` (8-bit, optional): pixels other views prove empty (the carve of the others,
+// reprojected); given, the view is segmented against background colours learnt there too.
+Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s, const std::string& view_name,
+                              const cv::Mat& proven_empty = cv::Mat());
 
 // The sub-pixel step alone: `coarse` (a filled edge region, at or outside the true boundary)
 // refined within s.band_px of its boundary to the mid-level crossing. Never grows `coarse`. With
@@ -72,7 +88,8 @@ cv::Mat refine_boundary(const cv::Mat& grey, const cv::Mat& coarse, const Silhou
 
 // One view's silhouette: its ready-made mask when the capture has one, else segmented from its
 // image. Throws PipelineError naming views[index] when it is empty or the image is missing.
-Silhouette extract_silhouette(const View& view, size_t index, const SilhouetteSettings& s);
+Silhouette extract_silhouette(const View& view, size_t index, const SilhouetteSettings& s,
+                              const cv::Mat& proven_empty = cv::Mat());
 
 // Every view of the capture (extract_silhouette of each, the views on every core; a failure names the
 // first bad view by index).

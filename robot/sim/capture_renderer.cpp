@@ -75,6 +75,7 @@ SimCapture simulate_capture(const TriangleMesh& object, const Pose& world_from_o
     render.seed = s.render.seed * 7919u + 2u + unsigned(i);
     v.image = scene.render_gray(cam, v.camera_from_world, render);
     out.true_masks.push_back(scene.render_mask(cam, v.camera_from_world));
+    if (s.pad_look) v.image = dress_pad(v.image, out.true_masks.back(), *s.pad_look, render.seed);
     c.views.push_back(std::move(v));
     report("views", int(i + 1), int(poses.size()));
   }

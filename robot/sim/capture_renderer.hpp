@@ -4,12 +4,14 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/core/capture.hpp"
 #include "engine/core/mesh.hpp"
 #include "robot/acquisition_plan.hpp"
+#include "robot/sim/pad_look.hpp"
 #include "robot/sim/renderer.hpp"
 
 namespace beamgrasp::sim {
@@ -25,6 +27,9 @@ struct SimRigSettings {
   double laser_noise_sigma = 0.0;   // grey levels in the laser frames (none keeps PNGs small)
   bool centre_on_object = true;     // aim the views with the II.C centering step
   Pose robot_from_world = Pose::Identity();
+  // The nine views' pad dressed as a real photograph's cloth (robot/sim/pad_look.hpp); the
+  // overview and the laser frames keep the black pad.
+  std::optional<PadLook> pad_look;
   std::function<void(const std::string& stage, int done, int total)> progress;
 };
 

@@ -11,6 +11,7 @@
 #include "eval/leave_one_out.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "io/capture_io.hpp"
+#include "engine/core/camera.hpp"
 #include "io/multiview_import.hpp"
 
 using namespace beamgrasp;
@@ -139,4 +140,74 @@ TEST(RealSet, DinoViewsOnAGantryNeedNoRegistration) {
               plain.min_iou, after.min_iou);
   EXPECT_GE(after.median_iou, plain.median_iou - 0.005);
   EXPECT_GE(after.min_iou, plain.min_iou - 0.01);
+}
+
+// The Oxford dinosaur (../shared/data/oxford-dino): 36 turntable photographs on a blue cloth and a
+// grey wall, with a mirrored, skewed projective calibration and no unit. Imported with no option
+// but the format, as `beamgrasp import pmatrix` does, and modelled with the project's own
+// segmentation (the colour way: its border is not dark).
+namespace {
+
+fs::path oxford_folder() { return fs::path(BEAMGRASP_SOURCE_DIR) / ".." / "shared" / "data" / "oxford-dino"; }
+
+struct OxfordImport {
+  Capture capture;
+  io::ImportReport report;
+};
+
+const OxfordImport* oxford() {
+  static const OxfordImport* c = [] {
+    const fs::path out = fs::temp_directory_path() / ("beamgrasp_oxford_" + std::to_string(::getpid()));
+    io::ImportSettings s;
+    s.auto_scale = true;  // a projective P has no unit
+    auto* o = new OxfordImport;
+    o->report = io::import_multiview(io::read_projection_matrices(oxford_folder() / "dino_P.txt"), s, out);
+    o->capture = io::read_capture(out);
+    fs::remove_all(out);
+    return o;
+  }();
+  return c;
+}
+
+}  // namespace
+
+TEST(RealSet, OxfordDinosaurImportsWithNoOptionAndFindsItsWorkspace) {
+  if (!fs::exists(oxford_folder())) GTEST_SKIP() << "no ../shared/data/oxford-dino: the real set is not here";
+  const OxfordImport& o = *oxford();
+  EXPECT_EQ(o.report.views, 36);
+  EXPECT_TRUE(o.report.mirrored);
+  EXPECT_EQ(o.report.deskewed, 36);  // its P decompose with a skew of 78 px: resampled away
+  EXPECT_NE(o.report.workspace_from.find("silhouettes"), std::string::npos) << o.report.workspace_from;
+  // The object's box, not the views' common field: tall and narrow (measured 56 x 72 x 120 mm), and
+  // every view's silhouette inside the box's projection.
+  const Eigen::Vector3d size = o.capture.workspace.max - o.capture.workspace.min;
+  EXPECT_NEAR(size.maxCoeff(), 120.0, 1e-6);
+  EXPECT_GT(size.minCoeff(), 40.0) << size.transpose();
+  for (const View& v : o.capture.views) {
+    const CameraModel& cam = o.capture.camera_of(v);
+    for (double x : {o.capture.workspace.min.x(), o.capture.workspace.max.x()})
+      for (double y : {o.capture.workspace.min.y(), o.capture.workspace.max.y()})
+        for (double z : {o.capture.workspace.min.z(), o.capture.workspace.max.z()})
+          EXPECT_TRUE(project(cam, v.camera_from_world, Eigen::Vector3d(x, y, z)).has_value());
+  }
+}
+
+TEST(RealSet, OxfordDinosaurLeaveOneOutBeatsTheVoxelPeer) {
+  if (!fs::exists(oxford_folder())) GTEST_SKIP() << "no ../shared/data/oxford-dino: the real set is not here";
+  const Capture& c = oxford()->capture;
+  for (const Silhouette& s : extract_silhouettes(c, {})) EXPECT_TRUE(s.by_colour);
+  // Four views a quarter turn apart (the whole set takes four minutes: `beamgrasp loo` on the
+  // import gives median 0.931, lowest 0.909, against the voxel-centre peer's 0.879 and 0.855).
+  std::vector<double> ious;
+  for (size_t view : {0, 9, 18, 27}) {
+    const LeaveOneOut loo = leave_one_out(c, {}, view, true);
+    const LeaveOneOutView& v = loo.views.front();
+    std::printf("view %zu: IoU %.3f missed %.3f extra %.3f; peer IoU %.3f missed %.3f\n", view, v.agreement.iou,
+                v.agreement.missed, v.agreement.extra, v.peer->iou, v.peer->missed);
+    EXPECT_GE(v.agreement.iou, 0.88) << "view " << view;
+    EXPECT_GE(v.agreement.iou, v.peer->iou) << "view " << view;
+    ious.push_back(v.agreement.iou);
+  }
+  std::sort(ious.begin(), ious.end());
+  EXPECT_GE(0.5 * (ious[1] + ious[2]), 0.90);
 }
