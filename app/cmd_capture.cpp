@@ -1,6 +1,7 @@
 // `beamgrasp capture --sim`: render a complete capture with the simulated rig.
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "app/commands.hpp"
 #include "base/error.hpp"
@@ -28,7 +29,18 @@ struct CaptureOptions {
   std::string views = "fixed";
   int max_extra_views = 6;
   std::string view_gain = "rim";
+  std::string pad = "black";
+  int pad_folds = 3;
 };
+
+// The cloths `--pad` names (BGR reflectances), as a real photograph's background might be.
+std::optional<cv::Vec3d> pad_colour(const std::string& name) {
+  if (name == "blue") return cv::Vec3d(0.80, 0.45, 0.40);
+  if (name == "green") return cv::Vec3d(0.35, 0.70, 0.30);
+  if (name == "grey") return cv::Vec3d(0.50, 0.50, 0.50);
+  if (name == "beige") return cv::Vec3d(0.70, 0.80, 0.85);
+  return std::nullopt;  // black: the rig's own pad
+}
 }  // namespace
 
 std::function<ExitStatus()> add_capture_command(CLI::App& app) {
@@ -43,6 +55,13 @@ std::function<ExitStatus()> add_capture_command(CLI::App& app) {
   sub->add_option("--laser-spacing", opt->laser_spacing, "Laser sweep step along X, mm")->check(CLI::Range(0.05, 20.0));
   sub->add_option("--noise", opt->noise, "Sensor noise in the silhouette views, grey levels")->check(CLI::Range(0.0, 50.0));
   sub->add_flag("--no-distortion", opt->no_distortion, "Render without lens distortion");
+  sub->add_option("--pad", opt->pad,
+                  "The pad under the nine views: black (default, the paper's rig) or a cloth like a real "
+                  "photograph's background: blue, green, grey or beige, with folds and a soft shadow (the overview "
+                  "and the laser frames keep the black pad)")
+      ->check(CLI::IsMember({"black", "blue", "green", "grey", "beige"}));
+  sub->add_option("--pad-folds", opt->pad_folds, "With a cloth --pad: how many folds cross each view")
+      ->check(CLI::Range(0, 20));
   sub->add_option("--views", opt->views,
                   "fixed: the paper's plan; auto: then the next-best views and laser sweeps the arm can reach "
                   "(chosen on the fixed plan's model, written as ordinary views and frames)")
@@ -65,6 +84,12 @@ std::function<ExitStatus()> add_capture_command(CLI::App& app) {
     s.render.seed = opt->seed;
     s.lens_distortion = !opt->no_distortion;
     s.robot_from_world = sim::default_robot_from_world();
+    if (const auto colour = pad_colour(opt->pad)) {
+      sim::PadLook look;
+      look.colour = *colour;
+      look.folds = opt->pad_folds;
+      s.pad_look = look;
+    }
     s.progress = [](const std::string& stage, int done, int total) {
       std::fprintf(stderr, "\rrendering %-8s %3d/%-3d", stage.c_str(), done, total);
       if (done == total) std::fprintf(stderr, "\n");

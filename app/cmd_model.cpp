@@ -51,7 +51,7 @@ std::function<ExitStatus()> add_model_command(CLI::App& app) {
     const ModelResult r = stream_model_from_folder(opt->capture, capture, s);
     const nlohmann::json j = write_model_outputs(out.path(), opt->capture, capture, r, opt->model.paper, opt->eval);
     out.commit();
-    if (!opt->debug.empty()) write_debug_pictures(opt->debug, opt->capture, capture, r);
+    if (!opt->debug.empty()) write_debug_pictures(opt->debug, opt->capture, capture, r, s);
     std::printf("model: %d of %d beams, %zu surface points, volume %.0f mm^3, carve %.1f ms, combine %.1f ms",
                 r.combined.non_empty(), r.beams.beam_count(), r.surface_points.size(), mesh_volume(r.mesh), r.ms.carve,
                 r.ms.combine);

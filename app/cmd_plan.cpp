@@ -38,6 +38,7 @@ struct PlanOptions {
   bool eval = false, render = false;
   int top = 1;
   unsigned seed = 1;
+  double table_error_mm = 0.0;
 };
 
 }  // namespace
@@ -53,6 +54,10 @@ std::function<ExitStatus()> add_plan_command(CLI::App& app) {
                                              "finger_thickness, mm); default: Robohand RPL-4-like 60/20/20/45/5");
   sub->add_option("--top", opt->top, "Return the K best grasps (ranked)")->check(CLI::Range(1, 100));
   sub->add_option("--seed", opt->seed, "Seed of the robustness perturbations");
+  sub->add_option("--table-error", opt->table_error_mm,
+                  "mm the table plane may be off (a calibration's fit.table_plane_rms_mm; the capture format carries "
+                  "none): every finger keeps 1 mm plus this above the table, open and closed (default 0)")
+      ->check(CLI::Range(0.0, 50.0));
   add_model_options(*sub, opt->model, ModelOptionsFor::Capture);
   sub->add_flag("--render", opt->render, "Write grasp.png: the two chosen patches and the open jaws over the first view");
   sub->add_flag("--eval", opt->eval, "Check the model and the grasp against the capture's truth/");
@@ -65,6 +70,7 @@ std::function<ExitStatus()> add_plan_command(CLI::App& app) {
     PlanSettings ps = plan_settings(opt->model);
     ps.top_k = opt->top;
     ps.seed = opt->seed;
+    ps.table_error_mm = opt->table_error_mm;
     ModelResult modelled = stream_model_from_folder(opt->capture, capture, model_settings(opt->model));
     const CapturePlan planned = plan_capture(capture, std::move(modelled), gripper, ps);
     const ModelResult& model = planned.model;

@@ -68,10 +68,44 @@ void write(const fs::path& file, const cv::Mat& img) {
   io::write_png_file(file, img);
 }
 
+// A view segmented by colour: the pixels its background colours explain dimmed and tinted
+// magenta, and a strip along the top with one swatch per colour, as wide as its share.
+cv::Mat background_picture(const View& view, const Silhouette& sil, const SilhouetteSettings& s) {
+  cv::Mat img = colour_copy(view.image);
+  const cv::Mat explained = background_pixels(img, sil.background, s.colour);
+  cv::Mat tint = img.clone();
+  tint.setTo(cv::Scalar(255, 0, 255), explained);
+  cv::addWeighted(tint, 0.35, img, 0.65, 0, tint);
+  tint.copyTo(img, explained);
+  int x = 0;
+  const int strip = std::max(8, img.rows / 24);
+  for (const BackgroundColour& c : sil.background.colours) {
+    const int w = std::max(2, int(std::lround(c.share * img.cols)));
+    cv::rectangle(img, cv::Rect(x, 0, std::min(w, img.cols - x), strip), cv::Scalar(c.mean[0], c.mean[1], c.mean[2]),
+                  cv::FILLED);
+    x += w;
+  }
+  return img;
+}
+
+// What a round of the multi-view segmentation did to one view: what it proved empty shaded blue,
+// the silhouette before it (grey line) and after it (green), the pixels it took away red and those
+// it added yellow.
+cv::Mat round_picture(const View& view, const cv::Mat& before, const cv::Mat& proven_empty, const cv::Mat& after) {
+  cv::Mat img = colour_copy(view.image), shade = img.clone();
+  shade.setTo(cv::Scalar(255, 128, 0), proven_empty);
+  cv::addWeighted(shade, 0.3, img, 0.7, 0, img);
+  img.setTo(cv::Scalar(0, 0, 255), before & ~after);
+  img.setTo(cv::Scalar(0, 220, 255), after & ~before);
+  draw_outline(img, before, {160, 160, 160});
+  draw_outline(img, after, {0, 255, 0});
+  return img;
+}
+
 }  // namespace
 
 void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, const Capture& capture,
-                          const ModelResult& r) {
+                          const ModelResult& r, const ModelSettings& settings) {
   // Replaced as a whole, and only when it holds pictures of ours (pictures.txt) or is empty: a
   // mistyped --debug must not remove a capture or anything else.
   io::OutputFolder folder(dir, {"pictures.txt"});
@@ -96,6 +130,27 @@ void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, c
       char name[32];
       std::snprintf(name, sizeof name, "%02zu.png", i);
       write(tmp / "views" / name, img);
+    }
+    // The background colours of the views segmented by colour, and what each round changed.
+    for (size_t i = 0; i < capture.views.size() && i < r.silhouettes.size(); ++i) {
+      if (!r.silhouettes[i].by_colour) continue;
+      fs::create_directories(tmp / "background");
+      char name[32];
+      std::snprintf(name, sizeof name, "%02zu.png", i);
+      write(tmp / "background" / name, background_picture(capture.views[i], r.silhouettes[i], settings.silhouettes));
+    }
+    for (size_t k = 0; k < r.rounds.size(); ++k) {
+      const SegmentationRound& round = r.rounds[k];
+      // Each round's result is the next round's start, and the last one's is the final silhouette.
+      for (size_t i = 0; i < round.proven_empty.size() && i < r.silhouettes.size(); ++i) {
+        if (round.proven_empty[i].empty()) continue;
+        const cv::Mat& after = k + 1 < r.rounds.size() && !r.rounds[k + 1].before[i].empty() ? r.rounds[k + 1].before[i]
+                                                                                            : r.silhouettes[i].mask;
+        fs::create_directories(tmp / "rounds");
+        char name[40];
+        std::snprintf(name, sizeof name, "%d_%02zu.png", int(k + 1), i);
+        write(tmp / "rounds" / name, round_picture(capture.views[i], round.before[i], round.proven_empty[i], after));
+      }
     }
     // Views held out under truth/ (an import's --leave-out): their own silhouette and the model.
     std::vector<std::string> names;
@@ -141,7 +196,11 @@ void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, c
                               "beamgrasp model --debug: views/NN.png, the silhouette boundary (green), the model "
                               "reprojected (blue), candidate holes kept (yellow) and carved (red); views/held_out_*.png "
                               "the same for views held out under truth/; evidence/NN.png, the model's facets by what they rest on: "
-                              "laser-observed (green), on a silhouette cone (yellow), neither (red); laser/NNN.png, each frame's points on the "
+                              "laser-observed (green), on a silhouette cone (yellow), neither (red); background/NN.png, for views "
+                              "segmented by colour, the pixels their background colours explain (magenta) and the colours "
+                              "as swatches along the top; rounds/K_NN.png, what round K of the multi-view segmentation did "
+                              "to view NN: proven empty (blue shade), before (grey line), after (green), removed (red), "
+                              "added (yellow); laser/NNN.png, each frame's points on the "
                               "object (cyan) and on the table (magenta).\n");
   }
   folder.commit();

@@ -1,6 +1,10 @@
 // `model --debug DIR`: pictures to see what the segmentation and the laser found.
 //  - views/NN.png: each view with its silhouette's boundary (green), the candidate holes that were
 //    not confirmed (yellow), the confirmed, carved holes (red), and the model reprojected (blue);
+//  - background/NN.png: for each view segmented by colour, the pixels its background colours
+//    explain (tinted magenta) and the colours as swatches along the top, each as wide as its share;
+//  - rounds/K_NN.png: what round K of the multi-view segmentation did to view NN: proven empty
+//    (shaded blue), the silhouette before (grey) and after (green), pixels removed (red), added (yellow);
 //  - laser/NNN.png: each laser frame with its triangulated points drawn over it (object cyan,
 //    table magenta).
 // The folder is written under a temporary name and renamed when complete.
@@ -15,6 +19,6 @@
 namespace beamgrasp::app {
 
 void write_debug_pictures(const std::filesystem::path& dir, const std::string& capture_dir, const Capture& capture,
-                          const ModelResult& r);
+                          const ModelResult& r, const ModelSettings& settings);
 
 }  // namespace beamgrasp::app

@@ -73,6 +73,20 @@ nlohmann::json write_model_outputs(const std::filesystem::path& out, const std::
   j["timings_ms"] = {{"silhouettes", r.ms.silhouettes}, {"carve", r.ms.carve}, {"laser", r.ms.laser},
                      {"combine", r.ms.combine}, {"mesh", r.ms.mesh}};
   j["warnings"] = r.warnings;
+  // How each view was segmented (engine/silhouette/silhouette.hpp): its ready-made mask, the black
+  // pad's edges, or learnt background colours; and the rounds of multi-view segmentation.
+  {
+    nlohmann::json views = nlohmann::json::array();
+    for (const Silhouette& s : r.silhouettes)
+      views.push_back(s.from_capture ? "mask" : s.by_colour ? "colour" : "pad");
+    nlohmann::json rounds = nlohmann::json::array();
+    for (const SegmentationRound& round : r.rounds) {
+      int proven = 0;
+      for (const cv::Mat& m : round.proven_empty) proven += !m.empty();
+      rounds.push_back({{"views_with_proofs", proven}});
+    }
+    j["segmentation"] = {{"views", views}, {"rounds", rounds}};
+  }
   j["kernels"] = kernels::active_kernels().name;
   if (r.registration) {
     const ViewRegistration& g = *r.registration;

@@ -502,7 +502,8 @@ Silhouette extract_silhouette(const cv::Mat& image, const SilhouetteSettings& s,
   else grey = image;
   // The paper's fill is the paper's pad: it never learns colours.
   if (s.paper_fill || s.background == Background::DarkPad) return pad_silhouette(grey, s, view_name);
-  if (s.background == Background::Colour || !proven_empty.empty() || !border_looks_dark(grey, s.dark_border_level))
+  if (s.background == Background::Colour || !proven_empty.empty() ||
+      (image.channels() == 3 && !border_looks_dark(grey, s.dark_border_level)))
     return colour_silhouette(image, s, view_name, proven_empty);
   // The pad path's own check: on a pad the object leaves most of the image to it.
   try {

@@ -30,15 +30,15 @@
 namespace beamgrasp {
 
 // Which background the views are segmented against. Automatic: the paper's black pad (edges, fill,
-// the mid-level boundary) where the image's border is mostly dark and that path's silhouette
-// leaves most of the image to the pad; otherwise the learnt background colours
-// (engine/silhouette/background_colour.hpp).
+// the mid-level boundary) where the image's border is mostly dark (or the image is grey: it has
+// no colours to learn) and that path's silhouette leaves most of the image to the pad; otherwise
+// the learnt background colours (engine/silhouette/background_colour.hpp).
 enum class Background { Automatic, DarkPad, Colour };
 
 struct SilhouetteSettings {
   Background background = Background::Automatic;
   ColourBackgroundSettings colour;
-  double dark_border_level = 42.0;  // grey: a border pixel at or under this is the pad's
+  double dark_border_level = 64.0;  // grey: a border pixel at or under this is the pad's (a black pad under uneven light)
   double max_pad_share = 0.6;       // the pad path's silhouette over this share of the image: not a pad
   EdgeSettings edges;
   double background_tolerance = 12.0;  // grey levels: an inner region this close to the pad is a candidate hole

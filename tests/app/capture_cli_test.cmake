@@ -68,3 +68,31 @@ if(NOT gain STREQUAL "volume" OR NOT unobserved GREATER 0 OR taken LESS 1)
   message(FATAL_ERROR "next_views.json: gain '${gain}', unobserved ${unobserved} mm^3, ${taken} chosen")
 endif()
 check_capture(${WORK}/auto "the capture with extra views")
+
+# --pad green: the nine views on a cloth with folds and a shadow. The capture is still the format
+# (its views in colour), `model` segments every view by colour and has its round, and says so.
+execute_process(COMMAND ${BEAMGRASP} capture --sim --object hexnut --pose tilted --seed 5 --laser-spacing 4 --pad green
+                        --out ${WORK}/cloth
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "capture --pad green: rc ${rc}")
+endif()
+check_capture(${WORK}/cloth "the capture on a cloth")
+execute_process(COMMAND ${BEAMGRASP} model ${WORK}/cloth --out ${WORK}/cloth-model --eval
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+file(READ ${WORK}/cloth-model/model.json j)
+string(JSON first GET "${j}" segmentation views 0)
+string(JSON last GET "${j}" segmentation views 8)
+string(JSON rounds LENGTH "${j}" segmentation rounds)
+string(JSON iou GET "${j}" eval combined_iou)
+if(NOT rc EQUAL 0 OR NOT first STREQUAL "colour" OR NOT last STREQUAL "colour" OR NOT rounds EQUAL 1 OR iou LESS 0.7)
+  message(FATAL_ERROR "model on a cloth: rc ${rc}, views ${first} .. ${last}, ${rounds} rounds, IoU ${iou}")
+endif()
+execute_process(COMMAND ${BEAMGRASP} model ${SOURCE}/datasets/hexnut-flat --out ${WORK}/pad-model
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+file(READ ${WORK}/pad-model/model.json j)
+string(JSON first GET "${j}" segmentation views 0)
+string(JSON rounds LENGTH "${j}" segmentation rounds)
+if(NOT rc EQUAL 0 OR NOT first STREQUAL "pad" OR NOT rounds EQUAL 0)
+  message(FATAL_ERROR "model on the black pad: rc ${rc}, view 0 ${first}, ${rounds} rounds")
+endif()

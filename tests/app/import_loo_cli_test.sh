@@ -62,7 +62,7 @@ json.dump({"frames": frames}, open(os.path.join(out, "transforms.json"), "w"))
 PY
 for f in colmap nerf; do
   "$BG" import $f "$W/formats" --out "$W/$f" > "$W/$f.log" 2>&1 || fail "import $f: $(cat "$W/$f.log")"
-  grep -q "scale .* (chosen: the workspace 120 mm), up .* (from the cameras), workspace .* (the views' common field of view)" \
+  grep -q "scale .* (chosen: the workspace 120 mm), up .* (from the cameras), workspace .* (the object's silhouettes in 9 views)" \
     "$W/$f.log" || fail "import $f does not say what it chose: $(cat "$W/$f.log")"
   "$BG" model "$W/$f" --out "$W/$f-model" > "$W/$f-model.log" 2>&1 || fail "model of the $f import: $(tail -3 "$W/$f-model.log")"
 done

@@ -57,3 +57,23 @@ execute_process(COMMAND ${BEAMGRASP} plan ${SOURCE}/datasets/hexnut-flat --out $
 if(NOT rc EQUAL 1 OR NOT err MATCHES "jaw_width")
   message(FATAL_ERROR "a bad gripper file should exit 1 naming the key: ${rc} ${err}")
 endif()
+
+# --table-error: the capture format states no table error; given, every finger keeps 1 mm plus it
+# above the table, so the flat bracket's low grasp (its tip at the margin) rises with it.
+foreach(e 0 6)
+  execute_process(COMMAND ${BEAMGRASP} plan ${SOURCE}/datasets/bracket-flat --out ${WORK}/table${e} --table-error ${e}
+                  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "plan --table-error ${e}: rc ${rc}")
+  endif()
+  file(READ ${WORK}/table${e}/grasp.json j)
+  string(JSON z${e} GET "${j}" grasp world_from_tool 11)
+endforeach()
+if(NOT z6 GREATER z0)
+  message(FATAL_ERROR "a 6 mm table error should raise the grasp: tip z ${z0} with none, ${z6} with 6 mm")
+endif()
+execute_process(COMMAND ${BEAMGRASP} plan ${SOURCE}/datasets/bracket-flat --out ${WORK}/tableneg --table-error -1
+                RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "table-error")
+  message(FATAL_ERROR "a negative --table-error should exit 2 naming the option: ${rc} ${err}")
+endif()

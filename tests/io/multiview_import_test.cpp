@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "engine/core/camera.hpp"
 #include "base/error.hpp"
 #include "io/capture_io.hpp"
@@ -119,4 +122,45 @@ TEST(Import, BadInputNamesTheFileAndLine) {
   }
   EXPECT_THROW(io::up_rotation("w"), InputError);
   fs::remove_all(dir);
+}
+
+TEST(Import, ASkewedCameraIsResampledToOneWithoutSkew) {
+  // A camera with a 40 px skew (as a decomposed projection matrix has) sees a bright dot at the
+  // point X. The capture's camera has no skew, and its image shows the dot where that camera
+  // projects X: the same row, the column moved by the row's shift.
+  io::SourceView v;
+  v.name = "skewed.png";
+  v.K << 800, 40, 330, 0, 780, 250, 0, 0, 1;
+  v.R = Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, 0, 0)).toRotationMatrix();
+  v.t = Eigen::Vector3d(5, -8, 400);
+  const Eigen::Vector3d X(12, -30, 20);
+  const Eigen::Vector3d x = v.K * (v.R * X + v.t);
+  const double u = x.x() / x.z(), vv = x.y() / x.z();
+  cv::Mat image = cv::Mat::zeros(480, 640, CV_8UC3);
+  cv::circle(image, cv::Point(int(std::lround(u)), int(std::lround(vv))), 3, cv::Scalar(255, 255, 255), cv::FILLED);
+  const fs::path dir = temp("skew");
+  fs::create_directories(dir);
+  v.image = dir / v.name;
+  cv::imwrite(v.image.string(), image);
+  io::ImportSettings s;
+  s.box = Workspace{{-60, -60, -60}, {60, 60, 60}};
+  const fs::path out = temp("skew_capture");
+  const io::ImportReport r = io::import_multiview({v}, s, out);
+  EXPECT_EQ(r.deskewed, 1);
+  const Capture c = io::read_capture(out);
+  const CameraModel& cam = c.camera_of(c.views[0]);
+  EXPECT_EQ(cam.K(0, 1), 0.0);
+  EXPECT_EQ(cam.K(0, 0), 800.0);
+  const auto uv = project(cam, c.views[0].camera_from_world, X);
+  ASSERT_TRUE(uv);
+  EXPECT_NEAR(uv->y(), vv, 1e-9);
+  EXPECT_GT(std::abs(uv->x() - u), 1.0);  // the row moved: the case can fail
+  // The dot's centroid in the resampled image.
+  cv::Mat grey;
+  cv::cvtColor(c.views[0].image, grey, cv::COLOR_BGR2GRAY);
+  const cv::Moments m = cv::moments(grey > 128, true);
+  EXPECT_NEAR(m.m10 / m.m00, std::lround(u) + (uv->x() - u), 0.6);
+  EXPECT_NEAR(m.m01 / m.m00, std::lround(vv), 0.6);
+  fs::remove_all(dir);
+  fs::remove_all(out);
 }
