@@ -18,10 +18,11 @@ void add_model_options(CLI::App& sub, ModelOptions& o, ModelOptionsFor kind) {
                  "against the mask, ends bisected, as the paper did; --paper always carves so)")
       ->check(CLI::IsMember({"lattice", "contour"}));
   sub.add_option("--surface", o.surface,
-                 "Where the mesh's vertices between beam rows go: ends (default: from the beams' interval ends; a "
-                 "top between two rows put half way, rims bevelled) or silhouettes (on the silhouettes the beams "
-                 "were carved from, rims cut through their edge; docs/model.md)")
-      ->check(CLI::IsMember({"ends", "silhouettes"}));
+                 "Where the mesh's vertices between beam rows go: ends (from the beams' interval ends; a top "
+                 "between two rows put half way, rims bevelled), silhouettes (on the silhouettes the beams were "
+                 "carved from, rims cut through their edge; docs/model.md), or auto (default: silhouettes for a "
+                 "capture without laser frames, such as a real photograph set, else ends)")
+      ->check(CLI::IsMember({"ends", "silhouettes", "auto"}));
   sub.add_option("--register-views", o.register_views,
                  std::string("on: before carving, shift the views' poses so that their silhouettes agree, and carve "
                              "the silhouettes as found, not grown (the output's registration says what was found and "

@@ -23,6 +23,7 @@ ModelSettings model_settings(const ModelOptions& o) {
   if (o.paper) use_paper_method(s, unused);
   s.carve.method = o.carve == "contour" ? CarveMethod::Contour : CarveMethod::Lattice;
   s.silhouette_vertices = o.surface == "silhouettes";
+  s.silhouette_vertices_without_laser = o.surface == "auto";
   register_views_in(s, register_views_mode(o.register_views));
   if (o.silhouette_margin_px >= 0) s.silhouettes.margin_px = o.silhouette_margin_px;
   s.silhouettes.background = background_mode(o.background);

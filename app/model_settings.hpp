@@ -16,7 +16,7 @@ struct ModelOptions {
   double beam_size = 2.0;
   bool paper = false;
   std::string carve = carve_method_name(kDefaultCarve);
-  std::string surface = "ends";
+  std::string surface = "auto";  // ends, silhouettes, or auto: silhouettes without laser frames, else ends
   std::string register_views = "off";
   int silhouette_margin_px = -1;  // -1: the command's own
   std::string background = "auto";  // auto, pad or colour (engine/silhouette/silhouette.hpp)

@@ -58,7 +58,7 @@ app::ModelOptions options_from(double beam_size, const std::string& carve, const
   };
   if (!(beam_size >= 0.25 && beam_size <= 20)) throw InputError("beam_size", "must be in 0.25 .. 20 mm");
   check("carve", carve, {"contour", "lattice"});
-  check("surface", surface, {"ends", "silhouettes"});
+  check("surface", surface, {"ends", "silhouettes", "auto"});
   check("register_views", register_views, {"off", "on", "auto"});
   if (silhouette_margin_px > 10) throw InputError("silhouette_margin_px", "must be at most 10");
   app::ModelOptions o;
@@ -333,7 +333,7 @@ void define_engine(py::module_& m) {
         return PyModel{capture, std::move(o), std::move(r)};
       },
       py::arg("capture"), py::arg("beam_size") = 2.0, py::arg("carve") = app::ModelOptions{}.carve,
-      py::arg("surface") = "ends", py::arg("paper") = false, py::arg("register_views") = "off",
+      py::arg("surface") = app::ModelOptions{}.surface, py::arg("paper") = false, py::arg("register_views") = "off",
       py::arg("silhouette_margin_px") = -1,
       "Models a capture as `beamgrasp model` does, with the same option words (carve='contour' or 'lattice', ...)");
 
@@ -392,7 +392,7 @@ void define_engine(py::module_& m) {
            py::arg("camera"), py::arg("workspace_min"), py::arg("workspace_max"), py::arg("views"),
            py::arg("laser_frames") = 0, py::arg("laser_plane") = std::nullopt, py::arg("laser_origin") = std::nullopt,
            py::arg("outside_image") = "carve", py::arg("beam_size") = 2.0,
-           py::arg("carve") = app::ModelOptions{}.carve, py::arg("surface") = "ends", py::arg("paper") = false,
+           py::arg("carve") = app::ModelOptions{}.carve, py::arg("surface") = app::ModelOptions{}.surface, py::arg("paper") = false,
            "camera: {'width', 'height', 'K' (3x3), 'dist' (k1 k2 p1 p2 k3)}; laser_plane: (nx, ny, nz, d) in the camera")
       .def("add_view", &PyModelStream::add_view, py::arg("index"), py::arg("image"), py::arg("camera_from_world"))
       .def("add_laser_frame", &PyModelStream::add_laser_frame, py::arg("index"), py::arg("image"),

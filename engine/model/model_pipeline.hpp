@@ -36,6 +36,9 @@ struct ModelSettings {
   // facets), and in the simulated cycle, whose masks are grown by a 2 px margin, the grasps come
   // out wider at a real arm's errors (docs/results.md, "The surface").
   bool silhouette_vertices = false;
+  // ... and on by itself for a capture without laser frames, where the silhouettes are all the
+  // evidence there is (a real multi-view set; --surface ends turns it off).
+  bool silhouette_vertices_without_laser = true;
   // Register the views to each other first (engine/model/view_registration.hpp): off by default (a
   // capture's poses are taken as given); register_views_in below turns it on.
   RegistrationSettings registration;
