@@ -197,17 +197,18 @@ TEST(RealSet, OxfordDinosaurLeaveOneOutBeatsTheVoxelPeer) {
   const Capture& c = oxford()->capture;
   for (const Silhouette& s : extract_silhouettes(c, {})) EXPECT_TRUE(s.by_colour);
   // Four views a quarter turn apart (the whole set takes four minutes: `beamgrasp loo` on the
-  // import gives median 0.931, lowest 0.909, against the voxel-centre peer's 0.879 and 0.855).
+  // import gives median 0.970, lowest 0.953, against the voxel-centre peer's 0.879 and 0.856;
+  // these four measured 0.960-0.975).
   std::vector<double> ious;
   for (size_t view : {0, 9, 18, 27}) {
     const LeaveOneOut loo = leave_one_out(c, {}, view, true);
     const LeaveOneOutView& v = loo.views.front();
     std::printf("view %zu: IoU %.3f missed %.3f extra %.3f; peer IoU %.3f missed %.3f\n", view, v.agreement.iou,
                 v.agreement.missed, v.agreement.extra, v.peer->iou, v.peer->missed);
-    EXPECT_GE(v.agreement.iou, 0.88) << "view " << view;
+    EXPECT_GE(v.agreement.iou, 0.93) << "view " << view;
     EXPECT_GE(v.agreement.iou, v.peer->iou) << "view " << view;
     ious.push_back(v.agreement.iou);
   }
   std::sort(ious.begin(), ious.end());
-  EXPECT_GE(0.5 * (ious[1] + ious[2]), 0.90);
+  EXPECT_GE(0.5 * (ious[1] + ious[2]), 0.95);
 }
