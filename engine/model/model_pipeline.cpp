@@ -409,15 +409,20 @@ ModelResult segment_again_by_colour(const Capture& capture, ModelResult out, con
 
 SegmentationRound proofs_of_emptiness(const Capture& capture, const ModelResult& model, const ModelSettings& s) {
   SegmentationRound r;
-  if (s.colour_rounds <= 0) return r;
+  if (s.colour_rounds <= 0 || model.mesh.triangles.empty()) return r;
+  // The pad's views are checked against the others only where the silhouettes are all the
+  // evidence (no laser frames: a real photograph set); on the rig the check would cost every
+  // model a reprojection per view for what the laser already settles.
+  const bool check_pad_views = !capture.laser || capture.laser->frames.empty();
   bool any = false;
-  for (const Silhouette& sil : model.silhouettes) any = any || sil.by_colour;
-  if (!any || model.mesh.triangles.empty()) return r;
+  for (const Silhouette& sil : model.silhouettes) any = any || sil.by_colour || (check_pad_views && !sil.from_capture);
+  if (!any) return r;
   r.before.resize(capture.views.size());
   r.proven_empty.resize(capture.views.size());
   const Eigen::Vector3d centre = 0.5 * (capture.workspace.min + capture.workspace.max);
   for_each_index_in_parallel(capture.views.size(), [&](size_t i) {
-    if (!model.silhouettes[i].by_colour) return;
+    const Silhouette& sil = model.silhouettes[i];
+    if (sil.from_capture || (!sil.by_colour && !check_pad_views)) return;
     const View& v = capture.views[i];
     const CameraModel& cam = capture.camera_of(v);
     const cv::Mat seen = reproject_mesh(model.mesh, cam, v.camera_from_world);
@@ -429,13 +434,30 @@ SegmentationRound proofs_of_emptiness(const Capture& capture, const ModelResult&
     // Evidence only where the model and the view broadly agree: a model that leaves most of the
     // view's silhouette out (a workspace that clips the object, a view off its calibration) proves
     // nothing about this view, and learning the object's colours as background would erase it.
-    const cv::Mat& mask = model.silhouettes[i].mask;
-    const double kept = double(cv::countNonZero(mask & reach)) / std::max(1, cv::countNonZero(mask));
+    const cv::Mat& mask = sil.mask;
+    const int area = std::max(1, cv::countNonZero(mask));
+    const double kept = double(cv::countNonZero(mask & reach)) / area;
     if (kept < s.min_proof_agreement) return;
+    if (!sil.by_colour) {
+      // A pad view fails its own check when a solid region of its silhouette (one an opening of
+      // pad_excess_open_px leaves: not a thin part the others missed) lies outside the others'
+      // carve: a cloth fold or a stain the pad's grey cannot tell from the object. Only then is it
+      // segmented again, by colour, with the proofs.
+      cv::Mat excess = mask & ~reach;
+      const int open = std::max(1, s.pad_excess_open_px);
+      cv::morphologyEx(excess, excess, cv::MORPH_OPEN,
+                       cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * open + 1, 2 * open + 1)));
+      if (double(cv::countNonZero(excess)) < s.max_pad_excess_share * area) return;
+    }
     r.before[i] = mask;
     r.proven_empty[i] = ~reach;
   });
-  return r;
+  for (const cv::Mat& m : r.proven_empty)
+    if (!m.empty()) return r;
+  // No view had proofs: a round would segment the colour views again as they are, GrabCut aside.
+  for (const Silhouette& sil : model.silhouettes)
+    if (sil.by_colour) return r;
+  return SegmentationRound{};
 }
 
 void register_views_in(ModelSettings& s, RegisterViews mode) {

@@ -53,6 +53,11 @@ struct ModelSettings {
   double proof_margin_px = 2.0;
   // A view whose silhouette lies less than this share within the reprojected model gets no proofs.
   double min_proof_agreement = 0.8;
+  // Where a capture has no laser frames, a pad view with a solid region (surviving an opening of
+  // this many px) of at least max_pad_excess_share of its silhouette outside the others' carve is
+  // segmented again by colour with the proofs (a cloth fold, a stain).
+  int pad_excess_open_px = 3;
+  double max_pad_excess_share = 0.03;
 };
 
 // One round of the multi-view segmentation, for --debug: each view's silhouette before it, and

@@ -161,3 +161,34 @@ TEST(ColourBackground, ASkewedCameraIsRefusedByTheCaptureReader) {
   }
   std::filesystem::remove_all(dir);
 }
+
+TEST(ColourBackground, AStainOnThePadThatOnlyOneViewSeesIsClearedWhereThereIsNoLaser) {
+  // The black pad, no laser frames (as a real photograph set on black cloth), and a grey stain
+  // beside the object in one view: the pad path takes it as object (it is brighter than the pad).
+  // That view fails its check against the others' carve (a solid region outside it), is segmented
+  // again by colour with the proofs, and loses the stain; the other views stay on the pad path.
+  const Scene scene{"hexnut", sim::PoseKind::Flat, 1};
+  sim::SimCapture cap = render(scene, std::nullopt);
+  cap.capture.laser.reset();
+  const size_t view = 3;
+  cv::Mat& image = cap.capture.views[view].image;
+  const cv::Rect box = cv::boundingRect(cap.true_masks[view]);
+  cv::Mat stain = cv::Mat::zeros(image.size(), CV_8U);
+  cv::ellipse(stain, cv::Point(box.br().x + 10, box.y + box.height / 2), cv::Size(28, 16), 0, 0, 360, 255, cv::FILLED);
+  stain &= ~cap.true_masks[view];
+  image.setTo(cv::Scalar(90), stain);
+  ModelSettings one_pass;
+  one_pass.colour_rounds = 0;
+  const ModelResult before = build_model(cap.capture, one_pass), after = build_model(cap.capture, {});
+  const SilhouetteAgreement a0 = compare_masks(before.silhouettes[view].mask, cap.true_masks[view]);
+  const SilhouetteAgreement a1 = compare_masks(after.silhouettes[view].mask, cap.true_masks[view]);
+  std::printf("stained pad view: extra %.3f without the round, %.3f after it (IoU %.3f -> %.3f)\n", a0.extra, a1.extra,
+              a0.iou, a1.iou);
+  EXPECT_GT(a0.extra, 0.05);
+  EXPECT_LT(a1.extra, a0.extra / 3);
+  ASSERT_EQ(after.rounds.size(), 1u);
+  for (size_t i = 0; i < after.silhouettes.size(); ++i) {
+    EXPECT_EQ(after.silhouettes[i].by_colour, i == view) << "view " << i;
+    EXPECT_EQ(after.rounds[0].proven_empty[i].empty(), i != view) << "view " << i;
+  }
+}
