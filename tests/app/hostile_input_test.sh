@@ -50,9 +50,11 @@ expect 2 "^--view-gain: bogus not in \{rim,volume\}" "$BG" run --view-gain bogus
 expect 2 "^--view-gain: bogus not in \{rim,volume\}" "$BG" eval --view-gain bogus --out "$W/never"
 expect 2 "^--register-views: bogus not in \{off,on,auto\}" "$BG" run --register-views bogus --out "$W/never"
 expect 2 "^--register-views: bogus not in \{off,on,auto\}" "$BG" eval --register-views bogus --out "$W/never"
-expect 2 "^--surface: bogus not in \{ends,silhouettes\}" "$BG" model "$CAP" --surface bogus --out "$W/never"
-expect 2 "^--surface: bogus not in \{ends,silhouettes\}" "$BG" plan "$CAP" --surface bogus --out "$W/never"
-expect 2 "^--surface: bogus not in \{ends,silhouettes\}" "$BG" eval --surface bogus --out "$W/never"
+expect 2 "^--surface: bogus not in \{ends,silhouettes,auto\}" "$BG" model "$CAP" --surface bogus --out "$W/never"
+expect 2 "^--surface: bogus not in \{ends,silhouettes,auto\}" "$BG" plan "$CAP" --surface bogus --out "$W/never"
+expect 2 "^--surface: bogus not in \{ends,silhouettes,auto\}" "$BG" eval --surface bogus --out "$W/never"
+expect 2 "^--background: bogus not in \{auto,pad,colour\}" "$BG" model "$CAP" --background bogus --out "$W/never"
+expect 2 "^--pad: bogus not in \{black,blue,green,grey,beige\}" "$BG" capture --sim --object hexnut --pad bogus --out "$W/never"
 [ ! -e "$W/never" ] || fail "a refused run left its --out"
 
 # 2. JSON numbers: infinities and out-of-range integers, named by key.
