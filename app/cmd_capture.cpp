@@ -47,7 +47,7 @@ std::function<ExitStatus()> add_capture_command(CLI::App& app) {
   auto opt = std::make_shared<CaptureOptions>();
   CLI::App* sub = app.add_subcommand("capture", "Acquire a capture folder (capture-format.md)");
   sub->add_flag("--sim", opt->sim, "Use the simulated rig (the only rig so far)")->required();
-  sub->add_option("--object", opt->object, "hexnut, bracket, a name of the object set (as for run), or a mesh file (PLY, STL, OBJ; mm)");
+  sub->add_option("--object", opt->object, "hexnut, bracket, a name of the object set or the household set (as for run), or a mesh file (PLY, STL, OBJ; mm)");
   sub->add_option("--pose", opt->pose, "flat, tilted or random")->check(CLI::IsMember({"flat", "tilted", "random"}));
   sub->add_option("--seed", opt->seed, "Seed of the random pose and the sensor noise");
   sub->add_option("--out", opt->out, "Capture folder to write (replaced atomically)")->required();

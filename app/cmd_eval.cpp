@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "app/commands.hpp"
+#include "robot/sim/household_set.hpp"
 #include "app/model_options.hpp"
 #include "app/eval_report.hpp"
 #include "app/success_plot.hpp"
@@ -101,12 +102,14 @@ std::vector<double> parse_levels(const std::string& text) {
   return levels;
 }
 
-// Names, "set" (the object set), or a folder (each PLY, STL or OBJ file in it, sorted).
+// Names, "set" (the object set), "household" (the household set), or a folder (each PLY, STL or OBJ file in it, sorted).
 std::vector<std::string> expand_objects(const std::string& text) {
   std::vector<std::string> out;
   for (const std::string& name : split(text)) {
     if (name == "set") {
       for (const auto& n : sim::object_set_names()) out.push_back(n);
+    } else if (name == "household") {
+      for (const auto& n : sim::household_set_names()) out.push_back(n);
     } else if (fs::is_directory(name)) {
       std::vector<std::string> files;
       for (const auto& e : fs::directory_iterator(name)) {
@@ -175,6 +178,13 @@ EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot:
   }
   r.planned_width = o.planned_width;
   r.true_width = o.true_width;
+  if (o.width_check) {
+    r.width_low = o.width_check->low;
+    r.width_high = o.width_check->high;
+    r.closed_true_width = o.width_check->true_width;
+    r.width_in_interval = r.closed_true_width >= r.width_low && r.closed_true_width <= r.width_high;
+    r.lowest_finger_mm = o.width_check->lowest_finger_mm;
+  }
   r.width_error_mm = robot::pick_width_tolerance(robot::PickSettings{}, beam_size);
   r.wider_allowance_mm = robot::PickSettings{}.wider_allowance_mm;
   r.motion_s = o.motion_s;
@@ -305,7 +315,7 @@ std::string write_eval_report(const std::vector<EvalRecord>& records, const Eval
 }
 
 void add_eval_options(CLI::App& sub, EvalOptions& opt) {
-  sub.add_option("--objects", opt.objects, "Comma list: hexnut, bracket, the object set's names, 'set' (all of them), "
+  sub.add_option("--objects", opt.objects, "Comma list: hexnut, bracket, the object set's names, 'set' (all of them), the household set's names, 'household' (all of them), "
                                            "mesh files, or folders of mesh files");
   sub.add_option("--poses", opt.poses, "Comma list of flat, tilted, random");
   sub.add_option("--seeds", opt.seeds, "Seeds: N, A-B, or a comma list of them");

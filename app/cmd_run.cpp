@@ -82,7 +82,7 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
                   "sim; serial:DEVICE (a controller or the emulator's pseudo-terminal); bridge:COMMAND (a program "
                   "that drives any arm, camera and laser over its stdin and stdout) or bridge:tcp://HOST:PORT (one "
                   "already listening): docs/robot-bridge.md");
-  sub->add_option("--object", opt->object, "hexnut, bracket, or a mesh file (PLY, STL, OBJ; mm): the scene on the table");
+  sub->add_option("--object", opt->object, "hexnut, bracket, a name of the object set (cylinder, box, ...) or of the household set (can, bottle, mug, carton, soap, scissors, wrench, banana, drill), or a mesh file (PLY, STL, OBJ; mm): the scene on the table");
   sub->add_option("--pose", opt->pose, "flat, tilted or random")->check(CLI::IsMember({"flat", "tilted", "random"}));
   sub->add_option("--seed", opt->seed, "Seed of the random pose, the sensor noise and the simulated errors");
   CLI::Option* out_option = sub->add_option("--out", opt->out, "Keep the run: DIR/capture/, DIR/grasp.json, DIR/run.json, DIR/calibration.json");

@@ -45,6 +45,13 @@ nlohmann::json EvalRecord::to_json() const {
                          {"incoherence_px", {{"before", incoherence_before_px}, {"after", incoherence_after_px}}}};
   j["planned_width_mm"] = planned_width;
   j["true_width_mm"] = true_width;
+  if (width_in_interval >= 0) {
+    j["accepted_width_mm"] = {width_low, width_high};
+    j["closed_true_width_mm"] = closed_true_width;
+    j["width_in_interval"] = width_in_interval == 1;
+    j["lowest_finger_mm"] = lowest_finger_mm;
+    j["fingers_clear_of_table"] = lowest_finger_mm >= 0;
+  }
   j["stated_width_error_mm"] = width_error_mm;
   j["wider_allowance_mm"] = wider_allowance_mm;
   j["attempts"] = attempts;
@@ -162,8 +169,15 @@ void model_paragraphs(std::ostringstream& md, const std::vector<EvalRecord>& rec
   std::vector<double> iou, width_err;
   int under = 0;  // planned narrower than the part by more than the stated error
   int faces = 0, faces_covered = 0, with_pads = 0, pads_observed = 0;
-  std::vector<double> lowest_face, pad_laser;
+  std::vector<double> lowest_face, pad_laser, interval_span;
+  int closed = 0, inside = 0, into_table = 0;
   for (const auto& r : records) {
+    if (r.width_in_interval >= 0) {
+      ++closed;
+      inside += r.width_in_interval;
+      into_table += r.lowest_finger_mm < 0;
+      interval_span.push_back(r.width_high - r.width_low);
+    }
     if (r.iou >= 0) iou.push_back(r.iou);
     if (r.pad_laser_min >= 0) {
       ++with_pads;
@@ -187,6 +201,12 @@ void model_paragraphs(std::ostringstream& md, const std::vector<EvalRecord>& rec
      << fmt("%.1f mm", records.empty() ? 3.0 : records.front().width_error_mm) << ", with "
      << fmt("%.1f mm", records.empty() ? 4.5 : records.front().wider_allowance_mm)
      << " more allowed on that side, where misregistration puts it): " << under << " of " << width_err.size() << ".\n";
+  md << "\nThe width interval (the jaw stops the pick accepts: the model's stated error, the hull's inward excess "
+        "under each pad, and the wide side's allowance) held the part's true width along the closing line in "
+     << inside << " of " << closed << " runs whose jaws closed (" << fmt("%.1f%%", closed ? 100.0 * inside / closed : 0.0)
+     << "); its span: median " << fmt("%.1f mm", quantile(interval_span, 0.5)) << ", p95 "
+     << fmt("%.1f mm", quantile(interval_span, 0.95)) << ". Fingers below the table when the jaws closed: " << into_table
+     << " of " << closed << ".\n";
   md << "\nPatches follow faces: of the true faces a 20 mm pad can rest on that a view saw, " << faces_covered
      << " of " << faces << " (" << fmt("%.1f%%", faces ? 100.0 * faces_covered / faces : 0.0)
      << ") are covered for at least 80% of their seen area by one patch; the lowest face per run: median "

@@ -22,6 +22,11 @@ struct EvalRecord {
   double planned_width = 0, true_width = 0;
   double width_error_mm = 3.0;                    // the model's stated width error: the pick's tolerance
   double wider_allowance_mm = 4.5;                // what the pick allows more on the wide side
+  // The last grasp the jaws closed on (held or not): the jaw stops the pick accepted, and whether
+  // the part's true width along its closing line lies among them (-1: the jaws never closed).
+  double width_low = -1, width_high = -1, closed_true_width = -1;
+  int width_in_interval = -1;
+  double lowest_finger_mm = 0;                    // the open fingers' lowest corner above the table then
   double motion_s = 0, host_ms = 0;
   int attempts = 0;
   int truth_geometric = -1, truth_physics = -1;  // -1 unknown, 0 no, 1 yes

@@ -38,6 +38,7 @@ add_library(beamgrasp_engine
   observe/grasp_observation.cpp
   observe/next_views.cpp
   observe/surface_evidence.cpp
+  observe/inward_excess.cpp
   pipeline/plan_capture.cpp
 )
 beamgrasp_expose_headers(beamgrasp_engine engine)

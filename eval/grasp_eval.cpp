@@ -73,11 +73,10 @@ GraspTruthCheck check_grasp_on_truth(const Grasp& g, const Gripper& gripper, con
     for (const Row& r : rows) widest = std::max(widest, r.width);
     for (const Row& r : rows) c.force_closure |= r.closure && r.width >= widest - kSqueezeMm;
   }
-  c.clears_table = true;
+  c.lowest_finger_mm = 1e30;
   for (const Box& b : finger_boxes(gripper, open))
-    for (int k = 0; k < 8; ++k) {
-      if (transform_point(T, corner(b, k)).z() < 0) c.clears_table = false;
-    }
+    for (int k = 0; k < 8; ++k) c.lowest_finger_mm = std::min(c.lowest_finger_mm, transform_point(T, corner(b, k)).z());
+  c.clears_table = c.lowest_finger_mm >= 0;
   return c;
 }
 

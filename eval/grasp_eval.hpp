@@ -15,6 +15,7 @@ struct GraspTruthCheck {
   double true_width = 0;         // mm between the true contacts along the closing axis
   bool within_opening = false;
   bool clears_table = false;     // the open fingers at the grasp stay above z = 0
+  double lowest_finger_mm = 0;   // the open fingers' lowest corner at the grasp, mm above z = 0
   bool pass() const { return both_touch && force_closure && within_opening && clears_table; }
 };
 

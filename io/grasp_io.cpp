@@ -14,9 +14,11 @@ namespace {
 constexpr double kMinGripperMm = 0.1;
 constexpr double kMaxGripperMm = 1000.0;
 
-json contact_json(const Contact& c, const EvidenceShares* evidence) {
+json contact_json(const Contact& c, double inward_excess, const EvidenceShares* evidence) {
   json j = {{"centroid", vector_json(c.centroid)}, {"normal", vector_json(c.patch_normal)}, {"area", c.area},
-            {"point", vector_json(c.point)},      {"point_normal", vector_json(c.normal)}};
+            {"point", vector_json(c.point)},      {"point_normal", vector_json(c.normal)},
+            // How far the true surface may lie inside the model here (engine/observe/inward_excess.hpp).
+            {"inward_excess", inward_excess}};
   // The surface under the pad: shares of its area observed by the laser, bounded by a silhouette,
   // or neither (engine/observe/surface_evidence.hpp).
   if (evidence)
@@ -28,8 +30,8 @@ json contact_json(const Contact& c, const EvidenceShares* evidence) {
 json grasp_json(const Grasp& g, const std::array<EvidenceShares, 2>* evidence = nullptr) {
   return {{"world_from_tool", pose_json(g.world_from_tool)},
           {"width", g.width},
-          {"contacts", {contact_json(g.contacts[0], evidence ? &(*evidence)[0] : nullptr),
-                        contact_json(g.contacts[1], evidence ? &(*evidence)[1] : nullptr)}},
+          {"contacts", {contact_json(g.contacts[0], g.inward_excess[0], evidence ? &(*evidence)[0] : nullptr),
+                        contact_json(g.contacts[1], g.inward_excess[1], evidence ? &(*evidence)[1] : nullptr)}},
           {"common_projected_area", g.common_area},
           // force_closure: two soft-finger contacts (Nguyen) at `point`, with the patches' normals (`normal`;
           // PlanSettings::closure_on_patch_normals), engine/grasp/grasp.cpp;

@@ -43,7 +43,8 @@ nlohmann::json run_report_json(const RunReport& r) {
   json attempts = json::array();
   for (const auto& a : r.pick.attempts)
     attempts.push_back({{"rank", a.rank}, {"jaws_flipped", a.jaws_flipped}, {"outcome", a.outcome},
-                        {"planned_width", a.planned_width}, {"measured_width", a.measured_width}});
+                        {"planned_width", a.planned_width}, {"measured_width", a.measured_width},
+                        {"accepted_width", {a.width_low, a.width_high}}});
   pick["attempts"] = attempts;
   if (r.pick.truth_pad_rays || r.pick.truth_physics) {
     json truth;

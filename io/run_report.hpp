@@ -42,6 +42,7 @@ struct RunReport {
     bool jaws_flipped = false;
     std::string outcome;
     double planned_width = 0, measured_width = 0;
+    double width_low = 0, width_high = 0;  // the jaw stops the pick accepted
   };
   struct Pick {
     bool held = false;

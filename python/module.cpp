@@ -2,6 +2,7 @@
 // arm delivers its views and laser frames. The settings are the command line's words
 // (app/model_settings.hpp), so that Python and `beamgrasp plan` model and plan a capture alike.
 // Errors are raised as Python exceptions with the CLI's messages; the long calls release the GIL.
+#include <array>
 #include <dlfcn.h>
 
 #include <cstdlib>
@@ -43,6 +44,7 @@ struct PyGrasp {
   std::optional<Pose> robot_from_tool;  // where the capture gives robot_from_world
   double width, common_area, robustness, approach_opening;
   bool force_closure;
+  std::array<double, 2> inward_excess;                  // mm, per contact (engine/observe/inward_excess.hpp)
   std::vector<std::pair<std::string, Pose>> waypoints;  // approach, grasp, lift (world_from_tool)
   std::vector<double> openings;                         // the jaw gap at each waypoint
 };
@@ -113,7 +115,7 @@ std::vector<PyGrasp> plan_model(const PyModel& model, const py::object& gripper_
   std::vector<PyGrasp> out;
   for (const Grasp& g : plan.grasps) {
     PyGrasp p{g.world_from_tool, std::nullopt, g.width, g.common_area, g.robustness,
-              opening_on_approach(g, gripper), g.force_closure, {}, {}};
+              opening_on_approach(g, gripper), g.force_closure, {g.inward_excess[0], g.inward_excess[1]}, {}, {}};
     if (model.capture->robot_from_world) p.robot_from_tool = *model.capture->robot_from_world * g.world_from_tool;
     for (const Waypoint& w : grasp_waypoints(g, gripper, ps)) {
       p.waypoints.emplace_back(w.name, w.world_from_tool);
@@ -345,6 +347,8 @@ void define_engine(py::module_& m) {
       .def_readonly("robustness", &PyGrasp::robustness)
       .def_readonly("force_closure", &PyGrasp::force_closure)
       .def_readonly("approach_opening", &PyGrasp::approach_opening)
+      .def_readonly("inward_excess", &PyGrasp::inward_excess,
+                    "mm per contact: how far the true surface may lie inside the model under each pad")
       .def_readonly("openings", &PyGrasp::openings)
       .def_readonly("waypoints", &PyGrasp::waypoints);
 

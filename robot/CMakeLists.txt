@@ -54,6 +54,8 @@ add_library(beamgrasp_sim
   sim/devices.cpp
   sim/workcell.cpp
   sim/object_set.cpp
+  sim/solids.cpp
+  sim/household_set.cpp
   sim/physics_hold.cpp
   sim/auto_views.cpp
   sim/gige_camera.cpp

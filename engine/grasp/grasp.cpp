@@ -1,5 +1,6 @@
 #include "engine/grasp/grasp.hpp"
 
+#include <cstdio>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -460,6 +461,17 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
                                        most_common(by_text(r.rejected), "no candidate passed") + ")";
   if (r.grasps.empty() && !r.pad_rejected.empty())
     r.reason += "; closing the pads on the model found none either (" + most_common(r.pad_rejected, "") + ")";
+  // A thin part lying flat: say how little of its sides the pads can reach above the table.
+  Eigen::Vector3d lo, hi;
+  constexpr double kThinSideMm = 6.0;
+  if (r.grasps.empty() && mesh_bounds(model, lo, hi) && hi.z() - table_margin(s) < kThinSideMm) {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "; the model stands %.1f mm high, and the pads, kept %.1f mm above the table, meet at most %.1f mm "
+                  "of its sides",
+                  hi.z(), table_margin(s), std::max(0.0, hi.z() - table_margin(s)));
+    r.reason += b;
+  }
   return r;
 }
 

@@ -94,6 +94,10 @@ struct Grasp {
   double robustness = 0;          // fraction of perturbed poses still in force closure
   // The jaw gap on the way in, mm; 0: the gripper's max_opening (see opening_on_approach).
   double approach_opening = 0;
+  // How far the true surface may lie inside the model under each pad, mm, beyond the model's stated
+  // error: a visual hull contains the part, and is wider where no view sees a face edge-on
+  // (engine/observe/inward_excess.hpp). The pick accepts a jaw stop down to width minus both.
+  double inward_excess[2] = {0, 0};
 };
 
 // The gap the jaws open to for the approach and the descent to the grasp pose.

@@ -1,5 +1,7 @@
 #include "engine/grasp/pad_grasps.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -97,21 +99,20 @@ namespace {
 // The candidates: axes x offsets x heights about the surface's centre, each closed on the model
 // (any core, same result).
 std::vector<Candidate> closed_candidates(const RayScene& scene, const Eigen::Vector3d& centre, double top,
-                                         const Gripper& g, const PlanSettings& plan, const PadGraspSettings& s) {
+                                         const std::vector<double>& axes_deg, const Gripper& g, const PlanSettings& plan,
+                                         const PadGraspSettings& s) {
   std::vector<Candidate> cands;
-  const int axes = std::max(1, int(std::lround(180.0 / s.axis_step_deg)));
-  for (int a = 0; a < axes; ++a)
+  for (size_t a = 0; a < axes_deg.size(); ++a)
     for (int o = -s.offsets; o <= s.offsets; ++o)
       for (int h = 0; h < s.heights; ++h) {
         const double height = table_margin(plan) + h * s.height_step_mm;
         if (h > 0 && height > top - plan.min_pad_overlap) break;
-        cands.push_back({a * s.axis_step_deg, o * s.offset_step_mm, height, a, Pose::Identity(), {}, 0, 0});
+        cands.push_back({axes_deg[a], o * s.offset_step_mm, height, int(a), Pose::Identity(), {}, 0, 0});
       }
   const Eigen::Vector3d z(0, 0, -1);  // approach from above
-  tbb::parallel_for(size_t(0), cands.size(), [&](size_t i) {
-    Candidate& c = cands[i];
-    c.width = -1;
-    const double th = c.axis_deg * std::numbers::pi / 180.0;
+  // Closes candidate c about the axis at `deg` through its tip.
+  auto close_at = [&](Candidate& c, double deg) {
+    const double th = deg * std::numbers::pi / 180.0;
     const Eigen::Vector3d y(std::cos(th), std::sin(th), 0), x = y.cross(z);
     Eigen::Matrix3d r;
     r << x, y, z;
@@ -123,8 +124,51 @@ std::vector<Candidate> closed_candidates(const RayScene& scene, const Eigen::Vec
     // The jaws close symmetrically about the tip: centre it between the contacts.
     c.pose = make_pose(r, tip + 0.5 * (c.jaw[0].travel - c.jaw[1].travel) * y);
     c.score_rays = std::min(c.jaw[0].rays, c.jaw[1].rays);
+    c.axis_deg = deg;
+  };
+  tbb::parallel_for(size_t(0), cands.size(), [&](size_t i) {
+    Candidate& c = cands[i];
+    c.width = -1;
+    close_at(c, c.axis_deg);
+    if (c.width < 0) return;
+    // The jaws turned to meet the faces they touched: the closing axis along the two contacts'
+    // normals (across the vertical). Between the fixed steps a face meets a 20 mm pad at one end
+    // only; a thin edge a few millimetres high then leaves too few rays in contact.
+    const Eigen::Vector3d across = c.jaw[1].normal - c.jaw[0].normal;
+    const double turn = std::atan2(across.y(), across.x()) * 180.0 / std::numbers::pi - c.axis_deg;
+    const double off = std::remainder(turn, 180.0);
+    if (std::abs(off) < 1.0 || std::abs(off) > s.axis_step_deg || across.head<2>().norm() < 0.5) return;
+    Candidate turned = c;
+    turned.width = -1;
+    close_at(turned, c.axis_deg + off);
+    if (turned.width > 0 && turned.score_rays > c.score_rays) c = turned;
   });
   return cands;
+}
+
+// The closing axes tried (degrees about the vertical, in [0, 180)): every axis_step_deg, and across
+// and along the sides of the footprint's smallest enclosing rectangle. A thin part lying flat (a
+// wrench, scissors) meets the pads with an edge a few millimetres high: on an axis 5 degrees off
+// its edge the 20 mm pad touches it at one end only, and the fixed steps alone missed the bar of a
+// wrench lying at 57 degrees.
+std::vector<double> closing_axes(const TriangleMesh& surface, const PadGraspSettings& s) {
+  std::vector<double> axes;
+  const int steps = std::max(1, int(std::lround(180.0 / s.axis_step_deg)));
+  for (int a = 0; a < steps; ++a) axes.push_back(a * s.axis_step_deg);
+  std::vector<cv::Point2f> footprint;
+  footprint.reserve(surface.vertices.size());
+  for (const Eigen::Vector3d& v : surface.vertices) footprint.emplace_back(float(v.x()), float(v.y()));
+  if (footprint.size() < 3) return axes;
+  const double side = cv::minAreaRect(footprint).angle;
+  for (double extra : {side, side + 90.0}) {
+    const double a = std::fmod(std::fmod(extra, 180.0) + 180.0, 180.0);
+    const bool near = std::any_of(axes.begin(), axes.end(), [&](double b) {
+      const double d = std::abs(a - b);
+      return std::min(d, 180.0 - d) < 1.0;
+    });
+    if (!near) axes.push_back(a);
+  }
+  return axes;
 }
 
 // The sound candidates, best first: the larger smaller contact, then nearer the middle, lower, by
@@ -147,11 +191,13 @@ std::vector<size_t> ranked_candidates(const std::vector<Candidate>& cands, const
   return order;
 }
 
-// The same axis and tips under 5 mm apart; or the same axis and the same squeeze, both jaws'
-// contacts within 1 mm (one height step higher on a part the pads already cover whole).
+// The same axis (within 3 degrees: a footprint axis or a turned candidate may lie beside a fixed
+// step) and tips under 5 mm apart; or the same axis and the same squeeze, both jaws' contacts
+// within 1 mm (one height step higher on a part the pads already cover whole).
 bool repeats_one_of(const Candidate& c, const std::vector<const Candidate*>& taken) {
+  const double cos_same = std::cos(3.0 * std::numbers::pi / 180.0);
   for (const Candidate* t : taken)
-    if (t->axis_index == c.axis_index &&
+    if (std::abs(std::cos((t->axis_deg - c.axis_deg) * std::numbers::pi / 180.0)) >= cos_same &&
         ((t->pose.topRightCorner<3, 1>() - c.pose.topRightCorner<3, 1>()).norm() < 5.0 ||
          ((t->jaw[0].point - c.jaw[0].point).norm() < 1.0 && (t->jaw[1].point - c.jaw[1].point).norm() < 1.0)))
       return true;
@@ -206,7 +252,8 @@ std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const Triangl
   RayScene scene;
   scene.add_mesh(surface, 1);
   scene.commit();
-  const std::vector<Candidate> cands = closed_candidates(scene, 0.5 * (lo + hi), hi.z(), g, plan, s);
+  const std::vector<Candidate> cands =
+      closed_candidates(scene, 0.5 * (lo + hi), hi.z(), closing_axes(surface, s), g, plan, s);
   // Accepted in order: the approach clear, not a near-duplicate of one accepted.
   std::vector<const Candidate*> taken;
   for (size_t i : ranked_candidates(cands, g, plan, s, rejected)) {

@@ -3,7 +3,8 @@
 // plate's edges at 2 mm beams, a face roughened by the beam grid) still has two sides that the
 // pads meet. Departure from the paper, which plans on patch pairs only.
 //
-// Method: from above, for closing axes every 10 degrees about the vertical, tip positions across
+// Method: from above, for closing axes every 10 degrees about the vertical and across and along the
+// footprint's smallest enclosing rectangle, tip positions across
 // the model (offsets along the jaws' width) and tip heights from the table up, each pad is a 7 x 13
 // grid of rays cast along the closing axis onto the model (Embree); a jaw stops where its first
 // ray hits, and the rays within 0.5 mm of that are its contact. A candidate needs contact on both

@@ -124,6 +124,15 @@ SurfaceEvidence surface_evidence(const TriangleMesh& surface, const Capture& cap
   return out;
 }
 
+std::vector<char> laser_observes(const Facets& facets, const std::vector<int>& which, const LaserSurface& laser,
+                                 const EvidenceSettings& s) {
+  const LaserIndex index(laser, s.laser_mm > 0 ? s.laser_mm : s.beam_size);
+  std::vector<char> out(which.size());
+  for (size_t k = 0; k < which.size(); ++k)
+    out[k] = index.observes(facets.centroid[size_t(which[k])], facets.normal[size_t(which[k])]);
+  return out;
+}
+
 std::vector<char> laser_observed(const SurfaceEvidence& evidence) {
   std::vector<char> out(evidence.facets.size());
   for (size_t f = 0; f < out.size(); ++f) out[f] = evidence.facets[f] == Evidence::Laser;

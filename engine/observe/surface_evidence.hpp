@@ -86,6 +86,11 @@ struct UnobservedVolume {
 UnobservedVolume unobserved_volume(const TriangleMesh& surface, const SurfaceEvidence& evidence, double spacing,
                                    double table_mm = 1.5);
 
+// Whether the laser observed each of the facets `which` (the laser test of surface_evidence alone,
+// without the views' cones: cheap enough for the planner's few pads).
+std::vector<char> laser_observes(const Facets& facets, const std::vector<int>& which, const LaserSurface& laser,
+                                 const EvidenceSettings& settings);
+
 // Per facet, whether the laser observed it: what plan_grasp's facet_observed takes.
 std::vector<char> laser_observed(const SurfaceEvidence& evidence);
 // Per facet of `facets` (the surface's facet_geometry), whether it is unobserved surface: not

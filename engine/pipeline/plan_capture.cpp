@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "base/stopwatch.hpp"
+#include "engine/observe/inward_excess.hpp"
 
 namespace beamgrasp {
 
@@ -14,10 +15,16 @@ EvidenceSettings evidence_settings_for(const ModelResult& model) {
 
 PlanResult plan_on_model(const Capture& capture, const ModelResult& model, const Gripper& gripper,
                          const PlanSettings& settings, bool weigh_observed) {
-  if (!weigh_observed) return plan_grasp(model.mesh, gripper, settings);
-  const SurfaceEvidence seen =
-      surface_evidence(model.mesh, capture, model.silhouettes, model.laser, evidence_settings_for(model));
-  return plan_grasp(model.mesh, gripper, settings, laser_observed(seen));
+  PlanResult plan;
+  if (!weigh_observed) {
+    plan = plan_grasp(model.mesh, gripper, settings);
+  } else {
+    const SurfaceEvidence seen =
+        surface_evidence(model.mesh, capture, model.silhouettes, model.laser, evidence_settings_for(model));
+    plan = plan_grasp(model.mesh, gripper, settings, laser_observed(seen));
+  }
+  state_inward_excess(plan.grasps, plan, model.laser, evidence_settings_for(model), gripper);
+  return plan;
 }
 
 std::vector<std::array<EvidenceShares, 2>> pad_evidence(const Capture& capture, const ModelResult& model,

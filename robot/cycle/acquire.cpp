@@ -52,9 +52,12 @@ double check_moves(const Rig& rig, const Joints& start, const std::vector<Waypoi
   return check_moves(rig.planner, start, targets);
 }
 
-std::vector<Waypoint6> plan_sweep(const MotionPlanner& planner, const Calibration& cal, const Joints& from_joints,
-                                  const AcquisitionPlan& plan, const Eigen::Vector3d& centre, double x_lo, double x_hi,
-                                  double speed, CycleLog* log) {
+namespace {
+
+// The sweep over x_lo .. x_hi along +x, else along -x; throws the last MotionError when neither plans.
+std::vector<Waypoint6> sweep_either_way(const MotionPlanner& planner, const Calibration& cal, const Joints& from_joints,
+                                        const AcquisitionPlan& plan, const Eigen::Vector3d& centre, double x_lo,
+                                        double x_hi, double speed, CycleLog* log) {
   std::vector<Waypoint6> sweep;
   for (int dir = 0; dir < 2; ++dir) {
     const double from = dir == 0 ? x_lo : x_hi, to = dir == 0 ? x_hi : x_lo;
@@ -73,6 +76,39 @@ std::vector<Waypoint6> plan_sweep(const MotionPlanner& planner, const Calibratio
   return sweep;
 }
 
+}  // namespace
+
+std::vector<Waypoint6> plan_sweep(const MotionPlanner& planner, const Calibration& cal, const Joints& from_joints,
+                                  const AcquisitionPlan& plan, const Eigen::Vector3d& centre, double& x_lo, double& x_hi,
+                                  double speed, CycleLog* log) {
+  try {
+    return sweep_either_way(planner, cal, from_joints, plan, centre, x_lo, x_hi, speed, log);
+  } catch (const MotionError& whole) {
+    // A long part off the table's centre puts one end of the sweep beyond the arm's reach at the
+    // scan height (the camera stands scan_offset past the stripe). Shorten the span from one end,
+    // then the other, a step at a time, to at most half of it: the part past the shortened end is
+    // modelled from its silhouettes alone.
+    constexpr double kStepMm = 5.0;
+    const double span = x_hi - x_lo;
+    for (double cut = kStepMm; cut <= span / 2; cut += kStepMm)
+      for (int end = 0; end < 2; ++end) {
+        const double lo = end == 0 ? x_lo : x_lo + cut, hi = end == 0 ? x_hi - cut : x_hi;
+        try {
+          std::vector<Waypoint6> sweep = sweep_either_way(planner, cal, from_joints, plan, centre, lo, hi, speed, nullptr);
+          if (log)
+            log->event("laser sweep over " + std::to_string(int(std::lround(span))) + " mm refused (" + whole.what() +
+                       "); sweeping " + std::to_string(int(std::lround(hi - lo))) + " mm, without the " +
+                       std::to_string(int(std::lround(cut))) + " mm at its " + (end == 0 ? "+x" : "-x") + " end");
+          x_lo = lo;
+          x_hi = hi;
+          return sweep;
+        } catch (const MotionError&) {
+        }
+      }
+    throw;
+  }
+}
+
 void sweep_span(const AcquisitionPlan& plan, const Eigen::Vector3d& centre, double found_lo, double found_hi,
                 double& lo, double& hi) {
   const Workspace ws = workspace_around(plan, centre);
@@ -83,7 +119,7 @@ void sweep_span(const AcquisitionPlan& plan, const Eigen::Vector3d& centre, doub
 namespace {
 
 std::vector<Waypoint6> plan_sweep(const Rig& rig, const AcquisitionPlan& plan, const Eigen::Vector3d& centre,
-                                  double x_lo, double x_hi, double speed, CycleLog* log) {
+                                  double& x_lo, double& x_hi, double speed, CycleLog* log) {
   return plan_sweep(rig.planner, rig.calibration, rig.robot.state().joints, plan, centre, x_lo, x_hi, speed, log);
 }
 

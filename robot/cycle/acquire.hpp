@@ -53,9 +53,11 @@ std::optional<Waypoint6> reachable_roll(const MotionPlanner& planner, const Cali
                                         const Pose& camera_from_world, const std::string& name, std::string* why);
 // The sweep's two waypoints over x_lo .. x_hi at the centre's y: along +x, else along -x (the other
 // start puts the wrist elsewhere, and a line that meets a joint limit one way may clear it the
-// other; the frames carry their own poses either way). Throws MotionError when neither plans.
+// other; the frames carry their own poses either way). Where neither plans over the whole span (an
+// end beyond the arm's reach), x_lo or x_hi moves in until one does, by at most half the span.
+// Throws MotionError when none plans.
 std::vector<Waypoint6> plan_sweep(const MotionPlanner& planner, const Calibration& cal, const Joints& from,
-                                  const AcquisitionPlan& plan, const Eigen::Vector3d& centre, double x_lo, double x_hi,
+                                  const AcquisitionPlan& plan, const Eigen::Vector3d& centre, double& x_lo, double& x_hi,
                                   double speed, CycleLog* log);
 // The sweep's extent for this centre: the edges the images found, within the workspace.
 void sweep_span(const AcquisitionPlan& plan, const Eigen::Vector3d& centre, double found_lo, double found_hi,

@@ -33,6 +33,11 @@ double pick_width_tolerance(const PickSettings& s, double beam_size_mm) {
   return std::max(s.width_tolerance_mm, 1.5 * beam_size_mm);
 }
 
+WidthInterval pick_width_interval(const Grasp& g, const PickSettings& s) {
+  return {g.width - s.width_tolerance_mm - g.inward_excess[0] - g.inward_excess[1],
+          g.width + s.width_tolerance_mm + s.wider_allowance_mm};
+}
+
 namespace {
 
 // The moves of one grasp in the jaw order whose path plans and whose approach is the quicker
@@ -104,13 +109,14 @@ bool try_grasp(Rig& rig, const Grasp& g, const Gripper& gripper, const GraspMove
   rig.robot.move(m.moves[1].base_from_flange, m.moves[1].kind, "grasp", m.moves[1].speed_mm_s);
   const double target = std::max(0.0, g.width - s.close_beyond_mm);
   attempt.measured_width = rig.robot.close_gripper(target);
-  const double error = attempt.measured_width - g.width;
   const bool closed_fully = attempt.measured_width <= target + 0.05;
-  const double wider = s.width_tolerance_mm + s.wider_allowance_mm;
-  if (closed_fully || error < -s.width_tolerance_mm || error > wider) {
+  const WidthInterval accepted = pick_width_interval(g, s);
+  attempt.width_low = accepted.low;
+  attempt.width_high = accepted.high;
+  if (closed_fully || !accepted.contains(attempt.measured_width)) {
     attempt.outcome = closed_fully ? "nothing between the jaws (closed to " + mm(attempt.measured_width) + ")"
                                    : "jaws stopped at " + mm(attempt.measured_width) + ", planned " + mm(g.width) +
-                                         " (-" + mm(s.width_tolerance_mm) + ", +" + mm(wider) +
+                                         " (" + mm(accepted.low) + " to " + mm(accepted.high) +
                                          "): not the planned surfaces";
     log.event("grasp " + std::to_string(rank) + ": " + attempt.outcome + "; backing off");
     rig.robot.open_gripper(opening);

@@ -45,6 +45,7 @@ struct PickAttempt {
   bool flipped = false;             // the jaws' 180-degree twin was used (it plans, or it approaches sooner)
   std::string outcome;              // "held", or why not
   double planned_width = 0, measured_width = 0;
+  double width_low = 0, width_high = 0;  // the stops accepted (pick_width_interval); 0, 0: never closed
 };
 
 struct PickResult {
@@ -59,6 +60,15 @@ struct PickResult {
 // settings.width_tolerance_mm and 1.5 beams (a beam's quantisation on each side, plus calibration).
 // On the wide side the pick allows settings.wider_allowance_mm more.
 double pick_width_tolerance(const PickSettings& settings, double beam_size_mm);
+
+// The jaw stops the pick accepts for a grasp: from its width less the model's stated error and
+// the hull's inward excess under both pads (Grasp::inward_excess), to its width plus the stated
+// error and the wide side's allowance. A stop outside is not the planned surfaces.
+struct WidthInterval {
+  double low = 0, high = 0;
+  bool contains(double w) const { return w >= low && w <= high; }
+};
+WidthInterval pick_width_interval(const Grasp& g, const PickSettings& settings);
 
 // The flange pose of g's approach (grasp_waypoints' first) in each jaw order: as planned, then its
 // 180-degree twin. The pick takes the quicker to reach.

@@ -44,7 +44,7 @@ io::RunReport run_report(const RunRequest& request, const RunOutcome& o, const C
   r.pick.rank = pick.rank;
   r.pick.reason = pick.reason;
   for (const PickAttempt& a : pick.attempts)
-    r.pick.attempts.push_back({a.rank, a.flipped, a.outcome, a.planned_width, a.measured_width});
+    r.pick.attempts.push_back({a.rank, a.flipped, a.outcome, a.planned_width, a.measured_width, a.width_low, a.width_high});
   r.pick.truth_pad_rays = o.truth_geometric;
   r.pick.truth_physics = o.truth_physics;
   r.pick.physics_detail = o.physics_detail;

@@ -53,6 +53,13 @@ struct RunOutcome {
   std::optional<ModelAccuracy> accuracy;       // of the model against the true object, where known
   bool simulated_camera = true;                // the images were rendered, so the capture has truth/
   double planned_width = 0, true_width = 0;    // of the grasp picked (true: along its closing line)
+  // Simulation: the last grasp the jaws closed on, held or not: the stops the pick accepted and the
+  // part's true width along its closing line (does the stated interval hold the truth?).
+  struct WidthCheck {
+    double planned = 0, low = 0, high = 0, true_width = 0;
+    double lowest_finger_mm = 0;  // the open fingers' lowest corner above the true table when they closed
+  };
+  std::optional<WidthCheck> width_check;
   double motion_s = 0, host_ms = 0;
   double judge_ms = 0;                         // host time of the truth checks (the physics mostly)
 };

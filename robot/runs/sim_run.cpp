@@ -203,6 +203,13 @@ SimRunOutcome run_sim_cycle(const SimRunSpec& spec, robot::CycleLog& log) {
                                   cell.world.object_in_world());
   const bool any_grasp = !out.result.plan.grasps.empty() || !out.result.fallback_grasps.empty();
   if (any_grasp) out.planned_width = out.result.grasp_at(0).width;
+  for (auto a = out.result.pick.attempts.rbegin(); a != out.result.pick.attempts.rend(); ++a)
+    if (a->width_high > 0) {
+      out.width_check = robot::RunOutcome::WidthCheck{a->planned_width, a->width_low, a->width_high,
+                                                      cell.robot.last_closing().width,
+                                                      cell.robot.last_hold().lowest_finger_mm};
+      break;
+    }
   if (!out.error.empty()) return finish();
   if (!any_grasp) {
     out.fail(robot::RunStage::Plan, out.result.plan.reason, ExitStatus::Pipeline);

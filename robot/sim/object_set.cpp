@@ -10,53 +10,14 @@
 #include "engine/core/raycast.hpp"
 #include "io/mesh_io.hpp"
 #include "robot/sim/object_meshes.hpp"
+#include "robot/sim/household_set.hpp"
+#include "robot/sim/solids.hpp"
 
 namespace beamgrasp::sim {
 
 namespace {
 
 using std::numbers::pi;
-using Polygon = std::vector<Eigen::Vector2d>;  // convex, counter-clockwise seen from +z
-
-// A closed prism: the polygon at z0 and z1 (vertices, fans on both caps), placed by `where`.
-TriangleMesh prism(const Polygon& poly, double z0, double z1, const Pose& where = Pose::Identity()) {
-  TriangleMesh m;
-  const int n = int(poly.size());
-  for (const auto& p : poly) m.vertices.emplace_back(p.x(), p.y(), z0);
-  for (const auto& p : poly) m.vertices.emplace_back(p.x(), p.y(), z1);
-  for (int i = 0; i < n; ++i) {
-    const int j = (i + 1) % n;
-    m.triangles.emplace_back(i, j, n + j);
-    m.triangles.emplace_back(i, n + j, n + i);
-  }
-  for (int i = 1; i + 1 < n; ++i) {
-    m.triangles.emplace_back(0, i + 1, i);          // bottom, -z
-    m.triangles.emplace_back(n, n + i, n + i + 1);  // top, +z
-  }
-  return transformed(m, where);
-}
-
-Polygon rectangle(double sx, double sy, double cx = 0, double cy = 0) {
-  return {{cx - sx / 2, cy - sy / 2}, {cx + sx / 2, cy - sy / 2}, {cx + sx / 2, cy + sy / 2}, {cx - sx / 2, cy + sy / 2}};
-}
-
-Polygon regular(int n, double r, double phase = 0) {
-  Polygon p;
-  for (int i = 0; i < n; ++i) p.emplace_back(r * std::cos(phase + 2 * pi * i / n), r * std::sin(phase + 2 * pi * i / n));
-  return p;
-}
-
-// An object made of convex prisms: its mesh is their closed meshes together (overlapping where
-// they join, as the bracket's plates do), its parts their vertices.
-struct Builder {
-  SimObject o;
-  explicit Builder(std::string name) { o.name = std::move(name); }
-  void add(const TriangleMesh& part) {
-    append_mesh(o.mesh, part);
-    o.parts.push_back(part.vertices);
-  }
-};
-
 // Parts of a solid lofted around the z axis of `frame` with a hole (the nut, the bracket's plates,
 // the ring): every vertex lies at one of a shared set of angles, so the vertices at two
 // consecutive angles span one convex sector (the hole's chord, the outer profile, the faces).
@@ -197,6 +158,7 @@ SimObject sim_object(const std::string& name) {
   if (name == "plate") return single(name, prism(rectangle(50, 36), 0, 5));
   if (name == "hex-prism") return single(name, make_hex_prism(24, 30));
   if (name == "wedge") return wedge();
+  if (std::optional<SimObject> o = household_object(name)) return *o;
   if (name == "t-profile") return t_profile();
   if (name == "ring") return ring();
   if (name == "star") return star();
@@ -205,6 +167,7 @@ SimObject sim_object(const std::string& name) {
   if (ext != ".ply" && ext != ".stl" && ext != ".obj" && ext != ".PLY" && ext != ".STL" && ext != ".OBJ") {
     std::string known = "hexnut, bracket";
     for (const auto& n : object_set_names()) known += ", " + n;
+    for (const auto& n : household_set_names()) known += ", " + n;
     throw InputError("object '" + name + "'", "not a known object (" + known + ") nor a mesh file (.ply, .stl, .obj)");
   }
   SimObject o{name, io::read_mesh(name), {}, false};

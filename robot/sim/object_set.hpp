@@ -7,17 +7,10 @@
 #include <vector>
 
 #include "engine/core/mesh.hpp"
+#include "robot/sim/solids.hpp"
 
 namespace beamgrasp::sim {
 
-using ConvexPart = std::vector<Eigen::Vector3d>;  // points whose convex hull is one part, object mm
-
-struct SimObject {
-  std::string name;
-  TriangleMesh mesh;                   // object coordinates, mm, base at z = 0 (closed components)
-  std::vector<ConvexPart> parts;       // their union is the solid (exact for the procedural shapes)
-  bool exact_parts = true;             // false: a voxel decomposition of a mesh file
-};
 
 // The evaluation set beyond the nut and the bracket, by name: cylinder, box, tall-box, wedge,
 // t-profile, ring, plate, star, gear, hex-prism.

@@ -33,6 +33,12 @@ for r in rows:
     # The robot's time by stage adds up to the cycle's; fixed views take no extras.
     assert r["stage_robot_s"]["pick"] > 0 and abs(sum(r["stage_robot_s"].values()) - r["cycle_s"]) < 1e-6, r
     assert "extra_views" not in r, r
+    # The width interval the pick judged the stop against holds the part's true width, and the
+    # open fingers stood above the table when the jaws closed.
+    lo, hi = r["accepted_width_mm"]
+    assert lo <= r["closed_true_width_mm"] <= hi and r["width_in_interval"] is True, r
+    assert lo <= r["planned_width_mm"] - r["stated_width_error_mm"] + 1e-9, r
+    assert r["fingers_clear_of_table"] is True and r["lowest_finger_mm"] >= 0, r
 assert max(r["pad_laser_share_min"] for r in rows) > 0, rows
 # Most faces over the grid (a rate: a single run's share swings with the pose; measured over the
 # 36-run level-1 grid, 97 of 136 faces with the contour carve and 95 with the lattice).
@@ -41,6 +47,7 @@ PY
 grep -q "Wilson 95%" "$W/ev/summary.md" || fail "summary has no Wilson interval"
 grep -q "Patches follow faces: " "$W/ev/summary.md" || fail "summary has no face coverage"
 grep -q "Pads on observed surface: " "$W/ev/summary.md" || fail "summary has no pad evidence"
+grep -q "The width interval .* in 6 of 6 runs whose jaws closed" "$W/ev/summary.md" || fail "summary has no width interval"
 grep -q "| all | 6/6 | 100.0%" "$W/ev/summary.md" || fail "summary total: $(grep '| all' "$W/ev/summary.md")"
 python3 -c "import sys; d=open(sys.argv[1],'rb').read(8); sys.exit(d != b'\x89PNG\r\n\x1a\n')" "$W/ev/success.png" || fail "success.png is no PNG"
 # One error level: a bar per object and one for all (app/success_plot.cpp), the picture as tall as
@@ -95,6 +102,11 @@ grep -q -- "--silhouette-margin 1 --carve lattice --surface silhouettes" "$W/lat
 [ $rc -eq 2 ] && grep -q -- "--poses" "$W/b2.log" || fail "--poses sideways: exit $rc"
 "$BG" eval --objects "$W/missing.ply" --out "$W/bad" > "$W/b3.log" 2>&1; rc=$?
 [ $rc -eq 1 ] && grep -q "missing.ply" "$W/b3.log" || fail "a missing mesh: exit $rc $(cat "$W/b3.log")"
+# 'household' is the nine household-like objects (robot/sim/household_set.hpp): 9 x 3 poses x 2
+# levels x 2000 seeds is over the limit, and the message counts them.
+"$BG" eval --objects household --poses flat,tilted,random --error-levels 1,3 --seeds 1-2000 --out "$W/bad" \
+  > "$W/b5.log" 2>&1; rc=$?
+[ $rc -eq 1 ] && grep -q "108000 runs, over the limit" "$W/b5.log" || fail "household x 2000 seeds: exit $rc $(cat "$W/b5.log")"
 mkdir -p "$W/precious" && echo keep > "$W/precious/notes.txt"
 "$BG" eval --objects hexnut --seeds 1 --out "$W/precious" > "$W/b4.log" 2>&1; rc=$?
 [ $rc -eq 1 ] && [ -e "$W/precious/notes.txt" ] || fail "an existing non-eval folder: exit $rc"

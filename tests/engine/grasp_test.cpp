@@ -218,6 +218,10 @@ TEST(Grasp, ThinPlateLyingFlatIsNotGraspedThroughTheTable) {
         EXPECT_GE(transform_point(g.world_from_tool, c).z(), 0.0);
       }
   EXPECT_TRUE(r.grasps.empty()) << "a 2 mm plate leaves too little under the pads";
+  // And the planner says why: how little of its sides the pads reach above the table.
+  EXPECT_NE(r.reason.find("the model stands 2.0 mm high, and the pads, kept 1.0 mm above the table, meet at most 1.0 mm"),
+            std::string::npos)
+      << r.reason;
 }
 
 // A 5 mm plate lying flat: at its edges' centroids (2.5 mm up) the 20 mm pads would hold only

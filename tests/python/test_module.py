@@ -45,6 +45,9 @@ def test_plan_gives_the_grasp_the_command_line_gives(tmp_path, modelled):
     g = beamgrasp.plan(modelled)[0]
     assert np.abs(g.world_from_tool.reshape(16) - np.array(cli["world_from_tool"])).max() <= 1e-9
     assert abs(g.width - cli["width"]) <= 1e-9
+    # The hull's inward excess under each pad, as grasp.json's contacts state it.
+    assert list(g.inward_excess) == [c["inward_excess"] for c in cli["contacts"]]
+    assert all(0 <= e <= 12 for e in g.inward_excess)
     names = [name for name, _ in g.waypoints]
     assert names == ["approach", "grasp", "lift"]
     for (_, pose), wp in zip(g.waypoints, json.load(open(out / "grasp.json"))["waypoints"]):

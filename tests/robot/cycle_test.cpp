@@ -486,6 +486,7 @@ TEST(Cycle, AStopWiderThanPlannedIsAllowedMoreThanANarrowerOne) {
                        Case{30.0 - (wider + 1.5), false}}) {
     Grasp off = planned.result.plan.grasps.front();
     off.width = c.planned;
+    off.inward_excess[0] = off.inward_excess[1] = 0;  // the stated error alone (the next test adds the hull's)
     const PickOnTheNut p = pick_on_the_flat_nut({off});
     const robot::PickResult& r = p.result;
     ASSERT_EQ(r.attempts.size(), 1u);
@@ -494,6 +495,46 @@ TEST(Cycle, AStopWiderThanPlannedIsAllowedMoreThanANarrowerOne) {
     if (c.held) EXPECT_TRUE(p.truth_holds) << "planned " << c.planned;
     else EXPECT_NE(r.attempts[0].outcome.find("not the planned surfaces"), std::string::npos) << r.attempts[0].outcome;
   }
+}
+
+// A visual hull is wider than the part where no view sees a face edge-on: the planner states that
+// inward excess under each pad, and the pick accepts a stop that much narrower, and no more.
+TEST(Cycle, TheHullsStatedInwardExcessWidensTheNarrowSideOfThePicksInterval) {
+  static const CycleRun planned = run_on(sim::make_hex_nut(), sim::PoseKind::Flat, 1);
+  ASSERT_FALSE(planned.result.plan.grasps.empty());
+  const robot::CycleSettings cs;
+  // Planned 35 mm on the nut's 30 mm: outside the stated error of 3 mm alone.
+  struct Case {
+    double excess0, excess1;
+    bool held;
+  };
+  for (const Case c : {Case{0, 0, false}, Case{0.5, 0.5, false}, Case{2.0, 1.5, true}, Case{3.0, 3.0, true}}) {
+    Grasp off = planned.result.plan.grasps.front();
+    off.width = 35.0;
+    off.inward_excess[0] = c.excess0;
+    off.inward_excess[1] = c.excess1;
+    const robot::WidthInterval accepted = robot::pick_width_interval(off, cs.pick);
+    EXPECT_DOUBLE_EQ(accepted.low, 35.0 - cs.pick.width_tolerance_mm - c.excess0 - c.excess1);
+    EXPECT_DOUBLE_EQ(accepted.high, 35.0 + cs.pick.width_tolerance_mm + cs.pick.wider_allowance_mm);
+    const PickOnTheNut p = pick_on_the_flat_nut({off});
+    const robot::PickResult& r = p.result;
+    ASSERT_EQ(r.attempts.size(), 1u);
+    EXPECT_EQ(r.held, c.held) << "excess " << c.excess0 << " + " << c.excess1 << ": " << r.attempts[0].outcome;
+    EXPECT_DOUBLE_EQ(r.attempts[0].width_low, accepted.low);
+    EXPECT_DOUBLE_EQ(r.attempts[0].width_high, accepted.high);
+    if (!c.held) EXPECT_NE(r.attempts[0].outcome.find("not the planned surfaces"), std::string::npos);
+  }
+  // The planner states it: each pad's excess is at most 0.06 of its patch's extent (the hull's
+  // lean between views 22.5 degrees apart, engine/observe/inward_excess.hpp; the nut's faces are
+  // under 20 mm each way), and the nut's side faces, which the laser sees only in part, have some.
+  double most = 0;
+  for (const Grasp& g : planned.result.plan.grasps)
+    for (double e : g.inward_excess) {
+      EXPECT_GE(e, 0.0);
+      EXPECT_LE(e, 0.06 * 20.0);
+      most = std::max(most, e);
+    }
+  EXPECT_GT(most, 0.0);
 }
 
 // The flat nut on the arm's workcell, calibrated as built, ready to acquire with the arm's plan.

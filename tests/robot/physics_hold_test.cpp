@@ -7,6 +7,7 @@
 
 #include "engine/core/mesh.hpp"
 #include "robot/sim/object_meshes.hpp"
+#include "robot/sim/household_set.hpp"
 #include "robot/sim/physics_hold.hpp"
 
 namespace beamgrasp {
@@ -104,6 +105,7 @@ TEST(PhysicsHold, ABoxGraspedAcrossACornerIsDropped) {
 TEST(PhysicsHold, ConvexPartsAddUpToEachSolid) {
   std::vector<std::string> names = sim::object_set_names();
   names.insert(names.begin(), {"hexnut", "bracket"});
+  for (const auto& n : sim::household_set_names()) names.push_back(n);
   for (const auto& name : names) {
     const sim::SimObject o = sim::sim_object(name);
     double parts = 0;

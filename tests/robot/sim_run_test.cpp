@@ -80,6 +80,38 @@ TEST(SimRun, TheCycleLooksAgainUnderTheTProfilesFlangeAndStillPicks) {
   EXPECT_TRUE(o.success) << beamgrasp::robot::run_stage_name(o.failure_stage) << ": " << o.failure_reason << "\n" << events(log);
 }
 
+// Thin parts lying flat (household set, robot/sim/household_set.hpp): the wrench's 6 mm bar and
+// the scissors' 5 mm blades meet the pads with an edge a few millimetres high. Closing axes only
+// every 10 degrees met the wrench lying at 57 degrees, and the scissors' tapered blades, at one end
+// of the pad: no grasp. The footprint's own axes and the jaws turned onto the faces pick both; the
+// long wrench off the table's centre also had the far end of its laser sweep out of reach.
+TEST(SimRun, ThinPartsLyingFlatArePickedAcrossTheirWidthFromAbove) {
+  struct Case {
+    const char* object;
+    sim::PoseKind pose;
+    unsigned seed;
+  };
+  for (const Case c : {Case{"wrench", sim::PoseKind::Random, 3}, Case{"scissors", sim::PoseKind::Flat, 6},
+                       Case{"wrench", sim::PoseKind::Random, 1}}) {
+    robot::CycleLog log;
+    const sim::SimRunOutcome o = sim::run_sim_cycle(spec_for(c.object, c.pose, c.seed, 1.0), log);
+    const std::string where = std::string(c.object) + " seed " + std::to_string(c.seed);
+    if (c.seed == 1) EXPECT_NE(events(log).find("without the"), std::string::npos) << "the sweep as planned\n" << events(log);
+    EXPECT_TRUE(o.success) << where << ": " << robot::run_stage_name(o.failure_stage) << ": " << o.failure_reason
+                           << "\n" << events(log);
+    if (!o.success) continue;
+    const Grasp& g = o.result.grasp_at(o.result.pick.rank);
+    // Across the part's width, from above, the tips over the table but below the part's top.
+    const Eigen::Vector3d approach = g.world_from_tool.block<3, 1>(0, 2);
+    EXPECT_LT(approach.z(), -0.95) << where;
+    EXPECT_GE(g.world_from_tool(2, 3), 1.0 - 1e-9) << where;  // the table clearance
+    EXPECT_LT(g.world_from_tool(2, 3), 8.6) << where;
+    ASSERT_TRUE(o.width_check.has_value()) << where;
+    EXPECT_GE(o.width_check->true_width, o.width_check->low) << where;
+    EXPECT_LE(o.width_check->true_width, o.width_check->high) << where;
+  }
+}
+
 }  // namespace
 }  // namespace beamgrasp
 
