@@ -108,6 +108,37 @@ TEST(ColourBackground, TheModelOnAClothIsTheModelOnThePad) {
   }
 }
 
+namespace {
+
+// A stain beside the object in one view, in `colour`, 28 x 16 px just right of it and never on it:
+// its mask.
+cv::Mat paint_stain(sim::SimCapture& cap, size_t view, const cv::Scalar& colour) {
+  cv::Mat& image = cap.capture.views[view].image;
+  const cv::Rect box = cv::boundingRect(cap.true_masks[view]);
+  cv::Mat stain = cv::Mat::zeros(image.size(), CV_8U);
+  cv::ellipse(stain, cv::Point(box.br().x + 10, box.y + box.height / 2), cv::Size(28, 16), 0, 0, 360, 255, cv::FILLED);
+  stain &= ~cap.true_masks[view];
+  image.setTo(colour, stain);
+  return stain;
+}
+
+// The capture modelled without the segmentation round and with it (the default), and the stained
+// view's silhouette against its true mask each time.
+struct StainRounds {
+  ModelResult before, after;
+  SilhouetteAgreement a0, a1;
+};
+StainRounds model_without_and_with_the_round(const sim::SimCapture& cap, size_t view) {
+  ModelSettings one_pass;
+  one_pass.colour_rounds = 0;
+  StainRounds r{build_model(cap.capture, one_pass), build_model(cap.capture, {}), {}, {}};
+  r.a0 = compare_masks(r.before.silhouettes[view].mask, cap.true_masks[view]);
+  r.a1 = compare_masks(r.after.silhouettes[view].mask, cap.true_masks[view]);
+  return r;
+}
+
+}  // namespace
+
 TEST(ColourBackground, WhatOnlyOneViewTakesAsObjectIsClearedByTheOthers) {
   // A patch of another colour (a cloth fold lit differently, a stain) beside the object in one
   // view only: that view's colours cannot explain it, so its first silhouette holds it; the other
@@ -115,17 +146,10 @@ TEST(ColourBackground, WhatOnlyOneViewTakesAsObjectIsClearedByTheOthers) {
   const Scene scene{"hexnut", sim::PoseKind::Flat, 1};
   sim::SimCapture cap = render(scene, cloth({0.80, 0.45, 0.40}));
   const size_t view = 3;
-  cv::Mat& image = cap.capture.views[view].image;
-  const cv::Rect box = cv::boundingRect(cap.true_masks[view]);
-  cv::Mat stain = cv::Mat::zeros(image.size(), CV_8U);
-  cv::ellipse(stain, cv::Point(box.br().x + 10, box.y + box.height / 2), cv::Size(28, 16), 0, 0, 360, 255, cv::FILLED);
-  stain &= ~cap.true_masks[view];
-  image.setTo(cv::Scalar(120, 150, 170), stain);
-  ModelSettings one_pass;
-  one_pass.colour_rounds = 0;
-  const ModelResult before = build_model(cap.capture, one_pass), after = build_model(cap.capture, {});
-  const SilhouetteAgreement a0 = compare_masks(before.silhouettes[view].mask, cap.true_masks[view]);
-  const SilhouetteAgreement a1 = compare_masks(after.silhouettes[view].mask, cap.true_masks[view]);
+  const cv::Mat stain = paint_stain(cap, view, cv::Scalar(120, 150, 170));
+  const StainRounds r = model_without_and_with_the_round(cap, view);
+  const ModelResult& after = r.after;
+  const SilhouetteAgreement &a0 = r.a0, &a1 = r.a1;
   std::printf("stained view: extra %.3f without the round, %.3f after it (IoU %.3f -> %.3f)\n", a0.extra, a1.extra,
               a0.iou, a1.iou);
   EXPECT_GT(a0.extra, 0.05);  // the stain was taken as object: the case can fail
@@ -171,17 +195,10 @@ TEST(ColourBackground, AStainOnThePadThatOnlyOneViewSeesIsClearedWhereThereIsNoL
   sim::SimCapture cap = render(scene, std::nullopt);
   cap.capture.laser.reset();
   const size_t view = 3;
-  cv::Mat& image = cap.capture.views[view].image;
-  const cv::Rect box = cv::boundingRect(cap.true_masks[view]);
-  cv::Mat stain = cv::Mat::zeros(image.size(), CV_8U);
-  cv::ellipse(stain, cv::Point(box.br().x + 10, box.y + box.height / 2), cv::Size(28, 16), 0, 0, 360, 255, cv::FILLED);
-  stain &= ~cap.true_masks[view];
-  image.setTo(cv::Scalar(90), stain);
-  ModelSettings one_pass;
-  one_pass.colour_rounds = 0;
-  const ModelResult before = build_model(cap.capture, one_pass), after = build_model(cap.capture, {});
-  const SilhouetteAgreement a0 = compare_masks(before.silhouettes[view].mask, cap.true_masks[view]);
-  const SilhouetteAgreement a1 = compare_masks(after.silhouettes[view].mask, cap.true_masks[view]);
+  paint_stain(cap, view, cv::Scalar(90));
+  const StainRounds r = model_without_and_with_the_round(cap, view);
+  const ModelResult& after = r.after;
+  const SilhouetteAgreement &a0 = r.a0, &a1 = r.a1;
   std::printf("stained pad view: extra %.3f without the round, %.3f after it (IoU %.3f -> %.3f)\n", a0.extra, a1.extra,
               a0.iou, a1.iou);
   EXPECT_GT(a0.extra, 0.05);
