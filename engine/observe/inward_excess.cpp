@@ -25,14 +25,22 @@ void state_inward_excess(std::vector<Grasp>& grasps, const PlanResult& plan, con
                          const EvidenceSettings& evidence, const Gripper& gripper, const InwardExcessSettings& s) {
   if (grasps.empty()) return;
   const Facets facets = facet_geometry(plan.surface);
-  for (Grasp& g : grasps)
+  // The facets under every pad, tested against the laser points in one pass (one index of them).
+  std::vector<std::vector<int>> under;
+  std::vector<int> all;
+  for (const Grasp& g : grasps)
     for (int side = 0; side < 2; ++side) {
-      const std::vector<int> under = pad_facets(facets, g, gripper, side);
-      const std::vector<char> seen = laser_observes(facets, under, laser, evidence);
+      under.push_back(pad_facets(facets, g, gripper, side));
+      all.insert(all.end(), under.back().begin(), under.back().end());
+    }
+  const std::vector<char> seen = laser_observes(facets, all, laser, evidence);
+  size_t next = 0, pad = 0;
+  for (Grasp& g : grasps)
+    for (int side = 0; side < 2; ++side, ++pad) {
       double area = 0, observed = 0;
-      for (size_t k = 0; k < under.size(); ++k) {
-        area += facets.area[size_t(under[k])];
-        if (seen[k]) observed += facets.area[size_t(under[k])];
+      for (int f : under[pad]) {
+        area += facets.area[size_t(f)];
+        if (seen[next++]) observed += facets.area[size_t(f)];
       }
       const double laser_share = area > 0 ? observed / area : 0;
       // A grasp found by closing the pads on the model has no patch: its face is the pad's.
