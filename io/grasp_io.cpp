@@ -36,7 +36,9 @@ json grasp_json(const Grasp& g, const std::array<EvidenceShares, 2>* evidence = 
           // force_closure: two soft-finger contacts (Nguyen) at `point`, with the patches' normals (`normal`;
           // PlanSettings::closure_on_patch_normals), engine/grasp/grasp.cpp;
           // robustness: fraction of seeded pose perturbations still in force closure.
-          {"quality", {{"force_closure", g.force_closure}, {"robustness", g.robustness}}}};
+          // gravity_lever_mm: the arm of the part's weight about the closing line (engine/grasp/grasp.hpp).
+          {"quality",
+           {{"force_closure", g.force_closure}, {"robustness", g.robustness}, {"gravity_lever_mm", g.gravity_lever_mm}}}};
 }
 
 }  // namespace

@@ -45,6 +45,7 @@ struct PyGrasp {
   double width, common_area, robustness, approach_opening;
   bool force_closure;
   std::array<double, 2> inward_excess;                  // mm, per contact (engine/observe/inward_excess.hpp)
+  double gravity_lever_mm;                              // the weight's arm about the closing line
   std::vector<std::pair<std::string, Pose>> waypoints;  // approach, grasp, lift (world_from_tool)
   std::vector<double> openings;                         // the jaw gap at each waypoint
 };
@@ -115,7 +116,8 @@ std::vector<PyGrasp> plan_model(const PyModel& model, const py::object& gripper_
   std::vector<PyGrasp> out;
   for (const Grasp& g : plan.grasps) {
     PyGrasp p{g.world_from_tool, std::nullopt, g.width, g.common_area, g.robustness,
-              opening_on_approach(g, gripper), g.force_closure, {g.inward_excess[0], g.inward_excess[1]}, {}, {}};
+              opening_on_approach(g, gripper), g.force_closure, {g.inward_excess[0], g.inward_excess[1]},
+              g.gravity_lever_mm, {}, {}};
     if (model.capture->robot_from_world) p.robot_from_tool = *model.capture->robot_from_world * g.world_from_tool;
     for (const Waypoint& w : grasp_waypoints(g, gripper, ps)) {
       p.waypoints.emplace_back(w.name, w.world_from_tool);
@@ -349,6 +351,8 @@ void define_engine(py::module_& m) {
       .def_readonly("approach_opening", &PyGrasp::approach_opening)
       .def_readonly("inward_excess", &PyGrasp::inward_excess,
                     "mm per contact: how far the true surface may lie inside the model under each pad")
+      .def_readonly("gravity_lever_mm", &PyGrasp::gravity_lever_mm,
+                    "mm: the arm of the part's weight about the closing line (the model's centroid)")
       .def_readonly("openings", &PyGrasp::openings)
       .def_readonly("waypoints", &PyGrasp::waypoints);
 

@@ -1,5 +1,6 @@
 #include "engine/core/mesh.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <unordered_map>
 
@@ -24,6 +25,19 @@ double mesh_volume(const TriangleMesh& mesh) {
   for (const auto& t : mesh.triangles)
     six_v += mesh.vertices[t[0]].dot(mesh.vertices[t[1]].cross(mesh.vertices[t[2]]));
   return six_v / 6.0;
+}
+
+std::optional<Eigen::Vector3d> volume_centroid(const TriangleMesh& mesh) {
+  double six_v = 0.0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();  // 24 x the first moment
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    const double d = a.dot(b.cross(c));  // 6 x the tetrahedron (origin, a, b, c)
+    six_v += d;
+    moment += d * (a + b + c);           // its centroid is (a + b + c) / 4
+  }
+  if (!(std::abs(six_v) > 0)) return std::nullopt;  // the ratio holds for either orientation
+  return Eigen::Vector3d(moment / (4.0 * six_v));
 }
 
 bool mesh_bounds(const TriangleMesh& mesh, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {

@@ -2,6 +2,7 @@
 // from outside (outward normals by the right-hand rule).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -22,6 +23,10 @@ TriangleMesh transformed(const TriangleMesh& mesh, const Pose& b_from_a);
 
 // Signed volume by the divergence theorem (positive for outward-oriented closed meshes), mm^3.
 double mesh_volume(const TriangleMesh& mesh);
+
+// The centroid of the volume a closed mesh bounds (of uniform density: its centre of mass), by the
+// divergence theorem over tetrahedra from the origin; nullopt when it bounds no volume.
+std::optional<Eigen::Vector3d> volume_centroid(const TriangleMesh& mesh);
 
 // Axis-aligned bounds; returns false for an empty mesh.
 bool mesh_bounds(const TriangleMesh& mesh, Eigen::Vector3d& lo, Eigen::Vector3d& hi);

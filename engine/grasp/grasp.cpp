@@ -105,8 +105,15 @@ std::vector<Pair> anti_parallel_pairs(const PlanResult& r, const PlanSettings& s
                                              : "no anti-parallel patch pair")
                            : "";
   auto key = [&](const Pair& p) {
-    if (s.observed_weight <= 0) return p.area;
-    return p.area * (1.0 + s.observed_weight * std::min(r.patches[p.a].laser_share, r.patches[p.b].laser_share));
+    double k = p.area;
+    if (s.observed_weight > 0)
+      k *= 1.0 + s.observed_weight * std::min(r.patches[p.a].laser_share, r.patches[p.b].laser_share);
+    if (s.gravity_lever_scale_mm > 0) {
+      const Eigen::Vector3d mid = 0.5 * (r.patches[p.a].centroid + r.patches[p.b].centroid);
+      const double arm = gravity_lever(r.mass_centre, mid, p.y) / s.gravity_lever_scale_mm;
+      k /= 1.0 + arm * arm;
+    }
+    return k;
   };
   std::stable_sort(pairs.begin(), pairs.end(), [&](const Pair& p, const Pair& q) { return key(p) > key(q); });
   return pairs;
@@ -360,6 +367,12 @@ std::string most_common(const std::map<std::string, int>& counts, const std::str
 
 }  // namespace
 
+double gravity_lever(const std::optional<Eigen::Vector3d>& mass_centre, const Eigen::Vector3d& on_line,
+                     const Eigen::Vector3d& y) {
+  if (!mass_centre) return 0.0;
+  return std::abs((*mass_centre - on_line).dot(y.cross(Eigen::Vector3d::UnitZ())));
+}
+
 bool fills_open_jaws(const Grasp& g, const Gripper& gripper, const PlanSettings& s) {
   return g.width > gripper.max_opening - 2 * s.open_clearance;
 }
@@ -379,7 +392,9 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
         if (facet_observed[size_t(f)]) seen += facets.area[size_t(f)];
       p.laser_share = p.area > 0 ? seen / p.area : 0.0;
     }
-  // III.B: the pairs, largest common projected area first (weighted by what was observed).
+  // III.B: the pairs, largest common projected area first (weighted by what was observed, and by
+  // how far from the part's centre of mass they would hold it).
+  r.mass_centre = volume_centroid(model);
   std::string no_pairs;
   const std::vector<Pair> pairs = anti_parallel_pairs(r, s, no_pairs);
   r.pairs = int(pairs.size());
@@ -452,6 +467,10 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
   for (const auto* last : {&tight, &tight_pads})
     for (const Grasp& g : *last)
       if (int(r.grasps.size()) < s.top_k) r.grasps.push_back(g);
+  for (Grasp& g : r.grasps) {
+    const Eigen::Vector3d y = g.contacts[1].point - g.contacts[0].point;
+    if (y.norm() > 0) g.gravity_lever_mm = gravity_lever(r.mass_centre, g.contacts[0].point, y.normalized());
+  }
   // A pad grasp's contacts have no patch.
   r.pad_grasps = int(std::count_if(r.grasps.begin(), r.grasps.end(), [](const Grasp& g) { return g.contacts[0].patch < 0; }));
   r.tight_grasps = int(std::count_if(r.grasps.begin(), r.grasps.end(), [&](const Grasp& g) { return fills_open_jaws(g, gripper, s); }));
@@ -461,14 +480,16 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
                                        most_common(by_text(r.rejected), "no candidate passed") + ")";
   if (r.grasps.empty() && !r.pad_rejected.empty())
     r.reason += "; closing the pads on the model found none either (" + most_common(r.pad_rejected, "") + ")";
-  // A thin part lying flat: say how little of its sides the pads can reach above the table.
+  // A thin part lying flat: say how little of its sides the pads can reach above the table, and
+  // why it cannot be closed on across its thickness instead: that closing axis is near vertical,
+  // and one jaw would need to be under the part, which lies on the table.
   Eigen::Vector3d lo, hi;
   constexpr double kThinSideMm = 6.0;
   if (r.grasps.empty() && mesh_bounds(model, lo, hi) && hi.z() - table_margin(s) < kThinSideMm) {
-    char b[200];
+    char b[300];
     std::snprintf(b, sizeof b,
                   "; the model stands %.1f mm high, and the pads, kept %.1f mm above the table, meet at most %.1f mm "
-                  "of its sides",
+                  "of its sides; across its thickness one jaw would have to pass under it, below the table",
                   hi.z(), table_margin(s), std::max(0.0, hi.z() - table_margin(s)));
     r.reason += b;
   }

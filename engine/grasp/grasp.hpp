@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,13 @@ struct PlanSettings {
   // smaller laser share of the two), so a pair both of whose patches were observed counts
   // (1 + observed_weight) times its area. 0 ranks by area alone, as the paper does.
   double observed_weight = 0.0;
+  // Departure from the paper: the pads hold the part's weight by friction, and about the closing
+  // axis only by their torsional friction, a fraction of a pad's size times the grip. So pairs
+  // rank by area x (1 + (lever / gravity_lever_scale_mm)^2)^-1, the lever being the arm of the
+  // weight's torque about the closing line (Grasp::gravity_lever_mm). Measured: a steel drill held
+  // by its motor 16 mm off its centre of mass turned in the jaws and dropped in the shake, where
+  // pairs nearer the centre held. 0: by area alone.
+  double gravity_lever_scale_mm = 10.0;
 };
 
 // How far above the table plane every finger stays: the clearance plus the plane's stated error.
@@ -98,6 +106,9 @@ struct Grasp {
   // error: a visual hull contains the part, and is wider where no view sees a face edge-on
   // (engine/observe/inward_excess.hpp). The pick accepts a jaw stop down to width minus both.
   double inward_excess[2] = {0, 0};
+  // The arm of the weight's torque about the closing line, mm: the model's volume centroid's offset
+  // from the line through the contacts, along closing axis x up (horizontal and across the axis).
+  double gravity_lever_mm = 0;
 };
 
 // The gap the jaws open to for the approach and the descent to the grasp pose.
@@ -138,7 +149,14 @@ struct PlanResult {
   std::map<std::string, int> pad_rejected;  // the pads' candidates rejected, by reason
   int pad_grasps = 0;             // of `grasps`, how many came from closing the pads on the model
   int tight_grasps = 0;           // of `grasps`, the last this many leave the open fingers no room (fills_open_jaws)
+  std::optional<Eigen::Vector3d> mass_centre;  // the model's volume centroid (nullopt: not a closed solid)
 };
+
+// The arm of the part's weight about the closing line through `on_line` along `y` (unit): the
+// offset of `mass_centre` along y x up, mm (its length is the sine of the axis' elevation, so a
+// vertical axis has none). 0 without a centre.
+double gravity_lever(const std::optional<Eigen::Vector3d>& mass_centre, const Eigen::Vector3d& on_line,
+                     const Eigen::Vector3d& y);
 
 // Plans on the model's closed surface mesh (world mm). Never throws for "no grasp": see reason.
 // facet_observed: per facet of the model, whether the laser observed it (laser_observed,

@@ -47,6 +47,7 @@ void use_paper_method(ModelSettings& model, PlanSettings& plan) {
   model.paper = true;
   plan.patches.connected = false;
   plan.pad_seat = 0;  // the paper put the jaw tip on the closing line
+  plan.gravity_lever_scale_mm = 0;  // and ranked the pairs by their common area alone
 }
 
 CapturePlan plan_capture(const Capture& capture, ModelResult model, const Gripper& gripper, const PlanSettings& settings) {

@@ -205,18 +205,6 @@ TriangleMesh make_sphere(double radius, const Eigen::Vector3d& centre, int subdi
   return m;
 }
 
-Eigen::Vector3d volume_centroid(const TriangleMesh& mesh) {
-  Eigen::Vector3d acc = Eigen::Vector3d::Zero();
-  double six_v = 0;
-  for (const auto& t : mesh.triangles) {
-    const auto &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
-    const double v = a.dot(b.cross(c));
-    six_v += v;
-    acc += v * (a + b + c) / 4.0;
-  }
-  return six_v != 0 ? Eigen::Vector3d(acc / six_v) : Eigen::Vector3d::Zero();
-}
-
 namespace {
 
 // Lifts (or lowers) a rotated object so that its lowest point touches z = 0.
@@ -239,7 +227,7 @@ bool is_stable(const TriangleMesh& mesh, const Eigen::Matrix3d& r) {
   if (contacts.size() < 3) return false;
   std::vector<cv::Point2f> hull;
   cv::convexHull(contacts, hull);
-  const Eigen::Vector3d c = r * volume_centroid(mesh);
+  const Eigen::Vector3d c = r * volume_centroid(mesh).value_or(Eigen::Vector3d::Zero());
   return cv::pointPolygonTest(hull, cv::Point2f(float(c.x()), float(c.y())), true) > 0.5;
 }
 

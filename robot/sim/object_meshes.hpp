@@ -24,9 +24,6 @@ TriangleMesh make_hex_prism(double af, double h);
 // Icosphere of radius r centred at `centre` (subdivisions: 4 gives 5,120 triangles).
 TriangleMesh make_sphere(double r, const Eigen::Vector3d& centre, int subdivisions = 4);
 
-// Volume centroid of a closed mesh.
-Eigen::Vector3d volume_centroid(const TriangleMesh& mesh);
-
 enum class PoseKind { Flat, Tilted, Random };
 
 // World-from-object pose of an object on the table: flat (as modelled); tilted (propped 18 degrees,

@@ -207,6 +207,31 @@ TEST(Grasp, ABarModelledAlmostAsLongAsTheOpeningIsClosedOnAcrossFirst) {
   EXPECT_EQ(r.tight_grasps, end_to_end);
 }
 
+// A T of two solids on the table: a fin 60 x 10 x 50 mm, and a 65 x 45 x 40 mm block it stands
+// against (too long to close on end to end), which holds 80% of the volume. The fin's faces are the
+// largest pair (3000 against 2600 mm^2), its closing line 50 mm from the centre of mass; the
+// block's sides are 13 mm from it. By area alone (the paper) the fin comes first; weighed by the
+// lever, the block.
+TEST(Grasp, PairsNearTheCentreOfMassRankBeforeLargerOnesFarFromIt) {
+  TriangleMesh part = transformed(sim::make_box(60, 10, 50), make_pose(Eigen::Matrix3d::Identity(), {30, 0, 0}));
+  append_mesh(part, transformed(sim::make_box(65, 45, 40), make_pose(Eigen::Matrix3d::Identity(), {92.5, 0, 0})));
+  const double centre_x = (30000 * 30 + 117000 * 92.5) / 147000.0;
+  PlanSettings s = exact_mesh_settings();
+  s.top_k = 3;
+  const PlanResult weighed = plan_grasp(part, Gripper{}, s);
+  ASSERT_TRUE(weighed.mass_centre) << "two closed boxes bound a volume";
+  EXPECT_NEAR(weighed.mass_centre->x(), centre_x, 1e-6);
+  ASSERT_FALSE(weighed.grasps.empty()) << weighed.reason;
+  const Grasp& best = weighed.grasps.front();
+  EXPECT_NEAR(best.width, 45.0, 0.5) << "across the block";
+  EXPECT_NEAR(best.gravity_lever_mm, 92.5 - centre_x, 0.5);
+  s.gravity_lever_scale_mm = 0;
+  const PlanResult by_area = plan_grasp(part, Gripper{}, s);
+  ASSERT_FALSE(by_area.grasps.empty()) << by_area.reason;
+  EXPECT_NEAR(by_area.grasps.front().width, 10.0, 0.5) << "across the fin";
+  EXPECT_NEAR(by_area.grasps.front().gravity_lever_mm, centre_x - 30, 0.5);
+}
+
 // 2 mm of plate: with the tip 1 mm over the table the pads would hold a 1 mm strip of its edge
 // (one row of the pads' rays); the patch pairs need 3 mm under the pads.
 TEST(Grasp, ThinPlateLyingFlatIsNotGraspedThroughTheTable) {
@@ -221,6 +246,8 @@ TEST(Grasp, ThinPlateLyingFlatIsNotGraspedThroughTheTable) {
   // And the planner says why: how little of its sides the pads reach above the table.
   EXPECT_NE(r.reason.find("the model stands 2.0 mm high, and the pads, kept 1.0 mm above the table, meet at most 1.0 mm"),
             std::string::npos)
+      << r.reason;
+  EXPECT_NE(r.reason.find("across its thickness one jaw would have to pass under it, below the table"), std::string::npos)
       << r.reason;
 }
 

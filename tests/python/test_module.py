@@ -48,6 +48,9 @@ def test_plan_gives_the_grasp_the_command_line_gives(tmp_path, modelled):
     # The hull's inward excess under each pad, as grasp.json's contacts state it.
     assert list(g.inward_excess) == [c["inward_excess"] for c in cli["contacts"]]
     assert all(0 <= e <= 12 for e in g.inward_excess)
+    # The arm of the part's weight about the closing line, as grasp.json's quality states it.
+    assert g.gravity_lever_mm == cli["quality"]["gravity_lever_mm"]
+    assert 0 <= g.gravity_lever_mm < 30
     names = [name for name, _ in g.waypoints]
     assert names == ["approach", "grasp", "lift"]
     for (_, pose), wp in zip(g.waypoints, json.load(open(out / "grasp.json"))["waypoints"]):
