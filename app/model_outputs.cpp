@@ -26,7 +26,7 @@ ModelResult stream_views_and_frames(const std::string& capture_dir, const Captur
   };
   ModelStream stream(capture, first_round_settings(streamed));
   feed(stream);
-  ModelResult r = segment_again_by_colour(capture, stream.finish(), streamed, feed);
+  ModelResult r = segment_again_by_colour(capture, std::move(stream).finish(), streamed, feed);
   r.registration = registration;
   return r;
 }

@@ -213,7 +213,7 @@ class PyModelStream {
     if (!stream_) throw PipelineError("the stream was finished already");
     ModelResult r = [&] {
       py::gil_scoped_release release;
-      return stream_->finish();
+      return std::move(*stream_).finish();  // reset below: its beam data moves into the result
     }();
     stream_.reset();
     return PyModel{capture_, options_, std::move(r)};

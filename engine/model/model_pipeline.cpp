@@ -268,16 +268,30 @@ void ModelStream::carve_confirmed_holes(const LaserSurface& laser, BeamData& dat
   }
 }
 
-ModelResult ModelStream::finish() {
-  // The silhouette model is kept as it is; the combined one starts as its copy and is carved in
-  // place (two copies of the beam data, no zeroed scratch: 30 MB each at 0.5 mm).
+void ModelStream::check_all_arrived() const {
   for (size_t i = 0; i < have_view_.size(); ++i)
     if (!have_view_[i]) throw PipelineError("views[" + std::to_string(i) + "] never arrived");
   for (size_t i = 0; i < have_frame_.size(); ++i)
     if (!have_frame_[i])
       throw PipelineError("laser.frames[" + std::to_string(i) + "] never arrived (a model without the laser is not "
                           "what the capture describes)");
-  ModelResult r{beams_, data_, data_, {}, {}, {}, {}, ms_, {}, std::nullopt};
+}
+
+ModelResult ModelStream::finish() & {
+  check_all_arrived();
+  return finish_from(data_);
+}
+
+ModelResult ModelStream::finish() && {
+  check_all_arrived();
+  return finish_from(std::move(data_));
+}
+
+ModelResult ModelStream::finish_from(BeamData silhouette_only) {
+  // The silhouette model is kept as it is; the combined one starts as its copy and is carved in
+  // place (two copies of the beam data, no zeroed scratch: 30 MB each at 0.5 mm). The braces
+  // initialise in order: the copy first, then the move.
+  ModelResult r{beams_, silhouette_only, std::move(silhouette_only), {}, {}, {}, {}, ms_, {}, std::nullopt};
   for (size_t i = 0; i < silhouettes_.size(); ++i)
     if (silhouettes_[i].touches_border)
       r.warnings.push_back("views[" + std::to_string(i) + "]: silhouette touches the image border");
@@ -368,7 +382,7 @@ ModelResult build_model(const Capture& capture, const ModelSettings& settings) {
   ModelStream stream(capture, first_round_settings(settings));
   stream.add_views(capture.views);
   if (capture.laser) stream.add_laser_frames(capture.laser->frames);
-  return segment_again_by_colour(capture, stream.finish(), settings, [&](ModelStream& again) {
+  return segment_again_by_colour(capture, std::move(stream).finish(), settings, [&](ModelStream& again) {
     again.add_views(capture.views);
     if (capture.laser) again.add_laser_frames(capture.laser->frames);
   });
@@ -395,7 +409,7 @@ ModelResult segment_again_by_colour(const Capture& capture, ModelResult out, con
       if (!r.proven_empty[i].empty()) again.prove_empty(i, r.proven_empty[i]);
     feed(again);
     const ModelTimings before = out.ms;
-    out = again.finish();
+    out = std::move(again).finish();
     out.ms.silhouettes += before.silhouettes;
     out.ms.carve += before.carve;
     out.ms.laser += before.laser;

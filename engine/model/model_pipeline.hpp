@@ -142,12 +142,17 @@ class ModelStream {
   void add_views(const std::vector<View>& views);
   void add_laser_frames(const std::vector<View>& frames);
   // Throws PipelineError naming the first view or laser frame of the capture that never arrived.
-  ModelResult finish();
+  // On a stream that is done with (std::move(stream).finish()) the result takes the stream's beam
+  // data instead of a copy: one copy of the beams fewer at the peak (120 MB at 0.25 mm beams).
+  ModelResult finish() &;
+  ModelResult finish() &&;
 
  private:
   // Carves `data` by view `index` (with its contour when already prepared).
   void carve_by(size_t index, BeamData& data, const ViewContour* ready = nullptr);
   ViewContour contour_of(size_t index) const;
+  void check_all_arrived() const;
+  ModelResult finish_from(BeamData silhouette_only);
   void carve_confirmed_holes(const LaserSurface& laser, BeamData& data);
   void triangulate(size_t index, const View& frame);
   // Frames just triangulated: linked with their neighbours, then proven once every view is in.
