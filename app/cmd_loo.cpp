@@ -12,6 +12,9 @@
 #include "eval/leave_one_out.hpp"
 #include "engine/silhouette/silhouette.hpp"
 #include "io/capture_io.hpp"
+#include "io/image_file.hpp"
+#include "io/json_fields.hpp"
+#include "io/output_folder.hpp"
 #include "io/multiview_import.hpp"
 
 namespace beamgrasp::app {
@@ -24,7 +27,24 @@ struct LooOptions {
   bool json = false;
   double min_median = 0;
   bool peer = false;
+  std::string debug;
 };
+
+// DIR/NN.png per view left out (agreement_picture) and DIR/pictures.txt, the folder replaced whole.
+void write_loo_pictures(const std::string& dir, const Capture& capture, const LeaveOneOut& loo) {
+  io::OutputFolder folder(dir, {"pictures.txt"});
+  for (const LeaveOneOutView& v : loo.views) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%02zu.png", v.index);
+    io::write_png_file(folder.path() / name,
+                       agreement_picture(capture.views[v.index].image, v.model_mask, v.silhouette));
+  }
+  io::write_text_atomically((folder.path() / "pictures.txt").string(),
+                            "beamgrasp loo --debug: NN.png, view NN left out: the model from the other views "
+                            "reprojected into it against its silhouette: agreeing (grey), the silhouette missed (red), "
+                            "the model outside it (blue), over the view darkened.\n");
+  folder.commit();
+}
 
 nlohmann::json agreement_json(const SilhouetteAgreement& a) {
   return {{"iou", a.iou}, {"missed", a.missed}, {"extra", a.extra}, {"model_px", a.model_px},
@@ -44,9 +64,14 @@ std::function<ExitStatus()> add_loo_command(CLI::App& app) {
                 "Beside each view, the same leave-one-out from a plain voxel-centre carve of the same silhouettes "
                 "at the beam size (each view's own camera, outside_image honoured): how far ahead of the crude "
                 "method the model is");
+  sub->add_option("--debug", opt->debug,
+                  "Also write pictures here: NN.png, where the model from the other views covers view NN's "
+                  "silhouette, misses it (red) and lies outside it (blue)");
   sub->add_option("--min-median", opt->min_median, "Exit status 3 when the median IoU is below this")
       ->check(CLI::Range(0.0, 1.0));
   return [opt]() {
+    // The pictures' folder refused before any work when it is not ours or holds the capture.
+    if (!opt->debug.empty()) io::OutputFolder::check_target(opt->debug, {"pictures.txt"}, {opt->capture});
     const Capture capture = io::read_capture(opt->capture);
     // A view the capture does not have is a value out of its range: bad usage (exit 2).
     if (opt->view >= int(capture.views.size()))
@@ -58,7 +83,8 @@ std::function<ExitStatus()> add_loo_command(CLI::App& app) {
     const ModelSettings s = model_settings(opt->model);
     std::optional<size_t> only;
     if (opt->view >= 0) only = size_t(opt->view);
-    const LeaveOneOut loo = leave_one_out(capture, s, only, opt->peer);
+    const LeaveOneOut loo = leave_one_out(capture, s, only, opt->peer, !opt->debug.empty());
+    if (!opt->debug.empty()) write_loo_pictures(opt->debug, capture, loo);
     // Held-out views, when the import left some under truth/: compared with their masks when
     // they have them, else with their own silhouette.
     std::vector<std::string> names;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <opencv2/imgproc.hpp>
+
 #include "base/error.hpp"
 #include "eval/voxel_peer.hpp"
 
@@ -18,7 +20,7 @@ double median_of(std::vector<double> v) {
 }  // namespace
 
 LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings, std::optional<size_t> only,
-                          bool peer) {
+                          bool peer, bool keep_masks) {
   if (capture.views.size() < 2) throw PipelineError("leave-one-out needs at least two views");
   if (only && *only >= capture.views.size())
     throw InputError("view " + std::to_string(*only), "the capture has " + std::to_string(capture.views.size()) + " views");
@@ -32,7 +34,11 @@ LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings,
     const ModelResult r = build_model(rest, settings);
     const View& v = capture.views[k];
     const cv::Mat model = reproject_mesh(r.mesh, capture.camera_of(v), v.camera_from_world);
-    LeaveOneOutView result{k, compare_masks(model, all.silhouettes[k].mask), std::nullopt};
+    LeaveOneOutView result{k, compare_masks(model, all.silhouettes[k].mask), std::nullopt, {}, {}};
+    if (keep_masks) {
+      result.model_mask = model;
+      result.silhouette = all.silhouettes[k].mask;
+    }
     if (peer) {
       std::vector<cv::Mat> masks;
       std::vector<size_t> use;
@@ -56,6 +62,28 @@ LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings,
   if (!peer_iou.empty()) {
     out.peer_median_iou = median_of(peer_iou);
     out.peer_min_iou = *std::min_element(peer_iou.begin(), peer_iou.end());
+  }
+  return out;
+}
+
+cv::Mat agreement_picture(const cv::Mat& image, const cv::Mat& model_mask, const cv::Mat& silhouette) {
+  CV_Assert(model_mask.size() == silhouette.size() && model_mask.type() == CV_8U && silhouette.type() == CV_8U);
+  cv::Mat out;
+  if (image.size() == model_mask.size() && image.depth() == CV_8U) {
+    if (image.channels() == 1) cv::cvtColor(image, out, cv::COLOR_GRAY2BGR);
+    else if (image.channels() == 3) out = image.clone();
+  }
+  if (out.empty()) out = cv::Mat(model_mask.size(), CV_8UC3, cv::Scalar::all(0));
+  out *= 0.25;
+  for (int y = 0; y < out.rows; ++y) {
+    const auto* m = model_mask.ptr<uint8_t>(y);
+    const auto* s = silhouette.ptr<uint8_t>(y);
+    auto* o = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < out.cols; ++x) {
+      if (m[x] && s[x]) o[x] = cv::Vec3b(160, 160, 160);
+      else if (s[x]) o[x] = cv::Vec3b(0, 0, 255);
+      else if (m[x]) o[x] = cv::Vec3b(255, 64, 0);
+    }
   }
   return out;
 }

@@ -16,6 +16,9 @@ struct LeaveOneOutView {
   size_t index = 0;                // into capture.views
   SilhouetteAgreement agreement;
   std::optional<SilhouetteAgreement> peer;  // the voxel-centre carve's (eval/voxel_peer.hpp), when asked
+  // With keep_masks: the others' model reprojected into the view, and the silhouette it was compared
+  // with (8-bit, 255 inside), for pictures of where they disagree (agreement_picture).
+  cv::Mat model_mask, silhouette;
 };
 
 struct LeaveOneOut {
@@ -29,7 +32,12 @@ struct LeaveOneOut {
 // with a voxel-centre carve of the other views' same silhouettes at the beam size. Throws
 // PipelineError as build_model does.
 LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings, std::optional<size_t> only = {},
-                          bool peer = false);
+                          bool peer = false, bool keep_masks = false);
+
+// One view's agreement as a picture: grey where the model and the silhouette agree, red where the
+// silhouette is not covered (missed), blue where the model lies outside it (extra), over the
+// view's image darkened to a quarter (8-bit BGR, the image's size).
+cv::Mat agreement_picture(const cv::Mat& image, const cv::Mat& model_mask, const cv::Mat& silhouette);
 
 // The model from every view of `capture`, reprojected into `held_out` (a view the capture does
 // not hold) and compared with `silhouette`.

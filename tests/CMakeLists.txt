@@ -33,6 +33,7 @@ add_executable(beamgrasp_tests
   engine/pad_grasps_test.cpp
   engine/patches_test.cpp
   engine/table_clearance_test.cpp
+  engine/leave_one_out_test.cpp
   engine/voxel_peer_test.cpp
   engine/surface_evidence_test.cpp
   engine/grasp_observation_test.cpp

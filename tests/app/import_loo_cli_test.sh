@@ -100,6 +100,12 @@ assert 0.5 < p["iou"] <= 1 and 0 <= p["missed"] <= 1, p
 assert j["peer_median_iou"] == p["iou"] and j["peer_min_iou"] == p["iou"], j
 PY
 "$BG" loo "$W/dino" --view 4 --peer | grep -q "voxel-centre peer at 2.00 mm: median IoU" || fail "loo --peer prints no peer line"
+"$BG" loo "$W/dino" --view 4 --debug "$W/loo-debug" > /dev/null 2> "$W/loo-debug.err" || fail "loo --debug: $(cat "$W/loo-debug.err")"
+[ -s "$W/loo-debug/04.png" ] && [ -s "$W/loo-debug/pictures.txt" ] || fail "loo --debug pictures: $(ls "$W/loo-debug")"
+# A --debug folder that is the capture is refused before any work, and the capture is left whole.
+"$BG" loo "$W/dino" --view 4 --debug "$W/dino" > /dev/null 2> "$W/loo-debug-bad.err"
+rc=$?; [ $rc -eq 1 ] || fail "loo --debug onto the capture should exit 1 (exit $rc)"
+[ -s "$W/dino/capture.json" ] || fail "loo --debug onto the capture touched it"
 "$BG" loo "$W/dino" --view 4 --min-median 0.999 > /dev/null 2>&1
 rc=$?; [ $rc -eq 3 ] || fail "--min-median above the median should exit 3 (exit $rc)"
 "$BG" model "$W/dino" --out "$W/model" --debug "$W/debug" > "$W/model.log" 2>&1 || fail "model --debug: $(cat "$W/model.log")"
