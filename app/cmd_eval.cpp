@@ -177,6 +177,10 @@ EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot:
     r.incoherence_after_px = o.result.model->registration->incoherence_after_px;
   }
   r.planned_width = o.planned_width;
+  if (!o.result.plan.grasps.empty()) {
+    const int rank = o.result.pick.held && o.result.pick.rank >= 0 ? o.result.pick.rank : 0;
+    r.gravity_lever_mm = o.result.grasp_at(rank).gravity_lever_mm;
+  }
   r.true_width = o.true_width;
   if (o.width_check) {
     r.width_low = o.width_check->low;

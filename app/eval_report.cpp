@@ -45,6 +45,7 @@ nlohmann::json EvalRecord::to_json() const {
                          {"incoherence_px", {{"before", incoherence_before_px}, {"after", incoherence_after_px}}}};
   j["planned_width_mm"] = planned_width;
   j["true_width_mm"] = true_width;
+  if (gravity_lever_mm >= 0) j["gravity_lever_mm"] = gravity_lever_mm;
   if (width_in_interval >= 0) {
     j["accepted_width_mm"] = {width_low, width_high};
     j["closed_true_width_mm"] = closed_true_width;

@@ -20,6 +20,7 @@ struct EvalRecord {
   std::string failure_stage, failure_reason;
   double iou = -1, top_rms_mm = -1, missed_fraction = -1;  // -1: no model
   double planned_width = 0, true_width = 0;
+  double gravity_lever_mm = -1;                   // of the grasp that held, else the best (-1: no grasp)
   double width_error_mm = 3.0;                    // the model's stated width error: the pick's tolerance
   double wider_allowance_mm = 4.5;                // what the pick allows more on the wide side
   // The last grasp the jaws closed on (held or not): the jaw stops the pick accepted, and whether

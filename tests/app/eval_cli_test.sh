@@ -39,6 +39,9 @@ for r in rows:
     assert lo <= r["closed_true_width_mm"] <= hi and r["width_in_interval"] is True, r
     assert lo <= r["planned_width_mm"] - r["stated_width_error_mm"] + 1e-9, r
     assert r["fingers_clear_of_table"] is True and r["lowest_finger_mm"] >= 0, r
+    # The arm of the part's weight about the held grasp's closing line: these parts are held
+    # near their centre (a lever of a few mm, never the far end of the bracket's L).
+    assert 0 <= r["gravity_lever_mm"] < 15, r
 assert max(r["pad_laser_share_min"] for r in rows) > 0, rows
 # Most faces over the grid (a rate: a single run's share swings with the pose; measured over the
 # 36-run level-1 grid, 97 of 136 faces with the contour carve and 95 with the lattice).
