@@ -183,12 +183,17 @@ Capture stream_capture(const py::dict& camera, const Eigen::Vector3d& workspace_
   return c;
 }
 
-// ModelStream (engine/model/model_pipeline.hpp) over a capture it owns.
+// ModelStream (engine/model/model_pipeline.hpp) over a capture it owns. Without laser frames (a
+// real photograph set) finish() runs the rounds of multi-view segmentation as `model` does, each
+// fed the views the capture kept; a stream with laser frames keeps only their stripes, so it
+// cannot be fed again, and it segments once with the last round's settings.
 class PyModelStream {
  public:
   PyModelStream(Capture capture, app::ModelOptions options)
       : capture_(std::make_shared<Capture>(std::move(capture))), options_(std::move(options)),
-        stream_(std::make_unique<ModelStream>(*capture_, app::model_settings(options_))) {}
+        settings_(app::model_settings(options_)),
+        rounds_(!capture_->laser),
+        stream_(std::make_unique<ModelStream>(*capture_, rounds_ ? first_round_settings(settings_) : settings_)) {}
 
   void add_view(int index, const py::array& image, const Pose& camera_from_world) {
     // Copied: the capture keeps the view, as a capture read from a folder does.
@@ -213,7 +218,10 @@ class PyModelStream {
     if (!stream_) throw PipelineError("the stream was finished already");
     ModelResult r = [&] {
       py::gil_scoped_release release;
-      return std::move(*stream_).finish();  // reset below: its beam data moves into the result
+      ModelResult first = std::move(*stream_).finish();  // reset below: its beam data moves into the result
+      if (!rounds_) return first;
+      return segment_again_by_colour(*capture_, std::move(first), settings_,
+                                     [&](ModelStream& again) { again.add_views(capture_->views); });
     }();
     stream_.reset();
     return PyModel{capture_, options_, std::move(r)};
@@ -234,6 +242,8 @@ class PyModelStream {
 
   std::shared_ptr<Capture> capture_;
   app::ModelOptions options_;
+  ModelSettings settings_;
+  bool rounds_;  // no laser frames: finish() can feed the views again
   std::unique_ptr<ModelStream> stream_;
 };
 
@@ -318,6 +328,10 @@ void define_engine(py::module_& m) {
       .def_property_readonly("non_empty_beams", [](const PyModel& p) { return p.result.combined.non_empty(); })
       .def_property_readonly("laser_points", [](const PyModel& p) { return p.result.laser.surface.size(); })
       .def_property_readonly("warnings", [](const PyModel& p) { return p.result.warnings; })
+      .def_property_readonly(
+          "segmentation_rounds", [](const PyModel& p) { return p.result.rounds.size(); },
+          "rounds of multi-view segmentation run (views segmented by colour, segmented again where the others "
+          "prove pixels empty)")
       .def_property_readonly("timings_ms", [](const PyModel& p) {
         const ModelTimings& t = p.result.ms;
         return std::map<std::string, double>{{"silhouettes", t.silhouettes}, {"carve", t.carve}, {"laser", t.laser},

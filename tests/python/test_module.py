@@ -99,6 +99,30 @@ def test_streaming_gives_the_model_of_the_whole_capture(capture, modelled):
         s.finish()
 
 
+def test_a_stream_without_laser_frames_runs_the_segmentation_rounds(tmp_path):
+    # A rendered capture on a blue cloth with folds, its laser frames dropped: a photograph set.
+    # Its views take the colour path, and the model from the folder runs a round of multi-view
+    # segmentation; the stream, given the same views, must give the same model.
+    cap = tmp_path / "cloth"
+    subprocess.run([BIN, "capture", "--sim", "--object", "hexnut", "--pose", "tilted", "--seed", "3", "--pad", "blue",
+                    "--pad-folds", "3", "--out", str(cap)], check=True, capture_output=True)
+    j = json.load(open(cap / "capture.json"))
+    j.pop("laser")
+    json.dump(j, open(cap / "capture.json", "w"))
+    photos = beamgrasp.load_capture(str(cap))
+    assert photos.laser_frames == 0
+    batch = beamgrasp.model(photos)
+    assert batch.segmentation_rounds == 1
+    lo, hi = photos.workspace
+    s = beamgrasp.ModelStream(photos.camera, lo, hi, views=photos.views, outside_image=photos.outside_image)
+    for i in range(photos.views):
+        s.add_view(i, photos.view_image(i), photos.view_pose(i))
+    streamed = s.finish()
+    assert streamed.segmentation_rounds == 1
+    assert np.array_equal(streamed.vertices, batch.vertices)
+    assert np.array_equal(streamed.faces, batch.faces)
+
+
 def test_a_stream_missing_a_view_says_which(capture):
     lo, hi = capture.workspace
     s = beamgrasp.ModelStream(capture.camera, lo, hi, views=capture.views)
