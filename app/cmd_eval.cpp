@@ -147,11 +147,14 @@ void record_face_coverage(const sim::SimRunOutcome& o, const TriangleMesh& objec
   }
 }
 
-// The laser share under the pads of the grasp the pick used (the one that held, else the best).
+// The rank of the grasp the pick used: the one that held, else the best.
+int rank_used(const sim::SimRunOutcome& o) { return o.result.pick.held && o.result.pick.rank >= 0 ? o.result.pick.rank : 0; }
+
+// The laser share under the pads of the grasp the pick used.
 void record_pad_evidence(const sim::SimRunOutcome& o, const Gripper& gripper, EvalRecord& r) {
   const PlanResult& plan = o.result.plan;
   if (!o.result.model || plan.grasps.empty()) return;
-  const int rank = o.result.pick.held && o.result.pick.rank >= 0 ? o.result.pick.rank : 0;
+  const int rank = rank_used(o);
   const auto pads =
       pad_evidence(o.result.acquisition.capture, *o.result.model, plan, {o.result.grasp_at(rank)}, gripper).front();
   r.pad_laser_min = std::min(pads[0].laser, pads[1].laser);
@@ -177,10 +180,7 @@ EvalRecord record_of(const GridRun& g, const sim::SimRunOutcome& o, const robot:
     r.incoherence_after_px = o.result.model->registration->incoherence_after_px;
   }
   r.planned_width = o.planned_width;
-  if (!o.result.plan.grasps.empty()) {
-    const int rank = o.result.pick.held && o.result.pick.rank >= 0 ? o.result.pick.rank : 0;
-    r.gravity_lever_mm = o.result.grasp_at(rank).gravity_lever_mm;
-  }
+  if (!o.result.plan.grasps.empty()) r.gravity_lever_mm = o.result.grasp_at(rank_used(o)).gravity_lever_mm;
   r.true_width = o.true_width;
   if (o.width_check) {
     r.width_low = o.width_check->low;

@@ -75,9 +75,8 @@ struct PlanSettings {
   // Departure from the paper: the pads hold the part's weight by friction, and about the closing
   // axis only by their torsional friction, a fraction of a pad's size times the grip. So pairs
   // rank by area x (1 + (lever / gravity_lever_scale_mm)^2)^-1, the lever being the arm of the
-  // weight's torque about the closing line (Grasp::gravity_lever_mm). Measured: a steel drill held
-  // by its motor 16 mm off its centre of mass turned in the jaws and dropped in the shake, where
-  // pairs nearer the centre held. 0: by area alone.
+  // weight's torque about the closing line (Grasp::gravity_lever_mm): a heavy part held far from its
+  // centre of mass turns in the jaws (docs/results.md, "Household shapes"). 0: by area alone.
   double gravity_lever_scale_mm = 10.0;
 };
 

@@ -143,7 +143,7 @@ class ModelStream {
   void add_laser_frames(const std::vector<View>& frames);
   // Throws PipelineError naming the first view or laser frame of the capture that never arrived.
   // On a stream that is done with (std::move(stream).finish()) the result takes the stream's beam
-  // data instead of a copy: one copy of the beams fewer at the peak (120 MB at 0.25 mm beams).
+  // data instead of a copy: one copy of the beams fewer at the peak.
   ModelResult finish() &;
   ModelResult finish() &&;
 
