@@ -5,7 +5,7 @@ target_include_directories(beamgrasp_app_settings PUBLIC ${PROJECT_SOURCE_DIR}) 
 set_target_properties(beamgrasp_app_settings PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(beamgrasp main.cpp cmd_capture.cpp cmd_model.cpp cmd_plan.cpp cmd_run.cpp cmd_views.cpp cmd_calibrate.cpp cmd_bench.cpp
-               cmd_eval.cpp cmd_import.cpp cmd_loo.cpp debug_pictures.cpp eval_report.cpp model_outputs.cpp
+               cmd_eval.cpp cmd_import.cpp cmd_loo.cpp debug_pictures.cpp eval_report.cpp eval_scenes.cpp model_outputs.cpp
                option_checks.cpp model_options.cpp success_plot.cpp)
 target_link_libraries(beamgrasp PRIVATE beamgrasp_app_settings beamgrasp_runs beamgrasp_sim beamgrasp_eval beamgrasp_robot beamgrasp_io beamgrasp_engine
                                         CLI11::CLI11 spdlog::spdlog)

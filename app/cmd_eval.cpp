@@ -15,6 +15,7 @@
 #include "robot/sim/household_set.hpp"
 #include "app/model_options.hpp"
 #include "app/eval_report.hpp"
+#include "app/eval_scenes.hpp"
 #include "app/success_plot.hpp"
 #include "base/error.hpp"
 #include "eval/face_coverage.hpp"
@@ -40,6 +41,8 @@ struct EvalOptions {
   ViewOptions views;
   bool no_physics = false;
   double min_success = -1;
+  std::string scene_sizes;  // --scene-size: scenes of several objects instead of one
+  int scenes = 0;           // --scenes K: seeds 1-K
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -303,6 +306,62 @@ std::vector<EvalRecord> run_grid(const std::vector<GridRun>& grid, const std::ma
   return records;
 }
 
+// --scene-size: every scene of the grid on `jobs` threads, each record in its grid place.
+std::vector<nlohmann::json> run_scene_grid(const std::vector<SceneGridRun>& grid,
+                                           const std::map<std::string, sim::SimObject>& loaded,
+                                           const sim::SimRunSpec& base, const EvalOptions& opt) {
+  std::vector<nlohmann::json> records(grid.size());
+  std::atomic<size_t> next{0};
+  std::atomic<int> done{0}, cleared{0};
+  std::mutex print;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (size_t i = next++; i < grid.size(); i = next++) {
+      const SceneGridRun& g = grid[i];
+      sim::SceneRunSpec spec;
+      for (const std::string& name : g.objects) spec.objects.push_back(loaded.at(name));
+      spec.seed = g.seed;
+      spec.errors = sim::errors_at_level(g.level);
+      spec.calibration = base.calibration;
+      spec.gripper = base.gripper;
+      spec.model = base.model;
+      spec.physics = base.physics;
+      robot::CycleLog log;
+      try {
+        records[i] = scene_record(g, sim::run_sim_scene(spec, log));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(print);
+        if (!failure) failure = std::current_exception();
+        next = grid.size();
+        return;
+      }
+      const int d = ++done, c = cleared += records[i]["cleared"].get<bool>();
+      std::lock_guard<std::mutex> lock(print);
+      std::printf("eval %d/%zu: %d objects seed %u level %g: %s (cleared %d of %d)\n", d, grid.size(), g.size, g.seed,
+                  g.level, records[i]["cleared"].get<bool>() ? "cleared" : records[i]["reason"].get<std::string>().c_str(),
+                  c, d);
+      std::fflush(stdout);
+    }
+  };
+  const int jobs = opt.jobs > 0 ? opt.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return records;
+}
+
+std::vector<int> parse_scene_sizes(const std::string& text) {
+  std::vector<int> sizes;
+  for (const std::string& part : split(text)) {
+    if (part.size() != 1 || part[0] < '2' || part[0] > '5')
+      throw CLI::ValidationError("--scene-size", "expected objects per scene from 2 to 5, got '" + part + "'");
+    sizes.push_back(part[0] - '0');
+  }
+  if (sizes.empty()) throw CLI::ValidationError("--scene-size", "no size given");
+  return sizes;
+}
+
 // results.jsonl, summary.md (the command line that made it on top) and success.png.
 std::string write_eval_report(const std::vector<EvalRecord>& records, const EvalOptions& opt, const fs::path& folder) {
   std::string results;
@@ -337,8 +396,57 @@ void add_eval_options(CLI::App& sub, EvalOptions& opt) {
   add_model_options(sub, opt.model, ModelOptionsFor::Run);
   add_view_options(sub, opt.views);
   sub.add_flag("--no-physics", opt.no_physics, "Judge holds by rays from the pads only (no MuJoCo)");
-  sub.add_option("--min-success", opt.min_success, "Exit 3 when the overall success rate is under this (0-1)")
+  sub.add_option("--scene-size", opt.scene_sizes,
+                 "Scenes of several objects (comma list of sizes, 2 to 5): each scene draws that many from --objects "
+                 "by its seed, lays them out in a 160 mm disc and clears the table (run --objects); --poses is not "
+                 "used. summary.md gives the clearance rate and the per-attempt success by scene size");
+  sub.add_option("--scenes", opt.scenes, "With --scene-size: K scenes a size (seeds 1-K; else --seeds)")
+      ->check(CLI::Range(1, 100000));
+  sub.add_option("--min-success", opt.min_success, "Exit 3 when the overall success rate (with --scene-size: the clearance rate) is under this (0-1)")
       ->check(CLI::Range(0.0, 1.0));
+}
+
+// eval --scene-size: the clearing loop over scenes drawn from the objects.
+ExitStatus eval_scenes(const EvalOptions& opt) {
+  const std::vector<std::string> pool = expand_objects(opt.objects);
+  const std::vector<int> sizes = parse_scene_sizes(opt.scene_sizes);
+  std::vector<unsigned> seeds;
+  if (opt.scenes > 0)
+    for (int k = 1; k <= opt.scenes; ++k) seeds.push_back(unsigned(k));
+  else
+    seeds = parse_seeds(opt.seeds);
+  const std::vector<SceneGridRun> grid = scene_grid(pool, sizes, seeds, parse_levels(opt.levels));
+  std::map<std::string, sim::SimObject> loaded;
+  for (const auto& o : pool) loaded.emplace(o, sim::sim_object(o));
+  sim::SimRunSpec base;
+  if (!opt.gripper.empty()) base.gripper = io::read_gripper(opt.gripper);
+  std::vector<fs::path> inputs(pool.begin(), pool.end());
+  inputs.insert(inputs.end(), {opt.gripper, opt.calibration});
+  io::OutputFolder folder(opt.out, {"results.jsonl"}, inputs);
+  base.calibration = eval_calibration(opt, folder.path());
+  base.model = model_choice(opt.model);
+  base.physics = !opt.no_physics;
+  const std::vector<nlohmann::json> records = run_scene_grid(grid, loaded, base, opt);
+  std::string results;
+  for (const auto& r : records) results += r.dump() + "\n";
+  std::ostringstream cmd;
+  cmd << "beamgrasp eval --objects " << opt.objects << " --scene-size " << opt.scene_sizes
+      << (opt.scenes > 0 ? " --scenes " + std::to_string(opt.scenes) : " --seeds " + opt.seeds) << " --error-levels "
+      << opt.levels << (opt.no_physics ? " --no-physics" : "") << option_line(opt.model, ModelOptionsFor::Run);
+  const std::string md = scene_summary_markdown(records, cmd.str());
+  io::write_text_atomically((folder.path() / "results.jsonl").string(), results);
+  io::write_text_atomically((folder.path() / "summary.md").string(), md);
+  folder.commit();
+  std::printf("%s", md.c_str());
+  std::printf("\nwrote %s/results.jsonl, summary.md\n", folder.target().c_str());
+  int cleared = 0;
+  for (const auto& r : records) cleared += r["cleared"].get<bool>();
+  const double rate = records.empty() ? 0.0 : double(cleared) / double(records.size());
+  if (opt.min_success >= 0 && rate < opt.min_success) {
+    std::fprintf(stderr, "eval: clearance rate %.1f%% is under --min-success %.1f%%\n", 100 * rate, 100 * opt.min_success);
+    return ExitStatus::Pipeline;
+  }
+  return ExitStatus::Ok;
 }
 
 }  // namespace
@@ -351,6 +459,7 @@ std::function<ExitStatus()> add_eval_command(CLI::App& app) {
               "DIR/summary.md, DIR/success.png. Exits 0, or 3 when the rate is under --min-success.");
   add_eval_options(*sub, *opt);
   return [opt]() {
+    if (!opt->scene_sizes.empty()) return eval_scenes(*opt);
     std::vector<std::string> objects;
     const std::vector<GridRun> grid = eval_grid(*opt, objects);
     // Every object is read (and decomposed) once, before any run: a bad file fails at once.

@@ -15,6 +15,7 @@
 #include "base/stopwatch.hpp"
 #include "robot/runs/bridge_run.hpp"
 #include "robot/runs/run_folder.hpp"
+#include "robot/runs/scene_run_folder.hpp"
 #include "robot/runs/serial_run.hpp"
 #include "robot/sim/object_meshes.hpp"
 #include "robot/runs/sim_run.hpp"
@@ -27,6 +28,7 @@ namespace {
 
 struct RunOptions {
   std::string robot = "sim", object = "hexnut", pose = "flat", out, calibration, camera = "sim", gripper;
+  std::vector<std::string> objects;  // several on the table (--objects)
   unsigned seed = 1;
   ModelOptions model;
   ViewOptions views;
@@ -70,6 +72,47 @@ void print_summary(const robot::RunOutcome& rec, const robot::CycleLog& log) {
   if (!truth.empty()) std::printf("truth: %s\n", truth.c_str());
 }
 
+// Several objects: each attempt's verdict, then whether the table was cleared.
+void print_scene_summary(const sim::SceneRunOutcome& o) {
+  for (size_t a = 0; a < o.attempts.size(); ++a) {
+    const sim::SceneAttemptRecord& r = o.attempts[a];
+    const std::string what = r.true_object >= 0 ? o.layout[size_t(r.true_object)].object.name : "-";
+    std::printf("attempt %zu: %-8s %-10s (%zu on the table, %zu modelled) %s\n", a + 1, r.verdict.c_str(), what.c_str(),
+                r.on_table.size(), r.cycle.scene.objects.size(), printable(r.reason, 300).c_str());
+  }
+  if (o.cleared)
+    std::printf("table: cleared, %d objects in %zu attempts (robot %.1f s, host %.0f ms)\n", o.picked, o.attempts.size(),
+                o.motion_s, o.host_ms);
+  else
+    std::printf("table: NOT cleared: %s\n", o.reason.c_str());
+  if (!o.error.empty()) std::fprintf(stderr, "error: %s\n", o.error.c_str());
+}
+
+// `run --objects`: the clearing loop on the simulated table.
+ExitStatus run_scene(const RunOptions& opt, const std::optional<robot::Calibration>& loaded, const Gripper& gripper,
+                     robot::CycleLog& log) {
+  sim::SceneRunSpec spec;
+  for (const std::string& name : opt.objects) spec.objects.push_back(sim::sim_object(name));
+  spec.seed = opt.seed;
+  spec.errors = opt.errors;
+  spec.calibration = loaded;
+  spec.gripper = gripper;
+  spec.model = model_choice(opt.model);
+  spec.physics = !opt.no_physics;
+  std::optional<io::OutputFolder> folder;
+  if (!opt.out.empty())
+    folder.emplace(opt.out, std::vector<std::string>{"run.json"},
+                   std::vector<std::filesystem::path>{opt.calibration, opt.gripper});
+  const sim::SceneRunOutcome outcome = sim::run_sim_scene(spec, log);
+  if (folder) {
+    const robot::SceneRunRequest request{opt.robot, opt.objects, opt.seed, opt.errors, opt.calibration};
+    robot::write_scene_run_folder(folder->path(), request, outcome, log);
+    folder->commit();
+  }
+  print_scene_summary(outcome);
+  return outcome.exit_status;
+}
+
 }  // namespace
 
 std::function<ExitStatus()> add_run_command(CLI::App& app) {
@@ -83,6 +126,13 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
                   "that drives any arm, camera and laser over its stdin and stdout) or bridge:tcp://HOST:PORT (one "
                   "already listening): docs/robot-bridge.md");
   sub->add_option("--object", opt->object, "hexnut, bracket, a name of the object set (cylinder, box, ...) or of the household set (can, bottle, mug, carton, soap, scissors, wrench, banana, drill), or a mesh file (PLY, STL, OBJ; mm): the scene on the table");
+  CLI::Option* objects_option =
+      sub->add_option("--objects", opt->objects,
+                      "--robot sim: several objects on the table (2 to 5, comma-separated, each as --object takes "
+                      "it), laid out by the seed in a 160 mm disc and settled; the run picks them one by one until "
+                      "the table is clear (exits 0 when it is, 3 when it is not; run.json lists every attempt)")
+          ->delimiter(',')
+          ->expected(2, 5);
   sub->add_option("--pose", opt->pose, "flat, tilted or random")->check(CLI::IsMember({"flat", "tilted", "random"}));
   sub->add_option("--seed", opt->seed, "Seed of the random pose, the sensor noise and the simulated errors");
   CLI::Option* out_option = sub->add_option("--out", opt->out, "Keep the run: DIR/capture/, DIR/grasp.json, DIR/run.json, DIR/calibration.json");
@@ -109,7 +159,7 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
                                                  "simulation (MuJoCo: close with 30 N, lift 100 mm, hold 1 s, shake)");
   sub->add_option("--laser-timing-ms", opt->errors.laser_timing_ms, "sim: laser frames exposed this late after their stamp")
       ->check(CLI::Range(-200.0, 200.0));
-  return [opt, out_option]() {
+  return [opt, out_option, objects_option]() {
     const Stopwatch since_start;
     robot::CycleLog log;
     log.progress = [&](const std::string& line) {
@@ -117,6 +167,14 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
       std::fflush(stdout);
     };
 
+    if (objects_option->count() > 0) {
+      if (opt->robot != "sim") throw CLI::ValidationError("--objects", "several objects are simulated only: --robot sim");
+      Gripper gripper;
+      if (!opt->gripper.empty()) gripper = io::read_gripper(opt->gripper);
+      std::optional<robot::Calibration> loaded;
+      if (!opt->calibration.empty()) loaded = robot::read_calibration(opt->calibration);
+      return run_scene(*opt, loaded, gripper, log);
+    }
     const sim::SimObject object = sim::sim_object(opt->object);
     const sim::PoseKind kind = sim::pose_kind(opt->pose);
     opt->errors.seed = opt->seed;

@@ -1,7 +1,7 @@
 # The pipeline stages over plain data. Depends on kernels. One folder a room, each including only
 # the rooms before it: core (poses, cameras, meshes, rays), silhouette (II.C-D), carve (II.E),
 # laser (II.F-G), model (the stream that runs them), grasp (III), observe (what the sensors saw,
-# next views), pipeline (steps 3-7 for one capture as one call). What needs the truth is eval/, a
+# next views), pipeline (steps 3-7 for one capture as one call), scene (several objects on the table). What needs the truth is eval/, a
 # library of its own above io.
 add_library(beamgrasp_engine
   core/camera.cpp
@@ -40,6 +40,8 @@ add_library(beamgrasp_engine
   observe/surface_evidence.cpp
   observe/inward_excess.cpp
   pipeline/plan_capture.cpp
+  scene/scene_objects.cpp
+  scene/plan_scene.cpp
 )
 beamgrasp_expose_headers(beamgrasp_engine engine)
 target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb

@@ -48,4 +48,25 @@ ModelAccuracy evaluate_model(const BeamModel& m, const BeamData& d, const Triang
   return a;
 }
 
+double solid_iou(const TriangleMesh& a, const TriangleMesh& b, double spacing) {
+  Eigen::Vector3d alo, ahi, blo, bhi;
+  if (!mesh_bounds(a, alo, ahi) || !mesh_bounds(b, blo, bhi)) return 0.0;
+  RayScene sa, sb;
+  sa.add_mesh(a, 0);
+  sa.commit();
+  sb.add_mesh(b, 0);
+  sb.commit();
+  const Eigen::Vector3d lo = alo.cwiseMin(blo), hi = ahi.cwiseMax(bhi);
+  long long both = 0, either = 0;
+  for (double x = lo.x() + spacing / 2; x < hi.x(); x += spacing)
+    for (double y = lo.y() + spacing / 2; y < hi.y(); y += spacing)
+      for (double z = lo.z() + spacing / 2; z < hi.z(); z += spacing) {
+        const Eigen::Vector3d p(x, y, z);
+        const bool in_a = sa.inside(p), in_b = sb.inside(p);
+        both += in_a && in_b;
+        either += in_a || in_b;
+      }
+  return either > 0 ? double(both) / double(either) : 0.0;
+}
+
 }  // namespace beamgrasp

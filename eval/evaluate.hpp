@@ -18,4 +18,9 @@ struct ModelAccuracy {
 ModelAccuracy evaluate_model(const BeamModel& m, const BeamData& d, const TriangleMesh& model_mesh,
                              const TriangleMesh& truth_in_world);
 
+// Intersection over union of the solids two closed meshes bound (world mm), sampled at the centres
+// of a spacing_mm lattice over both their bounds: for a model of one object against its truth
+// when no beam lattice is shared (several objects on the table). 0 when either is empty.
+double solid_iou(const TriangleMesh& a, const TriangleMesh& b, double spacing_mm = 1.0);
+
 }  // namespace beamgrasp

@@ -306,6 +306,21 @@ Capture capture_from_json(const json& j, const fs::path& folder, const ReadOptio
       require_regular_file(mesh, "mesh file", "truth.mesh");
       if (t.contains("world_from_object"))
         truth.world_from_object = rigid_pose(t["world_from_object"], "truth.world_from_object");
+      if (t.contains("objects")) {
+        const json& objects = t["objects"];
+        if (!objects.is_array()) throw InputError("truth.objects", "expected an array of objects");
+        for (size_t k = 0; k < objects.size(); ++k) {
+          const std::string key = "truth.objects[" + std::to_string(k) + "]";
+          const json& o = objects[k];
+          Truth::Object to;
+          to.mesh_file = text(require(o, "mesh", key), key + ".mesh");
+          require_regular_file(resolve_in_capture(folder, to.mesh_file, key + ".mesh"), "mesh file", key + ".mesh");
+          if (o.contains("name")) to.name = text(o["name"], key + ".name");
+          if (o.contains("world_from_object"))
+            to.world_from_object = rigid_pose(o["world_from_object"], key + ".world_from_object");
+          truth.objects.push_back(std::move(to));
+        }
+      }
       c.truth = truth;
     }
     return c;
@@ -386,6 +401,9 @@ void write_capture(const Capture& c, const fs::path& folder,
     }
     if (c.truth) {
       j["truth"] = {{"mesh", c.truth->mesh_file}, {"world_from_object", pose_json(c.truth->world_from_object)}};
+      for (const Truth::Object& o : c.truth->objects)
+        j["truth"]["objects"].push_back(
+            {{"name", o.name}, {"mesh", o.mesh_file}, {"world_from_object", pose_json(o.world_from_object)}});
     }
     if (extra_files) extra_files(tmp);
     write_file_atomically(tmp / "capture.json", j.dump(2) + "\n");

@@ -31,6 +31,7 @@ add_library(beamgrasp_robot
   cycle/calibrate_rig.cpp
   cycle/calibration_fits.cpp
   cycle/run_cycle.cpp
+  cycle/scene_cycle.cpp
   cycle/extra_views.cpp
   cycle/views_plan.cpp
   video_camera.cpp
@@ -57,6 +58,7 @@ add_library(beamgrasp_sim
   sim/solids.cpp
   sim/household_set.cpp
   sim/physics_hold.cpp
+  sim/scene_layout.cpp
   sim/auto_views.cpp
   sim/gige_camera.cpp
 )
@@ -74,6 +76,8 @@ endif()
 add_library(beamgrasp_runs
   runs/run_outcome.cpp
   runs/sim_run.cpp
+  runs/scene_run.cpp
+  runs/scene_run_folder.cpp
   runs/serial_run.cpp
   runs/bridge_run.cpp
   runs/host_arm.cpp

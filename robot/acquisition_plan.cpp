@@ -1,5 +1,6 @@
 #include "robot/acquisition_plan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -16,8 +17,33 @@ AcquisitionPlan arm_acquisition_plan() {
   return p;
 }
 
+AcquisitionPlan widened_for_scene(const AcquisitionPlan& plan, double disc_mm, const Eigen::Vector2d& disc_centre) {
+  AcquisitionPlan p = plan;
+  p.workspace_size = std::max(plan.workspace_size, disc_mm + 20.0);
+  // The views stand back 1.3 times as far and 10 degrees higher (the arm's reach allows no
+  // further back at the paper's elevation, and higher views see more of a wide cube from above);
+  // the laser sweep keeps its height, its stripe as long as the disc is wide.
+  p.view_range = plan.view_range * 1.3;
+  p.elevation_deg = std::min(plan.elevation_deg + 10.0, 80.0);
+  // The sweep's far end lies up to disc/2 further from the base than the paper's: the camera comes
+  // nearer over the stripe (still beyond it, looking back) to stay within reach there.
+  p.scan_offset = plan.scan_offset * 0.6;
+  p.overview_x = disc_centre.x();
+  p.overview_y = disc_centre.y();
+  return p;
+}
+
 Pose overview_pose(const AcquisitionPlan& plan) {
-  return look_at(Eigen::Vector3d(0, 0, plan.overview_height), Eigen::Vector3d::Zero());
+  const Eigen::Vector3d below(plan.overview_x, plan.overview_y, 0);
+  return look_at(below + Eigen::Vector3d(0, 0, plan.overview_height), below);
+}
+
+Pose circle_view_pose(const AcquisitionPlan& plan, const Eigen::Vector3d& centre, size_t k, double elevation_deg,
+                      double range) {
+  const Eigen::Vector3d target(centre.x(), centre.y(), plan.target_height);
+  const double el = elevation_deg * kDeg, az = plan.azimuths_deg.at(k) * kDeg;
+  const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  return look_at(target + range * dir, target);
 }
 
 std::vector<Pose> view_poses(const AcquisitionPlan& plan, const Eigen::Vector3d& centre) {

@@ -11,7 +11,8 @@
 namespace beamgrasp::robot {
 
 struct AcquisitionPlan {
-  double overview_height = 450.0;   // mm above the world origin, looking straight down
+  double overview_height = 450.0;   // mm above the table, looking straight down
+  double overview_x = 0, overview_y = 0;  // mm: the table point it looks down on (world)
   double view_range = 300.0;        // mm from the camera centre to the object centre
   double elevation_deg = 45.0;      // of the 8 circle views
   std::vector<double> azimuths_deg{-110, -80, -50, -20, 10, 40, 70, 100};
@@ -32,9 +33,18 @@ struct AcquisitionPlan {
 // captures were rendered with the free-flying defaults.
 AcquisitionPlan arm_acquisition_plan();
 
+// The plan for several objects on the table, within a disc disc_mm wide about disc_centre (world):
+// the overview over the disc, the beam volume's cube widened to hold it, and the views drawn back
+// and up to see the whole cube.
+AcquisitionPlan widened_for_scene(const AcquisitionPlan& plan, double disc_mm, const Eigen::Vector2d& disc_centre);
+
 Pose overview_pose(const AcquisitionPlan& plan);
 // The nine II.D camera poses around `centre` (world): straight down first, then the circle.
 std::vector<Pose> view_poses(const AcquisitionPlan& plan, const Eigen::Vector3d& centre);
+// Circle view k (0 .. azimuths - 1) at another elevation and range: where an arm that cannot reach
+// the planned one may look from instead.
+Pose circle_view_pose(const AcquisitionPlan& plan, const Eigen::Vector3d& centre, size_t k, double elevation_deg,
+                      double range);
 // The beam volume's cube (plan.workspace_size) standing on the table around `centre`.
 Workspace workspace_around(const AcquisitionPlan& plan, const Eigen::Vector3d& centre);
 // The laser sweep's camera pose when the light plane sits at world x = x_plane.

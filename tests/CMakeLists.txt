@@ -48,6 +48,7 @@ add_executable(beamgrasp_tests
   robot/motion_test.cpp
   robot/next_views_test.cpp
   robot/next_views_bound_test.cpp
+  robot/scene_test.cpp
 )
 target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_runs beamgrasp_sim beamgrasp_eval beamgrasp_robot beamgrasp_io beamgrasp_engine
                                               GTest::gtest_main)

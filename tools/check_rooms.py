@@ -7,7 +7,7 @@ import pathlib
 import re
 import sys
 
-ROOMS = ["core", "silhouette", "carve", "laser", "model", "grasp", "observe", "pipeline"]
+ROOMS = ["core", "silhouette", "carve", "laser", "model", "grasp", "observe", "pipeline", "scene"]
 INCLUDE = re.compile(r'^\s*#\s*include\s+"engine/([a-z_]+)/')
 
 

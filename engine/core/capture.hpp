@@ -40,6 +40,13 @@ struct Laser {
 struct Truth {
   std::string mesh_file;             // relative, e.g. truth/object.ply (object coordinates)
   Pose world_from_object = Pose::Identity();
+  // Several objects on the table: mesh_file is their union, and each object is here too
+  // (truth/objects/NN.ply, object coordinates, at its own pose).
+  struct Object {
+    std::string name, mesh_file;
+    Pose world_from_object = Pose::Identity();
+  };
+  std::vector<Object> objects;
 };
 
 struct Capture {

@@ -1,6 +1,7 @@
 #include "robot/cycle/acquire.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <optional>
 
@@ -183,7 +184,18 @@ void take_silhouette_views(Rig& rig, const AcquireSettings& s, CycleLog& log, Ai
     for (size_t i = 0; i < cameras.size(); ++i) {
       const std::string name = "view " + std::to_string(i);
       std::string why;
-      const auto w = reachable_roll(rig, q, cameras[i], name, &why);
+      auto w = reachable_roll(rig, q, cameras[i], name, &why);
+      for (double range = plan.view_range; !w && s.nearer_views && i > 0 && range >= 299.0; range *= 0.9)
+        for (double el = plan.elevation_deg; !w && el <= 85.0; el += 5.0) {
+          std::string ignored;
+          w = reachable_roll(rig, q, circle_view_pose(plan, aim.centre, i - 1, el, std::max(range, 300.0)), name, &ignored);
+          if (w) {
+            char b[160];
+            std::snprintf(b, sizeof b, "%s: out of reach as planned; taken from %.0f mm at %.0f degrees elevation",
+                          name.c_str(), std::max(range, 300.0), el);
+            log.event(b);
+          }
+        }
       if (!w) throw MotionError(name, "before any view motion", "unreachable at every roll: " + why);
       moves.push_back(*w);
     }

@@ -18,6 +18,11 @@ struct AcquireSettings {
   AcquisitionPlan plan;
   double sweep_speed_mm_s = 0;   // 0: plan.laser_spacing per camera frame
   int max_recentre = 2;          // re-centerings allowed when the top view touches the border
+  // A circle view the arm cannot reach at any roll is taken from nearer and higher instead: the
+  // range down in tenths to the paper's 300 mm, the elevation up in 5-degree steps to 85, the
+  // first that plans (for a wide scene's views, drawn back to the arm's reach; the view then sees
+  // less of the cube, which a capture with outside_image Keep allows). Off: the cycle stops there.
+  bool nearer_views = false;
 };
 
 struct Acquisition {

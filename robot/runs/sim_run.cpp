@@ -63,15 +63,6 @@ bool calibrate_for(const SimRunSpec& spec, robot::CycleLog& log, SimRunOutcome& 
   return true;
 }
 
-// The calibration as the cycle uses it: with the run's hand-eye error on top.
-robot::Calibration with_hand_eye_error(robot::Calibration used, const SimErrors& errors, unsigned seed) {
-  if (errors.hand_eye_mm > 0 || errors.hand_eye_deg > 0) {
-    std::mt19937 rng(seed * 31u + 7u);
-    used.flange_from_camera = used.flange_from_camera * random_pose_error(rng, errors.hand_eye_mm, errors.hand_eye_deg);
-  }
-  return used;
-}
-
 // The lift as the physics sees it (the jaws close and lift, no hold or shake): a part that stays
 // behind lets the jaws close on, and the cycle's width check after its lift sees that, as it would
 // on a real gripper. The hold's verdict (judge_truth) is still the whole test.
@@ -148,6 +139,14 @@ void judge_truth(const SimRunScene& scene, SimRunOutcome& out) {
 }
 
 }  // namespace
+
+robot::Calibration with_hand_eye_error(robot::Calibration used, const SimErrors& errors, unsigned seed) {
+  if (errors.hand_eye_mm > 0 || errors.hand_eye_deg > 0) {
+    std::mt19937 rng(seed * 31u + 7u);
+    used.flange_from_camera = used.flange_from_camera * random_pose_error(rng, errors.hand_eye_mm, errors.hand_eye_deg);
+  }
+  return used;
+}
 
 SimRunScene::SimRunScene(const SimRunSpec& spec)
     : spec_(spec), world_from_object_(object_pose(spec.object.mesh, spec.pose, spec.seed)) {

@@ -81,6 +81,9 @@ std::unique_ptr<SimWorkcell> board_workcell(unsigned seed);
 // robot::CalibrationError when the gate refuses every attempt.
 robot::Calibration calibrate_sim_rig(unsigned seed, robot::CycleLog& log);
 
+// The calibration as a cycle uses it: with the run's hand-eye error on top (seeded).
+robot::Calibration with_hand_eye_error(robot::Calibration used, const SimErrors& errors, unsigned seed);
+
 // The errors of a real arm at a level: 0 none; 1 the CRS F3's (pose 0.1 mm and 0.05 degree a move,
 // hand-eye 0.5 mm and 0.1 degree, laser frames 5 ms late); L, L times those.
 SimErrors errors_at_level(double level);

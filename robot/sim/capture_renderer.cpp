@@ -109,6 +109,7 @@ SimCapture simulate_capture(const TriangleMesh& object, const Pose& world_from_o
 void write_sim_capture(const SimCapture& sim, const std::filesystem::path& folder, const std::string& next_views_json) {
   io::write_capture(sim.capture, folder, [&](const std::filesystem::path& tmp) {
     io::write_ply(tmp / "truth" / "object.ply", sim.object_mesh);
+    for (size_t k = 0; k < sim.object_meshes.size(); ++k) io::write_ply(tmp / sim.capture.truth->objects.at(k).mesh_file, sim.object_meshes[k]);
     if (!next_views_json.empty()) {
       io::write_file_atomically(tmp / "truth" / "next_views.json", next_views_json);
     }

@@ -40,12 +40,14 @@ struct SimCapture {
   Capture capture;                  // images decoded in memory
   TriangleMesh object_mesh;         // truth, object coordinates
   std::vector<cv::Mat> true_masks;  // truth, one per view
+  // Several objects on the table: each one's mesh (object coordinates), in capture.truth.objects' order.
+  std::vector<TriangleMesh> object_meshes;
 };
 
 SimCapture simulate_capture(const TriangleMesh& object, const Pose& world_from_object,
                             const SimRigSettings& settings);
 
-// Writes the capture (atomically) with truth/object.ply and truth/masks/NN.png, and, when given,
+// Writes the capture (atomically) with truth/object.ply, truth/objects/NN.ply (several objects) and truth/masks/NN.png, and, when given,
 // truth/next_views.json (what --views auto chose: for evaluation, never read by the engine).
 void write_sim_capture(const SimCapture& sim, const std::filesystem::path& folder,
                        const std::string& next_views_json = {});

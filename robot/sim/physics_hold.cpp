@@ -70,11 +70,11 @@ ModelPtr load_mjcf(const std::string& xml) {
   return m;
 }
 
-std::string part_assets(const std::vector<ConvexPart>& parts) {
+std::string part_assets(const std::vector<ConvexPart>& parts, const std::string& prefix = "part") {
   std::ostringstream s;
   s.precision(9);
   for (size_t k = 0; k < parts.size(); ++k) {
-    s << "<mesh name=\"part" << k << "\" vertex=\"";
+    s << "<mesh name=\"" << prefix << k << "\" vertex=\"";
     for (const auto& v : parts[k]) s << v.x() * kM << " " << v.y() * kM << " " << v.z() * kM << " ";
     s << "\"/>\n";
   }
@@ -93,11 +93,29 @@ double physics_part_volume(const ConvexPart& part) {
 
 namespace {
 
-// The scene as MJCF text. Collision groups: object 3 (meets table and jaws), table 1, jaws 2 (the
-// jaws never meet the table: the arm's motion checks keep them above it).
-std::string hold_scene(const SimObject& object, const Pose& world_from_object, const Pose& world_from_tool,
-                       const Gripper& g, const PhysicsHoldSettings& s) {
-  const double open = g.max_opening;
+// The bodies' meshes, and the bodies themselves (object0, object1, ...: each a free body of its
+// convex parts), as MJCF. Collision groups: objects 3 (meet the table, the jaws and each other).
+std::string body_assets(const std::vector<PhysicsBody>& bodies) {
+  std::string out;
+  for (size_t b = 0; b < bodies.size(); ++b) out += part_assets(bodies[b].object->parts, "o" + std::to_string(b) + "p");
+  return out;
+}
+
+std::string body_elements(const std::vector<PhysicsBody>& bodies, double density) {
+  std::ostringstream x;
+  x.precision(9);
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    x << "<body name=\"object" << b << "\" pos=\"" << pos_attr(bodies[b].world_from_object.topRightCorner<3, 1>())
+      << "\" quat=\"" << quat_attr(bodies[b].world_from_object.topLeftCorner<3, 3>()) << "\"><freejoint/>\n";
+    for (size_t k = 0; k < bodies[b].object->parts.size(); ++k)
+      x << "<geom type=\"mesh\" mesh=\"o" << b << "p" << k << "\" density=\"" << density
+        << "\" contype=\"3\" conaffinity=\"3\"/>\n";
+    x << "</body>\n";
+  }
+  return x.str();
+}
+
+std::string scene_header(const PhysicsHoldSettings& s) {
   std::ostringstream x;
   x.precision(9);
   x << "<mujoco><compiler angle=\"radian\" exactmeshinertia=\"true\"/>\n"
@@ -105,19 +123,25 @@ std::string hold_scene(const SimObject& object, const Pose& world_from_object, c
     << "<option timestep=\"" << s.timestep_s << "\" gravity=\"0 0 -9.81\" "
     << "cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"" << s.noslip_iterations << "\"/>\n"
     << "<default><geom friction=\"" << s.friction << " 0.005 0.0001\" "
-    << "condim=\"4\" solref=\"0.002 1\"/></default>\n"
-    << "<asset>" << part_assets(object.parts) << "</asset>\n<worldbody>\n"
+    << "condim=\"4\" solref=\"0.002 1\"/></default>\n";
+  return x.str();
+}
+
+// The scene as MJCF text. Collision groups: objects 3 (meet table, jaws and each other), table 1,
+// jaws 2 (the jaws never meet the table: the arm's motion checks keep them above it).
+std::string hold_scene(const std::vector<PhysicsBody>& bodies, const Pose& world_from_tool, const Gripper& g,
+                       const PhysicsHoldSettings& s) {
+  const double open = g.max_opening;
+  std::ostringstream x;
+  x.precision(9);
+  x << scene_header(s) << "<asset>" << body_assets(bodies) << "</asset>\n<worldbody>\n"
     << "<geom name=\"table\" type=\"plane\" size=\"1 1 0.01\" contype=\"1\" conaffinity=\"1\"/>\n"
-    << "<body name=\"object\" pos=\"" << pos_attr(world_from_object.topRightCorner<3, 1>()) << "\" quat=\""
-    << quat_attr(world_from_object.topLeftCorner<3, 3>()) << "\"><freejoint name=\"free\"/>\n";
-  for (size_t k = 0; k < object.parts.size(); ++k)
-    x << "<geom type=\"mesh\" mesh=\"part" << k << "\" density=\"" << s.density_kg_m3
-      << "\" contype=\"3\" conaffinity=\"3\"/>\n";
+    << body_elements(bodies, s.density_kg_m3);
   // The hand moves along world axes by three slide joints whose motion is prescribed step by step
   // (position and velocity): a teleported mocap body would give the contacts no velocity, and the
   // jaws' friction would not carry the object up.
   const Eigen::Matrix3d hand_r = world_from_tool.topLeftCorner<3, 3>();
-  x << "</body>\n<body name=\"hand\" pos=\"" << pos_attr(world_from_tool.topRightCorner<3, 1>()) << "\" quat=\""
+  x << "<body name=\"hand\" pos=\"" << pos_attr(world_from_tool.topRightCorner<3, 1>()) << "\" quat=\""
     << quat_attr(hand_r) << "\">\n";
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d axis = hand_r.transpose().col(k);  // world axis k in the hand's frame
@@ -160,17 +184,17 @@ std::string hold_scene(const SimObject& object, const Pose& world_from_object, c
 // the jaws force-limited, the object free.
 class HoldScene {
  public:
-  HoldScene(const std::string& mjcf, const Pose& world_from_tool, double open_mm)
+  HoldScene(const std::string& mjcf, size_t bodies, const Pose& world_from_tool, double open_mm)
       : model_(load_mjcf(mjcf)), data_(mj_makeData(model_.get())), M(model_.get()), D(data_.get()), open_(open_mm),
         hand0_(world_from_tool.topRightCorner<3, 1>() * kM) {
-    object_body_ = mj_name2id(M, mjOBJ_BODY, "object");
+    for (size_t b = 0; b < bodies; ++b) object_body_.push_back(mj_name2id(M, mjOBJ_BODY, ("object" + std::to_string(b)).c_str()));
     jaw_body_[0] = mj_name2id(M, mjOBJ_BODY, "jaw0");
     jaw_body_[1] = mj_name2id(M, mjOBJ_BODY, "jaw1");
     j0_ = M->jnt_qposadr[mj_name2id(M, mjOBJ_JOINT, "j0")];
     j0v_ = M->jnt_dofadr[mj_name2id(M, mjOBJ_JOINT, "j0")];
     j1_ = M->jnt_qposadr[mj_name2id(M, mjOBJ_JOINT, "j1")];
     j1v_ = M->jnt_dofadr[mj_name2id(M, mjOBJ_JOINT, "j1")];
-    pinned_.assign(D->qpos, D->qpos + 7);
+    pinned_.assign(D->qpos, D->qpos + 7 * long(bodies));  // the objects' free joints come first
     for (int k = 0; k < 3; ++k) {
       const int j = mj_name2id(M, mjOBJ_JOINT, ("h" + std::to_string(k)).c_str());
       hq_[k] = M->jnt_qposadr[j];
@@ -184,18 +208,32 @@ class HoldScene {
   }
 
   const Eigen::Vector3d& hand0() const { return hand0_; }
-  Eigen::Vector3d object_pos() const {
-    return Eigen::Vector3d(D->xpos[3 * object_body_], D->xpos[3 * object_body_ + 1], D->xpos[3 * object_body_ + 2]) / kM;
+  size_t bodies() const { return object_body_.size(); }
+  Eigen::Vector3d object_pos(size_t b) const {
+    const int i = object_body_[b];
+    return Eigen::Vector3d(D->xpos[3 * i], D->xpos[3 * i + 1], D->xpos[3 * i + 2]) / kM;
+  }
+  Pose world_from_object(size_t b) const {
+    const int i = object_body_[b];
+    const Eigen::Quaterniond q(D->xquat[4 * i], D->xquat[4 * i + 1], D->xquat[4 * i + 2], D->xquat[4 * i + 3]);
+    return make_pose(q.normalized().toRotationMatrix(), object_pos(b));
   }
   // The object's place relative to the hand, mm.
-  Eigen::Vector3d in_hand() const { return Eigen::Vector3d(object_pos() - (hand0_ + hand_offset_) / kM); }
+  Eigen::Vector3d in_hand(size_t b) const { return Eigen::Vector3d(object_pos(b) - (hand0_ + hand_offset_) / kM); }
   double width_mm() const { return open_ - (D->qpos[j0_] + D->qpos[j1_]) / kM; }
-  bool touching() const {
+  // Whether a jaw touches object b.
+  bool touching(size_t b) const {
+    const int o = object_body_[b];
     for (int c = 0; c < D->ncon; ++c) {
       const int b1 = M->geom_bodyid[D->contact[c].geom1], b2 = M->geom_bodyid[D->contact[c].geom2];
       const bool jaw1 = b1 == jaw_body_[0] || b1 == jaw_body_[1], jaw2 = b2 == jaw_body_[0] || b2 == jaw_body_[1];
-      if ((jaw1 && b2 == object_body_) || (jaw2 && b1 == object_body_)) return true;
+      if ((jaw1 && b2 == o) || (jaw2 && b1 == o)) return true;
     }
+    return false;
+  }
+  bool touching_any() const {
+    for (size_t b = 0; b < bodies(); ++b)
+      if (touching(b)) return true;
     return false;
   }
   // One step with the hand at p (m, world), moving at v (m/s).
@@ -219,11 +257,11 @@ class HoldScene {
     for (double t = 0; t < 1.5; t += s.timestep_s) {
       step_with_hand_at(hand0_);
       if (!touched) {
-        if (touching()) {
+        if (touching_any()) {
           touched = true;
         } else {
-          for (int k = 0; k < 7; ++k) D->qpos[k] = pinned_[size_t(k)];
-          for (int k = 0; k < 6; ++k) D->qvel[k] = 0;
+          for (size_t k = 0; k < pinned_.size(); ++k) D->qpos[k] = pinned_[k];
+          for (size_t k = 0; k < 6 * bodies(); ++k) D->qvel[k] = 0;
         }
       }
       still = std::abs(D->qvel[j0v_]) < 1e-3 && std::abs(D->qvel[j1v_]) < 1e-3 ? still + s.timestep_s : 0;
@@ -263,46 +301,97 @@ class HoldScene {
   mjData* D;
   double open_;
   Eigen::Vector3d hand0_, hand_offset_ = Eigen::Vector3d::Zero();
-  int object_body_, jaw_body_[2], j0_, j0v_, j1_, j1v_, hq_[3], hv_[3];
+  std::vector<int> object_body_;
+  int jaw_body_[2], j0_, j0v_, j1_, j1v_, hq_[3], hv_[3];
   std::vector<mjtNum> pinned_;
 };
 
 }  // namespace
 
-PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_from_object, const Pose& world_from_tool,
-                                    const Gripper& g, const PhysicsHoldSettings& s) {
-  HoldScene scene(hold_scene(object, world_from_object, world_from_tool, g, s), world_from_tool, g.max_opening);
-  PhysicsHold out;
-  out.touched = scene.close(s);
-  out.width_mm = scene.width_mm();
-  if (!out.touched || out.width_mm < 0.5) {
-    out.detail = out.touched ? "the jaws closed fully: the object slipped out" : "the jaws closed on nothing";
+SceneHold judge_scene_hold_with_physics(const std::vector<PhysicsBody>& bodies, const Pose& world_from_tool,
+                                        const Gripper& g, const PhysicsHoldSettings& s) {
+  HoldScene scene(hold_scene(bodies, world_from_tool, g, s), bodies.size(), world_from_tool, g.max_opening);
+  SceneHold out;
+  PhysicsHold& h = out.hold;
+  auto end_poses = [&] {
+    for (size_t b = 0; b < bodies.size(); ++b) out.end_poses.push_back(scene.world_from_object(b));
+  };
+  h.touched = scene.close(s);
+  h.width_mm = scene.width_mm();
+  for (size_t b = 0; b < bodies.size(); ++b)
+    if (scene.touching(b)) out.touched.push_back(int(b));
+  if (!h.touched || h.width_mm < 0.5) {
+    h.detail = h.touched ? "the jaws closed fully: the object slipped out" : "the jaws closed on nothing";
+    end_poses();
     return out;
   }
-  // Settle, then the object's place in the jaws; lift, hold, shake sideways, settle.
+  // Settle, then each object's place in the jaws; lift, hold, shake sideways, settle.
   scene.hold_at(scene.hand0(), 0.2, s.timestep_s);
-  const Eigen::Vector3d start = scene.object_pos();
-  const Eigen::Vector3d rel0 = scene.in_hand();
+  std::vector<Eigen::Vector3d> start, rel0;
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    start.push_back(scene.object_pos(b));
+    rel0.push_back(scene.in_hand(b));
+  }
+  // The object the judge follows: the first the jaws touch once settled (else the first they touched).
+  size_t subject = out.touched.empty() ? 0 : size_t(out.touched.front());
+  for (size_t b = 0; b < bodies.size(); ++b)
+    if (scene.touching(b)) {
+      subject = b;
+      break;
+    }
   scene.lift(s);
-  const double after_lift = (scene.in_hand() - rel0).norm();
+  const double after_lift = (scene.in_hand(subject) - rel0[subject]).norm();
   const Eigen::Vector3d top = scene.hand0() + Eigen::Vector3d(0, 0, s.lift_mm * kM);
   scene.hold_at(top, s.hold_s, s.timestep_s);
-  const double after_hold = (scene.in_hand() - rel0).norm();
+  const double after_hold = (scene.in_hand(subject) - rel0[subject]).norm();
   scene.shake(top, s);
   scene.hold_at(top, 0.2, s.timestep_s);
-  // The verdict. Held: the object rose with the jaws and is still between them. It may have turned
+  // The verdict. Held: an object rose with the jaws and is still between them. It may have turned
   // in them (a cylinder across its diameter swings about the closing line): that is reported, not a drop.
-  out.rise_mm = scene.object_pos().z() - start.z();
-  out.slip_mm = (scene.in_hand() - rel0).norm();
-  out.touching_at_end = scene.touching();
-  out.width_at_end_mm = scene.width_mm();
-  out.held = out.rise_mm > 0.8 * s.lift_mm && out.touching_at_end && out.slip_mm < s.slip_limit_mm;
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    const double rise = scene.object_pos(b).z() - start[b].z(), slip = (scene.in_hand(b) - rel0[b]).norm();
+    if (out.held < 0 && rise > 0.8 * s.lift_mm && scene.touching(b) && slip < s.slip_limit_mm) {
+      out.held = int(b);
+      subject = b;
+    }
+  }
+  h.rise_mm = scene.object_pos(subject).z() - start[subject].z();
+  h.slip_mm = (scene.in_hand(subject) - rel0[subject]).norm();
+  h.touching_at_end = scene.touching(subject);
+  h.width_at_end_mm = scene.width_mm();
+  h.held = out.held >= 0;
   char b[240];
   std::snprintf(b, sizeof b,
                 "the object rose %.1f mm of %.0f and moved %.1f mm in the jaws (%.1f lifted, %.1f held, then shaken; "
                 "closed to %.1f mm)",
-                out.rise_mm, s.lift_mm, out.slip_mm, after_lift, after_hold, out.width_mm);
-  out.detail = out.held ? std::string("held: ") + b : std::string("dropped: ") + b;
+                h.rise_mm, s.lift_mm, h.slip_mm, after_lift, after_hold, h.width_mm);
+  h.detail = h.held ? std::string("held: ") + b : std::string("dropped: ") + b;
+  end_poses();
+  return out;
+}
+
+PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_from_object, const Pose& world_from_tool,
+                                    const Gripper& g, const PhysicsHoldSettings& s) {
+  return judge_scene_hold_with_physics({PhysicsBody{&object, world_from_object}}, world_from_tool, g, s).hold;
+}
+
+std::vector<Pose> settle_with_physics(const std::vector<PhysicsBody>& bodies, double seconds,
+                                      const PhysicsHoldSettings& s) {
+  std::ostringstream x;
+  x << scene_header(s) << "<asset>" << body_assets(bodies) << "</asset>\n<worldbody>\n"
+    << "<geom name=\"table\" type=\"plane\" size=\"1 1 0.01\" contype=\"1\" conaffinity=\"1\"/>\n"
+    << body_elements(bodies, s.density_kg_m3) << "</worldbody>\n</mujoco>\n";
+  const ModelPtr model = load_mjcf(x.str());
+  const DataPtr data(mj_makeData(model.get()));
+  for (double t = 0; t < seconds; t += s.timestep_s) mj_step(model.get(), data.get());
+  std::vector<Pose> out;
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    const int i = mj_name2id(model.get(), mjOBJ_BODY, ("object" + std::to_string(b)).c_str());
+    const mjtNum* q = data->xquat + 4 * i;
+    const Eigen::Quaterniond r(q[0], q[1], q[2], q[3]);
+    out.push_back(make_pose(r.normalized().toRotationMatrix(),
+                            Eigen::Vector3d(data->xpos[3 * i], data->xpos[3 * i + 1], data->xpos[3 * i + 2]) / kM));
+  }
   return out;
 }
 

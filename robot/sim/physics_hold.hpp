@@ -40,6 +40,27 @@ struct PhysicsHold {
 PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_from_object, const Pose& world_from_tool,
                                     const Gripper& gripper, const PhysicsHoldSettings& settings);
 
+// Several objects on the table, each at its pose (object mm).
+struct PhysicsBody {
+  const SimObject* object = nullptr;
+  Pose world_from_object = Pose::Identity();
+};
+
+// The judge with several objects on the table: the jaws close on whatever is between them, and a
+// pick can push, drag or knock the others.
+struct SceneHold {
+  PhysicsHold hold;              // of the object held, else of the one the jaws touched first
+  int held = -1;                 // the body held (-1: none)
+  std::vector<int> touched;      // the bodies a jaw touched when the jaws had closed
+  std::vector<Pose> end_poses;   // every body's pose at the end (the held one in the jaws, lifted)
+};
+SceneHold judge_scene_hold_with_physics(const std::vector<PhysicsBody>& bodies, const Pose& world_from_tool,
+                                        const Gripper& gripper, const PhysicsHoldSettings& settings);
+
+// The bodies dropped where they stand and left to settle for `seconds` under gravity: their poses then.
+std::vector<Pose> settle_with_physics(const std::vector<PhysicsBody>& bodies, double seconds = 0.5,
+                                      const PhysicsHoldSettings& settings = {});
+
 // The volume of a convex part's hull (mm^3), as the physics engine computes it.
 double physics_part_volume(const ConvexPart& part);
 

@@ -1,0 +1,125 @@
+#include "app/eval_scenes.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "app/eval_report.hpp"
+
+namespace beamgrasp::app {
+
+using nlohmann::json;
+
+std::vector<SceneGridRun> scene_grid(const std::vector<std::string>& pool, const std::vector<int>& sizes,
+                                     const std::vector<unsigned>& seeds, const std::vector<double>& levels) {
+  std::vector<SceneGridRun> grid;
+  for (int size : sizes)
+    for (double level : levels)
+      for (unsigned seed : seeds) {
+        SceneGridRun g{size, seed, level, {}};
+        std::mt19937 rng(seed * 2654435761u + unsigned(size) * 40503u);
+        std::vector<std::string> bag;
+        while (int(g.objects.size()) < size) {
+          if (bag.empty()) {
+            bag = pool;
+            std::shuffle(bag.begin(), bag.end(), rng);
+          }
+          g.objects.push_back(bag.back());
+          bag.pop_back();
+        }
+        grid.push_back(std::move(g));
+      }
+  return grid;
+}
+
+json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
+  json j;
+  j["scene_size"] = g.size;
+  j["seed"] = g.seed;
+  j["level"] = g.level;
+  j["objects"] = g.objects;
+  j["cleared"] = o.cleared;
+  j["picked"] = o.picked;
+  j["attempts"] = o.attempts.size();
+  j["knocked_off"] = o.knocked_off.size();
+  j["reason"] = o.reason;
+  if (!o.error.empty()) j["error"] = o.error;
+  j["host_ms"] = o.host_ms;
+  j["motion_s"] = o.motion_s;
+  double model_plan_ms = 0;
+  j["per_attempt"] = json::array();
+  for (const sim::SceneAttemptRecord& r : o.attempts) {
+    j["per_attempt"].push_back({{"verdict", r.verdict},
+                                {"held", r.held},
+                                {"object", r.true_object >= 0 ? json(g.objects[size_t(r.true_object)]) : json(nullptr)},
+                                {"modelled", r.cycle.scene.objects.size()},
+                                {"on_table", r.on_table.size()},
+                                {"knocked_off", r.knocked_off.size()},
+                                {"reason", r.reason}});
+    if (r.cycle.cycle.model) {
+      const ModelTimings& ms = r.cycle.cycle.model->ms;
+      model_plan_ms += ms.silhouettes + ms.carve + ms.laser + ms.combine + ms.mesh;
+    }
+  }
+  j["model_ms"] = model_plan_ms;  // the model stages of every attempt
+  return j;
+}
+
+std::string scene_summary_markdown(const std::vector<json>& records, const std::string& command) {
+  struct Tally {
+    int scenes = 0, cleared = 0, attempts = 0, tried = 0, held = 0, knocked = 0;
+    double host_ms = 0;
+    int objects = 0;
+  };
+  std::map<int, Tally> by;
+  for (const json& r : records) {
+    Tally& t = by[r["scene_size"].get<int>()];
+    ++t.scenes;
+    t.cleared += r["cleared"].get<bool>();
+    t.objects += r["scene_size"].get<int>();
+    t.host_ms += r["host_ms"].get<double>();
+    for (const json& a : r["per_attempt"]) {
+      ++t.attempts;
+      const std::string v = a["verdict"];
+      if (v == "held" || v == "dropped" || v == "missed") ++t.tried;
+      t.held += a["held"].get<bool>();
+      t.knocked += a["knocked_off"].get<int>();
+    }
+  }
+  std::ostringstream md;
+  md << "# Clearing the table\n\n`" << command << "`\n\n"
+     << "| objects | scenes | cleared | Wilson 95% | picks held / tried | Wilson 95% | knocked off / attempt | host s / object |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
+  char b[400];
+  for (const auto& [size, t] : by) {
+    const auto [cl, ch] = wilson_interval(t.cleared, t.scenes);
+    const auto [pl, ph] = wilson_interval(t.held, t.tried);
+    std::snprintf(b, sizeof b, "| %d | %d | %d (%.1f%%) | %.1f-%.1f%% | %d / %d (%.1f%%) | %.1f-%.1f%% | %d / %d | %.1f |\n",
+                  size, t.scenes, t.cleared, 100.0 * t.cleared / std::max(1, t.scenes), 100 * cl, 100 * ch, t.held,
+                  t.tried, 100.0 * t.held / std::max(1, t.tried), 100 * pl, 100 * ph, t.knocked, t.attempts,
+                  t.host_ms / 1000.0 / std::max(1, t.objects));
+    md << b;
+  }
+  md << "\n## Scenes not cleared\n\n";
+  int shown = 0;
+  for (const json& r : records) {
+    if (r["cleared"].get<bool>()) continue;
+    std::string objs;
+    for (const auto& o : r["objects"]) {
+      if (!objs.empty()) objs += ',';
+      objs += o.get<std::string>();
+    }
+    std::snprintf(b, sizeof b, "- %s, seed %u, level %g: ", objs.c_str(), r["seed"].get<unsigned>(), r["level"].get<double>());
+    md << b << r["reason"].get<std::string>();
+    for (const json& a : r["per_attempt"])
+      if (!a["held"].get<bool>()) md << "; " << a["verdict"].get<std::string>() << ": " << a["reason"].get<std::string>().substr(0, 200);
+    md << "\n";
+    ++shown;
+  }
+  if (shown == 0) md << "None.\n";
+  return md.str();
+}
+
+}  // namespace beamgrasp::app

@@ -1,0 +1,146 @@
+#include "engine/scene/plan_scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "engine/observe/inward_excess.hpp"
+#include "engine/pipeline/plan_capture.hpp"
+
+namespace beamgrasp {
+
+namespace {
+
+// The gap between two boxes (0 where they overlap).
+double box_gap(const SceneObject& a, const SceneObject& b) {
+  const Eigen::Vector3d d = (a.lo - b.hi).cwiseMax(b.lo - a.hi).cwiseMax(0.0);
+  return d.head<2>().norm();
+}
+
+// What the order weighs a grasp by: the planner's own terms (common area, capped where the pads
+// are covered anyway; the pose perturbations it survives; the lever of the weight).
+double grasp_quality(const Grasp& g, const Gripper& gripper, const PlanSettings& s) {
+  const double pads = gripper.jaw_width * gripper.jaw_length;
+  const double lever = s.gravity_lever_scale_mm > 0 ? g.gravity_lever_mm / s.gravity_lever_scale_mm : 0.0;
+  return std::min(g.common_area, pads) / pads * std::max(g.robustness, 0.05) / (1 + lever * lever);
+}
+
+}  // namespace
+
+std::optional<std::string> neighbour_in_the_way(const Grasp& g, const std::vector<Eigen::Vector3d>& neighbours,
+                                                const Gripper& gripper, const PlanSettings& s, double grow) {
+  if (neighbours.empty()) return std::nullopt;
+  const double opening = opening_on_approach(g, gripper);
+  // In the grasp's tool frame the approach slides everything along z by up to approach_offset, so
+  // each box sweeps its own x-y extent over [z_lo - offset, z_hi]: the fingers, and the span
+  // between the open jaws that closing would sweep.
+  struct Swept {
+    Box box;
+    const char* what;
+  };
+  std::vector<Swept> boxes;
+  for (const Box& b : finger_boxes(gripper, opening)) boxes.push_back({b, "the open fingers on their way in"});
+  Box span;
+  span.centre = Eigen::Vector3d(0, 0, -gripper.finger_length / 2);
+  span.half = Eigen::Vector3d(gripper.jaw_width / 2, opening / 2, gripper.finger_length / 2);
+  boxes.push_back({span, "the jaws' closing span"});
+  const Pose tool_from_world = rigid_inverse(g.world_from_tool);
+  const double back = std::abs(s.approach_offset);
+  for (const Eigen::Vector3d& p : neighbours) {
+    const Eigen::Vector3d q = transform_point(tool_from_world, p);
+    for (const Swept& sw : boxes) {
+      const Eigen::Vector3d d = q - sw.box.centre;
+      const Eigen::Vector3d h = sw.box.half + Eigen::Vector3d::Constant(grow);
+      if (std::abs(d.x()) <= h.x() && std::abs(d.y()) <= h.y() && d.z() <= h.z() && d.z() >= -h.z() - back)
+        return std::string(sw.what) + " meet a neighbour's model";
+    }
+  }
+  return std::nullopt;
+}
+
+ScenePlan plan_scene(const ModelResult& model, const Gripper& gripper, const PlanSettings& settings,
+                     const ScenePlanSettings& ss) {
+  ScenePlan out;
+  out.objects = separate_objects(model.mesh, model.laser, ss.objects);
+  const int n = int(out.objects.size());
+  if (n == 0) {
+    out.reason = "the model holds no object of " + std::to_string(int(ss.objects.min_volume_mm3)) + " mm^3 or more";
+    return out;
+  }
+  // Each object's neighbours as points on their surfaces, close enough that no finger passes
+  // between two of them unseen.
+  const double spacing = std::max(1.0, std::min(gripper.finger_thickness, gripper.jaw_width) / 2);
+  std::vector<std::vector<Eigen::Vector3d>> samples{size_t(n)};
+  for (int i = 0; i < n; ++i) samples[size_t(i)] = surface_samples(out.objects[size_t(i)].mesh, spacing);
+  const EvidenceSettings evidence = evidence_settings_for(model);
+  for (int i = 0; i < n; ++i) {
+    const SceneObject& o = out.objects[size_t(i)];
+    ObjectPlan op;
+    op.object = i;
+    double nearest = 1e9;
+    for (int k = 0; k < n; ++k)
+      if (k != i) nearest = std::min(nearest, box_gap(o, out.objects[size_t(k)]));
+    char where[80];
+    if (nearest < 1e8)
+      std::snprintf(where, sizeof where, "%.0f mm from its nearest neighbour", nearest);
+    else
+      std::snprintf(where, sizeof where, "alone on the table");
+    if (o.status != ObjectStatus::Confirmed) {
+      op.reason = std::string("not planned on: ") + o.evidence;
+      out.plans.push_back(std::move(op));
+      continue;
+    }
+    PlanSettings ps = settings;
+    ps.top_k = std::max(settings.top_k, ss.candidates_per_object);
+    op.plan = plan_grasp(o.mesh, gripper, ps);
+    std::vector<Eigen::Vector3d> others;
+    for (int k = 0; k < n; ++k)
+      if (k != i) others.insert(others.end(), samples[size_t(k)].begin(), samples[size_t(k)].end());
+    std::vector<Grasp> clear;
+    for (const Grasp& g : op.plan.grasps) {
+      if (neighbour_in_the_way(g, others, gripper, settings, ss.neighbour_clearance_mm)) {
+        ++op.blocked_by_neighbours;
+        continue;
+      }
+      if (int(clear.size()) < settings.top_k) clear.push_back(g);
+    }
+    op.plan.grasps = std::move(clear);
+    state_inward_excess(op.plan.grasps, op.plan, model.laser, evidence, gripper);
+    char b[320];
+    if (op.plan.grasps.empty()) {
+      if (op.blocked_by_neighbours > 0)
+        std::snprintf(b, sizeof b, "no clear grasp: all %d planned on it are blocked by a neighbour; %s",
+                      op.blocked_by_neighbours, where);
+      else
+        std::snprintf(b, sizeof b, "no grasp: %s; %s", op.plan.reason.c_str(), where);
+      op.reason = b;
+    } else {
+      const double room = std::clamp(nearest / 20.0, 0.25, 1.0);
+      op.score = grasp_quality(op.plan.grasps.front(), gripper, settings) * room;
+      std::snprintf(b, sizeof b,
+                    "%zu clear grasps (%d blocked by a neighbour), the best %.0f mm^2 common, robustness %.2f, "
+                    "lever %.1f mm; %s",
+                    op.plan.grasps.size(), op.blocked_by_neighbours, op.plan.grasps.front().common_area,
+                    op.plan.grasps.front().robustness, op.plan.grasps.front().gravity_lever_mm, where);
+      op.reason = b;
+    }
+    out.plans.push_back(std::move(op));
+  }
+  std::stable_sort(out.plans.begin(), out.plans.end(), [](const ObjectPlan& a, const ObjectPlan& b) {
+    return a.score > b.score;
+  });
+  for (const ObjectPlan& op : out.plans)
+    for (const Grasp& g : op.plan.grasps) {
+      out.ranked.push_back(g);
+      out.ranked_object.push_back(op.object);
+    }
+  if (out.ranked.empty()) {
+    out.reason = "no object has a grasp clear of its neighbours:";
+    for (const ObjectPlan& op : out.plans) out.reason += " object " + std::to_string(op.object) + ": " + op.reason + ";";
+    out.reason.pop_back();
+  }
+  return out;
+}
+
+}  // namespace beamgrasp

@@ -1,0 +1,143 @@
+#include "engine/scene/scene_objects.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <unordered_map>
+
+#include "engine/core/raycast.hpp"
+#include "engine/core/union_find.hpp"
+
+namespace beamgrasp {
+
+namespace {
+
+// Points of several pieces in cells of one size, to find what lies within a cell's size of a point.
+class PointGrid {
+ public:
+  explicit PointGrid(double cell) : cell_(cell) {}
+  void add(const Eigen::Vector3d& p, int piece) { cells_[key(cell_of(p))].push_back({p, piece}); }
+  // Each piece with a point within `r` (<= the cell size) of p, as f(piece, distance).
+  template <class F>
+  void near(const Eigen::Vector3d& p, double r, F&& f) const {
+    const Eigen::Vector3i c = cell_of(p);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == cells_.end()) continue;
+          for (const auto& [q, piece] : it->second) {
+            const double d = (q - p).norm();
+            if (d <= r) f(piece, d);
+          }
+        }
+  }
+
+ private:
+  Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const {
+    return Eigen::Vector3i(int(std::floor(p.x() / cell_)), int(std::floor(p.y() / cell_)), int(std::floor(p.z() / cell_)));
+  }
+  static long long key(const Eigen::Vector3i& c) {
+    return ((long long)(c.x() + (1 << 20)) << 42) | ((long long)(c.y() + (1 << 20)) << 21) | (long long)(c.z() + (1 << 20));
+  }
+  double cell_;
+  std::unordered_map<long long, std::vector<std::pair<Eigen::Vector3d, int>>> cells_;
+};
+
+}  // namespace
+
+const char* object_status_name(ObjectStatus s) { return s == ObjectStatus::Confirmed ? "confirmed" : "ambiguous"; }
+
+std::vector<Eigen::Vector3d> surface_samples(const TriangleMesh& mesh, double spacing_mm) {
+  std::vector<Eigen::Vector3d> out = mesh.vertices;
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int n = int(std::ceil(longest / spacing_mm));
+    if (n <= 1) continue;
+    for (int i = 0; i <= n; ++i)
+      for (int k = 0; i + k <= n; ++k) {
+        if ((i == 0 && k == 0) || (i == n && k == 0) || (i == 0 && k == n)) continue;  // the vertices
+        out.push_back(a + (b - a) * (double(i) / n) + (c - a) * (double(k) / n));
+      }
+  }
+  return out;
+}
+
+std::vector<SceneObject> separate_objects(const TriangleMesh& model, const LaserSurface& laser,
+                                          const SceneObjectSettings& s) {
+  const std::vector<TriangleMesh> pieces = connected_components(model);
+  const int n = int(pieces.size());
+  // Pieces within join_gap_mm of each other are one object: their surface samples, gridded.
+  const double cell = std::max(s.join_gap_mm, s.laser_near_mm);
+  PointGrid grid(cell);
+  std::vector<std::vector<Eigen::Vector3d>> samples{size_t(n)};
+  for (int i = 0; i < n; ++i) {
+    samples[size_t(i)] = surface_samples(pieces[size_t(i)], std::min(cell, 2.0));
+    for (const auto& p : samples[size_t(i)]) grid.add(p, i);
+  }
+  UnionFind joined(n);
+  for (int i = 0; i < n; ++i)
+    for (const auto& p : samples[size_t(i)])
+      grid.near(p, s.join_gap_mm, [&](int other, double) {
+        if (other != i) joined.join(i, other);
+      });
+  // The laser points on each piece: the nearest piece within laser_near_mm.
+  std::vector<int> laser_on(size_t(n), 0);
+  for (const LaserPoint& lp : laser.surface) {
+    int best = -1;
+    double best_d = 1e30;
+    grid.near(lp.world, s.laser_near_mm, [&](int piece, double d) {
+      if (d < best_d) best_d = d, best = piece;
+    });
+    if (best >= 0) ++laser_on[size_t(best)];
+  }
+  std::unordered_map<int, size_t> object_of_root;
+  std::vector<SceneObject> objects;
+  for (int i = 0; i < n; ++i) {
+    auto [it, fresh] = object_of_root.try_emplace(joined.find(i), objects.size());
+    if (fresh) objects.emplace_back();
+    SceneObject& o = objects[it->second];
+    append_mesh(o.mesh, pieces[size_t(i)]);
+    o.laser_points += laser_on[size_t(i)];
+  }
+  std::vector<SceneObject> kept;
+  for (SceneObject& o : objects) {
+    o.volume_mm3 = mesh_volume(o.mesh);
+    if (o.volume_mm3 < s.min_volume_mm3) continue;
+    mesh_bounds(o.mesh, o.lo, o.hi);
+    if (o.laser_points < s.min_laser_points && o.lo.z() > s.floating_mm) continue;
+    char b[200];
+    if (o.laser_points >= s.min_laser_points) {
+      o.status = ObjectStatus::Confirmed;
+      std::snprintf(b, sizeof b, "the laser stripe landed on it (%d points)", o.laser_points);
+    } else {
+      o.status = ObjectStatus::Ambiguous;
+      std::snprintf(b, sizeof b,
+                    "the laser stripe landed on it at %d points (under %d): it may be a phantom where the views' "
+                    "cones cross, or an object the sweep missed",
+                    o.laser_points, s.min_laser_points);
+    }
+    o.evidence = b;
+    kept.push_back(std::move(o));
+  }
+  std::stable_sort(kept.begin(), kept.end(),
+                   [](const SceneObject& a, const SceneObject& b) { return a.volume_mm3 > b.volume_mm3; });
+  return kept;
+}
+
+void lower_workspace_to_laser(Workspace& w, const LaserSurface& laser, double margin) {
+  if (laser.surface.empty()) return;
+  double top = 0;
+  for (const LaserPoint& p : laser.surface) top = std::max(top, p.world.z());
+  w.max.z() = std::clamp(top + margin, w.min.z() + margin, w.max.z());
+}
+
+TriangleMesh meshes_except(const std::vector<SceneObject>& objects, int except) {
+  TriangleMesh out;
+  for (size_t i = 0; i < objects.size(); ++i)
+    if (int(i) != except) append_mesh(out, objects[i].mesh);
+  return out;
+}
+
+}  // namespace beamgrasp

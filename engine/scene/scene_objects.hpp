@@ -1,0 +1,63 @@
+// Several objects on the table: the model of the whole scene (the union of the objects' visual
+// hulls, cut by the laser surface) separated into objects, each with the evidence that it is one.
+//
+// The carve of a scene holds every object the silhouettes hold, and can hold phantoms: volume
+// inside every view's cone where the cones of different objects cross, with no object in it. The
+// top view bounds a phantom to what lies over some object's footprint, and the laser cuts what
+// stands above the surface it saw, so a phantom that survives both is one the laser never crossed.
+// That is the evidence kept here: an object the laser stripe landed on is confirmed; one it never
+// touched is ambiguous, planned around (an obstacle) but never planned on.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/core/capture.hpp"
+#include "engine/core/mesh.hpp"
+#include "engine/laser/laser.hpp"
+
+namespace beamgrasp {
+
+struct SceneObjectSettings {
+  // Pieces of the model closer than this are one object: a part modelled in pieces (a thin
+  // strut carved through) stays whole. Objects laid closer than this are modelled as one.
+  double join_gap_mm = 3.0;
+  double min_volume_mm3 = 200.0;  // smaller pieces are carving debris, not objects
+  double laser_near_mm = 3.0;     // a laser point this close to an object's surface lies on it
+  int min_laser_points = 20;      // laser points on an object that confirm it
+  // A piece the laser never touched whose bottom stands this far above the table rests on
+  // nothing: volume no view's frame covered (a wide cube's corners), not an object. Dropped.
+  double floating_mm = 4.0;
+};
+
+// The scene's cube lowered to what the laser saw: nothing on the table stands above the highest
+// point its stripe met (plus `margin_mm`), and above it a wide cube's upper corners lie outside
+// the circle views' frames, where no view could carve them. Unchanged without laser points.
+void lower_workspace_to_laser(Workspace& workspace, const LaserSurface& laser, double margin_mm = 10.0);
+
+enum class ObjectStatus { Confirmed, Ambiguous };
+const char* object_status_name(ObjectStatus s);  // "confirmed", "ambiguous"
+
+struct SceneObject {
+  TriangleMesh mesh;                       // closed, world mm: the object's share of the model
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // its bounds
+  double volume_mm3 = 0;
+  int laser_points = 0;                    // laser surface points on it
+  ObjectStatus status = ObjectStatus::Ambiguous;
+  std::string evidence;                    // in words: what confirms it, or why it is in doubt
+};
+
+// The model's mesh separated into objects, largest first; debris under min_volume_mm3 dropped.
+std::vector<SceneObject> separate_objects(const TriangleMesh& model, const LaserSurface& laser,
+                                          const SceneObjectSettings& settings = {});
+
+// The union of the objects' meshes other than `except` (-1: all of them).
+TriangleMesh meshes_except(const std::vector<SceneObject>& objects, int except);
+
+// Points on the mesh's triangles no further than spacing_mm apart along each edge (the vertices
+// included): what a box must not contain to be clear of the mesh, with large facets not skipped.
+std::vector<Eigen::Vector3d> surface_samples(const TriangleMesh& mesh, double spacing_mm);
+
+}  // namespace beamgrasp

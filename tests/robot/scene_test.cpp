@@ -1,0 +1,140 @@
+// Several objects on the table: the layout (in the disc, apart or touching, settled), the model
+// of a rendered scene separated into its objects (each against its true mesh), and grasps planned
+// on each clear of its neighbours.
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "engine/core/raycast.hpp"
+#include "engine/model/model_pipeline.hpp"
+#include "engine/scene/plan_scene.hpp"
+#include "eval/evaluate.hpp"
+#include <algorithm>
+#include "robot/sim/capture_renderer.hpp"
+#include "robot/sim/object_set.hpp"
+#include "robot/sim/scene_layout.hpp"
+
+namespace beamgrasp {
+namespace {
+
+std::vector<sim::SimObject> objects_named(const std::vector<std::string>& names) {
+  std::vector<sim::SimObject> out;
+  for (const auto& n : names) out.push_back(sim::sim_object(n));
+  return out;
+}
+
+TEST(SceneLayout, ObjectsRestInTheDiscApartOrTouchingAndAQuarterOfScenesTouch) {
+  const sim::SceneLayoutSettings s;
+  int touching = 0, scenes = 0;
+  for (unsigned seed = 1; seed <= 24; ++seed) {
+    const auto placed = sim::lay_out_scene(objects_named({"box", "cylinder", "hexnut"}), seed, s);
+    ASSERT_EQ(placed.size(), 3u);
+    bool touch = false;
+    for (size_t a = 0; a < placed.size(); ++a) {
+      const TriangleMesh m = transformed(placed[a].object.mesh, placed[a].world_from_object);
+      Eigen::Vector3d lo, hi;
+      mesh_bounds(m, lo, hi);
+      EXPECT_NEAR(lo.z(), 0.0, 0.6) << "seed " << seed << ": settled on the table";
+      for (const auto& v : m.vertices) EXPECT_LE((v.head<2>() - s.centre).norm(), s.disc_mm / 2 + 2.0) << "seed " << seed;
+      for (size_t b = a + 1; b < placed.size(); ++b) {
+        const double gap = sim::footprint_gap(placed[a], placed[b]);
+        if (gap < 1.0) touch = true;
+        else EXPECT_GE(gap, s.min_gap_mm - 1.0) << "seed " << seed;
+      }
+    }
+    touching += touch;
+    ++scenes;
+  }
+  EXPECT_GE(touching * 4, scenes) << touching << " of " << scenes << " scenes touch";
+}
+
+// A rendered scene's capture: the layout's objects as one mesh, the widened plan.
+sim::SimCapture render_scene(const std::vector<sim::PlacedObject>& placed, unsigned seed) {
+  sim::SimRigSettings rs;
+  rs.plan = robot::widened_for_scene(rs.plan, 160.0, Eigen::Vector2d(60, 0));
+  rs.render.seed = seed;
+  return sim::simulate_capture(sim::scene_mesh(placed), Pose::Identity(), rs);
+}
+
+// The scene model's objects against the truth: each true object matched by the modelled one it
+// overlaps most, with that IoU.
+struct Match {
+  int modelled = -1;
+  double iou = 0;
+};
+std::vector<Match> match_objects(const std::vector<sim::PlacedObject>& placed, const ScenePlan& plan) {
+  std::vector<Match> out;
+  for (const sim::PlacedObject& p : placed) {
+    const TriangleMesh truth = transformed(p.object.mesh, p.world_from_object);
+    Match m;
+    for (size_t k = 0; k < plan.objects.size(); ++k) {
+      const double iou = solid_iou(plan.objects[k].mesh, truth, 1.0);
+      if (iou > m.iou) m = {int(k), iou};
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+sim::PlacedObject flat_at(const std::string& name, double x, double y, double yaw_deg = 0) {
+  sim::PlacedObject p;
+  p.object = sim::sim_object(name);
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(yaw_deg * 3.14159265358979 / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  p.world_from_object = make_pose(r, Eigen::Vector3d(x, y, 0));
+  return p;
+}
+
+// Models and plans the rendered scene; checks every true object is found once, confirmed and like
+// its truth, and that every grasp planned keeps the fingers clear of the other true objects.
+void expect_objects_found(const std::vector<sim::PlacedObject>& placed, unsigned seed, double min_iou) {
+  const sim::SimCapture sc = render_scene(placed, seed);
+  Capture capture = sc.capture;
+  capture.outside_image = OutsideImage::Keep;
+  lower_workspace_to_laser(capture.workspace, extract_laser_surface(capture));
+  const ModelResult model = build_model(capture, ModelSettings{});
+  PlanSettings ps;
+  ps.top_k = 5;
+  const ScenePlan plan = plan_scene(model, Gripper{}, ps);
+  for (const SceneObject& o : plan.objects)
+    std::printf("object: volume %.0f, laser %d, %s, bounds (%.1f %.1f %.1f)-(%.1f %.1f %.1f)\n", o.volume_mm3,
+                o.laser_points, object_status_name(o.status), o.lo.x(), o.lo.y(), o.lo.z(), o.hi.x(), o.hi.y(), o.hi.z());
+  ASSERT_EQ(plan.objects.size(), placed.size()) << "modelled objects";
+  const std::vector<Match> found = match_objects(placed, plan);
+  std::vector<int> seen;
+  for (size_t t = 0; t < placed.size(); ++t) {
+    EXPECT_GE(found[t].iou, min_iou) << placed[t].object.name;
+    ASSERT_GE(found[t].modelled, 0);
+    EXPECT_EQ(plan.objects[size_t(found[t].modelled)].status, ObjectStatus::Confirmed) << placed[t].object.name;
+    seen.push_back(found[t].modelled);
+  }
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(std::unique(seen.begin(), seen.end()), seen.end()) << "two true objects matched one modelled";
+  EXPECT_FALSE(plan.ranked.empty()) << plan.reason;
+  // The fingers of every grasp clear every true object other than the one it is planned on.
+  for (size_t g = 0; g < plan.ranked.size(); ++g) {
+    const int on = plan.ranked_object[g];
+    for (size_t t = 0; t < placed.size(); ++t) {
+      if (found[t].modelled == on) continue;
+      const TriangleMesh other = transformed(placed[t].object.mesh, placed[t].world_from_object);
+      EXPECT_FALSE(neighbour_in_the_way(plan.ranked[g], surface_samples(other, 2.0), Gripper{}, ps, 0.0))
+          << "grasp " << g << " on modelled object " << on << " meets " << placed[t].object.name;
+    }
+  }
+}
+
+TEST(SceneModel, TwoBoxesApartAreTwoConfirmedObjectsEachLikeItsTruth) {
+  expect_objects_found({flat_at("tall-box", 20, 10), flat_at("box", 95, -20, 30)}, 3, 0.75);
+}
+
+// Two tall parts 25 mm apart: the circle views' cones cross over the gap, and the laser and the top
+// view must leave no phantom there to plan on.
+TEST(SceneModel, TallPartsWithAGapBetweenLeaveNoPhantomInIt) {
+  expect_objects_found({flat_at("tall-box", 40, -28), flat_at("tall-box", 40, 28)}, 4, 0.75);
+}
+
+TEST(SceneModel, ATallPartBesideAFlatOneAreBothFound) {
+  expect_objects_found({flat_at("tall-box", 30, 0), flat_at("plate", 95, 10, 90)}, 5, 0.6);
+}
+
+}  // namespace
+}  // namespace beamgrasp
