@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -262,47 +263,56 @@ void print_progress(bool tty, int done, size_t total, int held, const GridRun& g
   std::fflush(stdout);
 }
 
+// Calls each(i) for i in 0 .. n-1 on `jobs` threads (0: the cores), each index once. The first
+// exception stops the others from taking more and is rethrown.
+void on_threads(size_t n, int jobs, const std::function<void(size_t)>& each) {
+  std::atomic<size_t> next{0};
+  std::mutex failed;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (size_t i = next++; i < n; i = next++) {
+      try {
+        each(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failed);
+        if (!failure) failure = std::current_exception();
+        next = n;
+        return;
+      }
+    }
+  };
+  const int threads = jobs > 0 ? jobs : int(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int j = 0; j < threads; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
 // Every run of the grid on `jobs` threads, each record in its grid place (so the results do not
 // depend on the threads). The first error stops the others and is rethrown.
 std::vector<EvalRecord> run_grid(const std::vector<GridRun>& grid, const std::map<std::string, sim::SimObject>& loaded,
                                  const sim::SimRunSpec& base, const EvalOptions& opt) {
   const bool tty = ::isatty(STDOUT_FILENO);
   std::vector<EvalRecord> records(grid.size());
-  std::atomic<size_t> next{0};
   std::atomic<int> done{0}, held{0};
   std::mutex print;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (size_t i = next++; i < grid.size(); i = next++) {
-      const GridRun& g = grid[i];
-      sim::SimRunSpec spec = base;
-      spec.object = loaded.at(g.object);
-      spec.pose = sim::pose_kind(g.pose);
-      spec.seed = g.seed;
-      spec.errors = sim::errors_at_level(g.level);
-      robot::CycleLog log;
-      try {
-        const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
-        records[i] = record_of(g, o, log, spec.model.beam_size);
-        record_face_coverage(o, spec.object.mesh, records[i]);
-        record_pad_evidence(o, spec.gripper, records[i]);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(print);
-        if (!failure) failure = std::current_exception();
-        next = grid.size();
-        return;
-      }
-      const int d = ++done, h = held += records[i].success;
-      std::lock_guard<std::mutex> lock(print);
-      print_progress(tty, d, grid.size(), h, g, records[i]);
-    }
-  };
-  const int jobs = opt.jobs > 0 ? opt.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  on_threads(grid.size(), opt.jobs, [&](size_t i) {
+    const GridRun& g = grid[i];
+    sim::SimRunSpec spec = base;
+    spec.object = loaded.at(g.object);
+    spec.pose = sim::pose_kind(g.pose);
+    spec.seed = g.seed;
+    spec.errors = sim::errors_at_level(g.level);
+    robot::CycleLog log;
+    const sim::SimRunOutcome o = sim::run_sim_cycle(spec, log);
+    records[i] = record_of(g, o, log, spec.model.beam_size);
+    record_face_coverage(o, spec.object.mesh, records[i]);
+    record_pad_evidence(o, spec.gripper, records[i]);
+    const int d = ++done, h = held += records[i].success;
+    std::lock_guard<std::mutex> lock(print);
+    print_progress(tty, d, grid.size(), h, g, records[i]);
+  });
   if (tty) std::printf("\n");
-  if (failure) std::rethrow_exception(failure);
   return records;
 }
 
@@ -311,43 +321,27 @@ std::vector<nlohmann::json> run_scene_grid(const std::vector<SceneGridRun>& grid
                                            const std::map<std::string, sim::SimObject>& loaded,
                                            const sim::SimRunSpec& base, const EvalOptions& opt) {
   std::vector<nlohmann::json> records(grid.size());
-  std::atomic<size_t> next{0};
   std::atomic<int> done{0}, cleared{0};
   std::mutex print;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    for (size_t i = next++; i < grid.size(); i = next++) {
-      const SceneGridRun& g = grid[i];
-      sim::SceneRunSpec spec;
-      for (const std::string& name : g.objects) spec.objects.push_back(loaded.at(name));
-      spec.seed = g.seed;
-      spec.errors = sim::errors_at_level(g.level);
-      spec.calibration = base.calibration;
-      spec.gripper = base.gripper;
-      spec.model = base.model;
-      spec.physics = base.physics;
-      robot::CycleLog log;
-      try {
-        records[i] = scene_record(g, sim::run_sim_scene(spec, log));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(print);
-        if (!failure) failure = std::current_exception();
-        next = grid.size();
-        return;
-      }
-      const int d = ++done, c = cleared += records[i]["cleared"].get<bool>();
-      std::lock_guard<std::mutex> lock(print);
-      std::printf("eval %d/%zu: %d objects seed %u level %g: %s (cleared %d of %d)\n", d, grid.size(), g.size, g.seed,
-                  g.level, records[i]["cleared"].get<bool>() ? "cleared" : records[i]["reason"].get<std::string>().c_str(),
-                  c, d);
-      std::fflush(stdout);
-    }
-  };
-  const int jobs = opt.jobs > 0 ? opt.jobs : int(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  on_threads(grid.size(), opt.jobs, [&](size_t i) {
+    const SceneGridRun& g = grid[i];
+    sim::SceneRunSpec spec;
+    for (const std::string& name : g.objects) spec.objects.push_back(loaded.at(name));
+    spec.seed = g.seed;
+    spec.errors = sim::errors_at_level(g.level);
+    spec.calibration = base.calibration;
+    spec.gripper = base.gripper;
+    spec.model = base.model;
+    spec.physics = base.physics;
+    robot::CycleLog log;
+    records[i] = scene_record(g, sim::run_sim_scene(spec, log));
+    const int d = ++done, c = cleared += records[i]["cleared"].get<bool>();
+    std::lock_guard<std::mutex> lock(print);
+    std::printf("eval %d/%zu: %d objects seed %u level %g: %s (cleared %d of %d)\n", d, grid.size(), g.size, g.seed,
+                g.level, records[i]["cleared"].get<bool>() ? "cleared" : records[i]["reason"].get<std::string>().c_str(), c,
+                d);
+    std::fflush(stdout);
+  });
   return records;
 }
 

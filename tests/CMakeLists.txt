@@ -98,6 +98,10 @@ add_test(NAME run_cli_whole_cycle
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/run_cli_test.sh $<TARGET_FILE:beamgrasp>
                  $<TARGET_FILE:beamgrasp-controller-emulator> ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
 set_tests_properties(run_cli_whole_cycle PROPERTIES TIMEOUT 900)
+# Several objects on the table: run --objects clears it, run.json and the attempts' folders, eval --scene-size.
+add_test(NAME scene_cli_clear_the_table
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/scene_cli_test.sh $<TARGET_FILE:beamgrasp> ${CMAKE_CURRENT_BINARY_DIR}/cli-scene)
+set_tests_properties(scene_cli_clear_the_table PROPERTIES TIMEOUT 900)
 # The pick as a measured rate: a small evaluation grid on the simulated workcell must all hold.
 add_test(NAME eval_cli_small_grid
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/app/eval_cli_test.sh $<TARGET_FILE:beamgrasp> ${CMAKE_CURRENT_BINARY_DIR}/cli-eval)

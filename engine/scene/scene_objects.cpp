@@ -126,11 +126,20 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
   return kept;
 }
 
-void lower_workspace_to_laser(Workspace& w, const LaserSurface& laser, double margin) {
+void prepare_scene_capture(Capture& c, const LaserExtractSettings& laser_settings) {
+  c.outside_image = OutsideImage::Keep;
+  if (c.overview) {
+    View top = *c.overview;
+    top.image_file.clear();  // written as the next numbered view
+    c.views.push_back(std::move(top));
+  }
+  if (!c.laser) return;
+  const LaserSurface laser = extract_laser_surface(c, laser_settings);
   if (laser.surface.empty()) return;
+  constexpr double kMarginMm = 10.0;
   double top = 0;
   for (const LaserPoint& p : laser.surface) top = std::max(top, p.world.z());
-  w.max.z() = std::clamp(top + margin, w.min.z() + margin, w.max.z());
+  c.workspace.max.z() = std::clamp(top + kMarginMm, c.workspace.min.z() + kMarginMm, c.workspace.max.z());
 }
 
 TriangleMesh meshes_except(const std::vector<SceneObject>& objects, int except) {

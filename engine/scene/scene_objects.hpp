@@ -32,10 +32,14 @@ struct SceneObjectSettings {
   double floating_mm = 4.0;
 };
 
-// The scene's cube lowered to what the laser saw: nothing on the table stands above the highest
-// point its stripe met (plus `margin_mm`), and above it a wide cube's upper corners lie outside
-// the circle views' frames, where no view could carve them. Unchanged without laser points.
-void lower_workspace_to_laser(Workspace& workspace, const LaserSurface& laser, double margin_mm = 10.0);
+// A scene's capture made ready for the model, whose cube is wider than its circle views' frames:
+// - outside_image Keep: a view says nothing where its frame does not reach (an object at the
+//   disc's edge may stand outside a circle view's frame);
+// - the overview, which sees the whole disc from above, carves as one more view: what no circle
+//   view covered is still bounded by it, and volume beside every object's footprint goes;
+// - the cube lowered to 10 mm above the highest point the laser saw: nothing on the table stands
+//   above it, and a wide cube's upper corners lie outside every circle view's frame.
+void prepare_scene_capture(Capture& capture, const LaserExtractSettings& laser = {});
 
 enum class ObjectStatus { Confirmed, Ambiguous };
 const char* object_status_name(ObjectStatus s);  // "confirmed", "ambiguous"

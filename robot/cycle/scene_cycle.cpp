@@ -52,10 +52,7 @@ void run_scene_attempt(Rig& rig, const SceneCycleSettings& settings, CycleLog& l
     return;
   }
 
-  // A view that does not see part of the wide cube says nothing there (an object at the disc's
-  // edge may stand outside a circle view's frame).
-  r.acquisition.capture.outside_image = OutsideImage::Keep;
-  lower_workspace_to_laser(r.acquisition.capture.workspace, extract_laser_surface(r.acquisition.capture, s.model.laser));
+  prepare_scene_capture(r.acquisition.capture, s.model.laser);  // engine/scene/scene_objects.hpp
   r.stage = CycleStage::Model;
   StageTimer model_stage(log, "model");
   r.model = build_model(r.acquisition.capture, s.model);

@@ -94,10 +94,12 @@ std::vector<PlacedObject> lay_out_scene(const std::vector<SimObject>& objects, u
   std::mt19937 rng(seed * 7919u + 17u);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const double radius = s.disc_mm / 2;
-  std::vector<PlacedObject> placed;
-  std::vector<Outline> outlines;
+  // Each object's resting pose (object_pose's random one: a stable orientation and a yaw) with
+  // its footprint centred on the origin, and how far the footprint reaches from its centre.
+  std::vector<PlacedObject> centred;
+  std::vector<Outline> shapes;
+  std::vector<double> reach;
   for (size_t k = 0; k < objects.size(); ++k) {
-    // A stable resting orientation and a yaw (object_pose's random pose), its footprint centred.
     PlacedObject p{objects[k], object_pose(objects[k].mesh, PoseKind::Random, seed * 131u + unsigned(k) * 17u + 1u)};
     Outline o = footprint(p);
     Eigen::Vector2d mid = Eigen::Vector2d::Zero();
@@ -105,29 +107,52 @@ std::vector<PlacedObject> lay_out_scene(const std::vector<SimObject>& objects, u
     mid /= double(o.size());
     p.world_from_object.topRightCorner<2, 1>() -= mid;
     o = moved(o, -mid);
-    double reach = 0;
-    for (const auto& v : o) reach = std::max(reach, v.norm());
-    if (reach > radius)
-      throw InputError("--objects", objects[k].name + " (" + std::to_string(int(2 * reach)) +
+    double r = 0;
+    for (const auto& v : o) r = std::max(r, v.norm());
+    if (r > radius)
+      throw InputError("--objects", objects[k].name + " (" + std::to_string(int(2 * r)) +
                        " mm across) does not fit the " + std::to_string(int(s.disc_mm)) + " mm disc");
-    bool fits = false;
-    for (int attempt = 0; attempt < 2000 && !fits; ++attempt) {
-      const double r = (radius - reach) * std::sqrt(u01(rng)), a = 2 * std::numbers::pi * u01(rng);
-      const Eigen::Vector2d at(r * std::cos(a), r * std::sin(a));
-      const Outline there = moved(o, at + s.centre);
-      fits = std::all_of(outlines.begin(), outlines.end(),
-                         [&](const Outline& other) { return outline_gap(there, other) >= s.min_gap_mm; });
-      if (fits) {
-        p.world_from_object.topRightCorner<2, 1>() += at + s.centre;
-        o = there;
+    centred.push_back(std::move(p));
+    shapes.push_back(std::move(o));
+    reach.push_back(r);
+  }
+  // The largest first, each at a random place clear of those already down; a round in which one
+  // finds no place starts again (50 rounds of 500 tries each).
+  std::vector<size_t> order(objects.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return reach[a] > reach[b]; });
+  std::vector<PlacedObject> placed;
+  std::vector<Outline> outlines;
+  bool laid_out = false;
+  for (int round = 0; round < 50 && !laid_out; ++round) {
+    placed = centred;
+    outlines = shapes;
+    std::vector<size_t> down;
+    laid_out = true;
+    for (size_t k : order) {
+      bool fits = false;
+      for (int attempt = 0; attempt < 500 && !fits; ++attempt) {
+        const double r = (radius - reach[k]) * std::sqrt(u01(rng)), a = 2 * std::numbers::pi * u01(rng);
+        const Eigen::Vector2d at = Eigen::Vector2d(r * std::cos(a), r * std::sin(a)) + s.centre;
+        const Outline there = moved(shapes[k], at);
+        fits = std::all_of(down.begin(), down.end(),
+                           [&](size_t other) { return outline_gap(there, outlines[other]) >= s.min_gap_mm; });
+        if (fits) {
+          placed[k].world_from_object.topRightCorner<2, 1>() += at;
+          outlines[k] = there;
+          down.push_back(k);
+        }
+      }
+      if (!fits) {
+        laid_out = false;
+        break;
       }
     }
-    if (!fits)
-      throw InputError("--objects", "no room for " + objects[k].name + " beside the " + std::to_string(k) +
-                       " objects already in the " + std::to_string(int(s.disc_mm)) + " mm disc");
-    placed.push_back(std::move(p));
-    outlines.push_back(std::move(o));
   }
+  if (!laid_out)
+    throw InputError("--objects", "no layout of these " + std::to_string(objects.size()) + " objects keeps " +
+                                      std::to_string(int(s.min_gap_mm)) + " mm between them in the " +
+                                      std::to_string(int(s.disc_mm)) + " mm disc");
   // In a share of the scenes one object is slid towards another until they touch (the bisection
   // stops within 0.05 mm): the first pair, in order, for which that brings it near no third object
   // and keeps it in the disc.

@@ -89,8 +89,7 @@ sim::PlacedObject flat_at(const std::string& name, double x, double y, double ya
 void expect_objects_found(const std::vector<sim::PlacedObject>& placed, unsigned seed, double min_iou) {
   const sim::SimCapture sc = render_scene(placed, seed);
   Capture capture = sc.capture;
-  capture.outside_image = OutsideImage::Keep;
-  lower_workspace_to_laser(capture.workspace, extract_laser_surface(capture));
+  prepare_scene_capture(capture);
   const ModelResult model = build_model(capture, ModelSettings{});
   PlanSettings ps;
   ps.top_k = 5;
