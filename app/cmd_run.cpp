@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "app/commands.hpp"
+#include "app/debug_pictures.hpp"
 #include "app/model_options.hpp"
 #include "engine/core/printable_text.hpp"
 #include "io/grasp_io.hpp"
@@ -29,6 +30,7 @@ namespace {
 struct RunOptions {
   std::string robot = "sim", object = "hexnut", pose = "flat", out, calibration, camera = "sim", gripper;
   std::vector<std::string> objects;  // several on the table (--objects)
+  std::string debug;                 // with --objects: pictures of the objects found in each view
   unsigned seed = 1;
   ModelOptions model;
   ViewOptions views;
@@ -99,16 +101,19 @@ ExitStatus run_scene(const RunOptions& opt, const std::optional<robot::Calibrati
   spec.gripper = gripper;
   spec.model = model_choice(opt.model);
   spec.physics = !opt.no_physics;
+  // The inputs an output may not replace: the calibration, the gripper and every mesh file named.
+  std::vector<std::filesystem::path> inputs{opt.calibration, opt.gripper};
+  inputs.insert(inputs.end(), opt.objects.begin(), opt.objects.end());
   std::optional<io::OutputFolder> folder;
-  if (!opt.out.empty())
-    folder.emplace(opt.out, std::vector<std::string>{"run.json"},
-                   std::vector<std::filesystem::path>{opt.calibration, opt.gripper});
+  if (!opt.out.empty()) folder.emplace(opt.out, std::vector<std::string>{"run.json"}, inputs);
+  if (!opt.debug.empty()) io::OutputFolder::check_target(opt.debug, {"pictures.txt"}, inputs);
   const sim::SceneRunOutcome outcome = sim::run_sim_scene(spec, log);
   if (folder) {
     const robot::SceneRunRequest request{opt.robot, opt.objects, opt.seed, opt.errors, opt.calibration};
     robot::write_scene_run_folder(folder->path(), request, outcome, log);
     folder->commit();
   }
+  if (!opt.debug.empty()) write_scene_pictures(opt.debug, outcome);
   print_scene_summary(outcome);
   return outcome.exit_status;
 }
@@ -125,7 +130,7 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
                   "sim; serial:DEVICE (a controller or the emulator's pseudo-terminal); bridge:COMMAND (a program "
                   "that drives any arm, camera and laser over its stdin and stdout) or bridge:tcp://HOST:PORT (one "
                   "already listening): docs/robot-bridge.md");
-  sub->add_option("--object", opt->object, "hexnut, bracket, a name of the object set (cylinder, box, ...) or of the household set (can, bottle, mug, carton, soap, scissors, wrench, banana, drill), or a mesh file (PLY, STL, OBJ; mm): the scene on the table");
+  CLI::Option* object_option = sub->add_option("--object", opt->object, "hexnut, bracket, a name of the object set (cylinder, box, ...) or of the household set (can, bottle, mug, carton, soap, scissors, wrench, banana, drill), or a mesh file (PLY, STL, OBJ; mm): the scene on the table");
   CLI::Option* objects_option =
       sub->add_option("--objects", opt->objects,
                       "--robot sim: several objects on the table (2 to 5, comma-separated, each as --object takes "
@@ -133,6 +138,11 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
                       "the table is clear (exits 0 when it is, 3 when it is not; run.json lists every attempt)")
           ->delimiter(',')
           ->expected(2, 5);
+  sub->add_option("--debug", opt->debug,
+                  "With --objects: pictures into DIR, AA-VV.png for attempt AA and view VV, each object the model "
+                  "was separated into outlined and numbered as run.json lists them")
+      ->needs(objects_option);
+  objects_option->excludes(object_option);
   sub->add_option("--pose", opt->pose, "flat, tilted or random")->check(CLI::IsMember({"flat", "tilted", "random"}));
   sub->add_option("--seed", opt->seed, "Seed of the random pose, the sensor noise and the simulated errors");
   CLI::Option* out_option = sub->add_option("--out", opt->out, "Keep the run: DIR/capture/, DIR/grasp.json, DIR/run.json, DIR/calibration.json");
@@ -169,6 +179,9 @@ std::function<ExitStatus()> add_run_command(CLI::App& app) {
 
     if (objects_option->count() > 0) {
       if (opt->robot != "sim") throw CLI::ValidationError("--objects", "several objects are simulated only: --robot sim");
+      if (opt->views.views != "fixed")
+        throw CLI::ValidationError("--objects", "--views auto is for one object; a scene is observed whole after each pick");
+      if (opt->camera != "sim") throw CLI::ValidationError("--objects", "the scene is rendered by --camera sim only");
       Gripper gripper;
       if (!opt->gripper.empty()) gripper = io::read_gripper(opt->gripper);
       std::optional<robot::Calibration> loaded;

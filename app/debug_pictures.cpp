@@ -206,4 +206,44 @@ void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, c
   folder.commit();
 }
 
+void write_scene_pictures(const std::filesystem::path& dir, const sim::SceneRunOutcome& o) {
+  io::OutputFolder folder(dir, {"pictures.txt"});
+  const cv::Scalar palette[] = {{0, 200, 255}, {255, 128, 0}, {0, 255, 0}, {255, 0, 255}, {0, 0, 255}, {255, 255, 0}};
+  for (size_t a = 0; a < o.attempts.size(); ++a) {
+    const robot::SceneAttempt& at = o.attempts[a].cycle;
+    const Capture& c = at.cycle.acquisition.capture;
+    for (size_t v = 0; v < c.views.size(); ++v) {
+      const cv::Mat& image = c.views[v].image;
+      if (image.empty()) continue;
+      cv::Mat picture;
+      if (image.channels() == 1)
+        cv::cvtColor(image, picture, cv::COLOR_GRAY2BGR);
+      else
+        picture = image.clone();
+      picture *= 0.6;
+      for (size_t k = 0; k < at.scene.objects.size(); ++k) {
+        const SceneObject& so = at.scene.objects[k];
+        const cv::Mat mask = reproject_mesh(so.mesh, c.camera, c.views[v].camera_from_world);
+        std::vector<std::vector<cv::Point>> contours;
+        cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+        const cv::Scalar colour = palette[k % std::size(palette)];
+        cv::drawContours(picture, contours, -1, colour, so.status == ObjectStatus::Confirmed ? 2 : 1);
+        const cv::Moments m = cv::moments(mask, true);
+        if (m.m00 > 0)
+          cv::putText(picture, std::to_string(k), cv::Point(int(m.m10 / m.m00), int(m.m01 / m.m00)),
+                      cv::FONT_HERSHEY_SIMPLEX, 0.6, colour, 2);
+      }
+      char name[32];
+      std::snprintf(name, sizeof name, "%02zu-%02zu.png", a + 1, v);
+      io::write_png_file(folder.path() / name, picture);
+    }
+  }
+  io::write_text_atomically((folder.path() / "pictures.txt").string(),
+                            "beamgrasp run --objects --debug: AA-VV.png, attempt AA, view VV (the last view of each "
+                            "attempt is the overview): each object the scene model was separated into, outlined in "
+                            "its colour and numbered as run.json's attempts[].modelled lists them; thick: confirmed "
+                            "by the laser, thin: ambiguous.\n");
+  folder.commit();
+}
+
 }  // namespace beamgrasp::app

@@ -11,6 +11,8 @@
 #pragma once
 
 #include <filesystem>
+
+#include "robot/runs/scene_run.hpp"
 #include <string>
 
 #include "engine/core/capture.hpp"
@@ -20,5 +22,10 @@ namespace beamgrasp::app {
 
 void write_debug_pictures(const std::filesystem::path& dir, const std::string& capture_dir, const Capture& capture,
                           const ModelResult& r, const ModelSettings& settings);
+
+// run --objects --debug DIR: for each attempt and view, the view darkened with each object the
+// scene model was separated into outlined in its own colour (thick: confirmed by the laser; thin:
+// ambiguous) and numbered as run.json lists them: DIR/AA-VV.png, and DIR/pictures.txt saying so.
+void write_scene_pictures(const std::filesystem::path& dir, const sim::SceneRunOutcome& outcome);
 
 }  // namespace beamgrasp::app

@@ -40,6 +40,10 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
   j["seed"] = g.seed;
   j["level"] = g.level;
   j["objects"] = g.objects;
+  int touching = 0;  // pairs of the layout whose footprints touch
+  for (size_t a = 0; a < o.layout.size(); ++a)
+    for (size_t b = a + 1; b < o.layout.size(); ++b) touching += sim::footprint_gap(o.layout[a], o.layout[b]) < 1.0;
+  j["touching_pairs"] = touching;
   j["cleared"] = o.cleared;
   j["picked"] = o.picked;
   j["attempts"] = o.attempts.size();
@@ -69,7 +73,7 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
 
 std::string scene_summary_markdown(const std::vector<json>& records, const std::string& command) {
   struct Tally {
-    int scenes = 0, cleared = 0, attempts = 0, tried = 0, held = 0, knocked = 0;
+    int scenes = 0, cleared = 0, attempts = 0, tried = 0, held = 0, knocked = 0, touching = 0, touching_cleared = 0;
     double host_ms = 0;
     int objects = 0;
   };
@@ -78,6 +82,10 @@ std::string scene_summary_markdown(const std::vector<json>& records, const std::
     Tally& t = by[r["scene_size"].get<int>()];
     ++t.scenes;
     t.cleared += r["cleared"].get<bool>();
+    if (r.value("touching_pairs", 0) > 0) {
+      ++t.touching;
+      t.touching_cleared += r["cleared"].get<bool>();
+    }
     t.objects += r["scene_size"].get<int>();
     t.host_ms += r["host_ms"].get<double>();
     for (const json& a : r["per_attempt"]) {
@@ -90,16 +98,18 @@ std::string scene_summary_markdown(const std::vector<json>& records, const std::
   }
   std::ostringstream md;
   md << "# Clearing the table\n\n`" << command << "`\n\n"
-     << "| objects | scenes | cleared | Wilson 95% | picks held / tried | Wilson 95% | knocked off / attempt | host s / object |\n"
-     << "|---|---|---|---|---|---|---|---|\n";
+     << "| objects | scenes | cleared | Wilson 95% | picks held / tried | Wilson 95% | knocked off / attempt | "
+        "scenes with two touching: cleared | host s / object |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
   char b[400];
   for (const auto& [size, t] : by) {
     const auto [cl, ch] = wilson_interval(t.cleared, t.scenes);
     const auto [pl, ph] = wilson_interval(t.held, t.tried);
-    std::snprintf(b, sizeof b, "| %d | %d | %d (%.1f%%) | %.1f-%.1f%% | %d / %d (%.1f%%) | %.1f-%.1f%% | %d / %d | %.1f |\n",
+    std::snprintf(b, sizeof b,
+                  "| %d | %d | %d (%.1f%%) | %.1f-%.1f%% | %d / %d (%.1f%%) | %.1f-%.1f%% | %d / %d | %d of %d | %.1f |\n",
                   size, t.scenes, t.cleared, 100.0 * t.cleared / std::max(1, t.scenes), 100 * cl, 100 * ch, t.held,
                   t.tried, 100.0 * t.held / std::max(1, t.tried), 100 * pl, 100 * ph, t.knocked, t.attempts,
-                  t.host_ms / 1000.0 / std::max(1, t.objects));
+                  t.touching_cleared, t.touching, t.host_ms / 1000.0 / std::max(1, t.objects));
     md << b;
   }
   md << "\n## Scenes not cleared\n\n";

@@ -12,7 +12,8 @@ json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval
 "$BG" calibrate --robot sim --seed 1 --out "$W/cal.json" > "$W/cal.log" 2>&1 || fail "calibrate: $(tail -3 "$W/cal.log")"
 
 # 1. Two parts apart: cleared (exit 0), each attempt held one of them, each attempt's folder kept.
-"$BG" run --robot sim --objects tall-box,cylinder --seed 1 --calibration "$W/cal.json" --out "$W/two" > "$W/two.log" 2>&1
+"$BG" run --robot sim --objects tall-box,cylinder --seed 1 --calibration "$W/cal.json" --out "$W/two" \
+  --debug "$W/two-debug" > "$W/two.log" 2>&1
 rc=$?
 [ $rc -eq 0 ] || fail "two objects: exit $rc: $(tail -5 "$W/two.log")"
 grep -q "^table: cleared, 2 objects" "$W/two.log" || fail "two objects: no 'cleared' line: $(tail -3 "$W/two.log")"
@@ -29,6 +30,10 @@ for f in attempts/01/capture/capture.json attempts/01/capture/truth/objects/00.p
   [ -e "$W/two/$f" ] || fail "two objects: no $f"
 done
 [ "$(json "$W/two/attempts/01/capture/capture.json" 'len(d["truth"]["objects"])')" = 2 ] || fail "capture.json truth.objects"
+# --debug: a picture of each view of each attempt (nine views and the overview), and what they show.
+for f in pictures.txt 01-00.png 01-09.png 02-00.png; do
+  [ -e "$W/two-debug/$f" ] || fail "--debug: no $f"
+done
 # The capture written for attempt 1 reads back, truth and all.
 "$BG" model "$W/two/attempts/01/capture" --out "$W/two-model" > "$W/two-model.log" 2>&1 ||
   fail "model of attempt 1's capture: $(tail -3 "$W/two-model.log")"

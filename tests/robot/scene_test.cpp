@@ -12,7 +12,9 @@
 #include <algorithm>
 #include "robot/sim/capture_renderer.hpp"
 #include "robot/sim/object_set.hpp"
+#include "robot/runs/scene_run.hpp"
 #include "robot/sim/scene_layout.hpp"
+#include "robot/sim/workcell.hpp"
 
 namespace beamgrasp {
 namespace {
@@ -133,6 +135,27 @@ TEST(SceneModel, TallPartsWithAGapBetweenLeaveNoPhantomInIt) {
 
 TEST(SceneModel, ATallPartBesideAFlatOneAreBothFound) {
   expect_objects_found({flat_at("tall-box", 30, 0), flat_at("plate", 95, 10, 90)}, 5, 0.6);
+}
+
+// The clearing loop on a scene whose two parts touch (the layout slides one against the other):
+// both are picked, one at a time, and delivered.
+TEST(SceneRun, TwoPartsThatTouchAreClearedOneAtATime) {
+  sim::SceneRunSpec spec;
+  spec.objects = objects_named({"tall-box", "hex-prism"});
+  spec.seed = 2;
+  spec.layout.touching_share = 1.0;
+  spec.calibration = sim::rig_as_built(sim::default_arm(), true, 1).as_calibration();
+  spec.errors = sim::errors_at_level(1);
+  robot::CycleLog log;
+  const sim::SceneRunOutcome o = sim::run_sim_scene(spec, log);
+  ASSERT_EQ(o.layout.size(), 2u);
+  EXPECT_LT(sim::footprint_gap(o.layout[0], o.layout[1]), 1.0) << "the layout does not touch";
+  for (const auto& a : o.attempts)
+    std::printf("attempt: %s %d modelled %zu: %s\n", a.verdict.c_str(), a.true_object, a.cycle.scene.objects.size(),
+                a.reason.c_str());
+  EXPECT_TRUE(o.cleared) << o.reason;
+  EXPECT_EQ(o.picked, 2);
+  EXPECT_TRUE(o.knocked_off.empty());
 }
 
 }  // namespace
