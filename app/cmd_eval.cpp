@@ -333,6 +333,7 @@ std::vector<nlohmann::json> run_scene_grid(const std::vector<SceneGridRun>& grid
     spec.gripper = base.gripper;
     spec.model = base.model;
     spec.physics = base.physics;
+    spec.keep_captures = false;
     robot::CycleLog log;
     records[i] = scene_record(g, sim::run_sim_scene(spec, log));
     const int d = ++done, c = cleared += records[i]["cleared"].get<bool>();

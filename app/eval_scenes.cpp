@@ -52,7 +52,7 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
   if (!o.error.empty()) j["error"] = o.error;
   j["host_ms"] = o.host_ms;
   j["motion_s"] = o.motion_s;
-  double model_plan_ms = 0;
+  double model_ms = 0;
   j["per_attempt"] = json::array();
   for (const sim::SceneAttemptRecord& r : o.attempts) {
     j["per_attempt"].push_back({{"verdict", r.verdict},
@@ -62,12 +62,9 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
                                 {"on_table", r.on_table.size()},
                                 {"knocked_off", r.knocked_off.size()},
                                 {"reason", r.reason}});
-    if (r.cycle.cycle.model) {
-      const ModelTimings& ms = r.cycle.cycle.model->ms;
-      model_plan_ms += ms.silhouettes + ms.carve + ms.laser + ms.combine + ms.mesh;
-    }
+    model_ms += r.model_ms;
   }
-  j["model_ms"] = model_plan_ms;  // the model stages of every attempt
+  j["model_ms"] = model_ms;  // the model stages of every attempt
   return j;
 }
 

@@ -49,12 +49,8 @@ Pose circle_view_pose(const AcquisitionPlan& plan, const Eigen::Vector3d& centre
 std::vector<Pose> view_poses(const AcquisitionPlan& plan, const Eigen::Vector3d& centre) {
   const Eigen::Vector3d target(centre.x(), centre.y(), plan.target_height);
   std::vector<Pose> poses{look_at(target + Eigen::Vector3d(0, 0, plan.view_range), target)};
-  const double el = plan.elevation_deg * kDeg;
-  for (double az_deg : plan.azimuths_deg) {
-    const double az = az_deg * kDeg;
-    const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-    poses.push_back(look_at(target + plan.view_range * dir, target));
-  }
+  for (size_t k = 0; k < plan.azimuths_deg.size(); ++k)
+    poses.push_back(circle_view_pose(plan, centre, k, plan.elevation_deg, plan.view_range));
   return poses;
 }
 

@@ -191,6 +191,14 @@ SceneRunOutcome run_sim_scene(const SceneRunSpec& spec, robot::CycleLog& log) {
       }
       if (rec.held) ++out.picked;
     }
+    if (rec.cycle.cycle.model) {
+      const ModelTimings& ms = rec.cycle.cycle.model->ms;
+      rec.model_ms = ms.silhouettes + ms.carve + ms.laser + ms.combine + ms.mesh;
+    }
+    if (!spec.keep_captures) {
+      rec.cycle.cycle.acquisition = robot::Acquisition{};
+      rec.cycle.cycle.model.reset();
+    }
     fruitless = rec.verdict == "no grasp" ? fruitless + 1 : 0;
     log.event("attempt " + std::to_string(attempt + 1) + ": " + rec.verdict +
               (rec.true_object >= 0 ? " (" + spec.objects[size_t(rec.true_object)].name + ")" : std::string()) + ": " +

@@ -29,6 +29,9 @@ struct SceneRunSpec {
   robot::ModelChoice model;
   bool physics = true;                             // the MuJoCo judge (else the pads' rays, and the nearest object)
   SceneLayoutSettings layout;
+  // Keep each attempt's capture and model in the outcome (what `run --out` writes); an eval drops
+  // them once an attempt is judged: a sweep's frames are 140 MB an attempt.
+  bool keep_captures = true;
 };
 
 // One attempt as the truth saw it.
@@ -43,6 +46,7 @@ struct SceneAttemptRecord {
   std::vector<int> knocked_off;   // true objects the attempt pushed off the table
   std::optional<double> planned_width, true_width;
   double motion_s = 0, host_ms = 0;
+  double model_ms = 0;            // the model's stages (silhouettes, carve, laser, combine, mesh)
 };
 
 struct SceneRunOutcome {
