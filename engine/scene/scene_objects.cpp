@@ -142,11 +142,4 @@ void prepare_scene_capture(Capture& c, const LaserExtractSettings& laser_setting
   c.workspace.max.z() = std::clamp(top + kMarginMm, c.workspace.min.z() + kMarginMm, c.workspace.max.z());
 }
 
-TriangleMesh meshes_except(const std::vector<SceneObject>& objects, int except) {
-  TriangleMesh out;
-  for (size_t i = 0; i < objects.size(); ++i)
-    if (int(i) != except) append_mesh(out, objects[i].mesh);
-  return out;
-}
-
 }  // namespace beamgrasp

@@ -57,9 +57,6 @@ struct SceneObject {
 std::vector<SceneObject> separate_objects(const TriangleMesh& model, const LaserSurface& laser,
                                           const SceneObjectSettings& settings = {});
 
-// The union of the objects' meshes other than `except` (-1: all of them).
-TriangleMesh meshes_except(const std::vector<SceneObject>& objects, int except);
-
 // Points on the mesh's triangles no further than spacing_mm apart along each edge (the vertices
 // included): what a box must not contain to be clear of the mesh, with large facets not skipped.
 std::vector<Eigen::Vector3d> surface_samples(const TriangleMesh& mesh, double spacing_mm);
