@@ -42,6 +42,12 @@ void add_model_options(CLI::App& sub, ModelOptions& o, ModelOptionsFor kind) {
                  "what lies outside it empty, and those views are segmented again with that evidence (default 1; "
                  "0: none)")
       ->check(CLI::Range(0, 5));
+  sub.add_option("--rim-tolerance", o.rim_tolerance_px,
+                 "Pixels the contour carve moves every view's silhouette boundary outward (at most 1): the "
+                 "tolerance for views calibrated to a fraction of a pixel, whose cones would otherwise cut into each "
+                 "other's rims (default: 0.5 for a capture without laser frames, such as a real photograph set, "
+                 "else 0; the lattice carve ignores it)")
+      ->check(CLI::Range(0.0, 1.0));
   if (run)
     sub.add_option("--silhouette-margin", o.silhouette_margin_px,
                    "Pixels the cycle's silhouettes are grown by (default 2; 0 with --register-views on, and for the "
@@ -87,6 +93,7 @@ std::string option_line(const ModelOptions& o, ModelOptionsFor kind) {
   if (o.carve != defaults.carve) line << " --carve " << o.carve;
   if (o.surface != defaults.surface) line << " --surface " << o.surface;
   if (o.register_views != defaults.register_views) line << " --register-views " << o.register_views;
+  if (o.rim_tolerance_px >= 0) line << " --rim-tolerance " << o.rim_tolerance_px;
   return line.str();
 }
 

@@ -28,6 +28,7 @@ ModelSettings model_settings(const ModelOptions& o) {
   if (o.silhouette_margin_px >= 0) s.silhouettes.margin_px = o.silhouette_margin_px;
   s.silhouettes.background = background_mode(o.background);
   s.colour_rounds = o.colour_rounds;
+  if (o.rim_tolerance_px >= 0) s.rim_tolerance_px = s.rim_tolerance_px_without_laser = o.rim_tolerance_px;
   return s;
 }
 
@@ -46,6 +47,7 @@ robot::ModelChoice model_choice(const ModelOptions& o) {
   c.paper = o.paper;
   c.register_views = register_views_mode(o.register_views);
   if (o.silhouette_margin_px >= 0) c.silhouette_margin_px = o.silhouette_margin_px;
+  if (o.rim_tolerance_px >= 0) c.rim_tolerance_px = o.rim_tolerance_px;
   return c;
 }
 

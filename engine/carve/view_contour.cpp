@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -169,9 +170,17 @@ void ViewContour::bin_stack(int axis, const Eigen::Vector3d& aim_c, int bins) {
 }
 
 BoundarySegments view_boundary(const CameraModel& cam, const cv::Mat& mask, OutsideImage outside,
-                               const cv::Mat& coverage) {
-  return coverage.empty() ? pixel_boundary(mask, outside, ViewContour::longest_straight_run(cam))
-                          : subpixel_boundary(mask, coverage, outside);
+                               const cv::Mat& coverage, double outward_px) {
+  if (!(outward_px > 0)) return coverage.empty() ? pixel_boundary(mask, outside, ViewContour::longest_straight_run(cam))
+                                                 : subpixel_boundary(mask, coverage, outside);
+  if (outward_px <= 0.5) return subpixel_boundary(mask, coverage, outside, outward_px);
+  // Further than a crossing can move between two centres: the mask grown by whole pixels first
+  // (the grey levels say nothing of the new ring), the rest by the crossings, half way plus or
+  // minus under half a pixel.
+  const int grow = int(std::ceil(outward_px - 0.5));
+  cv::Mat grown;
+  cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * grow + 1, 2 * grow + 1)));
+  return subpixel_boundary(grown, cv::Mat(), outside, outward_px - grow);
 }
 
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const BoundarySegments& boundary,
@@ -183,8 +192,8 @@ ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, 
 
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
                          OutsideImage outside, const BeamModel& m, double min_depth, const cv::Mat& coverage,
-                         const kernels::KernelSet& k) {
-  return view_contour(cam, camera_from_world, view_boundary(cam, mask, outside, coverage), m, min_depth, k);
+                         const kernels::KernelSet& k, double outward_px) {
+  return view_contour(cam, camera_from_world, view_boundary(cam, mask, outside, coverage, outward_px), m, min_depth, k);
 }
 
 void carve_view_contour(const BeamModel& m, const ViewContour& view, const CarveSettings& s, BeamData& d) {

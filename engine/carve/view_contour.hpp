@@ -47,12 +47,13 @@ class ViewContour {
 // of the mask's pixels (pixel_boundary, with runs short enough for the lens).
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
                          OutsideImage outside, const BeamModel& m, double min_depth, const cv::Mat& coverage = {},
-                         const kernels::KernelSet& k = kernels::active_kernels());
+                         const kernels::KernelSet& k = kernels::active_kernels(), double outward_px = 0.0);
 
-// The boundary view_contour carves by: subpixel_boundary where `coverage` is given, else
-// pixel_boundary with runs short enough for the lens. It does not depend on the view's pose.
+// The boundary view_contour carves by: subpixel_boundary where `coverage` is given or the boundary
+// is moved `outward_px` out, else pixel_boundary with runs short enough for the lens. It does not
+// depend on the view's pose.
 BoundarySegments view_boundary(const CameraModel& cam, const cv::Mat& mask, OutsideImage outside,
-                               const cv::Mat& coverage = {});
+                               const cv::Mat& coverage = {}, double outward_px = 0.0);
 
 // view_contour from a boundary already extracted (one boundary, carved from several poses).
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const BoundarySegments& boundary,

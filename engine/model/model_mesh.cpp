@@ -36,11 +36,20 @@ struct SmallList {
   const int* end() const { return item + n; }
 };
 
-// The probe's point test: the mask read bilinearly, inside at 0.5 or more. Its boundary is the
-// mask's half-level line, which cuts the pixels' staircase along a slanted edge; the nearest-pixel
-// test (which carving uses) follows the staircase, and vertices placed on it tilt the facets of a
-// flat face by several degrees. Off the image's inner border: the carving's test.
-bool inside_at(const kernels::SilhouetteView& view, const kernels::BeamInCamera& line, double s) {
+// The silhouettes the beams were carved from, and the level their masks are read at.
+struct SilhouetteProbe {
+  const std::vector<kernels::SilhouetteView>& views;
+  double level = 0.5;
+  bool empty() const { return views.empty(); }
+};
+
+// The probe's point test: the mask read bilinearly, inside at `level` (0.5) or more. Its boundary
+// is the mask's half-level line, which cuts the pixels' staircase along a slanted edge; the
+// nearest-pixel test (which carving uses) follows the staircase, and vertices placed on it tilt the
+// facets of a flat face by several degrees. A lower level moves the line outwards by about as much
+// of a pixel, as the carve's boundary moves with ModelSettings::rim_tolerance_px. Off the image's
+// inner border: the carving's test.
+bool inside_at(const kernels::SilhouetteView& view, const kernels::BeamInCamera& line, double s, double threshold) {
   double c[3];
   kernels::beam_point_in_camera(line, s, c);
   if (!(c[2] > view.min_depth)) return false;
@@ -53,7 +62,7 @@ bool inside_at(const kernels::SilhouetteView& view, const kernels::BeamInCamera&
   auto set = [&](int a, int b) { return view.mask[long(b) * view.stride + a] ? 1.0 : 0.0; };
   const double level = (1 - fv) * ((1 - fu) * set(iu, iv) + fu * set(iu + 1, iv)) +
                        fv * ((1 - fu) * set(iu, iv + 1) + fu * set(iu + 1, iv + 1));
-  return level >= 0.5;
+  return level >= threshold;
 }
 
 // Where the segment from `in` (inside the model) to `out` (outside) leaves the silhouettes, as a
@@ -61,8 +70,8 @@ bool inside_at(const kernels::SilhouetteView& view, const kernels::BeamInCamera&
 // outside (the model ends there for another reason, the laser's carving), or a view that does
 // puts `in` outside too. Only the views that exclude `out` are bisected: within one cell the
 // silhouette boundary is crossed once. The answer is the final bracket's midpoint (unbiased).
-double silhouette_exit(const std::vector<kernels::SilhouetteView>& views, const Eigen::Vector3d& in,
-                       const Eigen::Vector3d& out) {
+double silhouette_exit(const SilhouetteProbe& probe, const Eigen::Vector3d& in, const Eigen::Vector3d& out) {
+  const std::vector<kernels::SilhouetteView>& views = probe.views;
   constexpr int kMaxLimiting = 8;
   int limiting[kMaxLimiting], n = 0;
   kernels::BeamInCamera line[kMaxLimiting];
@@ -77,8 +86,8 @@ double silhouette_exit(const std::vector<kernels::SilhouetteView>& views, const 
       l.base[q] = a[q];
       l.dir[q] = b[q] - a[q];
     }
-    if (inside_at(views[v], l, 1.0)) continue;
-    if (!inside_at(views[v], l, 0.0)) return -1;
+    if (inside_at(views[v], l, 1.0, probe.level)) continue;
+    if (!inside_at(views[v], l, 0.0, probe.level)) return -1;
     limiting[n] = int(v);
     line[n++] = l;
   }
@@ -87,18 +96,18 @@ double silhouette_exit(const std::vector<kernels::SilhouetteView>& views, const 
   for (int step = 0; step < 7; ++step) {
     const double mid = 0.5 * (lo + hi);
     bool inside = true;
-    for (int q = 0; q < n && inside; ++q) inside = inside_at(views[limiting[q]], line[q], mid);
+    for (int q = 0; q < n && inside; ++q) inside = inside_at(views[limiting[q]], line[q], mid, probe.level);
     (inside ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
 }
 
 // True when every view holds the point (the probe's test).
-bool inside_silhouettes(const std::vector<kernels::SilhouetteView>& views, const Eigen::Vector3d& p) {
-  for (const kernels::SilhouetteView& v : views) {
+bool inside_silhouettes(const SilhouetteProbe& probe, const Eigen::Vector3d& p) {
+  for (const kernels::SilhouetteView& v : probe.views) {
     kernels::BeamInCamera l{};
     kernels::world_to_camera(v.camera, p.x(), p.y(), p.z(), l.base);
-    if (!inside_at(v, l, 0.0)) return false;
+    if (!inside_at(v, l, 0.0, probe.level)) return false;
   }
   return true;
 }
@@ -207,7 +216,7 @@ struct Corner {
 // Marching tetrahedra into `mesh`, the vertices shared through their edge.
 class TetraMarcher {
  public:
-  TetraMarcher(const NodeField& field, const std::vector<kernels::SilhouetteView>& carved_from, TriangleMesh& mesh)
+  TetraMarcher(const NodeField& field, const SilhouetteProbe& carved_from, TriangleMesh& mesh)
       : cap_(field.cap), carved_from_(carved_from), mesh_(mesh) {}
 
   void march(const Corner* c[4]) {
@@ -282,7 +291,7 @@ class TetraMarcher {
   }
 
   double cap_;
-  const std::vector<kernels::SilhouetteView>& carved_from_;
+  const SilhouetteProbe& carved_from_;
   TriangleMesh& mesh_;
   std::unordered_map<std::uint64_t, int> edge_vertex_;
 };
@@ -312,7 +321,7 @@ bool cut_on_anti_diagonal(const NodeField& field, const size_t id[8], int face) 
 // edge's vertex where no silhouette bounds it, follow the same rule as the nodes'). Where the
 // silhouettes alone bound the cube (each outside corner is outside one of them), they decide the
 // centre too: the corners' mean misjudges a centre near a convex edge.
-Corner cube_centre(const Corner cs[8], size_t key, const std::vector<kernels::SilhouetteView>& carved_from) {
+Corner cube_centre(const Corner cs[8], size_t key, const SilhouetteProbe& carved_from) {
   Corner centre;
   centre.key = key;
   centre.pos = Eigen::Vector3d::Zero();
@@ -339,7 +348,7 @@ Corner cube_centre(const Corner cs[8], size_t key, const std::vector<kernels::Si
 
 // The cell whose lowest node is (i, j, k): six tetrahedra, or twelve around its centre when a
 // face is cut on its other diagonal.
-void march_cell(const NodeField& field, int i, int j, int k, const std::vector<kernels::SilhouetteView>& carved_from,
+void march_cell(const NodeField& field, int i, int j, int k, const SilhouetteProbe& carved_from,
                 TetraMarcher& marcher) {
   size_t id[8], key[8];
   int inside = 0;
@@ -379,8 +388,11 @@ void march_cell(const NodeField& field, int i, int j, int k, const std::vector<k
 }  // namespace
 
 TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
-                                const std::vector<kernels::SilhouetteView>& carved_from) {
+                                const std::vector<kernels::SilhouetteView>& carved_from_views, double outward_px) {
   TriangleMesh mesh;
+  // On a straight side between a set and an unset pixel centre the bilinear level falls from 1 to
+  // 0 over one pixel: the line at 0.5 - outward_px stands outward_px further out.
+  const SilhouetteProbe carved_from{carved_from_views, std::clamp(0.5 - outward_px, 0.01, 0.5)};
   const std::optional<NodeBox> box = inside_capable_box(m, d);
   if (!box) return mesh;  // no node is inside
   const NodeField field(m, d, *box);

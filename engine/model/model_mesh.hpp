@@ -29,8 +29,9 @@
 
 namespace beamgrasp {
 
+// `outward_px`: the silhouettes' boundary as the carve moved it out (subpixel_boundary).
 TriangleMesh extract_model_mesh(const BeamModel& m, const BeamData& d,
-                                const std::vector<kernels::SilhouetteView>& carved_from = {});
+                                const std::vector<kernels::SilhouetteView>& carved_from = {}, double outward_px = 0.0);
 
 // The beam endpoints that lie on the model's surface: both ends of every interval, on the beam's
 // centre line, kept only where the other stack agrees the point is in the model.

@@ -34,6 +34,8 @@ ModelSettings effective(const ModelSettings& settings) {
 ModelStream::ModelStream(const Capture& capture, const ModelSettings& settings)
     : capture_(capture),
       s_(effective(settings)),
+      rim_px_(capture.laser && !capture.laser->frames.empty() ? s_.rim_tolerance_px
+                                                              : s_.rim_tolerance_px_without_laser),
       beams_(make_beam_model(capture.workspace, s_.beam_size)),
       data_(beams_),
       silhouettes_(capture.views.size()),
@@ -79,7 +81,7 @@ CandidateHits ModelStream::hits_of(size_t view, size_t frame) const {
 
 ViewContour ModelStream::contour_of(size_t i) const {
   return view_contour(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask, capture_.outside_image,
-                      beams_, s_.carve.min_depth, silhouettes_[i].coverage, *s_.carve.kernels);
+                      beams_, s_.carve.min_depth, silhouettes_[i].coverage, *s_.carve.kernels, rim_px_);
 }
 
 void ModelStream::carve_by(size_t i, BeamData& data, const ViewContour* ready) {
@@ -339,7 +341,7 @@ ModelResult ModelStream::finish_from(BeamData silhouette_only) {
   for (size_t i = 0; i < silhouettes_.size() && on_silhouettes; ++i)
     carved_from.push_back(kernel_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask,
                                           capture_.outside_image));
-  r.mesh = extract_model_mesh(beams_, r.combined, carved_from);
+  r.mesh = extract_model_mesh(beams_, r.combined, carved_from, s_.carve.method == CarveMethod::Contour ? rim_px_ : 0.0);
   r.surface_points = beam_surface_points(beams_, r.combined);
   for (const auto& p : r.laser.surface) r.surface_points.push_back(p.world);
   r.ms.mesh = t0.ms();

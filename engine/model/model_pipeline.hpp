@@ -39,6 +39,15 @@ struct ModelSettings {
   // ... and on by itself for a capture without laser frames, where the silhouettes are all the
   // evidence there is (a real multi-view set; --surface ends turns it off).
   bool silhouette_vertices_without_laser = true;
+  // px the contour carve moves every view's boundary outward (subpixel_boundary's outward_px), the
+  // mesh's silhouette vertices with it. A hull is the intersection of the views' cones: where the
+  // views' calibration disagrees by a fraction of a pixel, each view cuts into the others' rims, and
+  // the model stands inside what every view saw, thin parts first. rim_tolerance_px_without_laser
+  // applies instead where the capture has no laser frames (a real photograph set, calibrated by
+  // another tool); on the rig the simulated arm's error is the silhouettes' margin's to absorb.
+  // The lattice carve tests whole pixels and takes neither.
+  double rim_tolerance_px = 0.0;
+  double rim_tolerance_px_without_laser = 0.5;
   // Register the views to each other first (engine/model/view_registration.hpp): off by default (a
   // capture's poses are taken as given); register_views_in below turns it on.
   RegistrationSettings registration;
@@ -166,6 +175,7 @@ class ModelStream {
 
   const Capture& capture_;
   ModelSettings s_;
+  double rim_px_;  // the rim tolerance for this capture (with or without laser frames)
   BeamModel beams_;
   BeamData data_;
   std::vector<Silhouette> silhouettes_;

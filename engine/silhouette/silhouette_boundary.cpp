@@ -71,7 +71,7 @@ BoundarySegments pixel_boundary(const cv::Mat& mask, OutsideImage outside, int m
   return s;
 }
 
-BoundarySegments subpixel_boundary(const cv::Mat& mask, const cv::Mat& coverage, OutsideImage outside) {
+BoundarySegments subpixel_boundary(const cv::Mat& mask, const cv::Mat& coverage, OutsideImage outside, double outward_px) {
   CV_Assert(mask.type() == CV_8UC1);
   CV_Assert(coverage.empty() || (coverage.type() == CV_32FC1 && coverage.size() == mask.size()));
   const int w = mask.cols, h = mask.rows;
@@ -103,7 +103,7 @@ BoundarySegments subpixel_boundary(const cv::Mat& mask, const cv::Mat& coverage,
     const bool behind_in = inside(ax - sx, ay - sy), beyond_out = !inside(bx + sx, by + sy);
     const double t = (behind_in ? share(ax - sx, ay - sy, true) : 1.0) + share(ax, ay, true) + share(bx, by, false) +
                      (beyond_out ? share(bx + sx, by + sy, false) : 0.0) - 1.5;
-    const double tc = std::clamp(t, 0.01, 0.99);
+    const double tc = std::clamp(t + outward_px, 0.01, 0.99);
     px = ax + tc * sx;
     py = ay + tc * sy;
   };

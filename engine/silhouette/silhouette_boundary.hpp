@@ -51,8 +51,11 @@ BoundarySegments pixel_boundary(const cv::Mat& mask, OutsideImage outside, int m
 // 1 in 2 on rows, and by symmetry on columns. t is kept within [0.01, 0.99] of the way, so the
 // centres keep their sides. Where a cell has its inside corners on one diagonal, they are cut off
 // from each other. `coverage` empty: every crossing half way (the mask alone). Segments are at
-// most a pixel and a half long: straight enough under any lens the rig has.
-BoundarySegments subpixel_boundary(const cv::Mat& mask, const cv::Mat& coverage, OutsideImage outside);
+// most a pixel and a half long: straight enough under any lens the rig has. `outward_px` moves every
+// crossing that much further from A towards B (within the same [0.01, 0.99]): the tolerance a set of
+// views calibrated to a fraction of a pixel needs (ModelSettings::rim_tolerance_px).
+BoundarySegments subpixel_boundary(const cv::Mat& mask, const cv::Mat& coverage, OutsideImage outside,
+                                   double outward_px = 0.0);
 
 // The object's share a of one pixel (Silhouette::coverage), held to the pixel's own side of one
 // half so that the shares never contradict the mask: at least 1/2 inside, at most `outside_cap`

@@ -60,6 +60,8 @@ void choose_model_in(CycleSettings& cs, const ModelChoice& choice) {
     else
       cs.model.silhouettes.margin_px = *choice.silhouette_margin_px;
   }
+  if (choice.rim_tolerance_px)
+    cs.model.rim_tolerance_px = cs.model.rim_tolerance_px_without_laser = *choice.rim_tolerance_px;
   // The model's stated error: a beam, plus what calibration and the arm add at the grasp.
   cs.pick.width_tolerance_mm = pick_width_tolerance(cs.pick, choice.beam_size);
 }

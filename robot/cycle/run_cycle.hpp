@@ -58,6 +58,7 @@ struct ModelChoice {
   bool paper = false;                          // the paper's method (use_paper_method)
   RegisterViews register_views = RegisterViews::Off;
   std::optional<int> silhouette_margin_px;     // else the cycle's 2 px
+  std::optional<double> rim_tolerance_px;      // ModelSettings::rim_tolerance_px (0 on the rig)
 };
 
 // Sets the cycle's model, plan and pick for `choice`: the pick's width tolerance follows the beam.

@@ -1,12 +1,16 @@
 // Leave-one-out's pictures (eval/leave_one_out.hpp): with keep_masks each view left out keeps the
 // others' model reprojected into it and its silhouette, and agreement_picture paints exactly the
-// pixels compare_masks counts: red the silhouette missed, blue the model outside it.
+// pixels compare_masks counts: red the silhouette missed, blue the model outside it. And the rim
+// tolerance (ModelSettings::rim_tolerance_px) against the voxel peer on views that disagree.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "eval/leave_one_out.hpp"
 #include "io/capture_io.hpp"
+#include "robot/sim/capture_renderer.hpp"
+#include "robot/sim/object_meshes.hpp"
+#include "robot/sim/object_set.hpp"
 
 using namespace beamgrasp;
 namespace fs = std::filesystem;
@@ -35,4 +39,47 @@ TEST(LeaveOneOut, ThePictureShowsThePixelsTheAgreementCounts) {
   EXPECT_GT(grey, 0.8 * double(a.silhouette_px)) << "the others' model covers most of the view";
   // Without keep_masks nothing is kept.
   EXPECT_TRUE(leave_one_out(c, {}, size_t(4)).views.front().model_mask.empty());
+}
+
+namespace {
+
+// Over every view left out: the share of the silhouettes' pixels the others' model missed (the
+// beam model's and the voxel peer's), and the median IoU of each.
+struct Missed {
+  double ours = 0, peer = 0, ours_iou = 0, peer_iou = 0;
+};
+Missed missed_over_views(const Capture& c, const ModelSettings& s) {
+  const LeaveOneOut loo = leave_one_out(c, s, {}, true);
+  double sil = 0, ours = 0, peer = 0;
+  for (const LeaveOneOutView& v : loo.views) {
+    sil += double(v.agreement.silhouette_px);
+    ours += v.agreement.missed * double(v.agreement.silhouette_px);
+    peer += v.peer->missed * double(v.peer->silhouette_px);
+  }
+  return {ours / sil, peer / sil, loo.median_iou, *loo.peer_median_iou};
+}
+
+}  // namespace
+
+TEST(RimTolerance, ThinBladesSeenByEveryViewSurviveAsTheVoxelPeerKeepsThem) {
+  // Exact masks from exact poses still disagree by up to half a pixel (each is rounded to its own
+  // pixel grid), and the hull, the intersection of the views' cones, loses to each view the rims
+  // the others cut: on the scissors' 5 mm blades, twice the share of the held-out view that a plain
+  // voxel-centre carve misses. Half a pixel of tolerance (the default without laser frames) brings
+  // it to no more than the peer's, at a far better IoU.
+  const sim::SimObject scissors = sim::sim_object("scissors");
+  sim::SimRigSettings rig;
+  rig.render.noise_sigma = 0;
+  rig.robot_from_world = sim::default_robot_from_world();
+  sim::SimCapture sim = sim::simulate_capture(scissors.mesh, sim::object_pose(scissors.mesh, sim::PoseKind::Flat, 3), rig);
+  Capture& c = sim.capture;
+  c.laser.reset();  // a set of photographs
+  for (size_t i = 0; i < c.views.size(); ++i) c.views[i].mask = sim.true_masks[i];
+  ModelSettings tight;
+  tight.rim_tolerance_px_without_laser = 0;
+  const Missed before = missed_over_views(c, tight), after = missed_over_views(c, {});
+  EXPECT_GT(before.ours, 1.5 * before.peer) << "without the tolerance the hull misses more than the peer";
+  EXPECT_LE(after.ours, after.peer);
+  EXPECT_LT(after.ours, 0.6 * before.ours);
+  EXPECT_GT(after.ours_iou, after.peer_iou + 0.05);
 }
