@@ -44,7 +44,8 @@ class ViewContour {
 
 // The boundary of `mask` as the contour carve needs it, undistorted and binned: placed between
 // pixel centres by `coverage` (Silhouette::coverage) when given (subpixel_boundary), else the sides
-// of the mask's pixels (pixel_boundary, with runs short enough for the lens).
+// of the mask's pixels (pixel_boundary, with runs short enough for the lens); moved `outward_px`
+// outward as view_boundary says.
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const cv::Mat& mask,
                          OutsideImage outside, const BeamModel& m, double min_depth, const cv::Mat& coverage = {},
                          const kernels::KernelSet& k = kernels::active_kernels(), double outward_px = 0.0);
