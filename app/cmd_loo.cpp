@@ -108,9 +108,11 @@ std::function<ExitStatus()> add_loo_command(CLI::App& app) {
       }
       j["median_iou"] = loo.median_iou;
       j["min_iou"] = loo.min_iou;
+      j["median_missed"] = loo.median_missed;
       if (loo.peer_median_iou) {
         j["peer_median_iou"] = *loo.peer_median_iou;
         j["peer_min_iou"] = *loo.peer_min_iou;
+        j["peer_median_missed"] = *loo.peer_median_missed;
       }
       j["held_out"] = nlohmann::json::array();
       for (size_t i = 0; i < held.size(); ++i) {
@@ -128,10 +130,11 @@ std::function<ExitStatus()> add_loo_command(CLI::App& app) {
         if (v.peer) std::printf("               %.3f  %.3f", v.peer->iou, v.peer->missed);
         std::printf("\n");
       }
-      std::printf("median IoU %.3f, lowest %.3f over %zu views\n", loo.median_iou, loo.min_iou, loo.views.size());
+      std::printf("median IoU %.3f, lowest %.3f over %zu views; median missed %.4f\n", loo.median_iou, loo.min_iou,
+                  loo.views.size(), loo.median_missed);
       if (loo.peer_median_iou)
-        std::printf("voxel-centre peer at %.2f mm: median IoU %.3f, lowest %.3f\n", s.beam_size, *loo.peer_median_iou,
-                    *loo.peer_min_iou);
+        std::printf("voxel-centre peer at %.2f mm: median IoU %.3f, lowest %.3f; median missed %.4f\n", s.beam_size,
+                    *loo.peer_median_iou, *loo.peer_min_iou, *loo.peer_median_missed);
       for (size_t i = 0; i < held.size(); ++i)
         std::printf("held out %s (against its %s): IoU %.3f, missed %.3f, extra %.3f\n", names[i].c_str(),
                     held[i].mask.empty() ? "silhouette" : "mask", held_agreement[i].iou, held_agreement[i].missed,

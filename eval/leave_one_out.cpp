@@ -52,16 +52,22 @@ LeaveOneOut leave_one_out(const Capture& capture, const ModelSettings& settings,
     }
     out.views.push_back(result);
   }
-  std::vector<double> iou, peer_iou;
+  std::vector<double> iou, peer_iou, missed, peer_missed;
   for (const auto& v : out.views) {
     iou.push_back(v.agreement.iou);
-    if (v.peer) peer_iou.push_back(v.peer->iou);
+    missed.push_back(v.agreement.missed);
+    if (v.peer) {
+      peer_iou.push_back(v.peer->iou);
+      peer_missed.push_back(v.peer->missed);
+    }
   }
   out.median_iou = median_of(iou);
   out.min_iou = *std::min_element(iou.begin(), iou.end());
+  out.median_missed = median_of(missed);
   if (!peer_iou.empty()) {
     out.peer_median_iou = median_of(peer_iou);
     out.peer_min_iou = *std::min_element(peer_iou.begin(), peer_iou.end());
+    out.peer_median_missed = median_of(peer_missed);
   }
   return out;
 }

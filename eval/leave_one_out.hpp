@@ -24,7 +24,8 @@ struct LeaveOneOutView {
 struct LeaveOneOut {
   std::vector<LeaveOneOutView> views;
   double median_iou = 0, min_iou = 0;
-  std::optional<double> peer_median_iou, peer_min_iou;
+  double median_missed = 0;  // the median over the views of the share of each silhouette missed
+  std::optional<double> peer_median_iou, peer_min_iou, peer_median_missed;
 };
 
 // Every view in turn, or only `only`. The compared silhouette is the view's own, as the model

@@ -200,9 +200,12 @@ TEST(RealSet, OxfordDinosaurLeaveOneOutBeatsTheVoxelPeer) {
   // import gives median 0.970, lowest 0.953, against the voxel-centre peer's 0.879 and 0.856;
   // these four measured 0.960-0.975).
   std::vector<double> ious;
+  double missed = 0, peer_missed = 0;
   for (size_t view : {0, 9, 18, 27}) {
     const LeaveOneOut loo = leave_one_out(c, {}, view, true);
     const LeaveOneOutView& v = loo.views.front();
+    missed += v.agreement.missed;
+    peer_missed += v.peer->missed;
     std::printf("view %zu: IoU %.3f missed %.3f extra %.3f; peer IoU %.3f missed %.3f\n", view, v.agreement.iou,
                 v.agreement.missed, v.agreement.extra, v.peer->iou, v.peer->missed);
     EXPECT_GE(v.agreement.iou, 0.93) << "view " << view;
@@ -211,4 +214,8 @@ TEST(RealSet, OxfordDinosaurLeaveOneOutBeatsTheVoxelPeer) {
   }
   std::sort(ious.begin(), ious.end());
   EXPECT_GE(0.5 * (ious[1] + ious[2]), 0.95);
+  // What the held-out views lose at their rims: with half a pixel of rim tolerance (the default
+  // without laser frames) these four miss 0.050 of their silhouettes together against the peer's
+  // 0.104; with none, 0.094, where the views' half-pixel disagreements cut each other's rims.
+  EXPECT_LE(missed, 0.7 * peer_missed);
 }
