@@ -64,6 +64,8 @@ endfunction()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
 find_package(embree 3.13 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(xtl REQUIRED)      # must precede xsimd: xsimd's targets link xtl
 find_package(xsimd REQUIRED)
 find_package(TBB REQUIRED)

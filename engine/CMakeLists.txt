@@ -44,6 +44,7 @@ add_library(beamgrasp_engine
   scene/plan_scene.cpp
 )
 beamgrasp_expose_headers(beamgrasp_engine engine)
-target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen ${OpenCV_LIBS} TBB::tbb
+# OpenCV's imgcodecs and videoio are not linked: io/opencv_plugin.hpp loads them when needed.
+target_link_libraries(beamgrasp_engine PUBLIC beamgrasp_kernels Eigen3::Eigen opencv_core opencv_imgproc opencv_calib3d TBB::tbb
                       spdlog::spdlog PRIVATE embree)
 target_include_directories(beamgrasp_engine SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -343,7 +343,7 @@ cv::Mat load_laser_frame(const fs::path& folder, const Capture& c, size_t i) {
 namespace {
 
 
-void write_png(const fs::path& file, const cv::Mat& img) { write_png_file(file, img, {cv::IMWRITE_PNG_COMPRESSION, 9}); }
+void write_png(const fs::path& file, const cv::Mat& img) { write_png_file(file, img, 9); }
 
 std::string numbered(const char* dir, int i, int digits, const char* ext = ".png") {
   char buf[64];

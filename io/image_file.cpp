@@ -7,11 +7,13 @@
 #include <unistd.h>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // the IMREAD_* flags; decoding is png_codec or the plugin
 
 #include "base/error.hpp"
 #include "io/input_file.hpp"
 #include "io/limits.hpp"
+#include "io/opencv_plugin.hpp"
+#include "io/png_codec.hpp"
 #include "io/output_folder.hpp"
 
 namespace beamgrasp::io {
@@ -179,11 +181,20 @@ Format format_of(ByteSource& f) {
   return Format::Other;
 }
 
-// libpng and friends write their complaints straight to stderr; decoding is not on a hot path
-// (captures are read one file at a time), so one decode at a time with stderr sent to a file.
+std::string printable(std::string text) {
+  for (char& c : text)
+    if (c == '\n' || c == '\r') c = ' ';
+    else if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+// The plugin's decoders (libjpeg, libtiff...) write their complaints straight to stderr; decoding
+// is not on a hot path (captures are PNG, read by png_codec without this), so one decode at a time
+// with stderr sent to a file.
 std::mutex decode_mutex;
 
-cv::Mat decode_capturing_stderr(const fs::path& file, int flags, std::string& complaints) {
+cv::Mat plugin_decode_capturing_stderr(const fs::path& file, int flags, std::string& complaints, const std::string& key) {
   std::lock_guard<std::mutex> lock(decode_mutex);
   std::FILE* sink = std::tmpfile();
   const int saved = sink ? ::dup(2) : -1;
@@ -193,9 +204,11 @@ cv::Mat decode_capturing_stderr(const fs::path& file, int flags, std::string& co
   }
   cv::Mat img;
   try {
-    img = cv::imread(file.string(), flags);
-  } catch (const cv::Exception& e) {
-    complaints = e.what();
+    img = opencv_plugin::imread(file, flags, complaints, key);
+  } catch (...) {
+    if (saved >= 0) ::dup2(saved, 2), ::close(saved);
+    if (sink) std::fclose(sink);
+    throw;
   }
   if (saved >= 0) {
     std::fflush(stderr);
@@ -206,14 +219,25 @@ cv::Mat decode_capturing_stderr(const fs::path& file, int flags, std::string& co
     size_t n;
     std::string text;
     while ((n = std::fread(buf, 1, sizeof buf, sink)) > 0 && text.size() < 4096) text.append(buf, n);
-    for (char& c : text)
-      if (c == '\n' || c == '\r') c = ' ';
-      else if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-    while (!text.empty() && text.back() == ' ') text.pop_back();
+    text = printable(text);
     if (!text.empty()) complaints = complaints.empty() ? text : complaints + "; " + text;
   }
   if (sink) std::fclose(sink);
   return img;
+}
+
+// PNG by libpng here; any other format, or a PNG that imread would turn, by OpenCV's plugin.
+cv::Mat decode(const fs::path& file, int flags, std::string& complaints, const std::string& key) {
+  const bool plain_flags = flags == cv::IMREAD_UNCHANGED || flags == cv::IMREAD_GRAYSCALE || flags == cv::IMREAD_COLOR;
+  ByteSource source(file);
+  if (plain_flags && format_of(source) == Format::Png) {
+    const std::vector<unsigned char> bytes = source.at(0, size_t(source.size()));
+    std::optional<cv::Mat> img = decode_png(bytes.data(), bytes.size(), flags, complaints);
+    complaints = printable(complaints);
+    if (img) return *img;
+    complaints.clear();
+  }
+  return plugin_decode_capturing_stderr(file, flags, complaints, key);
 }
 
 }  // namespace
@@ -260,7 +284,7 @@ cv::Mat read_image_file(const fs::path& file, int flags, const std::string& key)
                                           std::to_string(limits::kMaxImagePixels) + " pixels (" + key + ")");
   }
   std::string complaints;
-  cv::Mat img = decode_capturing_stderr(file, flags, complaints);
+  cv::Mat img = decode(file, flags, complaints, key);
   if (img.empty())
     throw InputError(file.string(),
                      "cannot decode image (" + key + ")" + (complaints.empty() ? "" : ": " + complaints));
@@ -278,10 +302,14 @@ cv::Mat read_image_file(const fs::path& file, int flags, const std::string& key)
   return img;
 }
 
-void write_png_file(const fs::path& file, const cv::Mat& img, const std::vector<int>& params) {
+void write_png_file(const fs::path& file, const cv::Mat& img, int compression_level) {
   if (img.empty()) throw InputError(shown_path(file), "no image data to write");
   std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", img, bytes, params)) throw InputError(shown_path(file), "cannot encode the image as PNG");
+  try {
+    bytes = encode_png(img, compression_level);
+  } catch (const std::exception& e) {
+    throw InputError(shown_path(file), std::string("cannot encode the image as PNG: ") + e.what());
+  }
   write_file_atomically(file, std::string(bytes.begin(), bytes.end()));
 }
 

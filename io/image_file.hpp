@@ -23,12 +23,14 @@ std::optional<cv::Size> image_header_size(const std::filesystem::path& file);
 // file to be present calls it alone.)
 void check_image_path(const std::filesystem::path& file, const std::string& key);
 
-// Decodes `file` with cv::imread `flags` after the checks above. `key` names where the file was
+// Decodes `file` as cv::imread would with `flags`, after the checks above: PNG by png_codec, any
+// other format through OpenCV's plugin (io/opencv_plugin.hpp). `key` names where the file was
 // referenced (e.g. "views[2].image") and appears in every message. Throws InputError.
 cv::Mat read_image_file(const std::filesystem::path& file, int flags, const std::string& key);
 
-// Encodes `img` as PNG (cv::imencode with `params`: the bytes cv::imwrite would write) and writes
-// it through io::write_file_atomically, so a full disk is an InputError naming the file and why.
-void write_png_file(const std::filesystem::path& file, const cv::Mat& img, const std::vector<int>& params = {});
+// Encodes `img` as PNG (io::encode_png: the bytes cv::imwrite would write, at zlib's
+// `compression_level` 0-9, or OpenCV's quick default for -1) and writes it through
+// io::write_file_atomically, so a full disk is an InputError naming the file and why.
+void write_png_file(const std::filesystem::path& file, const cv::Mat& img, int compression_level = -1);
 
 }  // namespace beamgrasp::io

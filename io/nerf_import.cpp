@@ -6,6 +6,7 @@
 
 #include "base/error.hpp"
 #include "io/capture_io.hpp"
+#include "io/image_file.hpp"
 #include "io/json_fields.hpp"
 #include "io/limits.hpp"
 
@@ -44,9 +45,7 @@ fs::path frame_image(const fs::path& dir, const std::string& file_path, const st
 
 // The image's size from its header when the file does not state w and h.
 cv::Size image_size(const fs::path& image, const std::string& where) {
-  const cv::Mat m = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
-  if (m.empty()) throw InputError(where, "cannot decode " + image.string());
-  return m.size();
+  return read_image_file(image, cv::IMREAD_UNCHANGED, where).size();
 }
 
 }  // namespace

@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <memory>
 
-#include <opencv2/imgcodecs.hpp>
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -23,6 +22,7 @@
 #include "io/grasp_io.hpp"
 #include "io/image_file.hpp"
 #include "io/limits.hpp"
+#include "io/png_codec.hpp"
 #include "python/bindings.hpp"
 #include "robot/serial/robot_error.hpp"
 
@@ -379,8 +379,7 @@ void define_engine(py::module_& m) {
         {
           py::gil_scoped_release release;
           // -1: OpenCV's own choice (level 1 with zlib's run-length strategy: the quickest here).
-          if (compression < 0) cv::imencode(".png", img.image, bytes);
-          else cv::imencode(".png", img.image, bytes, {cv::IMWRITE_PNG_COMPRESSION, compression});
+          bytes = io::encode_png(img.image, compression);
         }
         return py::bytes(reinterpret_cast<const char*>(bytes.data()), bytes.size());
       },

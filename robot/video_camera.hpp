@@ -1,12 +1,14 @@
 // A real camera through OpenCV's VideoCapture (a V4L2 device index or a path/URL), time-stamped
-// on the host's clock.
+// on the host's clock. VideoCapture lives in OpenCV's plugin (io/opencv_plugin.hpp), loaded when
+// the first camera opens.
 #pragma once
 
 #include <chrono>
 #include <string>
 
-#include <opencv2/videoio.hpp>
+#include <memory>
 
+#include "io/opencv_plugin.hpp"
 #include "robot/interfaces.hpp"
 
 namespace beamgrasp::robot {
@@ -20,7 +22,7 @@ class VideoCamera : public Camera {
   double frame_period_s() const override { return 1.0 / fps_; }
 
  private:
-  cv::VideoCapture capture_;
+  std::unique_ptr<io::opencv_plugin::VideoSource> capture_;
   std::string source_;
   double fps_;
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();

@@ -8,6 +8,25 @@ out="${1:-bench.json}"
 bash scripts/build.sh
 ./build/bench/beamgrasp_bench --benchmark_out="$out" --benchmark_out_format=json
 
+# Whole commands, as a user runs them: wall time and peak resident memory (the process's libraries
+# included, which a benchmark inside one process cannot show), against issue 42's limits.
+echo
+echo "whole commands, bracket-tilted (peak RSS of the child, from getrusage)"
+for args in "plan 2 100" "plan 0.5 250" "model 0.25 400"; do
+  # shellcheck disable=SC2086
+  /usr/bin/python3 - $args <<'PY'
+import resource, subprocess, sys, tempfile, time
+command, beam, limit_mb = sys.argv[1], sys.argv[2], float(sys.argv[3])
+with tempfile.TemporaryDirectory() as out:
+    start = time.monotonic()
+    subprocess.run(["./build/app/beamgrasp", command, "datasets/bracket-tilted", "--beam-size", beam, "--out", out + "/o"],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    wall = time.monotonic() - start
+mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+print(f"  {command} --beam-size {beam:5s} {wall:6.2f} s  {mb:6.1f} MB  (limit {limit_mb:.0f} MB: {'ok' if mb <= limit_mb else 'OVER'})")
+PY
+done
+
 # The peers need Debian's python3-numpy and python3-open3d, for the system interpreter.
 py=/usr/bin/python3
 if ! "$py" -c 'import numpy, open3d' 2>/dev/null; then

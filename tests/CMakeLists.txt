@@ -8,6 +8,7 @@ set(simulator_free_tests
   kernels/project_variants_test.cpp
   kernels/undistort_variants_test.cpp
   io/capture_io_test.cpp
+  io/png_codec_test.cpp
   io/multiview_import_test.cpp
   io/colmap_nerf_import_test.cpp
   io/run_report_test.cpp
@@ -49,9 +50,10 @@ add_executable(beamgrasp_tests
   robot/next_views_test.cpp
   robot/next_views_bound_test.cpp
   robot/scene_test.cpp
+  robot/video_camera_test.cpp
 )
 target_link_libraries(beamgrasp_tests PRIVATE beamgrasp_runs beamgrasp_sim beamgrasp_eval beamgrasp_robot beamgrasp_io beamgrasp_engine
-                                              GTest::gtest_main)
+                                              opencv_imgcodecs opencv_videoio PNG::PNG GTest::gtest_main)
 target_include_directories(beamgrasp_tests PRIVATE ${PROJECT_SOURCE_DIR})  # tests/ helpers
 target_compile_definitions(beamgrasp_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(beamgrasp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -67,7 +69,8 @@ gtest_discover_tests(beamgrasp_memory_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIME
 # model and plan, without the simulator, so that an ASan + UBSan build of it fits in CI.
 if(BEAMGRASP_SANITIZE)
   add_executable(beamgrasp_sanitize_tests ${simulator_free_tests} sanitize/model_and_plan_test.cpp)
-  target_link_libraries(beamgrasp_sanitize_tests PRIVATE beamgrasp_robot_link beamgrasp_io beamgrasp_engine GTest::gtest_main)
+  target_link_libraries(beamgrasp_sanitize_tests PRIVATE beamgrasp_robot_link beamgrasp_io beamgrasp_engine opencv_imgcodecs
+                        PNG::PNG GTest::gtest_main)
   target_include_directories(beamgrasp_sanitize_tests PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(beamgrasp_sanitize_tests PRIVATE BEAMGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -5,12 +5,13 @@
 #include <cmath>
 #include <cstring>
 
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // the IMREAD_* flags
 #include <opencv2/imgproc.hpp>
 
 #include "base/error.hpp"
 #include "io/image_file.hpp"
 #include "io/json_fields.hpp"
+#include "io/png_codec.hpp"
 #include "robot/serial/robot_error.hpp"
 
 namespace beamgrasp::robot {
@@ -235,8 +236,14 @@ Frame BridgeCamera::grab() {
       throw ProtocolError("image", link_.last_state(),
                           link_.name() + ": an inline image of " + std::to_string(size->width) + " x " +
                               std::to_string(size->height) + " pixels, over the image limits");
-    img = cv::imdecode(cv::Mat(1, int(bytes->size()), CV_8U, const_cast<char*>(bytes->data())), cv::IMREAD_UNCHANGED);
-    if (img.empty()) throw ProtocolError("image", link_.last_state(), link_.name() + ": the inline PNG does not decode");
+    std::string complaints;
+    const auto png = io::decode_png(reinterpret_cast<const unsigned char*>(bytes->data()), bytes->size(),
+                                    cv::IMREAD_UNCHANGED, complaints);
+    // nullopt: an EXIF orientation, which a camera frame does not carry.
+    if (!png || png->empty())
+      throw ProtocolError("image", link_.last_state(),
+                          link_.name() + ": the inline PNG does not decode" + (complaints.empty() ? "" : ": " + complaints));
+    img = *png;
   }
   if (img.depth() != CV_8U || (img.channels() != 1 && img.channels() != 3 && img.channels() != 4))
     throw ProtocolError("image", link_.last_state(), link_.name() + ": a frame must be 8-bit gray or colour");

@@ -9,7 +9,7 @@ BUILD=$(realpath "$1") SRC=$(realpath "$2") W=$3
 rm -rf "$W" && mkdir -p "$W" && W=$(realpath "$W")
 fail() { echo "FAIL: $*"; exit 1; }
 cmake --install "$BUILD" --prefix "$W/prefix" > "$W/install.log" 2>&1 || fail "cmake --install: $(tail -5 "$W/install.log")"
-for f in bin/beamgrasp bin/beamgrasp-controller-emulator share/beamgrasp/crs_f3_like.urdf \
+for f in bin/beamgrasp bin/beamgrasp-controller-emulator share/beamgrasp/crs_f3_like.urdf lib/beamgrasp/libbeamgrasp_opencv_io.so \
          include/beamgrasp/engine/model/model_pipeline.hpp lib/cmake/beamgrasp/beamgraspConfig.cmake; do
   [ -e "$W/prefix/$f" ] || fail "not installed: $f"
 done
@@ -28,6 +28,10 @@ cd "$W" && env -u BEAMGRASP_DATA_DIR "$W/moved/bin/beamgrasp" -v run --robot sim
   > "$W/run.log" 2>&1 || fail "the moved program's run: $(tail -5 "$W/run.log")"
 grep -q "arm URDF: $W/moved/share/beamgrasp/crs_f3_like.urdf" "$W/run.log" || fail "the moved program did not use its own data: $(grep -i urdf "$W/run.log")"
 [ "$(python3 -c "import json; print(json.load(open('$W/run/run.json'))['status'])")" = held ] || fail "the moved program's pick"
+# A view that is not PNG is decoded through OpenCV's plugin, the moved prefix's own.
+cp -r "$SRC/datasets/hexnut-flat" "$W/jpeg-capture" && cp "$SRC/tests/app/fixtures/view-640x480.jpg" "$W/jpeg-capture/views/00.png"
+"$W/moved/bin/beamgrasp" -v model "$W/jpeg-capture" --out "$W/jpeg-model" > "$W/jpeg.log" 2>&1 || fail "a JPEG view: $(tail -5 "$W/jpeg.log")"
+grep -q "OpenCV plugin: $W/moved/lib/beamgrasp/libbeamgrasp_opencv_io.so" "$W/jpeg.log" || fail "the moved program did not load its own plugin: $(grep -i plugin "$W/jpeg.log")"
 # The Python module, installed beside the libraries, imported from there and finding its data.
 if [ -n "${PYTHON:-}" ]; then
   [ -n "$(ls "$W"/moved/lib/python3/dist-packages/beamgrasp*.so 2>/dev/null)" ] || fail "the Python module is not installed"
