@@ -120,7 +120,7 @@ void BM_LaserCarve(benchmark::State& state, const char* name, bool between_sheet
   if (!between_sheets) s.max_sheet_gap = 0;
   int carved = 0;
   for (auto _ : state) {
-    BeamData d = m.silhouette_only;
+    BeamData d = m.silhouette_only.with_room();
     carved += laser_carve(m.beams, ev, s, d);
   }
   benchmark::DoNotOptimize(carved);

@@ -1,5 +1,8 @@
 #include "engine/carve/beam_volume.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include "base/error.hpp"
 
 #include <cmath>
@@ -73,6 +76,25 @@ BeamData::BeamData(const BeamModel& m)
     of(b)[0] = m.axis_lo(b);
     of(b)[1] = m.axis_hi(b);
   }
+}
+
+BeamData::BeamData(const BeamData& from, int slots_wanted)
+    : slots(slots_wanted), intervals(from.count.size() * size_t(slots_wanted) * 2, 0.0), count(from.count),
+      overflowed(from.overflowed) {
+  for (size_t b = 0; b < count.size(); ++b) std::copy_n(from.of(int(b)), 2 * count[b], of(int(b)));
+}
+
+BeamData BeamData::compacted() const {
+  const int most = count.empty() ? 1 : std::max(1, *std::max_element(count.begin(), count.end()));
+  return BeamData(*this, most);
+}
+
+BeamData BeamData::with_room() const { return BeamData(*this, kMaxIntervals); }
+
+void BeamData::require_room(const char* who) const {
+  if (slots < kMaxIntervals)
+    throw std::logic_error(std::string(who) + ": the beam data was compacted (" + std::to_string(slots) +
+                           " slots a beam); carve a with_room() copy");
 }
 
 bool BeamData::contains(int b, double s) const {

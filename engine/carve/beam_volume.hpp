@@ -51,15 +51,29 @@ BeamModel make_beam_model(const Workspace& ws, double beam_size, double lattice_
 
 struct BeamData {
   static constexpr int kMaxIntervals = 16;
-  std::vector<double, HugePageAllocator<double>> intervals;  // (nbeam x kMaxIntervals x 2), mm along the axis
+  // Beam b's intervals are intervals[b * slots * 2 ...], count[b] of them in use. A model being
+  // carved has room for kMaxIntervals a beam; a finished one (compacted()) only for the most any
+  // beam holds: at 0.25 mm beams 95% of them are empty and the 16 slots took 118 MB a copy.
+  int slots = kMaxIntervals;
+  std::vector<double, HugePageAllocator<double>> intervals;  // (nbeam x slots x 2), mm along the axis
   std::vector<int> count;         // (nbeam), intervals in use
   int overflowed = 0;             // beam carvings skipped: they needed more than kMaxIntervals
 
   explicit BeamData(const BeamModel& m);
-  const double* of(int b) const { return &intervals[size_t(b) * kMaxIntervals * 2]; }
-  double* of(int b) { return &intervals[size_t(b) * kMaxIntervals * 2]; }
+  const double* of(int b) const { return &intervals[size_t(b) * size_t(slots) * 2]; }
+  double* of(int b) { return &intervals[size_t(b) * size_t(slots) * 2]; }
   bool contains(int b, double s) const;
   int non_empty() const;
+  // The same intervals with `slots` the most any beam holds (at least 1), the unused ends zero.
+  BeamData compacted() const;
+  // The same intervals with room for kMaxIntervals a beam again: what carving needs.
+  BeamData with_room() const;
+  // Throws std::logic_error naming `who` unless there is room for kMaxIntervals a beam: a carve
+  // may split a beam's interval, and a compacted copy has no room to split into.
+  void require_room(const char* who) const;
+
+ private:
+  BeamData(const BeamData& from, int slots);
 };
 
 // How a view carves: crossing each beam with the silhouette's boundary (kernels/contour_carve.hpp:
@@ -98,6 +112,7 @@ struct CarveSettings {
 // kept) and counted in d.overflowed.
 template <class CarveBeam>
 void carve_every_beam(const BeamModel& m, BeamData& d, CarveBeam carve) {
+  d.require_room("carve_every_beam");
   tbb::parallel_for(tbb::blocked_range<int>(0, m.beam_count(), 256), [&](const tbb::blocked_range<int>& r) {
     double out[2 * BeamData::kMaxIntervals];
     int overflow = 0;

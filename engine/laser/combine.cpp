@@ -42,6 +42,7 @@ HeightMap laser_height_map(const BeamModel& m, const LaserSurface& laser, bool d
 }
 
 int cookie_cut(const BeamModel& m, const HeightMap& h, const CombineSettings& s, BeamData& d) {
+  d.require_room("cookie_cut");
   int changed = 0;
   double cut[2 * BeamData::kMaxIntervals], out[2 * BeamData::kMaxIntervals];
   for (int b = 0; b < m.beam_count(); ++b) {

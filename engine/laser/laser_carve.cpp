@@ -334,6 +334,7 @@ long LaserProofs::prove(const BeamModel& m, const LaserEvidence& e, const LaserC
 }
 
 int LaserProofs::carve(const BeamModel& m, const LaserEvidence& e, const LaserCarveSettings& s, BeamData& d) const {
+  d.require_room("LaserProofs::carve");
   std::vector<int> changed(m.beam_count(), 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, m.beam_count(), 64), [&](const tbb::blocked_range<int>& r) {
     double kept[2 * 64], out[2 * BeamData::kMaxIntervals];

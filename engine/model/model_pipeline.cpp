@@ -290,10 +290,11 @@ ModelResult ModelStream::finish() && {
 }
 
 ModelResult ModelStream::finish_from(BeamData silhouette_only) {
-  // The silhouette model is kept as it is; the combined one starts as its copy and is carved in
-  // place (two copies of the beam data, no zeroed scratch: 30 MB each at 0.5 mm). The braces
-  // initialise in order: the copy first, then the move.
-  ModelResult r{beams_, silhouette_only, std::move(silhouette_only), {}, {}, {}, {}, ms_, {}, std::nullopt};
+  // The silhouette model is kept compacted (room only for the most intervals a beam holds); the
+  // combined one is the stream's own data, carved in place, then compacted too. So one full copy
+  // of the beam data at the peak (118 MB at 0.25 mm) where there were two. The braces initialise
+  // in order: the compacted copy first, then the move.
+  ModelResult r{beams_, silhouette_only.compacted(), std::move(silhouette_only), {}, {}, {}, {}, ms_, {}, std::nullopt};
   for (size_t i = 0; i < silhouettes_.size(); ++i)
     if (silhouettes_[i].touches_border)
       r.warnings.push_back("views[" + std::to_string(i) + "]: silhouette touches the image border");
@@ -328,6 +329,7 @@ ModelResult ModelStream::finish_from(BeamData silhouette_only) {
   carve_confirmed_holes(r.laser, data);
   if (data.non_empty() == 0)
     throw PipelineError("the laser surface cut the model to nothing: check the laser plane calibration");
+  r.combined = r.combined.compacted();
   r.ms.combine += t0.ms();
   r.silhouettes = silhouettes_;  // with the confirmed holes cleared
 

@@ -65,7 +65,7 @@ TEST(LaserCarve, KeepsWhatNoFrameProvesEmptyWithEveryVariant) {
   for (int k = 0; k < nsets; ++k) {
     LaserCarveSettings s;
     s.kernels = &sets[k];
-    BeamData d = m.silhouette_only;
+    BeamData d = m.silhouette_only.with_room();
     laser_carve(m.beams, ev, s, d);
     carved.push_back(d);
   }
@@ -107,7 +107,7 @@ TEST(LaserProofs, FramesProvenInAnyBatchesAndOrderCarveAsAllAtOnce) {
   const ModelResult m = build_model(c, {});
   const LaserEvidence ev = gather_laser_evidence(c, m.laser);
   const LaserCarveSettings s;
-  BeamData all = m.silhouette_only;
+  BeamData all = m.silhouette_only.with_room();
   const int changed = laser_carve(m.beams, ev, s, all);
   EXPECT_GT(changed, 100);
   std::vector<int> order(ev.frames.size());
@@ -123,7 +123,7 @@ TEST(LaserProofs, FramesProvenInAnyBatchesAndOrderCarveAsAllAtOnce) {
       tests += last_tests;
       a = z;
     }
-    BeamData d = m.silhouette_only;
+    BeamData d = m.silhouette_only.with_room();
     EXPECT_EQ(proofs.carve(m.beams, ev, s, d), changed) << "seed " << seed;
     ASSERT_EQ(d.count, all.count) << "seed " << seed;
     for (int b = 0; b < m.beams.beam_count(); ++b)

@@ -2,6 +2,7 @@
 // remove material, the nut's hole is carved.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -13,6 +14,7 @@
 #include "engine/model/model_pipeline.hpp"
 #include "engine/core/raycast.hpp"
 #include "engine/core/reprojection.hpp"
+#include "engine/carve/view_contour.hpp"
 #include "engine/model/model_mesh.hpp"
 #include "io/capture_io.hpp"
 #include "io/mesh_io.hpp"
@@ -91,6 +93,31 @@ TEST(Model, AddingViewsNeverGrowsTheModel) {
   EXPECT_FALSE(beams_within(all.beams, fewer.silhouette_only, all.silhouette_only));
 }
 
+
+// A finished model keeps its beams compacted: room only for the most intervals a beam holds, the
+// same intervals, and carving it again needs a with_room() copy (a compacted one has nowhere to
+// put a split interval, so the carve refuses it rather than write past a beam's slots).
+TEST(Model, TheFinishedModelsBeamsAreCompactedWithTheSameIntervals) {
+  const Capture c = io::read_capture(dataset("hexnut-flat"));  // the nut's hole: two intervals a beam
+  const ModelResult r = build_model(c, {});
+  for (const BeamData* d : {&r.silhouette_only, &r.combined}) {
+    const int most = *std::max_element(d->count.begin(), d->count.end());
+    EXPECT_GE(most, 2);
+    EXPECT_EQ(d->slots, most);
+    EXPECT_EQ(d->intervals.size(), d->count.size() * size_t(most) * 2);
+    const BeamData roomy = d->with_room();
+    EXPECT_EQ(roomy.slots, BeamData::kMaxIntervals);
+    EXPECT_TRUE(beams_within(r.beams, roomy, *d) && beams_within(r.beams, *d, roomy));
+    EXPECT_EQ(roomy.compacted().intervals, d->intervals);
+  }
+  BeamData compact = r.silhouette_only;
+  const ViewContour vc =
+      view_contour(c.camera_of(c.views[0]), c.views[0].camera_from_world, r.silhouettes[0].mask, c.outside_image, r.beams, 1.0);
+  EXPECT_THROW(carve_view_contour(r.beams, vc, CarveSettings{}, compact), std::logic_error);
+  BeamData roomy = r.silhouette_only.with_room();
+  EXPECT_NO_THROW(carve_view_contour(r.beams, vc, CarveSettings{}, roomy));
+  EXPECT_TRUE(beams_within(r.beams, roomy, r.silhouette_only));
+}
 TEST(Model, FlatNutHoleIsCarved) {
   const auto dir = dataset("hexnut-flat");
   const Capture c = io::read_capture(dir);
