@@ -152,6 +152,15 @@ void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, c
         write(tmp / "rounds" / name, round_picture(capture.views[i], round.before[i], round.proven_empty[i], after));
       }
     }
+    // What clear_dark_excess took from the pad views' silhouettes, drawn as a round.
+    for (size_t i = 0; i < r.dark_excess.proven_empty.size() && i < r.silhouettes.size(); ++i) {
+      if (r.dark_excess.proven_empty[i].empty()) continue;
+      fs::create_directories(tmp / "cleared");
+      char name[32];
+      std::snprintf(name, sizeof name, "%02zu.png", i);
+      write(tmp / "cleared" / name, round_picture(capture.views[i], r.dark_excess.before[i], r.dark_excess.proven_empty[i],
+                                                  r.silhouettes[i].mask));
+    }
     // Views held out under truth/ (an import's --leave-out): their own silhouette and the model.
     std::vector<std::string> names;
     const std::vector<View> held = io::read_held_out_views(capture_dir, &names);
@@ -200,7 +209,8 @@ void write_debug_pictures(const fs::path& dir, const std::string& capture_dir, c
                               "segmented by colour, the pixels their background colours explain (magenta) and the colours "
                               "as swatches along the top; rounds/K_NN.png, what round K of the multi-view segmentation did "
                               "to view NN: proven empty (blue shade), before (grey line), after (green), removed (red), "
-                              "added (yellow); laser/NNN.png, each frame's points on the "
+                              "added (yellow); cleared/NN.png, the same for what a pad view lost as proven empty and darker "
+                              "than the object (clear_dark_excess); laser/NNN.png, each frame's points on the "
                               "object (cyan) and on the table (magenta).\n");
   }
   folder.commit();

@@ -85,7 +85,13 @@ nlohmann::json write_model_outputs(const std::filesystem::path& out, const std::
       for (const cv::Mat& m : round.proven_empty) proven += !m.empty();
       rounds.push_back({{"views_with_proofs", proven}});
     }
-    j["segmentation"] = {{"views", views}, {"rounds", rounds}};
+    // The pixels clear_dark_excess took from each view's silhouette (0 where it left it alone).
+    nlohmann::json cleared = nlohmann::json::array();
+    for (size_t i = 0; i < r.silhouettes.size(); ++i) {
+      const bool did = i < r.dark_excess.before.size() && !r.dark_excess.before[i].empty();
+      cleared.push_back(did ? cv::countNonZero(r.dark_excess.before[i]) - cv::countNonZero(r.silhouettes[i].mask) : 0);
+    }
+    j["segmentation"] = {{"views", views}, {"rounds", rounds}, {"dark_excess_cleared_px", cleared}};
   }
   j["kernels"] = kernels::active_kernels().name;
   if (r.registration) {

@@ -422,7 +422,90 @@ ModelResult segment_again_by_colour(const Capture& capture, ModelResult out, con
     rounds.push_back(std::move(r));
   }
   out.rounds = std::move(rounds);
+  clear_dark_excess(capture, out, settings);
   return out;
+}
+
+cv::Mat proven_empty_in_view(const Capture& capture, const ModelResult& model, size_t i, const ModelSettings& s,
+                             double beams) {
+  const View& v = capture.views[i];
+  const CameraModel& cam = capture.camera_of(v);
+  const cv::Mat seen = reproject_mesh(model.mesh, cam, v.camera_from_world);
+  // The model's discretisation in this view: `beams` beams at the workspace's centre, in pixels.
+  const Eigen::Vector3d centre = 0.5 * (capture.workspace.min + capture.workspace.max);
+  const double depth = std::max(1e-6, (v.camera_from_world * centre.homogeneous()).z());
+  const int grow = int(std::ceil(beams * s.beam_size * std::max(cam.K(0, 0), cam.K(1, 1)) / depth + s.proof_margin_px));
+  cv::Mat reach;
+  cv::dilate(seen, reach, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * grow + 1, 2 * grow + 1)));
+  const cv::Mat& mask = model.silhouettes[i].mask;
+  const int area = std::max(1, cv::countNonZero(mask));
+  if (double(cv::countNonZero(mask & reach)) / area < s.min_proof_agreement) return {};
+  return ~reach;
+}
+
+void clear_dark_excess(const Capture& capture, ModelResult& model, const ModelSettings& s) {
+  model.dark_excess = {};
+  if (!s.clear_dark_excess || s.paper || model.mesh.triangles.empty()) return;
+  if (capture.laser && !capture.laser->frames.empty()) return;
+  const size_t n = std::min(capture.views.size(), model.silhouettes.size());
+  SegmentationRound cleared;
+  cleared.before.resize(n);
+  cleared.proven_empty.resize(n);
+  for_each_index_in_parallel(n, [&](size_t i) {
+    Silhouette& sil = model.silhouettes[i];
+    if (sil.from_capture || sil.by_colour) return;
+    // Proven empty beyond the model's discretisation (1.5 beams, as the rounds' proofs), and
+    // beyond the margin alone: a region dark in the first is followed through the second up to
+    // the model, where the surface between beam rows may bevel inside the silhouettes.
+    const cv::Mat far = proven_empty_in_view(capture, model, i, s, 1.5);
+    if (far.empty() || cv::countNonZero(sil.mask & far) == 0) return;
+    const cv::Mat near = proven_empty_in_view(capture, model, i, s, 0.0);
+    const View& v = capture.views[i];
+    cv::Mat grey;
+    if (v.image.channels() == 1) grey = v.image;
+    else cv::cvtColor(v.image, grey, v.image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+    if (grey.depth() != CV_8U || grey.size() != sil.mask.size()) return;
+    const cv::Mat seen = reproject_mesh(model.mesh, capture.camera_of(v), v.camera_from_world) & sil.mask;
+    const auto median_under = [&](const cv::Mat& where) {
+      int histogram[256] = {0};
+      int total = 0;
+      for (int y = 0; y < grey.rows; ++y) {
+        const std::uint8_t* g = grey.ptr<std::uint8_t>(y);
+        const std::uint8_t* w = where.ptr<std::uint8_t>(y);
+        for (int x = 0; x < grey.cols; ++x)
+          if (w[x]) ++histogram[g[x]], ++total;
+      }
+      for (int level = 0, below = 0; level < 256; ++level)
+        if ((below += histogram[level]) * 2 >= total && total > 0) return level;
+      return -1;
+    };
+    const int pad = median_under(~sil.mask), object = median_under(seen);
+    if (pad < 0 || object < 0 || object <= pad) return;  // an object no brighter than its pad: nothing to tell
+    // Closer to the pad than to the object.
+    const cv::Mat dark = sil.mask & near & (grey < 0.5 * (pad + object));
+    // The dark regions near the model that reach a dark pixel beyond its discretisation.
+    cv::Mat labels;
+    const int regions = cv::connectedComponents(dark, labels, 8, CV_32S);
+    std::vector<std::uint8_t> seeded(size_t(std::max(regions, 1)), 0);
+    for (int y = 0; y < labels.rows; ++y) {
+      const int* l = labels.ptr<int>(y);
+      const std::uint8_t* f = far.ptr<std::uint8_t>(y);
+      for (int x = 0; x < labels.cols; ++x)
+        if (l[x] > 0 && f[x]) seeded[size_t(l[x])] = 1;
+    }
+    cv::Mat clear = cv::Mat::zeros(dark.size(), CV_8U);
+    for (int y = 0; y < labels.rows; ++y) {
+      const int* l = labels.ptr<int>(y);
+      std::uint8_t* c = clear.ptr<std::uint8_t>(y);
+      for (int x = 0; x < labels.cols; ++x) c[x] = l[x] > 0 && seeded[size_t(l[x])] ? 255 : 0;
+    }
+    if (cv::countNonZero(clear) == 0) return;
+    cleared.before[i] = sil.mask.clone();
+    cleared.proven_empty[i] = near;
+    sil.mask.setTo(0, clear);
+    if (!sil.coverage.empty()) sil.coverage.setTo(0.0f, clear);
+  });
+  model.dark_excess = std::move(cleared);
 }
 
 SegmentationRound proofs_of_emptiness(const Capture& capture, const ModelResult& model, const ModelSettings& s) {
@@ -437,38 +520,26 @@ SegmentationRound proofs_of_emptiness(const Capture& capture, const ModelResult&
   if (!any) return r;
   r.before.resize(capture.views.size());
   r.proven_empty.resize(capture.views.size());
-  const Eigen::Vector3d centre = 0.5 * (capture.workspace.min + capture.workspace.max);
   for_each_index_in_parallel(capture.views.size(), [&](size_t i) {
     const Silhouette& sil = model.silhouettes[i];
     if (sil.from_capture || (!sil.by_colour && !check_pad_views)) return;
-    const View& v = capture.views[i];
-    const CameraModel& cam = capture.camera_of(v);
-    const cv::Mat seen = reproject_mesh(model.mesh, cam, v.camera_from_world);
-    // The model's discretisation in this view: 1.5 beams at the workspace's centre, in pixels.
-    const double depth = std::max(1e-6, (v.camera_from_world * centre.homogeneous()).z());
-    const int grow = int(std::ceil(1.5 * s.beam_size * std::max(cam.K(0, 0), cam.K(1, 1)) / depth + s.proof_margin_px));
-    cv::Mat reach;
-    cv::dilate(seen, reach, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * grow + 1, 2 * grow + 1)));
-    // Evidence only where the model and the view broadly agree: a model that leaves most of the
-    // view's silhouette out (a workspace that clips the object, a view off its calibration) proves
-    // nothing about this view, and learning the object's colours as background would erase it.
+    const cv::Mat proven = proven_empty_in_view(capture, model, i, s, 1.5);
+    if (proven.empty()) return;
     const cv::Mat& mask = sil.mask;
     const int area = std::max(1, cv::countNonZero(mask));
-    const double kept = double(cv::countNonZero(mask & reach)) / area;
-    if (kept < s.min_proof_agreement) return;
     if (!sil.by_colour) {
       // A pad view fails its own check when a solid region of its silhouette (one an opening of
       // pad_excess_open_px leaves: not a thin part the others missed) lies outside the others'
       // carve: a cloth fold or a stain the pad's grey cannot tell from the object. Only then is it
       // segmented again, by colour, with the proofs.
-      cv::Mat excess = mask & ~reach;
+      cv::Mat excess = mask & proven;
       const int open = std::max(1, s.pad_excess_open_px);
       cv::morphologyEx(excess, excess, cv::MORPH_OPEN,
                        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * open + 1, 2 * open + 1)));
       if (double(cv::countNonZero(excess)) < s.max_pad_excess_share * area) return;
     }
     r.before[i] = mask;
-    r.proven_empty[i] = ~reach;
+    r.proven_empty[i] = proven;
   });
   for (const cv::Mat& m : r.proven_empty)
     if (!m.empty()) return r;

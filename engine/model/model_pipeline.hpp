@@ -67,6 +67,10 @@ struct ModelSettings {
   // segmented again by colour with the proofs (a cloth fold, a stain).
   int pad_excess_open_px = 3;
   double max_pad_excess_share = 0.03;
+  // Where a capture has no laser frames, what is left of a pad view's excess (the thin lit edge
+  // of a dark cloth, a small fold) loses the pixels closer in grey to the pad than to the object:
+  // clear_dark_excess below. Off: the silhouettes as segmented.
+  bool clear_dark_excess = true;
 };
 
 // One round of the multi-view segmentation, for --debug: each view's silhouette before it, and
@@ -106,6 +110,9 @@ struct ModelResult {
   std::vector<std::string> warnings;
   std::optional<ViewRegistration> registration;  // when settings.registration.enabled
   std::vector<SegmentationRound> rounds;         // the multi-view segmentation's rounds, in order
+  // The pad views' silhouettes before clear_dark_excess, and what the others proved empty there
+  // (empty matrices for views it left alone).
+  SegmentationRound dark_excess;
 };
 
 // With s.registration.enabled: the views' corrections (register_views) found on `capture`'s
@@ -199,6 +206,25 @@ class ModelStream {
   ModelTimings ms_;
 };
 
+// Pixels of view `index` the model proves empty: outside its reprojection grown by the model's
+// discretisation (`beams` beams at the workspace's centre) and s.proof_margin_px (255 there). Empty
+// when the view's silhouette lies less than s.min_proof_agreement within the grown reprojection:
+// a model that leaves most of a view out proves nothing about it.
+cv::Mat proven_empty_in_view(const Capture& capture, const ModelResult& model, size_t index, const ModelSettings& s,
+                             double beams);
+
+// A pad view's silhouette can take in what is darker than the object but brighter than the pad's
+// black: the lit edge of a dark cloth, a grey fold beside the object. The other views' carve
+// proves such a region empty (proven_empty_in_view), and its grey says it is background. So each
+// pad view of a capture without laser frames (a real photograph set, where the silhouettes are
+// all the evidence) loses the proven-empty pixels closer in grey to the pad (the median outside
+// its silhouette) than to the object (the median inside the model's reprojection). The model does
+// not change, as no ray through those pixels meets it; the silhouettes do, and with them what a
+// held-out comparison, the debug pictures and the surface evidence read. Thin parts the others
+// missed are kept: they have the object's grey. Fills model.dark_excess; does nothing with
+// s.clear_dark_excess off, with laser frames, or in the paper's mode.
+void clear_dark_excess(const Capture& capture, ModelResult& model, const ModelSettings& s);
+
 // The settings of a first (or not last) round: GrabCut off where rounds of multi-view
 // segmentation follow (the round with the evidence settles the boundaries).
 ModelSettings first_round_settings(const ModelSettings& settings);
@@ -206,7 +232,7 @@ ModelSettings first_round_settings(const ModelSettings& settings);
 // The rounds of multi-view segmentation (ModelSettings::colour_rounds) after a first model `first`
 // built with first_round_settings: each round proves pixels empty, and `feed` gives a fresh stream
 // (its proofs set) every view and laser frame again. `first` unchanged where no view was segmented
-// by colour; the result's `rounds` lists what each round did.
+// by colour; the result's `rounds` lists what each round did. Then clear_dark_excess.
 ModelResult segment_again_by_colour(const Capture& capture, ModelResult first, const ModelSettings& settings,
                                     const std::function<void(ModelStream&)>& feed);
 

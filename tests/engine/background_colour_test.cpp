@@ -209,3 +209,41 @@ TEST(ColourBackground, AStainOnThePadThatOnlyOneViewSeesIsClearedWhereThereIsNoL
     EXPECT_EQ(after.rounds[0].proven_empty[i].empty(), i != view) << "view " << i;
   }
 }
+
+TEST(ColourBackground, TheLitEdgeOfADarkClothIsClearedFromAPadViewAndTheModelStaysTheSame) {
+  // The black pad, no laser frames, and in one view a thin strip of dark grey from the object to
+  // the image's edge: the lit edge of a dark cloth behind the object, as in the Middlebury dino's
+  // views. Too thin for the pad view's check (an opening removes it), so no round segments the
+  // view again; the others' carve proves it empty and its grey is nearer the pad's than the
+  // object's, so clear_dark_excess takes it out. The model is the one without the clearing.
+  const Scene scene{"bracket", sim::PoseKind::Tilted, 2};
+  sim::SimCapture cap = render(scene, std::nullopt);
+  cap.capture.laser.reset();
+  const size_t view = 4;
+  cv::Mat& image = cap.capture.views[view].image;
+  const cv::Rect box = cv::boundingRect(cap.true_masks[view]);
+  cv::Mat strip = cv::Mat::zeros(image.size(), CV_8U);
+  const int x = box.x + box.width / 2;
+  cv::rectangle(strip, cv::Rect(x - 2, box.y + box.height / 2, 5, image.rows), 255, cv::FILLED);
+  strip &= ~cap.true_masks[view];
+  image.setTo(cv::Scalar::all(30), strip);
+
+  ModelSettings kept;
+  kept.clear_dark_excess = false;
+  const ModelResult before = build_model(cap.capture, kept), after = build_model(cap.capture, {});
+  const SilhouetteAgreement a0 = compare_masks(before.silhouettes[view].mask, cap.true_masks[view]);
+  const SilhouetteAgreement a1 = compare_masks(after.silhouettes[view].mask, cap.true_masks[view]);
+  std::printf("dark strip: extra %.4f as segmented, %.4f cleared (IoU %.3f -> %.3f)\n", a0.extra, a1.extra, a0.iou,
+              a1.iou);
+  const int taken = cv::countNonZero(before.silhouettes[view].mask & strip);
+  EXPECT_GT(taken, cv::countNonZero(strip) / 2);  // the pad path took the strip as object: the case can fail
+  EXPECT_LT(cv::countNonZero(after.silhouettes[view].mask & strip), taken / 5);
+  EXPECT_TRUE(after.rounds.empty());  // no view went the colour way
+  ASSERT_FALSE(after.dark_excess.before[view].empty());
+  // Nothing of the object is cleared, in this view or any other, and the model is unchanged.
+  for (size_t i = 0; i < after.silhouettes.size(); ++i)
+    EXPECT_EQ(cv::countNonZero(before.silhouettes[i].mask & cap.true_masks[i] & ~after.silhouettes[i].mask), 0)
+        << "view " << i;
+  EXPECT_EQ(after.mesh.vertices, before.mesh.vertices);
+  EXPECT_EQ(after.combined.intervals, before.combined.intervals);
+}
