@@ -50,6 +50,9 @@ TEST(RealSet, DinoLeaveOneOutAgreesAndShadowsAreNotCarved) {
   // The lowest is dinoSR0014: no other view bounds the hull along its lines of sight, so the rest
   // leave it 0.17 extra (model --debug on an import with --leave-out dinoSR0014 shows it).
   EXPECT_GE(loo.min_iou, 0.80);
+  // The strips of dark cloth that the pad views take in are cleared (clear_dark_excess): without
+  // it the view left out "missed" 0.0135 of its silhouette at the median, with it 0.0061.
+  EXPECT_LT(loo.median_missed, 0.009);
   // Its dark shadows are candidates at most: nothing confirms them, so nothing is carved by them.
   const ModelResult r = build_model(c, {});
   int candidates = 0;
