@@ -1,5 +1,10 @@
 #include "app/model_outputs.hpp"
 
+#include <algorithm>
+#include <exception>
+
+#include <tbb/parallel_for.h>
+
 #include "base/error.hpp"
 #include "eval/evaluate.hpp"
 #include "engine/model/model_mesh.hpp"
@@ -17,12 +22,29 @@ ModelResult stream_views_and_frames(const std::string& capture_dir, const Captur
                                     const ModelSettings& streamed, const std::optional<ViewRegistration>& registration) {
   const auto feed = [&](ModelStream& stream) {
     for (size_t i = 0; i < capture.views.size(); ++i) stream.add_view(i, capture.views[i]);
-    if (capture.laser)
-      for (size_t i = 0; i < capture.laser->frames.size(); ++i) {
-        View frame = capture.laser->frames[i];
-        frame.image = io::load_laser_frame(capture_dir, capture, i);
-        stream.add_laser_frame(i, frame);
+    if (!capture.laser) return;
+    // The frames decoded a batch at a time on every core (decoding is most of reading them), then
+    // streamed in order: a batch's worth in memory, not the whole sweep. An undecodable frame
+    // fails as it would in order, after the frames before it.
+    constexpr size_t kBatch = 16;
+    const size_t n = capture.laser->frames.size();
+    std::vector<View> batch(kBatch);
+    std::vector<std::exception_ptr> failed(kBatch);
+    for (size_t first = 0; first < n; first += kBatch) {
+      const size_t count = std::min(kBatch, n - first);
+      tbb::parallel_for(size_t(0), count, [&](size_t k) {
+        try {
+          batch[k] = capture.laser->frames[first + k];
+          batch[k].image = io::load_laser_frame(capture_dir, capture, first + k);
+        } catch (...) {
+          failed[k] = std::current_exception();
+        }
+      });
+      for (size_t k = 0; k < count; ++k) {
+        if (failed[k]) std::rethrow_exception(failed[k]);
+        stream.add_laser_frame(first + k, batch[k]);
       }
+    }
   };
   ModelStream stream(capture, first_round_settings(streamed));
   feed(stream);

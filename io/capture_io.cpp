@@ -1,12 +1,15 @@
 #include "io/capture_io.hpp"
 
 #include <cstdio>
+#include <exception>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <unistd.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <tbb/parallel_for.h>
 
 #include "base/error.hpp"
 #include "engine/core/printable_text.hpp"
@@ -215,6 +218,24 @@ View read_view(const json& j, const std::string& path, const fs::path& folder,
   return v;
 }
 
+// read(i) for i in [0, n), on every core (decoding the images is most of reading a capture), and
+// the results in order. Where several fail, the lowest index's error is thrown: the one reading
+// them in order would have met first.
+std::vector<View> read_in_parallel(size_t n, const std::function<View(size_t)>& read) {
+  std::vector<View> out(n);
+  std::vector<std::exception_ptr> failed(n);
+  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    try {
+      out[i] = read(i);
+    } catch (...) {
+      failed[i] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
+  return out;
+}
+
 }  // namespace
 
 Capture read_capture(const fs::path& folder, const ReadOptions& options) {
@@ -258,9 +279,9 @@ Capture capture_from_json(const json& j, const fs::path& folder, const ReadOptio
       throw InputError("views", std::to_string(views.size()) + " views, over the limit of " +
                                     std::to_string(limits::kMaxViews));
     check_capture_pixels(j, c.camera);
-    for (size_t i = 0; i < views.size(); ++i)
-      c.views.push_back(read_view(views[i], "views[" + std::to_string(i) + "]", folder, c.camera, true,
-                                  options.decode_images));
+    c.views = read_in_parallel(views.size(), [&](size_t i) {
+      return read_view(views[i], "views[" + std::to_string(i) + "]", folder, c.camera, true, options.decode_images);
+    });
 
     if (j.contains("laser")) {
       const json& l = j["laser"];
@@ -288,13 +309,13 @@ Capture capture_from_json(const json& j, const fs::path& folder, const ReadOptio
         if (frames.size() > size_t(limits::kMaxLaserFrames))
           throw InputError("laser.frames", std::to_string(frames.size()) + " frames, over the limit of " +
                                                std::to_string(limits::kMaxLaserFrames));
-        for (size_t i = 0; i < frames.size(); ++i) {
-          const bool decode = options.decode_images && options.decode_laser_frames;
+        const bool decode = options.decode_images && options.decode_laser_frames;
+        laser.frames = read_in_parallel(frames.size(), [&](size_t i) {
           View f = read_view(frames[i], "laser.frames[" + std::to_string(i) + "]", folder, c.camera, false, decode);
           if (decode && f.image.channels() != 3)
             throw InputError((folder / f.image_file).string(), "laser frame must be 8-bit BGR");
-          laser.frames.push_back(std::move(f));
-        }
+          return f;
+        });
       }
       c.laser = std::move(laser);
     }

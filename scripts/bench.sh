@@ -11,19 +11,19 @@ bash scripts/build.sh
 # Whole commands, as a user runs them: wall time and peak resident memory (the process's libraries
 # included, which a benchmark inside one process cannot show), against issue 42's limits.
 echo
-echo "whole commands, bracket-tilted (peak RSS of the child, from getrusage)"
-for args in "plan 2 100" "plan 0.5 250" "model 0.25 400"; do
+echo "whole commands (wall time; peak RSS of the child, from getrusage)"
+for args in "plan bracket-tilted 2 100" "plan bracket-tilted 0.5 250" "model hexnut-tilted 0.25 400" "model bracket-tilted 0.25 400"; do
   # shellcheck disable=SC2086
   /usr/bin/python3 - $args <<'PY'
 import resource, subprocess, sys, tempfile, time
-command, beam, limit_mb = sys.argv[1], sys.argv[2], float(sys.argv[3])
+command, capture, beam, limit_mb = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
 with tempfile.TemporaryDirectory() as out:
     start = time.monotonic()
-    subprocess.run(["./build/app/beamgrasp", command, "datasets/bracket-tilted", "--beam-size", beam, "--out", out + "/o"],
+    subprocess.run(["./build/app/beamgrasp", command, "datasets/" + capture, "--beam-size", beam, "--out", out + "/o"],
                    check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     wall = time.monotonic() - start
 mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
-print(f"  {command} --beam-size {beam:5s} {wall:6.2f} s  {mb:6.1f} MB  (limit {limit_mb:.0f} MB: {'ok' if mb <= limit_mb else 'OVER'})")
+print(f"  {command} {capture:15s} --beam-size {beam:5s} {wall:6.2f} s  {mb:6.1f} MB  (limit {limit_mb:.0f} MB: {'ok' if mb <= limit_mb else 'OVER'})")
 PY
 done
 
