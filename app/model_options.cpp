@@ -45,7 +45,7 @@ void add_model_options(CLI::App& sub, ModelOptions& o, ModelOptionsFor kind) {
   sub.add_option("--rim-tolerance", o.rim_tolerance_px,
                  "Pixels the contour carve moves every view's silhouette boundary outward (at most 1): the "
                  "tolerance for views calibrated to a fraction of a pixel, whose cones would otherwise cut into each "
-                 "other's rims (default: 0.5 for a capture without laser frames, such as a real photograph set, "
+                 "other's rims (default: 1 for a capture without laser frames, such as a real photograph set, "
                  "else 0; the lattice carve ignores it)")
       ->check(CLI::Range(0.0, 1.0));
   if (run)

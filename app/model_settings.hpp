@@ -21,7 +21,7 @@ struct ModelOptions {
   int silhouette_margin_px = -1;  // -1: the command's own
   std::string background = "auto";  // auto, pad or colour (engine/silhouette/silhouette.hpp)
   int colour_rounds = 1;            // rounds of multi-view segmentation for the colour views
-  double rim_tolerance_px = -1;     // -1: ModelSettings' own (half a pixel without laser frames, else 0)
+  double rim_tolerance_px = -1;     // -1: ModelSettings' own (a pixel without laser frames, else 0)
 };
 
 // "auto", "pad" or "colour" (anything else is auto: the caller checks the name).

@@ -45,9 +45,10 @@ struct ModelSettings {
   // the model stands inside what every view saw, thin parts first. rim_tolerance_px_without_laser
   // applies instead where the capture has no laser frames (a real photograph set, calibrated by
   // another tool); on the rig the simulated arm's error is the silhouettes' margin's to absorb.
-  // The lattice carve tests whole pixels and takes neither.
+  // The lattice carve tests whole pixels and takes neither. A pixel without laser frames, not half:
+  // on the real sets half a pixel left the held-out views missing more than a voxel carve does.
   double rim_tolerance_px = 0.0;
-  double rim_tolerance_px_without_laser = 0.5;
+  double rim_tolerance_px_without_laser = 1.0;
   // Register the views to each other first (engine/model/view_registration.hpp): off by default (a
   // capture's poses are taken as given); register_views_in below turns it on.
   RegistrationSettings registration;

@@ -65,8 +65,8 @@ TEST(RimTolerance, ThinBladesSeenByEveryViewSurviveAsTheVoxelPeerKeepsThem) {
   // Exact masks from exact poses still disagree by up to half a pixel (each is rounded to its own
   // pixel grid), and the hull, the intersection of the views' cones, loses to each view the rims
   // the others cut: on the scissors' 5 mm blades, twice the share of the held-out view that a plain
-  // voxel-centre carve misses. Half a pixel of tolerance (the default without laser frames) brings
-  // it to no more than the peer's, at a far better IoU.
+  // voxel-centre carve misses. The default tolerance without laser frames (a pixel; half a pixel
+  // did it too) brings it to no more than the peer's, at a far better IoU.
   const sim::SimObject scissors = sim::sim_object("scissors");
   sim::SimRigSettings rig;
   rig.render.noise_sigma = 0;

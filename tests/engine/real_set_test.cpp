@@ -217,8 +217,8 @@ TEST(RealSet, OxfordDinosaurLeaveOneOutBeatsTheVoxelPeer) {
   }
   std::sort(ious.begin(), ious.end());
   EXPECT_GE(0.5 * (ious[1] + ious[2]), 0.95);
-  // What the held-out views lose at their rims: with half a pixel of rim tolerance (the default
-  // without laser frames) these four miss 0.050 of their silhouettes together against the peer's
-  // 0.104; with none, 0.094, where the views' half-pixel disagreements cut each other's rims.
+  // What the held-out views lose at their rims: with half a pixel of rim tolerance these four
+  // missed 0.050 of their silhouettes together against the peer's 0.104; with none, 0.094, where
+  // the views' half-pixel disagreements cut each other's rims. The default is now a pixel.
   EXPECT_LE(missed, 0.7 * peer_missed);
 }
