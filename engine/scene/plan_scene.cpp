@@ -62,7 +62,7 @@ std::optional<std::string> neighbour_in_the_way(const Grasp& g, const std::vecto
 ScenePlan plan_scene(const ModelResult& model, const Gripper& gripper, const PlanSettings& settings,
                      const ScenePlanSettings& ss) {
   ScenePlan out;
-  out.objects = separate_objects(model.mesh, model.laser, ss.objects);
+  out.objects = separate_objects(model.mesh, model.laser, ss.objects, &model.beams, &model.combined);
   const int n = int(out.objects.size());
   if (n == 0) {
     out.reason = "the model holds no object of " + std::to_string(int(ss.objects.min_volume_mm3)) + " mm^3 or more";

@@ -65,15 +65,16 @@ std::vector<Eigen::Vector3d> surface_samples(const TriangleMesh& mesh, double sp
 }
 
 std::vector<SceneObject> separate_objects(const TriangleMesh& model, const LaserSurface& laser,
-                                          const SceneObjectSettings& s) {
+                                          const SceneObjectSettings& s, const BeamModel* beams, const BeamData* solid) {
   const std::vector<TriangleMesh> pieces = connected_components(model);
   const int n = int(pieces.size());
   // Pieces within join_gap_mm of each other are one object: their surface samples, gridded.
   const double cell = std::max(s.join_gap_mm, s.laser_near_mm);
+  const double spacing = std::min(cell, 2.0);
   PointGrid grid(cell);
   std::vector<std::vector<Eigen::Vector3d>> samples{size_t(n)};
   for (int i = 0; i < n; ++i) {
-    samples[size_t(i)] = surface_samples(pieces[size_t(i)], std::min(cell, 2.0));
+    samples[size_t(i)] = surface_samples(pieces[size_t(i)], spacing);
     for (const auto& p : samples[size_t(i)]) grid.add(p, i);
   }
   UnionFind joined(n);
@@ -82,27 +83,51 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
       grid.near(p, s.join_gap_mm, [&](int other, double) {
         if (other != i) joined.join(i, other);
       });
-  // The laser points on each piece: the nearest piece within laser_near_mm.
-  std::vector<int> laser_on(size_t(n), 0);
+  std::unordered_map<int, size_t> object_of_root;
+  std::vector<SceneObject> joined_objects;
+  for (int i = 0; i < n; ++i) {
+    auto [it, fresh] = object_of_root.try_emplace(joined.find(i), joined_objects.size());
+    if (fresh) joined_objects.emplace_back();
+    append_mesh(joined_objects[it->second].mesh, pieces[size_t(i)]);
+  }
+  // Objects that are two touching, split.
+  std::vector<SceneObject> objects;
+  std::vector<std::string> split_notes;
+  for (SceneObject& o : joined_objects) {
+    std::optional<TouchSplit> split;
+    if (beams && solid && mesh_volume(o.mesh) >= 2 * s.min_volume_mm3)
+      split = split_at_height_step(o.mesh, *beams, *solid, s.touching);
+    if (!split) {
+      objects.push_back(std::move(o));
+      split_notes.emplace_back();
+      continue;
+    }
+    char b[200];
+    std::snprintf(b, sizeof b, "; split from the %zu parts of one piece: the top steps %.0f mm along a %.0f mm contact",
+                  split->parts.size(), split->step_mm, split->contact_mm);
+    for (TriangleMesh& part : split->parts) {
+      SceneObject p;
+      p.mesh = std::move(part);
+      p.split_from_neighbour = true;
+      objects.push_back(std::move(p));
+      split_notes.emplace_back(b);
+    }
+  }
+  // The laser points on each object: the nearest object within laser_near_mm.
+  PointGrid on_objects(cell);
+  for (size_t k = 0; k < objects.size(); ++k)
+    for (const auto& p : surface_samples(objects[k].mesh, spacing)) on_objects.add(p, int(k));
   for (const LaserPoint& lp : laser.surface) {
     int best = -1;
     double best_d = 1e30;
-    grid.near(lp.world, s.laser_near_mm, [&](int piece, double d) {
-      if (d < best_d) best_d = d, best = piece;
+    on_objects.near(lp.world, s.laser_near_mm, [&](int k, double d) {
+      if (d < best_d) best_d = d, best = k;
     });
-    if (best >= 0) ++laser_on[size_t(best)];
-  }
-  std::unordered_map<int, size_t> object_of_root;
-  std::vector<SceneObject> objects;
-  for (int i = 0; i < n; ++i) {
-    auto [it, fresh] = object_of_root.try_emplace(joined.find(i), objects.size());
-    if (fresh) objects.emplace_back();
-    SceneObject& o = objects[it->second];
-    append_mesh(o.mesh, pieces[size_t(i)]);
-    o.laser_points += laser_on[size_t(i)];
+    if (best >= 0) ++objects[size_t(best)].laser_points;
   }
   std::vector<SceneObject> kept;
-  for (SceneObject& o : objects) {
+  for (size_t k = 0; k < objects.size(); ++k) {
+    SceneObject& o = objects[k];
     o.volume_mm3 = mesh_volume(o.mesh);
     if (o.volume_mm3 < s.min_volume_mm3) continue;
     mesh_bounds(o.mesh, o.lo, o.hi);
@@ -118,7 +143,7 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
                     "cones cross, or an object the sweep missed",
                     o.laser_points, s.min_laser_points);
     }
-    o.evidence = b;
+    o.evidence = b + split_notes[k];
     kept.push_back(std::move(o));
   }
   std::stable_sort(kept.begin(), kept.end(),

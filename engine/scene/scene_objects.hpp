@@ -17,6 +17,7 @@
 #include "engine/core/capture.hpp"
 #include "engine/core/mesh.hpp"
 #include "engine/laser/laser.hpp"
+#include "engine/scene/touching_split.hpp"
 
 namespace beamgrasp {
 
@@ -30,6 +31,8 @@ struct SceneObjectSettings {
   // A piece the laser never touched whose bottom stands this far above the table rests on
   // nothing: volume no view's frame covered (a wide cube's corners), not an object. Dropped.
   double floating_mm = 4.0;
+  // An object that is two touching, split at its top's height step (engine/scene/touching_split.hpp).
+  TouchSplitSettings touching;
 };
 
 // A scene's capture made ready for the model, whose cube is wider than its circle views' frames:
@@ -51,11 +54,15 @@ struct SceneObject {
   int laser_points = 0;                    // laser surface points on it
   ObjectStatus status = ObjectStatus::Ambiguous;
   std::string evidence;                    // in words: what confirms it, or why it is in doubt
+  bool split_from_neighbour = false;       // split from a piece it touched (touching_split.hpp)
 };
 
 // The model's mesh separated into objects, largest first; debris under min_volume_mm3 dropped.
+// Given the model's beams and solid (its combined BeamData), an object that is two touching is
+// split in two (split_at_height_step); without, pieces are only joined.
 std::vector<SceneObject> separate_objects(const TriangleMesh& model, const LaserSurface& laser,
-                                          const SceneObjectSettings& settings = {});
+                                          const SceneObjectSettings& settings = {}, const BeamModel* beams = nullptr,
+                                          const BeamData* solid = nullptr);
 
 // Points on the mesh's triangles no further than spacing_mm apart along each edge (the vertices
 // included): what a box must not contain to be clear of the mesh, with large facets not skipped.

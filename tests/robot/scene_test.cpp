@@ -137,6 +137,21 @@ TEST(SceneModel, ATallPartBesideAFlatOneAreBothFound) {
   expect_objects_found({flat_at("tall-box", 30, 0), flat_at("plate", 95, 10, 90)}, 5, 0.6);
 }
 
+// Two parts that touch are one piece of the model; the top steps from 55 mm to 5 mm along a 30 mm
+// contact that is a neck of the footprint (the plate is 50 mm wide there), so it is split in two.
+// The plate's part keeps the hull's excess beside the box, where the box hides the plate from the
+// circle views and the laser: 16,300 mm^3 against its 9,000 (IoU 0.54; modelled as one piece, the
+// two matched one object and the plate's IoU was 0.004).
+TEST(SceneModel, ATallBoxAgainstAPlateAreTwoObjects) {
+  expect_objects_found({flat_at("tall-box", 30, 0), flat_at("plate", 61.5, 5, 90)}, 6, 0.5);
+}
+
+// A stepped part is not two: the bracket's top steps from its plate to its upright along the
+// plate's whole width (no neck), and a star's footprint has necks everywhere at one height.
+TEST(SceneModel, ABracketAndAStarStayOneObjectEach) {
+  expect_objects_found({flat_at("bracket", 25, 0), flat_at("star", 100, -10)}, 7, 0.5);
+}
+
 // The clearing loop on a scene whose two parts touch (the layout slides one against the other):
 // both are picked, one at a time, and delivered.
 TEST(SceneRun, TwoPartsThatTouchAreClearedOneAtATime) {

@@ -1,0 +1,49 @@
+// Two objects that touch are one piece of the scene's model: separate_objects
+// (engine/scene/scene_objects.hpp) joins what lies within a few millimetres. This splits such a
+// piece where the evidence says it is two:
+// - its top surface steps: the model's top, which the laser surface cut (the combined model),
+//   rises or falls by min_step_mm or more along the contact (the median over it), and
+// - the contact is a neck of the footprint: its length is at most max_neck_ratio of the wider
+//   part's extent along it.
+// A step alone does not split: an L-bracket lying on its plate steps from 3 to 40 mm along a
+// contact as long as the plate is wide (ratio 1). A neck alone does not either: a star's or a
+// gear's footprint has necks everywhere, at one height. Two parts of one height that touch, or one
+// part laid flush against a wider one of another height along the whole side, stay one object:
+// what the silhouettes and the laser give cannot tell them from one stepped object.
+//
+// The footprint and the heights are a map over the beams' cells (the object's mesh cast from
+// above at each cell's centre); regions of cells that rise less than min_step_mm to a neighbour
+// are grown, the ones under min_part_area_mm2 merged into the neighbour they share most contact
+// with, every pair of regions whose contact fails either test is joined, and regions that touch
+// no other (pieces separate_objects joined across a gap) go with the nearest. Each group left is
+// an object: the model's beams over its cells, meshed on their own.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "engine/carve/beam_volume.hpp"
+#include "engine/core/mesh.hpp"
+
+namespace beamgrasp {
+
+struct TouchSplitSettings {
+  bool enabled = true;
+  double min_step_mm = 6.0;
+  double max_neck_ratio = 0.8;
+  double min_part_area_mm2 = 150.0;
+};
+
+struct TouchSplit {
+  std::vector<TriangleMesh> parts;  // closed, world mm: two or more
+  double step_mm = 0;               // the smallest median step over the contacts split along
+  double contact_mm = 0;            // the longest of those contacts
+  double neck_ratio = 0;            // the largest of their ratios
+};
+
+// `object` (a piece of the model `solid`, carved in `beams`) split where it touches another, or
+// nothing when no contact qualifies.
+std::optional<TouchSplit> split_at_height_step(const TriangleMesh& object, const BeamModel& beams,
+                                               const BeamData& solid, const TouchSplitSettings& s = {});
+
+}  // namespace beamgrasp
