@@ -429,8 +429,13 @@ ModelResult segment_again_by_colour(const Capture& capture, ModelResult out, con
 cv::Mat proven_empty_in_view(const Capture& capture, const ModelResult& model, size_t i, const ModelSettings& s,
                              double beams) {
   const View& v = capture.views[i];
+  return proven_empty_in_view(capture, model, i, s, beams, reproject_mesh(model.mesh, capture.camera_of(v), v.camera_from_world));
+}
+
+cv::Mat proven_empty_in_view(const Capture& capture, const ModelResult& model, size_t i, const ModelSettings& s,
+                             double beams, const cv::Mat& seen) {
+  const View& v = capture.views[i];
   const CameraModel& cam = capture.camera_of(v);
-  const cv::Mat seen = reproject_mesh(model.mesh, cam, v.camera_from_world);
   // The model's discretisation in this view: `beams` beams at the workspace's centre, in pixels.
   const Eigen::Vector3d centre = 0.5 * (capture.workspace.min + capture.workspace.max);
   const double depth = std::max(1e-6, (v.camera_from_world * centre.homogeneous()).z());
@@ -457,15 +462,16 @@ void clear_dark_excess(const Capture& capture, ModelResult& model, const ModelSe
     // Proven empty beyond the model's discretisation (1.5 beams, as the rounds' proofs), and
     // beyond the margin alone: a region dark in the first is followed through the second up to
     // the model, where the surface between beam rows may bevel inside the silhouettes.
-    const cv::Mat far = proven_empty_in_view(capture, model, i, s, 1.5);
-    if (far.empty() || cv::countNonZero(sil.mask & far) == 0) return;
-    const cv::Mat near = proven_empty_in_view(capture, model, i, s, 0.0);
     const View& v = capture.views[i];
+    const cv::Mat reprojected = reproject_mesh(model.mesh, capture.camera_of(v), v.camera_from_world);
+    const cv::Mat far = proven_empty_in_view(capture, model, i, s, 1.5, reprojected);
+    if (far.empty() || cv::countNonZero(sil.mask & far) == 0) return;
+    const cv::Mat near = proven_empty_in_view(capture, model, i, s, 0.0, reprojected);
     cv::Mat grey;
     if (v.image.channels() == 1) grey = v.image;
     else cv::cvtColor(v.image, grey, v.image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
     if (grey.depth() != CV_8U || grey.size() != sil.mask.size()) return;
-    const cv::Mat seen = reproject_mesh(model.mesh, capture.camera_of(v), v.camera_from_world) & sil.mask;
+    const cv::Mat seen = reprojected & sil.mask;
     const auto median_under = [&](const cv::Mat& where) {
       int histogram[256] = {0};
       int total = 0;

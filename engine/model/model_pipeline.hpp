@@ -213,6 +213,9 @@ class ModelStream {
 // a model that leaves most of a view out proves nothing about it.
 cv::Mat proven_empty_in_view(const Capture& capture, const ModelResult& model, size_t index, const ModelSettings& s,
                              double beams);
+// The same from the model's reprojection into the view (reproject_mesh), when it is at hand.
+cv::Mat proven_empty_in_view(const Capture& capture, const ModelResult& model, size_t index, const ModelSettings& s,
+                             double beams, const cv::Mat& seen);
 
 // A pad view's silhouette can take in what is darker than the object but brighter than the pad's
 // black: the lit edge of a dark cloth, a grey fold beside the object. The other views' carve
