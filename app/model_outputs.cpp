@@ -1,9 +1,6 @@
 #include "app/model_outputs.hpp"
 
 #include <algorithm>
-#include <exception>
-
-#include <tbb/parallel_for.h>
 
 #include "base/error.hpp"
 #include "eval/evaluate.hpp"
@@ -28,22 +25,13 @@ ModelResult stream_views_and_frames(const std::string& capture_dir, const Captur
     // fails as it would in order, after the frames before it.
     constexpr size_t kBatch = 16;
     const size_t n = capture.laser->frames.size();
-    std::vector<View> batch(kBatch);
-    std::vector<std::exception_ptr> failed(kBatch);
     for (size_t first = 0; first < n; first += kBatch) {
-      const size_t count = std::min(kBatch, n - first);
-      tbb::parallel_for(size_t(0), count, [&](size_t k) {
-        try {
-          batch[k] = capture.laser->frames[first + k];
-          batch[k].image = io::load_laser_frame(capture_dir, capture, first + k);
-        } catch (...) {
-          failed[k] = std::current_exception();
-        }
+      const std::vector<View> batch = io::read_in_parallel(std::min(kBatch, n - first), [&](size_t k) {
+        View frame = capture.laser->frames[first + k];
+        frame.image = io::load_laser_frame(capture_dir, capture, first + k);
+        return frame;
       });
-      for (size_t k = 0; k < count; ++k) {
-        if (failed[k]) std::rethrow_exception(failed[k]);
-        stream.add_laser_frame(first + k, batch[k]);
-      }
+      for (size_t k = 0; k < batch.size(); ++k) stream.add_laser_frame(first + k, batch[k]);
     }
   };
   ModelStream stream(capture, first_round_settings(streamed));

@@ -218,9 +218,8 @@ View read_view(const json& j, const std::string& path, const fs::path& folder,
   return v;
 }
 
-// read(i) for i in [0, n), on every core (decoding the images is most of reading a capture), and
-// the results in order. Where several fail, the lowest index's error is thrown: the one reading
-// them in order would have met first.
+}  // namespace
+
 std::vector<View> read_in_parallel(size_t n, const std::function<View(size_t)>& read) {
   std::vector<View> out(n);
   std::vector<std::exception_ptr> failed(n);
@@ -235,8 +234,6 @@ std::vector<View> read_in_parallel(size_t n, const std::function<View(size_t)>& 
     if (e) std::rethrow_exception(e);
   return out;
 }
-
-}  // namespace
 
 Capture read_capture(const fs::path& folder, const ReadOptions& options) {
   const fs::path file = folder / "capture.json";

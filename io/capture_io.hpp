@@ -40,6 +40,11 @@ Capture capture_from_json(const nlohmann::json& j, const std::filesystem::path& 
 // read_capture (exists, decodes, 8-bit BGR, the camera's size); throws InputError naming the file.
 cv::Mat load_laser_frame(const std::filesystem::path& folder, const Capture& capture, size_t index);
 
+// read(i) for i in [0, n) on every core (decoding the images is most of reading a capture), the
+// results in order. Where several fail, the lowest index's error is thrown: the one reading them
+// in order would have met first.
+std::vector<View> read_in_parallel(size_t n, const std::function<View(size_t)>& read);
+
 // Writes `capture` to `folder` as a whole (io/output_folder.hpp): an existing folder is replaced
 // only when it is a capture (holds capture.json) or empty, and only once the new one is complete. Images are written
 // from the in-memory cv::Mat fields under their *_file names (defaults are filled in when empty).
