@@ -82,6 +82,7 @@ json scene_run_json(const SceneRunRequest& q, const sim::SceneRunOutcome& o, con
       const SceneObject& so = sp.objects[k];
       json jo = {{"status", object_status_name(so.status)},
                  {"evidence", so.evidence},
+                 {"split_from_neighbour", so.split_from_neighbour},
                  {"volume_mm3", so.volume_mm3},
                  {"laser_points", so.laser_points},
                  {"bounds_mm", {{so.lo.x(), so.lo.y(), so.lo.z()}, {so.hi.x(), so.hi.y(), so.hi.z()}}}};

@@ -2,6 +2,7 @@
 // of a rendered scene separated into its objects (each against its true mesh), and grasps planned
 // on each clear of its neighbours.
 #include <cstdio>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -87,8 +88,10 @@ sim::PlacedObject flat_at(const std::string& name, double x, double y, double ya
 }
 
 // Models and plans the rendered scene; checks every true object is found once, confirmed and like
-// its truth, and that every grasp planned keeps the fingers clear of the other true objects.
-void expect_objects_found(const std::vector<sim::PlacedObject>& placed, unsigned seed, double min_iou) {
+// its truth, and that every grasp planned keeps the fingers clear of the other true objects. With
+// `split`: whether every object was split from a part it touched.
+void expect_objects_found(const std::vector<sim::PlacedObject>& placed, unsigned seed, double min_iou,
+                          std::optional<bool> split = {}) {
   const sim::SimCapture sc = render_scene(placed, seed);
   Capture capture = sc.capture;
   prepare_scene_capture(capture);
@@ -100,6 +103,8 @@ void expect_objects_found(const std::vector<sim::PlacedObject>& placed, unsigned
     std::printf("object: volume %.0f, laser %d, %s, bounds (%.1f %.1f %.1f)-(%.1f %.1f %.1f)\n", o.volume_mm3,
                 o.laser_points, object_status_name(o.status), o.lo.x(), o.lo.y(), o.lo.z(), o.hi.x(), o.hi.y(), o.hi.z());
   ASSERT_EQ(plan.objects.size(), placed.size()) << "modelled objects";
+  if (split)
+    for (const SceneObject& o : plan.objects) EXPECT_EQ(o.split_from_neighbour, *split) << o.evidence;
   const std::vector<Match> found = match_objects(placed, plan);
   std::vector<int> seen;
   for (size_t t = 0; t < placed.size(); ++t) {
@@ -143,13 +148,13 @@ TEST(SceneModel, ATallPartBesideAFlatOneAreBothFound) {
 // circle views and the laser: 16,300 mm^3 against its 9,000 (IoU 0.54; modelled as one piece, the
 // two matched one object and the plate's IoU was 0.004).
 TEST(SceneModel, ATallBoxAgainstAPlateAreTwoObjects) {
-  expect_objects_found({flat_at("tall-box", 30, 0), flat_at("plate", 61.5, 5, 90)}, 6, 0.5);
+  expect_objects_found({flat_at("tall-box", 30, 0), flat_at("plate", 61.5, 5, 90)}, 6, 0.5, true);
 }
 
 // A stepped part is not two: the bracket's top steps from its plate to its upright along the
 // plate's whole width (no neck), and a star's footprint has necks everywhere at one height.
 TEST(SceneModel, ABracketAndAStarStayOneObjectEach) {
-  expect_objects_found({flat_at("bracket", 25, 0), flat_at("star", 100, -10)}, 7, 0.5);
+  expect_objects_found({flat_at("bracket", 25, 0), flat_at("star", 100, -10)}, 7, 0.5, false);
 }
 
 // The clearing loop on a scene whose two parts touch (the layout slides one against the other):
