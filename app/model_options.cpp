@@ -43,11 +43,11 @@ void add_model_options(CLI::App& sub, ModelOptions& o, ModelOptionsFor kind) {
                  "0: none)")
       ->check(CLI::Range(0, 5));
   sub.add_option("--rim-tolerance", o.rim_tolerance_px,
-                 "Pixels the contour carve moves every view's silhouette boundary outward (at most 1): the "
+                 "Pixels the contour carve moves every view's silhouette boundary outward (at most 3): the "
                  "tolerance for views calibrated to a fraction of a pixel, whose cones would otherwise cut into each "
                  "other's rims (default: 1 for a capture without laser frames, such as a real photograph set, "
                  "else 0; the lattice carve ignores it)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(CLI::Range(0.0, 3.0));
   if (run)
     sub.add_option("--silhouette-margin", o.silhouette_margin_px,
                    "Pixels the cycle's silhouettes are grown by (default 2; 0 with --register-views on, and for the "

@@ -169,18 +169,27 @@ void ViewContour::bin_stack(int axis, const Eigen::Vector3d& aim_c, int bins) {
   p.always_count = int(b.always.size());
 }
 
+GrownRim grown_rim(double outward_px) {
+  if (!(outward_px > 0.5)) return {0, std::max(outward_px, 0.0)};
+  const int grow = int(std::ceil(outward_px - 0.5));
+  return {grow, outward_px - grow};
+}
+
+cv::Mat grow_mask(const cv::Mat& mask, int grown_px) {
+  if (grown_px <= 0) return mask;
+  cv::Mat grown;
+  cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * grown_px + 1, 2 * grown_px + 1)));
+  return grown;
+}
+
 BoundarySegments view_boundary(const CameraModel& cam, const cv::Mat& mask, OutsideImage outside,
                                const cv::Mat& coverage, double outward_px) {
   if (!(outward_px > 0)) return coverage.empty() ? pixel_boundary(mask, outside, ViewContour::longest_straight_run(cam))
                                                  : subpixel_boundary(mask, coverage, outside);
-  if (outward_px <= 0.5) return subpixel_boundary(mask, coverage, outside, outward_px);
-  // Further than a crossing can move between two centres: the mask grown by whole pixels first
-  // (the grey levels say nothing of the new ring), the rest by the crossings, half way plus or
-  // minus under half a pixel.
-  const int grow = int(std::ceil(outward_px - 0.5));
-  cv::Mat grown;
-  cv::dilate(mask, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * grow + 1, 2 * grow + 1)));
-  return subpixel_boundary(grown, cv::Mat(), outside, outward_px - grow);
+  const GrownRim rim = grown_rim(outward_px);
+  if (rim.grown_px == 0) return subpixel_boundary(mask, coverage, outside, outward_px);
+  // The grey levels say nothing of the grown ring: its crossings half way, moved by the rest.
+  return subpixel_boundary(grow_mask(mask, rim.grown_px), cv::Mat(), outside, rim.remainder_px);
 }
 
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const BoundarySegments& boundary,

@@ -56,6 +56,17 @@ ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, 
 BoundarySegments view_boundary(const CameraModel& cam, const cv::Mat& mask, OutsideImage outside,
                                const cv::Mat& coverage = {}, double outward_px = 0.0);
 
+// A boundary moved further out than half a pixel, which a crossing between two centres cannot
+// reach: the mask grown by whole pixels (a disc), and what is left for the crossings, under half a
+// pixel either way. The carve (view_boundary) and the mesh's silhouette vertices both take it, so
+// that the surface stands where the carve stopped.
+struct GrownRim {
+  int grown_px = 0;           // the disc's radius; 0: the mask as it is
+  double remainder_px = 0.0;  // outward_px - grown_px
+};
+GrownRim grown_rim(double outward_px);
+cv::Mat grow_mask(const cv::Mat& mask, int grown_px);  // the mask itself where grown_px is 0
+
 // view_contour from a boundary already extracted (one boundary, carved from several poses).
 ViewContour view_contour(const CameraModel& cam, const Pose& camera_from_world, const BoundarySegments& boundary,
                          const BeamModel& m, double min_depth, const kernels::KernelSet& k = kernels::active_kernels());

@@ -340,10 +340,16 @@ ModelResult ModelStream::finish_from(BeamData silhouette_only) {
   // the surface, and a rim bevelled between beam rows loses what every view sees: on the Oxford
   // dinosaur's held-out view 3 it missed 6.3% of the silhouette, on them 2.5%.
   const bool on_silhouettes = s_.silhouette_vertices || (s_.silhouette_vertices_without_laser && frame_points_.empty());
-  for (size_t i = 0; i < silhouettes_.size() && on_silhouettes; ++i)
-    carved_from.push_back(kernel_view(view_poses_[i].first, view_poses_[i].second, silhouettes_[i].mask,
-                                          capture_.outside_image));
-  r.mesh = extract_model_mesh(beams_, r.combined, carved_from, s_.carve.method == CarveMethod::Contour ? rim_px_ : 0.0);
+  // The contour carve moved each boundary rim_px_ out, by grown masks beyond half a pixel: the
+  // vertices go where it stopped. The lattice carve tests the masks as they are.
+  const GrownRim rim = grown_rim(s_.carve.method == CarveMethod::Contour ? rim_px_ : 0.0);
+  std::vector<cv::Mat> grown_masks(on_silhouettes ? silhouettes_.size() : 0);
+  for (size_t i = 0; i < grown_masks.size(); ++i) {
+    grown_masks[i] = grow_mask(silhouettes_[i].mask, rim.grown_px);
+    carved_from.push_back(kernel_view(view_poses_[i].first, view_poses_[i].second, grown_masks[i],
+                                      capture_.outside_image));
+  }
+  r.mesh = extract_model_mesh(beams_, r.combined, carved_from, rim.remainder_px);
   r.surface_points = beam_surface_points(beams_, r.combined);
   for (const auto& p : r.laser.surface) r.surface_points.push_back(p.world);
   r.ms.mesh = t0.ms();

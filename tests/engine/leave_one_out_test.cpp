@@ -4,7 +4,10 @@
 // tolerance (ModelSettings::rim_tolerance_px) against the voxel peer on views that disagree.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+
+#include <opencv2/imgproc.hpp>
 
 #include "eval/leave_one_out.hpp"
 #include "io/capture_io.hpp"
@@ -82,4 +85,34 @@ TEST(RimTolerance, ThinBladesSeenByEveryViewSurviveAsTheVoxelPeerKeepsThem) {
   EXPECT_LE(after.ours, after.peer);
   EXPECT_LT(after.ours, 0.6 * before.ours);
   EXPECT_GT(after.ours_iou, after.peer_iou + 0.05);
+}
+
+TEST(RimTolerance, ViewsOffByAPixelAndAHalfAreCoveredByTwoPixelsAndTheSurfaceFollows) {
+  // Masks each moved 1.5 px a different way (a set whose calibration is off by that much): a pixel
+  // of tolerance leaves the held-out views missing rims, two cover them. Beyond half a pixel the
+  // carve grows the masks, and the mesh's silhouette vertices must stand on the grown masks too,
+  // or the surface would stay inside where the carve stopped and miss the rims all the same.
+  const sim::SimObject scissors = sim::sim_object("scissors");
+  sim::SimRigSettings rig;
+  rig.render.noise_sigma = 0;
+  rig.robot_from_world = sim::default_robot_from_world();
+  sim::SimCapture sim = sim::simulate_capture(scissors.mesh, sim::object_pose(scissors.mesh, sim::PoseKind::Flat, 3), rig);
+  Capture& c = sim.capture;
+  c.laser.reset();
+  for (size_t i = 0; i < c.views.size(); ++i) {
+    const double a = 2.399963 * double(i);  // the golden angle: every view its own direction
+    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 1.5 * std::cos(a), 0, 1, 1.5 * std::sin(a));
+    cv::warpAffine(sim.true_masks[i], c.views[i].mask, shift, sim.true_masks[i].size(), cv::INTER_NEAREST);
+  }
+  ModelSettings one, two;
+  one.rim_tolerance_px_without_laser = 1;
+  two.rim_tolerance_px_without_laser = 2;
+  const Missed a = missed_over_views(c, one), b = missed_over_views(c, two);
+  std::printf("missed: 1 px %.4f, 2 px %.4f, peer %.4f; median IoU 1 px %.3f, 2 px %.3f, peer %.3f\n", a.ours, b.ours,
+              b.peer, a.ours_iou, b.ours_iou, b.peer_iou);
+  // Measured: 1 px 0.021, 2 px 0.0053, the peer 0.019. With the vertices left on the masks as they
+  // are (half a pixel out at most), 2 px missed 0.015.
+  EXPECT_LT(b.ours, 0.4 * a.ours);
+  EXPECT_LE(b.ours, 0.5 * b.peer);
+  EXPECT_GT(b.ours_iou, b.peer_iou);
 }
