@@ -10,13 +10,21 @@
 
 namespace beamgrasp::fuzz {
 
+// This process's own scratch folder, removed when the process exits (each run made one, and the
+// temporary directory filled with them).
 inline const std::filesystem::path& scratch() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("beamgrasp-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  struct Scratch {
+    std::filesystem::path dir;
+    Scratch() : dir(std::filesystem::temp_directory_path() / ("beamgrasp-fuzz-" + std::to_string(::getpid()))) {
+      std::filesystem::create_directories(dir);
+    }
+    ~Scratch() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  };
+  static const Scratch s;
+  return s.dir;
 }
 
 inline std::filesystem::path write_file(const std::string& name, const std::uint8_t* data, size_t size) {

@@ -16,8 +16,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// This process's folder under the temporary directory, removed when the process exits.
+const fs::path& test_root() {
+  struct Root {
+    fs::path dir = fs::temp_directory_path() / ("beamgrasp-output-test-" + std::to_string(::getpid()));
+    ~Root() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  };
+  static const Root r;
+  return r.dir;
+}
+
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("beamgrasp-output-test-" + std::to_string(::getpid())) / name;
+  const fs::path d = test_root() / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
