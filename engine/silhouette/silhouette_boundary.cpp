@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 
 #include <opencv2/imgproc.hpp>
 
@@ -123,8 +124,26 @@ BoundarySegments subpixel_boundary(const cv::Mat& mask, const cv::Mat& coverage,
     edge_point(x, y, e1, bx, by);
     s.add(ax, ay, bx, by);
   };
+  // Most cells lie wholly inside or outside. Eight of them at once are skipped where their nine
+  // corner pixels on both rows hold one byte value (one 64-bit compare each way); the rest are
+  // cased one by one.
+  auto uniform_eight = [&](const uint8_t* a, const uint8_t* b, int x) {
+    uint64_t a0, a1, b0, b1;
+    std::memcpy(&a0, a + x, 8);
+    std::memcpy(&a1, a + x + 1, 8);
+    std::memcpy(&b0, b + x, 8);
+    std::memcpy(&b1, b + x + 1, 8);
+    return a0 == a1 && b0 == b1 && a0 == b0;
+  };
   for (int y = box.y - 1; y < box.y + box.height; ++y) {
+    const bool rows_in_image = y >= 0 && y + 1 < h;
+    const uint8_t* row_a = rows_in_image ? mask.ptr<uint8_t>(y) : nullptr;
+    const uint8_t* row_b = rows_in_image ? mask.ptr<uint8_t>(y + 1) : nullptr;
     for (int x = box.x - 1; x < box.x + box.width; ++x) {
+      if (rows_in_image && x >= 0 && x + 9 <= w && uniform_eight(row_a, row_b, x)) {
+        x += 7;  // cells x .. x + 7
+        continue;
+      }
       const int code = int(inside(x, y)) | int(inside(x + 1, y)) << 1 | int(inside(x + 1, y + 1)) << 2 |
                        int(inside(x, y + 1)) << 3;
       switch (code) {

@@ -5,6 +5,8 @@
 // Also the contract every boundary keeps (closed curves) and the model it carves on the rig.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -221,4 +223,38 @@ TEST(SubpixelBoundary, TheContourCarveEndsBeamsOnTheSpheresExactCone) {
   EXPECT_LE(sub.mean_abs, 0.04);
   EXPECT_LE(sub.worst, 0.2);
   EXPECT_GE(squares.mean_abs, 5 * sub.mean_abs);
+}
+
+// The trace skips runs of eight uniform cells at once, counted from the left of the region's
+// bounding box: wherever that grid of eight falls against the region, its segments are the same.
+// The box's left edge is moved by a lone pixel on the top row; the region is random blobs with
+// holes and single pixels, inside bytes of several values (only "not 0" counts), random shares.
+TEST(SubpixelBoundary, TheSegmentsDoNotDependOnWhereTheSkippedRunsFall) {
+  std::mt19937 rng(7);
+  cv::Mat mask(64, 110, CV_8U, cv::Scalar(0));
+  for (int k = 0; k < 12; ++k)
+    cv::circle(mask, cv::Point(28 + int(rng() % 70), 14 + int(rng() % 40)), 2 + int(rng() % 9),
+               cv::Scalar(k % 3 == 0 ? 0 : 1 + double(rng() % 255)), -1);
+  for (int k = 0; k < 30; ++k) mask.at<uint8_t>(8 + int(rng() % 50), 22 + int(rng() % 80)) ^= 200;
+  cv::Mat coverage(mask.size(), CV_32F);
+  cv::randu(coverage, -0.2, 1.0);
+  // The region's segments, below the lone pixel's, sorted.
+  auto region_segments = [&](int lone_x) {
+    cv::Mat m = mask.clone();
+    m.at<uint8_t>(0, lone_x) = 255;
+    const BoundarySegments s = subpixel_boundary(m, coverage, OutsideImage::Carve);
+    std::vector<std::array<double, 4>> out;
+    for (size_t i = 0; i < s.size(); ++i)
+      if (s.y0[i] > 2 && s.y1[i] > 2) out.push_back({s.x0[i], s.y0[i], s.x1[i], s.y1[i]});
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const auto first = region_segments(0);
+  ASSERT_GT(first.size(), 200u);
+  for (int lone_x = 1; lone_x <= 9; ++lone_x) {
+    const auto other = region_segments(lone_x);
+    ASSERT_EQ(other.size(), first.size()) << "lone pixel at " << lone_x;
+    for (size_t i = 0; i < other.size(); ++i)
+      for (int c = 0; c < 4; ++c) ASSERT_NEAR(other[i][c], first[i][c], 1e-9) << "lone pixel at " << lone_x;
+  }
 }
