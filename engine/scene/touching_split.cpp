@@ -64,13 +64,52 @@ void each_contact(const HeightMap& m, F&& f) {
     }
 }
 
-// Regions of cells that rise less than `step` to a neighbour: a label per cell (-1 where the map
-// has no object), labels 0 .. count - 1.
-std::vector<int> level_regions(const HeightMap& m, double step, int& count) {
+// The heights the top stands at: the most common height (cells within step / 2 of it counted),
+// then the most common of the cells further than `step` from every level found, and so on while
+// such a level holds at least min_cells cells. Levels are thus at least `step` apart.
+std::vector<double> top_levels(const HeightMap& m, double step, int min_cells) {
+  std::vector<double> h;
+  for (int c = 0; c < int(m.top.size()); ++c)
+    if (m.has(c)) h.push_back(m.top[size_t(c)]);
+  std::sort(h.begin(), h.end());
+  std::vector<double> levels;
+  std::vector<char> taken(h.size(), 0);
+  for (;;) {
+    // The densest window of width step among the cells not yet near a level (two pointers).
+    int best = 0;
+    double at = 0;
+    for (size_t a = 0, b = 0; a < h.size(); ++a) {
+      if (taken[a]) continue;
+      b = std::max(b, a);
+      while (b < h.size() && h[b] - h[a] <= step / 2) ++b;
+      int k = 0;
+      for (size_t c = a; c < b; ++c) k += !taken[c];
+      if (k > best) best = k, at = 0.5 * (h[a] + h[b - 1]);
+    }
+    if (best < min_cells) break;
+    levels.push_back(at);
+    for (size_t c = 0; c < h.size(); ++c)
+      if (std::abs(h[c] - at) < step) taken[c] = 1;
+  }
+  return levels;
+}
+
+// Regions: each cell labelled by the level it stands nearest (top_levels), then connected cells
+// of one level; a label per cell (-1 where the map has no object), 0 .. count - 1. Cells between
+// two levels (a bevel, the hull's excess beside a taller part) go to the nearer, so a ramp
+// between two tops cannot join them as a chain of small rises would.
+std::vector<int> level_regions(const HeightMap& m, const std::vector<double>& levels, int& count) {
   const int n = int(m.top.size());
+  std::vector<int> level(size_t(n), -1);
+  for (int c = 0; c < n; ++c) {
+    if (!m.has(c)) continue;
+    double best = 1e30;
+    for (size_t l = 0; l < levels.size(); ++l)
+      if (const double d = std::abs(m.top[size_t(c)] - levels[l]); d < best) best = d, level[size_t(c)] = int(l);
+  }
   UnionFind u(n);
   each_contact(m, [&](int a, int b, int, int, int, int) {
-    if (std::abs(m.top[size_t(a)] - m.top[size_t(b)]) < step) u.join(a, b);
+    if (level[size_t(a)] == level[size_t(b)]) u.join(a, b);
   });
   std::vector<int> label(size_t(n), -1);
   std::map<int, int> of_root;
@@ -158,13 +197,20 @@ std::optional<TouchSplit> split_at_height_step(const TriangleMesh& object, const
   if (m.top.empty()) return std::nullopt;
   const double bs = beams.beam_size;
   int count = 0;
-  std::vector<int> label = level_regions(m, s.min_step_mm, count);
-  merge_small_regions(m, label, count, std::max(1, int(std::ceil(s.min_part_area_mm2 / (bs * bs)))));
+  const int min_cells = std::max(1, int(std::ceil(s.min_part_area_mm2 / (bs * bs))));
+  const std::vector<double> levels = top_levels(m, s.min_step_mm, min_cells);
+  spdlog::debug("touching split: the top stands at {} levels{}", levels.size(),
+                levels.empty() ? "" : fmt::format(" ({:.1f} mm highest)", levels.front()));
+  if (levels.size() < 2) return std::nullopt;
+  std::vector<int> label = level_regions(m, levels, count);
+  merge_small_regions(m, label, count, min_cells);
+  spdlog::debug("touching split: {} levels, {} regions", levels.size(), count);
   if (count < 2) return std::nullopt;
   // Each pair of regions' contacts: the cells on either side and the height step across.
   struct Contact {
     std::vector<double> steps;
     std::vector<Eigen::Vector2d> middles;
+    std::vector<bool> across_x;  // the two cells side by side in x: the edge between them runs along y
   };
   std::map<std::pair<int, int>, Contact> contacts;
   each_contact(m, [&](int a, int b, int ia, int ja, int ib, int jb) {
@@ -173,6 +219,7 @@ std::optional<TouchSplit> split_at_height_step(const TriangleMesh& object, const
     Contact& c = contacts[{std::min(la, lb), std::max(la, lb)}];
     c.steps.push_back(std::abs(m.top[size_t(a)] - m.top[size_t(b)]));
     c.middles.emplace_back(0.5 * (beams.x_centre(ia) + beams.x_centre(ib)), 0.5 * (beams.y_centre(ja) + beams.y_centre(jb)));
+    c.across_x.push_back(ia != ib);
   });
   std::vector<std::vector<Eigen::Vector2d>> cells_of{size_t(count)};
   for (int j = m.j0; j < m.j0 + m.h; ++j)
@@ -198,7 +245,11 @@ std::optional<TouchSplit> split_at_height_step(const TriangleMesh& object, const
       }
       wider = std::max(wider, hi - lo + bs);
     }
-    const double length = double(c.middles.size()) * bs, step = median_of(c.steps);
+    // The contact's length: its cell edges projected on its direction. Counting the edges would
+    // take a contact at 45 degrees to the grid, a staircase, as 1.41 times its length.
+    double length = 0;
+    for (const bool along_y : c.across_x) length += bs * std::abs(along_y ? along.y() : along.x());
+    const double step = median_of(c.steps);
     const double ratio = length / wider;
     spdlog::debug("touching split: regions {} and {} ({} and {} cells): the top steps {:.1f} mm along a {:.1f} mm "
                   "contact, {:.2f} of the wider side's {:.1f} mm",

@@ -4,7 +4,8 @@
 // - its top surface steps: the model's top, which the laser surface cut (the combined model),
 //   rises or falls by min_step_mm or more along the contact (the median over it), and
 // - the contact is a neck of the footprint: its length is at most max_neck_ratio of the wider
-//   part's extent along it.
+//   part's extent along it (the contact's cell edges projected on its direction, so that a
+//   contact across the grid, a staircase, counts its length and not its edges').
 // A step alone does not split: an L-bracket lying on its plate steps from 3 to 40 mm along a
 // contact as long as the plate is wide (ratio 1). A neck alone does not either: a star's or a
 // gear's footprint has necks everywhere, at one height. Two parts of one height that touch, or one
@@ -12,8 +13,10 @@
 // what the silhouettes and the laser give cannot tell them from one stepped object.
 //
 // The footprint and the heights are a map over the beams' cells (the object's mesh cast from
-// above at each cell's centre); regions of cells that rise less than min_step_mm to a neighbour
-// are grown, the ones under min_part_area_mm2 merged into the neighbour they share most contact
+// above at each cell's centre). The top's levels are the heights most cells stand at, at least
+// min_step_mm apart; each cell goes to its nearest level and connected cells of one level are a
+// region (growing regions by small rises instead let a ramp of the hull's excess between two tops
+// join them). Regions under min_part_area_mm2 are merged into the neighbour they share most contact
 // with, every pair of regions whose contact fails either test is joined, and regions that touch
 // no other (pieces separate_objects joined across a gap) go with the nearest. Each group left is
 // an object: the model's beams over its cells, meshed on their own.

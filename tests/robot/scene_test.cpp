@@ -145,10 +145,18 @@ TEST(SceneModel, ATallPartBesideAFlatOneAreBothFound) {
 // Two parts that touch are one piece of the model; the top steps from 55 mm to 5 mm along a 30 mm
 // contact that is a neck of the footprint (the plate is 50 mm wide there), so it is split in two.
 // The plate's part keeps the hull's excess beside the box, where the box hides the plate from the
-// circle views and the laser: 16,300 mm^3 against its 9,000 (IoU 0.54; modelled as one piece, the
-// two matched one object and the plate's IoU was 0.004).
+// circle views and the laser: 13,800 mm^3 against its 9,000 (16,300 while regions grew by small
+// rises, which took part of that excess's ramp; modelled as one piece, the two matched one object
+// and the plate's IoU was 0.004).
 TEST(SceneModel, ATallBoxAgainstAPlateAreTwoObjects) {
   expect_objects_found({flat_at("tall-box", 30, 0), flat_at("plate", 61.5, 5, 90)}, 6, 0.5, true);
+}
+
+// The same pair turned 35 degrees: the contact runs across the beam grid as a staircase, whose
+// cell edges add up to 1.39 times its length. Counted so, the contact was longer than the box's
+// side, no neck, and the pair stayed one object.
+TEST(SceneModel, ATallBoxAgainstAPlateTurnedAcrossTheGridAreTwoObjects) {
+  expect_objects_found({flat_at("tall-box", 33.86, -8.24, 35), flat_at("plate", 56.80, 13.92, 125)}, 6, 0.5, true);
 }
 
 // A stepped part is not two: the bracket's top steps from its plate to its upright along the
