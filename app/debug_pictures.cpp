@@ -252,7 +252,7 @@ void write_scene_pictures(const std::filesystem::path& dir, const sim::SceneRunO
                             "beamgrasp run --objects --debug: AA-VV.png, attempt AA, view VV (the last view of each "
                             "attempt is the overview): each object the scene model was separated into, outlined in "
                             "its colour and numbered as run.json's attempts[].modelled lists them; thick: confirmed "
-                            "by the laser, thin: ambiguous.\n");
+                            "by the laser, thin: ambiguous or phantom.\n");
   folder.commit();
 }
 

@@ -25,7 +25,7 @@ void write_debug_pictures(const std::filesystem::path& dir, const std::string& c
 
 // run --objects --debug DIR: for each attempt and view, the view darkened with each object the
 // scene model was separated into outlined in its own colour (thick: confirmed by the laser; thin:
-// ambiguous) and numbered as run.json lists them: DIR/AA-VV.png, and DIR/pictures.txt saying so.
+// ambiguous or phantom) and numbered as run.json lists them: DIR/AA-VV.png, and DIR/pictures.txt saying so.
 void write_scene_pictures(const std::filesystem::path& dir, const sim::SceneRunOutcome& outcome);
 
 }  // namespace beamgrasp::app

@@ -55,9 +55,10 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
   double model_ms = 0;
   j["per_attempt"] = json::array();
   for (const sim::SceneAttemptRecord& r : o.attempts) {
-    int confirmed = 0, split = 0;
+    int confirmed = 0, phantoms = 0, split = 0;
     for (const SceneObject& so : r.cycle.scene.objects) {
       confirmed += so.status == ObjectStatus::Confirmed;
+      phantoms += so.status == ObjectStatus::Phantom;
       split += so.split_from_neighbour;
     }
     j["per_attempt"].push_back({{"verdict", r.verdict},
@@ -65,6 +66,7 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
                                 {"object", r.true_object >= 0 ? json(g.objects[size_t(r.true_object)]) : json(nullptr)},
                                 {"modelled", r.cycle.scene.objects.size()},
                                 {"confirmed", confirmed},
+                                {"phantoms", phantoms},
                                 {"split", split},
                                 {"on_table", r.on_table.size()},
                                 {"knocked_off", r.knocked_off.size()},

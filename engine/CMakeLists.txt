@@ -41,6 +41,7 @@ add_library(beamgrasp_engine
   observe/inward_excess.cpp
   pipeline/plan_capture.cpp
   scene/scene_objects.cpp
+  scene/view_support.cpp
   scene/touching_split.cpp
   scene/plan_scene.cpp
 )

@@ -332,6 +332,7 @@ ModelResult ModelStream::finish_from(BeamData silhouette_only) {
   r.combined = r.combined.compacted();
   r.ms.combine += t0.ms();
   r.silhouettes = silhouettes_;  // with the confirmed holes cleared
+  r.view_poses = view_poses_;
 
   // The surface.
   t0 = Stopwatch();

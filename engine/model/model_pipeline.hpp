@@ -114,6 +114,8 @@ struct ModelResult {
   // The pad views' silhouettes before clear_dark_excess, and what the others proved empty there
   // (empty matrices for views it left alone).
   SegmentationRound dark_excess;
+  // Each silhouette's camera and camera_from_world, as carved (after any registration).
+  std::vector<std::pair<CameraModel, Pose>> view_poses;
 };
 
 // With s.registration.enabled: the views' corrections (register_views) found on `capture`'s

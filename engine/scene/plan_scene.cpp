@@ -62,7 +62,9 @@ std::optional<std::string> neighbour_in_the_way(const Grasp& g, const std::vecto
 ScenePlan plan_scene(const ModelResult& model, const Gripper& gripper, const PlanSettings& settings,
                      const ScenePlanSettings& ss) {
   ScenePlan out;
-  out.objects = separate_objects(model.mesh, model.laser, ss.objects, &model.beams, &model.combined);
+  SceneViews views{&model.silhouettes, &model.view_poses, ss.support};
+  out.objects = separate_objects(model.mesh, model.laser, ss.objects, &model.beams, &model.combined,
+                                 ss.test_views ? &views : nullptr);
   const int n = int(out.objects.size());
   if (n == 0) {
     out.reason = "the model holds no object of " + std::to_string(int(ss.objects.min_volume_mm3)) + " mm^3 or more";
@@ -80,7 +82,8 @@ ScenePlan plan_scene(const ModelResult& model, const Gripper& gripper, const Pla
     op.object = i;
     double nearest = 1e9;
     for (int k = 0; k < n; ++k)
-      if (k != i) nearest = std::min(nearest, box_gap(o, out.objects[size_t(k)]));
+      if (k != i && out.objects[size_t(k)].status != ObjectStatus::Phantom)
+        nearest = std::min(nearest, box_gap(o, out.objects[size_t(k)]));
     char where[80];
     if (nearest < 1e8)
       std::snprintf(where, sizeof where, "%.0f mm from its nearest neighbour", nearest);
@@ -94,9 +97,9 @@ ScenePlan plan_scene(const ModelResult& model, const Gripper& gripper, const Pla
     PlanSettings ps = settings;
     ps.top_k = std::max(settings.top_k, ss.candidates_per_object);
     op.plan = plan_grasp(o.mesh, gripper, ps);
-    std::vector<Eigen::Vector3d> others;
+    std::vector<Eigen::Vector3d> others;  // a phantom is no neighbour
     for (int k = 0; k < n; ++k)
-      if (k != i) others.insert(others.end(), samples[size_t(k)].begin(), samples[size_t(k)].end());
+      if (k != i && out.objects[size_t(k)].status != ObjectStatus::Phantom) others.insert(others.end(), samples[size_t(k)].begin(), samples[size_t(k)].end());
     std::vector<Grasp> clear;
     for (const Grasp& g : op.plan.grasps) {
       if (neighbour_in_the_way(g, others, gripper, settings, ss.neighbour_clearance_mm)) {

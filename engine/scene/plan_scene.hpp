@@ -1,6 +1,7 @@
 // Planning among neighbours: grasps planned on one object of a scene (engine/scene/scene_objects.hpp)
 // with the fingers, on their way in and closed, clear of every other object's model (grown by its
-// width uncertainty) and of every ambiguous volume; then the order to pick the objects in.
+// width uncertainty) and of every ambiguous volume (a phantom, which no view needs, is none); then
+// the order to pick the objects in.
 #pragma once
 
 #include <string>
@@ -18,6 +19,10 @@ struct ScenePlanSettings {
   // the views' misregistration (a few px, 1-3 mm at the scene's range).
   double neighbour_clearance_mm = 3.0;
   int candidates_per_object = 12;  // planned on each object before the neighbours' check
+  // Test which views need each object, and take one the laser did not confirm that no view needs
+  // for a phantom (engine/scene/view_support.hpp): no neighbour to plan around.
+  bool test_views = true;
+  ViewSupportSettings support;
 };
 
 // Why a grasp planned on one object cannot be taken among its neighbours, or nothing: the open

@@ -46,7 +46,13 @@ class PointGrid {
 
 }  // namespace
 
-const char* object_status_name(ObjectStatus s) { return s == ObjectStatus::Confirmed ? "confirmed" : "ambiguous"; }
+const char* object_status_name(ObjectStatus s) {
+  switch (s) {
+    case ObjectStatus::Confirmed: return "confirmed";
+    case ObjectStatus::Phantom: return "phantom";
+    default: return "ambiguous";
+  }
+}
 
 std::vector<Eigen::Vector3d> surface_samples(const TriangleMesh& mesh, double spacing_mm) {
   std::vector<Eigen::Vector3d> out = mesh.vertices;
@@ -65,7 +71,8 @@ std::vector<Eigen::Vector3d> surface_samples(const TriangleMesh& mesh, double sp
 }
 
 std::vector<SceneObject> separate_objects(const TriangleMesh& model, const LaserSurface& laser,
-                                          const SceneObjectSettings& s, const BeamModel* beams, const BeamData* solid) {
+                                          const SceneObjectSettings& s, const BeamModel* beams, const BeamData* solid,
+                                          const SceneViews* views) {
   const std::vector<TriangleMesh> pieces = connected_components(model);
   const int n = int(pieces.size());
   // Pieces within join_gap_mm of each other are one object: their surface samples, gridded.
@@ -126,16 +133,37 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
     if (best >= 0) ++objects[size_t(best)].laser_points;
   }
   std::vector<SceneObject> kept;
+  std::vector<std::string> kept_notes;
   for (size_t k = 0; k < objects.size(); ++k) {
     SceneObject& o = objects[k];
     o.volume_mm3 = mesh_volume(o.mesh);
     if (o.volume_mm3 < s.min_volume_mm3) continue;
     mesh_bounds(o.mesh, o.lo, o.hi);
     if (o.laser_points < s.min_laser_points && o.lo.z() > s.floating_mm) continue;
-    char b[200];
+    kept.push_back(std::move(o));
+    kept_notes.push_back(split_notes[k]);
+  }
+  // The views that need each object, every kept object explaining its own pixels.
+  const bool tested = views && views->silhouettes && views->poses;
+  if (tested) {
+    std::vector<const TriangleMesh*> meshes;
+    for (const SceneObject& o : kept) meshes.push_back(&o.mesh);
+    const std::vector<ViewSupport> support = view_support(meshes, *views->silhouettes, *views->poses, views->support);
+    for (size_t k = 0; k < kept.size(); ++k) kept[k].views_needing = support[k].views_needing;
+  }
+  for (size_t k = 0; k < kept.size(); ++k) {
+    SceneObject& o = kept[k];
+    char b[300];
     if (o.laser_points >= s.min_laser_points) {
       o.status = ObjectStatus::Confirmed;
       std::snprintf(b, sizeof b, "the laser stripe landed on it (%d points)", o.laser_points);
+    } else if (tested && o.views_needing == 0) {
+      o.status = ObjectStatus::Phantom;
+      std::snprintf(b, sizeof b,
+                    "the laser stripe landed on it at %d points (under %d) and no view needs it (every pixel it "
+                    "projects to is another object's): a phantom where the views' cones cross, neither planned on "
+                    "nor around",
+                    o.laser_points, s.min_laser_points);
     } else {
       o.status = ObjectStatus::Ambiguous;
       std::snprintf(b, sizeof b,
@@ -143,8 +171,12 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
                     "cones cross, or an object the sweep missed",
                     o.laser_points, s.min_laser_points);
     }
-    o.evidence = b + split_notes[k];
-    kept.push_back(std::move(o));
+    o.evidence = b;
+    if (tested) {
+      std::snprintf(b, sizeof b, "; %d of %zu views need it", o.views_needing, views->silhouettes->size());
+      if (o.status != ObjectStatus::Phantom) o.evidence += b;
+    }
+    o.evidence += kept_notes[k];
   }
   std::stable_sort(kept.begin(), kept.end(),
                    [](const SceneObject& a, const SceneObject& b) { return a.volume_mm3 > b.volume_mm3; });

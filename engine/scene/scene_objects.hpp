@@ -6,7 +6,9 @@
 // top view bounds a phantom to what lies over some object's footprint, and the laser cuts what
 // stands above the surface it saw, so a phantom that survives both is one the laser never crossed.
 // That is the evidence kept here: an object the laser stripe landed on is confirmed; one it never
-// touched is ambiguous, planned around (an obstacle) but never planned on.
+// touched is ambiguous, planned around (an obstacle) but never planned on. Given the views, one
+// the laser never touched and that no view needs either (engine/scene/view_support.hpp: every
+// pixel it projects to is another object's) is a phantom, neither planned on nor around.
 #pragma once
 
 #include <string>
@@ -18,6 +20,7 @@
 #include "engine/core/mesh.hpp"
 #include "engine/laser/laser.hpp"
 #include "engine/scene/touching_split.hpp"
+#include "engine/scene/view_support.hpp"
 
 namespace beamgrasp {
 
@@ -44,8 +47,8 @@ struct SceneObjectSettings {
 //   above it, and a wide cube's upper corners lie outside every circle view's frame.
 void prepare_scene_capture(Capture& capture, const LaserExtractSettings& laser = {});
 
-enum class ObjectStatus { Confirmed, Ambiguous };
-const char* object_status_name(ObjectStatus s);  // "confirmed", "ambiguous"
+enum class ObjectStatus { Confirmed, Ambiguous, Phantom };
+const char* object_status_name(ObjectStatus s);  // "confirmed", "ambiguous", "phantom"
 
 struct SceneObject {
   TriangleMesh mesh;                       // closed, world mm: the object's share of the model
@@ -55,14 +58,25 @@ struct SceneObject {
   ObjectStatus status = ObjectStatus::Ambiguous;
   std::string evidence;                    // in words: what confirms it, or why it is in doubt
   bool split_from_neighbour = false;       // split from a piece it touched (touching_split.hpp)
+  int views_needing = -1;                  // views that need it (view_support.hpp); -1: not tested
+};
+
+// The views a scene's model was carved from, for the phantom test: each silhouette with its
+// camera and camera_from_world (ModelResult::silhouettes and ::view_poses).
+struct SceneViews {
+  const std::vector<Silhouette>* silhouettes = nullptr;
+  const std::vector<std::pair<CameraModel, Pose>>* poses = nullptr;
+  ViewSupportSettings support;
 };
 
 // The model's mesh separated into objects, largest first; debris under min_volume_mm3 dropped.
 // Given the model's beams and solid (its combined BeamData), an object that is two touching is
-// split in two (split_at_height_step); without, pieces are only joined.
+// split in two (split_at_height_step); without, pieces are only joined. Given the views, each
+// object is tested for the views that need it, and one the laser did not confirm that no view
+// needs is a phantom; without, such an object stays ambiguous.
 std::vector<SceneObject> separate_objects(const TriangleMesh& model, const LaserSurface& laser,
                                           const SceneObjectSettings& settings = {}, const BeamModel* beams = nullptr,
-                                          const BeamData* solid = nullptr);
+                                          const BeamData* solid = nullptr, const SceneViews* views = nullptr);
 
 // Points on the mesh's triangles no further than spacing_mm apart along each edge (the vertices
 // included): what a box must not contain to be clear of the mesh, with large facets not skipped.

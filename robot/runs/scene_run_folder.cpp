@@ -85,6 +85,7 @@ json scene_run_json(const SceneRunRequest& q, const sim::SceneRunOutcome& o, con
                  {"split_from_neighbour", so.split_from_neighbour},
                  {"volume_mm3", so.volume_mm3},
                  {"laser_points", so.laser_points},
+                 {"views_needing", so.views_needing},
                  {"bounds_mm", {{so.lo.x(), so.lo.y(), so.lo.z()}, {so.hi.x(), so.hi.y(), so.hi.z()}}}};
       for (size_t rank = 0; rank < sp.plans.size(); ++rank)
         if (sp.plans[rank].object == int(k)) {

@@ -1,6 +1,7 @@
 // Several objects on the table: the layout (in the disc, apart or touching, settled), the model
 // of a rendered scene separated into its objects (each against its true mesh), and grasps planned
 // on each clear of its neighbours.
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 
@@ -9,9 +10,10 @@
 #include "engine/core/raycast.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "engine/scene/plan_scene.hpp"
+#include "engine/scene/view_support.hpp"
 #include "eval/evaluate.hpp"
-#include <algorithm>
 #include "robot/sim/capture_renderer.hpp"
+#include "robot/sim/object_meshes.hpp"
 #include "robot/sim/object_set.hpp"
 #include "robot/runs/scene_run.hpp"
 #include "robot/sim/scene_layout.hpp"
@@ -111,6 +113,7 @@ void expect_objects_found(const std::vector<sim::PlacedObject>& placed, unsigned
     EXPECT_GE(found[t].iou, min_iou) << placed[t].object.name;
     ASSERT_GE(found[t].modelled, 0);
     EXPECT_EQ(plan.objects[size_t(found[t].modelled)].status, ObjectStatus::Confirmed) << placed[t].object.name;
+    EXPECT_GE(plan.objects[size_t(found[t].modelled)].views_needing, 1) << placed[t].object.name << ": no view needs it";
     seen.push_back(found[t].modelled);
   }
   std::sort(seen.begin(), seen.end());
@@ -136,6 +139,40 @@ TEST(SceneModel, TwoBoxesApartAreTwoConfirmedObjectsEachLikeItsTruth) {
 // view must leave no phantom there to plan on.
 TEST(SceneModel, TallPartsWithAGapBetweenLeaveNoPhantomInIt) {
   expect_objects_found({flat_at("tall-box", 40, -28), flat_at("tall-box", 40, 28)}, 4, 0.75);
+}
+
+// The phantom test by the views (engine/scene/view_support.hpp) on the two tall parts' model:
+// each part has pixels only it explains in most views. Volume added where every line of sight
+// through it already meets a part, or meets nothing (a cube resting on the top of one part, a
+// copy of a part's middle, a cube out on the empty table), is needed by no view; and the part
+// whose middle was copied is needed all the same.
+TEST(SceneModel, EveryViewNeedsARealPartAndNoViewNeedsVolumeItsNeighboursExplain) {
+  const std::vector<sim::PlacedObject> placed = {flat_at("tall-box", 40, -28), flat_at("tall-box", 40, 28)};
+  const sim::SimCapture sc = render_scene(placed, 4);
+  Capture capture = sc.capture;
+  prepare_scene_capture(capture);
+  const ModelResult model = build_model(capture, ModelSettings{});
+  ASSERT_EQ(model.view_poses.size(), model.silhouettes.size());
+  const ScenePlan plan = plan_scene(model, Gripper{}, PlanSettings{});
+  ASSERT_EQ(plan.objects.size(), 2u);
+  const TriangleMesh& a = plan.objects[0].mesh;
+  const TriangleMesh& b = plan.objects[1].mesh;
+  const int views = int(model.silhouettes.size());
+  for (const SceneObject& o : plan.objects) EXPECT_GE(o.views_needing, views / 2) << o.evidence;
+  Eigen::Vector3d lo, hi;
+  mesh_bounds(a, lo, hi);
+  const Eigen::Vector3d mid = 0.5 * (lo + hi);
+  const TriangleMesh on_top = transformed(sim::make_box(8, 8, 6), make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(mid.x(), mid.y(), hi.z())));
+  const TriangleMesh inside = transformed(sim::make_box(10, 10, 20), make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(mid.x(), mid.y(), 15)));
+  const TriangleMesh on_table = transformed(sim::make_box(10, 10, 10), make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(110, 60, 0)));
+  const std::vector<ViewSupport> s =
+      view_support({&a, &b, &on_top, &inside, &on_table}, model.silhouettes, model.view_poses);
+  for (size_t k = 0; k < s.size(); ++k) std::printf("object %zu: %d views need it (most sole pixels %ld)\n", k, s[k].views_needing, s[k].most_sole_px);
+  EXPECT_GE(s[0].views_needing, views / 2) << "the part whose middle is copied";
+  EXPECT_GE(s[1].views_needing, views / 2);
+  EXPECT_EQ(s[2].views_needing, 0) << "a cube on a part's top";
+  EXPECT_EQ(s[3].views_needing, 0) << "a copy of a part's middle";
+  EXPECT_EQ(s[4].views_needing, 0) << "a cube on the empty table";
 }
 
 TEST(SceneModel, ATallPartBesideAFlatOneAreBothFound) {
