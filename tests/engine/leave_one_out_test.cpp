@@ -62,6 +62,18 @@ Missed missed_over_views(const Capture& c, const ModelSettings& s) {
   return {ours / sil, peer / sil, loo.median_iou, *loo.peer_median_iou};
 }
 
+// The scissors lying flat on the rig, rendered without noise and without the laser frames: a set
+// of photographs, its exact masks in true_masks.
+sim::SimCapture scissors_photographed() {
+  const sim::SimObject scissors = sim::sim_object("scissors");
+  sim::SimRigSettings rig;
+  rig.render.noise_sigma = 0;
+  rig.robot_from_world = sim::default_robot_from_world();
+  sim::SimCapture sim = sim::simulate_capture(scissors.mesh, sim::object_pose(scissors.mesh, sim::PoseKind::Flat, 3), rig);
+  sim.capture.laser.reset();
+  return sim;
+}
+
 }  // namespace
 
 TEST(RimTolerance, ThinBladesSeenByEveryViewSurviveAsTheVoxelPeerKeepsThem) {
@@ -70,13 +82,8 @@ TEST(RimTolerance, ThinBladesSeenByEveryViewSurviveAsTheVoxelPeerKeepsThem) {
   // the others cut: on the scissors' 5 mm blades, twice the share of the held-out view that a plain
   // voxel-centre carve misses. The default tolerance without laser frames (a pixel; half a pixel
   // did it too) brings it to no more than the peer's, at a far better IoU.
-  const sim::SimObject scissors = sim::sim_object("scissors");
-  sim::SimRigSettings rig;
-  rig.render.noise_sigma = 0;
-  rig.robot_from_world = sim::default_robot_from_world();
-  sim::SimCapture sim = sim::simulate_capture(scissors.mesh, sim::object_pose(scissors.mesh, sim::PoseKind::Flat, 3), rig);
+  sim::SimCapture sim = scissors_photographed();
   Capture& c = sim.capture;
-  c.laser.reset();  // a set of photographs
   for (size_t i = 0; i < c.views.size(); ++i) c.views[i].mask = sim.true_masks[i];
   ModelSettings tight;
   tight.rim_tolerance_px_without_laser = 0;
@@ -92,13 +99,8 @@ TEST(RimTolerance, ViewsOffByAPixelAndAHalfAreCoveredByTwoPixelsAndTheSurfaceFol
   // of tolerance leaves the held-out views missing rims, two cover them. Beyond half a pixel the
   // carve grows the masks, and the mesh's silhouette vertices must stand on the grown masks too,
   // or the surface would stay inside where the carve stopped and miss the rims all the same.
-  const sim::SimObject scissors = sim::sim_object("scissors");
-  sim::SimRigSettings rig;
-  rig.render.noise_sigma = 0;
-  rig.robot_from_world = sim::default_robot_from_world();
-  sim::SimCapture sim = sim::simulate_capture(scissors.mesh, sim::object_pose(scissors.mesh, sim::PoseKind::Flat, 3), rig);
+  sim::SimCapture sim = scissors_photographed();
   Capture& c = sim.capture;
-  c.laser.reset();
   for (size_t i = 0; i < c.views.size(); ++i) {
     const double a = 2.399963 * double(i);  // the golden angle: every view its own direction
     const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 1.5 * std::cos(a), 0, 1, 1.5 * std::sin(a));
