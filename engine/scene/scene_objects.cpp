@@ -144,12 +144,20 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
     kept_notes.push_back(split_notes[k]);
   }
   // The views that need each object, every kept object explaining its own pixels.
+  // Only an object the laser did not confirm is tested: the views decide nothing for the others.
   const bool tested = views && views->silhouettes && views->poses;
   if (tested) {
     std::vector<const TriangleMesh*> meshes;
-    for (const SceneObject& o : kept) meshes.push_back(&o.mesh);
-    const std::vector<ViewSupport> support = view_support(meshes, *views->silhouettes, *views->poses, views->support);
-    for (size_t k = 0; k < kept.size(); ++k) kept[k].views_needing = support[k].views_needing;
+    std::vector<char> unconfirmed;
+    for (const SceneObject& o : kept) {
+      meshes.push_back(&o.mesh);
+      unconfirmed.push_back(o.laser_points < s.min_laser_points);
+    }
+    if (std::count(unconfirmed.begin(), unconfirmed.end(), 1) > 0) {
+      const std::vector<ViewSupport> support =
+          view_support(meshes, *views->silhouettes, *views->poses, views->support, unconfirmed);
+      for (size_t k = 0; k < kept.size(); ++k) kept[k].views_needing = support[k].views_needing;
+    }
   }
   for (size_t k = 0; k < kept.size(); ++k) {
     SceneObject& o = kept[k];
@@ -160,9 +168,9 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
     } else if (tested && o.views_needing == 0) {
       o.status = ObjectStatus::Phantom;
       std::snprintf(b, sizeof b,
-                    "the laser stripe landed on it at %d points (under %d) and no view needs it (every pixel it "
-                    "projects to is another object's): a phantom where the views' cones cross, neither planned on "
-                    "nor around",
+                    "the laser stripe landed on it at %d points (under %d) and no view needs it (no pixel it "
+                    "projects to is its alone: each is another object's, or background): a phantom where the views' "
+                    "cones cross, neither planned on nor around",
                     o.laser_points, s.min_laser_points);
     } else {
       o.status = ObjectStatus::Ambiguous;
@@ -172,9 +180,9 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
                     o.laser_points, s.min_laser_points);
     }
     o.evidence = b;
-    if (tested) {
+    if (o.status == ObjectStatus::Ambiguous && o.views_needing > 0) {
       std::snprintf(b, sizeof b, "; %d of %zu views need it", o.views_needing, views->silhouettes->size());
-      if (o.status != ObjectStatus::Phantom) o.evidence += b;
+      o.evidence += b;
     }
     o.evidence += kept_notes[k];
   }

@@ -58,7 +58,7 @@ struct SceneObject {
   ObjectStatus status = ObjectStatus::Ambiguous;
   std::string evidence;                    // in words: what confirms it, or why it is in doubt
   bool split_from_neighbour = false;       // split from a piece it touched (touching_split.hpp)
-  int views_needing = -1;                  // views that need it (view_support.hpp); -1: not tested
+  int views_needing = -1;                  // views that need it (view_support.hpp); -1: not tested (the laser confirmed it)
 };
 
 // The views a scene's model was carved from, for the phantom test: each silhouette with its

@@ -1,6 +1,8 @@
 #include "engine/scene/view_support.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -30,16 +32,37 @@ cv::Rect projected_box(const TriangleMesh& mesh, const CameraModel& cam, const P
   return box & image;
 }
 
+// The mesh's projection over the whole image: its triangles with their corners through the lens,
+// filled (at 1/16 px). A facet's edges bow under the lens by a small fraction of a pixel at the
+// size the scene's facets have, well within others_grown_px. nullopt where a corner is not in
+// front of the camera.
+std::optional<cv::Mat> filled_projection(const TriangleMesh& mesh, const kernels::ProjectionCamera& pc, cv::Size size) {
+  constexpr int kShift = 4;
+  std::vector<cv::Point> corner(mesh.vertices.size());
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const auto px = project(pc, mesh.vertices[i]);
+    if (!px) return std::nullopt;
+    corner[i] = cv::Point(int(std::lround(px->x() * (1 << kShift))), int(std::lround(px->y() * (1 << kShift))));
+  }
+  cv::Mat out(size, CV_8U, cv::Scalar(0));
+  for (const auto& t : mesh.triangles) {
+    const cv::Point tri[3] = {corner[size_t(t[0])], corner[size_t(t[1])], corner[size_t(t[2])]};
+    cv::fillConvexPoly(out, tri, 3, cv::Scalar(255), cv::LINE_8, kShift);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<ViewSupport> view_support(const std::vector<const TriangleMesh*>& objects,
                                       const std::vector<Silhouette>& silhouettes,
                                       const std::vector<std::pair<CameraModel, Pose>>& views,
-                                      const ViewSupportSettings& s) {
+                                      const ViewSupportSettings& s, const std::vector<char>& tested) {
   if (views.size() != silhouettes.size())
     throw PipelineError("view_support: " + std::to_string(views.size()) + " cameras for " +
                         std::to_string(silhouettes.size()) + " silhouettes");
   const size_t n = objects.size();
+  auto is_tested = [&](size_t k) { return tested.empty() || (k < tested.size() && tested[k]); };
   std::vector<ViewSupport> out(n);
   const int grow = std::max(0, s.others_grown_px);
   const cv::Mat grow_disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * grow + 1, 2 * grow + 1));
@@ -48,21 +71,29 @@ std::vector<ViewSupport> view_support(const std::vector<const TriangleMesh*>& ob
     const auto& [cam, pose] = views[v];
     const cv::Mat& sil = silhouettes[v].mask;
     if (sil.empty() || sil.cols != cam.width || sil.rows != cam.height) continue;
-    // Each object's projection once, and how many objects cover each pixel.
+    const kernels::ProjectionCamera pc = projection_camera(cam, pose);
+    // Each object's box in this view; the objects drawn are the tested ones and those whose box
+    // meets a tested one's (the only ones that can explain its pixels).
     std::vector<cv::Rect> box(n);
+    for (size_t k = 0; k < n; ++k) box[k] = projected_box(*objects[k], cam, pose, grow + 2);
     std::vector<cv::Mat> seen(n);
     cv::Mat covering(sil.size(), CV_8U, cv::Scalar(0));
-    for (size_t k = 0; k < n; ++k) {
-      box[k] = projected_box(*objects[k], cam, pose, grow + 2);
-      if (box[k].empty()) continue;
-      seen[k] = reproject_mesh(*objects[k], cam, pose, box[k]);
+    for (size_t j = 0; j < n; ++j) {
+      bool needed = false;
+      for (size_t k = 0; k < n && !needed; ++k) needed = is_tested(k) && !(box[j] & box[k]).empty();
+      if (!needed || box[j].empty()) continue;
+      if (auto filled = filled_projection(*objects[j], pc, sil.size())) {
+        seen[j] = (*filled)(box[j]).clone();
+      } else {
+        seen[j] = reproject_mesh(*objects[j], cam, pose, box[j]);  // a corner behind the camera: cast
+      }
       cv::Mat one;
-      cv::bitwise_and(seen[k], cv::Scalar(1), one);
-      cv::Mat c = covering(box[k]);
+      cv::bitwise_and(seen[j], cv::Scalar(1), one);
+      cv::Mat c = covering(box[j]);
       cv::add(c, one, c);
     }
     for (size_t k = 0; k < n; ++k) {
-      if (seen[k].empty()) continue;
+      if (!is_tested(k) || seen[k].empty()) continue;
       const long own = cv::countNonZero(seen[k]);
       if (own == 0) continue;
       // The others: pixels covered by more objects than this one alone, grown.
@@ -78,6 +109,8 @@ std::vector<ViewSupport> view_support(const std::vector<const TriangleMesh*>& ob
       if (px >= s.min_sole_px && double(px) >= s.min_sole_share * double(own)) ++out[k].views_needing;
     }
   }
+  for (size_t k = 0; k < n; ++k)
+    if (!is_tested(k)) out[k].views_needing = -1;
   return out;
 }
 

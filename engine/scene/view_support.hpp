@@ -27,14 +27,17 @@ struct ViewSupportSettings {
 };
 
 struct ViewSupport {
-  int views_needing = 0;  // views with enough pixels that only this object explains
+  int views_needing = 0;  // views with enough pixels that only this object explains; -1: not tested
   long most_sole_px = 0;  // the most such pixels in one view
 };
 
 // One entry per object, in order. `views`: each silhouette's camera and camera_from_world.
+// `tested`: the objects to test (empty: all); the others only explain pixels, and are drawn only
+// in views where their box meets a tested one's. Each object is drawn as its projected facets
+// (a ray cast over its box where a corner is not in front of the camera).
 std::vector<ViewSupport> view_support(const std::vector<const TriangleMesh*>& objects,
                                       const std::vector<Silhouette>& silhouettes,
                                       const std::vector<std::pair<CameraModel, Pose>>& views,
-                                      const ViewSupportSettings& settings = {});
+                                      const ViewSupportSettings& settings = {}, const std::vector<char>& tested = {});
 
 }  // namespace beamgrasp

@@ -113,9 +113,15 @@ void expect_objects_found(const std::vector<sim::PlacedObject>& placed, unsigned
     EXPECT_GE(found[t].iou, min_iou) << placed[t].object.name;
     ASSERT_GE(found[t].modelled, 0);
     EXPECT_EQ(plan.objects[size_t(found[t].modelled)].status, ObjectStatus::Confirmed) << placed[t].object.name;
-    EXPECT_GE(plan.objects[size_t(found[t].modelled)].views_needing, 1) << placed[t].object.name << ": no view needs it";
     seen.push_back(found[t].modelled);
   }
+  // Every object found is needed by some view (the phantom test, run here on all of them: the
+  // plan runs it only on those the laser did not confirm).
+  std::vector<const TriangleMesh*> meshes;
+  for (const SceneObject& o : plan.objects) meshes.push_back(&o.mesh);
+  const std::vector<ViewSupport> support = view_support(meshes, model.silhouettes, model.view_poses);
+  for (size_t t = 0; t < placed.size(); ++t)
+    EXPECT_GE(support[size_t(found[t].modelled)].views_needing, 1) << placed[t].object.name << ": no view needs it";
   std::sort(seen.begin(), seen.end());
   EXPECT_EQ(std::unique(seen.begin(), seen.end()), seen.end()) << "two true objects matched one modelled";
   EXPECT_FALSE(plan.ranked.empty()) << plan.reason;
@@ -158,7 +164,7 @@ TEST(SceneModel, EveryViewNeedsARealPartAndNoViewNeedsVolumeItsNeighboursExplain
   const TriangleMesh& a = plan.objects[0].mesh;
   const TriangleMesh& b = plan.objects[1].mesh;
   const int views = int(model.silhouettes.size());
-  for (const SceneObject& o : plan.objects) EXPECT_GE(o.views_needing, views / 2) << o.evidence;
+  for (const SceneObject& o : plan.objects) EXPECT_EQ(o.views_needing, -1) << "confirmed by the laser: not tested";
   Eigen::Vector3d lo, hi;
   mesh_bounds(a, lo, hi);
   const Eigen::Vector3d mid = 0.5 * (lo + hi);
