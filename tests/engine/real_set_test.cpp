@@ -51,8 +51,10 @@ TEST(RealSet, DinoLeaveOneOutAgreesAndShadowsAreNotCarved) {
   // leave it 0.17 extra (model --debug on an import with --leave-out dinoSR0014 shows it).
   EXPECT_GE(loo.min_iou, 0.80);
   // The strips of dark cloth that the pad views take in are cleared (clear_dark_excess): without
-  // it the view left out "missed" 0.0135 of its silhouette at the median, with it 0.0061.
-  EXPECT_LT(loo.median_missed, 0.009);
+  // it the view left out "missed" 0.0135 of its silhouette at the median, with it 0.0051; with the
+  // mesh's vertices on the masks the carve grew by the rim tolerance, 0.0039 (the voxel peer's
+  // 0.0038).
+  EXPECT_LT(loo.median_missed, 0.0045);
   // Its dark shadows are candidates at most: nothing confirms them, so nothing is carved by them.
   const ModelResult r = build_model(c, {});
   int candidates = 0;
