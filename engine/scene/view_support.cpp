@@ -26,6 +26,9 @@ cv::Rect projected_box(const TriangleMesh& mesh, const CameraModel& cam, const P
     if (!px) return image;
     u0 = std::min(u0, px->x()), v0 = std::min(v0, px->y()), u1 = std::max(u1, px->x()), v1 = std::max(v1, px->y());
   }
+  // Corners far off the image (near the camera's plane) held to where ints still hold them.
+  const double far = 1e5;
+  u0 = std::clamp(u0, -far, far), v0 = std::clamp(v0, -far, far), u1 = std::clamp(u1, -far, far), v1 = std::clamp(v1, -far, far);
   // A box seen through a lens bulges past its corners' projections by a little: the margin.
   const cv::Rect box(int(std::floor(u0)) - margin, int(std::floor(v0)) - margin, int(std::ceil(u1 - u0)) + 2 * margin + 1,
                      int(std::ceil(v1 - v0)) + 2 * margin + 1);
@@ -35,13 +38,15 @@ cv::Rect projected_box(const TriangleMesh& mesh, const CameraModel& cam, const P
 // The mesh's projection over the whole image: its triangles with their corners through the lens,
 // filled (at 1/16 px). A facet's edges bow under the lens by a small fraction of a pixel at the
 // size the scene's facets have, well within others_grown_px. nullopt where a corner is not in
-// front of the camera.
+// front of the camera, or lies far off the image.
 std::optional<cv::Mat> filled_projection(const TriangleMesh& mesh, const kernels::ProjectionCamera& pc, cv::Size size) {
   constexpr int kShift = 4;
   std::vector<cv::Point> corner(mesh.vertices.size());
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     const auto px = project(pc, mesh.vertices[i]);
-    if (!px) return std::nullopt;
+    // Off the image by more than a few image sizes: the fill's fixed point would overflow, so cast.
+    if (!px || std::abs(px->x()) > 4.0 * size.width + 1e3 || std::abs(px->y()) > 4.0 * size.height + 1e3)
+      return std::nullopt;
     corner[i] = cv::Point(int(std::lround(px->x() * (1 << kShift))), int(std::lround(px->y() * (1 << kShift))));
   }
   cv::Mat out(size, CV_8U, cv::Scalar(0));
