@@ -186,6 +186,24 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
     }
     o.evidence += kept_notes[k];
   }
+  // The one object left on the table that some view needs is planned on whatever the laser saw of
+  // it, as the single-object cycle plans: left ambiguous, it would stay on the table for good (a
+  // plate at the disc's edge that the sweep caught at 16 points). With neighbours, a volume no
+  // laser point confirms stays ambiguous: it may be hull excess between them.
+  int standing = 0;
+  for (const SceneObject& o : kept) standing += o.status != ObjectStatus::Phantom;
+  if (standing == 1)
+    for (SceneObject& o : kept)
+      if (o.status == ObjectStatus::Ambiguous && o.views_needing > 0) {
+        o.status = ObjectStatus::Confirmed;
+        char b[300];
+        std::snprintf(b, sizeof b,
+                      "the only object on the table, and %d of %zu views need it (the laser stripe landed on it at "
+                      "%d points, under %d): planned on as the single-object cycle plans",
+                      o.views_needing, views->silhouettes->size(), o.laser_points, s.min_laser_points);
+        const size_t split_note = o.evidence.find("; split from");
+        o.evidence = b + (split_note == std::string::npos ? std::string() : o.evidence.substr(split_note));
+      }
   std::stable_sort(kept.begin(), kept.end(),
                    [](const SceneObject& a, const SceneObject& b) { return a.volume_mm3 > b.volume_mm3; });
   return kept;

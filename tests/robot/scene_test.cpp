@@ -181,6 +181,30 @@ TEST(SceneModel, EveryViewNeedsARealPartAndNoViewNeedsVolumeItsNeighboursExplain
   EXPECT_EQ(s[4].views_needing, 0) << "a cube on the empty table";
 }
 
+// Without a laser point on it, the one object on the table that the views need is planned on (as
+// the single-object cycle plans); beside a neighbour, each stays ambiguous, planned around only.
+TEST(SceneModel, AnObjectTheLaserMissedIsPlannedOnOnlyWhenItIsAloneAndTheViewsNeedIt) {
+  for (const bool alone : {true, false}) {
+    std::vector<sim::PlacedObject> placed = {flat_at("tall-box", 40, -28)};
+    if (!alone) placed.push_back(flat_at("box", 60, 40, 20));
+    const sim::SimCapture sc = render_scene(placed, 9);
+    Capture capture = sc.capture;
+    prepare_scene_capture(capture);
+    const ModelResult model = build_model(capture, ModelSettings{});
+    ModelResult missed = model;
+    missed.laser = {};  // the sweep caught nothing
+    const ScenePlan plan = plan_scene(missed, Gripper{}, PlanSettings{});
+    ASSERT_EQ(plan.objects.size(), placed.size()) << (alone ? "alone" : "with a neighbour");
+    for (const SceneObject& o : plan.objects) {
+      std::printf("%s: %s, %d views: %s\n", alone ? "alone" : "beside another", object_status_name(o.status),
+                  o.views_needing, o.evidence.c_str());
+      EXPECT_GE(o.views_needing, 1);
+      EXPECT_EQ(o.status, alone ? ObjectStatus::Confirmed : ObjectStatus::Ambiguous);
+    }
+    EXPECT_EQ(plan.ranked.empty(), !alone) << plan.reason;
+  }
+}
+
 TEST(SceneModel, ATallPartBesideAFlatOneAreBothFound) {
   expect_objects_found({flat_at("tall-box", 30, 0), flat_at("plate", 95, 10, 90)}, 5, 0.6);
 }
