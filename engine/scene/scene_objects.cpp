@@ -188,7 +188,7 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
   }
   // The one object left on the table that some view needs is planned on whatever the laser saw of
   // it, as the single-object cycle plans: left ambiguous, it would stay on the table for good (a
-  // plate at the disc's edge that the sweep caught at 16 points). With neighbours, a volume no
+  // plate the sweep caught at 16 points, eval seed 74). With neighbours, a volume no
   // laser point confirms stays ambiguous: it may be hull excess between them.
   int standing = 0;
   for (const SceneObject& o : kept) standing += o.status != ObjectStatus::Phantom;
