@@ -4,8 +4,6 @@
 // a leading count line in a projection list, and bad input named by file, line and field.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -21,6 +19,7 @@
 #include "io/colmap_import.hpp"
 #include "io/multiview_import.hpp"
 #include "io/nerf_import.hpp"
+#include "tests/support/scratch_root.hpp"
 
 using namespace beamgrasp;
 namespace fs = std::filesystem;
@@ -28,10 +27,8 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path temp(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("beamgrasp_colmap_nerf_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
+  static const test_support::ScratchRoot root("beamgrasp_colmap_nerf_");
+  return root.fresh(name);
 }
 
 void blank_image(const fs::path& file, int w, int h) { cv::imwrite(file.string(), cv::Mat(h, w, CV_8UC3, cv::Scalar(0, 0, 0))); }
@@ -176,7 +173,9 @@ TEST(ColmapNerfImport, ABundledCaptureComesBackAsItWas) {
         const auto a = project(truth.camera_of(truth.views[i]), truth.views[i].camera_from_world, p);
         const auto b = project(c.camera_of(c.views[i]), c.views[i].camera_from_world, p);
         ASSERT_EQ(a.has_value(), b.has_value());
-        if (a) EXPECT_LT((*a - *b).norm(), 1e-6) << format << " view " << i << " corner " << corner;
+        if (a) {
+          EXPECT_LT((*a - *b).norm(), 1e-6) << format << " view " << i << " corner " << corner;
+        }
       }
     EXPECT_NEAR(mesh_volume(build_model(c, {}).mesh), truth_volume, 1e-3 * truth_volume) << format;
     // With no box, scale or up given: up from the cameras' ring (the rig's eight views around the

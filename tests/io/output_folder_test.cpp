@@ -10,31 +10,21 @@
 #include "base/error.hpp"
 #include "engine/core/printable_text.hpp"
 #include "io/output_folder.hpp"
+#include "tests/support/scratch_root.hpp"
 
 using namespace beamgrasp;
 namespace fs = std::filesystem;
 
 namespace {
 
-// This process's folder under the temporary directory, removed when the process exits.
-const fs::path& test_root() {
-  struct Root {
-    fs::path dir = fs::temp_directory_path() / ("beamgrasp-output-test-" + std::to_string(::getpid()));
-    ~Root() {
-      std::error_code ec;
-      fs::remove_all(dir, ec);
-    }
-  };
-  static const Root r;
-  return r.dir;
+const test_support::ScratchRoot& scratch() {
+  static const test_support::ScratchRoot root("beamgrasp-output-test-");
+  return root;
 }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = test_root() / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+const fs::path& test_root() { return scratch().dir(); }
+
+fs::path fresh_dir(const std::string& name) { return scratch().fresh(name); }
 
 void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 
