@@ -43,6 +43,7 @@ add_library(beamgrasp_engine
   scene/scene_objects.cpp
   scene/view_support.cpp
   scene/touching_split.cpp
+  scene/footprint_neck.cpp
   scene/plan_scene.cpp
 )
 beamgrasp_expose_headers(beamgrasp_engine engine)

@@ -39,6 +39,7 @@ add_executable(beamgrasp_tests
   engine/surface_evidence_test.cpp
   engine/grasp_observation_test.cpp
   engine/view_registration_test.cpp
+  engine/footprint_neck_test.cpp
   ${simulator_free_tests}
   robot/sim_rig_test.cpp
   robot/kinematics_test.cpp

@@ -103,15 +103,19 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
   for (SceneObject& o : joined_objects) {
     std::optional<TouchSplit> split;
     if (beams && solid && mesh_volume(o.mesh) >= 2 * s.min_volume_mm3)
-      split = split_at_height_step(o.mesh, *beams, *solid, s.touching);
+      split = split_touching(o.mesh, *beams, *solid, s.touching);
     if (!split) {
       objects.push_back(std::move(o));
       split_notes.emplace_back();
       continue;
     }
     char b[200];
-    std::snprintf(b, sizeof b, "; split from the %zu parts of one piece: the top steps %.0f mm along a %.0f mm contact",
-                  split->parts.size(), split->step_mm, split->contact_mm);
+    if (split->rule == TouchSplit::Rule::HeightStep)
+      std::snprintf(b, sizeof b, "; split from the %zu parts of one piece: the top steps %.0f mm along a %.0f mm contact",
+                    split->parts.size(), split->step_mm, split->contact_mm);
+    else
+      std::snprintf(b, sizeof b, "; split from the %zu parts of one piece: its footprint narrows to %.0f mm between parts %.0f mm across",
+                    split->parts.size(), split->neck_mm, split->part_width_mm);
     for (TriangleMesh& part : split->parts) {
       SceneObject p;
       p.mesh = std::move(part);

@@ -34,7 +34,7 @@ struct SceneObjectSettings {
   // A piece the laser never touched whose bottom stands this far above the table rests on
   // nothing: volume no view's frame covered (a wide cube's corners), not an object. Dropped.
   double floating_mm = 4.0;
-  // An object that is two touching, split at its top's height step (engine/scene/touching_split.hpp).
+  // An object that is two touching, split at its top's height step or a narrow neck (engine/scene/touching_split.hpp).
   TouchSplitSettings touching;
 };
 
@@ -71,7 +71,7 @@ struct SceneViews {
 
 // The model's mesh separated into objects, largest first; debris under min_volume_mm3 dropped.
 // Given the model's beams and solid (its combined BeamData), an object that is two touching is
-// split in two (split_at_height_step); without, pieces are only joined. Given the views, each
+// split in two (split_touching); without, pieces are only joined. Given the views, each
 // object is tested for the views that need it, and one the laser did not confirm that no view
 // needs is a phantom; without, such an object stays ambiguous.
 std::vector<SceneObject> separate_objects(const TriangleMesh& model, const LaserSurface& laser,

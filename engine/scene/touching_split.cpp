@@ -11,6 +11,7 @@
 #include "engine/core/raycast.hpp"
 #include "engine/core/union_find.hpp"
 #include "engine/model/model_mesh.hpp"
+#include "engine/scene/footprint_neck.hpp"
 
 namespace beamgrasp {
 
@@ -188,13 +189,10 @@ void copy_over_group(const BeamModel& beams, const BeamData& solid, int b, bool 
   }
 }
 
-}  // namespace
-
-std::optional<TouchSplit> split_at_height_step(const TriangleMesh& object, const BeamModel& beams,
-                                               const BeamData& solid, const TouchSplitSettings& s) {
-  if (!s.enabled) return std::nullopt;
-  const HeightMap m = height_map(object, beams);
-  if (m.top.empty()) return std::nullopt;
+// The cells' groups where the top steps between parts along a neck (the first rule in the
+// header), -1 off the object; nothing when no contact qualifies. Fills split's step figures.
+std::optional<std::vector<int>> groups_at_height_step(const HeightMap& m, const BeamModel& beams,
+                                                      const TouchSplitSettings& s, TouchSplit& split) {
   const double bs = beams.beam_size;
   int count = 0;
   const int min_cells = std::max(1, int(std::ceil(s.min_part_area_mm2 / (bs * bs))));
@@ -226,7 +224,6 @@ std::optional<TouchSplit> split_at_height_step(const TriangleMesh& object, const
     for (int i = m.i0; i < m.i0 + m.w; ++i)
       if (const int l = label[size_t(m.at(i, j))]; l >= 0) cells_of[size_t(l)].emplace_back(beams.x_centre(i), beams.y_centre(j));
   UnionFind joined(count);
-  TouchSplit split;
   split.step_mm = std::numeric_limits<double>::infinity();
   for (const auto& [pair, c] : contacts) {
     // The contact's direction: the principal axis of its edges' middles.
@@ -291,11 +288,18 @@ std::optional<TouchSplit> split_at_height_step(const TriangleMesh& object, const
   std::vector<int> group_of_region(static_cast<size_t>(count));
   for (int r = 0; r < count; ++r)
     group_of_region[size_t(r)] = group_of_root.try_emplace(joined.find(r), int(group_of_root.size())).first->second;
-  const int groups = int(group_of_root.size());
-  if (groups < 2) return std::nullopt;
+  if (group_of_root.size() < 2) return std::nullopt;
   std::vector<int> group_of_cell(label.size(), -1);
   for (size_t c = 0; c < label.size(); ++c)
     if (label[c] >= 0) group_of_cell[c] = group_of_region[size_t(label[c])];
+  return group_of_cell;
+}
+
+// Each group's part: the solid's beams over its cells, meshed on their own (empty parts left out).
+std::vector<TriangleMesh> parts_of_groups(const HeightMap& m, const BeamModel& beams, const BeamData& solid,
+                                          const std::vector<int>& group_of_cell) {
+  const int groups = group_of_cell.empty() ? 0 : *std::max_element(group_of_cell.begin(), group_of_cell.end()) + 1;
+  std::vector<TriangleMesh> parts;
   for (int g = 0; g < groups; ++g) {
     BeamData part(beams);  // every beam whole: emptied, then given the group's intervals
     std::fill(part.count.begin(), part.count.end(), 0);
@@ -306,8 +310,37 @@ std::optional<TouchSplit> split_at_height_step(const TriangleMesh& object, const
         copy_over_group(beams, solid, beams.nx_beams() + k * beams.nx + i, true, i, m, group_of_cell, g, part);
     }
     TriangleMesh mesh = extract_model_mesh(beams, part);
-    if (!mesh.triangles.empty()) split.parts.push_back(std::move(mesh));
+    if (!mesh.triangles.empty()) parts.push_back(std::move(mesh));
   }
+  return parts;
+}
+
+}  // namespace
+
+std::optional<TouchSplit> split_touching(const TriangleMesh& object, const BeamModel& beams, const BeamData& solid,
+                                         const TouchSplitSettings& s) {
+  if (!s.enabled) return std::nullopt;
+  const HeightMap m = height_map(object, beams);
+  if (m.top.empty()) return std::nullopt;
+  TouchSplit split;
+  std::optional<std::vector<int>> groups = groups_at_height_step(m, beams, s, split);
+  if (groups) {
+    split.rule = TouchSplit::Rule::HeightStep;
+  } else {
+    std::vector<unsigned char> footprint(m.top.size());
+    for (int c = 0; c < int(m.top.size()); ++c) footprint[size_t(c)] = m.has(c) ? 1 : 0;
+    if (std::optional<NeckCut> cut = cut_at_necks(footprint, m.w, m.h, beams.beam_size, s.neck)) {
+      spdlog::debug("touching split: the footprint narrows to {:.1f} mm between parts {:.1f} mm or more across",
+                    2 * cut->saddle_mm, 2 * cut->lower_peak_mm);
+      split = {};
+      split.rule = TouchSplit::Rule::Neck;
+      split.neck_mm = 2 * cut->saddle_mm;
+      split.part_width_mm = 2 * cut->lower_peak_mm;
+      groups = std::move(cut->part_of_cell);
+    }
+  }
+  if (!groups) return std::nullopt;
+  split.parts = parts_of_groups(m, beams, solid, *groups);
   if (split.parts.size() < 2) return std::nullopt;
   return split;
 }

@@ -115,11 +115,24 @@ std::string body_elements(const std::vector<PhysicsBody>& bodies, double density
   return x.str();
 }
 
-std::string scene_header(const PhysicsHoldSettings& s) {
+// MuJoCo 2.2 holds contacts and constraint rows in buffers fixed when the model loads, and a full
+// buffer drops contacts without failing: a ring of 64 parts beside a gear and a bracket (341 parts
+// in all) filled 500, the jaws then closed "on nothing" and every pick of that scene was judged a
+// slip. The rows' matrix is njmax squared doubles (1.7 GB at 12,000 rows), so the buffers are not
+// set huge: they start from the parts (about 2 contacts a part at rest, seen: 651 for those 341;
+// 4 rows a contact, elliptic of condim 4) and a judgment whose buffer filled is run again with
+// twice the room (judged_with_room).
+int contact_buffer(const std::vector<PhysicsBody>& bodies) {
+  size_t parts = 0;
+  for (const PhysicsBody& b : bodies) parts += b.object->parts.size();
+  return std::max(500, int(100 + 2 * parts + 2 * kPadGrid * kPadGrid));
+}
+
+std::string scene_header(const PhysicsHoldSettings& s, int ncon) {
   std::ostringstream x;
   x.precision(9);
   x << "<mujoco><compiler angle=\"radian\" exactmeshinertia=\"true\"/>\n"
-    << "<size nconmax=\"500\" njmax=\"2000\"/>\n"
+    << "<size nconmax=\"" << ncon << "\" njmax=\"" << 4 * ncon << "\"/>\n"
     << "<option timestep=\"" << s.timestep_s << "\" gravity=\"0 0 -9.81\" "
     << "cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"" << s.noslip_iterations << "\"/>\n"
     << "<default><geom friction=\"" << s.friction << " 0.005 0.0001\" "
@@ -130,11 +143,11 @@ std::string scene_header(const PhysicsHoldSettings& s) {
 // The scene as MJCF text. Collision groups: objects 3 (meet table, jaws and each other), table 1,
 // jaws 2 (the jaws never meet the table: the arm's motion checks keep them above it).
 std::string hold_scene(const std::vector<PhysicsBody>& bodies, const Pose& world_from_tool, const Gripper& g,
-                       const PhysicsHoldSettings& s) {
+                       const PhysicsHoldSettings& s, int ncon) {
   const double open = g.max_opening;
   std::ostringstream x;
   x.precision(9);
-  x << scene_header(s) << "<asset>" << body_assets(bodies) << "</asset>\n<worldbody>\n"
+  x << scene_header(s, ncon) << "<asset>" << body_assets(bodies) << "</asset>\n<worldbody>\n"
     << "<geom name=\"table\" type=\"plane\" size=\"1 1 0.01\" contype=\"1\" conaffinity=\"1\"/>\n"
     << body_elements(bodies, s.density_kg_m3);
   // The hand moves along world axes by three slide joints whose motion is prescribed step by step
@@ -244,7 +257,16 @@ class HoldScene {
       D->qvel[hv_[k]] = v[k];
     }
     mj_step(M, D);
+    peak_contacts_ = std::max(peak_contacts_, D->ncon);
+    peak_rows_ = std::max(peak_rows_, D->nefc);
   }
+  // The most contacts and constraint rows any step had, against the buffers' sizes.
+  int peak_contacts() const { return peak_contacts_; }
+  int peak_rows() const { return peak_rows_; }
+  int contact_buffer() const { return M->nconmax; }
+  int row_buffer() const { return M->njmax; }
+  // Whether a step found a buffer full (contacts or rows dropped: the judgment does not stand).
+  bool overflowed() const { return D->warning[mjWARN_CONTACTFULL].number > 0 || D->warning[mjWARN_CNSTRFULL].number > 0; }
 
   // Closes, force-limited, toward fully closed. The object stays where it stands (a propped pose
   // on its prop) until a jaw first touches it; from then on only contacts hold it. Returns whether
@@ -303,15 +325,28 @@ class HoldScene {
   Eigen::Vector3d hand0_, hand_offset_ = Eigen::Vector3d::Zero();
   std::vector<int> object_body_;
   int jaw_body_[2], j0_, j0v_, j1_, j1v_, hq_[3], hv_[3];
+  int peak_contacts_ = 0, peak_rows_ = 0;
   std::vector<mjtNum> pinned_;
 };
 
 }  // namespace
 
-SceneHold judge_scene_hold_with_physics(const std::vector<PhysicsBody>& bodies, const Pose& world_from_tool,
-                                        const Gripper& g, const PhysicsHoldSettings& s) {
-  HoldScene scene(hold_scene(bodies, world_from_tool, g, s), bodies.size(), world_from_tool, g.max_opening);
+namespace {
+
+// The judgment with room for `ncon` contacts; `overflowed` says whether a buffer filled.
+SceneHold judged_with_room(const std::vector<PhysicsBody>& bodies, const Pose& world_from_tool, const Gripper& g,
+                           const PhysicsHoldSettings& s, int ncon, bool& overflowed) {
+  HoldScene scene(hold_scene(bodies, world_from_tool, g, s, ncon), bodies.size(), world_from_tool, g.max_opening);
   SceneHold out;
+  struct Report {
+    const HoldScene& scene;
+    bool& overflowed;
+    ~Report() {
+      overflowed = scene.overflowed();
+      spdlog::debug("physics: at most {} contacts ({} room) and {} constraint rows ({} room){}", scene.peak_contacts(),
+                    scene.contact_buffer(), scene.peak_rows(), scene.row_buffer(), overflowed ? ": full, again with more" : "");
+    }
+  } report{scene, overflowed};
   PhysicsHold& h = out.hold;
   auto end_poses = [&] {
     for (size_t b = 0; b < bodies.size(); ++b) out.end_poses.push_back(scene.world_from_object(b));
@@ -370,20 +405,36 @@ SceneHold judge_scene_hold_with_physics(const std::vector<PhysicsBody>& bodies, 
   return out;
 }
 
+}  // namespace
+
+SceneHold judge_scene_hold_with_physics(const std::vector<PhysicsBody>& bodies, const Pose& world_from_tool,
+                                        const Gripper& g, const PhysicsHoldSettings& s) {
+  int ncon = contact_buffer(bodies);
+  for (int round = 0;; ++round, ncon *= 2) {
+    bool overflowed = false;
+    SceneHold out = judged_with_room(bodies, world_from_tool, g, s, ncon, overflowed);
+    if (!overflowed) return out;
+    if (round == 3) throw PipelineError("physics: the scene needs more than " + std::to_string(ncon) + " contacts");
+  }
+}
+
 PhysicsHold judge_hold_with_physics(const SimObject& object, const Pose& world_from_object, const Pose& world_from_tool,
                                     const Gripper& g, const PhysicsHoldSettings& s) {
   return judge_scene_hold_with_physics({PhysicsBody{&object, world_from_object}}, world_from_tool, g, s).hold;
 }
 
-std::vector<Pose> settle_with_physics(const std::vector<PhysicsBody>& bodies, double seconds,
-                                      const PhysicsHoldSettings& s) {
+namespace {
+
+std::vector<Pose> settled_with_room(const std::vector<PhysicsBody>& bodies, double seconds, const PhysicsHoldSettings& s,
+                                    int ncon, bool& overflowed) {
   std::ostringstream x;
-  x << scene_header(s) << "<asset>" << body_assets(bodies) << "</asset>\n<worldbody>\n"
+  x << scene_header(s, ncon) << "<asset>" << body_assets(bodies) << "</asset>\n<worldbody>\n"
     << "<geom name=\"table\" type=\"plane\" size=\"1 1 0.01\" contype=\"1\" conaffinity=\"1\"/>\n"
     << body_elements(bodies, s.density_kg_m3) << "</worldbody>\n</mujoco>\n";
   const ModelPtr model = load_mjcf(x.str());
   const DataPtr data(mj_makeData(model.get()));
   for (double t = 0; t < seconds; t += s.timestep_s) mj_step(model.get(), data.get());
+  overflowed = data->warning[mjWARN_CONTACTFULL].number > 0 || data->warning[mjWARN_CNSTRFULL].number > 0;
   std::vector<Pose> out;
   for (size_t b = 0; b < bodies.size(); ++b) {
     const int i = mj_name2id(model.get(), mjOBJ_BODY, ("object" + std::to_string(b)).c_str());
@@ -393,6 +444,18 @@ std::vector<Pose> settle_with_physics(const std::vector<PhysicsBody>& bodies, do
                             Eigen::Vector3d(data->xpos[3 * i], data->xpos[3 * i + 1], data->xpos[3 * i + 2]) / kM));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Pose> settle_with_physics(const std::vector<PhysicsBody>& bodies, double seconds,
+                                      const PhysicsHoldSettings& s) {
+  for (int ncon = contact_buffer(bodies), round = 0;; ncon *= 2, ++round) {
+    bool overflowed = false;
+    std::vector<Pose> out = settled_with_room(bodies, seconds, s, ncon, overflowed);
+    if (!overflowed) return out;
+    if (round == 3) throw PipelineError("physics: the scene needs more than " + std::to_string(ncon) + " contacts");
+  }
 }
 
 }  // namespace beamgrasp::sim

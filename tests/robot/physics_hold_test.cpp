@@ -100,6 +100,34 @@ TEST(PhysicsHold, ABoxGraspedAcrossACornerIsDropped) {
   EXPECT_TRUE(h.touched) << h.detail;
 }
 
+// A scene of many convex parts (the ring's 64, the gear's 13 and the bracket's, 341 in all, as
+// scene seed 8 of three objects lays them out): with room for 500 contacts MuJoCo dropped the
+// jaws' contacts, the jaws "closed on nothing" and every pick of that scene was judged a slip.
+TEST(PhysicsHold, ARingBesideAGearAndABracketIsHeldWhereTheirContactsFillTheOldBuffer) {
+  const sim::SimObject gear = sim::sim_object("gear"), bracket = sim::sim_object("bracket"), ring = sim::sim_object("ring");
+  ASSERT_GT(gear.parts.size() + bracket.parts.size() + ring.parts.size(), 200u);
+  const auto yawed = [](double deg, const Eigen::Vector3d& at) {
+    return make_pose(Eigen::AngleAxisd(deg * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix(), at);
+  };
+  // The gear's tooth touches the ring (44 mm between centres: 22 + 22); the bracket stands on its
+  // side 20 mm beyond the ring.
+  const Eigen::Matrix3d on_side = (Eigen::Matrix3d() << 0.8151, 0, 0.5793, 0.5793, 0, -0.8151, 0, 1, 0).finished();
+  const std::vector<sim::PhysicsBody> bodies{{&gear, yawed(168, {-18.82, 9.09, 0})},
+                                             {&bracket, make_pose(on_side, {52.09, 27.34, 15.0})},
+                                             {&ring, yawed(-46.6, {11.30, 41.20, 0})}};
+  // Across the ring's outer diameter, closing square to the line towards the gear.
+  const Eigen::Vector3d towards_gear = Eigen::Vector3d(-18.82 - 11.30, 9.09 - 41.20, 0).normalized();
+  const Eigen::Vector3d closing(towards_gear.y(), -towards_gear.x(), 0);
+  const sim::SceneHold h = sim::judge_scene_hold_with_physics(bodies, jaws_down({11.30, 41.20, 3}, closing), Gripper{},
+                                                              sim::PhysicsHoldSettings{});
+  EXPECT_EQ(h.held, 2) << h.hold.detail;
+  EXPECT_NEAR(h.hold.width_mm, 44.0, 0.7) << h.hold.detail;
+  ASSERT_EQ(h.end_poses.size(), 3u);
+  // The neighbours stay where they were.
+  EXPECT_LT((h.end_poses[0].topRightCorner<3, 1>() - bodies[0].world_from_object.topRightCorner<3, 1>()).norm(), 2.0);
+  EXPECT_LT((h.end_poses[1].topRightCorner<3, 1>() - bodies[1].world_from_object.topRightCorner<3, 1>()).norm(), 2.0);
+}
+
 // The parts of each object, as the physics engine builds their hulls, add up to the mesh's volume
 // (they may overlap by the 0.1-0.5 mm that joins the procedural parts).
 TEST(PhysicsHold, ConvexPartsAddUpToEachSolid) {

@@ -232,6 +232,13 @@ TEST(SceneModel, ABracketAndAStarStayOneObjectEach) {
   expect_objects_found({flat_at("bracket", 25, 0), flat_at("star", 100, -10)}, 7, 0.5, false);
 }
 
+// A gear's tooth against a ring, both 12 mm high (scene seed 8 of three objects): no step in the
+// top, but the footprint narrows to the tooth between two parts 30 mm and more across. Modelled
+// as one piece, every grasp closed on the pair and slipped.
+TEST(SceneModel, AGearTouchingARingOfItsHeightAreTwoObjects) {
+  expect_objects_found({flat_at("gear", -18.82, 9.09, 168.0), flat_at("ring", 11.30, 41.20)}, 8, 0.5, true);
+}
+
 // The clearing loop on a scene whose two parts touch (the layout slides one against the other):
 // both are picked, one at a time, and delivered.
 TEST(SceneRun, TwoPartsThatTouchAreClearedOneAtATime) {
