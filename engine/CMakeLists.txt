@@ -31,6 +31,7 @@ add_library(beamgrasp_engine
   grasp/common_area.cpp
   grasp/grasp.cpp
   grasp/jaws.cpp
+  grasp/neighbours.cpp
   grasp/pad_grasps.cpp
   grasp/patch_cast.cpp
   grasp/patches.cpp

@@ -378,7 +378,7 @@ bool fills_open_jaws(const Grasp& g, const Gripper& gripper, const PlanSettings&
 }
 
 PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& s,
-                      const std::vector<char>& facet_observed) {
+                      const std::vector<char>& facet_observed, const Neighbours* neighbours) {
   PlanResult r;
   // III.A: facets, flat patches.
   r.surface = smooth_surface(model, s.patches.smoothing_iterations);
@@ -430,17 +430,24 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
       c.g.world_from_tool = make_pose(c.rot, c.tip);
       c.g.approach_opening = 0;
       // The approach fully open; failing that, opened to the width and the clearance only (and the
-      // pads' stop then checked from there, where they start closing).
+      // pads' stop then checked from there, where they start closing). Neighbours, where there are
+      // any, are checked with the model: the fingers and the closing span clear them.
       Gripper preshaped = gripper;
+      const auto fingers_blocked = [&](const Gripper& open_to) -> Verdict {
+        if (const Verdict v = approach_blocked(model, c.g.world_from_tool, open_to, s)) return v;
+        if (neighbours && neighbour_in_the_way(c.g, *neighbours, gripper, s)) return RejectReason::NeighbourInTheWay;
+        return std::nullopt;
+      };
       if (!why) {
-        why = approach_blocked(model, c.g.world_from_tool, gripper, s);
+        why = fingers_blocked(gripper);
         const double narrow = c.g.width + 2.0 * s.preshape_clearance;
         if (why && fingers_hit(*why) && narrow < gripper.max_opening) {
           preshaped.max_opening = narrow;
-          if (!approach_blocked(model, c.g.world_from_tool, preshaped, s)) {
+          c.g.approach_opening = narrow;
+          if (!fingers_blocked(preshaped))
             why.reset();
-            c.g.approach_opening = narrow;
-          }
+          else
+            c.g.approach_opening = 0;
         }
       }
       if (!why) why = pad_stop(c, preshaped, room);
@@ -461,7 +468,7 @@ PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const P
   std::vector<Grasp> tight_pads;
   if (s.pad_fallback && int(r.grasps.size()) < s.top_k)
     for (Grasp& g : pad_contact_grasps(r.surface, model, gripper, s, PadGraspSettings{}, s.top_k - int(r.grasps.size()),
-                                       r.pad_rejected))
+                                       r.pad_rejected, neighbours))
       (fills_open_jaws(g, gripper, s) ? tight_pads : r.grasps).push_back(g);
   // Grasps with no room beside the open fingers only when nothing better was found.
   for (const auto* last : {&tight, &tight_pads})

@@ -12,6 +12,7 @@
 #include "engine/core/mesh.hpp"
 #include "engine/grasp/patches.hpp"
 #include "engine/core/pose.hpp"
+#include "engine/grasp/neighbours.hpp"
 
 namespace beamgrasp {
 
@@ -126,10 +127,13 @@ enum class RejectReason {
   FingersHitTable,         // the open fingers along the approach
   FingersHitObject,
   PadsMeetElsewhere,       // closing from fully open, the pads stop off the planned width
+  NeighbourInTheWay,       // the open fingers or the closing span meet another object (Neighbours)
 };
 const char* rejection_text(RejectReason reason);
 // Whether the open fingers, not the pair, were at fault (a narrower opening may pass).
-inline bool fingers_hit(RejectReason r) { return r == RejectReason::FingersHitTable || r == RejectReason::FingersHitObject; }
+inline bool fingers_hit(RejectReason r) {
+  return r == RejectReason::FingersHitTable || r == RejectReason::FingersHitObject || r == RejectReason::NeighbourInTheWay;
+}
 
 struct PlanResult {
   TriangleMesh surface;           // the smoothed model surface the patches live on
@@ -160,8 +164,10 @@ double gravity_lever(const std::optional<Eigen::Vector3d>& mass_centre, const Ei
 // Plans on the model's closed surface mesh (world mm). Never throws for "no grasp": see reason.
 // facet_observed: per facet of the model, whether the laser observed it (laser_observed,
 // engine/observe/surface_evidence.hpp); empty: not known, and pairs rank by area alone.
+// neighbours: other objects on the table the fingers must clear (engine/grasp/neighbours.hpp);
+// null: the model is alone.
 PlanResult plan_grasp(const TriangleMesh& model, const Gripper& gripper, const PlanSettings& settings,
-                      const std::vector<char>& facet_observed = {});
+                      const std::vector<char>& facet_observed = {}, const Neighbours* neighbours = nullptr);
 
 // Whether the grasp's width leaves the open fingers less than settings.open_clearance beside the
 // part on each side (plan_grasp ranks such grasps last).

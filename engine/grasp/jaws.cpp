@@ -66,6 +66,7 @@ const char* rejection_text(RejectReason reason) {
     case RejectReason::FingersHitTable: return "fingers hit the table";
     case RejectReason::FingersHitObject: return "fingers hit the object";
     case RejectReason::PadsMeetElsewhere: return "the pads meet the model elsewhere first";
+    case RejectReason::NeighbourInTheWay: return "the fingers meet a neighbour";
   }
   return "";
 }

@@ -245,7 +245,8 @@ Grasp pad_grasp_of(const Candidate& c, size_t index, const RayScene& scene, cons
 
 std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const TriangleMesh& model, const Gripper& g,
                                       const PlanSettings& plan,
-                                      const PadGraspSettings& s, int wanted, std::map<std::string, int>& rejected) {
+                                      const PadGraspSettings& s, int wanted, std::map<std::string, int>& rejected,
+                                      const Neighbours* neighbours) {
   std::vector<Grasp> out;
   Eigen::Vector3d lo, hi;
   if (wanted <= 0 || !mesh_bounds(surface, lo, hi)) return out;
@@ -264,8 +265,13 @@ std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const Triangl
       ++rejected[std::string("pads: ") + rejection_text(*blocked)];
       continue;
     }
+    Grasp grasp = pad_grasp_of(c, i, scene, g, plan, s);
+    if (neighbours && neighbour_in_the_way(grasp, *neighbours, g, plan)) {
+      ++rejected[std::string("pads: ") + rejection_text(RejectReason::NeighbourInTheWay)];
+      continue;
+    }
     taken.push_back(&c);
-    out.push_back(pad_grasp_of(c, i, scene, g, plan, s));
+    out.push_back(std::move(grasp));
   }
   return out;
 }

@@ -39,10 +39,11 @@ struct PadGraspSettings {
 // common_area is the smaller pad contact area). Rejection reasons are counted into `rejected`.
 // `surface`: what the pads close on (plan_grasp passes the Taubin-smoothed surface: the beam grid's
 // steps would scatter the first hits); `model`: what the approach must clear.
+// `neighbours` (may be null): other objects the fingers must clear.
 std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const TriangleMesh& model, const Gripper& gripper,
                                       const PlanSettings& plan,
                                       const PadGraspSettings& settings, int wanted,
-                                      std::map<std::string, int>& rejected);
+                                      std::map<std::string, int>& rejected, const Neighbours* neighbours = nullptr);
 
 // Where the pads, closing from fully open at `grasp_pose`, first meet the model: the width the
 // jaws would stop at (0 when a pad meets nothing). `scene` holds the model.

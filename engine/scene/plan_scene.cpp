@@ -28,37 +28,6 @@ double grasp_quality(const Grasp& g, const Gripper& gripper, const PlanSettings&
 
 }  // namespace
 
-std::optional<std::string> neighbour_in_the_way(const Grasp& g, const std::vector<Eigen::Vector3d>& neighbours,
-                                                const Gripper& gripper, const PlanSettings& s, double grow) {
-  if (neighbours.empty()) return std::nullopt;
-  const double opening = opening_on_approach(g, gripper);
-  // In the grasp's tool frame the approach slides everything along z by up to approach_offset, so
-  // each box sweeps its own x-y extent over [z_lo - offset, z_hi]: the fingers, and the span
-  // between the open jaws that closing would sweep.
-  struct Swept {
-    Box box;
-    const char* what;
-  };
-  std::vector<Swept> boxes;
-  for (const Box& b : finger_boxes(gripper, opening)) boxes.push_back({b, "the open fingers on their way in"});
-  Box span;
-  span.centre = Eigen::Vector3d(0, 0, -gripper.finger_length / 2);
-  span.half = Eigen::Vector3d(gripper.jaw_width / 2, opening / 2, gripper.finger_length / 2);
-  boxes.push_back({span, "the jaws' closing span"});
-  const Pose tool_from_world = rigid_inverse(g.world_from_tool);
-  const double back = std::abs(s.approach_offset);
-  for (const Eigen::Vector3d& p : neighbours) {
-    const Eigen::Vector3d q = transform_point(tool_from_world, p);
-    for (const Swept& sw : boxes) {
-      const Eigen::Vector3d d = q - sw.box.centre;
-      const Eigen::Vector3d h = sw.box.half + Eigen::Vector3d::Constant(grow);
-      if (std::abs(d.x()) <= h.x() && std::abs(d.y()) <= h.y() && d.z() <= h.z() && d.z() >= -h.z() - back)
-        return std::string(sw.what) + " meet a neighbour's model";
-    }
-  }
-  return std::nullopt;
-}
-
 ScenePlan plan_scene(const ModelResult& model, const Gripper& gripper, const PlanSettings& settings,
                      const ScenePlanSettings& ss) {
   ScenePlan out;
@@ -94,21 +63,15 @@ ScenePlan plan_scene(const ModelResult& model, const Gripper& gripper, const Pla
       out.plans.push_back(std::move(op));
       continue;
     }
-    PlanSettings ps = settings;
-    ps.top_k = std::max(settings.top_k, ss.candidates_per_object);
-    op.plan = plan_grasp(o.mesh, gripper, ps);
-    std::vector<Eigen::Vector3d> others;  // a phantom is no neighbour
+    Neighbours others;  // a phantom is no neighbour
+    others.clearance_mm = ss.neighbour_clearance_mm;
     for (int k = 0; k < n; ++k)
-      if (k != i && out.objects[size_t(k)].status != ObjectStatus::Phantom) others.insert(others.end(), samples[size_t(k)].begin(), samples[size_t(k)].end());
-    std::vector<Grasp> clear;
-    for (const Grasp& g : op.plan.grasps) {
-      if (neighbour_in_the_way(g, others, gripper, settings, ss.neighbour_clearance_mm)) {
-        ++op.blocked_by_neighbours;
-        continue;
-      }
-      if (int(clear.size()) < settings.top_k) clear.push_back(g);
-    }
-    op.plan.grasps = std::move(clear);
+      if (k != i && out.objects[size_t(k)].status != ObjectStatus::Phantom)
+        others.points.insert(others.points.end(), samples[size_t(k)].begin(), samples[size_t(k)].end());
+    op.plan = plan_grasp(o.mesh, gripper, settings, {}, &others);
+    op.blocked_by_neighbours = op.plan.rejected[RejectReason::NeighbourInTheWay];
+    for (const auto& [why, count] : op.plan.pad_rejected)
+      if (why.find(rejection_text(RejectReason::NeighbourInTheWay)) != std::string::npos) op.blocked_by_neighbours += count;
     state_inward_excess(op.plan.grasps, op.plan, model.laser, evidence, gripper);
     char b[320];
     if (op.plan.grasps.empty()) {

@@ -18,24 +18,16 @@ struct ScenePlanSettings {
   // The neighbours' models grown by this all round: a hull can be narrower than its object by
   // the views' misregistration (a few px, 1-3 mm at the scene's range).
   double neighbour_clearance_mm = 3.0;
-  int candidates_per_object = 12;  // planned on each object before the neighbours' check
   // Test which views need each object, and take one the laser did not confirm that no view needs
   // for a phantom (engine/scene/view_support.hpp): no neighbour to plan around.
   bool test_views = true;
   ViewSupportSettings support;
 };
 
-// Why a grasp planned on one object cannot be taken among its neighbours, or nothing: the open
-// fingers on their way in (from the approach waypoint), or the jaws' closing span, meet a
-// neighbour's surface grown by `clearance_mm`.
-std::optional<std::string> neighbour_in_the_way(const Grasp& grasp, const std::vector<Eigen::Vector3d>& neighbours,
-                                                const Gripper& gripper, const PlanSettings& settings,
-                                                double clearance_mm);
-
 struct ObjectPlan {
   int object = -1;                 // index into ScenePlan::objects
-  PlanResult plan;                 // planned on the object's mesh alone (plan.grasps: the clear ones)
-  int blocked_by_neighbours = 0;   // planned grasps a neighbour's model was in the way of
+  PlanResult plan;                 // planned on the object's mesh among its neighbours (engine/grasp/neighbours.hpp)
+  int blocked_by_neighbours = 0;   // candidates that passed every other check but met a neighbour
   double score = 0;                // its place in the pick order (higher first)
   std::string reason;              // in words: why it stands where it does in the order
 };

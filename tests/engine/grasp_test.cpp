@@ -15,6 +15,7 @@
 #include "engine/grasp/grasp.hpp"
 #include "eval/grasp_eval.hpp"
 #include "engine/grasp/pad_grasps.hpp"
+#include "engine/scene/scene_objects.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "engine/core/raycast.hpp"
 #include "io/capture_io.hpp"
@@ -270,6 +271,44 @@ TEST(Grasp, PlateLyingFlatIsGraspedAcrossItsEdgesWithTheTipLowered) {
       const Eigen::Vector3d c = corner(b, k);
       EXPECT_GE(transform_point(g.world_from_tool, c).z(), s.table_clearance - 1e-9);
     }
+}
+
+// A box (50 x 30 x 20) with a low plate (4 mm) against its +y face: seated half the pads past
+// the closing line, the finger on that side comes down onto the plate, opened fully or only to
+// the width and the preshape clearance. With the neighbour among the planner's checks the pads
+// seat less deep instead (the tip on the closing line, 10 mm up, above the plate and the
+// clearance); checked only after planning, as the scene planner once did, every grasp across the
+// 30 mm faces is lost.
+TEST(Grasp, ANeighbourBesideAFaceRaisesTheTipAboveItInsteadOfLosingTheGrasp) {
+  const TriangleMesh box = sim::make_box(50, 30, 20);
+  const TriangleMesh plate =
+      transformed(sim::make_box(50, 25, 4), make_pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 15.5 + 12.5, 0)));
+  Neighbours plate_beside{surface_samples(plate, 2.0), 3.0};
+  PlanSettings s = exact_mesh_settings();
+  s.top_k = 5;
+  s.pad_fallback = false;
+  const auto across_y = [](const Grasp& g) { return std::abs(g.world_from_tool.col(1).y()) > 0.99; };
+  const PlanResult blind = plan_grasp(box, Gripper{}, s);
+  int blind_across_y = 0;
+  double blind_tip = 1e9;
+  for (const Grasp& g : blind.grasps)
+    if (across_y(g)) {
+      ++blind_across_y;
+      blind_tip = std::min(blind_tip, g.world_from_tool(2, 3));
+      EXPECT_TRUE(neighbour_in_the_way(g, plate_beside, Gripper{}, s)) << "tip at z " << g.world_from_tool(2, 3);
+    }
+  ASSERT_GE(blind_across_y, 1);
+  EXPECT_LT(blind_tip, 4.0) << "alone, the pads seat deep, the tip near the table";
+  const PlanResult among = plan_grasp(box, Gripper{}, s, {}, &plate_beside);
+  int among_across_y = 0;
+  for (const Grasp& g : among.grasps) {
+    EXPECT_FALSE(neighbour_in_the_way(g, plate_beside, Gripper{}, s));
+    if (!across_y(g)) continue;
+    ++among_across_y;
+    EXPECT_GE(g.world_from_tool(2, 3), 4.0 + 3.0) << "the tip stays above the plate and the clearance";
+    EXPECT_NEAR(g.width, 30.0, 0.1);
+  }
+  EXPECT_GE(among_across_y, 1);
 }
 
 // A bar 12 mm wide and 6 mm high propped as the simulated cycle props parts (18 degrees about an axis 30 degrees from

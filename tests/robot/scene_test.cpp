@@ -131,7 +131,7 @@ void expect_objects_found(const std::vector<sim::PlacedObject>& placed, unsigned
     for (size_t t = 0; t < placed.size(); ++t) {
       if (found[t].modelled == on) continue;
       const TriangleMesh other = transformed(placed[t].object.mesh, placed[t].world_from_object);
-      EXPECT_FALSE(neighbour_in_the_way(plan.ranked[g], surface_samples(other, 2.0), Gripper{}, ps, 0.0))
+      EXPECT_FALSE(neighbour_in_the_way(plan.ranked[g], Neighbours{surface_samples(other, 2.0), 0.0}, Gripper{}, ps))
           << "grasp " << g << " on modelled object " << on << " meets " << placed[t].object.name;
     }
   }
