@@ -229,6 +229,15 @@ void BM_Silhouettes(benchmark::State& state, const char* name) {
   tbb::global_control control(tbb::global_control::max_allowed_parallelism, int(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(extract_silhouettes(c, {}).size());
   state.counters["views"] = double(c.views.size());
+  // The images' size, so the time reads per megapixel (issue 42's limit is the 9 views in 3 ms).
+  double megapixels = 0;
+  for (const View& v : c.views) {
+    const CameraModel& cam = c.camera_of(v);
+    megapixels += double(cam.width) * double(cam.height) / 1e6;
+  }
+  state.counters["megapixels"] = megapixels;
+  state.counters["s_per_megapixel"] =
+      benchmark::Counter(megapixels, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 }  // namespace

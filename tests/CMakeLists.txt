@@ -7,6 +7,7 @@ set(simulator_free_tests
   kernels/stripe_variants_test.cpp
   kernels/project_variants_test.cpp
   kernels/undistort_variants_test.cpp
+  engine/footprint_neck_test.cpp
   io/capture_io_test.cpp
   io/png_codec_test.cpp
   io/multiview_import_test.cpp
@@ -39,7 +40,6 @@ add_executable(beamgrasp_tests
   engine/surface_evidence_test.cpp
   engine/grasp_observation_test.cpp
   engine/view_registration_test.cpp
-  engine/footprint_neck_test.cpp
   ${simulator_free_tests}
   robot/sim_rig_test.cpp
   robot/kinematics_test.cpp
