@@ -68,6 +68,16 @@ inline double pencil_angle(double a, double b) {
   return b >= 0 ? 2.0 - b / m : -2.0 - b / m; // [1, 2] and (-2, -1)
 }
 
+// The pencil angles of n image points q = (x[i], y[i], 1): angle[i] = pencil_angle(q . e1, q . e2),
+// degenerate[i] = 1 where |q . e1| + |q . e2| <= 1e-12 (q on the pencil's axis: no angle). What
+// the binning of a view's boundary end points needs, for every end point of every segment, per
+// stack (engine/carve/view_contour.cpp): 18% of the contour carve's time as one point at a time
+// (perf, BM_Carve/contour_reference_1thread). SIMD variants give exactly these values.
+using PencilAngles = void (*)(const double e1[3], const double e2[3], const double* x, const double* y, int n,
+                              double* angle, unsigned char* degenerate);
+void pencil_angles_ref(const double e1[3], const double e2[3], const double* x, const double* y, int n, double* angle,
+                       unsigned char* degenerate);
+
 // Carves one beam against one view's boundary. in: n_in sorted disjoint intervals; out: up to
 // max_out (the count in *n_out). A beam grazing a pixel staircase can be cut into more pieces than
 // max_out: the narrowest gaps are then closed (material kept, as a hull must), so the answer always

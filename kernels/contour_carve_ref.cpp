@@ -14,6 +14,16 @@ void segment_side_test_ref(const ContourPencil& p, const double n[3], const int*
   }
 }
 
+void pencil_angles_ref(const double e1[3], const double e2[3], const double* x, const double* y, int n, double* angle,
+                       unsigned char* degenerate) {
+  for (int i = 0; i < n; ++i) {
+    const double a = x[i] * e1[0] + y[i] * e1[1] + e1[2];
+    const double b = x[i] * e2[0] + y[i] * e2[1] + e2[2];
+    degenerate[i] = !((a < 0 ? -a : a) + (b < 0 ? -b : b) > 1e-12);
+    angle[i] = pencil_angle(a, b);
+  }
+}
+
 int carve_beam_contour_ref(const ContourPencil& pencil, const BeamLine& beam, const double* in, int n_in,
                            int single_interval, double* out, int max_out, int* n_out) {
   return carve_beam_contour_with(segment_side_test_ref, pencil, beam, in, n_in, single_interval, out, max_out, n_out);

@@ -19,6 +19,7 @@ struct KernelSet {
   ProjectAlongAxis project_along_axis;
   SegmentSideTest segment_side_test;
   UndistortNormalised undistort_normalised;
+  PencilAngles pencil_angles;
 };
 
 // Every variant this CPU can run, best first, the reference last.

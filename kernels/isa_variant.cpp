@@ -5,6 +5,7 @@
 // objects get ISA flags; -ffp-contract=off keeps the reference's rounding in all of them.
 #include "kernels/carve_simd.hpp"
 #include "kernels/isa_variant.hpp"
+#include "kernels/pencil_simd.hpp"
 #include "kernels/project_simd.hpp"
 #include "kernels/stripe_simd.hpp"
 #include "kernels/undistort_simd.hpp"
@@ -38,6 +39,11 @@ void project_along_axis(const ProjectionCamera& c, const double origin[3], int a
 void undistort_normalised(const LensTerms& lens, const double* xd, const double* yd, int n, double* x, double* y,
                           unsigned char* converged) {
   UndistortSimd{}(Arch{}, lens, xd, yd, n, x, y, converged);
+}
+
+void pencil_angles(const double e1[3], const double e2[3], const double* x, const double* y, int n, double* angle,
+                   unsigned char* degenerate) {
+  PencilAnglesSimd{}(Arch{}, e1, e2, x, y, n, angle, degenerate);
 }
 
 }  // namespace beamgrasp::kernels::BEAMGRASP_ISA

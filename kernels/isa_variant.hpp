@@ -4,6 +4,7 @@
 
 #include "kernels/camera_project.hpp"
 #include "kernels/carve.hpp"
+#include "kernels/contour_carve.hpp"
 #include "kernels/undistort.hpp"
 
 #define BEAMGRASP_DECLARE_ISA_VARIANT(ns)                                                                        \
@@ -16,6 +17,8 @@
                           double min_depth, double* u, double* v, double* range, unsigned char* in_front);      \
   void undistort_normalised(const LensTerms& lens, const double* xd, const double* yd, int n, double* x,         \
                             double* y, unsigned char* converged);                                               \
+  void pencil_angles(const double e1[3], const double e2[3], const double* x, const double* y, int n,            \
+                     double* angle, unsigned char* degenerate);                                                 \
   }
 
 BEAMGRASP_DECLARE_ISA_VARIANT(sse42)

@@ -7,6 +7,7 @@ set(simulator_free_tests
   kernels/stripe_variants_test.cpp
   kernels/project_variants_test.cpp
   kernels/undistort_variants_test.cpp
+  kernels/pencil_variants_test.cpp
   engine/footprint_neck_test.cpp
   io/capture_io_test.cpp
   io/png_codec_test.cpp

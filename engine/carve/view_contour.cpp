@@ -80,11 +80,11 @@ ViewContour::ViewContour(const CameraModel& cam, const Pose& camera_from_world, 
     p.segments = int(x0_.size());
     p.infinity_inside = boundary.infinity_inside ? 1 : 0;
     p.min_depth = min_depth;
-    bin_stack(axis, Eigen::Vector3d(aim_c[0], aim_c[1], aim_c[2]), bins_per_stack);
+    bin_stack(axis, Eigen::Vector3d(aim_c[0], aim_c[1], aim_c[2]), bins_per_stack, k);
   }
 }
 
-void ViewContour::bin_stack(int axis, const Eigen::Vector3d& aim_c, int bins) {
+void ViewContour::bin_stack(int axis, const Eigen::Vector3d& aim_c, int bins, const kernels::KernelSet& k) {
   kernels::ContourPencil& p = pencil_[axis];
   const Eigen::Vector3d d(p.camera.R[axis], p.camera.R[3 + axis], p.camera.R[6 + axis]);
   Eigen::Vector3d e1 = aim_c - aim_c.dot(d) * d;
@@ -107,31 +107,30 @@ void ViewContour::bin_stack(int axis, const Eigen::Vector3d& aim_c, int bins) {
   Bins& b = bins_[axis];
   b = {};
   double lo_all = 3, hi_all = -3;
-  auto angle = [&](double x, double y, bool& degenerate) {
-    const Eigen::Vector3d q(x, y, 1.0);
-    const double a = q.dot(e1), bb = q.dot(e2);
-    degenerate = !(std::abs(a) + std::abs(bb) > 1e-12);
-    return kernels::pencil_angle(a, bb);
-  };
-  for (size_t k = 0; k < n; ++k) {
-    bool deg0, deg1;
-    const double t0 = angle(x0_[k], y0_[k], deg0), t1 = angle(x1_[k], y1_[k], deg1);
+  // Every end point's angle at once (the kernel set's variant).
+  std::vector<double> angle0(n), angle1(n);
+  std::vector<unsigned char> degenerate0(n), degenerate1(n);
+  k.pencil_angles(p.e1, p.e2, x0_.data(), y0_.data(), int(n), angle0.data(), degenerate0.data());
+  k.pencil_angles(p.e1, p.e2, x1_.data(), y1_.data(), int(n), angle1.data(), degenerate1.data());
+  for (size_t s = 0; s < n; ++s) {
+    const bool deg0 = degenerate0[s] != 0, deg1 = degenerate1[s] != 0;
+    const double t0 = angle0[s], t1 = angle1[s];
     double delta = t1 - t0;
     if (delta > 2) delta -= 4;
     if (delta < -2) delta += 4;
     if (deg0 || deg1 || std::abs(delta) > 2 - 1e-9) {
-      b.always.push_back(int(k));  // through the vanishing direction: no arc to bin by
+      b.always.push_back(int(s));  // through the vanishing direction: no arc to bin by
       continue;
     }
     double lo = std::min(t0, t0 + delta), hi = std::max(t0, t0 + delta);
     if (hi > 2) {
-      pieces.push_back({lo, 2, int(k)});
-      pieces.push_back({-2, hi - 4, int(k)});
+      pieces.push_back({lo, 2, int(s)});
+      pieces.push_back({-2, hi - 4, int(s)});
     } else if (lo < -2) {
-      pieces.push_back({-2, hi, int(k)});
-      pieces.push_back({lo + 4, 2, int(k)});
+      pieces.push_back({-2, hi, int(s)});
+      pieces.push_back({lo + 4, 2, int(s)});
     } else {
-      pieces.push_back({lo, hi, int(k)});
+      pieces.push_back({lo, hi, int(s)});
     }
   }
   for (const Piece& q : pieces) {

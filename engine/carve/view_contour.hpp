@@ -36,7 +36,7 @@ class ViewContour {
   struct Bins {
     std::vector<int> first, segment, always;
   };
-  void bin_stack(int axis, const Eigen::Vector3d& aim_camera, int bins);
+  void bin_stack(int axis, const Eigen::Vector3d& aim_camera, int bins, const kernels::KernelSet& k);
   std::vector<double> x0_, y0_, x1_, y1_;
   Bins bins_[2];
   kernels::ContourPencil pencil_[2];
