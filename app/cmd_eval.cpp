@@ -335,7 +335,12 @@ std::vector<nlohmann::json> run_scene_grid(const std::vector<SceneGridRun>& grid
     spec.physics = base.physics;
     spec.keep_captures = false;
     robot::CycleLog log;
-    records[i] = scene_record(g, sim::run_sim_scene(spec, log));
+    try {
+      records[i] = scene_record(g, sim::run_sim_scene(spec, log));
+    } catch (const InputError& e) {
+      // Only the layout throws InputError here (the options were checked before the grid ran).
+      records[i] = unlaid_scene_record(g, e.what());
+    }
     const int d = ++done, c = cleared += records[i]["cleared"].get<bool>();
     std::lock_guard<std::mutex> lock(print);
     std::printf("eval %d/%zu: %d objects seed %u level %g: %s (cleared %d of %d)\n", d, grid.size(), g.size, g.seed,
@@ -434,9 +439,19 @@ ExitStatus eval_scenes(const EvalOptions& opt) {
   folder.commit();
   std::printf("%s", md.c_str());
   std::printf("\nwrote %s/results.jsonl, summary.md\n", folder.target().c_str());
-  int cleared = 0;
-  for (const auto& r : records) cleared += r["cleared"].get<bool>();
-  const double rate = records.empty() ? 0.0 : double(cleared) / double(records.size());
+  int cleared = 0, laid_out = 0;
+  for (const auto& r : records) {
+    cleared += r["cleared"].get<bool>();
+    laid_out += r.value("laid_out", true);
+  }
+  if (laid_out < int(records.size()))
+    std::fprintf(stderr, "eval: %d of %zu scenes could not be laid out in the disc (summary.md lists them; not counted)\n",
+                 int(records.size()) - laid_out, records.size());
+  if (laid_out == 0) {
+    std::fprintf(stderr, "eval: --objects: no scene of these objects could be laid out in the disc\n");
+    return ExitStatus::BadInput;
+  }
+  const double rate = double(cleared) / double(laid_out);
   if (opt.min_success >= 0 && rate < opt.min_success) {
     std::fprintf(stderr, "eval: clearance rate %.1f%% is under --min-success %.1f%%\n", 100 * rate, 100 * opt.min_success);
     return ExitStatus::Pipeline;

@@ -77,6 +77,22 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
   return j;
 }
 
+json unlaid_scene_record(const SceneGridRun& g, const std::string& why) {
+  json j;
+  j["scene_size"] = g.size;
+  j["seed"] = g.seed;
+  j["level"] = g.level;
+  j["objects"] = g.objects;
+  j["laid_out"] = false;
+  j["cleared"] = false;
+  j["picked"] = 0;
+  j["attempts"] = 0;
+  j["knocked_off"] = 0;
+  j["reason"] = "not laid out: " + why;
+  j["per_attempt"] = json::array();
+  return j;
+}
+
 std::string scene_summary_markdown(const std::vector<json>& records, const std::string& command) {
   struct Tally {
     int scenes = 0, cleared = 0, attempts = 0, tried = 0, held = 0, knocked = 0, touching = 0, touching_cleared = 0;
@@ -84,7 +100,12 @@ std::string scene_summary_markdown(const std::vector<json>& records, const std::
     int objects = 0;
   };
   std::map<int, Tally> by;
+  std::vector<const json*> unlaid;
   for (const json& r : records) {
+    if (!r.value("laid_out", true)) {
+      unlaid.push_back(&r);
+      continue;
+    }
     Tally& t = by[r["scene_size"].get<int>()];
     ++t.scenes;
     t.cleared += r["cleared"].get<bool>();
@@ -121,7 +142,7 @@ std::string scene_summary_markdown(const std::vector<json>& records, const std::
   md << "\n## Scenes not cleared\n\n";
   int shown = 0;
   for (const json& r : records) {
-    if (r["cleared"].get<bool>()) continue;
+    if (r["cleared"].get<bool>() || !r.value("laid_out", true)) continue;
     std::string objs;
     for (const auto& o : r["objects"]) {
       if (!objs.empty()) objs += ',';
@@ -135,6 +156,15 @@ std::string scene_summary_markdown(const std::vector<json>& records, const std::
     ++shown;
   }
   if (shown == 0) md << "None.\n";
+  if (!unlaid.empty()) {
+    md << "\n## Scenes not laid out (not counted above)\n\n";
+    for (const json* r : unlaid) {
+      std::string objs;
+      for (const auto& o : (*r)["objects"]) objs += (objs.empty() ? "" : ",") + o.get<std::string>();
+      std::snprintf(b, sizeof b, "- %s, seed %u: ", objs.c_str(), (*r)["seed"].get<unsigned>());
+      md << b << (*r)["reason"].get<std::string>() << "\n";
+    }
+  }
   return md.str();
 }
 

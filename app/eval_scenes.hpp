@@ -28,8 +28,14 @@ std::vector<SceneGridRun> scene_grid(const std::vector<std::string>& pool, const
 // One scene's line of results.jsonl.
 nlohmann::json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o);
 
+// The line of a scene whose objects no layout fits in the disc (`why`, the layout's message): it
+// is reported, with "laid_out": false, and counted apart from the scenes run, so that one draw of
+// objects too large for the disc neither stops the grid nor counts as a table not cleared.
+nlohmann::json unlaid_scene_record(const SceneGridRun& g, const std::string& why);
+
 // summary.md: the command on top, then by scene size the clearance rate, the per-attempt success,
-// the neighbours knocked off, the host time per object, and every scene not cleared with why.
+// the neighbours knocked off, the host time per object, and every scene not cleared with why (the
+// scenes that could not be laid out apart, by count and draw).
 std::string scene_summary_markdown(const std::vector<nlohmann::json>& records, const std::string& command);
 
 }  // namespace beamgrasp::app

@@ -1,7 +1,8 @@
 #!/bin/bash
 # Several objects on the simulated table, from the command line: `run --objects` clears a table of
 # two parts, run.json and the per-attempt folders say what each
-# attempt modelled and held; bad usage; `eval --scene-size` reports the clearance rate.
+# attempt modelled and held; bad usage; `eval --scene-size` reports the clearance rate, and a draw
+# of objects the disc cannot hold as not laid out.
 # Usage: scene_cli_test.sh BEAMGRASP WORKDIR
 set -u
 BG=$1 W=$2
@@ -62,4 +63,31 @@ for line in open(sys.argv[1]):
     assert all("verdict" in a for a in r["per_attempt"])
 EOF
 grep -q "| objects | scenes | cleared |" "$W/eval/summary.md" || fail "summary.md: no clearance table"
+# 4. A draw of objects the disc cannot hold (two 130 mm plates) is reported as not laid out, not
+# counted, and does not stop the grid: alone, the eval says so and exits 1.
+python3 - "$W" <<'EOF' || fail "could not write the plates"
+import sys
+def box(path, sx, sy, sz):
+    v = [(x, y, z) for z in (0, sz) for y in (-sy / 2, sy / 2) for x in (-sx / 2, sx / 2)]
+    f = [(0, 2, 3), (0, 3, 1), (4, 5, 7), (4, 7, 6), (0, 1, 5), (0, 5, 4), (2, 6, 7), (2, 7, 3), (0, 4, 6), (0, 6, 2), (1, 3, 7), (1, 7, 5)]
+    with open(path, "w") as o:
+        o.write("ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n")
+        o.write("element face 12\nproperty list uchar int vertex_indices\nend_header\n")
+        for p in v: o.write("%g %g %g\n" % p)
+        for t in f: o.write("3 %d %d %d\n" % t)
+box(sys.argv[1] + "/wide-a.ply", 130, 130, 6)
+box(sys.argv[1] + "/wide-b.ply", 130, 130, 6)
+EOF
+"$BG" eval --objects "$W/wide-a.ply,$W/wide-b.ply" --scene-size 2 --scenes 2 --error-levels 1 \
+  --calibration "$W/cal.json" --out "$W/unlaid" > "$W/unlaid.log" 2>&1
+[ $? -eq 1 ] || fail "eval of scenes no layout fits: expected exit 1: $(tail -5 "$W/unlaid.log")"
+grep -q "could not be laid out" "$W/unlaid.log" || fail "eval of scenes no layout fits: no message"
+python3 - "$W/unlaid/results.jsonl" <<'EOF' || fail "unlaid results.jsonl"
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+assert len(rows) == 2, rows
+for r in rows:
+    assert r["laid_out"] is False and r["cleared"] is False and r["reason"].startswith("not laid out"), r
+EOF
+grep -q "Scenes not laid out" "$W/unlaid/summary.md" || fail "summary.md: the scenes not laid out are not listed"
 echo "scene CLI: ok"
