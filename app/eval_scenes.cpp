@@ -34,12 +34,17 @@ std::vector<SceneGridRun> scene_grid(const std::vector<std::string>& pool, const
   return grid;
 }
 
+namespace {
+
+// What names a scene in its line: the size, the seed, the level and the objects drawn.
+json scene_line(const SceneGridRun& g) {
+  return {{"scene_size", g.size}, {"seed", g.seed}, {"level", g.level}, {"objects", g.objects}};
+}
+
+}  // namespace
+
 json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
-  json j;
-  j["scene_size"] = g.size;
-  j["seed"] = g.seed;
-  j["level"] = g.level;
-  j["objects"] = g.objects;
+  json j = scene_line(g);
   int touching = 0;  // pairs of the layout whose footprints touch
   for (size_t a = 0; a < o.layout.size(); ++a)
     for (size_t b = a + 1; b < o.layout.size(); ++b) touching += sim::footprint_gap(o.layout[a], o.layout[b]) < 1.0;
@@ -78,11 +83,7 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
 }
 
 json unlaid_scene_record(const SceneGridRun& g, const std::string& why) {
-  json j;
-  j["scene_size"] = g.size;
-  j["seed"] = g.seed;
-  j["level"] = g.level;
-  j["objects"] = g.objects;
+  json j = scene_line(g);
   j["laid_out"] = false;
   j["cleared"] = false;
   j["picked"] = 0;
