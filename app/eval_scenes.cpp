@@ -73,6 +73,8 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
                                 {"confirmed", confirmed},
                                 {"phantoms", phantoms},
                                 {"split", split},
+                                {"ambiguous_before_aim", r.cycle.ambiguous_before_aim},
+                                {"aimed_sweeps", r.cycle.aimed_sweeps.size()},
                                 {"on_table", r.on_table.size()},
                                 {"knocked_off", r.knocked_off.size()},
                                 {"reason", r.reason}});

@@ -25,6 +25,7 @@ add_library(beamgrasp_engine
   laser/laser.cpp
   laser/laser_carve.cpp
   laser/laser_evidence.cpp
+  laser/stripe_reach.cpp
   model/model_mesh.cpp
   model/model_pipeline.cpp
   model/view_registration.cpp

@@ -32,6 +32,7 @@ add_library(beamgrasp_robot
   cycle/calibration_fits.cpp
   cycle/run_cycle.cpp
   cycle/scene_cycle.cpp
+  cycle/aimed_sweeps.cpp
   cycle/extra_views.cpp
   cycle/views_plan.cpp
   video_camera.cpp

@@ -220,13 +220,18 @@ void prepare_scene_capture(Capture& c, const LaserExtractSettings& laser_setting
     top.image_file.clear();  // written as the next numbered view
     c.views.push_back(std::move(top));
   }
+  fit_scene_top(c, c.workspace.max.z(), laser_settings);
+}
+
+void fit_scene_top(Capture& c, double full_top_mm, const LaserExtractSettings& laser_settings) {
+  c.workspace.max.z() = full_top_mm;
   if (!c.laser) return;
   const LaserSurface laser = extract_laser_surface(c, laser_settings);
   if (laser.surface.empty()) return;
   constexpr double kMarginMm = 10.0;
   double top = 0;
   for (const LaserPoint& p : laser.surface) top = std::max(top, p.world.z());
-  c.workspace.max.z() = std::clamp(top + kMarginMm, c.workspace.min.z() + kMarginMm, c.workspace.max.z());
+  c.workspace.max.z() = std::clamp(top + kMarginMm, c.workspace.min.z() + kMarginMm, full_top_mm);
 }
 
 }  // namespace beamgrasp

@@ -47,6 +47,12 @@ struct SceneObjectSettings {
 //   above it, and a wide cube's upper corners lie outside every circle view's frame.
 void prepare_scene_capture(Capture& capture, const LaserExtractSettings& laser = {});
 
+// The cube's top 10 mm above the highest point the capture's laser saw, no higher than full_top_mm
+// (the cube's top before any lowering) and at least 10 mm above its floor: what
+// prepare_scene_capture does to the height, done again when more laser frames join the capture
+// (a sweep aimed at an object the first one missed may find it taller than the rest).
+void fit_scene_top(Capture& capture, double full_top_mm, const LaserExtractSettings& laser = {});
+
 enum class ObjectStatus { Confirmed, Ambiguous, Phantom };
 const char* object_status_name(ObjectStatus s);  // "confirmed", "ambiguous", "phantom"
 

@@ -77,6 +77,8 @@ json scene_run_json(const SceneRunRequest& q, const sim::SceneRunOutcome& o, con
     if (r.planned_width) ja["planned_width_mm"] = *r.planned_width;
     if (r.true_width) ja["true_width_mm"] = *r.true_width;
     const ScenePlan& sp = r.cycle.scene;
+    ja["ambiguous_before_aim"] = r.cycle.ambiguous_before_aim;
+    ja["aimed_sweeps"] = r.cycle.aimed_sweeps;
     ja["modelled"] = json::array();
     for (size_t k = 0; k < sp.objects.size(); ++k) {
       const SceneObject& so = sp.objects[k];

@@ -8,11 +8,14 @@
 #include <gtest/gtest.h>
 
 #include "engine/core/raycast.hpp"
+#include "engine/laser/laser.hpp"
+#include "engine/laser/stripe_reach.hpp"
 #include "engine/model/model_pipeline.hpp"
 #include "engine/scene/plan_scene.hpp"
 #include "engine/scene/view_support.hpp"
 #include "eval/evaluate.hpp"
 #include "robot/sim/capture_renderer.hpp"
+#include "robot/sim/household_set.hpp"
 #include "robot/sim/object_meshes.hpp"
 #include "robot/sim/object_set.hpp"
 #include "robot/runs/scene_run.hpp"
@@ -258,6 +261,59 @@ TEST(SceneRun, TwoPartsThatTouchAreClearedOneAtATime) {
   EXPECT_TRUE(o.cleared) << o.reason;
   EXPECT_EQ(o.picked, 2);
   EXPECT_TRUE(o.knocked_off.empty());
+}
+
+// The height the sweep can see (engine/laser/stripe_reach.hpp) is where a rendered prism's top
+// stops being seen: a top 6 mm under it gives laser points at its height, one 6 mm over it none.
+TEST(StripeReach, APrismTopIsSeenBelowTheSweepsVisibleHeightAndNotAbove) {
+  sim::SimRigSettings rs;
+  const double reach = [&] {
+    const sim::SimCapture probe = sim::simulate_capture(sim::make_hex_prism(30, 20), Pose::Identity(), rs);
+    return sweep_visible_height(probe.capture.camera, *probe.capture.laser).value_or(0.0);
+  }();
+  std::printf("the plan's sweep sees up to %.1f mm\n", reach);
+  ASSERT_GT(reach, 60.0);
+  ASSERT_LT(reach + 6.0, rs.plan.workspace_size);
+  for (const double over : {-6.0, 6.0}) {
+    const double height = reach + over;
+    const sim::SimCapture sc = sim::simulate_capture(sim::make_hex_prism(30, height), Pose::Identity(), rs);
+    const LaserSurface laser = extract_laser_surface(sc.capture);
+    double top = 0;
+    for (const LaserPoint& p : laser.surface) top = std::max(top, p.world.z());
+    std::printf("prism %.1f mm tall: highest laser point %.1f mm\n", height, top);
+    if (over < 0) EXPECT_NEAR(top, height, 1.5) << "its top, under the visible height, is seen";
+    else EXPECT_LT(top, reach) << "its top, over the visible height, cannot be seen";
+  }
+}
+
+// A 95 mm bottle beside a 66 mm can (household scene seed 7 of two objects). On the rig as built
+// the sweep sees up to about 75 mm: the bottle's top is never lit in view, the cube is lowered to
+// the can's top, and the bottle, cut there, has 16 laser points and stays ambiguous. A sweep aimed
+// at it, raised, confirms it and finds its top.
+TEST(SceneRun, ABottleTallerThanTheSweepSeesGetsARaisedSweepOfItsOwn) {
+  sim::SceneRunSpec spec;
+  spec.objects = {*sim::household_object("can"), *sim::household_object("bottle")};
+  spec.seed = 7;
+  spec.calibration = sim::rig_as_built(sim::default_arm(), true, 1).as_calibration();
+  spec.errors = sim::errors_at_level(1);
+  robot::CycleLog log;
+  const sim::SceneRunOutcome o = sim::run_sim_scene(spec, log);
+  ASSERT_FALSE(o.attempts.empty());
+  const robot::SceneAttempt& first = o.attempts[0].cycle;
+  for (const SceneObject& so : first.scene.objects)
+    std::printf("attempt 1: %s, laser %d, top %.1f mm: %s\n", object_status_name(so.status), so.laser_points,
+                so.hi.z(), so.evidence.c_str());
+  ASSERT_GE(first.ambiguous_before_aim, 1) << "the fixed sweep saw both: the scene no longer tests the aimed sweep";
+  ASSERT_EQ(first.aimed_sweeps.size(), 1u);
+  ASSERT_EQ(first.scene.objects.size(), 2u);
+  for (const SceneObject& so : first.scene.objects) EXPECT_EQ(so.status, ObjectStatus::Confirmed) << so.evidence;
+  const TriangleMesh bottle = transformed(o.layout[1].object.mesh, o.layout[1].world_from_object);
+  Eigen::Vector3d lo, hi;
+  mesh_bounds(bottle, lo, hi);
+  double modelled_top = 0;
+  for (const SceneObject& so : first.scene.objects) modelled_top = std::max(modelled_top, so.hi.z());
+  EXPECT_NEAR(modelled_top, hi.z(), 3.0) << "the bottle's top";
+  EXPECT_TRUE(o.cleared) << o.reason;
 }
 
 }  // namespace
