@@ -57,7 +57,7 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
   if (!o.error.empty()) j["error"] = o.error;
   j["host_ms"] = o.host_ms;
   j["motion_s"] = o.motion_s;
-  double model_ms = 0;
+  double model_ms = 0, model_wall_ms = 0, plan_ms = 0;
   j["per_attempt"] = json::array();
   for (const sim::SceneAttemptRecord& r : o.attempts) {
     int confirmed = 0, phantoms = 0, split = 0;
@@ -79,8 +79,14 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
                                 {"knocked_off", r.knocked_off.size()},
                                 {"reason", r.reason}});
     model_ms += r.model_ms;
+    model_wall_ms += r.model_wall_ms;
+    plan_ms += r.plan_ms;
   }
   j["model_ms"] = model_ms;  // the model stages of every attempt
+  // Wall time of every attempt's modelling and planning (the aimed sweeps' second rounds
+  // included): the scene's host cost, to set against a single object's model and plan stages.
+  j["model_wall_ms"] = model_wall_ms;
+  j["plan_ms"] = plan_ms;
   return j;
 }
 

@@ -73,8 +73,8 @@ std::optional<Joints> aim_at_ambiguous(Rig& rig, const SceneCycleSettings& setti
   if (chosen.empty()) return std::nullopt;
   take_extra_views(rig, chosen, speed, log, r.acquisition, true_mask);
   for (const ViewCandidate& v : chosen) out.aimed_sweeps.push_back(v.name);
-  fit_scene_top(c, full_top, s.model.laser);
   StageTimer model_stage(log, "model (with aimed sweeps)");
+  fit_scene_top(c, full_top, s.model.laser);
   r.model = build_model(c, s.model);
   model_stage.done();
   StageTimer plan_stage(log, "plan among neighbours (with aimed sweeps)");
@@ -104,9 +104,9 @@ void run_scene_attempt(Rig& rig, const SceneCycleSettings& settings, CycleLog& l
   }
 
   const double full_top = r.acquisition.capture.workspace.max.z();
-  prepare_scene_capture(r.acquisition.capture, s.model.laser);  // engine/scene/scene_objects.hpp
   r.stage = CycleStage::Model;
   StageTimer model_stage(log, "model");
+  prepare_scene_capture(r.acquisition.capture, s.model.laser);  // engine/scene/scene_objects.hpp
   r.model = build_model(r.acquisition.capture, s.model);
   model_stage.done();
 

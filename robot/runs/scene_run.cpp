@@ -114,6 +114,7 @@ SceneRunOutcome run_sim_scene(const SceneRunSpec& spec, robot::CycleLog& log) {
     rec.on_table = table;
     for (int k : table) rec.poses.push_back(poses[size_t(k)]);
     const Stopwatch attempt_host;
+    const size_t stages_before = log.stages.size();
     try {
       robot::run_scene_attempt(rig, settings, log, rec.cycle, [&cell] { return cell.camera.last_true_mask(); });
     } catch (const robot::RobotError& e) {
@@ -194,6 +195,13 @@ SceneRunOutcome run_sim_scene(const SceneRunSpec& spec, robot::CycleLog& log) {
     if (rec.cycle.cycle.model) {
       const ModelTimings& ms = rec.cycle.cycle.model->ms;
       rec.model_ms = ms.silhouettes + ms.carve + ms.laser + ms.combine + ms.mesh;
+    }
+    // The host's modelling and planning as the cycle timed them (robot/cycle/scene_cycle.cpp's
+    // stages, the aimed sweeps' second model and plan included; no rendering, no motion).
+    for (size_t k = stages_before; k < log.stages.size(); ++k) {
+      const std::string& name = log.stages[k].name;
+      if (name.rfind("model", 0) == 0) rec.model_wall_ms += log.stages[k].wall_ms;
+      if (name.rfind("plan among neighbours", 0) == 0) rec.plan_ms += log.stages[k].wall_ms;
     }
     if (!spec.keep_captures) {
       rec.cycle.cycle.acquisition = robot::Acquisition{};

@@ -47,6 +47,10 @@ struct SceneAttemptRecord {
   std::optional<double> planned_width, true_width;
   double motion_s = 0, host_ms = 0;
   double model_ms = 0;            // the model's stages (silhouettes, carve, laser, combine, mesh)
+  // Host wall time of the attempt's modelling (each build_model, its laser extraction for the
+  // cube's top included) and of its planning among neighbours: what a scene costs the host
+  // beyond the single-object cycle's model and plan.
+  double model_wall_ms = 0, plan_ms = 0;
 };
 
 struct SceneRunOutcome {
