@@ -91,8 +91,14 @@ std::vector<ViewCandidate> choose_aimed_sweeps(const Rig& rig, const Joints& fro
   for (size_t target : objects_to_aim_at(objects, s)) {
     const SceneObject& o = objects[target];
     const std::string name = "object " + std::to_string(target);
-    const std::vector<ViewCandidate> reached =
-        reachable_candidates(rig, from, aimed_sweep_candidates(plan, o, name, s, aimed_sweep_raise(o, reach, s)), speed);
+    // Raised as far as the object needs; where the arm reaches no heading so high, half as high,
+    // then at the plan's own height (the stripe then sees less of a tall object, but sees it).
+    const double raise = aimed_sweep_raise(o, reach, s);
+    std::vector<ViewCandidate> reached;
+    for (const double r : {raise, 0.5 * raise, 0.0}) {
+      reached = reachable_candidates(rig, from, aimed_sweep_candidates(plan, o, name, s, r), speed);
+      if (!reached.empty() || r == 0.0) break;
+    }
     const Eigen::Vector3d top(0.5 * (o.lo.x() + o.hi.x()), 0.5 * (o.lo.y() + o.hi.y()), o.hi.z());
     const ViewCandidate* pick = nullptr;
     bool clear = false;

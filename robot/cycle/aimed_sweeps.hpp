@@ -66,7 +66,8 @@ std::vector<ViewCandidate> aimed_sweep_candidates(const AcquisitionPlan& plan, c
 bool sight_blocked(const Eigen::Vector3d& from, const Eigen::Vector3d& to, const std::vector<SceneObject>& objects,
                    size_t except);
 
-// The sweep aimed at each object to aim at (raised by aimed_sweep_raise): among its candidates the arm reaches from `from`, the
+// The sweep aimed at each object to aim at (raised by aimed_sweep_raise; where the arm reaches none
+// so high, by half that, then not at all): among its candidates the arm reaches from `from`, the
 // first whose middle frame's camera (and the light, where the capture gives its origin in the
 // camera) sees the object's top centre clear of the other objects, else the first reached. An
 // object no candidate of which the arm reaches gets none; *why says so for each.

@@ -14,6 +14,7 @@
 #include "engine/scene/plan_scene.hpp"
 #include "engine/scene/view_support.hpp"
 #include "eval/evaluate.hpp"
+#include "robot/cycle/aimed_sweeps.hpp"
 #include "robot/sim/capture_renderer.hpp"
 #include "robot/sim/household_set.hpp"
 #include "robot/sim/object_meshes.hpp"
@@ -284,6 +285,61 @@ TEST(StripeReach, APrismTopIsSeenBelowTheSweepsVisibleHeightAndNotAbove) {
     if (over < 0) EXPECT_NEAR(top, height, 1.5) << "its top, under the visible height, is seen";
     else EXPECT_LT(top, reach) << "its top, over the visible height, cannot be seen";
   }
+}
+
+// What is aimed at and how high: ambiguous objects some view needs, largest first; raised to see
+// 10 mm over an object's top, or over the full cube where the object reaches the lowered ceiling.
+TEST(AimedSweep, AimsAtAmbiguousObjectsAndRaisesTheStripeOverTheirTop) {
+  auto object = [](ObjectStatus status, double volume, double top, int views_needing) {
+    SceneObject o;
+    o.status = status;
+    o.volume_mm3 = volume;
+    o.hi = Eigen::Vector3d(10, 10, top);
+    o.views_needing = views_needing;
+    return o;
+  };
+  const std::vector<SceneObject> objects = {
+      object(ObjectStatus::Confirmed, 9000, 40, -1), object(ObjectStatus::Ambiguous, 2000, 30, 3),
+      object(ObjectStatus::Phantom, 5000, 30, 0), object(ObjectStatus::Ambiguous, 4000, 82, 10),
+      object(ObjectStatus::Ambiguous, 3000, 20, 1)};
+  robot::AimedSweepSettings s;
+  EXPECT_EQ(robot::objects_to_aim_at(objects, s), (std::vector<size_t>{3, 4}));
+  s.max_sweeps = 5;
+  EXPECT_EQ(robot::objects_to_aim_at(objects, s), (std::vector<size_t>{3, 4, 1}));
+  robot::SweepReach reach;
+  reach.visible_height_mm = 75.0;
+  reach.ceiling_mm = 83.0;
+  reach.full_top_mm = 180.0;
+  EXPECT_DOUBLE_EQ(robot::aimed_sweep_raise(objects[3], reach, s), 180.0 + 10.0 - 75.0) << "cut at the ceiling";
+  EXPECT_DOUBLE_EQ(robot::aimed_sweep_raise(objects[4], reach, s), 0.0) << "seen to 75 mm, 20 mm tall";
+  reach.visible_height_mm = 25.0;
+  EXPECT_DOUBLE_EQ(robot::aimed_sweep_raise(objects[1], reach, s), 30.0 + 10.0 - 25.0);
+  reach.visible_height_mm.reset();
+  EXPECT_DOUBLE_EQ(robot::aimed_sweep_raise(objects[3], reach, s), 0.0) << "no laser: nothing to raise";
+  // The candidates: one per heading, centred over the object, at the raised height.
+  SceneObject box = object(ObjectStatus::Ambiguous, 4000, 50, 2);
+  box.lo = Eigen::Vector3d(20, -40, 0);
+  box.hi = Eigen::Vector3d(60, -20, 50);
+  robot::AcquisitionPlan plan;
+  const auto low = robot::aimed_sweep_candidates(plan, box, "box", s, 0.0);
+  const auto high = robot::aimed_sweep_candidates(plan, box, "box", s, 30.0);
+  ASSERT_EQ(low.size(), s.headings_deg.size());
+  // Heading 0 sweeps along x over the 40 mm footprint and the margins; heading 90 along y over 20.
+  EXPECT_EQ(low[0].poses.size(), size_t(std::floor((40.0 + 2 * s.margin_mm) / plan.laser_spacing)) + 1);
+  EXPECT_EQ(low[2].poses.size(), size_t(std::floor((20.0 + 2 * s.margin_mm) / plan.laser_spacing)) + 1);
+  const Pose mid_low = rigid_inverse(low[0].poses[low[0].poses.size() / 2]);
+  const Pose mid_high = rigid_inverse(high[0].poses[high[0].poses.size() / 2]);
+  EXPECT_NEAR(mid_high(2, 3) - mid_low(2, 3), 30.0, 1e-9) << "the camera rises by the raise";
+  EXPECT_NEAR(mid_low(1, 3), -30.0, 1e-9) << "the sweep runs over the object's middle";
+  // Sight: a tall neighbour's bounds between the camera and the top block it; a phantom's do not.
+  std::vector<SceneObject> pair = {box, object(ObjectStatus::Confirmed, 9000, 100, -1)};
+  pair[1].lo = Eigen::Vector3d(60, -40, 0);
+  pair[1].hi = Eigen::Vector3d(90, -20, 100);
+  const Eigen::Vector3d top(40, -30, 50), camera(160, -30, 260);
+  EXPECT_TRUE(robot::sight_blocked(camera, top, pair, 0));
+  pair[1].status = ObjectStatus::Phantom;
+  EXPECT_FALSE(robot::sight_blocked(camera, top, pair, 0));
+  EXPECT_FALSE(robot::sight_blocked(Eigen::Vector3d(-80, -30, 260), top, {pair[0]}, 0));
 }
 
 // A 95 mm bottle beside a 66 mm can (household scene seed 7 of two objects). On the rig as built
