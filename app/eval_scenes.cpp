@@ -75,6 +75,8 @@ json scene_record(const SceneGridRun& g, const sim::SceneRunOutcome& o) {
                                 {"split", split},
                                 {"ambiguous_before_aim", r.cycle.ambiguous_before_aim},
                                 {"aimed_sweeps", r.cycle.aimed_sweeps.size()},
+                                {"model_wall_ms", r.model_wall_ms},
+                                {"plan_ms", r.plan_ms},
                                 {"on_table", r.on_table.size()},
                                 {"knocked_off", r.knocked_off.size()},
                                 {"reason", r.reason}});

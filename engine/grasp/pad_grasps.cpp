@@ -265,13 +265,19 @@ std::vector<Grasp> pad_contact_grasps(const TriangleMesh& surface, const Triangl
       ++rejected[std::string("pads: ") + rejection_text(*blocked)];
       continue;
     }
-    Grasp grasp = pad_grasp_of(c, i, scene, g, plan, s);
-    if (neighbours && neighbour_in_the_way(grasp, *neighbours, g, plan)) {
-      ++rejected[std::string("pads: ") + rejection_text(RejectReason::NeighbourInTheWay)];
-      continue;
+    // The neighbours see only the jaws' pose and opening: tested before the robustness trials
+    // (40 pad closings a candidate), which a candidate blocked by a neighbour would waste.
+    if (neighbours) {
+      Grasp jaws;
+      jaws.world_from_tool = c.pose;
+      jaws.width = c.width;
+      if (neighbour_in_the_way(jaws, *neighbours, g, plan)) {
+        ++rejected[std::string("pads: ") + rejection_text(RejectReason::NeighbourInTheWay)];
+        continue;
+      }
     }
     taken.push_back(&c);
-    out.push_back(std::move(grasp));
+    out.push_back(pad_grasp_of(c, i, scene, g, plan, s));
   }
   return out;
 }

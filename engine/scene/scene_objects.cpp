@@ -13,35 +13,85 @@ namespace beamgrasp {
 namespace {
 
 // Points of several pieces in cells of one size, to find what lies within a cell's size of a point.
+// Each cell knows whether all its points are one piece's: most of a scene's cells are, and the
+// searches below skip them without measuring a distance where that cannot change the answer.
 class PointGrid {
  public:
   explicit PointGrid(double cell) : cell_(cell) {}
-  void add(const Eigen::Vector3d& p, int piece) { cells_[key(cell_of(p))].push_back({p, piece}); }
-  // Each piece with a point within `r` (<= the cell size) of p, as f(piece, distance).
-  template <class F>
-  void near(const Eigen::Vector3d& p, double r, F&& f) const {
+  void add(const Eigen::Vector3d& p, int piece) {
+    Cell& c = cells_[key(cell_of(p))];
+    c.points.push_back({p, piece});
+    c.only = c.only == kEmpty ? piece : c.only == piece ? piece : kMixed;
+  }
+  // The piece with the nearest point within `r` (<= the cell size) of p, the first of equals in
+  // the cells' order; -1 when none is so near. Where every point around p is one piece's, the
+  // first point within r settles it.
+  int nearest_within(const Eigen::Vector3d& p, double r) const {
+    const Cell* around[27];
+    int count = 0, only = kEmpty;
     const Eigen::Vector3i c = cell_of(p);
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
           const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
           if (it == cells_.end()) continue;
-          for (const auto& [q, piece] : it->second) {
-            const double d = (q - p).norm();
-            if (d <= r) f(piece, d);
-          }
+          around[count++] = &it->second;
+          only = only == kEmpty ? it->second.only : only == it->second.only ? only : kMixed;
         }
+    if (only >= 0) {
+      for (int k = 0; k < count; ++k)
+        for (const auto& pq : around[k]->points)
+          if ((pq.first - p).norm() <= r) return only;
+      return -1;
+    }
+    int best = -1;
+    double best_d = 1e30;
+    for (int k = 0; k < count; ++k)
+      for (const auto& [q, piece] : around[k]->points) {
+        const double d = (q - p).norm();
+        if (d <= r && d < best_d) best_d = d, best = piece;
+      }
+    return best;
+  }
+  // f(a, b) for pieces a != b with points within r (<= the cell size) of each other, unless
+  // settled(a, b) already holds (the pair need not be found again); pairs of cells that hold one
+  // and the same piece are not looked into.
+  template <class F, class Settled>
+  void close_pairs(double r, F&& f, Settled&& settled) const {
+    for (const auto& [k, cell] : cells_) {
+      const Eigen::Vector3i c = cell_from_key(k);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+            if (it == cells_.end()) continue;
+            const Cell& other = it->second;
+            if (cell.only >= 0 && cell.only == other.only) continue;
+            for (const auto& [p, a] : cell.points)
+              for (const auto& [q, b] : other.points)
+                if (a != b && !settled(a, b) && (q - p).norm() <= r) f(a, b);
+          }
+    }
   }
 
  private:
+  static constexpr int kEmpty = -1, kMixed = -2;
+  struct Cell {
+    std::vector<std::pair<Eigen::Vector3d, int>> points;
+    int only = kEmpty;  // the piece all its points belong to, or kMixed
+  };
   Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const {
     return Eigen::Vector3i(int(std::floor(p.x() / cell_)), int(std::floor(p.y() / cell_)), int(std::floor(p.z() / cell_)));
   }
+  static constexpr long long kOffset = 1 << 20, kField = (1LL << 21) - 1;
   static long long key(const Eigen::Vector3i& c) {
-    return ((long long)(c.x() + (1 << 20)) << 42) | ((long long)(c.y() + (1 << 20)) << 21) | (long long)(c.z() + (1 << 20));
+    return ((long long)(c.x() + kOffset) << 42) | ((long long)(c.y() + kOffset) << 21) | (long long)(c.z() + kOffset);
+  }
+  static Eigen::Vector3i cell_from_key(long long k) {
+    return Eigen::Vector3i(int((k >> 42) - kOffset), int(((k >> 21) & kField) - kOffset), int((k & kField) - kOffset));
   }
   double cell_;
-  std::unordered_map<long long, std::vector<std::pair<Eigen::Vector3d, int>>> cells_;
+  std::unordered_map<long long, Cell> cells_;
 };
 
 }  // namespace
@@ -85,11 +135,8 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
     for (const auto& p : samples[size_t(i)]) grid.add(p, i);
   }
   UnionFind joined(n);
-  for (int i = 0; i < n; ++i)
-    for (const auto& p : samples[size_t(i)])
-      grid.near(p, s.join_gap_mm, [&](int other, double) {
-        if (other != i) joined.join(i, other);
-      });
+  grid.close_pairs(
+      s.join_gap_mm, [&](int a, int b) { joined.join(a, b); }, [&](int a, int b) { return joined.find(a) == joined.find(b); });
   std::unordered_map<int, size_t> object_of_root;
   std::vector<SceneObject> joined_objects;
   for (int i = 0; i < n; ++i) {
@@ -129,11 +176,7 @@ std::vector<SceneObject> separate_objects(const TriangleMesh& model, const Laser
   for (size_t k = 0; k < objects.size(); ++k)
     for (const auto& p : surface_samples(objects[k].mesh, spacing)) on_objects.add(p, int(k));
   for (const LaserPoint& lp : laser.surface) {
-    int best = -1;
-    double best_d = 1e30;
-    on_objects.near(lp.world, s.laser_near_mm, [&](int k, double d) {
-      if (d < best_d) best_d = d, best = k;
-    });
+    const int best = on_objects.nearest_within(lp.world, s.laser_near_mm);
     if (best >= 0) ++objects[size_t(best)].laser_points;
   }
   std::vector<SceneObject> kept;
