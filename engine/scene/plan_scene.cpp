@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <optional>
+
+#include <tbb/parallel_for.h>
 
 #include "engine/observe/inward_excess.hpp"
 #include "engine/pipeline/plan_capture.hpp"
@@ -45,6 +48,18 @@ ScenePlan plan_scene(const ModelResult& model, const Gripper& gripper, const Pla
   std::vector<std::vector<Eigen::Vector3d>> samples{size_t(n)};
   for (int i = 0; i < n; ++i) samples[size_t(i)] = surface_samples(out.objects[size_t(i)].mesh, spacing);
   const EvidenceSettings evidence = evidence_settings_for(model);
+  // Each confirmed object planned among its neighbours, the objects side by side (each plan is
+  // its own: the same grasps in any order; the planner's own loops leave cores idle between them).
+  std::vector<std::optional<PlanResult>> planned{size_t(n)};
+  tbb::parallel_for(0, n, [&](int i) {
+    if (out.objects[size_t(i)].status != ObjectStatus::Confirmed) return;
+    Neighbours others;  // a phantom is no neighbour
+    others.clearance_mm = ss.neighbour_clearance_mm;
+    for (int k = 0; k < n; ++k)
+      if (k != i && out.objects[size_t(k)].status != ObjectStatus::Phantom)
+        others.points.insert(others.points.end(), samples[size_t(k)].begin(), samples[size_t(k)].end());
+    planned[size_t(i)] = plan_grasp(out.objects[size_t(i)].mesh, gripper, settings, {}, &others);
+  });
   for (int i = 0; i < n; ++i) {
     const SceneObject& o = out.objects[size_t(i)];
     ObjectPlan op;
@@ -63,12 +78,7 @@ ScenePlan plan_scene(const ModelResult& model, const Gripper& gripper, const Pla
       out.plans.push_back(std::move(op));
       continue;
     }
-    Neighbours others;  // a phantom is no neighbour
-    others.clearance_mm = ss.neighbour_clearance_mm;
-    for (int k = 0; k < n; ++k)
-      if (k != i && out.objects[size_t(k)].status != ObjectStatus::Phantom)
-        others.points.insert(others.points.end(), samples[size_t(k)].begin(), samples[size_t(k)].end());
-    op.plan = plan_grasp(o.mesh, gripper, settings, {}, &others);
+    op.plan = std::move(*planned[size_t(i)]);
     op.blocked_by_neighbours = op.plan.rejected[RejectReason::NeighbourInTheWay];
     for (const auto& [why, count] : op.plan.pad_rejected)
       if (why.find(rejection_text(RejectReason::NeighbourInTheWay)) != std::string::npos) op.blocked_by_neighbours += count;
