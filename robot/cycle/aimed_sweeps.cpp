@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "robot/cycle/extra_views.hpp"
 #include "robot/view_candidates.hpp"
@@ -37,7 +38,7 @@ std::vector<ViewCandidate> aimed_sweep_candidates(const AcquisitionPlan& plan_in
   std::vector<ViewCandidate> out;
   for (double heading : s.headings_deg) {
     // The footprint's bounds measured along the turned direction, and the margin past each end.
-    const double h = heading * 3.14159265358979323846 / 180.0;
+    const double h = heading * std::numbers::pi / 180.0;
     const double half_span = 0.5 * (std::abs(extent.x() * std::cos(h)) + std::abs(extent.y() * std::sin(h))) + s.margin_mm;
     ViewCandidate v;
     v.kind = ViewCandidate::Kind::LaserSweep;
