@@ -1,9 +1,7 @@
 // How high the laser can see. The camera watches the stripe from beside the light plane, so the
 // higher a lit point stands, the further up the image its stripe runs, and above some height it
-// leaves the frame: the sweep says nothing about anything taller. On the simulated rig as built
-// (its laser a few degrees off the drawing) that is about 75 mm at the plan's 260 mm scan height,
-// where a 95 mm bottle stands: its top is never seen, and the scene's cube, lowered to the
-// highest laser point, would cut it.
+// leaves the frame: the sweep says nothing about anything taller. How high that is on the drawn
+// rig and on the simulated rig as built, and the scene it broke, are in docs/scenes.md.
 #pragma once
 
 #include <optional>

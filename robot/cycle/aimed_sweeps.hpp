@@ -1,22 +1,19 @@
 // A scene's next-best laser sweep: an object some view needs but the laser stripe did not confirm
-// (ambiguous: engine/scene/scene_objects.hpp) is either an object the fixed sweep missed or a
-// phantom where the views' cones cross. The fixed sweep runs along the disc's centre line, and its
-// camera sees the stripe only so far to either side: an object near the disc's edge gets a few
-// points of it (a bottle at y = -52 mm: 16 points, under the 20 that confirm). Left ambiguous, the
-// object is planned around, not on, and its volume blocks its neighbours' grasps until the last
-// object standing is planned on anyway.
-//
-// Or it is taller than the laser sees (engine/laser/stripe_reach.hpp): its top's stripe runs out
-// of the camera's frame, and the scene's cube, lowered to the highest laser point, cut its model
-// at that height (a 95 mm bottle beside a 66 mm can: 16 points on its shoulder).
+// (ambiguous: engine/scene/scene_objects.hpp) is either an object the fixed sweep did not light in
+// view or a phantom where the views' cones cross. Left ambiguous, it is planned around, not on, and
+// its volume blocks its neighbours' grasps until the last object standing is planned on anyway.
+// One way the fixed sweep fails to light an object: the object is taller than the stripe is seen
+// (engine/laser/stripe_reach.hpp), and the scene's cube, lowered to the highest laser point, also
+// cut its model there (docs/scenes.md gives the scene that showed it).
 //
 // So a short sweep of its own is aimed at it: the plan's sweep centred over the object's
 // footprint (the stripe then crosses its middle, in the middle of the camera's frame), raised
 // until its stripe reaches the object's top (or, where the model reaches the lowered cube's
 // ceiling, the cube's full height), tried at each heading in turn, the first the arm reaches whose
-// camera and light both see the object's top unblocked by the other objects' bounds. Its frames join the capture's laser frames; the model is
-// built and the scene planned again. A real object is then confirmed; a phantom's volume is what
-// the new frames see through, carved away by the laser carve as any volume the stripe crosses.
+// camera and light both see the object's top unblocked by the other objects' bounds. Its frames
+// join the capture's laser frames; the model is built and the scene planned again, and a real
+// object is then confirmed by its points. (A phantom gets no points from it; what the new frames
+// see through is left to the laser carve, as for any frame.)
 #pragma once
 
 #include <string>
